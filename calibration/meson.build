@@ -1,0 +1,1 @@
+# calibration tool: see issue 3

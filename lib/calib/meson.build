@@ -1,0 +1,1 @@
+mcv_lib_sources += files()

@@ -1,0 +1,45 @@
+// Calibration files (DESIGN.md "Calibration file"): one camera per file, or a
+// rig file holding camera_0, camera_1, ... maps of the same keys. Read and
+// written through cv::FileStorage (YAML, or XML/JSON by file name).
+#pragma once
+
+#include "core/camera.h"
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mcv {
+
+// Every failure names the file and, where there is one, the key.
+class CalibrationError : public std::runtime_error {
+ public:
+  CalibrationError(const std::string& file, const std::string& key, const std::string& what);
+  const std::string& file() const { return file_; }
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string file_;
+  std::string key_;
+};
+
+// Checks a camera for use: image size positive, focal lengths positive,
+// rotation orthonormal with det +1, distortion of a length OpenCV knows
+// (0, 4, 5, 8, 12 or 14), all values finite. Throws CalibrationError with
+// `source` as the file name.
+void ValidateCamera(const Camera& camera, const std::string& source);
+
+Camera LoadCamera(const std::string& path);
+std::vector<Camera> LoadRig(const std::string& path);
+
+void SaveCamera(const std::string& path, const Camera& camera);
+void SaveRig(const std::string& path, const std::vector<Camera>& cameras);
+
+// A camera from inline values (the element's camera-matrix, distortion,
+// rotation and translation pad properties), validated like a file.
+Camera CameraFromArrays(int width, int height, const std::vector<double>& camera_matrix,
+                        const std::vector<double>& distortion,
+                        const std::vector<double>& rotation,
+                        const std::vector<double>& translation, const std::string& source);
+
+}  // namespace mcv

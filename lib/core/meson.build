@@ -1,0 +1,7 @@
+mcv_lib_sources += files(
+  'camera.cc',
+  'calibration.cc',
+  'bounds.cc',
+  'sampler.cc',
+  'estimator.cc',
+)

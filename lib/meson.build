@@ -1,0 +1,16 @@
+# The core library: no GStreamer in its public API. Each module folder appends
+# its sources to mcv_lib_sources; headers are included as "module/name.h".
+mcv_lib_sources = []
+subdir('core')
+subdir('segment')
+subdir('render')
+subdir('calib')
+
+lib_inc = include_directories('.')
+mcv_lib = static_library('mcv', mcv_lib_sources,
+  include_directories : [lib_inc, config_inc],
+  dependencies : [opencv_dep, eigen_dep, thread_dep],
+  pic : true)
+mcv_dep = declare_dependency(link_with : mcv_lib,
+  include_directories : lib_inc,
+  dependencies : [opencv_dep, eigen_dep, thread_dep])

@@ -1,0 +1,4 @@
+mcv_lib_sources += files(
+  'shapes.cc',
+  'renderer.cc',
+)

@@ -1,0 +1,3 @@
+mcv_lib_sources += files(
+  'segmentation.cc',
+)

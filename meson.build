@@ -1,0 +1,35 @@
+project('gst-mcvolume', 'cpp', 'c',
+  version : '0.1.0',
+  license : 'LGPL-2.1-or-later',
+  meson_version : '>= 1.0.0',
+  default_options : ['cpp_std=c++17', 'buildtype=debugoptimized', 'warning_level=2'])
+
+gst_req = '>= 1.22'
+gst_dep = dependency('gstreamer-1.0', version : gst_req)
+gstbase_dep = dependency('gstreamer-base-1.0', version : gst_req)
+gstvideo_dep = dependency('gstreamer-video-1.0', version : gst_req)
+gstcheck_dep = dependency('gstreamer-check-1.0', version : gst_req, required : get_option('tests'))
+opencv_dep = dependency('opencv4', version : '>= 4.6')
+eigen_dep = dependency('eigen3', version : '>= 3.4')
+thread_dep = dependency('threads')
+gtest_dep = dependency('gtest', main : true, required : get_option('tests'))
+
+plugins_install_dir = get_option('libdir') / 'gstreamer-1.0'
+
+cdata = configuration_data()
+cdata.set_quoted('PACKAGE', meson.project_name())
+cdata.set_quoted('VERSION', meson.project_version())
+cdata.set_quoted('GST_LICENSE', 'LGPL')
+cdata.set_quoted('GST_PACKAGE_NAME', 'gst-mcvolume')
+cdata.set_quoted('GST_PACKAGE_ORIGIN', 'https://example.invalid/gst-mcvolume')
+cdata.set_quoted('MCV_DATADIR', get_option('prefix') / get_option('datadir') / 'gst-mcvolume')
+configure_file(output : 'config.h', configuration : cdata)
+config_inc = include_directories('.')
+
+subdir('lib')
+subdir('plugins')
+subdir('calibration')
+subdir('pipelines')
+if get_option('tests').allowed()
+  subdir('tests')
+endif

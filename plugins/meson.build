@@ -1,0 +1,15 @@
+subdir('meta')
+
+gst_plugin_cpp_args = ['-DHAVE_CONFIG_H', '-DGST_USE_UNSTABLE_API']
+
+mcvolume_plugin = library('gstmcvolume',
+  'plugin.cc',
+  'gstmcvutil.cc',
+  'gstsilhouettesegment.cc',
+  'gstmcvolume.cc',
+  'gstmcvscenesrc.cc',
+  cpp_args : gst_plugin_cpp_args,
+  include_directories : [config_inc],
+  dependencies : [mcv_dep, gst_dep, gstbase_dep, gstvideo_dep, mcvmeta_dep],
+  install : true,
+  install_dir : plugins_install_dir)
