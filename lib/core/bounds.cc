@@ -1,1 +1,211 @@
-// in progress
+#include "core/bounds.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace mcv {
+
+namespace {
+
+// Half-space n . X <= d in the world frame.
+struct HalfSpace {
+  cv::Vec3d n;
+  double d;
+};
+
+cv::Rect MaskRect(const View& view, int index) {
+  if (view.mask.empty() || view.mask.type() != CV_8UC1)
+    throw BoundsError("view " + std::to_string(index) + ": mask missing or not 8-bit single-channel");
+  const cv::Rect r = cv::boundingRect(view.mask);
+  if (r.area() == 0) throw BoundsError("view " + std::to_string(index) + ": empty silhouette");
+  return r;
+}
+
+// Pixel corners of the silhouette's outer boundary, where the mask region
+// (a union of pixel squares centred on integer coordinates) reaches furthest.
+// Under an affine map (a pinhole camera) the convex hull's pixels suffice;
+// under distortion every boundary pixel is kept, since the map bends lines.
+std::vector<cv::Point2d> BoundaryCorners(const cv::Mat& mask, bool hull_only) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL,
+                   hull_only ? cv::CHAIN_APPROX_SIMPLE : cv::CHAIN_APPROX_NONE);
+  std::vector<cv::Point> all;
+  for (const auto& c : contours) all.insert(all.end(), c.begin(), c.end());
+  std::vector<cv::Point> hull;
+  if (hull_only)
+    cv::convexHull(all, hull);
+  else
+    hull = all;
+  std::vector<cv::Point2d> corners;
+  corners.reserve(hull.size() * 4);
+  for (const cv::Point& p : hull)
+    for (double dx : {-0.5, 0.5})
+      for (double dy : {-0.5, 0.5}) corners.emplace_back(p.x + dx, p.y + dy);
+  return corners;
+}
+
+// Pixel -> undistorted normalized image coordinates.
+cv::Point2d Normalized(const Camera& cam, const cv::Point2d& px) {
+  const cv::Vec3d d = cam.CamFromImg(px);
+  return {d[0], d[1]};
+}
+
+// Half-spaces whose intersection is the cone over an octagon that contains
+// the silhouette: support lines a x + b y <= h in normalized coordinates
+// become a X_c + b Y_c - h Z_c <= 0 in the camera frame, plus Z_c >= 0.
+void AddSilhouetteCone(const View& view, std::vector<HalfSpace>* planes) {
+  const Camera& cam = view.camera;
+  std::vector<cv::Point2d> pts;
+  for (const cv::Point2d& c : BoundaryCorners(view.mask, !cam.HasDistortion())) pts.push_back(Normalized(cam, c));
+  // Slack for the curvature of a pixel edge under distortion: a pixel's
+  // corners bound it exactly only for a pinhole camera.
+  const double slack = cam.HasDistortion() ? 0.05 / std::min(cam.K(0, 0), cam.K(1, 1)) : 0.0;
+  const cv::Matx33d Rt = cam.R.t();
+  for (int k = 0; k < 8; ++k) {
+    const double a = std::cos(k * CV_PI / 4), b = std::sin(k * CV_PI / 4);
+    double h = -std::numeric_limits<double>::infinity();
+    for (const cv::Point2d& p : pts) h = std::max(h, a * p.x + b * p.y);
+    h += slack;
+    const cv::Vec3d n_cam(a, b, -h);
+    planes->push_back({Rt * n_cam, -n_cam.dot(cam.t)});
+  }
+  const cv::Vec3d back(0, 0, -1);  // in front of the camera
+  planes->push_back({Rt * back, -back.dot(cam.t)});
+}
+
+}  // namespace
+
+int FindTopView(const std::vector<View>& views) {
+  int best = -1;
+  double best_down = -2;
+  for (size_t i = 0; i < views.size(); ++i) {
+    const double down = -views[i].camera.ViewingDirection()[2];
+    if (down > best_down) {
+      best_down = down;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+Box PaperBox(const std::vector<View>& views, int top) {
+  if (top < 0 || top >= static_cast<int>(views.size()))
+    throw BoundsError("paper box: no top view");
+  Box box;
+  {
+    const View& v = views[top];
+    const cv::Rect r = MaskRect(v, top);
+    // Outer edges of the rectangle's pixels, reprojected on the belt.
+    const double u0 = r.x - 0.5, u1 = r.x + r.width - 0.5;
+    const double v0 = r.y - 0.5, v1 = r.y + r.height - 0.5;
+    box.x_l = box.y_l = std::numeric_limits<double>::infinity();
+    box.x_u = box.y_u = -std::numeric_limits<double>::infinity();
+    for (const cv::Point2d& px : {cv::Point2d(u0, v0), cv::Point2d(u1, v0), cv::Point2d(u0, v1),
+                                  cv::Point2d(u1, v1)}) {
+      cv::Vec3d hit;
+      if (!IntersectPlane(v.camera.WorldRayFromImg(px), {0, 0, 1}, 0, &hit))
+        throw BoundsError("paper box: the top view's rectangle does not reach the belt");
+      box.x_l = std::min(box.x_l, hit[0]);
+      box.x_u = std::max(box.x_u, hit[0]);
+      box.y_l = std::min(box.y_l, hit[1]);
+      box.y_u = std::max(box.y_u, hit[1]);
+    }
+  }
+  box.z_l = 0;
+  box.z_u = 0;
+  bool found = false;
+  for (int i = 0; i < static_cast<int>(views.size()); ++i) {
+    if (i == top) continue;
+    const View& v = views[i];
+    const cv::Rect r = MaskRect(v, i);
+    const cv::Point2d middle_top(r.x + 0.5 * (r.width - 1), r.y - 0.5);
+    const Ray ray = v.camera.WorldRayFromImg(middle_top);
+    // The face of the box nearest to this camera's centre.
+    const cv::Vec3d c = v.camera.Centre();
+    const std::array<std::pair<int, double>, 4> faces = {
+        {{0, box.x_l}, {0, box.x_u}, {1, box.y_l}, {1, box.y_u}}};
+    double best = std::numeric_limits<double>::infinity();
+    cv::Vec3d best_hit;
+    for (const auto& [axis, value] : faces) {
+      const double dist = std::abs(c[axis] - value);
+      cv::Vec3d n(0, 0, 0);
+      n[axis] = 1;
+      cv::Vec3d hit;
+      if (dist < best && IntersectPlane(ray, n, value, &hit)) {
+        best = dist;
+        best_hit = hit;
+      }
+    }
+    if (std::isfinite(best)) {
+      box.z_u = std::max(box.z_u, best_hit[2]);
+      found = true;
+    }
+  }
+  if (!found) throw BoundsError("paper box: no side view gives the height");
+  return box;
+}
+
+Box TightBox(const std::vector<View>& views) {
+  std::vector<HalfSpace> planes;
+  planes.push_back({{0, 0, -1}, 0});  // on or above the belt: z >= 0
+  for (size_t i = 0; i < views.size(); ++i) {
+    MaskRect(views[i], static_cast<int>(i));
+    AddSilhouetteCone(views[i], &planes);
+  }
+  // A far enclosure (100 m) turns an unbounded intersection into a detectable
+  // one: a bound that reaches it means the views do not enclose the object.
+  constexpr double kFar = 1e5;
+  for (int a = 0; a < 3; ++a)
+    for (double s : {1.0, -1.0}) {
+      cv::Vec3d n(0, 0, 0);
+      n[a] = s;
+      planes.push_back({n, kFar});
+    }
+  // Vertices of the polyhedron: every feasible intersection of three planes.
+  cv::Vec3d lo(kFar, kFar, kFar), hi(-kFar, -kFar, -kFar);
+  bool any = false;
+  const size_t n = planes.size();
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j) {
+      const cv::Vec3d nij = planes[i].n.cross(planes[j].n);
+      if (cv::norm(nij) < 1e-12) continue;
+      for (size_t k = j + 1; k < n; ++k) {
+        const double det = nij.dot(planes[k].n);
+        if (std::abs(det) < 1e-12) continue;
+        // Cramer's rule in cross-product form.
+        const cv::Vec3d x = (planes[i].d * planes[j].n.cross(planes[k].n) +
+                             planes[j].d * planes[k].n.cross(planes[i].n) +
+                             planes[k].d * nij) / det;
+        bool feasible = true;
+        for (size_t m = 0; m < n && feasible; ++m) {
+          const double scale = 1e-9 * (1 + std::abs(planes[m].d) + cv::norm(x));
+          feasible = planes[m].n.dot(x) <= planes[m].d + scale;
+        }
+        if (!feasible) continue;
+        any = true;
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = std::min(lo[a], x[a]);
+          hi[a] = std::max(hi[a], x[a]);
+        }
+      }
+    }
+  if (!any) return Box();  // the cones do not meet: nothing can be inside all views
+  for (int a = 0; a < 3; ++a)
+    if (hi[a] > 0.999 * kFar || lo[a] < -0.999 * kFar)
+      throw BoundsError("tight box: the views do not enclose the object (unbounded along axis " +
+                        std::string(1, "xyz"[a]) + ")");
+  Box box;
+  box.x_l = lo[0];
+  box.x_u = hi[0];
+  box.y_l = lo[1];
+  box.y_u = hi[1];
+  box.z_l = std::max(0.0, lo[2]);
+  box.z_u = hi[2];
+  return box;
+}
+
+}  // namespace mcv

@@ -1,5 +1,6 @@
 mcv_lib_sources += files(
   'camera.cc',
+  'view.cc',
   'calibration.cc',
   'bounds.cc',
   'sampler.cc',

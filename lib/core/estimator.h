@@ -1,0 +1,47 @@
+// The Monte Carlo volume (paper section 4, equation 1): points in a box, the
+// fraction inside every silhouette, times the box volume, times an
+// adjustment; with its standard error.
+#pragma once
+
+#include "core/sampler.h"
+#include "core/view.h"
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace mcv {
+
+struct EstimatorParams {
+  uint64_t points = 100000;
+  SamplerKind sampler = SamplerKind::kSobol;
+  uint64_t seed = 0;
+  double adjustment = 1.0;
+  // Independent randomizations for quasi-Monte Carlo; their spread is the
+  // standard error. (Pseudo-random points use the binomial formula.)
+  uint32_t replicates = 16;
+};
+
+struct VolumeEstimate {
+  double volume_mm3 = 0;      // adjustment applied
+  double stderr_mm3 = 0;      // adjustment applied
+  double raw_volume_mm3 = 0;  // before adjustment
+  double raw_stderr_mm3 = 0;
+  double adjustment = 1;
+  uint64_t points = 0;        // points actually drawn
+  uint64_t hits = 0;          // inside every silhouette
+  Box box;
+  double box_volume_mm3 = 0;
+  double hit_fraction() const { return points ? double(hits) / double(points) : 0.0; }
+};
+
+// Volume of the intersection of the views' silhouette cones inside `box`.
+// A point is rejected at the first view it falls outside of.
+VolumeEstimate EstimateVolume(const std::vector<View>& views, const Box& box,
+                              const EstimatorParams& params);
+
+// The same estimator on any indicator function (for tests with exact shapes).
+VolumeEstimate EstimateVolume(const std::function<bool(const cv::Vec3d&)>& inside, const Box& box,
+                              const EstimatorParams& params);
+
+}  // namespace mcv
