@@ -5,4 +5,6 @@ mcv_lib_sources += files(
   'bounds.cc',
   'sampler.cc',
   'estimator.cc',
+  'record.cc',
+  'measure.cc',
 )

@@ -1,0 +1,66 @@
+#include "core/measure.h"
+
+#include <opencv2/core.hpp>
+
+namespace mcv {
+
+bool TouchesBorder(const cv::Mat& mask) {
+  if (mask.empty()) return false;
+  const int last_row = mask.rows - 1, last_col = mask.cols - 1;
+  if (cv::countNonZero(mask.row(0)) || cv::countNonZero(mask.row(last_row))) return true;
+  return cv::countNonZero(mask.col(0)) || cv::countNonZero(mask.col(last_col));
+}
+
+const char* SamplerName(SamplerKind kind) {
+  return kind == SamplerKind::kRandom ? "random" : "sobol";
+}
+
+const char* BoundsName(BoundsKind kind) { return kind == BoundsKind::kPaper ? "paper" : "tight"; }
+
+MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std::string>& names,
+                          const MeasureParams& params) {
+  MeasurementRecord rec;
+  rec.views = static_cast<int>(views.size());
+  rec.sampler = SamplerName(params.estimator.sampler);
+  rec.bounds = BoundsName(params.bounds);
+  rec.density_g_cm3 = params.density_g_cm3;
+  rec.estimate.adjustment = params.estimator.adjustment;
+
+  bool any_empty = false;
+  for (size_t i = 0; i < views.size(); ++i) {
+    const std::string name = i < names.size() ? names[i] : "view " + std::to_string(i);
+    if (views[i].mask.empty() || cv::countNonZero(views[i].mask) == 0) {
+      any_empty = true;
+      rec.incomplete_views.push_back(name);
+    } else if (TouchesBorder(views[i].mask)) {
+      rec.incomplete_views.push_back(name);
+    }
+  }
+  rec.complete = rec.incomplete_views.empty() && views.size() >= 2;
+  if (views.size() < 2) {
+    rec.note = "fewer than two views";
+    return rec;
+  }
+  if (any_empty) {
+    rec.note = "empty silhouette";
+    return rec;
+  }
+  Box box;
+  try {
+    if (params.bounds == BoundsKind::kPaper) {
+      const int top = params.top_view >= 0 ? params.top_view : FindTopView(views);
+      box = PaperBox(views, top);
+    } else {
+      box = TightBox(views);
+    }
+  } catch (const BoundsError& e) {
+    rec.complete = false;
+    rec.note = e.what();
+    return rec;
+  }
+  rec.estimate = EstimateVolume(views, box, params.estimator);
+  if (box.Empty()) rec.note = "the silhouette cones do not meet";
+  return rec;
+}
+
+}  // namespace mcv
