@@ -1,1 +1,8 @@
-mcv_lib_sources += files()
+# Chessboard calibration: detection with the orientation check, intrinsics
+# with outlier rejection, the world frame from the flat board, annotation,
+# and the planar-board renderer the tests calibrate against.
+mcv_lib_sources += files(
+  'chessboard.cc',
+  'calibrate.cc',
+  'board_render.cc',
+)
