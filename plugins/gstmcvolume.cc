@@ -1,25 +1,1109 @@
-/* Skeleton: being replaced by the real aggregator. */
+/* gst-mcvolume
+ *
+ * mcvolume: matches one silhouette per camera by running time and measures
+ * the object's volume by the Monte Carlo method.
+ */
+
+/**
+ * SECTION:element-mcvolume
+ * @title: mcvolume
+ *
+ * A synchronizing aggregator with one request pad (`sink_%u`) per camera.
+ * Each pad takes GRAY8 silhouette masks (from `silhouettesegment`) and the
+ * camera's calibration, as a file (`sink_N::calibration=cam0.yml`), inline
+ * matrices, or a rig file on the element (`rig=rig.yml`: `camera_N` goes to
+ * `sink_N`). For every matched set of frames the element builds a bounding
+ * box from the silhouettes, draws points in it, projects each into every
+ * mask, and reports
+ *
+ *   volume = box volume x fraction inside all masks x adjustment
+ *
+ * with its standard error, three ways: an element message named `mcvolume`
+ * on the bus, a #GstMcVolumeMeta on the output buffer, and the output stream
+ * itself (`text/x-raw, format=utf8`, one JSON object per line).
+ *
+ * ## The message and the record
+ *
+ * The `mcvolume` element message, the meta and each JSON line carry:
+ *
+ * - `volume` (double, cm^3): adjustment applied
+ * - `stderr` (double, cm^3): the estimator's standard error
+ * - `raw-volume` (double, cm^3): before the adjustment
+ * - `adjustment` (double)
+ * - `points` (guint64), `hits` (guint64), `hit-fraction` (double)
+ * - `box` (GstValueArray of 6 doubles, mm): x_l, x_u, y_l, y_u, z_l, z_u
+ * - `box-volume` (double, cm^3)
+ * - `views` (guint): views in the set
+ * - `complete` (gboolean): every pad gave a silhouette, none empty or cut by
+ *   the image border
+ * - `object-id` (gint64, -1 when none)
+ * - `set` (guint64): index of the measured set
+ * - `pts`, `running-time` (guint64, ns) of the set
+ * - `mass` (double, g): only when `density` is set
+ * - `missing` (string list): pads without a frame in the set
+ * - `incomplete-views` (string list): pads whose silhouette is empty or cut
+ * - `sampler`, `bounds` (strings); `note` (string) when no volume could be
+ *   computed
+ *
+ * ## Example launch line
+ * |[
+ * gst-launch-1.0 mcvolume name=m rig=calibration/rig/default-rig.yml ! fdsink \
+ *   mcvscenesrc camera=0 num-buffers=1 ! silhouettesegment ! m.sink_0 \
+ *   mcvscenesrc camera=1 num-buffers=1 ! silhouettesegment ! m.sink_1 \
+ *   mcvscenesrc camera=2 num-buffers=1 ! silhouettesegment ! m.sink_2 \
+ *   mcvscenesrc camera=3 num-buffers=1 ! silhouettesegment ! m.sink_3 \
+ *   mcvscenesrc camera=4 num-buffers=1 ! silhouettesegment ! m.sink_4
+ * ]| Measures the paper's ball from the five default cameras and prints one
+ * JSON line.
+ */
+
 #ifdef HAVE_CONFIG_H
 #include "config.h"
 #endif
+
 #include "gstmcvolume.h"
+#include "gstmcvolumemeta.h"
+#include "gstmcvutil.h"
+
+#include <gst/video/video.h>
+
+#include "core/calibration.h"
+#include "core/measure.h"
+
+#include <algorithm>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+GST_DEBUG_CATEGORY_STATIC (gst_mcvolume_debug);
+#define GST_CAT_DEFAULT gst_mcvolume_debug
+
+#define MCV_MASK_CAPS "video/x-raw, format = (string) GRAY8, " \
+  "width = " GST_VIDEO_SIZE_RANGE ", height = " GST_VIDEO_SIZE_RANGE ", " \
+  "framerate = " GST_VIDEO_FPS_RANGE
+#define MCV_RECORD_CAPS "text/x-raw, format = (string) utf8"
+
+static GstStaticPadTemplate src_template = GST_STATIC_PAD_TEMPLATE ("src",
+    GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS (MCV_RECORD_CAPS));
+
+/* ------------------------------------------------------------------ enums */
+
+static GType
+gst_mcvolume_role_get_type (void)
+{
+  static GType type = 0;
+  static const GEnumValue values[] = {
+    {GST_MCVOLUME_ROLE_AUTO, "Top or side from the camera's viewing direction", "auto"},
+    {GST_MCVOLUME_ROLE_TOP, "The camera above the belt", "top"},
+    {GST_MCVOLUME_ROLE_SIDE, "A camera beside the belt", "side"},
+    {0, NULL, NULL},
+  };
+  if (g_once_init_enter (&type))
+    g_once_init_leave (&type, g_enum_register_static ("GstMcVolumeRole", values));
+  return type;
+}
+
+static GType
+gst_mcvolume_sampler_get_type (void)
+{
+  static GType type = 0;
+  static const GEnumValue values[] = {
+    {GST_MCVOLUME_SAMPLER_RANDOM, "Uniform pseudo-random points (the paper's)", "random"},
+    {GST_MCVOLUME_SAMPLER_SOBOL,
+        "Randomized quasi-Monte Carlo: scrambled Sobol' points", "sobol"},
+    {0, NULL, NULL},
+  };
+  if (g_once_init_enter (&type))
+    g_once_init_leave (&type, g_enum_register_static ("GstMcVolumeSampler", values));
+  return type;
+}
+
+static GType
+gst_mcvolume_bounds_get_type (void)
+{
+  static GType type = 0;
+  static const GEnumValue values[] = {
+    {GST_MCVOLUME_BOUNDS_PAPER,
+        "The paper's box: top rectangle on the belt, side top point on the nearest face",
+        "paper"},
+    {GST_MCVOLUME_BOUNDS_TIGHT,
+        "Bounds of the intersection of the silhouette cones (never cuts the object)",
+        "tight"},
+    {0, NULL, NULL},
+  };
+  if (g_once_init_enter (&type))
+    g_once_init_leave (&type, g_enum_register_static ("GstMcVolumeBounds", values));
+  return type;
+}
+
+/* -------------------------------------------------------------------- pad */
+
+/* The pad's calibration as resolved at start() and completed at caps. */
+struct PadState
+{
+  mcv::Camera camera;
+  bool camera_from_file = false;  /* the image size is fixed by the file */
+  bool have_camera = false;
+  std::string source;             /* where the camera came from, for messages */
+  GstVideoInfo info;
+  bool have_info = false;
+};
+
+struct _GstMcVolumePad
+{
+  GstAggregatorPad parent;
+
+  /* settings, under the object lock */
+  gchar *calibration;
+  GValue camera_matrix;
+  GValue distortion;
+  GValue rotation;
+  GValue translation;
+  GstMcVolumeRole role;
+
+  /* streaming state, touched by start() and the streaming thread */
+  PadState *state;
+};
+
+enum
+{
+  PROP_PAD_0,
+  PROP_PAD_CALIBRATION,
+  PROP_PAD_CAMERA_MATRIX,
+  PROP_PAD_DISTORTION,
+  PROP_PAD_ROTATION,
+  PROP_PAD_TRANSLATION,
+  PROP_PAD_ROLE,
+};
+
+G_DEFINE_TYPE (GstMcVolumePad, gst_mcvolume_pad, GST_TYPE_AGGREGATOR_PAD);
+
+static GValue *
+pad_array_for_prop (GstMcVolumePad * pad, guint prop_id)
+{
+  switch (prop_id) {
+    case PROP_PAD_CAMERA_MATRIX:
+      return &pad->camera_matrix;
+    case PROP_PAD_DISTORTION:
+      return &pad->distortion;
+    case PROP_PAD_ROTATION:
+      return &pad->rotation;
+    case PROP_PAD_TRANSLATION:
+      return &pad->translation;
+    default:
+      return NULL;
+  }
+}
+
+static void
+gst_mcvolume_pad_set_property (GObject * object, guint prop_id,
+    const GValue * value, GParamSpec * pspec)
+{
+  GstMcVolumePad *pad = GST_MCVOLUME_PAD (object);
+
+  GST_OBJECT_LOCK (pad);
+  switch (prop_id) {
+    case PROP_PAD_CALIBRATION:
+      g_free (pad->calibration);
+      pad->calibration = g_value_dup_string (value);
+      break;
+    case PROP_PAD_CAMERA_MATRIX:
+    case PROP_PAD_DISTORTION:
+    case PROP_PAD_ROTATION:
+    case PROP_PAD_TRANSLATION:
+      g_value_copy (value, g_value_reset (pad_array_for_prop (pad, prop_id)));
+      break;
+    case PROP_PAD_ROLE:
+      pad->role = (GstMcVolumeRole) g_value_get_enum (value);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+      break;
+  }
+  GST_OBJECT_UNLOCK (pad);
+}
+
+static void
+gst_mcvolume_pad_get_property (GObject * object, guint prop_id, GValue * value,
+    GParamSpec * pspec)
+{
+  GstMcVolumePad *pad = GST_MCVOLUME_PAD (object);
+
+  GST_OBJECT_LOCK (pad);
+  switch (prop_id) {
+    case PROP_PAD_CALIBRATION:
+      g_value_set_string (value, pad->calibration);
+      break;
+    case PROP_PAD_CAMERA_MATRIX:
+    case PROP_PAD_DISTORTION:
+    case PROP_PAD_ROTATION:
+    case PROP_PAD_TRANSLATION:
+      g_value_copy (pad_array_for_prop (pad, prop_id), value);
+      break;
+    case PROP_PAD_ROLE:
+      g_value_set_enum (value, pad->role);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+      break;
+  }
+  GST_OBJECT_UNLOCK (pad);
+}
+
+static void
+gst_mcvolume_pad_finalize (GObject * object)
+{
+  GstMcVolumePad *pad = GST_MCVOLUME_PAD (object);
+
+  g_free (pad->calibration);
+  g_value_unset (&pad->camera_matrix);
+  g_value_unset (&pad->distortion);
+  g_value_unset (&pad->rotation);
+  g_value_unset (&pad->translation);
+  delete pad->state;
+  G_OBJECT_CLASS (gst_mcvolume_pad_parent_class)->finalize (object);
+}
+
+static GParamSpec *
+array_param (const gchar * name, const gchar * nick, const gchar * blurb)
+{
+  return gst_param_spec_array (name, nick, blurb,
+      g_param_spec_double ("value", "Value", "One value", -G_MAXDOUBLE,
+          G_MAXDOUBLE, 0, MCV_PARAM_RW), MCV_PARAM_RW_READY);
+}
+
+static void
+gst_mcvolume_pad_class_init (GstMcVolumePadClass * klass)
+{
+  GObjectClass *gobject_class = G_OBJECT_CLASS (klass);
+
+  gobject_class->set_property = gst_mcvolume_pad_set_property;
+  gobject_class->get_property = gst_mcvolume_pad_get_property;
+  gobject_class->finalize = gst_mcvolume_pad_finalize;
+
+  g_object_class_install_property (gobject_class, PROP_PAD_CALIBRATION,
+      g_param_spec_string ("calibration", "Calibration",
+          "Path of this camera's calibration file (OpenCV FileStorage, "
+          "DESIGN.md keys); overrides the element's rig for this pad", NULL,
+          MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_PAD_CAMERA_MATRIX,
+      array_param ("camera-matrix", "Camera matrix",
+          "Inline camera matrix K: 9 doubles, row-major (used when no "
+          "calibration file is given; the image size comes from the caps)"));
+  g_object_class_install_property (gobject_class, PROP_PAD_DISTORTION,
+      array_param ("distortion", "Distortion",
+          "Inline distortion coefficients, OpenCV's model: 0, 4, 5, 8, 12 or 14 doubles"));
+  g_object_class_install_property (gobject_class, PROP_PAD_ROTATION,
+      array_param ("rotation", "Rotation",
+          "Inline rotation world to camera: 9 doubles, row-major"));
+  g_object_class_install_property (gobject_class, PROP_PAD_TRANSLATION,
+      array_param ("translation", "Translation",
+          "Inline translation world to camera: 3 doubles, mm"));
+  g_object_class_install_property (gobject_class, PROP_PAD_ROLE,
+      g_param_spec_enum ("role", "Role",
+          "Whether this camera is the top view (used by bounds=paper)",
+          gst_mcvolume_role_get_type (), GST_MCVOLUME_ROLE_AUTO, MCV_PARAM_RW_READY));
+}
+
+static void
+gst_mcvolume_pad_init (GstMcVolumePad * pad)
+{
+  pad->calibration = NULL;
+  g_value_init (&pad->camera_matrix, GST_TYPE_ARRAY);
+  g_value_init (&pad->distortion, GST_TYPE_ARRAY);
+  g_value_init (&pad->rotation, GST_TYPE_ARRAY);
+  g_value_init (&pad->translation, GST_TYPE_ARRAY);
+  pad->role = GST_MCVOLUME_ROLE_AUTO;
+  pad->state = new PadState ();
+}
+
+/* ---------------------------------------------------------------- element */
+
+struct Settings
+{
+  std::string rig;
+  guint64 points = 100000;
+  GstMcVolumeSampler sampler = GST_MCVOLUME_SAMPLER_SOBOL;
+  guint64 seed = 0;
+  gdouble adjustment = 1.0;
+  GstMcVolumeBounds bounds = GST_MCVOLUME_BOUNDS_TIGHT;
+  gboolean post_messages = TRUE;
+  GstClockTime sync_tolerance = 0;      /* 0: half a frame */
+  guint min_views = 2;
+  gdouble density = 0.0;
+};
+
+struct State
+{
+  std::vector<GstMcVolumePad *> pads;   /* frozen at start(), sink order */
+  guint64 sets = 0;                     /* measured sets */
+  guint64 dropped = 0;                  /* frames dropped as unmatched */
+  guint64 skipped = 0;                  /* sets with fewer than min-views */
+};
 
 struct _GstMcVolume
 {
   GstAggregator parent;
+
+  Settings *settings;   /* under the object lock */
+  State *state;         /* start()/stop() and the streaming thread */
 };
 
-G_DEFINE_TYPE (GstMcVolume, gst_mcvolume, GST_TYPE_AGGREGATOR);
+enum
+{
+  PROP_0,
+  PROP_RIG,
+  PROP_POINTS,
+  PROP_SAMPLER,
+  PROP_SEED,
+  PROP_ADJUSTMENT,
+  PROP_BOUNDS,
+  PROP_POST_MESSAGES,
+  PROP_SYNC_TOLERANCE,
+  PROP_MIN_VIEWS,
+  PROP_DENSITY,
+};
+
+static void gst_mcvolume_child_proxy_init (gpointer g_iface, gpointer iface_data);
+
+G_DEFINE_TYPE_WITH_CODE (GstMcVolume, gst_mcvolume, GST_TYPE_AGGREGATOR,
+    G_IMPLEMENT_INTERFACE (GST_TYPE_CHILD_PROXY, gst_mcvolume_child_proxy_init);
+    GST_DEBUG_CATEGORY_INIT (gst_mcvolume_debug, "mcvolume", 0,
+        "Monte Carlo volume measurement"));
 GST_ELEMENT_REGISTER_DEFINE (mcvolume, "mcvolume", GST_RANK_NONE, GST_TYPE_MCVOLUME);
+
+static void
+gst_mcvolume_set_property (GObject * object, guint prop_id, const GValue * value,
+    GParamSpec * pspec)
+{
+  GstMcVolume *self = GST_MCVOLUME (object);
+  Settings *s = self->settings;
+
+  GST_OBJECT_LOCK (self);
+  switch (prop_id) {
+    case PROP_RIG:{
+      const gchar *rig = g_value_get_string (value);
+      s->rig = rig ? rig : "";
+      break;
+    }
+    case PROP_POINTS:
+      s->points = g_value_get_uint64 (value);
+      break;
+    case PROP_SAMPLER:
+      s->sampler = (GstMcVolumeSampler) g_value_get_enum (value);
+      break;
+    case PROP_SEED:
+      s->seed = g_value_get_uint64 (value);
+      break;
+    case PROP_ADJUSTMENT:
+      s->adjustment = g_value_get_double (value);
+      break;
+    case PROP_BOUNDS:
+      s->bounds = (GstMcVolumeBounds) g_value_get_enum (value);
+      break;
+    case PROP_POST_MESSAGES:
+      s->post_messages = g_value_get_boolean (value);
+      break;
+    case PROP_SYNC_TOLERANCE:
+      s->sync_tolerance = g_value_get_uint64 (value);
+      break;
+    case PROP_MIN_VIEWS:
+      s->min_views = g_value_get_uint (value);
+      break;
+    case PROP_DENSITY:
+      s->density = g_value_get_double (value);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+      break;
+  }
+  GST_OBJECT_UNLOCK (self);
+}
+
+static void
+gst_mcvolume_get_property (GObject * object, guint prop_id, GValue * value,
+    GParamSpec * pspec)
+{
+  GstMcVolume *self = GST_MCVOLUME (object);
+  const Settings *s = self->settings;
+
+  GST_OBJECT_LOCK (self);
+  switch (prop_id) {
+    case PROP_RIG:
+      g_value_set_string (value, s->rig.empty ()? NULL : s->rig.c_str ());
+      break;
+    case PROP_POINTS:
+      g_value_set_uint64 (value, s->points);
+      break;
+    case PROP_SAMPLER:
+      g_value_set_enum (value, s->sampler);
+      break;
+    case PROP_SEED:
+      g_value_set_uint64 (value, s->seed);
+      break;
+    case PROP_ADJUSTMENT:
+      g_value_set_double (value, s->adjustment);
+      break;
+    case PROP_BOUNDS:
+      g_value_set_enum (value, s->bounds);
+      break;
+    case PROP_POST_MESSAGES:
+      g_value_set_boolean (value, s->post_messages);
+      break;
+    case PROP_SYNC_TOLERANCE:
+      g_value_set_uint64 (value, s->sync_tolerance);
+      break;
+    case PROP_MIN_VIEWS:
+      g_value_set_uint (value, s->min_views);
+      break;
+    case PROP_DENSITY:
+      g_value_set_double (value, s->density);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+      break;
+  }
+  GST_OBJECT_UNLOCK (self);
+}
+
+static void
+gst_mcvolume_finalize (GObject * object)
+{
+  GstMcVolume *self = GST_MCVOLUME (object);
+
+  delete self->settings;
+  delete self->state;
+  G_OBJECT_CLASS (gst_mcvolume_parent_class)->finalize (object);
+}
+
+/* ------------------------------------------------------------ child proxy */
+
+static GObject *
+gst_mcvolume_child_proxy_get_child_by_index (GstChildProxy * proxy, guint index)
+{
+  GstElement *element = GST_ELEMENT_CAST (proxy);
+  GObject *obj = NULL;
+
+  GST_OBJECT_LOCK (element);
+  obj = (GObject *) g_list_nth_data (element->sinkpads, index);
+  if (obj)
+    gst_object_ref (obj);
+  GST_OBJECT_UNLOCK (element);
+  return obj;
+}
+
+static guint
+gst_mcvolume_child_proxy_get_children_count (GstChildProxy * proxy)
+{
+  GstElement *element = GST_ELEMENT_CAST (proxy);
+  guint count;
+
+  GST_OBJECT_LOCK (element);
+  count = element->numsinkpads;
+  GST_OBJECT_UNLOCK (element);
+  return count;
+}
+
+static void
+gst_mcvolume_child_proxy_init (gpointer g_iface, gpointer)
+{
+  GstChildProxyInterface *iface = (GstChildProxyInterface *) g_iface;
+
+  iface->get_child_by_index = gst_mcvolume_child_proxy_get_child_by_index;
+  iface->get_children_count = gst_mcvolume_child_proxy_get_children_count;
+}
+
+static GstPad *
+gst_mcvolume_request_new_pad (GstElement * element, GstPadTemplate * templ,
+    const gchar * name, const GstCaps * caps)
+{
+  GstState state;
+
+  GST_OBJECT_LOCK (element);
+  state = GST_STATE (element);
+  GST_OBJECT_UNLOCK (element);
+  /* The pad set is frozen and validated in start(). */
+  if (state >= GST_STATE_PAUSED) {
+    GST_WARNING_OBJECT (element, "refusing a new pad while running: "
+        "request the pads before going to PAUSED");
+    return NULL;
+  }
+  GstPad *pad = GST_ELEMENT_CLASS (gst_mcvolume_parent_class)->request_new_pad (element,
+      templ, name, caps);
+  if (pad)
+    gst_child_proxy_child_added (GST_CHILD_PROXY (element), G_OBJECT (pad),
+        GST_OBJECT_NAME (pad));
+  return pad;
+}
+
+static void
+gst_mcvolume_release_pad (GstElement * element, GstPad * pad)
+{
+  gst_child_proxy_child_removed (GST_CHILD_PROXY (element), G_OBJECT (pad),
+      GST_OBJECT_NAME (pad));
+  GST_ELEMENT_CLASS (gst_mcvolume_parent_class)->release_pad (element, pad);
+}
+
+/* ------------------------------------------------------------ calibration */
+
+static std::vector<double>
+array_values (const GValue * array)
+{
+  std::vector<double> out (gst_value_array_get_size (array));
+  if (!out.empty () &&
+      mcv_value_array_to_doubles (array, out.data (), (gint) out.size ()) < 0)
+    out.clear ();
+  return out;
+}
+
+/* Index N of a pad named sink_N, or -1. */
+static gint
+pad_index (GstPad * pad)
+{
+  const gchar *name = GST_OBJECT_NAME (pad);
+  guint64 n;
+  if (!g_str_has_prefix (name, "sink_") ||
+      !g_ascii_string_to_unsigned (name + 5, 10, 0, G_MAXINT, &n, NULL))
+    return -1;
+  return (gint) n;
+}
+
+/* Resolves every pad's camera: its own file, its inline matrices (completed
+ * by the image size from caps), or the rig's camera_N. */
+static gboolean
+gst_mcvolume_load_cameras (GstMcVolume * self, const Settings & s)
+{
+  std::vector<mcv::Camera> rig;
+  if (!s.rig.empty ()) {
+    try {
+      rig = mcv::LoadRig (s.rig);
+    } catch (const mcv::CalibrationError & e) {
+      GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS,
+          ("Cannot use rig file '%s'", s.rig.c_str ()), ("%s", e.what ()));
+      return FALSE;
+    }
+  }
+  for (GstMcVolumePad * pad : self->state->pads) {
+    const gchar *pad_name = GST_OBJECT_NAME (pad);
+    PadState *ps = pad->state;
+    *ps = PadState ();
+
+    GST_OBJECT_LOCK (pad);
+    std::string file = pad->calibration ? pad->calibration : "";
+    std::vector<double> K = array_values (&pad->camera_matrix);
+    std::vector<double> dist = array_values (&pad->distortion);
+    std::vector<double> R = array_values (&pad->rotation);
+    std::vector<double> t = array_values (&pad->translation);
+    GST_OBJECT_UNLOCK (pad);
+
+    if (!file.empty ()) {
+      try {
+        ps->camera = mcv::LoadCamera (file);
+      } catch (const mcv::CalibrationError & e) {
+        GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS,
+            ("Pad %s: cannot use calibration file '%s'", pad_name, file.c_str ()),
+            ("%s", e.what ()));
+        return FALSE;
+      }
+      ps->camera_from_file = true;
+      ps->have_camera = true;
+      ps->source = file;
+    } else if (!K.empty () || !R.empty () || !t.empty ()) {
+      /* Checked now with a placeholder size, completed from the caps. */
+      std::string source = std::string ("pad ") + pad_name;
+      try {
+        ps->camera = mcv::CameraFromArrays (1, 1, K, dist, R, t, source);
+      } catch (const mcv::CalibrationError & e) {
+        GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS,
+            ("Pad %s: invalid inline calibration", pad_name), ("%s", e.what ()));
+        return FALSE;
+      }
+      ps->source = source + " (inline)";
+    } else {
+      const gint n = pad_index (GST_PAD (pad));
+      if (!rig.empty () && n >= 0 && n < (gint) rig.size ()) {
+        ps->camera = rig[n];
+        ps->camera_from_file = true;
+        ps->have_camera = true;
+        ps->source = s.rig + ": camera_" + std::to_string (n);
+      } else if (!rig.empty ()) {
+        GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS,
+            ("Pad %s has no calibration: rig file '%s' holds %u cameras (camera_0 .. "
+                "camera_%u)", pad_name, s.rig.c_str (), (guint) rig.size (),
+                (guint) rig.size () - 1), (NULL));
+        return FALSE;
+      } else {
+        GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS,
+            ("Pad %s has no calibration", pad_name),
+            ("Set %s::calibration=FILE, the inline camera-matrix/rotation/translation, "
+                "or the element's rig=FILE", pad_name));
+        return FALSE;
+      }
+    }
+  }
+  return TRUE;
+}
+
+/* -------------------------------------------------------------- lifecycle */
+
+static gint
+compare_pad_index (gconstpointer a, gconstpointer b)
+{
+  return pad_index (GST_PAD (a)) - pad_index (GST_PAD (b));
+}
+
+static gboolean
+gst_mcvolume_start (GstAggregator * agg)
+{
+  GstMcVolume *self = GST_MCVOLUME (agg);
+  State *st = self->state;
+
+  GST_OBJECT_LOCK (self);
+  Settings s = *self->settings;
+  GList *pads = g_list_sort (g_list_copy (GST_ELEMENT (self)->sinkpads),
+      compare_pad_index);
+  for (GstMcVolumePad * p : st->pads)
+    gst_object_unref (p);
+  *st = State ();
+  for (GList * l = pads; l; l = l->next)
+    st->pads.push_back (GST_MCVOLUME_PAD (gst_object_ref (l->data)));
+  g_list_free (pads);
+  GST_OBJECT_UNLOCK (self);
+
+  if (st->pads.size () < 2) {
+    GST_ELEMENT_ERROR (self, CORE, NEGOTIATION,
+        ("mcvolume needs at least two sink pads, has %u", (guint) st->pads.size ()),
+        ("Link two or more silhouettes to mcvolume's sink_%%u pads"));
+    return FALSE;
+  }
+  if (s.min_views > st->pads.size ()) {
+    GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS,
+        ("min-views is %u but mcvolume has only %u sink pads", s.min_views,
+            (guint) st->pads.size ()), (NULL));
+    return FALSE;
+  }
+  return gst_mcvolume_load_cameras (self, s);
+}
+
+static gboolean
+gst_mcvolume_stop (GstAggregator * agg)
+{
+  GstMcVolume *self = GST_MCVOLUME (agg);
+  State *st = self->state;
+
+  GST_INFO_OBJECT (self, "measured %" G_GUINT64_FORMAT " sets, dropped %"
+      G_GUINT64_FORMAT " unmatched frames, skipped %" G_GUINT64_FORMAT " sets",
+      st->sets, st->dropped, st->skipped);
+  for (GstMcVolumePad * p : st->pads)
+    gst_object_unref (p);
+  *st = State ();
+  return TRUE;
+}
+
+/* Mask caps must match the pad's calibration: a mask of another size would
+ * be measured against the wrong pixels. */
+static gboolean
+gst_mcvolume_sink_event (GstAggregator * agg, GstAggregatorPad * aggpad, GstEvent * event)
+{
+  GstMcVolume *self = GST_MCVOLUME (agg);
+  GstMcVolumePad *pad = GST_MCVOLUME_PAD (aggpad);
+
+  if (GST_EVENT_TYPE (event) == GST_EVENT_CAPS) {
+    GstCaps *caps;
+    GstVideoInfo info;
+    gst_event_parse_caps (event, &caps);
+    if (!gst_video_info_from_caps (&info, caps)
+        || GST_VIDEO_INFO_FORMAT (&info) != GST_VIDEO_FORMAT_GRAY8) {
+      GST_ELEMENT_ERROR (self, STREAM, FORMAT,
+          ("Pad %s: expects GRAY8 silhouette masks", GST_OBJECT_NAME (pad)),
+          ("caps %" GST_PTR_FORMAT, caps));
+      gst_event_unref (event);
+      return FALSE;
+    }
+    PadState *ps = pad->state;
+    if (ps->camera_from_file) {
+      if (ps->camera.width != info.width || ps->camera.height != info.height) {
+        GST_ELEMENT_ERROR (self, STREAM, FORMAT,
+            ("Pad %s: mask is %dx%d but its calibration (%s) is for %dx%d images",
+                GST_OBJECT_NAME (pad), info.width, info.height, ps->source.c_str (),
+                ps->camera.width, ps->camera.height),
+            ("keys image_width, image_height of %s", ps->source.c_str ()));
+        gst_event_unref (event);
+        return FALSE;
+      }
+    } else {
+      ps->camera.width = info.width;
+      ps->camera.height = info.height;
+      ps->have_camera = true;
+    }
+    ps->info = info;
+    ps->have_info = true;
+  }
+  return GST_AGGREGATOR_CLASS (gst_mcvolume_parent_class)->sink_event (agg, aggpad, event);
+}
+
+/* ------------------------------------------------------------- measuring */
+
+static GstStructure *
+record_to_structure (const mcv::MeasurementRecord & r)
+{
+  const mcv::Box & b = r.estimate.box;
+  GValue box = G_VALUE_INIT;
+  const gdouble bounds[6] = { b.x_l, b.x_u, b.y_l, b.y_u, b.z_l, b.z_u };
+  g_value_init (&box, GST_TYPE_ARRAY);
+  mcv_value_array_from_doubles (&box, bounds, 6);
+
+  GstStructure *st = gst_structure_new ("mcvolume",
+      "volume", G_TYPE_DOUBLE, r.volume_cm3 (),
+      "stderr", G_TYPE_DOUBLE, r.stderr_cm3 (),
+      "raw-volume", G_TYPE_DOUBLE, r.raw_volume_cm3 (),
+      "adjustment", G_TYPE_DOUBLE, r.estimate.adjustment,
+      "points", G_TYPE_UINT64, (guint64) r.estimate.points,
+      "hits", G_TYPE_UINT64, (guint64) r.estimate.hits,
+      "hit-fraction", G_TYPE_DOUBLE, r.estimate.hit_fraction (),
+      "box-volume", G_TYPE_DOUBLE, r.box_volume_cm3 (),
+      "views", G_TYPE_UINT, (guint) r.views,
+      "complete", G_TYPE_BOOLEAN, (gboolean) r.complete,
+      "object-id", G_TYPE_INT64, (gint64) r.object_id,
+      "set", G_TYPE_UINT64, (guint64) r.set_index,
+      "pts", G_TYPE_UINT64, (guint64) (r.pts_ns >= 0 ? r.pts_ns : GST_CLOCK_TIME_NONE),
+      "running-time", G_TYPE_UINT64,
+      (guint64) (r.running_time_ns >= 0 ? r.running_time_ns : GST_CLOCK_TIME_NONE),
+      "sampler", G_TYPE_STRING, r.sampler.c_str (),
+      "bounds", G_TYPE_STRING, r.bounds.c_str (), NULL);
+  gst_structure_take_value (st, "box", &box);
+  if (r.has_mass ())
+    gst_structure_set (st, "mass", G_TYPE_DOUBLE, r.mass_g (), NULL);
+  for (const auto & [field, names] : {std::pair < const char *,
+          const std::vector < std::string > *>("missing", &r.missing),
+          std::pair < const char *,
+          const std::vector < std::string > *>("incomplete-views", &r.incomplete_views)}) {
+    GValue list = G_VALUE_INIT;
+    g_value_init (&list, GST_TYPE_LIST);
+    for (const std::string & n : *names) {
+      GValue v = G_VALUE_INIT;
+      g_value_init (&v, G_TYPE_STRING);
+      g_value_set_string (&v, n.c_str ());
+      gst_value_list_append_and_take_value (&list, &v);
+    }
+    gst_structure_take_value (st, field, &list);
+  }
+  if (!r.note.empty ())
+    gst_structure_set (st, "note", G_TYPE_STRING, r.note.c_str (), NULL);
+  return st;
+}
+
+static void
+record_to_meta (const mcv::MeasurementRecord & r, GstMcVolumeMeta * m)
+{
+  const mcv::Box & b = r.estimate.box;
+  m->volume = r.volume_cm3 ();
+  m->stderr_ = r.stderr_cm3 ();
+  m->raw_volume = r.raw_volume_cm3 ();
+  m->adjustment = r.estimate.adjustment;
+  m->points = r.estimate.points;
+  m->hits = r.estimate.hits;
+  const gdouble bounds[6] = { b.x_l, b.x_u, b.y_l, b.y_u, b.z_l, b.z_u };
+  std::copy (bounds, bounds + 6, m->box);
+  m->box_volume = r.box_volume_cm3 ();
+  m->views = (guint) r.views;
+  m->complete = r.complete;
+  m->object_id = r.object_id;
+  m->pts = r.pts_ns >= 0 ? (GstClockTime) r.pts_ns : GST_CLOCK_TIME_NONE;
+  m->running_time = r.running_time_ns >= 0 ? (GstClockTime) r.running_time_ns :
+      GST_CLOCK_TIME_NONE;
+  m->mass = r.has_mass ()? r.mass_g () : -1.0;
+}
+
+struct Head
+{
+  GstMcVolumePad *pad;
+  GstBuffer *buffer;            /* owned */
+  GstClockTime running_time;
+  GstClockTime pts;
+};
+
+static GstClockTime
+frame_duration (const PadState * ps, GstBuffer * buf)
+{
+  if (GST_BUFFER_DURATION_IS_VALID (buf))
+    return GST_BUFFER_DURATION (buf);
+  if (ps->have_info && ps->info.fps_n > 0)
+    return gst_util_uint64_scale_int (GST_SECOND, ps->info.fps_d, ps->info.fps_n);
+  return GST_CLOCK_TIME_NONE;
+}
+
+static GstFlowReturn
+gst_mcvolume_push_record (GstMcVolume * self, const mcv::MeasurementRecord & rec,
+    GstClockTime pts, GstClockTime duration, gboolean post)
+{
+  GstAggregator *agg = GST_AGGREGATOR (self);
+
+  if (post) {
+    gst_element_post_message (GST_ELEMENT (self),
+        gst_message_new_element (GST_OBJECT (self), record_to_structure (rec)));
+  }
+
+  if (!gst_pad_has_current_caps (GST_AGGREGATOR_SRC_PAD (agg))) {
+    GstCaps *caps = gst_caps_from_string (MCV_RECORD_CAPS);
+    gst_aggregator_set_src_caps (agg, caps);
+    gst_caps_unref (caps);
+  }
+
+  const std::string line = rec.ToJson () + "\n";
+  GstBuffer *out = gst_buffer_new_memdup (line.data (), line.size ());
+  GstSegment *seg = &GST_AGGREGATOR_PAD (agg->srcpad)->segment;
+  GST_BUFFER_PTS (out) = pts;
+  GST_BUFFER_DURATION (out) = duration;
+  record_to_meta (rec, gst_buffer_add_mcvolume_meta (out));
+  if (GST_CLOCK_TIME_IS_VALID (pts))
+    seg->position = pts + (GST_CLOCK_TIME_IS_VALID (duration) ? duration : 0);
+  return gst_aggregator_finish_buffer (agg, out);
+}
+
+static GstFlowReturn
+gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
+{
+  GstMcVolume *self = GST_MCVOLUME (agg);
+  State *st = self->state;
+
+  GST_OBJECT_LOCK (self);
+  const Settings s = *self->settings;
+  GST_OBJECT_UNLOCK (self);
+
+  std::vector<Head> heads;
+  bool all_eos = true;
+  for (GstMcVolumePad * pad : st->pads) {
+    GstAggregatorPad *ap = GST_AGGREGATOR_PAD (pad);
+    GstBuffer *buf = gst_aggregator_pad_peek_buffer (ap);
+    if (!buf) {
+      if (!gst_aggregator_pad_is_eos (ap))
+        all_eos = false;
+      continue;
+    }
+    all_eos = false;
+    GstClockTime pts = GST_BUFFER_PTS (buf);
+    GST_OBJECT_LOCK (pad);
+    GstClockTime rt = gst_segment_to_running_time (&ap->segment, GST_FORMAT_TIME, pts);
+    GST_OBJECT_UNLOCK (pad);
+    heads.push_back ({pad, buf, rt, pts});
+  }
+  if (heads.empty ())
+    return all_eos ? GST_FLOW_EOS : GST_FLOW_OK;
+
+  /* The set is anchored at the newest head; older heads further than the
+   * tolerance from it belong to an earlier set that cannot be completed. */
+  GstClockTime newest = 0, min_duration = GST_CLOCK_TIME_NONE;
+  for (const Head & h : heads) {
+    if (GST_CLOCK_TIME_IS_VALID (h.running_time))
+      newest = std::max (newest, h.running_time);
+    GstClockTime d = frame_duration (h.pad->state, h.buffer);
+    if (GST_CLOCK_TIME_IS_VALID (d))
+      min_duration = GST_CLOCK_TIME_IS_VALID (min_duration) ? std::min (min_duration, d) : d;
+  }
+  GstClockTime tolerance = s.sync_tolerance;
+  if (tolerance == 0)
+    tolerance = GST_CLOCK_TIME_IS_VALID (min_duration) ? min_duration / 2 : GST_SECOND / 60;
+
+  bool dropped = false;
+  for (const Head & h : heads) {
+    if (GST_CLOCK_TIME_IS_VALID (h.running_time) && h.running_time + tolerance < newest) {
+      GST_LOG_OBJECT (h.pad, "dropping frame at %" GST_TIME_FORMAT
+          ", older than the set at %" GST_TIME_FORMAT, GST_TIME_ARGS (h.running_time),
+          GST_TIME_ARGS (newest));
+      gst_aggregator_pad_drop_buffer (GST_AGGREGATOR_PAD (h.pad));
+      st->dropped++;
+      dropped = true;
+    }
+  }
+  if (dropped) {
+    for (Head & h : heads)
+      gst_buffer_unref (h.buffer);
+    return GST_FLOW_OK;         /* called again when the next frames are queued */
+  }
+
+  /* Map the masks and measure. */
+  std::vector<mcv::View> views;
+  std::vector<std::string> names;
+  std::vector<GstVideoFrame> frames (heads.size ());
+  std::vector<bool> mapped (heads.size (), false);
+  mcv::MeasurementRecord rec;
+  for (GstMcVolumePad * pad : st->pads) {
+    bool present = std::any_of (heads.begin (), heads.end (),
+        [pad] (const Head & h) { return h.pad == pad; });
+    if (!present)
+      rec.missing.push_back (GST_OBJECT_NAME (pad));
+  }
+
+  gint top = -1;
+  for (size_t i = 0; i < heads.size (); ++i) {
+    PadState *ps = heads[i].pad->state;
+    if (!ps->have_info || !ps->have_camera) {
+      GST_ELEMENT_ERROR (self, CORE, NEGOTIATION,
+          ("Pad %s: data before caps", GST_OBJECT_NAME (heads[i].pad)), (NULL));
+      for (Head & h : heads)
+        gst_buffer_unref (h.buffer);
+      return GST_FLOW_NOT_NEGOTIATED;
+    }
+    if (!gst_video_frame_map (&frames[i], &ps->info, heads[i].buffer, GST_MAP_READ)) {
+      GST_ELEMENT_ERROR (self, STREAM, FAILED,
+          ("Pad %s: cannot map the mask buffer", GST_OBJECT_NAME (heads[i].pad)), (NULL));
+      break;
+    }
+    mapped[i] = true;
+    GST_OBJECT_LOCK (heads[i].pad);
+    if (heads[i].pad->role == GST_MCVOLUME_ROLE_TOP)
+      top = (gint) i;
+    GST_OBJECT_UNLOCK (heads[i].pad);
+    mcv::View view;
+    view.camera = ps->camera;
+    view.mask = cv::Mat (ps->info.height, ps->info.width, CV_8UC1,
+        GST_VIDEO_FRAME_PLANE_DATA (&frames[i], 0),
+        GST_VIDEO_FRAME_PLANE_STRIDE (&frames[i], 0));
+    views.push_back (view);
+    names.push_back (GST_OBJECT_NAME (heads[i].pad));
+  }
+
+  GstFlowReturn ret = GST_FLOW_OK;
+  if (views.size () == heads.size () && views.size () >= s.min_views) {
+    mcv::MeasureParams mp;
+    mp.estimator.points = s.points;
+    mp.estimator.sampler = s.sampler == GST_MCVOLUME_SAMPLER_RANDOM ?
+        mcv::SamplerKind::kRandom : mcv::SamplerKind::kSobol;
+    mp.estimator.seed = mcv::MixSeed (s.seed + st->sets);
+    mp.estimator.adjustment = s.adjustment;
+    mp.bounds = s.bounds == GST_MCVOLUME_BOUNDS_PAPER ?
+        mcv::BoundsKind::kPaper : mcv::BoundsKind::kTight;
+    mp.top_view = top;
+    mp.density_g_cm3 = s.density;
+
+    std::vector<std::string> missing = rec.missing;
+    rec = mcv::Measure (views, names, mp);
+    rec.missing = missing;
+    if (!missing.empty ())
+      rec.complete = false;
+    rec.views = (int) views.size ();
+    rec.set_index = st->sets++;
+    const Head & anchor = heads.front ();
+    rec.pts_ns = GST_CLOCK_TIME_IS_VALID (anchor.pts) ? (gint64) anchor.pts : -1;
+    rec.running_time_ns = GST_CLOCK_TIME_IS_VALID (newest) ? (gint64) newest : -1;
+  } else if (views.size () == heads.size ()) {
+    st->skipped++;
+    GST_DEBUG_OBJECT (self, "skipping a set of %u views (min-views %u)",
+        (guint) views.size (), s.min_views);
+  } else {
+    ret = GST_FLOW_ERROR;
+  }
+
+  for (size_t i = 0; i < heads.size (); ++i)
+    if (mapped[i])
+      gst_video_frame_unmap (&frames[i]);
+  GstClockTime duration = frame_duration (heads.front ().pad->state, heads.front ().buffer);
+  for (Head & h : heads) {
+    gst_buffer_unref (h.buffer);
+    gst_aggregator_pad_drop_buffer (GST_AGGREGATOR_PAD (h.pad));
+  }
+  if (ret != GST_FLOW_OK || views.size () < s.min_views)
+    return ret;
+
+  if (timeout && !rec.missing.empty ())
+    GST_DEBUG_OBJECT (self, "measured set %" G_GUINT64_FORMAT " without %u late views",
+        rec.set_index, (guint) rec.missing.size ());
+
+  GstSegment *seg = &GST_AGGREGATOR_PAD (agg->srcpad)->segment;
+  GstClockTime out_pts = GST_CLOCK_TIME_IS_VALID (newest) ?
+      gst_segment_position_from_running_time (seg, GST_FORMAT_TIME, newest) :
+      GST_CLOCK_TIME_NONE;
+  return gst_mcvolume_push_record (self, rec, out_pts, duration, s.post_messages);
+}
+
+/* ------------------------------------------------------------- class init */
 
 static void
 gst_mcvolume_class_init (GstMcVolumeClass * klass)
 {
-  gst_element_class_set_static_metadata (GST_ELEMENT_CLASS (klass), "Monte Carlo volume",
-      "Filter/Analyzer/Video", "Measures volume from calibrated silhouettes", "gst-mcvolume");
+  GObjectClass *gobject_class = G_OBJECT_CLASS (klass);
+  GstElementClass *element_class = GST_ELEMENT_CLASS (klass);
+  GstAggregatorClass *agg_class = GST_AGGREGATOR_CLASS (klass);
+
+  gobject_class->set_property = gst_mcvolume_set_property;
+  gobject_class->get_property = gst_mcvolume_get_property;
+  gobject_class->finalize = gst_mcvolume_finalize;
+
+  g_object_class_install_property (gobject_class, PROP_RIG,
+      g_param_spec_string ("rig", "Rig",
+          "Path of a rig calibration file: camera_N calibrates sink_N (a pad's own "
+          "calibration overrides it)", NULL, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_POINTS,
+      g_param_spec_uint64 ("points", "Points",
+          "Points drawn in the bounding box per measurement", 1, G_MAXUINT32, 100000,
+          MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_SAMPLER,
+      g_param_spec_enum ("sampler", "Sampler", "How the points are drawn",
+          gst_mcvolume_sampler_get_type (), GST_MCVOLUME_SAMPLER_SOBOL,
+          MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_SEED,
+      g_param_spec_uint64 ("seed", "Seed",
+          "Seed of the point sequence (set N uses a seed derived from seed + N), "
+          "so a run is reproducible", 0, G_MAXUINT64, 0, MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_ADJUSTMENT,
+      g_param_spec_double ("adjustment", "Adjustment",
+          "Factor applied to the measured volume (the paper's product-dependent "
+          "measurement adjustment)", 1e-6, 1e6, 1.0, MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_BOUNDS,
+      g_param_spec_enum ("bounds", "Bounds", "How the bounding box is built",
+          gst_mcvolume_bounds_get_type (), GST_MCVOLUME_BOUNDS_TIGHT,
+          MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_POST_MESSAGES,
+      g_param_spec_boolean ("post-messages", "Post messages",
+          "Post an element message named mcvolume on the bus for every measurement",
+          TRUE, MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_SYNC_TOLERANCE,
+      g_param_spec_uint64 ("sync-tolerance", "Sync tolerance",
+          "Largest running-time difference (ns) between frames of one set; "
+          "0 = half a frame", 0, G_MAXUINT64, 0, MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_MIN_VIEWS,
+      g_param_spec_uint ("min-views", "Minimum views",
+          "Sets with fewer views (late or ended cameras) are skipped", 2, 64, 2,
+          MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_DENSITY,
+      g_param_spec_double ("density", "Density",
+          "Density in g/cm^3 to report the mass; 0 = no mass", 0, 100, 0,
+          MCV_PARAM_RW_PLAYING));
+
+  gst_element_class_add_static_pad_template_with_gtype (element_class, &src_template,
+      GST_TYPE_AGGREGATOR_PAD);
+  {
+    GstCaps *caps = gst_caps_from_string (MCV_MASK_CAPS);
+    gst_element_class_add_pad_template (element_class,
+        gst_pad_template_new_with_gtype ("sink_%u", GST_PAD_SINK, GST_PAD_REQUEST, caps,
+            GST_TYPE_MCVOLUME_PAD));
+    gst_caps_unref (caps);
+  }
+  gst_element_class_set_static_metadata (element_class, "Monte Carlo volume",
+      "Filter/Analyzer/Video",
+      "Measures an object's volume from the silhouettes of calibrated cameras "
+      "(Monte Carlo method)", "gst-mcvolume developers");
+
+  element_class->request_new_pad = GST_DEBUG_FUNCPTR (gst_mcvolume_request_new_pad);
+  element_class->release_pad = GST_DEBUG_FUNCPTR (gst_mcvolume_release_pad);
+
+  agg_class->start = GST_DEBUG_FUNCPTR (gst_mcvolume_start);
+  agg_class->stop = GST_DEBUG_FUNCPTR (gst_mcvolume_stop);
+  agg_class->sink_event = GST_DEBUG_FUNCPTR (gst_mcvolume_sink_event);
+  agg_class->aggregate = GST_DEBUG_FUNCPTR (gst_mcvolume_aggregate);
+  agg_class->get_next_time = gst_aggregator_simple_get_next_time;
+
+  gst_type_mark_as_plugin_api (GST_TYPE_MCVOLUME_PAD, (GstPluginAPIFlags) 0);
+  gst_type_mark_as_plugin_api (gst_mcvolume_role_get_type (), (GstPluginAPIFlags) 0);
+  gst_type_mark_as_plugin_api (gst_mcvolume_sampler_get_type (), (GstPluginAPIFlags) 0);
+  gst_type_mark_as_plugin_api (gst_mcvolume_bounds_get_type (), (GstPluginAPIFlags) 0);
 }
 
 static void
-gst_mcvolume_init (GstMcVolume *)
+gst_mcvolume_init (GstMcVolume * self)
 {
+  self->settings = new Settings ();
+  self->state = new State ();
 }

@@ -1,11 +1,35 @@
+/* mcvolume: the synchronizing aggregator that measures volume from the
+ * silhouettes of two or more calibrated cameras. */
 #pragma once
 
 #include <gst/base/gstaggregator.h>
 
 G_BEGIN_DECLS
 
+#define GST_TYPE_MCVOLUME_PAD (gst_mcvolume_pad_get_type ())
+G_DECLARE_FINAL_TYPE (GstMcVolumePad, gst_mcvolume_pad, GST, MCVOLUME_PAD, GstAggregatorPad)
+
 #define GST_TYPE_MCVOLUME (gst_mcvolume_get_type ())
 G_DECLARE_FINAL_TYPE (GstMcVolume, gst_mcvolume, GST, MCVOLUME, GstAggregator)
+
+typedef enum
+{
+  GST_MCVOLUME_ROLE_AUTO,
+  GST_MCVOLUME_ROLE_TOP,
+  GST_MCVOLUME_ROLE_SIDE,
+} GstMcVolumeRole;
+
+typedef enum
+{
+  GST_MCVOLUME_SAMPLER_RANDOM,
+  GST_MCVOLUME_SAMPLER_SOBOL,
+} GstMcVolumeSampler;
+
+typedef enum
+{
+  GST_MCVOLUME_BOUNDS_PAPER,
+  GST_MCVOLUME_BOUNDS_TIGHT,
+} GstMcVolumeBounds;
 
 GST_ELEMENT_REGISTER_DECLARE (mcvolume);
 
