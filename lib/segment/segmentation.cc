@@ -1,1 +1,768 @@
-// in progress
+#include "segment/segmentation.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace mcv {
+
+namespace {
+
+struct FormatName {
+  PixelFormat format;
+  const char* name;
+};
+
+constexpr FormatName kFormatNames[] = {
+    {PixelFormat::kGray8, "GRAY8"}, {PixelFormat::kRGB, "RGB"},   {PixelFormat::kBGR, "BGR"},
+    {PixelFormat::kRGBx, "RGBx"},   {PixelFormat::kBGRx, "BGRx"}, {PixelFormat::kxRGB, "xRGB"},
+    {PixelFormat::kxBGR, "xBGR"},   {PixelFormat::kRGBA, "RGBA"}, {PixelFormat::kBGRA, "BGRA"},
+    {PixelFormat::kI420, "I420"},   {PixelFormat::kNV12, "NV12"}, {PixelFormat::kYUY2, "YUY2"},
+};
+
+// Byte positions of R, G, B inside one pixel of an RGB-like format, and the
+// pixel size in bytes.
+struct RgbLayout {
+  int channels;
+  int r, g, b;
+};
+
+RgbLayout RgbLayoutOf(PixelFormat format) {
+  switch (format) {
+    case PixelFormat::kRGB: return {3, 0, 1, 2};
+    case PixelFormat::kBGR: return {3, 2, 1, 0};
+    case PixelFormat::kRGBx:
+    case PixelFormat::kRGBA: return {4, 0, 1, 2};
+    case PixelFormat::kBGRx:
+    case PixelFormat::kBGRA: return {4, 2, 1, 0};
+    case PixelFormat::kxRGB: return {4, 1, 2, 3};
+    case PixelFormat::kxBGR: return {4, 3, 2, 1};
+    default: return {0, 0, 0, 0};
+  }
+}
+
+// Luma/chroma weights of a YCbCr matrix: Y = kr R + (1 - kr - kb) G + kb B,
+// Cb = (B - Y) / (2 (1 - kb)), Cr = (R - Y) / (2 (1 - kr)).
+struct LumaWeights {
+  double kr, kb;
+};
+
+LumaWeights WeightsOf(YuvMatrix matrix) {
+  return matrix == YuvMatrix::kBT709 ? LumaWeights{0.2126, 0.0722} : LumaWeights{0.299, 0.114};
+}
+
+// How a format carries chroma: none, one sample per pixel (RGB), 2x2
+// subsampled (I420, NV12), 2x1 subsampled (YUY2).
+enum class ChromaLayout { kNone = 0, kFull = 1, k420 = 2, k422 = 3 };
+
+ChromaLayout ChromaLayoutOf(PixelFormat format) {
+  switch (format) {
+    case PixelFormat::kGray8: return ChromaLayout::kNone;
+    case PixelFormat::kI420:
+    case PixelFormat::kNV12: return ChromaLayout::k420;
+    case PixelFormat::kYUY2: return ChromaLayout::k422;
+    default: return ChromaLayout::kFull;
+  }
+}
+
+cv::Size ChromaSize(ChromaLayout layout, int width, int height) {
+  switch (layout) {
+    case ChromaLayout::kFull: return {width, height};
+    case ChromaLayout::k420: return {(width + 1) / 2, (height + 1) / 2};
+    case ChromaLayout::k422: return {(width + 1) / 2, height};
+    default: return {0, 0};
+  }
+}
+
+// Identifies the space of a frame's planes: chroma layout and, for YUV, the
+// matrix (planes are always normalised to full range).
+int SpaceKey(const ImageView& frame) {
+  const int layout = static_cast<int>(ChromaLayoutOf(frame.format));
+  const int matrix = IsYuv(frame.format) ? static_cast<int>(frame.yuv_matrix) : 0;
+  return layout * 2 + matrix;
+}
+
+cv::Mat Wrap(const ImageView& frame, int plane, int rows, int cols, int type) {
+  if (!frame.planes[plane]) throw std::invalid_argument("segmentation: frame plane is missing");
+  return cv::Mat(rows, cols, type, const_cast<uint8_t*>(frame.planes[plane]),
+                 static_cast<size_t>(frame.strides[plane]));
+}
+
+void CheckFrame(const ImageView& frame) {
+  if (frame.width <= 0 || frame.height <= 0)
+    throw std::invalid_argument("segmentation: empty frame");
+}
+
+// Full-resolution Y, Cb, Cr (CV_32F, full range, chroma centred on 0) of
+// BGR/RGB-like 8-bit pixels, with the given matrix.
+void YCbCrFromRgb(const cv::Mat& pixels, const RgbLayout& layout, YuvMatrix matrix,
+                  cv::Mat* y, cv::Mat* cb, cv::Mat* cr) {
+  const LumaWeights w = WeightsOf(matrix);
+  const double kg = 1.0 - w.kr - w.kb;
+  cv::Mat m = cv::Mat::zeros(3, layout.channels, CV_32F);
+  auto set_row = [&](int row, double r, double g, double b) {
+    m.at<float>(row, layout.r) = static_cast<float>(r);
+    m.at<float>(row, layout.g) = static_cast<float>(g);
+    m.at<float>(row, layout.b) = static_cast<float>(b);
+  };
+  set_row(0, w.kr, kg, w.kb);
+  const double sb = 1.0 / (2.0 * (1.0 - w.kb));
+  set_row(1, -w.kr * sb, -kg * sb, (1.0 - w.kb) * sb);
+  const double sr = 1.0 / (2.0 * (1.0 - w.kr));
+  set_row(2, (1.0 - w.kr) * sr, -kg * sr, -w.kb * sr);
+  cv::Mat as_float;
+  pixels.convertTo(as_float, CV_MAKETYPE(CV_32F, layout.channels));
+  cv::Mat ycc;
+  cv::transform(as_float, ycc, m);
+  cv::Mat out[3];
+  cv::split(ycc, out);
+  *y = out[0];
+  *cb = out[1];
+  *cr = out[2];
+}
+
+// Normalises 8-bit YUV samples to full range: luma 0..255, chroma centred.
+cv::Mat LumaToFloat(const cv::Mat& y8, bool full_range) {
+  cv::Mat y;
+  if (full_range)
+    y8.convertTo(y, CV_32F);
+  else
+    y8.convertTo(y, CV_32F, 255.0 / 219.0, -16.0 * 255.0 / 219.0);
+  return y;
+}
+
+cv::Mat ChromaToFloat(const cv::Mat& c8, bool full_range) {
+  cv::Mat c;
+  if (full_range)
+    c8.convertTo(c, CV_32F, 1.0, -128.0);
+  else
+    c8.convertTo(c, CV_32F, 255.0 / 224.0, -128.0 * 255.0 / 224.0);
+  return c;
+}
+
+int OddKernel(int size) {
+  if (size <= 1) return 0;
+  return size % 2 == 1 ? size : size + 1;
+}
+
+void BlurPlanes(Segmenter::Planes* planes, int blur, ChromaLayout layout) {
+  const int k = OddKernel(blur);
+  if (k == 0) return;
+  cv::GaussianBlur(planes->y, planes->y, cv::Size(k, k), 0, 0, cv::BORDER_REPLICATE);
+  if (!planes->has_chroma()) return;
+  // Subsampled chroma: the same spatial extent is half as many samples.
+  int kx = k, ky = k;
+  if (layout == ChromaLayout::k420 || layout == ChromaLayout::k422) kx = OddKernel(k / 2);
+  if (layout == ChromaLayout::k420) ky = OddKernel(k / 2);
+  if (kx == 0 && ky == 0) return;
+  const cv::Size ks(std::max(kx, 1), std::max(ky, 1));
+  cv::GaussianBlur(planes->cb, planes->cb, ks, 0, 0, cv::BORDER_REPLICATE);
+  cv::GaussianBlur(planes->cr, planes->cr, ks, 0, 0, cv::BORDER_REPLICATE);
+}
+
+// Robust std of a float image, sampled on a grid (every `step` px), using a
+// histogram with quarter-level bins over [-64, 64].
+void AccumulateQuarterHistogram(const cv::Mat& values, int step, std::vector<double>* hist) {
+  const int bins = static_cast<int>(hist->size());
+  const int centre = bins / 2;
+  for (int r = 0; r < values.rows; r += step) {
+    const float* row = values.ptr<float>(r);
+    for (int c = 0; c < values.cols; c += step) {
+      const int bin = static_cast<int>(std::lround(row[c] * 4.0f)) + centre;
+      (*hist)[std::clamp(bin, 0, bins - 1)] += 1.0;
+    }
+  }
+}
+
+double RobustSigma(const std::vector<const cv::Mat*>& images) {
+  std::vector<double> hist(513, 0.0);
+  for (const cv::Mat* image : images) {
+    const int step = image->total() > 200000 ? 2 : 1;
+    AccumulateQuarterHistogram(*image, step, &hist);
+  }
+  return RobustSigmaFromHistogram(hist.data(), static_cast<int>(hist.size())) / 4.0;
+}
+
+// Quantisation alone gives a difference of two 8-bit images a std of about
+// 0.4 levels; below this the measured noise is not trusted.
+constexpr double kMinNoiseSigma = 0.5;
+
+void FillStats(SegmentResult* result) {
+  result->area = cv::countNonZero(result->mask);
+  result->bbox = result->area > 0 ? cv::boundingRect(result->mask) : cv::Rect();
+  result->touches_border = TouchesBorder(result->mask);
+}
+
+void PostProcess(const SegmentParams& params, cv::Mat* mask) {
+  OpenClose(mask, params.open, params.close);
+  if (params.keep_largest) KeepLargestComponent(mask);
+  if (params.fill_holes) FillHoles(mask);
+}
+
+double PickThreshold(const SegmentParams& params, const std::array<double, 256>& histogram) {
+  switch (params.method) {
+    case ThresholdMethod::kOtsu: return OtsuThreshold(histogram);
+    case ThresholdMethod::kFixed: return params.threshold;
+    default: return IterativeThreshold(histogram);
+  }
+}
+
+// Histogram of a float image clamped to [0, 255], rounded to levels.
+std::array<double, 256> FloatHistogram(const cv::Mat& values) {
+  std::array<double, 256> hist{};
+  for (int r = 0; r < values.rows; ++r) {
+    const float* row = values.ptr<float>(r);
+    for (int c = 0; c < values.cols; ++c) {
+      const int bin = static_cast<int>(std::lround(std::clamp(row[c], 0.0f, 255.0f)));
+      hist[bin] += 1.0;
+    }
+  }
+  return hist;
+}
+
+// Pixels of `weak` (8-connected) that belong to a component holding at
+// least one pixel of `strong`.
+cv::Mat Hysteresis(const cv::Mat& weak, const cv::Mat& strong) {
+  cv::Mat labels;
+  const int n = cv::connectedComponents(weak, labels, 8, CV_32S);
+  std::vector<uint8_t> keep(n, 0);
+  for (int r = 0; r < labels.rows; ++r) {
+    const int* lab = labels.ptr<int>(r);
+    const uint8_t* s = strong.ptr<uint8_t>(r);
+    for (int c = 0; c < labels.cols; ++c)
+      if (s[c]) keep[lab[c]] = 1;
+  }
+  keep[0] = 0;
+  cv::Mat out(weak.size(), CV_8UC1);
+  for (int r = 0; r < labels.rows; ++r) {
+    const int* lab = labels.ptr<int>(r);
+    uint8_t* o = out.ptr<uint8_t>(r);
+    for (int c = 0; c < labels.cols; ++c) o[c] = keep[lab[c]] ? 255 : 0;
+  }
+  return out;
+}
+
+// Half-coverage edge: an anti-aliased boundary pixel mixes object and belt
+// in proportion to its coverage, so its evidence is that fraction of the
+// object's. A silhouette pixel is kept when, for one cue, its evidence is at
+// least half the largest evidence among its silhouette neighbours (and that
+// neighbour level is above the weak level, so noise cannot vote).
+// The neighbourhood is as wide as the blur kernel (at least 3x3): blurring
+// spreads an edge over that width, so the full object level is found only
+// that far inside.
+void HalfCoverageEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double weak, int blur,
+                       cv::Mat* mask) {
+  const int window = std::max(3, OddKernel(blur));
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(window, window));
+  auto local_level = [&](const cv::Mat& e) {
+    cv::Mat masked = cv::Mat::zeros(e.size(), CV_32F);
+    e.copyTo(masked, *mask);
+    cv::Mat level;
+    cv::dilate(masked, level, kernel);
+    return level;
+  };
+  const cv::Mat level_luma = local_level(e_luma);
+  cv::Mat level_chroma;
+  if (!e_chroma.empty()) level_chroma = local_level(e_chroma);
+  const float w = static_cast<float>(weak);
+  for (int r = 0; r < mask->rows; ++r) {
+    uint8_t* m = mask->ptr<uint8_t>(r);
+    const float* el = e_luma.ptr<float>(r);
+    const float* ll = level_luma.ptr<float>(r);
+    const float* ec = e_chroma.empty() ? nullptr : e_chroma.ptr<float>(r);
+    const float* lc = e_chroma.empty() ? nullptr : level_chroma.ptr<float>(r);
+    for (int c = 0; c < mask->cols; ++c) {
+      if (!m[c]) continue;
+      const bool by_luma = ll[c] > w && el[c] >= 0.5f * ll[c];
+      const bool by_chroma = ec && lc[c] > w && ec[c] >= 0.5f * lc[c];
+      if (!by_luma && !by_chroma) m[c] = 0;
+    }
+  }
+}
+
+}  // namespace
+
+bool PixelFormatFromString(const std::string& name, PixelFormat* format) {
+  for (const FormatName& f : kFormatNames) {
+    if (name == f.name) {
+      *format = f.format;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* PixelFormatName(PixelFormat format) {
+  for (const FormatName& f : kFormatNames)
+    if (f.format == format) return f.name;
+  return "unknown";
+}
+
+bool IsYuv(PixelFormat format) {
+  return format == PixelFormat::kI420 || format == PixelFormat::kNV12 ||
+         format == PixelFormat::kYUY2;
+}
+
+ImageView ImageView::FromMat(const cv::Mat& image) {
+  ImageView view;
+  switch (image.type()) {
+    case CV_8UC1: view.format = PixelFormat::kGray8; break;
+    case CV_8UC3: view.format = PixelFormat::kBGR; break;
+    case CV_8UC4: view.format = PixelFormat::kBGRx; break;
+    default: throw std::invalid_argument("ImageView::FromMat: expected CV_8UC1, CV_8UC3 or CV_8UC4");
+  }
+  view.width = image.cols;
+  view.height = image.rows;
+  view.planes[0] = image.data;
+  view.strides[0] = static_cast<int>(image.step[0]);
+  return view;
+}
+
+cv::Mat GreyFromImage(const ImageView& frame) {
+  CheckFrame(frame);
+  const int w = frame.width, h = frame.height;
+  switch (frame.format) {
+    case PixelFormat::kGray8:
+    case PixelFormat::kI420:
+    case PixelFormat::kNV12:
+      return Wrap(frame, 0, h, w, CV_8UC1);
+    case PixelFormat::kYUY2: {
+      // Y0 U Y1 V: every pixel is a (Y, chroma) byte pair; Y is channel 0.
+      cv::Mat grey;
+      cv::extractChannel(Wrap(frame, 0, h, w, CV_8UC2), grey, 0);
+      return grey;
+    }
+    default: {
+      const RgbLayout layout = RgbLayoutOf(frame.format);
+      const cv::Mat pixels = Wrap(frame, 0, h, w, CV_8UC(layout.channels));
+      cv::Mat m = cv::Mat::zeros(1, layout.channels, CV_32F);
+      m.at<float>(0, layout.r) = 0.299f;
+      m.at<float>(0, layout.g) = 0.587f;
+      m.at<float>(0, layout.b) = 0.114f;
+      cv::Mat grey;
+      cv::transform(pixels, grey, m);  // 8-bit in, 8-bit out, rounded
+      return grey;
+    }
+  }
+}
+
+std::array<double, 256> Histogram(const cv::Mat& grey) {
+  if (grey.type() != CV_8UC1) throw std::invalid_argument("Histogram: expected CV_8UC1");
+  std::array<double, 256> hist{};
+  for (int r = 0; r < grey.rows; ++r) {
+    const uint8_t* row = grey.ptr<uint8_t>(r);
+    for (int c = 0; c < grey.cols; ++c) hist[row[c]] += 1.0;
+  }
+  return hist;
+}
+
+double IterativeThreshold(const std::array<double, 256>& histogram, double epsilon) {
+  double total = 0, moment = 0;
+  for (int i = 0; i < 256; ++i) {
+    total += histogram[i];
+    moment += i * histogram[i];
+  }
+  if (total <= 0) return 0;
+  double t = moment / total;
+  double mean_low = t, mean_high = t;
+  for (int iteration = 0; iteration < 1000; ++iteration) {
+    double n_low = 0, m_low = 0;
+    for (int i = 0; i < 256 && i <= t; ++i) {
+      n_low += histogram[i];
+      m_low += i * histogram[i];
+    }
+    const double n_high = total - n_low, m_high = moment - m_low;
+    if (n_low > 0) mean_low = m_low / n_low;
+    if (n_high > 0) mean_high = m_high / n_high;
+    const double next = 0.5 * (mean_low + mean_high);
+    const bool converged = std::abs(next - t) < epsilon;
+    t = next;
+    if (converged) break;
+  }
+  return t;
+}
+
+double OtsuThreshold(const std::array<double, 256>& histogram) {
+  double total = 0, moment = 0;
+  for (int i = 0; i < 256; ++i) {
+    total += histogram[i];
+    moment += i * histogram[i];
+  }
+  if (total <= 0) return 0;
+  // Between-class variance (scaled by total^2) for the split {<= t}, {> t}.
+  std::array<double, 256> between{};
+  double n_low = 0, m_low = 0, best = -1;
+  for (int t = 0; t < 256; ++t) {
+    n_low += histogram[t];
+    m_low += t * histogram[t];
+    const double n_high = total - n_low;
+    if (n_low <= 0 || n_high <= 0) {
+      between[t] = -1;
+      continue;
+    }
+    const double d = m_low * total - moment * n_low;  // = n_low*n_high*(mu_low - mu)*total/...
+    between[t] = d * d / (n_low * n_high);
+    best = std::max(best, between[t]);
+  }
+  if (best < 0) {
+    // One level only: everything at or below it is background.
+    for (int t = 0; t < 256; ++t)
+      if (histogram[t] > 0) return t;
+    return 0;
+  }
+  const double tolerance = best * 1e-12;
+  int first = -1, last = -1;
+  for (int t = 0; t < 256; ++t) {
+    if (between[t] >= best - tolerance) {
+      if (first < 0) first = t;
+      last = t;
+    }
+  }
+  return 0.5 * (first + last);
+}
+
+double RobustSigmaFromHistogram(const double* histogram, int bins) {
+  double total = 0;
+  for (int i = 0; i < bins; ++i) total += histogram[i];
+  if (total <= 0) return 0;
+  // Value below which a fraction q of the samples lie, bin i spread
+  // uniformly over [i - 0.5, i + 0.5].
+  auto quantile = [&](double q) {
+    const double target = q * total;
+    double cumulative = 0;
+    for (int i = 0; i < bins; ++i) {
+      if (histogram[i] > 0 && cumulative + histogram[i] >= target)
+        return i - 0.5 + (target - cumulative) / histogram[i];
+      cumulative += histogram[i];
+    }
+    return bins - 0.5;
+  };
+  return (quantile(0.75) - quantile(0.25)) / 1.349;
+}
+
+void OpenClose(cv::Mat* mask, int open_size, int close_size) {
+  if (open_size > 1) {
+    const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(open_size, open_size));
+    cv::morphologyEx(*mask, *mask, cv::MORPH_OPEN, k);
+  }
+  if (close_size > 1) {
+    // Closing near the image border must not invent foreground there:
+    // dilation pads with background, erosion with foreground (OpenCV's
+    // default), which keeps border-touching silhouettes as they are.
+    const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(close_size, close_size));
+    cv::morphologyEx(*mask, *mask, cv::MORPH_CLOSE, k);
+  }
+}
+
+void KeepLargestComponent(cv::Mat* mask) {
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(*mask, labels, stats, centroids, 8, CV_32S);
+  if (n <= 2) return;  // background only, or a single component
+  int best = 1;
+  for (int i = 2; i < n; ++i)
+    if (stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = i;
+  cv::compare(labels, best, *mask, cv::CMP_EQ);
+}
+
+void FillHoles(cv::Mat* mask) {
+  // Flood the background from a one-pixel frame around the image: whatever
+  // background it cannot reach is a hole.
+  cv::Mat padded;
+  cv::copyMakeBorder(*mask, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::floodFill(padded, cv::Point(0, 0), cv::Scalar(128), nullptr, cv::Scalar(0), cv::Scalar(0), 4);
+  const cv::Mat inner = padded(cv::Rect(1, 1, mask->cols, mask->rows));
+  cv::Mat reached;
+  cv::compare(inner, 128, reached, cv::CMP_EQ);
+  cv::bitwise_not(reached, *mask);
+}
+
+bool TouchesBorder(const cv::Mat& mask) {
+  if (mask.empty()) return false;
+  const int last_row = mask.rows - 1, last_col = mask.cols - 1;
+  if (cv::countNonZero(mask.row(0)) > 0 || cv::countNonZero(mask.row(last_row)) > 0) return true;
+  if (cv::countNonZero(mask.col(0)) > 0 || cv::countNonZero(mask.col(last_col)) > 0) return true;
+  return false;
+}
+
+double MaskIoU(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size()) throw std::invalid_argument("MaskIoU: masks differ in size");
+  cv::Mat fa = a != 0, fb = b != 0, both, either;
+  cv::bitwise_and(fa, fb, both);
+  cv::bitwise_or(fa, fb, either);
+  const int u = cv::countNonZero(either);
+  return u == 0 ? 1.0 : static_cast<double>(cv::countNonZero(both)) / u;
+}
+
+Segmenter::Segmenter(const SegmentParams& params) : params_(params) {}
+
+void Segmenter::SetBackground(const cv::Mat& background_bgr) {
+  if (background_bgr.empty() ||
+      (background_bgr.type() != CV_8UC1 && background_bgr.type() != CV_8UC3))
+    throw std::invalid_argument("Segmenter::SetBackground: expected an 8-bit grey or BGR image");
+  background_image_ = background_bgr.clone();
+  learned_ = Planes();
+  learn_remaining_ = 0;
+  cached_key_ = -1;
+}
+
+void Segmenter::LoadBackground(const std::string& path) {
+  cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+  if (image.empty())
+    throw std::runtime_error("cannot read background image '" + path + "'");
+  SetBackground(image);
+}
+
+void Segmenter::LearnBackground(int frames) {
+  learn_sum_ = Planes();
+  learn_total_ = 0;
+  learn_remaining_ = std::max(frames, 0);
+  if (learn_remaining_ > 0) {
+    background_image_.release();
+    learned_ = Planes();
+    cached_key_ = -1;
+  }
+}
+
+void Segmenter::ClearBackground() {
+  background_image_.release();
+  learned_ = Planes();
+  learn_sum_ = Planes();
+  learn_total_ = 0;
+  learn_remaining_ = 0;
+  cached_key_ = -1;
+}
+
+Segmenter::Planes Segmenter::PlanesFromImage(const ImageView& frame) {
+  CheckFrame(frame);
+  const int w = frame.width, h = frame.height;
+  Planes p;
+  switch (frame.format) {
+    case PixelFormat::kGray8:
+      Wrap(frame, 0, h, w, CV_8UC1).convertTo(p.y, CV_32F);
+      break;
+    case PixelFormat::kI420: {
+      const cv::Size cs = ChromaSize(ChromaLayout::k420, w, h);
+      p.y = LumaToFloat(Wrap(frame, 0, h, w, CV_8UC1), frame.yuv_full_range);
+      p.cb = ChromaToFloat(Wrap(frame, 1, cs.height, cs.width, CV_8UC1), frame.yuv_full_range);
+      p.cr = ChromaToFloat(Wrap(frame, 2, cs.height, cs.width, CV_8UC1), frame.yuv_full_range);
+      break;
+    }
+    case PixelFormat::kNV12: {
+      const cv::Size cs = ChromaSize(ChromaLayout::k420, w, h);
+      p.y = LumaToFloat(Wrap(frame, 0, h, w, CV_8UC1), frame.yuv_full_range);
+      const cv::Mat uv = Wrap(frame, 1, cs.height, cs.width, CV_8UC2);
+      cv::Mat u, v;
+      cv::extractChannel(uv, u, 0);
+      cv::extractChannel(uv, v, 1);
+      p.cb = ChromaToFloat(u, frame.yuv_full_range);
+      p.cr = ChromaToFloat(v, frame.yuv_full_range);
+      break;
+    }
+    case PixelFormat::kYUY2: {
+      const cv::Size cs = ChromaSize(ChromaLayout::k422, w, h);
+      cv::Mat y8, u, v;
+      cv::extractChannel(Wrap(frame, 0, h, w, CV_8UC2), y8, 0);
+      // One macropixel Y0 U Y1 V = 4 bytes; there are ceil(w/2) per row.
+      const cv::Mat macro = Wrap(frame, 0, h, cs.width, CV_8UC4);
+      cv::extractChannel(macro, u, 1);
+      cv::extractChannel(macro, v, 3);
+      p.y = LumaToFloat(y8, frame.yuv_full_range);
+      p.cb = ChromaToFloat(u, frame.yuv_full_range);
+      p.cr = ChromaToFloat(v, frame.yuv_full_range);
+      break;
+    }
+    default: {
+      const RgbLayout layout = RgbLayoutOf(frame.format);
+      YCbCrFromRgb(Wrap(frame, 0, h, w, CV_8UC(layout.channels)), layout, YuvMatrix::kBT601,
+                   &p.y, &p.cb, &p.cr);
+      break;
+    }
+  }
+  return p;
+}
+
+const Segmenter::Planes& Segmenter::BackgroundFor(const ImageView& frame) {
+  const int key = SpaceKey(frame);
+  const int blur = OddKernel(params_.blur);
+  if (cached_key_ == key && cached_blur_ == blur && cached_.valid()) return cached_;
+  const ChromaLayout layout = ChromaLayoutOf(frame.format);
+  Planes p;
+  if (learned_.valid()) {
+    if (learned_key_ != key)
+      throw std::invalid_argument(std::string("segmentation: the background was learned from "
+                                              "frames of another layout than ") +
+                                  PixelFormatName(frame.format));
+    p.y = learned_.y.clone();
+    if (learned_.has_chroma()) {
+      p.cb = learned_.cb.clone();
+      p.cr = learned_.cr.clone();
+    }
+  } else {
+    const cv::Mat& image = background_image_;
+    if (layout == ChromaLayout::kNone) {
+      cv::Mat grey = image;
+      if (image.channels() == 3) grey = GreyFromImage(ImageView::FromMat(image));
+      grey.convertTo(p.y, CV_32F);
+    } else if (image.channels() == 1) {
+      // A grey reference: assume a neutral belt.
+      image.convertTo(p.y, CV_32F);
+      const cv::Size cs = ChromaSize(layout, image.cols, image.rows);
+      p.cb = cv::Mat::zeros(cs, CV_32F);
+      p.cr = cv::Mat::zeros(cs, CV_32F);
+    } else {
+      const YuvMatrix matrix = IsYuv(frame.format) ? frame.yuv_matrix : YuvMatrix::kBT601;
+      YCbCrFromRgb(image, RgbLayoutOf(PixelFormat::kBGR), matrix, &p.y, &p.cb, &p.cr);
+      const cv::Size cs = ChromaSize(layout, image.cols, image.rows);
+      if (cs != p.cb.size()) {
+        cv::resize(p.cb, p.cb, cs, 0, 0, cv::INTER_AREA);
+        cv::resize(p.cr, p.cr, cs, 0, 0, cv::INTER_AREA);
+      }
+    }
+  }
+  BlurPlanes(&p, blur, layout);
+  cached_ = p;
+  cached_key_ = key;
+  cached_blur_ = blur;
+  return cached_;
+}
+
+SegmentResult Segmenter::Segment(const ImageView& frame) {
+  CheckFrame(frame);
+  if (learn_remaining_ > 0) {
+    Planes p = PlanesFromImage(frame);
+    if (learn_total_ == 0) {
+      learn_sum_ = p;
+      learn_sum_.y = p.y.clone();
+      if (p.has_chroma()) {
+        learn_sum_.cb = p.cb.clone();
+        learn_sum_.cr = p.cr.clone();
+      }
+      learned_key_ = SpaceKey(frame);
+    } else {
+      if (SpaceKey(frame) != learned_key_ || p.y.size() != learn_sum_.y.size())
+        throw std::invalid_argument("segmentation: frame format or size changed while learning "
+                                    "the background");
+      learn_sum_.y += p.y;
+      if (p.has_chroma()) {
+        learn_sum_.cb += p.cb;
+        learn_sum_.cr += p.cr;
+      }
+    }
+    ++learn_total_;
+    --learn_remaining_;
+    if (learn_remaining_ == 0) {
+      const double scale = 1.0 / learn_total_;
+      learned_.y = learn_sum_.y * scale;
+      if (learn_sum_.has_chroma()) {
+        learned_.cb = learn_sum_.cb * scale;
+        learned_.cr = learn_sum_.cr * scale;
+      }
+      learn_sum_ = Planes();
+      cached_key_ = -1;
+    }
+    SegmentResult result;
+    result.mask = cv::Mat::zeros(frame.height, frame.width, CV_8UC1);
+    return result;
+  }
+  return has_background() ? SegmentDifference(frame) : SegmentGrey(frame);
+}
+
+SegmentResult Segmenter::SegmentGrey(const ImageView& frame) {
+  cv::Mat grey = GreyFromImage(frame);
+  const int k = OddKernel(params_.blur);
+  cv::Mat smooth;
+  if (k > 0)
+    cv::GaussianBlur(grey, smooth, cv::Size(k, k), 0, 0, cv::BORDER_REPLICATE);
+  else
+    smooth = grey;
+  SegmentResult result;
+  result.threshold = PickThreshold(params_, Histogram(smooth));
+  // Foreground is > T (or <= T inverted); grey levels are integers.
+  const double level = std::floor(result.threshold);
+  cv::threshold(smooth, result.mask, level, 255,
+                params_.invert ? cv::THRESH_BINARY_INV : cv::THRESH_BINARY);
+  PostProcess(params_, &result.mask);
+  FillStats(&result);
+  return result;
+}
+
+SegmentResult Segmenter::SegmentDifference(const ImageView& frame) {
+  const Planes& bg = BackgroundFor(frame);
+  if (bg.y.cols != frame.width || bg.y.rows != frame.height)
+    throw std::invalid_argument("segmentation: the background is " + std::to_string(bg.y.cols) +
+                                "x" + std::to_string(bg.y.rows) + " but the frame is " +
+                                std::to_string(frame.width) + "x" +
+                                std::to_string(frame.height));
+  const ChromaLayout layout = ChromaLayoutOf(frame.format);
+  Planes p = PlanesFromImage(frame);
+  BlurPlanes(&p, params_.blur, layout);
+
+  const cv::Mat d_luma = p.y - bg.y;
+  const double sigma_luma = std::max(RobustSigma({&d_luma}), kMinNoiseSigma);
+
+  // Luma evidence: brightening (a shadow never brightens the belt). Without
+  // chroma a darkening cannot be told from a shadow: take both signs.
+  cv::Mat e_luma;
+  if (p.has_chroma())
+    e_luma = cv::max(d_luma, 0.0);
+  else
+    e_luma = cv::abs(d_luma);
+
+  // Chroma evidence: what is left of the frame's chroma after removing the
+  // belt's chroma scaled by the luma ratio (a shadow multiplies the belt's
+  // RGB by a factor <= 1, which scales its centred chroma by the same
+  // factor), at the chroma planes' own resolution.
+  cv::Mat e_chroma;
+  if (p.has_chroma()) {
+    const cv::Size cs = p.cb.size();
+    cv::Mat y_small = p.y, yb_small = bg.y;
+    if (cs != p.y.size()) {
+      cv::resize(p.y, y_small, cs, 0, 0, cv::INTER_AREA);
+      cv::resize(bg.y, yb_small, cs, 0, 0, cv::INTER_AREA);
+    }
+    cv::Mat ratio;
+    cv::divide(cv::max(y_small, 0.0), cv::max(yb_small, 1.0), ratio);
+    ratio = cv::min(ratio, 1.0);
+    const cv::Mat r_cb = p.cb - ratio.mul(bg.cb);
+    const cv::Mat r_cr = p.cr - ratio.mul(bg.cr);
+    const double sigma_chroma = std::max(RobustSigma({&r_cb, &r_cr}), kMinNoiseSigma);
+    cv::Mat distance;
+    cv::magnitude(r_cb, r_cr, distance);
+    // In noise-equivalent luma levels, so one weak level serves both cues.
+    distance *= sigma_luma / sigma_chroma;
+    if (cs != p.y.size())
+      cv::resize(distance, e_chroma, p.y.size(), 0, 0, cv::INTER_LINEAR);
+    else
+      e_chroma = distance;
+  }
+
+  cv::Mat evidence = e_chroma.empty() ? e_luma : cv::max(e_luma, e_chroma);
+
+  SegmentResult result;
+  result.noise_sigma = sigma_luma;
+  double strong, weak;
+  if (params_.method == ThresholdMethod::kFixed) {
+    strong = weak = params_.threshold;
+  } else {
+    // Seeds must stand clearly out of the noise even when the automatic
+    // threshold has only noise to split (an empty belt): twice the weak level.
+    weak = params_.noise_factor * sigma_luma;
+    strong = std::max(PickThreshold(params_, FloatHistogram(evidence)), 2.0 * weak);
+  }
+  result.threshold = strong;
+  result.weak_threshold = weak;
+
+  cv::Mat weak_mask = evidence > weak;
+  cv::Mat strong_mask = evidence > strong;
+  result.mask = Hysteresis(weak_mask, strong_mask);
+  HalfCoverageEdges(e_luma, e_chroma, weak, params_.blur, &result.mask);
+  PostProcess(params_, &result.mask);
+  FillStats(&result);
+  return result;
+}
+
+}  // namespace mcv

@@ -19,22 +19,38 @@ enum class PixelFormat {
 
 // Parses "GRAY8", "BGRx", "I420", ... ; returns false on an unknown name.
 bool PixelFormatFromString(const std::string& name, PixelFormat* format);
+// The GStreamer name of a format ("GRAY8", "BGRx", ...).
+const char* PixelFormatName(PixelFormat format);
+// True for I420, NV12 and YUY2 (luma plane plus subsampled chroma).
+bool IsYuv(PixelFormat format);
+
+// The YCbCr matrix of a YUV frame (RGB frames are converted with BT.601).
+enum class YuvMatrix { kBT601, kBT709 };
 
 // A borrowed frame: plane pointers and strides as the buffer has them (rows
 // may be padded). Planes unused by the format are null.
+//   GRAY8, packed RGB/BGR (3 bytes), RGBx/BGRx/xRGB/xBGR/RGBA/BGRA (4 bytes),
+//   YUY2 (Y0 U Y1 V per pixel pair): plane 0 only.
+//   I420: Y, U, V planes (chroma ceil(w/2) x ceil(h/2)).
+//   NV12: Y plane, interleaved UV plane (ceil(w/2) pairs x ceil(h/2)).
 struct ImageView {
   PixelFormat format = PixelFormat::kGray8;
   int width = 0;
   int height = 0;
   std::array<const uint8_t*, 3> planes = {nullptr, nullptr, nullptr};
   std::array<int, 3> strides = {0, 0, 0};
+  // YUV frames only: matrix and range of the samples (limited = Y 16..235,
+  // chroma 16..240, as most cameras and encoders deliver).
+  YuvMatrix yuv_matrix = YuvMatrix::kBT601;
+  bool yuv_full_range = false;
 
   // Views over a continuous cv::Mat (CV_8UC1 grey, CV_8UC3 BGR, CV_8UC4 BGRx).
   static ImageView FromMat(const cv::Mat& image);
 };
 
-// Grey image of a frame: for YUV formats the Y plane itself (no copy, no
-// conversion); for RGB-like formats the luma (ITU-R BT.601 weights).
+// Grey image of a frame: for GRAY8, I420 and NV12 the Y plane itself (a
+// borrowed view, no copy, no conversion); for YUY2 the Y samples extracted
+// into a new image; for RGB-like formats the luma (ITU-R BT.601 weights).
 cv::Mat GreyFromImage(const ImageView& frame);
 
 enum class ThresholdMethod { kIterative, kOtsu, kFixed };
@@ -42,10 +58,31 @@ enum class ThresholdMethod { kIterative, kOtsu, kFixed };
 // Gonzalez & Woods' iterative (isodata) threshold on a 256-bin histogram:
 // start at the mean, repeat T = (mean below T + mean above T) / 2 until it
 // moves by less than `epsilon`. Returns the threshold in grey levels; pixels
-// with value > T are foreground.
+// with value > T are foreground. An empty histogram gives 0; a histogram with
+// all its mass on one side of T keeps that side's mean for the empty one.
 double IterativeThreshold(const std::array<double, 256>& histogram, double epsilon = 0.5);
+// Otsu's threshold: the level t maximising the between-class variance of
+// {<= t} and {> t}. Where several levels tie (an empty gap between two
+// modes), returns the middle of the tied range.
 double OtsuThreshold(const std::array<double, 256>& histogram);
 std::array<double, 256> Histogram(const cv::Mat& grey);
+
+// Robust standard deviation from a histogram of integer-valued samples
+// (bin i holds value i + offset): interquartile range / 1.349, with the
+// quartiles interpolated inside bins so quantised data is handled.
+double RobustSigmaFromHistogram(const double* histogram, int bins);
+
+// Mask helpers (CV_8UC1, 0 or 255).
+// Opening then closing with elliptical kernels of the given sizes (0 = off).
+void OpenClose(cv::Mat* mask, int open_size, int close_size);
+// Keeps only the largest 8-connected component.
+void KeepLargestComponent(cv::Mat* mask);
+// Fills background regions that do not reach the image border.
+void FillHoles(cv::Mat* mask);
+// True when a foreground pixel lies on the outermost row or column.
+bool TouchesBorder(const cv::Mat& mask);
+// Intersection over union of two masks (nonzero = foreground); 1 if both empty.
+double MaskIoU(const cv::Mat& a, const cv::Mat& b);
 
 struct SegmentParams {
   ThresholdMethod method = ThresholdMethod::kIterative;
@@ -56,6 +93,10 @@ struct SegmentParams {
   bool keep_largest = false;
   bool fill_holes = false;
   bool invert = false;     // object darker than the background (no background image)
+  // With a background: the weak (hysteresis) level in multiples of the
+  // measured noise of the difference; pixels above it join the silhouette
+  // when connected to pixels above the automatic threshold.
+  double noise_factor = 4.0;
 };
 
 struct SegmentResult {
@@ -64,12 +105,27 @@ struct SegmentResult {
   cv::Rect bbox;           // bounding rectangle of the foreground (empty when area = 0)
   double threshold = 0;    // the threshold used (grey, or difference level)
   bool touches_border = false;  // foreground reaches the outermost row or column
+  // With a background: the measured noise (std, grey levels) of the luma
+  // difference and the weak level used; 0 without a background.
+  double noise_sigma = 0;
+  double weak_threshold = 0;
 };
 
 // Segments frames of one camera. Without a background it is the paper's
 // pipeline on grey. With a background (set from an image, or learned from the
 // first frames while the belt is empty) the threshold applies to a
-// shadow-aware colour difference against it.
+// shadow-aware colour difference against it:
+//   - brightness: luma increase over the belt (a shadow never brightens);
+//   - chroma: the chroma left after removing a pure darkening of the belt's
+//     colour (a shadow scales the belt's colour, it does not change its hue),
+//     in noise-equivalent luma levels;
+// the difference level is the larger of the two. The automatic threshold on
+// its histogram picks confident object pixels; pixels above a weak level
+// (noise_factor times the measured noise) that connect to them are added
+// (hysteresis), then each boundary pixel is kept when its evidence reaches
+// half the local object level (half-coverage edge). Grey-only frames (GRAY8)
+// have no chroma: the difference is then the absolute luma difference, and
+// shadows count as foreground.
 class Segmenter {
  public:
   explicit Segmenter(const SegmentParams& params = SegmentParams());
@@ -85,16 +141,38 @@ class Segmenter {
   // Starts learning the background from the next `frames` frames passed to
   // Segment(), which return empty masks meanwhile.
   void LearnBackground(int frames);
-  bool has_background() const { return !background_.empty(); }
+  bool has_background() const { return !background_image_.empty() || learned_.valid(); }
   bool learning() const { return learn_remaining_ > 0; }
   void ClearBackground();
 
+  // Throws std::invalid_argument when the frame does not match the
+  // background's size.
   SegmentResult Segment(const ImageView& frame);
 
+  // Normalised planes of a frame: full-range luma (CV_32F, frame size) and
+  // centred full-range chroma Cb, Cr (CV_32F, at the format's chroma
+  // resolution; empty for GRAY8). Public for tests and tools.
+  struct Planes {
+    cv::Mat y, cb, cr;
+    bool valid() const { return !y.empty(); }
+    bool has_chroma() const { return !cb.empty(); }
+  };
+  static Planes PlanesFromImage(const ImageView& frame);
+
  private:
+  // Background planes for frames like `frame` (same chroma layout/matrix).
+  const Planes& BackgroundFor(const ImageView& frame);
+  SegmentResult SegmentGrey(const ImageView& frame);
+  SegmentResult SegmentDifference(const ImageView& frame);
+
   SegmentParams params_;
-  cv::Mat background_;  // implementation-defined model of the empty belt
-  cv::Mat learn_sum_;
+  cv::Mat background_image_;  // reference image as given (BGR or grey)
+  Planes learned_;            // or: reference learned from frames (frame space)
+  int learned_key_ = -1;
+  Planes cached_;             // background in the current frames' space, blurred
+  int cached_key_ = -1;
+  int cached_blur_ = -1;
+  Planes learn_sum_;
   int learn_total_ = 0;
   int learn_remaining_ = 0;
 };
