@@ -124,24 +124,25 @@ Box PaperBox(const std::vector<View>& views, int top) {
     const cv::Rect r = MaskRect(v, i);
     const cv::Point2d middle_top(r.x + 0.5 * (r.width - 1), r.y - 0.5);
     const Ray ray = v.camera.WorldRayFromImg(middle_top);
-    // The face of the box nearest to this camera's centre.
-    const cv::Vec3d c = v.camera.Centre();
-    const std::array<std::pair<int, double>, 4> faces = {
-        {{0, box.x_l}, {0, box.x_u}, {1, box.y_l}, {1, box.y_u}}};
-    double best = std::numeric_limits<double>::infinity();
-    cv::Vec3d best_hit;
-    for (const auto& [axis, value] : faces) {
-      const double dist = std::abs(c[axis] - value);
-      cv::Vec3d n(0, 0, 0);
-      n[axis] = 1;
-      cv::Vec3d hit;
-      if (dist < best && IntersectPlane(ray, n, value, &hit)) {
-        best = dist;
-        best_hit = hit;
+    // The face nearest to the camera along the ray: where the ray enters the
+    // prism [x_l, x_u] x [y_l, y_u] (slab method on x and y).
+    double s_enter = 0, s_exit = std::numeric_limits<double>::infinity();
+    const double lo[2] = {box.x_l, box.y_l}, hi[2] = {box.x_u, box.y_u};
+    bool hits = true;
+    for (int axis = 0; axis < 2 && hits; ++axis) {
+      const double o = ray.origin[axis], d = ray.direction[axis];
+      if (std::abs(d) < 1e-15) {
+        hits = o >= lo[axis] && o <= hi[axis];
+        continue;
       }
+      double s0 = (lo[axis] - o) / d, s1 = (hi[axis] - o) / d;
+      if (s0 > s1) std::swap(s0, s1);
+      s_enter = std::max(s_enter, s0);
+      s_exit = std::min(s_exit, s1);
+      hits = s_enter <= s_exit;
     }
-    if (std::isfinite(best)) {
-      box.z_u = std::max(box.z_u, best_hit[2]);
+    if (hits && s_enter > 0) {
+      box.z_u = std::max(box.z_u, ray.At(s_enter)[2]);
       found = true;
     }
   }
