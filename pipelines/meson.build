@@ -1,1 +1,3 @@
-
+install_data('synthetic.sh', 'measure-images.sh', 'live.sh',
+  install_dir : get_option('datadir') / 'gst-mcvolume' / 'pipelines',
+  install_mode : 'rwxr-xr-x')
