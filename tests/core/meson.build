@@ -1,1 +1,14 @@
-# tests for core
+# Unit tests of lib/core: each against a known answer (a synthetic camera of
+# known parameters, an exact shape), tolerances from the estimator's own
+# standard error.
+core_test_rig = static_library('core-test-rig', 'test_rig.cc',
+  dependencies : [mcv_dep, opencv_dep])
+core_test_rig_dep = declare_dependency(link_with : core_test_rig,
+  dependencies : [mcv_dep, opencv_dep, gtest_dep])
+
+foreach name : ['camera']
+  exe = executable('core-' + name + '-test', name + '_test.cc',
+    dependencies : core_test_rig_dep)
+  test('core-' + name, exe, env : test_env, suite : 'core',
+    timeout : 120)
+endforeach
