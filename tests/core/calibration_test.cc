@@ -1,0 +1,436 @@
+// Calibration files: round trips, and every rejection naming the file and
+// the key (DESIGN.md "Calibration file"). Bad files are YAML written by hand.
+#include "core/calibration.h"
+#include "test_rig.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+namespace mcv {
+namespace {
+
+class CalibrationFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string pattern = ::testing::TempDir() + "mcv-calib-XXXXXX";
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+    dir_ = pattern;
+  }
+  void TearDown() override {
+    for (const std::string& f : files_) std::remove(f.c_str());
+    rmdir(dir_.c_str());
+  }
+
+  std::string Path(const std::string& name) {
+    files_.push_back(dir_ + "/" + name);
+    return files_.back();
+  }
+  std::string Write(const std::string& name, const std::string& text) {
+    const std::string path = Path(name);
+    std::ofstream(path) << text;
+    return path;
+  }
+
+  std::string dir_;
+  std::vector<std::string> files_;
+};
+
+// The keys of a good one-camera file, as OpenCV writes them.
+std::map<std::string, std::string> GoodKeys() {
+  return {
+      {"image_width", "1280"},
+      {"image_height", "720"},
+      {"camera_matrix",
+       "!!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+       "   data: [ 1000., 0., 639.5, 0., 1001., 359.5, 0., 0., 1. ]"},
+      {"distortion_coefficients",
+       "!!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n"
+       "   data: [ -0.2, 0.05, 0.001, -0.002, 0.003 ]"},
+      {"rotation_matrix",
+       "!!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+       "   data: [ 0., 1., 0., 1., 0., 0., 0., 0., -1. ]"},
+      {"translation_vector",
+       "!!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [ 50., -80., 365. ]"},
+      {"rms_reprojection_error", "0.21"},
+  };
+}
+
+std::string Matrix(int rows, int cols, const std::string& data) {
+  return "!!opencv-matrix\n   rows: " + std::to_string(rows) + "\n   cols: " +
+         std::to_string(cols) + "\n   dt: d\n   data: [ " + data + " ]";
+}
+
+// The keys as YAML, each line indented by `indent`.
+std::string Body(const std::map<std::string, std::string>& keys, const std::string& indent = "") {
+  std::string out;
+  for (const auto& [key, value] : keys) {
+    std::string v = value;
+    for (size_t p = v.find('\n'); p != std::string::npos; p = v.find('\n', p + 1))
+      v.insert(p + 1, indent);
+    out += indent + key + ": " + v + "\n";
+  }
+  return out;
+}
+
+std::string OneCamera(const std::map<std::string, std::string>& keys) {
+  return "%YAML:1.0\n---\n" + Body(keys);
+}
+
+std::string Rig(const std::vector<std::map<std::string, std::string>>& cameras) {
+  std::string out = "%YAML:1.0\n---\n";
+  for (size_t i = 0; i < cameras.size(); ++i)
+    out += "camera_" + std::to_string(i) + ":\n" + Body(cameras[i], "   ");
+  return out;
+}
+
+// Expects a CalibrationError that names `file` and `key`, in its fields and
+// in its message.
+template <typename F>
+void ExpectRejected(F&& load, const std::string& file, const std::string& key,
+                    const std::string& what_part = "") {
+  try {
+    load();
+    ADD_FAILURE() << "accepted; expected a rejection naming key '" << key << "'";
+  } catch (const CalibrationError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.file(), file) << what;
+    EXPECT_EQ(e.key(), key) << what;
+    EXPECT_NE(what.find(file), std::string::npos) << what;
+    if (!key.empty()) {
+      EXPECT_NE(what.find("'" + key + "'"), std::string::npos) << what;
+    }
+    if (!what_part.empty()) {
+      EXPECT_NE(what.find(what_part), std::string::npos) << what;
+    }
+  }
+}
+
+void ExpectSameCamera(const Camera& a, const Camera& b) {
+  EXPECT_EQ(a.width, b.width);
+  EXPECT_EQ(a.height, b.height);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(a.K(r, c), b.K(r, c));
+      EXPECT_EQ(a.R(r, c), b.R(r, c));
+    }
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(a.t[i], b.t[i]);
+  EXPECT_EQ(a.rms_reprojection_error, b.rms_reprojection_error);
+}
+
+TEST_F(CalibrationFileTest, OneCameraRoundTripIsExact) {
+  Camera cam = test::PaperRig({-0.2812345678901234, 0.0712, 0.00101, -0.000507, -0.00813})[2];
+  cam.K(0, 1) = 0.25;
+  cam.rms_reprojection_error = 0.1234567;
+  const std::string path = Path("cam.yml");
+  SaveCamera(path, cam);
+  const Camera back = LoadCamera(path);
+  ExpectSameCamera(back, cam);
+  EXPECT_EQ(back.distortion, cam.distortion);
+}
+
+TEST_F(CalibrationFileTest, RigRoundTripKeepsEveryDistortionLength) {
+  std::vector<Camera> rig = test::PaperRig();
+  const std::vector<std::vector<double>> dists = {
+      {-0.2, 0.05, 0.001, -0.002},
+      {-0.2, 0.05, 0.001, -0.002, 0.003},
+      {0.1, -0.05, 0.001, -0.0005, 0.01, 0.05, -0.01, 0.002},
+      {-0.2, 0.04, 0.0008, 0.0004, -0.003, 0.02, -0.004, 0.001, 0.002, -0.001, 0.0015, -0.0005},
+      {-0.2, 0.04, 0.0008, 0.0004, -0.003, 0.02, -0.004, 0.001, 0.002, -0.001, 0.0015, -0.0005,
+       0.01, -0.015}};
+  for (size_t i = 0; i < rig.size(); ++i) rig[i].distortion = dists[i];
+  rig[3].rms_reprojection_error = 0.33;
+  const std::string path = Path("rig.yml");
+  SaveRig(path, rig);
+  const std::vector<Camera> back = LoadRig(path);
+  ASSERT_EQ(back.size(), rig.size());
+  for (size_t i = 0; i < rig.size(); ++i) {
+    SCOPED_TRACE("camera_" + std::to_string(i));
+    ExpectSameCamera(back[i], rig[i]);
+    EXPECT_EQ(back[i].distortion, rig[i].distortion);
+  }
+}
+
+TEST_F(CalibrationFileTest, NoDistortionIsWrittenAsZeros) {
+  const Camera cam = test::PaperRig()[0];
+  const std::string path = Path("pinhole.yml");
+  SaveCamera(path, cam);
+  const Camera back = LoadCamera(path);
+  ExpectSameCamera(back, cam);
+  EXPECT_FALSE(back.HasDistortion());
+  EXPECT_EQ(back.rms_reprojection_error, -1);  // not written, still unknown
+}
+
+TEST_F(CalibrationFileTest, HandWrittenFileLoads) {
+  const Camera cam = LoadCamera(Write("good.yml", OneCamera(GoodKeys())));
+  EXPECT_EQ(cam.width, 1280);
+  EXPECT_EQ(cam.height, 720);
+  EXPECT_EQ(cam.K(1, 1), 1001.0);
+  EXPECT_EQ(cam.K(0, 2), 639.5);
+  EXPECT_EQ(cam.distortion, (std::vector<double>{-0.2, 0.05, 0.001, -0.002, 0.003}));
+  EXPECT_EQ(cam.R(0, 1), 1.0);
+  EXPECT_EQ(cam.R(2, 2), -1.0);
+  EXPECT_EQ(cam.t, cv::Vec3d(50, -80, 365));
+  EXPECT_EQ(cam.rms_reprojection_error, 0.21);
+  // The optional key may be absent.
+  auto keys = GoodKeys();
+  keys.erase("rms_reprojection_error");
+  EXPECT_EQ(LoadCamera(Write("no-rms.yml", OneCamera(keys))).rms_reprojection_error, -1);
+}
+
+TEST_F(CalibrationFileTest, MissingFileIsRejected) {
+  const std::string path = dir_ + "/does-not-exist.yml";
+  ExpectRejected([&] { LoadCamera(path); }, path, "");
+  ExpectRejected([&] { LoadRig(path); }, path, "");
+}
+
+TEST_F(CalibrationFileTest, NonFileStorageFileIsRejected) {
+  for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
+           {"garbage.yml", "this: is: [not, yaml\n{{{\n"},
+           {"garbage.txt", "just some words\nand more\n"},
+           {"binary.yml", std::string("\x7f" "ELF\x02\x01\x01\0\0\0", 10)},
+           {"empty.yml", ""}}) {
+    SCOPED_TRACE(name);
+    const std::string path = Write(name, text);
+    try {
+      LoadCamera(path);
+      ADD_FAILURE() << "accepted";
+    } catch (const CalibrationError& e) {
+      EXPECT_EQ(e.file(), path) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "not a CalibrationError: " << e.what();
+    }
+  }
+}
+
+TEST_F(CalibrationFileTest, EachMissingKeyIsNamed) {
+  for (const std::string key : {"image_width", "image_height", "camera_matrix",
+                                "distortion_coefficients", "rotation_matrix",
+                                "translation_vector"}) {
+    SCOPED_TRACE(key);
+    auto keys = GoodKeys();
+    keys.erase(key);
+    const std::string path = Write("no-" + key + ".yml", OneCamera(keys));
+    ExpectRejected([&] { LoadCamera(path); }, path, key, "missing");
+  }
+}
+
+TEST_F(CalibrationFileTest, WrongShapesAreNamed) {
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"camera_matrix", Matrix(2, 3, "1000., 0., 639.5, 0., 1000., 359.5")},
+      {"camera_matrix", Matrix(4, 4, "1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1")},
+      {"translation_vector", Matrix(4, 1, "50., -80., 365., 1.")},
+      {"translation_vector", Matrix(1, 2, "50., -80.")},
+      {"rotation_matrix", Matrix(3, 2, "0., 1., 1., 0., 0., 0.")},
+      {"distortion_coefficients", Matrix(2, 4, "0,0,0,0, 0,0,0,0")},
+      {"camera_matrix", "hello"},
+      {"camera_matrix", "12.5"},
+      {"rotation_matrix", "{ a: 1, b: 2 }"},
+  };
+  int i = 0;
+  for (const auto& [key, value] : bad) {
+    SCOPED_TRACE(key + " = " + value);
+    auto keys = GoodKeys();
+    keys[key] = value;
+    const std::string path = Write("shape" + std::to_string(i++) + ".yml", OneCamera(keys));
+    ExpectRejected([&] { LoadCamera(path); }, path, key);
+  }
+}
+
+TEST_F(CalibrationFileTest, PlainListsAreAcceptedInRowMajorOrder) {
+  auto keys = GoodKeys();
+  keys["camera_matrix"] = "[ 1000., 0., 639.5, 0., 1001., 359.5, 0., 0., 1. ]";
+  keys["translation_vector"] = "[ 50., -80., 365. ]";
+  keys["distortion_coefficients"] = "[ -0.2, 0.05, 0.001, -0.002 ]";
+  const Camera cam = LoadCamera(Write("lists.yml", OneCamera(keys)));
+  EXPECT_EQ(cam.K(1, 2), 359.5);
+  EXPECT_EQ(cam.t, cv::Vec3d(50, -80, 365));
+  EXPECT_EQ(cam.distortion.size(), 4u);
+}
+
+TEST_F(CalibrationFileTest, BadRotationsAreNamed) {
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"scaled", "0., 1.01, 0., 1.01, 0., 0., 0., 0., -1."},
+      {"sheared", "1., 0.01, 0., 0., 1., 0., 0., 0., 1."},
+      {"reflection", "1., 0., 0., 0., 1., 0., 0., 0., -1."},
+      {"zero", "0., 0., 0., 0., 0., 0., 0., 0., 0."},
+      {"not finite", "1., 0., 0., 0., .nan, 0., 0., 0., 1."},
+  };
+  int i = 0;
+  for (const auto& [name, data] : bad) {
+    SCOPED_TRACE(name);
+    auto keys = GoodKeys();
+    keys["rotation_matrix"] = Matrix(3, 3, data);
+    const std::string path = Write("rot" + std::to_string(i++) + ".yml", OneCamera(keys));
+    ExpectRejected([&] { LoadCamera(path); }, path, "rotation_matrix");
+  }
+  // The reflection is named as one.
+  auto keys = GoodKeys();
+  keys["rotation_matrix"] = Matrix(3, 3, bad[2].second);
+  const std::string path = Write("reflection.yml", OneCamera(keys));
+  ExpectRejected([&] { LoadCamera(path); }, path, "rotation_matrix", "reflection");
+}
+
+TEST_F(CalibrationFileTest, NonPositiveFocalLengthIsNamed) {
+  const std::vector<std::string> bad = {
+      "0., 0., 639.5, 0., 1000., 359.5, 0., 0., 1.",
+      "1000., 0., 639.5, 0., -1000., 359.5, 0., 0., 1.",
+      "-1000., 0., 639.5, 0., -1000., 359.5, 0., 0., 1.",
+  };
+  for (size_t i = 0; i < bad.size(); ++i) {
+    SCOPED_TRACE(bad[i]);
+    auto keys = GoodKeys();
+    keys["camera_matrix"] = Matrix(3, 3, bad[i]);
+    const std::string path = Write("focal" + std::to_string(i) + ".yml", OneCamera(keys));
+    ExpectRejected([&] { LoadCamera(path); }, path, "camera_matrix", "focal");
+  }
+  auto keys = GoodKeys();
+  keys["camera_matrix"] = Matrix(3, 3, "1000., 0., 639.5, 0., 1000., 359.5, 0., 0., 2.");
+  const std::string path = Write("lastrow.yml", OneCamera(keys));
+  ExpectRejected([&] { LoadCamera(path); }, path, "camera_matrix");
+}
+
+TEST_F(CalibrationFileTest, BadImageSizeIsNamed) {
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"image_width", "0"},     {"image_height", "-720"}, {"image_width", "1280.5"},
+      {"image_height", "tall"}, {"image_width", "[ 1280 ]"},
+  };
+  int i = 0;
+  for (const auto& [key, value] : bad) {
+    SCOPED_TRACE(key + " = " + value);
+    auto keys = GoodKeys();
+    keys[key] = value;
+    const std::string path = Write("size" + std::to_string(i++) + ".yml", OneCamera(keys));
+    ExpectRejected([&] { LoadCamera(path); }, path, key);
+  }
+}
+
+TEST_F(CalibrationFileTest, DistortionLengthsOpenCvDoesNotKnowAreNamed) {
+  for (int n : {1, 2, 3, 6, 7, 9, 13, 15}) {
+    SCOPED_TRACE(n);
+    std::string data;
+    for (int i = 0; i < n; ++i) data += std::string(i ? ", " : "") + "0.001";
+    auto keys = GoodKeys();
+    keys["distortion_coefficients"] = Matrix(1, n, data);
+    const std::string path = Write("dist" + std::to_string(n) + ".yml", OneCamera(keys));
+    ExpectRejected([&] { LoadCamera(path); }, path, "distortion_coefficients",
+                   std::to_string(n) + " coefficients");
+  }
+  for (int n : {4, 5, 8, 12, 14}) {
+    std::string data;
+    for (int i = 0; i < n; ++i) data += std::string(i ? ", " : "") + "0.001";
+    auto keys = GoodKeys();
+    keys["distortion_coefficients"] = Matrix(1, n, data);
+    EXPECT_EQ(LoadCamera(Write("ok" + std::to_string(n) + ".yml", OneCamera(keys))).distortion.size(),
+              static_cast<size_t>(n));
+  }
+}
+
+TEST_F(CalibrationFileTest, RigAndOneCameraFilesAreNotConfused) {
+  const std::string one = Write("one.yml", OneCamera(GoodKeys()));
+  ExpectRejected([&] { LoadRig(one); }, one, "camera_0");
+  const std::string rig = Write("rig.yml", Rig({GoodKeys(), GoodKeys()}));
+  ExpectRejected([&] { LoadCamera(rig); }, rig, "camera_matrix", "rig file");
+  EXPECT_EQ(LoadRig(rig).size(), 2u);
+  // camera_0 holding a number, not a map of keys.
+  const std::string scalar = Write("scalar.yml", "%YAML:1.0\n---\ncamera_0: 3\n");
+  ExpectRejected([&] { LoadRig(scalar); }, scalar, "camera_0");
+}
+
+TEST_F(CalibrationFileTest, RigCameraErrorsNameTheFullKey) {
+  {
+    auto bad = GoodKeys();
+    bad["rotation_matrix"] = Matrix(3, 3, "1., 0.2, 0., 0., 1., 0., 0., 0., 1.");
+    const std::string path = Write("rig-rot.yml", Rig({GoodKeys(), bad, GoodKeys()}));
+    ExpectRejected([&] { LoadRig(path); }, path, "camera_1.rotation_matrix");
+  }
+  {
+    auto bad = GoodKeys();
+    bad.erase("translation_vector");
+    const std::string path = Write("rig-t.yml", Rig({GoodKeys(), GoodKeys(), bad}));
+    ExpectRejected([&] { LoadRig(path); }, path, "camera_2.translation_vector", "missing");
+  }
+  {
+    auto bad = GoodKeys();
+    bad["distortion_coefficients"] = Matrix(1, 6, "0, 0, 0, 0, 0, 0");
+    const std::string path = Write("rig-d.yml", Rig({bad}));
+    ExpectRejected([&] { LoadRig(path); }, path, "camera_0.distortion_coefficients");
+  }
+  {
+    auto bad = GoodKeys();
+    bad["image_height"] = "0";
+    const std::string path = Write("rig-h.yml", Rig({GoodKeys(), bad}));
+    ExpectRejected([&] { LoadRig(path); }, path, "camera_1.image_height");
+  }
+}
+
+TEST_F(CalibrationFileTest, SavingAnInvalidCameraIsRefused) {
+  Camera cam = test::PaperRig()[1];
+  cam.R(0, 1) *= 1.1;  // row 0 of this camera is (0, 1, 0)
+  const std::string path = Path("refused.yml");
+  ExpectRejected([&] { SaveCamera(path, cam); }, path, "rotation_matrix");
+  std::vector<Camera> rig = test::PaperRig();
+  rig[1].distortion = {0.1, 0.2, 0.3};
+  const std::string rig_path = Path("refused-rig.yml");
+  ExpectRejected([&] { SaveRig(rig_path, rig); }, rig_path, "camera_1.distortion_coefficients");
+  // Nothing half-written is left to be loaded by mistake.
+  EXPECT_THROW(LoadRig(rig_path), CalibrationError);
+}
+
+TEST(CameraFromArraysTest, BuildsAValidatedCamera) {
+  const Camera cam = CameraFromArrays(1280, 720, {1000, 0, 639.5, 0, 1001, 359.5, 0, 0, 1},
+                                      {-0.2, 0.05, 0, 0}, {0, 1, 0, 1, 0, 0, 0, 0, -1},
+                                      {50, -80, 365}, "pad sink_0");
+  EXPECT_EQ(cam.width, 1280);
+  EXPECT_EQ(cam.K(1, 1), 1001.0);
+  EXPECT_EQ(cam.K(0, 2), 639.5);  // row-major
+  EXPECT_EQ(cam.R(1, 0), 1.0);
+  EXPECT_EQ(cam.t, cv::Vec3d(50, -80, 365));
+  EXPECT_EQ(cam.distortion.size(), 4u);
+  EXPECT_NEAR(cv::norm(cam.Centre() - cv::Vec3d(80, -50, 365)), 0, 1e-12);
+}
+
+TEST(CameraFromArraysTest, ErrorsNameThePropertyThatWasSet) {
+  const std::string src = "pad sink_3";
+  const std::vector<double> K = {1000, 0, 639.5, 0, 1000, 359.5, 0, 0, 1};
+  const std::vector<double> R = {1, 0, 0, 0, -1, 0, 0, 0, -1};
+  const std::vector<double> t = {0, 0, 300};
+  ExpectRejected([&] { CameraFromArrays(640, 480, {1000, 0, 0, 1000, 0, 0, 1, 0}, {}, R, t, src); },
+                 src, "camera-matrix", "9 values");
+  ExpectRejected([&] { CameraFromArrays(640, 480, K, {}, {1, 0, 0, 0, 1, 0, 0, 0, 1, 0}, t, src); },
+                 src, "rotation", "9 values");
+  ExpectRejected([&] { CameraFromArrays(640, 480, K, {}, R, {0, 0}, src); }, src, "translation",
+                 "3 values");
+  // Values of the right count but wrong content name the same properties.
+  ExpectRejected([&] { CameraFromArrays(640, 480, K, {0.1, 0.2, 0.3}, R, t, src); }, src,
+                 "distortion");
+  ExpectRejected([&] { CameraFromArrays(640, 480, K, {}, {1, 0, 0, 0, 2, 0, 0, 0, 1}, t, src); },
+                 src, "rotation");
+  ExpectRejected([&] { CameraFromArrays(640, 480, K, {}, {1, 0, 0, 0, 1, 0, 0, 0, -1}, t, src); },
+                 src, "rotation", "reflection");
+  ExpectRejected(
+      [&] { CameraFromArrays(640, 480, {0, 0, 320, 0, 1000, 240, 0, 0, 1}, {}, R, t, src); }, src,
+      "camera-matrix", "focal");
+  ExpectRejected([&] { CameraFromArrays(640, 480, K, {}, R, {0, 0, NAN}, src); }, src,
+                 "translation");
+}
+
+TEST(ValidateCameraTest, RejectsNonPositiveImageSize) {
+  Camera cam = test::PaperRig()[0];
+  cam.width = 0;
+  ExpectRejected([&] { ValidateCamera(cam, "mine"); }, "mine", "image_width");
+  cam.width = 1280;
+  cam.height = -1;
+  ExpectRejected([&] { ValidateCamera(cam, "mine"); }, "mine", "image_height");
+  cam.height = 720;
+  EXPECT_NO_THROW(ValidateCamera(cam, "mine"));
+}
+
+}  // namespace
+}  // namespace mcv
