@@ -209,9 +209,12 @@ void SaveCamera(const std::string& path, const Camera& camera) {
 }
 
 void SaveRig(const std::string& path, const std::vector<Camera>& cameras) {
+  // Every camera is checked before the file is opened, so a refused rig never
+  // leaves a truncated file behind that loads as a smaller rig.
+  for (size_t i = 0; i < cameras.size(); ++i)
+    ValidateKeys(cameras[i], path, "camera_" + std::to_string(i) + ".");
   cv::FileStorage fs = OpenWrite(path);
   for (size_t i = 0; i < cameras.size(); ++i) {
-    ValidateCamera(cameras[i], path);
     fs << ("camera_" + std::to_string(i)) << "{";
     WriteCamera(fs, cameras[i]);
     fs << "}";
