@@ -3,6 +3,7 @@
 #include <opencv2/core/persistence.hpp>
 
 #include <cmath>
+#include <functional>
 #include <sstream>
 
 namespace mcv {
@@ -68,31 +69,34 @@ int ReadInt(const cv::FileNode& parent, const std::string& key, const std::strin
   return static_cast<int>(v);
 }
 
-// Validation behind ValidateCamera; `prefix` names the camera map in a rig
-// file ("camera_2.") so the message names the full key.
-void ValidateKeys(const Camera& cam, const std::string& source, const std::string& prefix) {
-  if (cam.width <= 0) throw CalibrationError(source, prefix + "image_width", "must be positive");
-  if (cam.height <= 0) throw CalibrationError(source, prefix + "image_height", "must be positive");
+// Validation behind ValidateCamera; `name` gives the key as the user wrote
+// it: the file key with the rig file's camera map ("camera_2.rotation_matrix"),
+// or the element's inline property ("rotation").
+using KeyName = std::function<std::string(const std::string& file_key)>;
+
+void ValidateKeys(const Camera& cam, const std::string& source, const KeyName& name) {
+  if (cam.width <= 0) throw CalibrationError(source, name("image_width"), "must be positive");
+  if (cam.height <= 0) throw CalibrationError(source, name("image_height"), "must be positive");
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) {
       if (!std::isfinite(cam.K(r, c)))
-        throw CalibrationError(source, prefix + "camera_matrix", "holds a value that is not finite");
+        throw CalibrationError(source, name("camera_matrix"), "holds a value that is not finite");
       if (!std::isfinite(cam.R(r, c)))
-        throw CalibrationError(source, prefix + "rotation_matrix", "holds a value that is not finite");
+        throw CalibrationError(source, name("rotation_matrix"), "holds a value that is not finite");
     }
   if (!(cam.K(0, 0) > 0) || !(cam.K(1, 1) > 0))
-    throw CalibrationError(source, prefix + "camera_matrix", "focal lengths fx, fy must be positive");
+    throw CalibrationError(source, name("camera_matrix"), "focal lengths fx, fy must be positive");
   if (cam.K(1, 0) != 0 || cam.K(2, 0) != 0 || cam.K(2, 1) != 0 || cam.K(2, 2) != 1)
-    throw CalibrationError(source, prefix + "camera_matrix",
+    throw CalibrationError(source, name("camera_matrix"),
                            "must be upper triangular with a last row of 0 0 1");
   const size_t n = cam.distortion.size();
   if (!(n == 0 || n == 4 || n == 5 || n == 8 || n == 12 || n == 14))
-    throw CalibrationError(source, prefix + "distortion_coefficients",
+    throw CalibrationError(source, name("distortion_coefficients"),
                            "has " + std::to_string(n) +
                                " coefficients; OpenCV's model takes 4, 5, 8, 12 or 14");
   for (double c : cam.distortion)
     if (!std::isfinite(c))
-      throw CalibrationError(source, prefix + "distortion_coefficients", "holds a value that is not finite");
+      throw CalibrationError(source, name("distortion_coefficients"), "holds a value that is not finite");
   const cv::Matx33d should_be_eye = cam.R * cam.R.t();
   double worst = 0;
   for (int r = 0; r < 3; ++r)
@@ -101,13 +105,17 @@ void ValidateKeys(const Camera& cam, const std::string& source, const std::strin
   if (worst > 1e-6) {
     std::ostringstream what;
     what << "is not orthonormal (R R^T differs from the identity by " << worst << ")";
-    throw CalibrationError(source, prefix + "rotation_matrix", what.str());
+    throw CalibrationError(source, name("rotation_matrix"), what.str());
   }
   if (cv::determinant(cam.R) < 0)
-    throw CalibrationError(source, prefix + "rotation_matrix", "is a reflection (determinant -1)");
+    throw CalibrationError(source, name("rotation_matrix"), "is a reflection (determinant -1)");
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(cam.t[i]))
-      throw CalibrationError(source, prefix + "translation_vector", "holds a value that is not finite");
+      throw CalibrationError(source, name("translation_vector"), "holds a value that is not finite");
+}
+
+void ValidateKeys(const Camera& cam, const std::string& source, const std::string& prefix) {
+  ValidateKeys(cam, source, [&prefix](const std::string& key) { return prefix + key; });
 }
 
 Camera ReadCamera(const cv::FileNode& node, const std::string& file, const std::string& prefix) {
@@ -241,7 +249,14 @@ Camera CameraFromArrays(int width, int height, const std::vector<double>& camera
   cam.distortion = distortion;
   cam.R = cv::Matx33d(rotation.data());
   cam.t = cv::Vec3d(translation[0], translation[1], translation[2]);
-  ValidateCamera(cam, source);
+  // Errors name the property that was set, as the count checks above do.
+  ValidateKeys(cam, source, [](const std::string& key) -> std::string {
+    if (key == "camera_matrix") return "camera-matrix";
+    if (key == "distortion_coefficients") return "distortion";
+    if (key == "rotation_matrix") return "rotation";
+    if (key == "translation_vector") return "translation";
+    return key;
+  });
   return cam;
 }
 
