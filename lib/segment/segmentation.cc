@@ -194,7 +194,7 @@ constexpr double kMinNoiseSigma = 0.5;
 void FillStats(SegmentResult* result) {
   result->area = cv::countNonZero(result->mask);
   result->bbox = result->area > 0 ? cv::boundingRect(result->mask) : cv::Rect();
-  result->touches_border = TouchesBorder(result->mask);
+  result->touches_border = MaskTouchesBorder(result->mask);
 }
 
 void PostProcess(const SegmentParams& params, cv::Mat* mask) {
@@ -480,7 +480,7 @@ void FillHoles(cv::Mat* mask) {
   cv::bitwise_not(reached, *mask);
 }
 
-bool TouchesBorder(const cv::Mat& mask) {
+bool MaskTouchesBorder(const cv::Mat& mask) {
   if (mask.empty()) return false;
   const int last_row = mask.rows - 1, last_col = mask.cols - 1;
   if (cv::countNonZero(mask.row(0)) > 0 || cv::countNonZero(mask.row(last_row)) > 0) return true;

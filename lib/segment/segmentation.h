@@ -80,7 +80,7 @@ void KeepLargestComponent(cv::Mat* mask);
 // Fills background regions that do not reach the image border.
 void FillHoles(cv::Mat* mask);
 // True when a foreground pixel lies on the outermost row or column.
-bool TouchesBorder(const cv::Mat& mask);
+bool MaskTouchesBorder(const cv::Mat& mask);
 // Intersection over union of two masks (nonzero = foreground); 1 if both empty.
 double MaskIoU(const cv::Mat& a, const cv::Mat& b);
 

@@ -1,1 +1,14 @@
-# tests for segment
+# Segmentation: unit tests of lib/segment, the dev-render IoU check, and the
+# silhouettesegment element under GstHarness.
+segmentation_test = executable('segmentation_test',
+  'segmentation_test.cc',
+  include_directories : test_inc,
+  dependencies : [mcv_dep, gtest_dep, opencv_dep])
+test('segmentation', segmentation_test, env : test_env, suite : 'segment')
+
+segmentation_dev_test = executable('segmentation_dev_test',
+  'segmentation_dev_test.cc',
+  include_directories : test_inc,
+  dependencies : [mcv_dep, gtest_dep, opencv_dep])
+test('segmentation-dev-renders', segmentation_dev_test, env : test_env, suite : 'segment',
+  timeout : 120)

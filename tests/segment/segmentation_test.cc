@@ -1,0 +1,566 @@
+// Unit tests of lib/segment: thresholds with hand-computed answers, grey and
+// plane extraction from every pixel format (padded strides, odd widths),
+// mask helpers, and the segmenter on constructed frames.
+#include "segment/segmentation.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+namespace mcv {
+namespace {
+
+std::array<double, 256> Levels(std::initializer_list<std::pair<int, double>> bins) {
+  std::array<double, 256> h{};
+  for (const auto& [level, count] : bins) h[level] += count;
+  return h;
+}
+
+// ---- thresholds ----------------------------------------------------------
+
+TEST(IterativeThreshold, TwoLevelsGiveTheMidpointWhateverTheWeights) {
+  // Start at the mean (0.9*20 + 0.1*200 = 38): below it only 20, above it
+  // only 200, so T = (20 + 200) / 2 = 110, and the next step stays there.
+  EXPECT_DOUBLE_EQ(IterativeThreshold(Levels({{20, 900}, {200, 100}})), 110.0);
+  EXPECT_DOUBLE_EQ(IterativeThreshold(Levels({{20, 1}, {200, 1000}})), 110.0);
+  EXPECT_DOUBLE_EQ(IterativeThreshold(Levels({{0, 5}, {255, 5}})), 127.5);
+}
+
+TEST(IterativeThreshold, ThreeLevelsPutTheMeanLevelBelow) {
+  // Mean = 100; {0, 100} <= 100 has mean 50, {200} mean 200: T = 125, and
+  // with T = 125 the classes do not change.
+  EXPECT_DOUBLE_EQ(IterativeThreshold(Levels({{0, 100}, {100, 100}, {200, 100}})), 125.0);
+  // Mean = (3*10 + 1*50 + 1*250)/5 = 66; {10, 50} -> 20, {250}: T = 135;
+  // {10, 50} still below 135: converged.
+  EXPECT_DOUBLE_EQ(IterativeThreshold(Levels({{10, 3}, {50, 1}, {250, 1}})), 135.0);
+}
+
+TEST(IterativeThreshold, DegenerateHistograms) {
+  EXPECT_DOUBLE_EQ(IterativeThreshold(std::array<double, 256>{}), 0.0);
+  EXPECT_DOUBLE_EQ(IterativeThreshold(Levels({{77, 10}})), 77.0);
+}
+
+TEST(IterativeThreshold, SeparatesTwoGaussianModes) {
+  std::array<double, 256> h{};
+  for (int i = 0; i < 256; ++i)
+    h[i] = 1000 * std::exp(-0.5 * std::pow((i - 40) / 8.0, 2)) +
+           300 * std::exp(-0.5 * std::pow((i - 180) / 8.0, 2));
+  const double t = IterativeThreshold(h);
+  EXPECT_GT(t, 90);
+  EXPECT_LT(t, 130);
+  EXPECT_NEAR(t, 110, 2.0);  // equal widths: the midpoint of the means
+}
+
+TEST(OtsuThreshold, TwoLevelsGiveTheMiddleOfTheEmptyGap) {
+  // Any t in [20, 199] splits {20} from {200} alike: the middle is 109.5.
+  EXPECT_DOUBLE_EQ(OtsuThreshold(Levels({{20, 900}, {200, 100}})), 109.5);
+}
+
+TEST(OtsuThreshold, ThreeLevelsByHand) {
+  // 200 px at 50, 100 at 100, 100 at 200 (weights 1/2, 1/4, 1/4).
+  // {50} | {100, 200}: 1/2 * 1/2 * (150 - 50)^2 = 2500.
+  // {50, 100} | {200}: 3/4 * 1/4 * (200 - 66.67)^2 = 3333.3: wins, for every
+  // t in [100, 199], whose middle is 149.5.
+  EXPECT_DOUBLE_EQ(OtsuThreshold(Levels({{50, 200}, {100, 100}, {200, 100}})), 149.5);
+}
+
+TEST(OtsuThreshold, AgreesWithOpenCVOnANoisyImage) {
+  cv::Mat image(200, 200, CV_8UC1);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> dark(60, 12), bright(170, 20);
+  for (int r = 0; r < image.rows; ++r)
+    for (int c = 0; c < image.cols; ++c)
+      image.at<uint8_t>(r, c) = cv::saturate_cast<uint8_t>(c < 120 ? dark(rng) : bright(rng));
+  cv::Mat unused;
+  const double opencv = cv::threshold(image, unused, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+  EXPECT_DOUBLE_EQ(OtsuThreshold(Histogram(image)), opencv);
+}
+
+TEST(Histogram, CountsEveryPixelOfAView) {
+  cv::Mat big(10, 10, CV_8UC1, cv::Scalar(3));
+  big(cv::Rect(2, 2, 4, 3)).setTo(9);
+  const auto h = Histogram(big(cv::Rect(1, 1, 6, 5)));  // non-continuous view
+  EXPECT_DOUBLE_EQ(h[9], 12);
+  EXPECT_DOUBLE_EQ(h[3], 18);
+}
+
+TEST(RobustSigma, RecoversTheStdOfGaussianSamplesDespiteOutliers) {
+  std::vector<double> h(201, 0.0);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0, 3.0);
+  for (int i = 0; i < 100000; ++i) h[std::clamp<int>(std::lround(noise(rng)) + 100, 0, 200)] += 1;
+  // 2 % outliers (an object) move the quartiles little: to the 25.5 % and
+  // 76.5 % points of the noise, an IQR of 1.381 sigma instead of 1.349.
+  h[200] += 2000;
+  EXPECT_NEAR(RobustSigmaFromHistogram(h.data(), 201), 3.0, 0.25);
+}
+
+// ---- grey and planes from every format -----------------------------------
+
+// A synthetic frame of known RGB content in any format, with padded rows
+// (the padding holds junk that must never be read as pixels).
+struct TestFrame {
+  ImageView view;
+  std::vector<uint8_t> storage[3];
+  cv::Mat expected_grey;  // what GreyFromImage must return
+};
+
+uint8_t R(int x, int y) { return static_cast<uint8_t>(17 + 23 * x + 5 * y); }
+uint8_t G(int x, int y) { return static_cast<uint8_t>(200 - 11 * x + 7 * y); }
+uint8_t B(int x, int y) { return static_cast<uint8_t>(31 * y + 3 * x + 1); }
+uint8_t Y(int x, int y) { return static_cast<uint8_t>(16 + 13 * x + 9 * y); }
+uint8_t U(int x, int y) { return static_cast<uint8_t>(100 + 3 * x - 2 * y); }
+uint8_t V(int x, int y) { return static_cast<uint8_t>(150 - 4 * x + 5 * y); }
+
+TestFrame MakeFrame(PixelFormat format, int w, int h) {
+  constexpr int kPad = 5;
+  constexpr uint8_t kJunk = 0xEE;
+  TestFrame f;
+  f.view.format = format;
+  f.view.width = w;
+  f.view.height = h;
+  f.expected_grey.create(h, w, CV_8UC1);
+  auto plane = [&](int i, int row_bytes, int rows) {
+    f.view.strides[i] = row_bytes + kPad;
+    f.storage[i].assign(static_cast<size_t>(f.view.strides[i]) * rows, kJunk);
+    f.view.planes[i] = f.storage[i].data();
+    return f.storage[i].data();
+  };
+  const int cw = (w + 1) / 2, ch = (h + 1) / 2;
+  switch (format) {
+    case PixelFormat::kGray8: {
+      uint8_t* p = plane(0, w, h);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) f.expected_grey.at<uint8_t>(y, x) = p[y * f.view.strides[0] + x] = Y(x, y);
+      break;
+    }
+    case PixelFormat::kI420: {
+      uint8_t* py = plane(0, w, h);
+      uint8_t* pu = plane(1, cw, ch);
+      uint8_t* pv = plane(2, cw, ch);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) f.expected_grey.at<uint8_t>(y, x) = py[y * f.view.strides[0] + x] = Y(x, y);
+      for (int y = 0; y < ch; ++y)
+        for (int x = 0; x < cw; ++x) {
+          pu[y * f.view.strides[1] + x] = U(x, y);
+          pv[y * f.view.strides[2] + x] = V(x, y);
+        }
+      break;
+    }
+    case PixelFormat::kNV12: {
+      uint8_t* py = plane(0, w, h);
+      uint8_t* puv = plane(1, 2 * cw, ch);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) f.expected_grey.at<uint8_t>(y, x) = py[y * f.view.strides[0] + x] = Y(x, y);
+      for (int y = 0; y < ch; ++y)
+        for (int x = 0; x < cw; ++x) {
+          puv[y * f.view.strides[1] + 2 * x] = U(x, y);
+          puv[y * f.view.strides[1] + 2 * x + 1] = V(x, y);
+        }
+      break;
+    }
+    case PixelFormat::kYUY2: {
+      uint8_t* p = plane(0, 4 * cw, h);
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          p[y * f.view.strides[0] + 2 * x] = Y(x, y);
+          f.expected_grey.at<uint8_t>(y, x) = Y(x, y);
+        }
+        for (int x = 0; x < cw; ++x) {
+          p[y * f.view.strides[0] + 4 * x + 1] = U(x, y);
+          p[y * f.view.strides[0] + 4 * x + 3] = V(x, y);
+        }
+      }
+      break;
+    }
+    default: {
+      int n = 4, r = 0, g = 1, b = 2;
+      switch (format) {
+        case PixelFormat::kRGB: n = 3; break;
+        case PixelFormat::kBGR: n = 3; r = 2; b = 0; break;
+        case PixelFormat::kBGRx:
+        case PixelFormat::kBGRA: r = 2; b = 0; break;
+        case PixelFormat::kxRGB: r = 1; g = 2; b = 3; break;
+        case PixelFormat::kxBGR: r = 3; g = 2; b = 1; break;
+        default: break;
+      }
+      uint8_t* p = plane(0, n * w, h);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          uint8_t* px = p + y * f.view.strides[0] + n * x;
+          px[r] = R(x, y);
+          px[g] = G(x, y);
+          px[b] = B(x, y);
+          if (n == 4) px[6 - r - g - b] = 0x55;  // the x / alpha byte
+          f.expected_grey.at<uint8_t>(y, x) = cv::saturate_cast<uint8_t>(
+              0.299 * R(x, y) + 0.587 * G(x, y) + 0.114 * B(x, y));
+        }
+      break;
+    }
+  }
+  return f;
+}
+
+const PixelFormat kAllFormats[] = {
+    PixelFormat::kGray8, PixelFormat::kRGB,  PixelFormat::kBGR,  PixelFormat::kRGBx,
+    PixelFormat::kBGRx,  PixelFormat::kxRGB, PixelFormat::kxBGR, PixelFormat::kRGBA,
+    PixelFormat::kBGRA,  PixelFormat::kI420, PixelFormat::kNV12, PixelFormat::kYUY2,
+};
+
+class EveryFormat : public ::testing::TestWithParam<PixelFormat> {};
+
+TEST_P(EveryFormat, GreyHonoursStridesAndOddWidths) {
+  for (const cv::Size size : {cv::Size(7, 5), cv::Size(8, 6), cv::Size(641, 3), cv::Size(1, 1)}) {
+    TestFrame f = MakeFrame(GetParam(), size.width, size.height);
+    const cv::Mat grey = GreyFromImage(f.view);
+    ASSERT_EQ(grey.type(), CV_8UC1);
+    ASSERT_EQ(grey.size(), size) << PixelFormatName(GetParam());
+    cv::Mat diff;
+    cv::absdiff(grey, f.expected_grey, diff);
+    double worst = 0;
+    cv::minMaxLoc(diff, nullptr, &worst);
+    EXPECT_LE(worst, IsYuv(GetParam()) || GetParam() == PixelFormat::kGray8 ? 0 : 1)
+        << PixelFormatName(GetParam()) << " " << size;
+  }
+}
+
+TEST_P(EveryFormat, NameRoundTrips) {
+  PixelFormat parsed = PixelFormat::kGray8;
+  ASSERT_TRUE(PixelFormatFromString(PixelFormatName(GetParam()), &parsed));
+  EXPECT_EQ(parsed, GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, EveryFormat, ::testing::ValuesIn(kAllFormats),
+                         [](const auto& info) { return std::string(PixelFormatName(info.param)); });
+
+TEST(PixelFormat, UnknownNamesAreRejected) {
+  PixelFormat f = PixelFormat::kBGR;
+  EXPECT_FALSE(PixelFormatFromString("BGR16", &f));
+  EXPECT_FALSE(PixelFormatFromString("gray8", &f));
+  EXPECT_EQ(f, PixelFormat::kBGR);
+}
+
+TEST(GreyFromImage, LumaPlanesAreBorrowedNotCopied) {
+  for (PixelFormat format : {PixelFormat::kGray8, PixelFormat::kI420, PixelFormat::kNV12}) {
+    TestFrame f = MakeFrame(format, 9, 4);
+    const cv::Mat grey = GreyFromImage(f.view);
+    EXPECT_EQ(grey.data, f.view.planes[0]) << PixelFormatName(format);
+    EXPECT_EQ(static_cast<int>(grey.step[0]), f.view.strides[0]);
+  }
+}
+
+TEST(Planes, YuvLayoutsGiveTheSameNormalisedPlanes) {
+  const TestFrame i420 = MakeFrame(PixelFormat::kI420, 9, 6);
+  const TestFrame nv12 = MakeFrame(PixelFormat::kNV12, 9, 6);
+  const Segmenter::Planes a = Segmenter::PlanesFromImage(i420.view);
+  const Segmenter::Planes b = Segmenter::PlanesFromImage(nv12.view);
+  ASSERT_EQ(a.cb.size(), cv::Size(5, 3));
+  EXPECT_EQ(cv::norm(a.y, b.y, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(a.cb, b.cb, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(a.cr, b.cr, cv::NORM_INF), 0);
+  // Limited range: Y 16 -> 0, chroma 128 -> 0, steps of 255/219 and 255/224.
+  EXPECT_FLOAT_EQ(a.y.at<float>(0, 0), 0.0f);                    // Y(0,0) = 16
+  EXPECT_FLOAT_EQ(a.y.at<float>(0, 1), 13.0f * 255 / 219);       // Y(1,0) = 29
+  EXPECT_FLOAT_EQ(a.cb.at<float>(0, 0), (100.0f - 128) * 255 / 224);
+  const TestFrame yuy2 = MakeFrame(PixelFormat::kYUY2, 9, 6);
+  const Segmenter::Planes c = Segmenter::PlanesFromImage(yuy2.view);
+  ASSERT_EQ(c.cb.size(), cv::Size(5, 6));  // 4:2:2: full height
+  EXPECT_FLOAT_EQ(c.cr.at<float>(5, 4), (V(4, 5) - 128.0f) * 255 / 224);
+}
+
+TEST(Planes, RgbOrderDoesNotMatter) {
+  const Segmenter::Planes ref = Segmenter::PlanesFromImage(MakeFrame(PixelFormat::kRGB, 7, 3).view);
+  for (PixelFormat format : {PixelFormat::kBGR, PixelFormat::kRGBx, PixelFormat::kBGRx,
+                             PixelFormat::kxRGB, PixelFormat::kxBGR, PixelFormat::kRGBA,
+                             PixelFormat::kBGRA}) {
+    const Segmenter::Planes p = Segmenter::PlanesFromImage(MakeFrame(format, 7, 3).view);
+    EXPECT_LT(cv::norm(p.y, ref.y, cv::NORM_INF), 1e-3) << PixelFormatName(format);
+    EXPECT_LT(cv::norm(p.cb, ref.cb, cv::NORM_INF), 1e-3) << PixelFormatName(format);
+    EXPECT_LT(cv::norm(p.cr, ref.cr, cv::NORM_INF), 1e-3) << PixelFormatName(format);
+  }
+  // A neutral pixel has zero chroma; pure red has Cr = 0.5 * 255.
+  cv::Mat px(1, 2, CV_8UC3);
+  px.at<cv::Vec3b>(0, 0) = {90, 90, 90};
+  px.at<cv::Vec3b>(0, 1) = {0, 0, 255};
+  const Segmenter::Planes p = Segmenter::PlanesFromImage(ImageView::FromMat(px));
+  EXPECT_NEAR(p.cb.at<float>(0, 0), 0, 1e-4);
+  EXPECT_NEAR(p.cr.at<float>(0, 0), 0, 1e-4);
+  EXPECT_NEAR(p.y.at<float>(0, 1), 0.299 * 255, 1e-3);
+  EXPECT_NEAR(p.cr.at<float>(0, 1), 127.5, 1e-3);
+}
+
+// ---- mask helpers --------------------------------------------------------
+
+TEST(OpenClose, OpeningRemovesSpecksClosingFillsPinholes) {
+  cv::Mat mask = cv::Mat::zeros(60, 60, CV_8UC1);
+  mask(cv::Rect(10, 10, 30, 30)).setTo(255);
+  mask.at<uint8_t>(25, 25) = 0;                 // pinhole in the object
+  mask(cv::Rect(50, 50, 2, 2)).setTo(255);     // speck on the belt
+  OpenClose(&mask, 5, 5);
+  EXPECT_EQ(mask.at<uint8_t>(25, 25), 255);
+  EXPECT_EQ(cv::countNonZero(mask(cv::Rect(48, 48, 6, 6))), 0);
+  EXPECT_EQ(mask.at<uint8_t>(20, 20), 255);
+  // Off means off.
+  cv::Mat same = cv::Mat::zeros(20, 20, CV_8UC1);
+  same.at<uint8_t>(5, 5) = 255;
+  OpenClose(&same, 0, 0);
+  EXPECT_EQ(cv::countNonZero(same), 1);
+}
+
+TEST(KeepLargestComponent, KeepsOnlyTheBiggestBlob) {
+  cv::Mat mask = cv::Mat::zeros(50, 50, CV_8UC1);
+  mask(cv::Rect(2, 2, 10, 10)).setTo(255);    // 100 px
+  mask(cv::Rect(20, 20, 20, 15)).setTo(255);  // 300 px
+  mask(cv::Rect(45, 2, 3, 3)).setTo(255);     // 9 px
+  KeepLargestComponent(&mask);
+  EXPECT_EQ(cv::countNonZero(mask), 300);
+  EXPECT_EQ(mask.at<uint8_t>(25, 25), 255);
+  EXPECT_EQ(mask.at<uint8_t>(5, 5), 0);
+}
+
+TEST(FillHoles, FillsEnclosedBackgroundOnly) {
+  cv::Mat mask = cv::Mat::zeros(40, 40, CV_8UC1);
+  cv::rectangle(mask, cv::Rect(5, 5, 20, 20), cv::Scalar(255), 2);  // ring: 16x16 hole
+  // A notch open to the image border is not a hole.
+  mask(cv::Rect(30, 0, 10, 10)).setTo(255);
+  mask(cv::Rect(33, 0, 3, 6)).setTo(0);
+  const int before = cv::countNonZero(mask);
+  FillHoles(&mask);
+  EXPECT_EQ(cv::countNonZero(mask), before + 16 * 16);
+  EXPECT_EQ(mask.at<uint8_t>(15, 15), 255);
+  EXPECT_EQ(mask.at<uint8_t>(2, 34), 0);
+}
+
+TEST(TouchesBorder, OnlyTheOutermostRowsAndColumnsCount) {
+  cv::Mat mask = cv::Mat::zeros(30, 40, CV_8UC1);
+  mask(cv::Rect(1, 1, 38, 28)).setTo(255);
+  EXPECT_FALSE(MaskTouchesBorder(mask));
+  for (const cv::Point p : {cv::Point(0, 10), cv::Point(39, 10), cv::Point(10, 0), cv::Point(10, 29)}) {
+    cv::Mat m = mask.clone();
+    m.at<uint8_t>(p) = 255;
+    EXPECT_TRUE(MaskTouchesBorder(m)) << p;
+  }
+  EXPECT_FALSE(MaskTouchesBorder(cv::Mat()));
+}
+
+TEST(MaskIoU, ByHand) {
+  cv::Mat a = cv::Mat::zeros(10, 10, CV_8UC1), b = a.clone();
+  a(cv::Rect(0, 0, 4, 5)).setTo(255);  // 20
+  b(cv::Rect(2, 0, 4, 5)).setTo(1);    // 20, overlap 10
+  EXPECT_DOUBLE_EQ(MaskIoU(a, b), 10.0 / 30.0);
+  EXPECT_DOUBLE_EQ(MaskIoU(cv::Mat::zeros(3, 3, CV_8UC1), cv::Mat::zeros(3, 3, CV_8UC1)), 1.0);
+}
+
+// ---- the segmenter on constructed frames ---------------------------------
+
+TEST(Segmenter, PaperPipelineOnATwoLevelFrame) {
+  cv::Mat frame(120, 161, CV_8UC1, cv::Scalar(30));
+  cv::Mat disc = cv::Mat::zeros(frame.size(), CV_8UC1);
+  cv::circle(disc, {80, 60}, 25, cv::Scalar(255), cv::FILLED);
+  frame.setTo(200, disc);
+  SegmentParams params;
+  params.blur = params.open = params.close = 0;
+  Segmenter segmenter(params);
+  const SegmentResult r = segmenter.Segment(ImageView::FromMat(frame));
+  EXPECT_DOUBLE_EQ(r.threshold, 115.0);  // (30 + 200) / 2
+  EXPECT_EQ(cv::norm(r.mask, disc, cv::NORM_INF), 0);
+  EXPECT_EQ(r.area, cv::countNonZero(disc));
+  EXPECT_EQ(r.bbox, cv::Rect(55, 35, 51, 51));
+  EXPECT_FALSE(r.touches_border);
+
+  // Dark object on a bright belt: invert.
+  params.invert = true;
+  segmenter.set_params(params);
+  cv::Mat negative = 255 - frame;
+  const SegmentResult inv = segmenter.Segment(ImageView::FromMat(negative));
+  EXPECT_EQ(cv::norm(inv.mask, disc, cv::NORM_INF), 0);
+
+  // Otsu and fixed pick their own levels; the mask is the same here.
+  params.invert = false;
+  params.method = ThresholdMethod::kOtsu;
+  segmenter.set_params(params);
+  EXPECT_DOUBLE_EQ(segmenter.Segment(ImageView::FromMat(frame)).threshold, 114.5);
+  params.method = ThresholdMethod::kFixed;
+  params.threshold = 199;
+  segmenter.set_params(params);
+  const SegmentResult fixed = segmenter.Segment(ImageView::FromMat(frame));
+  EXPECT_DOUBLE_EQ(fixed.threshold, 199);
+  EXPECT_EQ(fixed.area, cv::countNonZero(disc));
+  params.threshold = 200;  // foreground is > T
+  segmenter.set_params(params);
+  EXPECT_EQ(segmenter.Segment(ImageView::FromMat(frame)).area, 0);
+}
+
+// A dark neutral belt with render-like noise, an orange ball with a dark
+// underside, a pale low-saturation "egg" and a neutral soft shadow.
+struct Scene {
+  cv::Mat background, frame, truth;
+};
+
+Scene MakeScene(uint32_t seed, bool with_objects = true) {
+  Scene s;
+  const cv::Size size(321, 241);
+  s.background.create(size, CV_8UC3);
+  s.frame.create(size, CV_8UC3);
+  s.truth = cv::Mat::zeros(size, CV_8UC1);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.5);
+  cv::Mat shade(size, CV_32FC3);   // the clean frame
+  cv::Mat belt(size, CV_32FC3);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const float level = 36.0f + 6.0f * x / size.width;  // uneven lighting
+      belt.at<cv::Vec3f>(y, x) = cv::Vec3f(level + 1, level, level);
+    }
+  belt.copyTo(shade);
+  if (with_objects) {
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x) {
+        cv::Vec3f& p = shade.at<cv::Vec3f>(y, x);
+        // Soft neutral shadow right of and below the ball.
+        const double ds = std::hypot(x - 100.0, (y - 130.0) * 1.8);
+        if (ds < 60) p *= static_cast<float>(0.05 + 0.95 * std::pow(ds / 60.0, 2));
+        // Ball: orange, brightness falling to near black at the bottom.
+        const double db = std::hypot(x - 80.0, y - 100.0);
+        if (db <= 30) {
+          const float light = static_cast<float>(0.08 + 0.92 * (1 - (y - 70.0) / 60.0));
+          p = cv::Vec3f(25, 90, 170) * light;
+          s.truth.at<uint8_t>(y, x) = 255;
+        }
+        // Egg: pale beige, low saturation, with a darker lower part.
+        const double de = std::hypot((x - 230.0) / 35.0, (y - 110.0) / 25.0);
+        if (de <= 1) {
+          const float light = static_cast<float>(0.25 + 0.75 * (1 - (y - 85.0) / 50.0));
+          p = cv::Vec3f(140, 156, 172) * light;
+          s.truth.at<uint8_t>(y, x) = 255;
+        }
+      }
+  }
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x)
+      for (int c = 0; c < 3; ++c) {
+        s.frame.at<cv::Vec3b>(y, x)[c] = cv::saturate_cast<uint8_t>(shade.at<cv::Vec3f>(y, x)[c] + noise(rng));
+        s.background.at<cv::Vec3b>(y, x)[c] = cv::saturate_cast<uint8_t>(belt.at<cv::Vec3f>(y, x)[c] + noise(rng));
+      }
+  return s;
+}
+
+cv::Mat ShadowMask() {
+  cv::Mat m = cv::Mat::zeros(241, 321, CV_8UC1);
+  for (int y = 0; y < m.rows; ++y)
+    for (int x = 0; x < m.cols; ++x)
+      if (std::hypot(x - 100.0, (y - 130.0) * 1.8) < 45 && std::hypot(x - 80.0, y - 100.0) > 33)
+        m.at<uint8_t>(y, x) = 255;
+  return m;
+}
+
+TEST(Segmenter, BackgroundDifferenceKeepsObjectsAndDropsTheShadow) {
+  const Scene s = MakeScene(11);
+  Segmenter segmenter;
+  segmenter.SetBackground(s.background);
+  ASSERT_TRUE(segmenter.has_background());
+  const SegmentResult r = segmenter.Segment(ImageView::FromMat(s.frame));
+  EXPECT_GT(MaskIoU(r.mask, s.truth), 0.97);
+  cv::Mat in_shadow;
+  cv::bitwise_and(r.mask, ShadowMask(), in_shadow);
+  EXPECT_LT(cv::countNonZero(in_shadow), 20);
+  // The dark bottom rows of the ball (brightness ~10 % of its top) are in.
+  EXPECT_EQ(r.mask.at<uint8_t>(127, 80), 255);
+  EXPECT_GT(r.noise_sigma, 0.0);
+  EXPECT_LT(r.weak_threshold, r.threshold);
+
+  // The paper's plain grey threshold on the same frame is far off.
+  Segmenter paper;
+  EXPECT_LT(MaskIoU(paper.Segment(ImageView::FromMat(s.frame)).mask, s.truth), 0.9);
+}
+
+TEST(Segmenter, AnEmptyBeltGivesAnEmptyMask) {
+  const Scene s = MakeScene(5, /*with_objects=*/false);
+  Segmenter segmenter;
+  segmenter.SetBackground(s.background);
+  const SegmentResult r = segmenter.Segment(ImageView::FromMat(s.frame));
+  EXPECT_EQ(r.area, 0);
+  EXPECT_TRUE(r.bbox.empty());
+  EXPECT_FALSE(r.touches_border);
+}
+
+TEST(Segmenter, YuvFramesUseTheirOwnChromaPlanes) {
+  const Scene s = MakeScene(12);
+  // Odd size: cvtColor needs even, so crop one column/row of a copy.
+  cv::Mat frame = s.frame(cv::Rect(0, 0, 320, 240)).clone();
+  cv::Mat background = s.background(cv::Rect(0, 0, 320, 240)).clone();
+  cv::Mat truth = s.truth(cv::Rect(0, 0, 320, 240));
+  cv::Mat i420;
+  cv::cvtColor(frame, i420, cv::COLOR_BGR2YUV_I420);  // BT.601 limited range
+  ImageView view;
+  view.format = PixelFormat::kI420;
+  view.width = 320;
+  view.height = 240;
+  view.planes = {i420.data, i420.data + 320 * 240, i420.data + 320 * 240 + 160 * 120};
+  view.strides = {320, 160, 160};
+  Segmenter segmenter;
+  segmenter.SetBackground(background);
+  const SegmentResult r = segmenter.Segment(view);
+  EXPECT_GT(MaskIoU(r.mask, truth), 0.96);
+  cv::Mat in_shadow;
+  cv::bitwise_and(r.mask, ShadowMask()(cv::Rect(0, 0, 320, 240)), in_shadow);
+  EXPECT_LT(cv::countNonZero(in_shadow), 30);
+}
+
+TEST(Segmenter, LearnsTheBackgroundFromTheFirstFrames) {
+  Segmenter segmenter;
+  segmenter.LearnBackground(4);
+  EXPECT_TRUE(segmenter.learning());
+  for (uint32_t i = 0; i < 4; ++i) {
+    const Scene empty = MakeScene(100 + i, false);
+    const SegmentResult r = segmenter.Segment(ImageView::FromMat(empty.frame));
+    EXPECT_EQ(r.area, 0);
+    EXPECT_EQ(r.mask.size(), empty.frame.size());
+  }
+  EXPECT_FALSE(segmenter.learning());
+  EXPECT_TRUE(segmenter.has_background());
+  const Scene s = MakeScene(13);
+  EXPECT_GT(MaskIoU(segmenter.Segment(ImageView::FromMat(s.frame)).mask, s.truth), 0.97);
+  // A learned background is in its frames' colour space: BGRx frames share
+  // it, grey frames (no chroma) are refused.
+  cv::Mat bgrx, grey;
+  cv::cvtColor(s.frame, bgrx, cv::COLOR_BGR2BGRA);
+  EXPECT_GT(MaskIoU(segmenter.Segment(ImageView::FromMat(bgrx)).mask, s.truth), 0.97);
+  cv::cvtColor(s.frame, grey, cv::COLOR_BGR2GRAY);
+  EXPECT_THROW(segmenter.Segment(ImageView::FromMat(grey)), std::invalid_argument);
+  segmenter.ClearBackground();
+  EXPECT_FALSE(segmenter.has_background());
+}
+
+TEST(Segmenter, BadBackgroundsAreReported) {
+  Segmenter segmenter;
+  try {
+    segmenter.LoadBackground("/nonexistent/empty_belt.png");
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/empty_belt.png"), std::string::npos);
+  }
+  EXPECT_FALSE(segmenter.has_background());
+  segmenter.SetBackground(cv::Mat(10, 10, CV_8UC3, cv::Scalar(40, 40, 40)));
+  cv::Mat frame(12, 10, CV_8UC3, cv::Scalar(40, 40, 40));
+  EXPECT_THROW(segmenter.Segment(ImageView::FromMat(frame)), std::invalid_argument);
+}
+
+TEST(Segmenter, BorderTouchingSilhouettesAreFlagged) {
+  Scene s = MakeScene(14, false);
+  cv::Mat truth = cv::Mat::zeros(s.frame.size(), CV_8UC1);
+  cv::circle(truth, {0, 120}, 30, cv::Scalar(255), cv::FILLED);
+  s.frame.setTo(cv::Scalar(40, 140, 200), truth);
+  Segmenter segmenter;
+  segmenter.SetBackground(s.background);
+  const SegmentResult r = segmenter.Segment(ImageView::FromMat(s.frame));
+  EXPECT_TRUE(r.touches_border);
+  EXPECT_EQ(r.bbox.x, 0);
+  EXPECT_GT(MaskIoU(r.mask, truth), 0.95);
+}
+
+}  // namespace
+}  // namespace mcv
