@@ -1,0 +1,270 @@
+// Bounding boxes from exact silhouettes of known shapes: both boxes contain
+// the shape, the tight box contains everything inside all silhouettes, is no
+// bigger than the paper's and close to the shape's own bounds.
+#include "core/bounds.h"
+#include "test_rig.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <cstdio>
+#include <random>
+
+namespace mcv {
+namespace {
+
+using test::Ellipsoid;
+
+// A mask that covers every pixel square the silhouette meets. The exact mask
+// samples pixel centres, so a silhouette point may fall in a pixel whose
+// centre is just outside it; for a convex silhouette whose boundary's radius
+// of curvature is far above a pixel (here over 50 px), such a pixel always
+// has an 8-neighbour whose centre is inside: step 0.75 px inwards from the
+// point, a disk of radius 0.75 around there is inside and holds the nearest
+// pixel centre (at most 0.71 px away), at most 1 pixel from the first one in
+// each direction. So one 3x3 dilation gives a covering mask.
+std::vector<View> Covering(std::vector<View> views) {
+  for (View& v : views) {
+    cv::Mat covering;  // not in place: the copied views share their pixels
+    cv::dilate(v.mask, covering, cv::Mat::ones(3, 3, CV_8U));
+    v.mask = covering;
+  }
+  return views;
+}
+
+// Masks are the slow part (a ray per pixel per view): made once per binary.
+struct Scenes {
+  std::vector<Camera> rig = test::PaperRig();
+  std::vector<Camera> distorted_rig =
+      test::PaperRig({-0.28, 0.07, 0.001, -0.0005, -0.008, 0.0, 0.0, 0.0});
+  Ellipsoid ball = test::PaperBall();
+  Ellipsoid ellipsoid = test::TiltedEllipsoid();
+  std::vector<View> ball_exact = test::ExactViews(rig, ball);
+  std::vector<View> ball_cover = Covering(ball_exact);
+  std::vector<View> ellipsoid_cover = Covering(test::ExactViews(rig, ellipsoid));
+  std::vector<View> distorted_ball_exact = test::ExactViews(distorted_rig, ball);
+  std::vector<View> distorted_ball_cover = Covering(distorted_ball_exact);
+};
+
+const Scenes& S() {
+  static const Scenes scenes;
+  return scenes;
+}
+
+std::string Describe(const Box& b) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "x [%.3f, %.3f] y [%.3f, %.3f] z [%.3f, %.3f]", b.x_l, b.x_u,
+                b.y_l, b.y_u, b.z_l, b.z_u);
+  return buf;
+}
+
+void ExpectContainsShape(const Box& box, const Ellipsoid& shape) {
+  ASSERT_FALSE(box.Empty()) << Describe(box);
+  int outside = 0;
+  for (const cv::Vec3d& p : shape.SurfacePoints(20000))
+    if (!box.Contains(p) && ++outside <= 5) ADD_FAILURE() << "surface point " << p << " outside " << Describe(box);
+  EXPECT_EQ(outside, 0);
+}
+
+// Every point inside all silhouettes, among many random points in a region
+// well beyond the shape, lies in the box: the box never cuts the visual hull
+// the estimator integrates over.
+void ExpectContainsVisualHull(const Box& box, const std::vector<View>& views,
+                              const Ellipsoid& shape) {
+  const cv::Vec3d h = shape.HalfExtent() * 1.6;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ux(shape.centre[0] - h[0], shape.centre[0] + h[0]);
+  std::uniform_real_distribution<double> uy(shape.centre[1] - h[1], shape.centre[1] + h[1]);
+  std::uniform_real_distribution<double> uz(0, shape.centre[2] + h[2]);
+  int inside = 0, outside = 0;
+  for (int i = 0; i < 400000; ++i) {
+    const cv::Vec3d p(ux(rng), uy(rng), uz(rng));
+    bool all = true;
+    for (const View& v : views) all = all && InsideSilhouette(v, p);
+    if (!all) continue;
+    ++inside;
+    if (!box.Contains(p) && ++outside <= 5) ADD_FAILURE() << "hull point " << p << " outside " << Describe(box);
+  }
+  EXPECT_GT(inside, 10000);  // the test saw the hull
+  EXPECT_EQ(outside, 0);
+}
+
+TEST(BoundsTest, FindTopViewIsTheCameraLookingDown) {
+  EXPECT_EQ(FindTopView(S().ball_exact), 0);
+  std::vector<View> shuffled = {S().ball_exact[3], S().ball_exact[1], S().ball_exact[0],
+                                S().ball_exact[4]};
+  EXPECT_EQ(FindTopView(shuffled), 2);
+  EXPECT_EQ(FindTopView({}), -1);
+}
+
+TEST(BoundsTest, PaperBoxContainsBall) {
+  const Box box = PaperBox(S().ball_cover, FindTopView(S().ball_cover));
+  ExpectContainsShape(box, S().ball);
+  EXPECT_EQ(box.z_l, 0.0);
+}
+
+TEST(BoundsTest, PaperBoxContainsTiltedEllipsoid) {
+  const Box box = PaperBox(S().ellipsoid_cover, 0);
+  ExpectContainsShape(box, S().ellipsoid);
+}
+
+TEST(BoundsTest, TightBoxContainsBall) {
+  ExpectContainsShape(TightBox(S().ball_cover), S().ball);
+}
+
+TEST(BoundsTest, TightBoxContainsTiltedEllipsoid) {
+  ExpectContainsShape(TightBox(S().ellipsoid_cover), S().ellipsoid);
+}
+
+TEST(BoundsTest, TightBoxContainsBallSeenThroughDistortion) {
+  ExpectContainsShape(TightBox(S().distorted_ball_cover), S().ball);
+}
+
+TEST(BoundsTest, TightBoxContainsTheVisualHull) {
+  ExpectContainsVisualHull(TightBox(S().ball_exact), S().ball_exact, S().ball);
+}
+
+TEST(BoundsTest, TightBoxContainsTheVisualHullSeenThroughDistortion) {
+  ExpectContainsVisualHull(TightBox(S().distorted_ball_exact), S().distorted_ball_exact, S().ball);
+}
+
+bool InsideAll(const std::vector<View>& views, const cv::Vec3d& p) {
+  for (const View& v : views)
+    if (!InsideSilhouette(v, p)) return false;
+  return true;
+}
+
+// How far the visual hull (the points inside every silhouette) reaches
+// along +-axis: a random hill climb from the shape's centre, staying inside
+// (the hull of convex silhouettes is convex, so it finds the extreme). Every
+// point it returns is verified inside, so this is a lower bound.
+double HullReach(const std::vector<View>& views, const cv::Vec3d& start, int axis, int sign) {
+  std::mt19937_64 rng(3 + axis * 2 + (sign > 0));
+  std::normal_distribution<double> g;
+  cv::Vec3d best = start;
+  double step = 5;
+  for (int it = 0; it < 20000; ++it) {
+    cv::Vec3d d(g(rng), g(rng), g(rng));
+    const cv::Vec3d q = best + step * d / cv::norm(d);
+    if (sign * q[axis] > sign * best[axis] && q[2] >= 0 && InsideAll(views, q))
+      best = q;
+    else if (it % 50 == 49)
+      step = std::max(1e-3, step * 0.9);
+  }
+  return best[axis];
+}
+
+// The tight box is no bigger than the paper's, contains the shape's own
+// axis-aligned bounds, and hugs the visual hull: no face is more than
+// max_gap_mm beyond the hull's reach. The figures are printed for the record.
+void CompareBoxes(const std::vector<View>& views, const Ellipsoid& shape, const char* name,
+                  double max_gap_mm) {
+  const Box paper = PaperBox(views, FindTopView(views));
+  const Box tight = TightBox(views);
+  const cv::Vec3d c = shape.centre, h = shape.HalfExtent();
+  Box truth;
+  truth.x_l = c[0] - h[0];
+  truth.x_u = c[0] + h[0];
+  truth.y_l = c[1] - h[1];
+  truth.y_u = c[1] + h[1];
+  truth.z_l = c[2] - h[2];
+  truth.z_u = c[2] + h[2];
+  Box hull;
+  hull.x_l = HullReach(views, c, 0, -1);
+  hull.x_u = HullReach(views, c, 0, 1);
+  hull.y_l = HullReach(views, c, 1, -1);
+  hull.y_u = HullReach(views, c, 1, 1);
+  hull.z_l = HullReach(views, c, 2, -1);
+  hull.z_u = HullReach(views, c, 2, 1);
+  std::printf("%s: true AABB %s, %.0f mm^3\n", name, Describe(truth).c_str(), truth.VolumeMm3());
+  std::printf("%s: hull reach %s, %.0f mm^3 (%.3f x true)\n", name, Describe(hull).c_str(),
+              hull.VolumeMm3(), hull.VolumeMm3() / truth.VolumeMm3());
+  std::printf("%s: paper box %s, %.0f mm^3 (%.3f x true)\n", name, Describe(paper).c_str(),
+              paper.VolumeMm3(), paper.VolumeMm3() / truth.VolumeMm3());
+  std::printf("%s: tight box %s, %.0f mm^3 (%.3f x true, %.3f x hull, %.3f x paper)\n", name,
+              Describe(tight).c_str(), tight.VolumeMm3(), tight.VolumeMm3() / truth.VolumeMm3(),
+              tight.VolumeMm3() / hull.VolumeMm3(), tight.VolumeMm3() / paper.VolumeMm3());
+  EXPECT_LE(tight.VolumeMm3(), paper.VolumeMm3());
+  const double lo_t[3] = {tight.x_l, tight.y_l, tight.z_l}, hi_t[3] = {tight.x_u, tight.y_u, tight.z_u};
+  const double lo_s[3] = {truth.x_l, truth.y_l, truth.z_l}, hi_s[3] = {truth.x_u, truth.y_u, truth.z_u};
+  const double lo_h[3] = {hull.x_l, hull.y_l, hull.z_l}, hi_h[3] = {hull.x_u, hull.y_u, hull.z_u};
+  for (int a = 0; a < 3; ++a) {
+    SCOPED_TRACE("axis " + std::string(1, "xyz"[a]));
+    EXPECT_LE(lo_t[a], lo_s[a]);
+    EXPECT_GE(hi_t[a], hi_s[a]);
+    EXPECT_LE(lo_t[a], lo_h[a]);
+    EXPECT_GE(hi_t[a], hi_h[a]);
+    EXPECT_LE(lo_h[a] - lo_t[a], max_gap_mm);
+    EXPECT_LE(hi_t[a] - hi_h[a], max_gap_mm);
+  }
+}
+
+// 2 mm is about 6 pixels at these distances (0.33-0.38 mm per pixel): the
+// pixel squares' corners and the octagon's corners over a round silhouette
+// of ~110 px radius, never the 20-40 mm the paper's box adds on top.
+TEST(BoundsTest, TightBoxIsSmallerThanPaperBoxAndCloseToTheBall) {
+  CompareBoxes(S().ball_exact, S().ball, "ball (exact masks)", 2.0);
+  CompareBoxes(S().ball_cover, S().ball, "ball (covering masks)", 2.0);
+}
+
+TEST(BoundsTest, TightBoxIsSmallerThanPaperBoxAndCloseToTheEllipsoid) {
+  CompareBoxes(S().ellipsoid_cover, S().ellipsoid, "ellipsoid (covering masks)", 2.0);
+}
+
+TEST(BoundsTest, InconsistentSilhouettesGiveAnEmptyBox) {
+  // The top camera sees the ball; the side cameras see it 150 mm further
+  // along y: no point of space is inside all five silhouettes.
+  Ellipsoid moved = S().ball;
+  moved.centre[1] += 150;
+  std::vector<View> views = test::ExactViews(S().rig, moved);
+  views[0] = S().ball_exact[0];
+  const Box box = TightBox(views);
+  EXPECT_TRUE(box.Empty()) << Describe(box);
+  EXPECT_EQ(box.VolumeMm3(), 0.0);
+}
+
+TEST(BoundsTest, EmptyMaskThrows) {
+  for (int i = 0; i < 5; ++i) {
+    std::vector<View> views = S().ball_exact;
+    // A new matrix: assigning cv::Mat::zeros() would write into the shared one.
+    views[i].mask = cv::Mat(views[i].mask.size(), CV_8UC1, cv::Scalar(0));
+    EXPECT_THROW(TightBox(views), BoundsError) << "view " << i;
+    EXPECT_THROW(PaperBox(views, 0), BoundsError) << "view " << i;
+  }
+  std::vector<View> views = S().ball_exact;
+  views[2].mask = cv::Mat();
+  EXPECT_THROW(TightBox(views), BoundsError);
+  views[2].mask = cv::Mat(720, 1280, CV_32FC1, cv::Scalar(1));
+  EXPECT_THROW(TightBox(views), BoundsError);
+  EXPECT_THROW(PaperBox(views, 0), BoundsError);
+}
+
+TEST(BoundsTest, PaperBoxNeedsATopAndASideView) {
+  EXPECT_THROW(PaperBox(S().ball_exact, -1), BoundsError);
+  EXPECT_THROW(PaperBox(S().ball_exact, 5), BoundsError);
+  EXPECT_THROW(PaperBox({S().ball_exact[0]}, 0), BoundsError);  // no side view
+}
+
+TEST(BoundsTest, UnboundedViewsThrow) {
+  // One camera looking horizontally at the ball: its cone runs off to
+  // infinity above the horizon.
+  const Camera level = test::LookAt({80 + 350, -50, 36.8}, {80, -50, 36.8});
+  EXPECT_THROW(TightBox({{level, test::ExactMask(level, S().ball)}}), BoundsError);
+  // Two level cameras on one line of sight: both cones run off along -x.
+  // (Cameras facing each other, or at an angle, would close the hull.)
+  const Camera behind = test::LookAt({80 + 700, -50, 36.8}, {80, -50, 36.8});
+  EXPECT_THROW(TightBox({{level, test::ExactMask(level, S().ball)},
+                         {behind, test::ExactMask(behind, S().ball)}}),
+               BoundsError);
+}
+
+TEST(BoundsTest, TopViewAloneGivesTheBoundedPyramid) {
+  // The top camera's cone meets the belt: bounded, and it holds the ball.
+  const std::vector<View> top_only(1, S().ball_cover[0]);
+  const Box box = TightBox(top_only);
+  ExpectContainsShape(box, S().ball);
+  EXPECT_NEAR(box.z_u, 365.0, 1e-6);  // the apex is the camera centre
+}
+
+}  // namespace
+}  // namespace mcv
