@@ -1,7 +1,11 @@
 # Every test runs against the build tree's plugin on a private registry, so
 # an installed copy can never make a test pass.
+stock_plugins_dir = meson.current_build_dir() / 'stock-plugins'
+run_command('link-stock-plugins.sh', gst_dep.get_variable('pluginsdir'), stock_plugins_dir,
+  check : true)
 test_env = environment()
-test_env.set('GST_PLUGIN_PATH_1_0', meson.project_build_root() / 'plugins')
+test_env.set('GST_PLUGIN_PATH_1_0',
+  meson.project_build_root() / 'plugins' + ':' + stock_plugins_dir)
 test_env.set('GST_PLUGIN_SYSTEM_PATH_1_0', '')
 test_env.set('GST_REGISTRY_1_0', meson.project_build_root() / 'tests' / 'test-registry.bin')
 test_env.set('MCV_SOURCE_ROOT', meson.project_source_root())

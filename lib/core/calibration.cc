@@ -3,6 +3,7 @@
 #include <opencv2/core/persistence.hpp>
 
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <sstream>
 
@@ -156,6 +157,8 @@ void WriteCamera(cv::FileStorage& fs, const Camera& cam) {
 }
 
 cv::FileStorage OpenRead(const std::string& path) {
+  if (!std::ifstream(path).good())
+    throw CalibrationError(path, "", "cannot be opened (no such file, or not readable)");
   cv::FileStorage fs;
   try {
     if (!fs.open(path, cv::FileStorage::READ) || !fs.isOpened())

@@ -1,1 +1,4 @@
-# tests for elements
+mcvolume_element_test = executable('mcvolume_test', 'mcvolume_test.cc',
+  dependencies : [mcv_dep, gtest_dep, gstcheck_dep, gst_dep, gstvideo_dep, mcvmeta_dep])
+test('mcvolume element', mcvolume_element_test,
+  env : test_env, suite : 'elements', depends : mcvolume_plugin, timeout : 120)

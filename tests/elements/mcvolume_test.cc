@@ -1,0 +1,498 @@
+// GstHarness tests of mcvolume: caps, properties, child proxy, the three
+// outputs (message, meta, JSON) agreeing, frame matching by running time,
+// and bad input failing cleanly with errors that name the pad, file and key.
+#include <gst/check/gstharness.h>
+#include <gst/gst.h>
+#include <gst/video/video.h>
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/calibration.h"
+#include "gstmcvolumemeta.h"
+#include "render/renderer.h"
+
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct Masks {
+  std::vector<mcv::Camera> rig;
+  std::vector<cv::Mat> masks;
+  std::string rig_file;
+};
+
+// The five default cameras and exact masks of the paper's ball, once.
+const Masks& BallMasks() {
+  static Masks* m = [] {
+    auto* out = new Masks;
+    out->rig = mcv::DefaultRig();
+    mcv::Scene scene;
+    scene.objects.push_back(std::shared_ptr<const mcv::Shape>(mcv::PaperBall()));
+    for (const mcv::Camera& cam : out->rig) out->masks.push_back(mcv::RenderMask(cam, scene));
+    out->rig_file = std::string(g_get_tmp_dir()) + "/mcvolume-test-rig-" +
+                    std::to_string(getpid()) + ".yml";
+    mcv::SaveRig(out->rig_file, out->rig);
+    return out;
+  }();
+  return *m;
+}
+
+std::string TempFile(const std::string& name, const std::string& text) {
+  const std::string path =
+      std::string(g_get_tmp_dir()) + "/mcvolume-test-" + std::to_string(getpid()) + "-" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+GstBuffer* MaskBuffer(const cv::Mat& mask, GstClockTime pts, GstClockTime duration) {
+  // Rows padded to a multiple of 4, as video buffers are.
+  GstVideoInfo info;
+  gst_video_info_set_format(&info, GST_VIDEO_FORMAT_GRAY8, mask.cols, mask.rows);
+  GstBuffer* buf = gst_buffer_new_allocate(nullptr, info.size, nullptr);
+  GstMapInfo map;
+  gst_buffer_map(buf, &map, GST_MAP_WRITE);
+  for (int r = 0; r < mask.rows; ++r)
+    memcpy(map.data + r * info.stride[0], mask.ptr(r), mask.cols);
+  gst_buffer_unmap(buf, &map);
+  GST_BUFFER_PTS(buf) = pts;
+  GST_BUFFER_DURATION(buf) = duration;
+  return buf;
+}
+
+std::string MaskCaps(int w, int h) {
+  return "video/x-raw,format=GRAY8,width=" + std::to_string(w) + ",height=" + std::to_string(h) +
+         ",framerate=30/1";
+}
+
+// One harness per request pad; the first also holds the src pad. The pads
+// are requested first, since the first harness starts the element and
+// mcvolume freezes its pad set in start().
+class Rig {
+ public:
+  Rig(int views, const std::string& element_props) : views_(views) {
+    std::string desc = "mcvolume " + element_props;
+    element_ = gst_parse_launch(desc.c_str(), nullptr);
+    EXPECT_NE(element_, nullptr);
+    bus_ = gst_bus_new();
+    gst_element_set_bus(element_, bus_);
+    for (int i = 0; i < views; ++i) {
+      const std::string pad = "sink_" + std::to_string(i);
+      GstPad* p = gst_element_request_pad_simple(element_, pad.c_str());
+      EXPECT_NE(p, nullptr);
+      gst_object_unref(p);
+    }
+  }
+  // Wraps every pad in a harness and starts the element.
+  void Attach() {
+    for (int i = 0; i < views_; ++i) {
+      const std::string pad = "sink_" + std::to_string(i);
+      harnesses_.push_back(
+          gst_harness_new_with_element(element_, pad.c_str(), i == 0 ? "src" : nullptr));
+    }
+  }
+  ~Rig() {
+    for (auto it = harnesses_.rbegin(); it != harnesses_.rend(); ++it) gst_harness_teardown(*it);
+    gst_element_set_bus(element_, nullptr);
+    gst_object_unref(bus_);
+    gst_object_unref(element_);
+  }
+  GstElement* element() { return element_; }
+  GstHarness* h(int i) { return harnesses_[i]; }
+  GstBus* bus() { return bus_; }
+  GstPad* pad(int i) {
+    const std::string name = "sink_" + std::to_string(i);
+    GstPad* p = gst_element_get_static_pad(element_, name.c_str());
+    gst_object_unref(p);  // the element keeps it
+    return p;
+  }
+  // First message of the type, or null, waiting up to `timeout`.
+  GstMessage* Pop(GstMessageType type, GstClockTime timeout = GST_SECOND) {
+    return gst_bus_timed_pop_filtered(bus_, timeout, type);
+  }
+
+ private:
+  int views_;
+  GstElement* element_ = nullptr;
+  GstBus* bus_ = nullptr;
+  std::vector<GstHarness*> harnesses_;
+};
+
+std::string ErrorText(GstMessage* msg) {
+  GError* err = nullptr;
+  gchar* dbg = nullptr;
+  gst_message_parse_error(msg, &err, &dbg);
+  std::string text = std::string(err->message) + " | " + (dbg ? dbg : "");
+  g_error_free(err);
+  g_free(dbg);
+  return text;
+}
+
+// Sets the element to PAUSED and returns the error it posted ("" when none).
+std::string StartError(GstElement* element, GstBus* bus) {
+  const GstStateChangeReturn ret = gst_element_set_state(element, GST_STATE_PAUSED);
+  GstMessage* msg = gst_bus_timed_pop_filtered(bus, GST_SECOND / 2, GST_MESSAGE_ERROR);
+  std::string text = msg ? ErrorText(msg) : "";
+  if (msg) gst_message_unref(msg);
+  EXPECT_EQ(ret, GST_STATE_CHANGE_FAILURE) << text;
+  gst_element_set_state(element, GST_STATE_NULL);
+  return text;
+}
+
+std::string JsonOf(GstBuffer* buf) {
+  GstMapInfo map;
+  gst_buffer_map(buf, &map, GST_MAP_READ);
+  std::string s(reinterpret_cast<const char*>(map.data), map.size);
+  gst_buffer_unmap(buf, &map);
+  return s;
+}
+
+double JsonNumber(const std::string& json, const std::string& key) {
+  const std::string k = "\"" + key + "\":";
+  const size_t at = json.find(k);
+  if (at == std::string::npos) return NAN;
+  return std::strtod(json.c_str() + at + k.size(), nullptr);
+}
+
+void PushSet(Rig& rig, const std::vector<cv::Mat>& masks, GstClockTime pts) {
+  for (size_t i = 0; i < masks.size(); ++i)
+    ASSERT_EQ(gst_harness_push(rig.h(i), MaskBuffer(masks[i], pts, GST_SECOND / 30)),
+              GST_FLOW_OK);
+}
+
+class McVolume : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { gst_init(nullptr, nullptr); }
+};
+
+TEST_F(McVolume, DefaultsAndProperties) {
+  GstElement* e = gst_element_factory_make("mcvolume", nullptr);
+  ASSERT_NE(e, nullptr) << "mcvolume not found on the private registry";
+  guint64 points = 0, seed = 1;
+  gint sampler = -1, bounds = -1;
+  gdouble adjustment = 0;
+  gboolean post = FALSE;
+  g_object_get(e, "points", &points, "seed", &seed, "sampler", &sampler, "bounds", &bounds,
+               "adjustment", &adjustment, "post-messages", &post, nullptr);
+  EXPECT_EQ(points, 100000u);
+  EXPECT_EQ(seed, 0u);
+  EXPECT_EQ(sampler, 1);  // sobol
+  EXPECT_EQ(bounds, 1);   // tight
+  EXPECT_EQ(adjustment, 1.0);
+  EXPECT_TRUE(post);
+  g_object_set(e, "points", (guint64)5000, "adjustment", 0.95, nullptr);
+  g_object_get(e, "points", &points, "adjustment", &adjustment, nullptr);
+  EXPECT_EQ(points, 5000u);
+  EXPECT_EQ(adjustment, 0.95);
+  gst_object_unref(e);
+}
+
+TEST_F(McVolume, ChildProxySetsPadPropertiesFromParseLaunch) {
+  const std::string file = BallMasks().rig_file;
+  GError* err = nullptr;
+  const std::string desc =
+      "mcvolume name=m sink_0::calibration=" + file + " sink_1::role=top ! fakesink "
+      "fakesrc ! m.sink_0 fakesrc ! m.sink_1";
+  GstElement* pipe = gst_parse_launch(desc.c_str(), &err);
+  ASSERT_NE(pipe, nullptr) << (err ? err->message : "");
+  ASSERT_EQ(err, nullptr) << err->message;
+  ASSERT_TRUE(GST_IS_BIN(pipe));
+  GstElement* m = gst_bin_get_by_name(GST_BIN(pipe), "m");
+  gchar* calibration = nullptr;
+  gint role = -1;
+  gst_child_proxy_get(GST_CHILD_PROXY(m), "sink_0::calibration", &calibration, "sink_1::role",
+                      &role, nullptr);
+  EXPECT_STREQ(calibration, file.c_str());
+  EXPECT_EQ(role, 1);  // top
+  g_free(calibration);
+  EXPECT_EQ(gst_child_proxy_get_children_count(GST_CHILD_PROXY(m)), 2u);
+  gst_object_unref(m);
+  gst_object_unref(pipe);
+}
+
+TEST_F(McVolume, MessageMetaAndJsonAgree) {
+  const Masks& b = BallMasks();
+  Rig rig(5, "rig=" + b.rig_file + " points=20000 seed=7");
+  rig.Attach();
+  for (int i = 0; i < 5; ++i)
+    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(b.masks[i].cols, b.masks[i].rows).c_str());
+  PushSet(rig, b.masks, 0);
+
+  GstBuffer* out = gst_harness_pull(rig.h(0));
+  ASSERT_NE(out, nullptr);
+  const std::string json = JsonOf(out);
+  EXPECT_EQ(json.back(), '\n');
+  GstMcVolumeMeta* meta = gst_buffer_get_mcvolume_meta(out);
+  ASSERT_NE(meta, nullptr);
+
+  GstMessage* msg = nullptr;
+  for (;;) {
+    msg = rig.Pop(GST_MESSAGE_ELEMENT);
+    ASSERT_NE(msg, nullptr) << "no mcvolume message on the bus";
+    if (gst_message_has_name(msg, "mcvolume")) break;
+    gst_message_unref(msg);
+  }
+  const GstStructure* s = gst_message_get_structure(msg);
+  double volume = 0, se = 0;
+  guint64 points = 0, hits = 0;
+  gboolean complete = FALSE;
+  guint views = 0;
+  ASSERT_TRUE(gst_structure_get(s, "volume", G_TYPE_DOUBLE, &volume, "stderr", G_TYPE_DOUBLE, &se,
+                                "points", G_TYPE_UINT64, &points, "hits", G_TYPE_UINT64, &hits,
+                                "complete", G_TYPE_BOOLEAN, &complete, "views", G_TYPE_UINT,
+                                &views, nullptr));
+  EXPECT_TRUE(complete);
+  EXPECT_EQ(views, 5u);
+  EXPECT_GE(points, 20000u);
+  EXPECT_DOUBLE_EQ(meta->volume, volume);
+  EXPECT_DOUBLE_EQ(meta->stderr_, se);
+  EXPECT_EQ(meta->points, points);
+  EXPECT_EQ(meta->hits, hits);
+  EXPECT_TRUE(meta->complete);
+  EXPECT_DOUBLE_EQ(JsonNumber(json, "volume"), volume);
+  EXPECT_DOUBLE_EQ(JsonNumber(json, "stderr"), se);
+  EXPECT_EQ(JsonNumber(json, "hits"), (double)hits);
+  const GValue* box = gst_structure_get_value(s, "box");
+  ASSERT_TRUE(box && GST_VALUE_HOLDS_ARRAY(box));
+  ASSERT_EQ(gst_value_array_get_size(box), 6u);
+  for (int i = 0; i < 6; ++i)
+    EXPECT_DOUBLE_EQ(g_value_get_double(gst_value_array_get_value(box, i)), meta->box[i]);
+  // The ball rests on the belt inside the box.
+  EXPECT_LE(meta->box[4], 0.0 + 1e-9);
+  EXPECT_GE(meta->box[5], 73.6);
+  // A five-view visual hull of a sphere is larger than the sphere (208.75
+  // cm^3): by at least 3 standard errors.
+  EXPECT_GT(volume - 3 * se, 208.75);
+  gst_message_unref(msg);
+  gst_buffer_unref(out);
+}
+
+TEST_F(McVolume, AdjustmentScalesVolumeAndError) {
+  const Masks& b = BallMasks();
+  double volume[2], se[2], raw[2];
+  const double adjustment[2] = {1.0, 0.9};
+  for (int k = 0; k < 2; ++k) {
+    Rig rig(5, "rig=" + b.rig_file + " points=5000 seed=3 adjustment=" +
+                   std::to_string(adjustment[k]));
+    rig.Attach();
+    for (int i = 0; i < 5; ++i)
+      gst_harness_set_src_caps_str(rig.h(i), MaskCaps(b.masks[i].cols, b.masks[i].rows).c_str());
+    PushSet(rig, b.masks, 0);
+    GstBuffer* out = gst_harness_pull(rig.h(0));
+    ASSERT_NE(out, nullptr);
+    GstMcVolumeMeta* meta = gst_buffer_get_mcvolume_meta(out);
+    volume[k] = meta->volume;
+    se[k] = meta->stderr_;
+    raw[k] = meta->raw_volume;
+    gst_buffer_unref(out);
+  }
+  EXPECT_DOUBLE_EQ(raw[0], raw[1]);  // same seed, same points
+  EXPECT_NEAR(volume[1], 0.9 * volume[0], 1e-9 * volume[0]);
+  EXPECT_NEAR(se[1], 0.9 * se[0], 1e-9 * se[0]);
+}
+
+TEST_F(McVolume, EmptySilhouetteGivesIncompleteZero) {
+  const Masks& b = BallMasks();
+  Rig rig(5, "rig=" + b.rig_file + " points=5000");
+  rig.Attach();
+  std::vector<cv::Mat> masks = b.masks;
+  masks[2] = cv::Mat(masks[2].size(), CV_8UC1, cv::Scalar(0));  // a new buffer, not the shared one
+  for (int i = 0; i < 5; ++i)
+    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(masks[i].cols, masks[i].rows).c_str());
+  PushSet(rig, masks, 0);
+  GstBuffer* out = gst_harness_pull(rig.h(0));
+  ASSERT_NE(out, nullptr);
+  GstMcVolumeMeta* meta = gst_buffer_get_mcvolume_meta(out);
+  EXPECT_FALSE(meta->complete);
+  EXPECT_EQ(meta->volume, 0.0);
+  const std::string json = JsonOf(out);
+  EXPECT_NE(json.find("\"incomplete-views\":[\"sink_2\"]"), std::string::npos) << json;
+  gst_buffer_unref(out);
+}
+
+TEST_F(McVolume, BorderCutSilhouetteIsFlaggedIncomplete) {
+  const Masks& b = BallMasks();
+  Rig rig(5, "rig=" + b.rig_file + " points=5000");
+  rig.Attach();
+  std::vector<cv::Mat> masks = b.masks;
+  masks[1] = masks[1].clone();
+  const cv::Rect r = cv::boundingRect(masks[1]);
+  masks[1].row(0).setTo(0);
+  cv::rectangle(masks[1], cv::Rect(r.x, 0, r.width, r.y + 1), cv::Scalar(255), cv::FILLED);
+  for (int i = 0; i < 5; ++i)
+    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(masks[i].cols, masks[i].rows).c_str());
+  PushSet(rig, masks, 0);
+  GstBuffer* out = gst_harness_pull(rig.h(0));
+  ASSERT_NE(out, nullptr);
+  GstMcVolumeMeta* meta = gst_buffer_get_mcvolume_meta(out);
+  EXPECT_FALSE(meta->complete);
+  EXPECT_GT(meta->volume, 0.0) << JsonOf(out);  // measured, but flagged
+  gst_buffer_unref(out);
+}
+
+TEST_F(McVolume, FramesMatchByRunningTime) {
+  const Masks& b = BallMasks();
+  Rig rig(2, "rig=" + b.rig_file + " points=2000");
+  rig.Attach();
+  std::vector<cv::Mat> two = {b.masks[0], b.masks[1]};
+  for (int i = 0; i < 2; ++i)
+    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(two[i].cols, two[i].rows).c_str());
+  const GstClockTime frame = GST_SECOND / 30;
+  // sink_0 starts one frame earlier: its first frame has no partner. (An
+  // aggregator pad holds one frame, so the pushes alternate.)
+  ASSERT_EQ(gst_harness_push(rig.h(0), MaskBuffer(two[0], 0, frame)), GST_FLOW_OK);
+  for (int k = 1; k < 3; ++k) {
+    ASSERT_EQ(gst_harness_push(rig.h(1), MaskBuffer(two[1], k * frame + frame / 10, frame)),
+              GST_FLOW_OK);
+    ASSERT_EQ(gst_harness_push(rig.h(0), MaskBuffer(two[0], k * frame, frame)), GST_FLOW_OK);
+  }
+  for (int k = 1; k < 3; ++k) {
+    GstBuffer* out = gst_harness_pull(rig.h(0));
+    ASSERT_NE(out, nullptr);
+    GstMcVolumeMeta* meta = gst_buffer_get_mcvolume_meta(out);
+    // The set is anchored at its newest frame (sink_1's, a tenth of a frame late).
+    EXPECT_EQ(meta->running_time, k * frame + frame / 10);
+    EXPECT_TRUE(meta->complete);
+    gst_buffer_unref(out);
+  }
+  EXPECT_EQ(gst_harness_buffers_in_queue(rig.h(0)), 0u);
+}
+
+TEST_F(McVolume, PadWithoutCalibrationFailsNamingThePad) {
+  GstElement* e = gst_element_factory_make("mcvolume", nullptr);
+  GstBus* bus = gst_bus_new();
+  gst_element_set_bus(e, bus);
+  GstPad* p0 = gst_element_request_pad_simple(e, "sink_%u");
+  GstPad* p1 = gst_element_request_pad_simple(e, "sink_%u");
+  g_object_set(p0, "calibration", BallMasks().rig_file.c_str(), nullptr);
+  const std::string text = StartError(e, bus);
+  // sink_0 got a rig file where a one-camera file belongs; it is named first.
+  EXPECT_NE(text.find("sink_0"), std::string::npos) << text;
+  EXPECT_NE(text.find(BallMasks().rig_file), std::string::npos) << text;
+
+  // With a valid file on sink_0, the error names sink_1.
+  const std::string cam0 = TempFile("cam0.yml", "");
+  mcv::SaveCamera(cam0, BallMasks().rig[0]);
+  g_object_set(p0, "calibration", cam0.c_str(), nullptr);
+  const std::string text1 = StartError(e, bus);
+  EXPECT_NE(text1.find("sink_1 has no calibration"), std::string::npos) << text1;
+  gst_element_release_request_pad(e, p0);
+  gst_element_release_request_pad(e, p1);
+  gst_object_unref(p0);
+  gst_object_unref(p1);
+  gst_element_set_bus(e, nullptr);
+  gst_object_unref(bus);
+  gst_object_unref(e);
+}
+
+TEST_F(McVolume, MalformedCalibrationNamesFileAndKey) {
+  const std::string bad = TempFile("bad.yml",
+                                   "%YAML:1.0\n---\nimage_width: 1280\nimage_height: 720\n"
+                                   "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n"
+                                   "   dt: d\n   data: [ 1000., 0., 640., 0., 1000., 360., 0., 0., 1. ]\n"
+                                   "distortion_coefficients: !!opencv-matrix\n   rows: 1\n"
+                                   "   cols: 5\n   dt: d\n   data: [ 0., 0., 0., 0., 0. ]\n"
+                                   "rotation_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n"
+                                   "   dt: d\n   data: [ 1., 0., 0., 0., 2., 0., 0., 0., 1. ]\n"
+                                   "translation_vector: !!opencv-matrix\n   rows: 3\n   cols: 1\n"
+                                   "   dt: d\n   data: [ 0., 0., 500. ]\n");
+  const std::string missing = TempFile("missing.yml", "%YAML:1.0\n---\nimage_width: 1280\n");
+  const std::string unreadable = TempFile("garbage.yml", "this is : not [ yaml");
+  for (const auto& [file, key] : {std::pair<std::string, std::string>(bad, "rotation_matrix"),
+                                  {missing, "image_height"},
+                                  {unreadable, ""},
+                                  {"/nonexistent/cam.yml", ""}}) {
+    GstElement* e = gst_element_factory_make("mcvolume", nullptr);
+    GstBus* bus = gst_bus_new();
+    gst_element_set_bus(e, bus);
+    GstPad* p0 = gst_element_request_pad_simple(e, "sink_%u");
+    GstPad* p1 = gst_element_request_pad_simple(e, "sink_%u");
+    g_object_set(p0, "calibration", file.c_str(), nullptr);
+    g_object_set(p1, "calibration", file.c_str(), nullptr);
+    const std::string text = StartError(e, bus);
+    EXPECT_NE(text.find("sink_0"), std::string::npos) << text;
+    EXPECT_NE(text.find(file), std::string::npos) << text;
+    if (!key.empty()) {
+      EXPECT_NE(text.find("'" + key + "'"), std::string::npos) << text;
+    }
+    gst_object_unref(p0);
+    gst_object_unref(p1);
+    gst_element_set_bus(e, nullptr);
+    gst_object_unref(bus);
+    gst_object_unref(e);
+  }
+}
+
+TEST_F(McVolume, FewerThanTwoPadsFails) {
+  GstElement* e = gst_element_factory_make("mcvolume", nullptr);
+  GstBus* bus = gst_bus_new();
+  gst_element_set_bus(e, bus);
+  GstPad* p0 = gst_element_request_pad_simple(e, "sink_%u");
+  g_object_set(e, "rig", BallMasks().rig_file.c_str(), nullptr);
+  const std::string text = StartError(e, bus);
+  EXPECT_NE(text.find("at least two sink pads, has 1"), std::string::npos) << text;
+  gst_object_unref(p0);
+  gst_element_set_bus(e, nullptr);
+  gst_object_unref(bus);
+  gst_object_unref(e);
+}
+
+TEST_F(McVolume, MaskSizeDifferentFromCalibrationIsAnError) {
+  const Masks& b = BallMasks();
+  Rig rig(2, "rig=" + b.rig_file);
+  rig.Attach();
+  gst_harness_set_src_caps_str(rig.h(0), MaskCaps(1280, 720).c_str());
+  gst_harness_set_src_caps_str(rig.h(1), MaskCaps(640, 480).c_str());
+  GstMessage* msg = rig.Pop(GST_MESSAGE_ERROR);
+  ASSERT_NE(msg, nullptr);
+  const std::string text = ErrorText(msg);
+  EXPECT_NE(text.find("sink_1"), std::string::npos) << text;
+  EXPECT_NE(text.find("640x480"), std::string::npos) << text;
+  EXPECT_NE(text.find("1280x720"), std::string::npos) << text;
+  EXPECT_NE(text.find(b.rig_file), std::string::npos) << text;
+  gst_message_unref(msg);
+}
+
+TEST_F(McVolume, InlineCalibrationTakesImageSizeFromCaps) {
+  const Masks& b = BallMasks();
+  std::string props = "points=5000 seed=2";
+  Rig rig(2, props);
+  for (int i = 0; i < 2; ++i) {
+    const mcv::Camera& c = b.rig[i];
+    GValue K = G_VALUE_INIT, R = G_VALUE_INIT, t = G_VALUE_INIT;
+    for (GValue* v : {&K, &R, &t}) g_value_init(v, GST_TYPE_ARRAY);
+    auto fill = [](GValue* arr, const double* data, int n) {
+      for (int k = 0; k < n; ++k) {
+        GValue d = G_VALUE_INIT;
+        g_value_init(&d, G_TYPE_DOUBLE);
+        g_value_set_double(&d, data[k]);
+        gst_value_array_append_and_take_value(arr, &d);
+      }
+    };
+    fill(&K, c.K.val, 9);
+    fill(&R, c.R.val, 9);
+    fill(&t, c.t.val, 3);
+    g_object_set_property(G_OBJECT(rig.pad(i)), "camera-matrix", &K);
+    g_object_set_property(G_OBJECT(rig.pad(i)), "rotation", &R);
+    g_object_set_property(G_OBJECT(rig.pad(i)), "translation", &t);
+    for (GValue* v : {&K, &R, &t}) g_value_unset(v);
+  }
+  rig.Attach();
+  for (int i = 0; i < 2; ++i)
+    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(b.masks[i].cols, b.masks[i].rows).c_str());
+  PushSet(rig, {b.masks[0], b.masks[1]}, 0);
+  GstBuffer* out = gst_harness_pull(rig.h(0));
+  ASSERT_NE(out, nullptr);
+  GstMcVolumeMeta* meta = gst_buffer_get_mcvolume_meta(out);
+  ASSERT_NE(meta, nullptr);
+  EXPECT_TRUE(meta->complete);
+  // Two views: the visual hull of the ball is larger than the ball.
+  EXPECT_GT(meta->volume, 208.75);
+  gst_buffer_unref(out);
+}
+
+}  // namespace
