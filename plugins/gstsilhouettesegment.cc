@@ -1,26 +1,565 @@
-/* Skeleton: replaced by the real element (owner: segmentation work). */
+/* gst-mcvolume
+ *
+ * silhouettesegment: segments the object on the belt into a GRAY8 mask.
+ */
+
+/**
+ * SECTION:element-silhouettesegment
+ * @title: silhouettesegment
+ *
+ * Turns one camera's frames into silhouette masks (GRAY8, 255 = object,
+ * 0 = belt) of the same size and framerate, for `mcvolume`.
+ *
+ * Without a reference it is the paper's segmentation: grey (the Y plane
+ * itself for I420, NV12 and YUY2; BT.601 luma for RGB formats), Gaussian
+ * blur, a global threshold (`method`: iterative, otsu, fixed), opening, then
+ * closing. That needs a belt and walls darker than every part of the object.
+ *
+ * With an empty-belt reference (`background` = an image of the empty belt
+ * from the same camera, or `learn-background` = N to average the first N
+ * frames while the belt is empty) the threshold applies to a shadow-aware
+ * difference instead: a luma increase over the belt, or a change of chroma
+ * that a shadow (a darkening of the belt's own colour) cannot produce, in
+ * units of the measured noise. The automatic threshold picks confident
+ * object pixels; weaker pixels above `noise-factor` times the noise that
+ * connect to them join the silhouette (dark undersides); edges sit at half
+ * coverage. For YUV input the chroma comes from the U/V planes at their own
+ * resolution. GRAY8 input has no chroma, so there shadows count as object.
+ *
+ * Every output buffer carries a #GstVideoRegionOfInterestMeta of type
+ * `silhouette` with the bounding rectangle of the mask (0x0 when the mask
+ * is empty) and a param structure named `silhouette`:
+ *
+ * - `area` (gint): object pixels
+ * - `threshold` (gdouble): the threshold used (grey level, or difference
+ *   level with a reference)
+ * - `touches-border` (gboolean): the silhouette reaches the outermost row
+ *   or column (the object is cut by the frame)
+ * - `learning` (gboolean): the frame was used to learn the background and
+ *   its mask is empty
+ *
+ * ## Example launch line
+ * |[
+ * gst-launch-1.0 filesrc location=rgb_cam1_east.png ! pngdec ! videoconvert ! \
+ *   silhouettesegment background=background/cam1_east.png ! videoconvert ! \
+ *   pngenc ! filesink location=mask_cam1_east.png
+ * ]| Segments one view against its empty-belt image and writes the mask.
+ */
+
 #ifdef HAVE_CONFIG_H
 #include "config.h"
 #endif
+
 #include "gstsilhouettesegment.h"
+
+#include <gst/video/gstvideometa.h>
+#include <gst/video/video.h>
+
+#include <exception>
+#include <string>
+
+#include "gstmcvutil.h"
+#include "segment/segmentation.h"
+
+GST_DEBUG_CATEGORY_STATIC (gst_silhouettesegment_debug);
+#define GST_CAT_DEFAULT gst_silhouettesegment_debug
+
+#define SINK_FORMATS "{ GRAY8, RGB, BGR, RGBx, BGRx, xRGB, xBGR, RGBA, BGRA, I420, NV12, YUY2 }"
+
+enum
+{
+  PROP_0,
+  PROP_METHOD,
+  PROP_THRESHOLD,
+  PROP_BLUR,
+  PROP_OPEN,
+  PROP_CLOSE,
+  PROP_KEEP_LARGEST,
+  PROP_FILL_HOLES,
+  PROP_INVERT,
+  PROP_NOISE_FACTOR,
+  PROP_BACKGROUND,
+  PROP_LEARN_BACKGROUND,
+};
+
+#define DEFAULT_METHOD GST_SILHOUETTE_SEGMENT_METHOD_ITERATIVE
+#define DEFAULT_THRESHOLD 128.0
+#define DEFAULT_BLUR 5
+#define DEFAULT_OPEN 5
+#define DEFAULT_CLOSE 5
+#define DEFAULT_NOISE_FACTOR 4.0
+#define MAX_KERNEL 101
+
+/* Settings (under the object lock) and the streaming thread's state are
+ * kept apart; transform_frame snapshots the settings once per frame. */
+struct SilhouetteSettings
+{
+  GstSilhouetteSegmentMethod method = DEFAULT_METHOD;
+  gdouble threshold = DEFAULT_THRESHOLD;
+  gint blur = DEFAULT_BLUR;
+  gint open = DEFAULT_OPEN;
+  gint close = DEFAULT_CLOSE;
+  gboolean keep_largest = FALSE;
+  gboolean fill_holes = FALSE;
+  gboolean invert = FALSE;
+  gdouble noise_factor = DEFAULT_NOISE_FACTOR;
+  std::string background;
+  gint learn_background = 0;
+};
 
 struct _GstSilhouetteSegment
 {
   GstVideoFilter parent;
+
+  SilhouetteSettings *settings;   /* GST_OBJECT_LOCK */
+  mcv::Segmenter *segmenter;      /* streaming thread (and start/stop) */
+  std::string *loaded_background; /* file the segmenter's reference came from */
 };
 
-G_DEFINE_TYPE (GstSilhouetteSegment, gst_silhouettesegment, GST_TYPE_VIDEO_FILTER);
+GType
+gst_silhouette_segment_method_get_type (void)
+{
+  static GType type = 0;
+  static const GEnumValue values[] = {
+    {GST_SILHOUETTE_SEGMENT_METHOD_ITERATIVE,
+        "Iterative (isodata) threshold of Gonzalez & Woods", "iterative"},
+    {GST_SILHOUETTE_SEGMENT_METHOD_OTSU, "Otsu's threshold", "otsu"},
+    {GST_SILHOUETTE_SEGMENT_METHOD_FIXED, "The threshold property", "fixed"},
+    {0, NULL, NULL},
+  };
+  if (g_once_init_enter (&type)) {
+    GType t = g_enum_register_static ("GstSilhouetteSegmentMethod", values);
+    g_once_init_leave (&type, t);
+  }
+  return type;
+}
+
+#define gst_silhouettesegment_parent_class parent_class
+G_DEFINE_TYPE_WITH_CODE (GstSilhouetteSegment, gst_silhouettesegment, GST_TYPE_VIDEO_FILTER,
+    GST_DEBUG_CATEGORY_INIT (gst_silhouettesegment_debug, "silhouettesegment", 0,
+        "silhouette segmentation"));
 GST_ELEMENT_REGISTER_DEFINE (silhouettesegment, "silhouettesegment", GST_RANK_NONE,
     GST_TYPE_SILHOUETTESEGMENT);
+
+static GstStaticPadTemplate sink_template = GST_STATIC_PAD_TEMPLATE ("sink",
+    GST_PAD_SINK, GST_PAD_ALWAYS,
+    GST_STATIC_CAPS (GST_VIDEO_CAPS_MAKE (SINK_FORMATS)));
+
+static GstStaticPadTemplate src_template = GST_STATIC_PAD_TEMPLATE ("src",
+    GST_PAD_SRC, GST_PAD_ALWAYS,
+    GST_STATIC_CAPS (GST_VIDEO_CAPS_MAKE ("GRAY8")));
+
+static void
+gst_silhouettesegment_set_property (GObject * object, guint prop_id,
+    const GValue * value, GParamSpec * pspec)
+{
+  GstSilhouetteSegment *self = GST_SILHOUETTESEGMENT (object);
+  SilhouetteSettings *s = self->settings;
+
+  GST_OBJECT_LOCK (self);
+  switch (prop_id) {
+    case PROP_METHOD:
+      s->method = (GstSilhouetteSegmentMethod) g_value_get_enum (value);
+      break;
+    case PROP_THRESHOLD:
+      s->threshold = g_value_get_double (value);
+      break;
+    case PROP_BLUR:
+      s->blur = g_value_get_int (value);
+      break;
+    case PROP_OPEN:
+      s->open = g_value_get_int (value);
+      break;
+    case PROP_CLOSE:
+      s->close = g_value_get_int (value);
+      break;
+    case PROP_KEEP_LARGEST:
+      s->keep_largest = g_value_get_boolean (value);
+      break;
+    case PROP_FILL_HOLES:
+      s->fill_holes = g_value_get_boolean (value);
+      break;
+    case PROP_INVERT:
+      s->invert = g_value_get_boolean (value);
+      break;
+    case PROP_NOISE_FACTOR:
+      s->noise_factor = g_value_get_double (value);
+      break;
+    case PROP_BACKGROUND:{
+      const gchar *path = g_value_get_string (value);
+      s->background = path ? path : "";
+      break;
+    }
+    case PROP_LEARN_BACKGROUND:
+      s->learn_background = g_value_get_int (value);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+      break;
+  }
+  GST_OBJECT_UNLOCK (self);
+}
+
+static void
+gst_silhouettesegment_get_property (GObject * object, guint prop_id,
+    GValue * value, GParamSpec * pspec)
+{
+  GstSilhouetteSegment *self = GST_SILHOUETTESEGMENT (object);
+  const SilhouetteSettings *s = self->settings;
+
+  GST_OBJECT_LOCK (self);
+  switch (prop_id) {
+    case PROP_METHOD:
+      g_value_set_enum (value, s->method);
+      break;
+    case PROP_THRESHOLD:
+      g_value_set_double (value, s->threshold);
+      break;
+    case PROP_BLUR:
+      g_value_set_int (value, s->blur);
+      break;
+    case PROP_OPEN:
+      g_value_set_int (value, s->open);
+      break;
+    case PROP_CLOSE:
+      g_value_set_int (value, s->close);
+      break;
+    case PROP_KEEP_LARGEST:
+      g_value_set_boolean (value, s->keep_largest);
+      break;
+    case PROP_FILL_HOLES:
+      g_value_set_boolean (value, s->fill_holes);
+      break;
+    case PROP_INVERT:
+      g_value_set_boolean (value, s->invert);
+      break;
+    case PROP_NOISE_FACTOR:
+      g_value_set_double (value, s->noise_factor);
+      break;
+    case PROP_BACKGROUND:
+      g_value_set_string (value, s->background.empty () ? NULL : s->background.c_str ());
+      break;
+    case PROP_LEARN_BACKGROUND:
+      g_value_set_int (value, s->learn_background);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+      break;
+  }
+  GST_OBJECT_UNLOCK (self);
+}
+
+/* Loads the reference (or arms learning) for the stream about to start; an
+ * unreadable file fails the state change. */
+static gboolean
+gst_silhouettesegment_start (GstBaseTransform * trans)
+{
+  GstSilhouetteSegment *self = GST_SILHOUETTESEGMENT (trans);
+
+  GST_OBJECT_LOCK (self);
+  const std::string path = self->settings->background;
+  const gint learn = self->settings->learn_background;
+  GST_OBJECT_UNLOCK (self);
+
+  self->segmenter->ClearBackground ();
+  self->loaded_background->clear ();
+  if (!path.empty ()) {
+    try {
+      self->segmenter->LoadBackground (path);
+      *self->loaded_background = path;
+      GST_INFO_OBJECT (self, "empty-belt reference %s (%dx%d)", path.c_str (),
+          self->segmenter->background_size ().width,
+          self->segmenter->background_size ().height);
+    }
+    catch (const std::exception & e) {
+      GST_ELEMENT_ERROR (self, RESOURCE, OPEN_READ,
+          ("Cannot read the background image \"%s\".", path.c_str ()),
+          ("%s (set background= to an image of the empty belt from this camera)", e.what ()));
+      return FALSE;
+    }
+  }
+  if (learn > 0) {
+    /* Learning replaces a file reference once it completes. */
+    self->segmenter->LearnBackground (learn);
+    GST_INFO_OBJECT (self, "learning the background from the first %d frames", learn);
+  }
+  return TRUE;
+}
+
+static gboolean
+gst_silhouettesegment_stop (GstBaseTransform * trans)
+{
+  GstSilhouetteSegment *self = GST_SILHOUETTESEGMENT (trans);
+  self->segmenter->ClearBackground ();
+  self->loaded_background->clear ();
+  return TRUE;
+}
+
+/* Width, height, framerate and pixel-aspect-ratio carry over; the format
+ * becomes GRAY8 downstream, and any of ours upstream. */
+static GstCaps *
+gst_silhouettesegment_transform_caps (GstBaseTransform * trans, GstPadDirection direction,
+    GstCaps * caps, GstCaps * filter)
+{
+  GstCaps *result = gst_caps_new_empty ();
+  GValue formats = G_VALUE_INIT;
+
+  if (direction == GST_PAD_SINK) {
+    g_value_init (&formats, G_TYPE_STRING);
+    g_value_set_string (&formats, "GRAY8");
+  } else {
+    GstCaps *sink_caps = gst_static_pad_template_get_caps (&sink_template);
+    gst_value_init_and_copy (&formats,
+        gst_structure_get_value (gst_caps_get_structure (sink_caps, 0), "format"));
+    gst_caps_unref (sink_caps);
+  }
+
+  const guint n = gst_caps_get_size (caps);
+  for (guint i = 0; i < n; i++) {
+    GstCapsFeatures *features = gst_caps_get_features (caps, i);
+    if (features && !gst_caps_features_is_any (features)
+        && !gst_caps_features_is_equal (features, GST_CAPS_FEATURES_MEMORY_SYSTEM_MEMORY))
+      continue;
+    GstStructure *s = gst_structure_copy (gst_caps_get_structure (caps, i));
+    gst_structure_remove_fields (s, "format", "colorimetry", "chroma-site", NULL);
+    gst_structure_set_value (s, "format", &formats);
+    result = gst_caps_merge_structure (result, s);
+  }
+  g_value_unset (&formats);
+
+  if (filter) {
+    GstCaps *tmp = gst_caps_intersect_full (filter, result, GST_CAPS_INTERSECT_FIRST);
+    gst_caps_unref (result);
+    result = tmp;
+  }
+  GST_DEBUG_OBJECT (trans, "%s %" GST_PTR_FORMAT " -> %" GST_PTR_FORMAT,
+      direction == GST_PAD_SINK ? "downstream" : "upstream", caps, result);
+  return result;
+}
+
+/* Fixes the other side to the nearest size and rate of this side. */
+static GstCaps *
+gst_silhouettesegment_fixate_caps (GstBaseTransform * trans, GstPadDirection direction,
+    GstCaps * caps, GstCaps * othercaps)
+{
+  othercaps = gst_caps_truncate (gst_caps_make_writable (othercaps));
+  GstStructure *from = gst_caps_get_structure (caps, 0);
+  GstStructure *to = gst_caps_get_structure (othercaps, 0);
+  gint value;
+  gint num, den;
+
+  if (gst_structure_get_int (from, "width", &value))
+    gst_structure_fixate_field_nearest_int (to, "width", value);
+  if (gst_structure_get_int (from, "height", &value))
+    gst_structure_fixate_field_nearest_int (to, "height", value);
+  if (gst_structure_get_fraction (from, "framerate", &num, &den))
+    gst_structure_fixate_field_nearest_fraction (to, "framerate", num, den);
+  if (gst_structure_get_fraction (from, "pixel-aspect-ratio", &num, &den)
+      && gst_structure_has_field (to, "pixel-aspect-ratio"))
+    gst_structure_fixate_field_nearest_fraction (to, "pixel-aspect-ratio", num, den);
+  GST_DEBUG_OBJECT (trans, "fixated %s side to %" GST_PTR_FORMAT,
+      direction == GST_PAD_SINK ? "src" : "sink", othercaps);
+  return gst_caps_fixate (othercaps);
+}
+
+static gboolean
+gst_silhouettesegment_set_info (GstVideoFilter * filter, GstCaps * incaps,
+    GstVideoInfo * in_info, GstCaps * outcaps, GstVideoInfo * out_info)
+{
+  GstSilhouetteSegment *self = GST_SILHOUETTESEGMENT (filter);
+  mcv::PixelFormat format;
+
+  if (!mcv::PixelFormatFromString (GST_VIDEO_INFO_NAME (in_info), &format)) {
+    GST_ELEMENT_ERROR (self, STREAM, FORMAT, (NULL),
+        ("unsupported input format %s", GST_VIDEO_INFO_NAME (in_info)));
+    return FALSE;
+  }
+  if (GST_VIDEO_INFO_WIDTH (in_info) != GST_VIDEO_INFO_WIDTH (out_info)
+      || GST_VIDEO_INFO_HEIGHT (in_info) != GST_VIDEO_INFO_HEIGHT (out_info)) {
+    GST_ELEMENT_ERROR (self, CORE, NEGOTIATION, (NULL),
+        ("the mask must have the frame's size: %" GST_PTR_FORMAT " -> %" GST_PTR_FORMAT,
+            incaps, outcaps));
+    return FALSE;
+  }
+  const cv::Size reference = self->segmenter->background_size ();
+  if (!self->segmenter->learning () && !reference.empty ()
+      && (reference.width != GST_VIDEO_INFO_WIDTH (in_info)
+          || reference.height != GST_VIDEO_INFO_HEIGHT (in_info))) {
+    GST_ELEMENT_ERROR (self, STREAM, FORMAT,
+        ("The background image \"%s\" is %dx%d but the camera's frames are %dx%d.",
+            self->loaded_background->c_str (), reference.width, reference.height,
+            GST_VIDEO_INFO_WIDTH (in_info), GST_VIDEO_INFO_HEIGHT (in_info)), (NULL));
+    return FALSE;
+  }
+  GST_DEBUG_OBJECT (self, "segmenting %s %dx%d", GST_VIDEO_INFO_NAME (in_info),
+      GST_VIDEO_INFO_WIDTH (in_info), GST_VIDEO_INFO_HEIGHT (in_info));
+  return TRUE;
+}
+
+static mcv::ImageView
+image_view_from_frame (const GstVideoFrame * frame)
+{
+  mcv::ImageView view;
+  /* set_info accepted only formats the segmenter knows. */
+  mcv::PixelFormatFromString (GST_VIDEO_INFO_NAME (&frame->info), &view.format);
+  view.width = GST_VIDEO_FRAME_WIDTH (frame);
+  view.height = GST_VIDEO_FRAME_HEIGHT (frame);
+  const guint planes = GST_VIDEO_FRAME_N_PLANES (frame);
+  for (guint i = 0; i < planes && i < 3; i++) {
+    view.planes[i] = static_cast < const uint8_t *>(GST_VIDEO_FRAME_PLANE_DATA (frame, i));
+    view.strides[i] = GST_VIDEO_FRAME_PLANE_STRIDE (frame, i);
+  }
+  const GstVideoColorimetry & c = frame->info.colorimetry;
+  view.yuv_matrix = c.matrix == GST_VIDEO_COLOR_MATRIX_BT709 ?
+      mcv::YuvMatrix::kBT709 : mcv::YuvMatrix::kBT601;
+  view.yuv_full_range = c.range == GST_VIDEO_COLOR_RANGE_0_255;
+  return view;
+}
+
+static GstFlowReturn
+gst_silhouettesegment_transform_frame (GstVideoFilter * filter, GstVideoFrame * inframe,
+    GstVideoFrame * outframe)
+{
+  GstSilhouetteSegment *self = GST_SILHOUETTESEGMENT (filter);
+
+  GST_OBJECT_LOCK (self);
+  const SilhouetteSettings s = *self->settings;
+  GST_OBJECT_UNLOCK (self);
+
+  mcv::SegmentParams params;
+  switch (s.method) {
+    case GST_SILHOUETTE_SEGMENT_METHOD_OTSU:
+      params.method = mcv::ThresholdMethod::kOtsu;
+      break;
+    case GST_SILHOUETTE_SEGMENT_METHOD_FIXED:
+      params.method = mcv::ThresholdMethod::kFixed;
+      break;
+    default:
+      params.method = mcv::ThresholdMethod::kIterative;
+      break;
+  }
+  params.threshold = s.threshold;
+  params.blur = s.blur;
+  params.open = s.open;
+  params.close = s.close;
+  params.keep_largest = s.keep_largest;
+  params.fill_holes = s.fill_holes;
+  params.invert = s.invert;
+  params.noise_factor = s.noise_factor;
+  self->segmenter->set_params (params);
+
+  const bool learning = self->segmenter->learning ();
+  mcv::SegmentResult result;
+  try {
+    result = self->segmenter->Segment (image_view_from_frame (inframe));
+  }
+  catch (const std::exception & e) {
+    GST_ELEMENT_ERROR (self, STREAM, FAILED, ("Cannot segment the frame."), ("%s", e.what ()));
+    return GST_FLOW_ERROR;
+  }
+
+  cv::Mat out (GST_VIDEO_FRAME_HEIGHT (outframe), GST_VIDEO_FRAME_WIDTH (outframe), CV_8UC1,
+      GST_VIDEO_FRAME_PLANE_DATA (outframe, 0), GST_VIDEO_FRAME_PLANE_STRIDE (outframe, 0));
+  result.mask.copyTo (out);
+
+  GstVideoRegionOfInterestMeta *roi =
+      gst_buffer_add_video_region_of_interest_meta (outframe->buffer, "silhouette",
+      result.bbox.x, result.bbox.y, result.bbox.width, result.bbox.height);
+  gst_video_region_of_interest_meta_add_param (roi, gst_structure_new ("silhouette",
+          "area", G_TYPE_INT, result.area,
+          "threshold", G_TYPE_DOUBLE, result.threshold,
+          "touches-border", G_TYPE_BOOLEAN, (gboolean) result.touches_border,
+          "learning", G_TYPE_BOOLEAN, (gboolean) learning, NULL));
+  GST_LOG_OBJECT (self, "area %d bbox %dx%d+%d+%d threshold %.2f%s", result.area,
+      result.bbox.width, result.bbox.height, result.bbox.x, result.bbox.y, result.threshold,
+      result.touches_border ? " (touches the border)" : "");
+  return GST_FLOW_OK;
+}
+
+static void
+gst_silhouettesegment_finalize (GObject * object)
+{
+  GstSilhouetteSegment *self = GST_SILHOUETTESEGMENT (object);
+  delete self->settings;
+  delete self->segmenter;
+  delete self->loaded_background;
+  G_OBJECT_CLASS (parent_class)->finalize (object);
+}
 
 static void
 gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
 {
-  gst_element_class_set_static_metadata (GST_ELEMENT_CLASS (klass), "Silhouette segmentation",
-      "Filter/Analyzer/Video", "Segments an object from the belt into a mask", "gst-mcvolume");
+  GObjectClass *gobject_class = G_OBJECT_CLASS (klass);
+  GstElementClass *element_class = GST_ELEMENT_CLASS (klass);
+  GstBaseTransformClass *trans_class = GST_BASE_TRANSFORM_CLASS (klass);
+  GstVideoFilterClass *filter_class = GST_VIDEO_FILTER_CLASS (klass);
+
+  gobject_class->set_property = gst_silhouettesegment_set_property;
+  gobject_class->get_property = gst_silhouettesegment_get_property;
+  gobject_class->finalize = gst_silhouettesegment_finalize;
+
+  g_object_class_install_property (gobject_class, PROP_METHOD,
+      g_param_spec_enum ("method", "Method", "How the threshold is chosen",
+          GST_TYPE_SILHOUETTE_SEGMENT_METHOD, DEFAULT_METHOD, MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_THRESHOLD,
+      g_param_spec_double ("threshold", "Threshold",
+          "Level for method=fixed: grey level, or difference level with a background "
+          "(pixels above it are object)", 0.0, 255.0, DEFAULT_THRESHOLD, MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_BLUR,
+      g_param_spec_int ("blur", "Blur", "Gaussian kernel size in px (0 = off; even sizes round up)",
+          0, MAX_KERNEL, DEFAULT_BLUR, MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_OPEN,
+      g_param_spec_int ("open", "Open",
+          "Elliptical opening kernel size in px (removes specks; 0 = off)",
+          0, MAX_KERNEL, DEFAULT_OPEN, MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_CLOSE,
+      g_param_spec_int ("close", "Close",
+          "Elliptical closing kernel size in px (fills pinholes; 0 = off)",
+          0, MAX_KERNEL, DEFAULT_CLOSE, MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_KEEP_LARGEST,
+      g_param_spec_boolean ("keep-largest", "Keep largest",
+          "Keep only the largest connected silhouette", FALSE, MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_FILL_HOLES,
+      g_param_spec_boolean ("fill-holes", "Fill holes",
+          "Fill belt regions enclosed by the silhouette", FALSE, MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_INVERT,
+      g_param_spec_boolean ("invert", "Invert",
+          "Object darker than the belt (grey threshold only; ignored with a background)",
+          FALSE, MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_NOISE_FACTOR,
+      g_param_spec_double ("noise-factor", "Noise factor",
+          "With a background: weak (hysteresis) level in multiples of the measured noise",
+          1.0, 100.0, DEFAULT_NOISE_FACTOR, MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_BACKGROUND,
+      g_param_spec_string ("background", "Background",
+          "Image of the empty belt from this camera (PNG, JPEG, ...); when set the threshold "
+          "applies to the shadow-aware difference against it", NULL, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_LEARN_BACKGROUND,
+      g_param_spec_int ("learn-background", "Learn background",
+          "Learn the empty belt from the first N frames (their masks are empty; 0 = off; "
+          "replaces background= once learned)", 0, G_MAXINT, 0, MCV_PARAM_RW_READY));
+
+  gst_element_class_set_static_metadata (element_class, "Silhouette segmentation",
+      "Filter/Analyzer/Video",
+      "Segments the object on the belt into a GRAY8 silhouette mask, by a global threshold "
+      "or a shadow-aware difference against the empty belt", "gst-mcvolume");
+  gst_element_class_add_static_pad_template (element_class, &sink_template);
+  gst_element_class_add_static_pad_template (element_class, &src_template);
+
+  trans_class->start = GST_DEBUG_FUNCPTR (gst_silhouettesegment_start);
+  trans_class->stop = GST_DEBUG_FUNCPTR (gst_silhouettesegment_stop);
+  trans_class->transform_caps = GST_DEBUG_FUNCPTR (gst_silhouettesegment_transform_caps);
+  trans_class->fixate_caps = GST_DEBUG_FUNCPTR (gst_silhouettesegment_fixate_caps);
+  filter_class->set_info = GST_DEBUG_FUNCPTR (gst_silhouettesegment_set_info);
+  filter_class->transform_frame = GST_DEBUG_FUNCPTR (gst_silhouettesegment_transform_frame);
+
+  gst_type_mark_as_plugin_api (GST_TYPE_SILHOUETTE_SEGMENT_METHOD, (GstPluginAPIFlags) 0);
 }
 
 static void
-gst_silhouettesegment_init (GstSilhouetteSegment *)
+gst_silhouettesegment_init (GstSilhouetteSegment * self)
 {
+  self->settings = new SilhouetteSettings ();
+  self->segmenter = new mcv::Segmenter ();
+  self->loaded_background = new std::string ();
 }

@@ -4,7 +4,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <stdexcept>
 #include <vector>
 
@@ -510,9 +513,17 @@ void Segmenter::SetBackground(const cv::Mat& background_bgr) {
 }
 
 void Segmenter::LoadBackground(const std::string& path) {
+  // Say why a missing or unreadable file fails (and keep OpenCV's own
+  // warning off the console), before trying to decode it.
+  std::ifstream probe(path, std::ios::binary);
+  if (!probe)
+    throw std::runtime_error("cannot open background image '" + path +
+                             "': " + std::strerror(errno));
+  probe.close();
   cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
   if (image.empty())
-    throw std::runtime_error("cannot read background image '" + path + "'");
+    throw std::runtime_error("cannot decode background image '" + path +
+                             "' (not an image OpenCV can read)");
   SetBackground(image);
 }
 

@@ -143,6 +143,10 @@ class Segmenter {
   void LearnBackground(int frames);
   bool has_background() const { return !background_image_.empty() || learned_.valid(); }
   bool learning() const { return learn_remaining_ > 0; }
+  // Size of the reference (empty when there is none yet).
+  cv::Size background_size() const {
+    return learned_.valid() ? learned_.y.size() : background_image_.size();
+  }
   void ClearBackground();
 
   // Throws std::invalid_argument when the frame does not match the
