@@ -14,7 +14,12 @@ eigen_dep = dependency('eigen3', version : '>= 3.4')
 thread_dep = dependency('threads')
 gtest_dep = dependency('gtest', main : true, required : get_option('tests'))
 
-plugins_install_dir = get_option('libdir') / 'gstreamer-1.0'
+# By default the plugin goes where GStreamer looks without any environment
+# variable (its own plugin folder, from pkg-config).
+plugins_install_dir = get_option('gst_plugins_dir')
+if plugins_install_dir == ''
+  plugins_install_dir = gst_dep.get_variable('pluginsdir')
+endif
 
 cdata = configuration_data()
 cdata.set_quoted('PACKAGE', meson.project_name())
