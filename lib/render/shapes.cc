@@ -136,6 +136,10 @@ class EllipsoidShape : public Shape {
 
   Aabb Bounds() const override { return bounds_; }
   double VolumeMm3() const override { return 4.0 / 3.0 * kPi * abc_[0] * abc_[1] * abc_[2]; }
+  void BoundingSphere(cv::Vec3d* centre, double* radius) const override {
+    *centre = pose_.t;
+    *radius = std::max({abc_[0], abc_[1], abc_[2]});
+  }
   std::string Describe() const override {
     if (is_sphere_)
       return "sphere centre " + Vec3String(pose_.t) + " radius " + std::to_string(abc_[0]);
@@ -261,6 +265,10 @@ class SuperquadricShape : public Shape {
 
   Aabb Bounds() const override { return bounds_; }
   double VolumeMm3() const override { return SuperquadricVolumeMm3(abc_, e1_, e2_); }
+  void BoundingSphere(cv::Vec3d* centre, double* radius) const override {
+    *centre = pose_.t;
+    *radius = cv::norm(abc_);  // the object box's corner
+  }
   std::string Describe() const override {
     return "superquadric centre " + Vec3String(pose_.t) + " semi-axes " + Vec3String(abc_) +
            " exponents (" + std::to_string(e1_) + ", " + std::to_string(e2_) + ")";
@@ -330,6 +338,10 @@ class MeshShape : public Shape {
     bounds_ = Aabb{lo, hi};
     const cv::Vec3d ext = nodes_[0].box.hi - nodes_[0].box.lo;
     scale_ = std::max({ext[0], ext[1], ext[2], 1e-9});
+    sphere_centre_ = 0.5 * (nodes_[0].box.lo + nodes_[0].box.hi);
+    sphere_radius_ = 0;
+    for (const auto& v : mesh_.vertices)
+      sphere_radius_ = std::max(sphere_radius_, cv::norm(v - sphere_centre_));
   }
 
   bool Inside(const cv::Vec3d& x_world) const override {
@@ -383,6 +395,10 @@ class MeshShape : public Shape {
 
   Aabb Bounds() const override { return bounds_; }
   double VolumeMm3() const override { return volume_; }
+  void BoundingSphere(cv::Vec3d* centre, double* radius) const override {
+    *centre = pose_.WorldFromObject(sphere_centre_);
+    *radius = sphere_radius_;
+  }
   std::string Describe() const override {
     return "mesh of " + std::to_string(mesh_.triangles.size()) + " triangles at " +
            Vec3String(pose_.t);
@@ -511,13 +527,25 @@ class MeshShape : public Shape {
   template <typename Fn>
   void ForEachHit(const Ray& r, double s_min, double s_max, const Fn& fn,
                   const double* s_max_live = nullptr) const {
+    const cv::Vec3d inv(1.0 / r.direction[0], 1.0 / r.direction[1], 1.0 / r.direction[2]);
+    auto overlaps = [&](const Aabb& box, double lo, double hi) {
+      for (int k = 0; k < 3; ++k) {
+        double t0 = (box.lo[k] - r.origin[k]) * inv[k], t1 = (box.hi[k] - r.origin[k]) * inv[k];
+        if (t0 > t1) std::swap(t0, t1);
+        // NaN (0 * inf: origin on a slab plane, ray parallel) keeps the
+        // node, which is conservative.
+        if (t0 > lo) lo = t0;
+        if (t1 < hi) hi = t1;
+        if (lo > hi) return false;
+      }
+      return true;
+    };
     int stack[64];
     int top = 0;
     stack[top++] = 0;
     while (top > 0) {
       const BvhNode& node = nodes_[stack[--top]];
-      double lo = s_min, hi = s_max_live ? *s_max_live : s_max;
-      if (!node.box.ClipRay(r, &lo, &hi)) continue;
+      if (!overlaps(node.box, s_min, s_max_live ? *s_max_live : s_max)) continue;
       if (node.count > 0) {
         for (int i = node.first; i < node.first + node.count; ++i) {
           TriangleHit h;
@@ -546,6 +574,8 @@ class MeshShape : public Shape {
   Aabb bounds_;
   double volume_ = 0;
   double scale_ = 1;
+  cv::Vec3d sphere_centre_;  // object frame
+  double sphere_radius_ = 0;
 };
 
 // ------------------------------------------------------------- mesh files
@@ -705,6 +735,12 @@ void OrientOutward(TriangleMesh* mesh) {
 }  // namespace
 
 // ------------------------------------------------------------------ public
+
+void Shape::BoundingSphere(cv::Vec3d* centre, double* radius) const {
+  const Aabb b = Bounds();
+  *centre = 0.5 * (b.lo + b.hi);
+  *radius = 0.5 * cv::norm(b.hi - b.lo);
+}
 
 bool Aabb::ClipRay(const Ray& ray, double* s_enter, double* s_exit) const {
   double a = *s_enter, b = *s_exit;

@@ -55,6 +55,9 @@ class Shape {
   virtual Aabb Bounds() const = 0;
   virtual double VolumeMm3() const = 0;  // exact (closed form, or divergence theorem)
   virtual std::string Describe() const = 0;
+  // A sphere containing the solid (renderer's quick rejections); by
+  // default the sphere around Bounds().
+  virtual void BoundingSphere(cv::Vec3d* centre, double* radius) const;
 };
 
 std::unique_ptr<Shape> MakeSphere(const cv::Vec3d& centre, double radius);

@@ -1,0 +1,28 @@
+%YAML:1.0
+---
+image_width: 1280
+image_height: 720
+camera_matrix: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 1000., 0., 6.3950000000000000e+02, 0., 1000.,
+       3.5950000000000000e+02, 0., 0., 1. ]
+distortion_coefficients: !!opencv-matrix
+   rows: 1
+   cols: 5
+   dt: d
+   data: [ 0., 0., 0., 0., 0. ]
+rotation_matrix: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 0., 9.9999999999999989e-01, 0., 6.4278760968653914e-01, 0.,
+       -7.6604444311897790e-01, -7.6604444311897801e-01, 0.,
+       -6.4278760968653925e-01 ]
+translation_vector: !!opencv-matrix
+   rows: 3
+   cols: 1
+   dt: d
+   data: [ 4.9999999999999993e+01, -5.1423008774923147e+01,
+       4.1128355544951819e+02 ]
