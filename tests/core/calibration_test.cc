@@ -434,3 +434,32 @@ TEST(ValidateCameraTest, RejectsNonPositiveImageSize) {
 
 }  // namespace
 }  // namespace mcv
+
+namespace mcv {
+namespace {
+
+TEST_F(CalibrationFileTest, XmlAndJsonRoundTrip) {
+  const Camera cam = test::PaperRig({-0.2, 0.05, 0.001, -0.002, 0.003})[4];
+  for (const std::string ext : {"xml", "json", "yaml", "yml.gz"}) {
+    SCOPED_TRACE(ext);
+    const std::string path = Path("cam." + ext);
+    SaveCamera(path, cam);
+    const Camera back = LoadCamera(path);
+    ExpectSameCamera(back, cam);
+    EXPECT_EQ(back.distortion, cam.distortion);
+    const std::string rig_path = Path("rig." + ext);
+    SaveRig(rig_path, test::PaperRig());
+    EXPECT_EQ(LoadRig(rig_path).size(), 5u);
+  }
+}
+
+TEST_F(CalibrationFileTest, RigWithAGapIsRejected) {
+  // camera_0, camera_1, camera_3: camera_3 would be silently dropped.
+  const std::string path = Write(
+      "gap.yml", "%YAML:1.0\n---\ncamera_0:\n" + Body(GoodKeys(), "   ") + "camera_1:\n" +
+                     Body(GoodKeys(), "   ") + "camera_3:\n" + Body(GoodKeys(), "   "));
+  ExpectRejected([&] { LoadRig(path); }, path, "camera_2", "missing");
+}
+
+}  // namespace
+}  // namespace mcv
