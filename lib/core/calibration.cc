@@ -210,6 +210,17 @@ std::vector<Camera> LoadRig(const std::string& path) {
     cams.push_back(ReadCamera(node, path, key + "."));
   }
   if (cams.empty()) throw CalibrationError(path, "camera_0", "missing: a rig file holds camera_0, camera_1, ...");
+  // A camera past a gap in the numbering would otherwise be dropped silently.
+  const std::string missing = "camera_" + std::to_string(cams.size());
+  for (const std::string& key : fs.root().keys()) {
+    if (key.size() <= 7 || key.compare(0, 7, "camera_") != 0 ||
+        key.find_first_not_of("0123456789", 7) != std::string::npos ||
+        std::stoull(key.substr(7, 18)) < cams.size())
+      continue;
+    throw CalibrationError(path, missing,
+                           "missing, but the file holds " + key +
+                               ": camera maps must be numbered camera_0, camera_1, ... without gaps");
+  }
   return cams;
 }
 
