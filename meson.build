@@ -8,6 +8,7 @@ gst_req = '>= 1.22'
 gst_dep = dependency('gstreamer-1.0', version : gst_req)
 gstbase_dep = dependency('gstreamer-base-1.0', version : gst_req)
 gstvideo_dep = dependency('gstreamer-video-1.0', version : gst_req)
+gstapp_dep = dependency('gstreamer-app-1.0', version : gst_req, required : get_option('tests'))
 gstcheck_dep = dependency('gstreamer-check-1.0', version : gst_req, required : get_option('tests'))
 opencv_dep = dependency('opencv4', version : '>= 4.6')
 eigen_dep = dependency('eigen3', version : '>= 3.4')

@@ -1,1 +1,4 @@
-# tests for e2e
+e2e_pipeline_test = executable('e2e_pipeline_test', 'pipeline_test.cc',
+  dependencies : [mcv_dep, gtest_dep, gst_dep, gstvideo_dep, gstapp_dep, mcvmeta_dep])
+test('end-to-end pipelines', e2e_pipeline_test,
+  env : test_env, suite : 'e2e', depends : mcvolume_plugin, timeout : 300)
