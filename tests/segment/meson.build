@@ -12,3 +12,10 @@ segmentation_dev_test = executable('segmentation_dev_test',
   dependencies : [mcv_dep, gtest_dep, opencv_dep])
 test('segmentation-dev-renders', segmentation_dev_test, env : test_env, suite : 'segment',
   timeout : 120)
+
+silhouettesegment_element_test = executable('silhouettesegment_element_test',
+  'silhouettesegment_element_test.cc',
+  include_directories : test_inc,
+  dependencies : [gtest_dep, gstcheck_dep, gst_dep, gstvideo_dep, opencv_dep])
+test('silhouettesegment-element', silhouettesegment_element_test, env : test_env,
+  suite : 'segment', depends : mcvolume_plugin, timeout : 120)
