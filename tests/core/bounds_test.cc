@@ -211,6 +211,40 @@ TEST(BoundsTest, TightBoxIsSmallerThanPaperBoxAndCloseToTheEllipsoid) {
   CompareBoxes(S().ellipsoid_cover, S().ellipsoid, "ellipsoid (covering masks)", 2.0);
 }
 
+// Away from the top camera's nadir the paper's construction can cut the
+// object: the belt footprint of a ball lit from the side starts r tan(theta/2)
+// from its contact point on the camera's side, while the ball reaches out r.
+// (Measured: 2.0 mm cut at 67 mm off the nadir, 5.2 mm at 100 mm.) The tight
+// box has no such limit.
+TEST(BoundsTest, TightBoxContainsABallFarFromTheNadir) {
+  const Ellipsoid ball = Ellipsoid::Sphere({80 + 90, -50 + 45, 36.8}, 36.8);
+  const std::vector<View> views = Covering(test::ExactViews(S().rig, ball));
+  ExpectContainsShape(TightBox(views), ball);
+  const Box paper = PaperBox(views, 0);
+  double cut = 0;
+  for (const cv::Vec3d& p : ball.SurfacePoints(20000))
+    cut = std::max({cut, paper.x_l - p[0], p[0] - paper.x_u, paper.y_l - p[1], p[1] - paper.y_u,
+                    p[2] - paper.z_u});
+  std::printf("ball 100 mm off the nadir: the paper's box cuts it by %.2f mm\n", cut);
+}
+
+// Masks that are windows of larger, padded images (a video frame's stride)
+// give the same box and the same hits as packed ones.
+TEST(BoundsTest, StridedMasksGiveTheSameBox) {
+  std::vector<View> strided = S().ball_exact;
+  for (View& v : strided) {
+    cv::Mat padded(v.mask.rows + 7, v.mask.cols + 45, CV_8UC1, cv::Scalar(255));
+    v.mask.copyTo(padded(cv::Rect(13, 3, v.mask.cols, v.mask.rows)));
+    v.mask = padded(cv::Rect(13, 3, v.mask.cols, v.mask.rows));
+    ASSERT_FALSE(v.mask.isContinuous());
+  }
+  const Box a = TightBox(S().ball_exact), b = TightBox(strided);
+  EXPECT_EQ(Describe(a), Describe(b));
+  EXPECT_EQ(a.VolumeMm3(), b.VolumeMm3());
+  const Box pa = PaperBox(S().ball_exact, 0), pb = PaperBox(strided, 0);
+  EXPECT_EQ(pa.VolumeMm3(), pb.VolumeMm3());
+}
+
 TEST(BoundsTest, InconsistentSilhouettesGiveAnEmptyBox) {
   // The top camera sees the ball; the side cameras see it 150 mm further
   // along y: no point of space is inside all five silhouettes.

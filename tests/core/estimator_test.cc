@@ -284,6 +284,22 @@ TEST(EstimatorTest, ViewOrderAndEarlyExitDoNotChangeHits) {
   }
 }
 
+// Masks that are windows of larger, padded images (a video frame's stride)
+// give the same hits as packed ones.
+TEST(EstimatorTest, StridedMasksGiveTheSameHits) {
+  std::vector<View> strided = B().views;
+  for (View& v : strided) {
+    cv::Mat padded(v.mask.rows + 5, v.mask.cols + 37, CV_8UC1, cv::Scalar(255));
+    v.mask.copyTo(padded(cv::Rect(11, 2, v.mask.cols, v.mask.rows)));
+    v.mask = padded(cv::Rect(11, 2, v.mask.cols, v.mask.rows));
+    ASSERT_FALSE(v.mask.isContinuous());
+  }
+  for (SamplerKind kind : {SamplerKind::kRandom, SamplerKind::kSobol}) {
+    const EstimatorParams p = Params(kind, 30000, 8);
+    EXPECT_EQ(EstimateVolume(strided, B().box, p).hits, EstimateVolume(B().views, B().box, p).hits);
+  }
+}
+
 // Independent answer: the fraction of a regular grid of n^3 cell centres in
 // the box that lies inside all silhouettes.
 double GridCount(const std::vector<View>& views, const Box& box, int n) {
