@@ -1,0 +1,369 @@
+// One measurement from one set of silhouettes (Measure), and its record as
+// one line of JSON with the keys of DESIGN.md "Measurement record".
+#include "core/measure.h"
+#include "core/record.h"
+#include "test_rig.h"
+
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace mcv {
+namespace {
+
+// A small strict JSON reader: parses one value, keeps an object's members
+// as raw text by key. Enough to check that ToJson writes valid JSON.
+class Json {
+ public:
+  explicit Json(const std::string& text) : s_(text) {}
+
+  // Parses the whole text as one object; false on any syntax error.
+  bool ParseObject(std::map<std::string, std::string>* members) {
+    pos_ = 0;
+    Space();
+    if (!Object(members)) return false;
+    Space();
+    return pos_ == s_.size();
+  }
+
+ private:
+  void Space() {
+    while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+  }
+  bool Eat(char c) {
+    Space();
+    if (pos_ < s_.size() && s_[pos_] == c) {
+      ++pos_;
+      return true;
+    }
+    return false;
+  }
+  bool String(std::string* out) {
+    Space();
+    if (pos_ >= s_.size() || s_[pos_] != '"') return false;
+    ++pos_;
+    std::string v;
+    while (pos_ < s_.size() && s_[pos_] != '"') {
+      const unsigned char c = s_[pos_];
+      if (c < 0x20) return false;
+      if (c == '\\') {
+        if (++pos_ >= s_.size()) return false;
+        const char e = s_[pos_];
+        if (e == 'u') {
+          if (pos_ + 4 >= s_.size()) return false;
+          for (int i = 1; i <= 4; ++i)
+            if (!std::isxdigit(static_cast<unsigned char>(s_[pos_ + i]))) return false;
+          v += static_cast<char>(std::strtol(s_.substr(pos_ + 1, 4).c_str(), nullptr, 16));
+          pos_ += 4;
+        } else {
+          const std::string from = "\"\\/bfnrt", to = "\"\\/\b\f\n\r\t";
+          const size_t k = from.find(e);
+          if (k == std::string::npos) return false;
+          v += to[k];
+        }
+      } else {
+        v += static_cast<char>(c);
+      }
+      ++pos_;
+    }
+    if (pos_ >= s_.size()) return false;
+    ++pos_;
+    if (out) *out = v;
+    return true;
+  }
+  bool Number() {
+    Space();
+    const size_t start = pos_;
+    if (pos_ < s_.size() && s_[pos_] == '-') ++pos_;
+    if (pos_ >= s_.size() || !std::isdigit(static_cast<unsigned char>(s_[pos_]))) return false;
+    if (s_[pos_] == '0' && pos_ + 1 < s_.size() && std::isdigit(static_cast<unsigned char>(s_[pos_ + 1])))
+      return false;  // no leading zeros
+    while (pos_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+    if (pos_ < s_.size() && s_[pos_] == '.') {
+      ++pos_;
+      if (pos_ >= s_.size() || !std::isdigit(static_cast<unsigned char>(s_[pos_]))) return false;
+      while (pos_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+    }
+    if (pos_ < s_.size() && (s_[pos_] == 'e' || s_[pos_] == 'E')) {
+      ++pos_;
+      if (pos_ < s_.size() && (s_[pos_] == '+' || s_[pos_] == '-')) ++pos_;
+      if (pos_ >= s_.size() || !std::isdigit(static_cast<unsigned char>(s_[pos_]))) return false;
+      while (pos_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+    }
+    return pos_ > start;
+  }
+  bool Word(const char* w) {
+    Space();
+    const std::string word(w);
+    if (s_.compare(pos_, word.size(), word) != 0) return false;
+    pos_ += word.size();
+    return true;
+  }
+  bool Array() {
+    if (!Eat('[')) return false;
+    if (Eat(']')) return true;
+    do {
+      if (!Value()) return false;
+    } while (Eat(','));
+    return Eat(']');
+  }
+  bool Object(std::map<std::string, std::string>* members) {
+    if (!Eat('{')) return false;
+    if (Eat('}')) return true;
+    do {
+      std::string key;
+      if (!String(&key) || !Eat(':')) return false;
+      Space();
+      const size_t start = pos_;
+      if (!Value()) return false;
+      if (members) {
+        if (members->count(key)) return false;  // duplicate key
+        (*members)[key] = s_.substr(start, pos_ - start);
+      }
+    } while (Eat(','));
+    return Eat('}');
+  }
+  bool Value() {
+    Space();
+    if (pos_ >= s_.size()) return false;
+    const char c = s_[pos_];
+    if (c == '{') return Object(nullptr);
+    if (c == '[') return Array();
+    if (c == '"') return String(nullptr);
+    if (c == 't') return Word("true");
+    if (c == 'f') return Word("false");
+    if (c == 'n') return Word("null");
+    return Number();
+  }
+
+  std::string s_;
+  size_t pos_ = 0;
+};
+
+std::map<std::string, std::string> ParseRecord(const std::string& json) {
+  std::map<std::string, std::string> members;
+  EXPECT_TRUE(Json(json).ParseObject(&members)) << json;
+  EXPECT_EQ(json.find('\n'), std::string::npos) << "one line";
+  return members;
+}
+
+struct BallViews {
+  test::Ellipsoid ball = test::PaperBall();
+  std::vector<View> views = test::ExactViews(test::PaperRig(), ball);
+  std::vector<std::string> names = {"sink_0", "sink_1", "sink_2", "sink_3", "sink_4"};
+};
+
+const BallViews& B() {
+  static const BallViews b;
+  return b;
+}
+
+MeasureParams Params(BoundsKind bounds, SamplerKind sampler = SamplerKind::kSobol) {
+  MeasureParams p;
+  p.bounds = bounds;
+  p.estimator.sampler = sampler;
+  p.estimator.points = 100000;
+  p.estimator.seed = 3;
+  return p;
+}
+
+TEST(MeasureTest, TouchesBorder) {
+  cv::Mat m(10, 12, CV_8UC1, cv::Scalar(0));
+  EXPECT_FALSE(TouchesBorder(m));
+  EXPECT_FALSE(TouchesBorder(cv::Mat()));
+  m.at<uint8_t>(5, 6) = 255;
+  EXPECT_FALSE(TouchesBorder(m));
+  m.at<uint8_t>(1, 1) = 255;  // next to the border, not on it
+  EXPECT_FALSE(TouchesBorder(m));
+  for (const cv::Point& p : {cv::Point(0, 4), cv::Point(11, 4), cv::Point(3, 0), cv::Point(3, 9)}) {
+    cv::Mat n = m.clone();
+    n.at<uint8_t>(p) = 1;
+    EXPECT_TRUE(TouchesBorder(n)) << p;
+  }
+  EXPECT_FALSE(TouchesBorder(B().views[0].mask));
+}
+
+TEST(MeasureTest, TightAndPaperBoxesMeasureTheSameHull) {
+  const MeasurementRecord tight = Measure(B().views, B().names, Params(BoundsKind::kTight));
+  const MeasurementRecord paper = Measure(B().views, B().names, Params(BoundsKind::kPaper));
+  for (const MeasurementRecord* r : {&tight, &paper}) {
+    EXPECT_TRUE(r->complete);
+    EXPECT_EQ(r->views, 5);
+    EXPECT_TRUE(r->note.empty()) << r->note;
+    EXPECT_TRUE(r->incomplete_views.empty());
+    EXPECT_EQ(r->sampler, "sobol");
+    EXPECT_DOUBLE_EQ(r->volume_cm3(), r->estimate.volume_mm3 / 1000);
+    EXPECT_DOUBLE_EQ(r->stderr_cm3(), r->estimate.stderr_mm3 / 1000);
+    EXPECT_DOUBLE_EQ(r->box_volume_cm3(), r->estimate.box.VolumeMm3() / 1000);
+    EXPECT_FALSE(r->has_mass());
+  }
+  EXPECT_EQ(tight.bounds, "tight");
+  EXPECT_EQ(paper.bounds, "paper");
+  EXPECT_LT(tight.box_volume_cm3(), paper.box_volume_cm3());
+  // Two independent estimates of one hull: within 3 combined standard errors.
+  const double se = std::hypot(tight.stderr_cm3(), paper.stderr_cm3());
+  EXPECT_LE(std::abs(tight.volume_cm3() - paper.volume_cm3()), 3 * se)
+      << tight.volume_cm3() << " vs " << paper.volume_cm3();
+  // The tighter box gives the smaller error at the same N.
+  EXPECT_LT(tight.stderr_cm3(), paper.stderr_cm3());
+  // The ball is 208.75 cm^3; the five-view hull is larger (4.8 %, see the
+  // estimator test's grid count).
+  EXPECT_GT(tight.volume_cm3(), 208.75);
+  EXPECT_LT(tight.volume_cm3(), 208.75 * 1.10);
+}
+
+TEST(MeasureTest, MassAndAdjustment) {
+  MeasureParams p = Params(BoundsKind::kTight);
+  p.density_g_cm3 = 1.05;
+  p.estimator.adjustment = 0.955;
+  const MeasurementRecord r = Measure(B().views, B().names, p);
+  ASSERT_TRUE(r.has_mass());
+  EXPECT_DOUBLE_EQ(r.mass_g(), r.volume_cm3() * 1.05);
+  EXPECT_DOUBLE_EQ(r.volume_cm3(), 0.955 * r.raw_volume_cm3());
+  EXPECT_NE(r.ToJson().find("\"mass\":"), std::string::npos);
+}
+
+TEST(MeasureTest, EmptySilhouetteGivesZeroAndNamesTheView) {
+  std::vector<View> views = B().views;
+  views[2].mask = cv::Mat(views[2].mask.size(), CV_8UC1, cv::Scalar(0));
+  const MeasurementRecord r = Measure(views, B().names, Params(BoundsKind::kTight));
+  EXPECT_FALSE(r.complete);
+  EXPECT_EQ(r.volume_cm3(), 0.0);
+  EXPECT_EQ(r.estimate.points, 0u);
+  EXPECT_EQ(r.incomplete_views, std::vector<std::string>{"sink_2"});
+  EXPECT_FALSE(r.note.empty());
+  ParseRecord(r.ToJson());
+}
+
+TEST(MeasureTest, SilhouetteCutByTheBorderIsMeasuredButIncomplete) {
+  std::vector<View> views = B().views;
+  views[4].mask = views[4].mask.clone();
+  views[4].mask.at<uint8_t>(0, 700) = 255;
+  const MeasurementRecord r = Measure(views, {"a", "b", "c", "d", "e"}, Params(BoundsKind::kTight));
+  EXPECT_FALSE(r.complete);
+  EXPECT_EQ(r.incomplete_views, std::vector<std::string>{"e"});
+  EXPECT_GT(r.volume_cm3(), 200.0);
+}
+
+TEST(MeasureTest, UnnamedViewsAreNumbered) {
+  std::vector<View> views = B().views;
+  views[3].mask = cv::Mat();
+  const MeasurementRecord r = Measure(views, {}, Params(BoundsKind::kTight));
+  EXPECT_EQ(r.incomplete_views, std::vector<std::string>{"view 3"});
+}
+
+TEST(MeasureTest, FewerThanTwoViewsGiveZeroWithANote) {
+  for (const std::vector<View>& views : {std::vector<View>{}, std::vector<View>{B().views[0]}}) {
+    const MeasurementRecord r = Measure(views, B().names, Params(BoundsKind::kTight));
+    EXPECT_FALSE(r.complete);
+    EXPECT_EQ(r.volume_cm3(), 0.0);
+    EXPECT_EQ(r.views, static_cast<int>(views.size()));
+    EXPECT_NE(r.note.find("two views"), std::string::npos) << r.note;
+  }
+}
+
+TEST(MeasureTest, UnboundedAndInconsistentViewsGiveZeroWithANote) {
+  // Two level cameras on one line of sight: no bounded hull.
+  const test::Ellipsoid& ball = B().ball;
+  const Camera near = test::LookAt({80 + 350, -50, 36.8}, {80, -50, 36.8});
+  const Camera far = test::LookAt({80 + 700, -50, 36.8}, {80, -50, 36.8});
+  const std::vector<View> open = {{near, test::ExactMask(near, ball)}, {far, test::ExactMask(far, ball)}};
+  const MeasurementRecord r = Measure(open, {}, Params(BoundsKind::kTight));
+  EXPECT_FALSE(r.complete);
+  EXPECT_EQ(r.volume_cm3(), 0.0);
+  EXPECT_NE(r.note.find("unbounded"), std::string::npos) << r.note;
+  // The top view sees the ball, the side views see it 150 mm away.
+  test::Ellipsoid moved = ball;
+  moved.centre[1] += 150;
+  std::vector<View> views = test::ExactViews(test::PaperRig(), moved);
+  views[0] = B().views[0];
+  const MeasurementRecord e = Measure(views, B().names, Params(BoundsKind::kTight));
+  EXPECT_EQ(e.volume_cm3(), 0.0);
+  EXPECT_FALSE(e.note.empty());
+}
+
+TEST(RecordTest, JsonHasTheDesignKeysAndReadsBack) {
+  MeasureParams p = Params(BoundsKind::kTight, SamplerKind::kRandom);
+  p.density_g_cm3 = 0.97;
+  MeasurementRecord r = Measure(B().views, B().names, p);
+  r.object_id = 12;
+  r.set_index = 40;
+  r.pts_ns = 1333333333;
+  r.running_time_ns = 1000000000;
+  const auto m = ParseRecord(r.ToJson());
+  for (const char* key : {"volume", "stderr", "raw-volume", "points", "hits", "box", "box-volume",
+                          "views", "complete", "object-id", "pts", "running-time", "mass"})
+    EXPECT_EQ(m.count(key), 1u) << key;
+  // Numbers read back to the same doubles.
+  EXPECT_EQ(std::strtod(m.at("volume").c_str(), nullptr), r.volume_cm3());
+  EXPECT_EQ(std::strtod(m.at("stderr").c_str(), nullptr), r.stderr_cm3());
+  EXPECT_EQ(std::strtod(m.at("box-volume").c_str(), nullptr), r.box_volume_cm3());
+  EXPECT_EQ(std::strtod(m.at("mass").c_str(), nullptr), r.mass_g());
+  EXPECT_EQ(m.at("points"), std::to_string(r.estimate.points));
+  EXPECT_EQ(m.at("hits"), std::to_string(r.estimate.hits));
+  EXPECT_EQ(m.at("views"), "5");
+  EXPECT_EQ(m.at("complete"), "true");
+  EXPECT_EQ(m.at("object-id"), "12");
+  EXPECT_EQ(m.at("pts"), "1333333333");
+  EXPECT_EQ(m.at("running-time"), "1000000000");
+  // The box in mm, in the order x_l, x_u, y_l, y_u, z_l, z_u.
+  const Box& b = r.estimate.box;
+  std::string box = m.at("box");
+  ASSERT_EQ(box.front(), '[');
+  const char* c = box.c_str() + 1;
+  for (double expected : {b.x_l, b.x_u, b.y_l, b.y_u, b.z_l, b.z_u}) {
+    char* end = nullptr;
+    EXPECT_EQ(std::strtod(c, &end), expected);
+    c = end + 1;
+  }
+}
+
+TEST(RecordTest, UnsetFieldsAreNullAndNoMassWithoutDensity) {
+  MeasurementRecord r;
+  const auto m = ParseRecord(r.ToJson());
+  EXPECT_EQ(m.at("object-id"), "null");
+  EXPECT_EQ(m.at("pts"), "null");
+  EXPECT_EQ(m.at("running-time"), "null");
+  EXPECT_EQ(m.at("complete"), "false");
+  EXPECT_EQ(m.count("mass"), 0u);
+  EXPECT_EQ(std::strtod(m.at("volume").c_str(), nullptr), 0.0);
+}
+
+TEST(RecordTest, StringsAreEscaped) {
+  MeasurementRecord r;
+  r.note = "bad \"file\"\\ name\n\twith\x01 control";
+  r.missing = {"sink_\"1\"", "caf\xc3\xa9"};
+  r.incomplete_views = {"a\\b"};
+  const auto m = ParseRecord(r.ToJson());
+  EXPECT_EQ(m.count("note"), 1u);
+  EXPECT_EQ(JsonString("a\"b\\c\n"), "\"a\\\"b\\\\c\\n\"");
+  EXPECT_EQ(JsonString(std::string("\x1f", 1)), "\"\\u001f\"");
+}
+
+TEST(RecordTest, NonFiniteNumbersBecomeNull) {
+  MeasurementRecord r;
+  r.estimate.volume_mm3 = std::nan("");
+  r.estimate.stderr_mm3 = INFINITY;
+  const auto m = ParseRecord(r.ToJson());
+  EXPECT_EQ(m.at("volume"), "null");
+  EXPECT_EQ(m.at("stderr"), "null");
+}
+
+TEST(RecordTest, NumbersAreShortestRoundTrip) {
+  MeasurementRecord r;
+  r.estimate.volume_mm3 = 208750.0;  // 208.75 cm^3
+  r.estimate.stderr_mm3 = 1000.0 / 3.0;
+  r.estimate.box = {0.1, 0.2, -1e-7, 3e10, 0, 1};
+  const auto m = ParseRecord(r.ToJson());
+  EXPECT_EQ(m.at("volume"), "208.75");
+  EXPECT_EQ(std::strtod(m.at("stderr").c_str(), nullptr), r.stderr_cm3());
+  EXPECT_EQ(m.at("box"), "[0.1,0.2,-1e-07,3e+10,0,1]");
+}
+
+}  // namespace
+}  // namespace mcv
