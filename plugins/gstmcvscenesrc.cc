@@ -1,25 +1,855 @@
-/* Skeleton: replaced by the real element (owner: renderer work). */
+/* gst-mcvolume
+ *
+ * mcvscenesrc: renders one calibrated camera's view of a synthetic object of
+ * known volume on the belt (the paper's "simulation").
+ */
+
+/**
+ * SECTION:element-mcvscenesrc
+ * @title: mcvscenesrc
+ *
+ * A video source that ray-casts one calibrated camera's view of a solid of
+ * exactly known volume resting on the belt, so that a whole measuring
+ * pipeline can run, and be tested, with no camera attached.
+ *
+ * The camera is the one-camera file `calibration`, or camera `camera` of the
+ * rig file `rig`, or, when neither is set, camera `camera` of the built-in
+ * default rig (0 = top, 1..4 = east, north, west, south; the same cameras as
+ * `calibration/rig/default-rig.yml` and `calibration/rig/cam0.yml` ..
+ * `cam4.yml`). Width and height are the camera's image size; lens
+ * distortion in the file is rendered exactly.
+ *
+ * The object is `shape`: a sphere of `radius`, an ellipsoid of `semi-axes`,
+ * Barr's superquadric of `semi-axes` and `exponents`, or a closed triangle
+ * mesh read from `mesh` (OBJ, or ASCII or binary STL, in mm). It is turned
+ * by `orientation` (yaw, roll, pitch in degrees: R = Rz(yaw) Rx(roll)
+ * Ry(pitch)) and placed with its origin at `position` (mm, world frame).
+ * Without `position` it rests on the belt (its lowest point at z = 0) with
+ * its origin above the default rig centre (80, -50): so `mcvscenesrc
+ * camera=N` alone is camera N's view of the paper's ball, r = 36.8 mm,
+ * 208.75 cm^3.
+ *
+ * `style` is the look: `simple` is the paper's lab (black belt, bright
+ * object), `realistic` a dark-grey belt with black beyond its edges, soft
+ * shadows and dark undersides. `supersample` anti-aliases the edges,
+ * `blur` and `noise` imitate a webcam (the noise is seeded by `seed`, so
+ * runs repeat exactly). `output=mask` gives the exact silhouette instead
+ * (255 where the ray through the pixel centre hits the object, GRAY8
+ * preferred), `output=background` the empty belt.
+ *
+ * The scene is static: it is rendered once, when the element starts, and
+ * the same image is pushed for every buffer with timestamps from the
+ * negotiated framerate (default 30/1). With `is-live` the element is a live
+ * source that produces frames in real time against the clock.
+ *
+ * A calibration or mesh file that cannot be read, or a camera index
+ * outside the rig, fails the state change with an error naming the file
+ * and the key or property.
+ *
+ * ## Example launch lines
+ * |[
+ * gst-launch-1.0 mcvscenesrc camera=1 num-buffers=60 ! videoconvert ! autovideosink
+ * ]| Shows the east camera's view of the paper's ball for two seconds.
+ * |[
+ * gst-launch-1.0 mcvscenesrc rig=calibration/rig/default-rig.yml camera=0 \
+ *   shape=superquadric semi-axes="<40.0,28.0,22.0>" exponents="<0.5,0.8>" \
+ *   orientation="<30.0,0.0,0.0>" noise=1.5 num-buffers=1 ! pngenc ! \
+ *   filesink location=top.png
+ * ]| Renders the top view of a rounded box turned by 30 degrees into a PNG.
+ */
+
 #ifdef HAVE_CONFIG_H
 #include "config.h"
 #endif
+
 #include "gstmcvscenesrc.h"
+
+#include <gst/video/video.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include <exception>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "core/calibration.h"
+#include "gstmcvutil.h"
+#include "render/renderer.h"
+
+GST_DEBUG_CATEGORY_STATIC (gst_mcvscenesrc_debug);
+#define GST_CAT_DEFAULT gst_mcvscenesrc_debug
+
+#define SRC_FORMATS "{ BGRx, BGR, RGB, GRAY8, I420 }"
+
+enum
+{
+  PROP_0,
+  PROP_CALIBRATION,
+  PROP_RIG,
+  PROP_CAMERA,
+  PROP_SHAPE,
+  PROP_RADIUS,
+  PROP_SEMI_AXES,
+  PROP_EXPONENTS,
+  PROP_MESH,
+  PROP_POSITION,
+  PROP_ORIENTATION,
+  PROP_STYLE,
+  PROP_NOISE,
+  PROP_BLUR,
+  PROP_SUPERSAMPLE,
+  PROP_SEED,
+  PROP_OUTPUT,
+  PROP_IS_LIVE,
+};
+
+#define DEFAULT_CAMERA 0
+#define DEFAULT_SHAPE GST_MCVSCENESRC_SHAPE_SPHERE
+#define DEFAULT_RADIUS 36.8
+#define DEFAULT_STYLE GST_MCVSCENESRC_STYLE_REALISTIC
+#define DEFAULT_NOISE 0.0
+#define DEFAULT_BLUR 0.0
+#define DEFAULT_SUPERSAMPLE 2
+#define DEFAULT_SEED 1
+#define DEFAULT_OUTPUT GST_MCVSCENESRC_OUTPUT_IMAGE
+#define DEFAULT_IS_LIVE FALSE
+
+namespace {
+
+/* Properties, guarded by the object lock. */
+struct Settings
+{
+  std::string calibration;
+  std::string rig;
+  int camera = DEFAULT_CAMERA;
+  GstMcvSceneSrcShape shape = DEFAULT_SHAPE;
+  double radius = DEFAULT_RADIUS;
+  double semi_axes[3] = { 40, 30, 25 };
+  double exponents[2] = { 1, 1 };
+  std::string mesh;
+  bool position_set = false;
+  double position[3] = { 0, 0, 0 };
+  double orientation[3] = { 0, 0, 0 };
+  GstMcvSceneSrcStyle style = DEFAULT_STYLE;
+  double noise = DEFAULT_NOISE;
+  double blur = DEFAULT_BLUR;
+  int supersample = DEFAULT_SUPERSAMPLE;
+  guint64 seed = DEFAULT_SEED;
+  GstMcvSceneSrcOutput output = DEFAULT_OUTPUT;
+};
+
+/* Running state, set up in start() and negotiate; streaming thread only
+ * after that, except the size read by get_caps (under the object lock). */
+struct State
+{
+  bool started = false;
+  mcv::Camera camera;
+  cv::Mat rendered;             /* BGR image, or GRAY8 mask */
+  GstVideoInfo info;
+  GstBuffer *frame = nullptr;   /* the rendered image in the negotiated format */
+  guint64 n_frames = 0;
+};
+
+}  // namespace
 
 struct _GstMcvSceneSrc
 {
   GstPushSrc parent;
+  Settings *settings;
+  State *state;
 };
 
-G_DEFINE_TYPE (GstMcvSceneSrc, gst_mcvscenesrc, GST_TYPE_PUSH_SRC);
+G_DEFINE_TYPE_WITH_CODE (GstMcvSceneSrc, gst_mcvscenesrc, GST_TYPE_PUSH_SRC,
+    GST_DEBUG_CATEGORY_INIT (gst_mcvscenesrc_debug, "mcvscenesrc", 0,
+        "synthetic calibrated-camera scene source"));
 GST_ELEMENT_REGISTER_DEFINE (mcvscenesrc, "mcvscenesrc", GST_RANK_NONE, GST_TYPE_MCVSCENESRC);
+
+static GstStaticPadTemplate src_template = GST_STATIC_PAD_TEMPLATE ("src",
+    GST_PAD_SRC, GST_PAD_ALWAYS,
+    GST_STATIC_CAPS (GST_VIDEO_CAPS_MAKE (SRC_FORMATS)));
+
+GType
+gst_mcvscenesrc_shape_get_type (void)
+{
+  static GType type = 0;
+  static const GEnumValue values[] = {
+    {GST_MCVSCENESRC_SHAPE_SPHERE, "Sphere of radius", "sphere"},
+    {GST_MCVSCENESRC_SHAPE_ELLIPSOID, "Ellipsoid of semi-axes", "ellipsoid"},
+    {GST_MCVSCENESRC_SHAPE_SUPERQUADRIC, "Barr's superquadric of semi-axes and exponents",
+        "superquadric"},
+    {GST_MCVSCENESRC_SHAPE_MESH, "Closed triangle mesh from an OBJ or STL file", "mesh"},
+    {0, NULL, NULL},
+  };
+  if (g_once_init_enter (&type))
+    g_once_init_leave (&type, g_enum_register_static ("GstMcvSceneSrcShape", values));
+  return type;
+}
+
+GType
+gst_mcvscenesrc_style_get_type (void)
+{
+  static GType type = 0;
+  static const GEnumValue values[] = {
+    {GST_MCVSCENESRC_STYLE_SIMPLE, "The paper's lab: black belt, bright object", "simple"},
+    {GST_MCVSCENESRC_STYLE_REALISTIC,
+        "Dark-grey belt, black beyond it, soft shadows, dark undersides", "realistic"},
+    {0, NULL, NULL},
+  };
+  if (g_once_init_enter (&type))
+    g_once_init_leave (&type, g_enum_register_static ("GstMcvSceneSrcStyle", values));
+  return type;
+}
+
+GType
+gst_mcvscenesrc_output_get_type (void)
+{
+  static GType type = 0;
+  static const GEnumValue values[] = {
+    {GST_MCVSCENESRC_OUTPUT_IMAGE, "The camera's image", "image"},
+    {GST_MCVSCENESRC_OUTPUT_MASK, "The exact silhouette (255 = object)", "mask"},
+    {GST_MCVSCENESRC_OUTPUT_BACKGROUND, "The empty belt", "background"},
+    {0, NULL, NULL},
+  };
+  if (g_once_init_enter (&type))
+    g_once_init_leave (&type, g_enum_register_static ("GstMcvSceneSrcOutput", values));
+  return type;
+}
+
+/* ------------------------------------------------------------ properties */
+
+static void
+set_doubles (const GValue * value, double *out, gint n, GstMcvSceneSrc * self,
+    const char *name, bool * set = nullptr)
+{
+  gdouble tmp[8];
+  const gint got = mcv_value_array_to_doubles (value, tmp, 8);
+  if (got == 0 && set) {
+    *set = false;
+    return;
+  }
+  if (got != n) {
+    GST_WARNING_OBJECT (self, "%s needs %d numbers, got %d; ignored", name, n, got);
+    return;
+  }
+  for (gint i = 0; i < n; i++)
+    out[i] = tmp[i];
+  if (set)
+    *set = true;
+}
+
+static void
+gst_mcvscenesrc_set_property (GObject * object, guint prop_id, const GValue * value,
+    GParamSpec * pspec)
+{
+  GstMcvSceneSrc *self = GST_MCVSCENESRC (object);
+  GST_OBJECT_LOCK (self);
+  Settings & s = *self->settings;
+  switch (prop_id) {
+    case PROP_CALIBRATION:
+      s.calibration = g_value_get_string (value) ? g_value_get_string (value) : "";
+      break;
+    case PROP_RIG:
+      s.rig = g_value_get_string (value) ? g_value_get_string (value) : "";
+      break;
+    case PROP_CAMERA:
+      s.camera = g_value_get_int (value);
+      break;
+    case PROP_SHAPE:
+      s.shape = (GstMcvSceneSrcShape) g_value_get_enum (value);
+      break;
+    case PROP_RADIUS:
+      s.radius = g_value_get_double (value);
+      break;
+    case PROP_SEMI_AXES:
+      set_doubles (value, s.semi_axes, 3, self, "semi-axes");
+      break;
+    case PROP_EXPONENTS:
+      set_doubles (value, s.exponents, 2, self, "exponents");
+      break;
+    case PROP_MESH:
+      s.mesh = g_value_get_string (value) ? g_value_get_string (value) : "";
+      break;
+    case PROP_POSITION:
+      set_doubles (value, s.position, 3, self, "position", &s.position_set);
+      break;
+    case PROP_ORIENTATION:
+      set_doubles (value, s.orientation, 3, self, "orientation");
+      break;
+    case PROP_STYLE:
+      s.style = (GstMcvSceneSrcStyle) g_value_get_enum (value);
+      break;
+    case PROP_NOISE:
+      s.noise = g_value_get_double (value);
+      break;
+    case PROP_BLUR:
+      s.blur = g_value_get_double (value);
+      break;
+    case PROP_SUPERSAMPLE:
+      s.supersample = g_value_get_int (value);
+      break;
+    case PROP_SEED:
+      s.seed = g_value_get_uint64 (value);
+      break;
+    case PROP_OUTPUT:
+      s.output = (GstMcvSceneSrcOutput) g_value_get_enum (value);
+      break;
+    case PROP_IS_LIVE:
+      GST_OBJECT_UNLOCK (self);
+      gst_base_src_set_live (GST_BASE_SRC (self), g_value_get_boolean (value));
+      return;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+      break;
+  }
+  GST_OBJECT_UNLOCK (self);
+}
+
+static void
+gst_mcvscenesrc_get_property (GObject * object, guint prop_id, GValue * value,
+    GParamSpec * pspec)
+{
+  GstMcvSceneSrc *self = GST_MCVSCENESRC (object);
+  if (prop_id == PROP_IS_LIVE) {
+    g_value_set_boolean (value, gst_base_src_is_live (GST_BASE_SRC (self)));
+    return;
+  }
+  GST_OBJECT_LOCK (self);
+  const Settings & s = *self->settings;
+  switch (prop_id) {
+    case PROP_CALIBRATION:
+      g_value_set_string (value, s.calibration.empty ()? NULL : s.calibration.c_str ());
+      break;
+    case PROP_RIG:
+      g_value_set_string (value, s.rig.empty ()? NULL : s.rig.c_str ());
+      break;
+    case PROP_CAMERA:
+      g_value_set_int (value, s.camera);
+      break;
+    case PROP_SHAPE:
+      g_value_set_enum (value, s.shape);
+      break;
+    case PROP_RADIUS:
+      g_value_set_double (value, s.radius);
+      break;
+    case PROP_SEMI_AXES:
+      mcv_value_array_from_doubles (value, s.semi_axes, 3);
+      break;
+    case PROP_EXPONENTS:
+      mcv_value_array_from_doubles (value, s.exponents, 2);
+      break;
+    case PROP_MESH:
+      g_value_set_string (value, s.mesh.empty ()? NULL : s.mesh.c_str ());
+      break;
+    case PROP_POSITION:
+      if (s.position_set)
+        mcv_value_array_from_doubles (value, s.position, 3);
+      break;
+    case PROP_ORIENTATION:
+      mcv_value_array_from_doubles (value, s.orientation, 3);
+      break;
+    case PROP_STYLE:
+      g_value_set_enum (value, s.style);
+      break;
+    case PROP_NOISE:
+      g_value_set_double (value, s.noise);
+      break;
+    case PROP_BLUR:
+      g_value_set_double (value, s.blur);
+      break;
+    case PROP_SUPERSAMPLE:
+      g_value_set_int (value, s.supersample);
+      break;
+    case PROP_SEED:
+      g_value_set_uint64 (value, s.seed);
+      break;
+    case PROP_OUTPUT:
+      g_value_set_enum (value, s.output);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+      break;
+  }
+  GST_OBJECT_UNLOCK (self);
+}
+
+/* ----------------------------------------------------------------- start */
+
+/* The camera the settings name; throws CalibrationError or
+ * std::out_of_range with a message naming the file and property. */
+static mcv::Camera
+resolve_camera (const Settings & s)
+{
+  if (!s.calibration.empty () && !s.rig.empty ())
+    throw std::invalid_argument ("set either 'calibration' (" + s.calibration +
+        ") or 'rig' (" + s.rig + ") + 'camera', not both");
+  if (!s.calibration.empty ())
+    return mcv::LoadCamera (s.calibration);
+  const std::vector < mcv::Camera > rig =
+      s.rig.empty ()? mcv::DefaultRig () : mcv::LoadRig (s.rig);
+  const std::string source = s.rig.empty ()? "the default rig" : "rig file " + s.rig;
+  if (s.camera < 0 || s.camera >= (int) rig.size ())
+    throw std::out_of_range ("property 'camera' = " + std::to_string (s.camera) +
+        " is out of range: " + source + " has cameras 0.." + std::to_string (rig.size () - 1));
+  return rig[s.camera];
+}
+
+/* The shape at the pose of the settings (resting on the belt under the
+ * default rig centre when no position is set). */
+static std::shared_ptr < const mcv::Shape >
+make_shape (const Settings & s)
+{
+  auto build = [&](const mcv::Pose & pose) -> std::shared_ptr < const mcv::Shape > {
+    const cv::Vec3d axes (s.semi_axes[0], s.semi_axes[1], s.semi_axes[2]);
+    switch (s.shape) {
+      case GST_MCVSCENESRC_SHAPE_SPHERE:
+        if (!(s.radius > 0))
+          throw std::invalid_argument ("property 'radius' must be positive");
+        return mcv::MakeSphere (pose.t, s.radius);
+      case GST_MCVSCENESRC_SHAPE_ELLIPSOID:
+        return mcv::MakeEllipsoid (pose, axes);
+      case GST_MCVSCENESRC_SHAPE_SUPERQUADRIC:
+        return mcv::MakeSuperquadric (pose, axes, s.exponents[0], s.exponents[1]);
+      case GST_MCVSCENESRC_SHAPE_MESH:
+      default:{
+        if (s.mesh.empty ())
+          throw std::invalid_argument ("shape=mesh needs the 'mesh' property (an OBJ or STL file)");
+        mcv::TriangleMesh mesh = mcv::LoadMesh (s.mesh);  /* names the file */
+        try {
+          return mcv::MakeMesh (pose, std::move (mesh));
+        } catch (const std::invalid_argument & e) {
+          throw std::runtime_error (s.mesh + ": " + e.what ());
+        }
+      }
+    }
+  };
+  mcv::Pose pose = mcv::Pose::FromYawRollPitch (s.orientation[0], s.orientation[1],
+      s.orientation[2], cv::Vec3d (0, 0, 0));
+  if (s.position_set) {
+    pose.t = cv::Vec3d (s.position[0], s.position[1], s.position[2]);
+    return build (pose);
+  }
+  const double lowest = build (pose)->Bounds ().lo[2];
+  const cv::Vec3d centre = mcv::DefaultRigCentre ();
+  pose.t = cv::Vec3d (centre[0], centre[1], -lowest);
+  return build (pose);
+}
+
+static gboolean
+gst_mcvscenesrc_start (GstBaseSrc * src)
+{
+  GstMcvSceneSrc *self = GST_MCVSCENESRC (src);
+  GST_OBJECT_LOCK (self);
+  const Settings s = *self->settings;
+  GST_OBJECT_UNLOCK (self);
+
+  mcv::Camera camera;
+  try {
+    camera = resolve_camera (s);
+  } catch (const mcv::CalibrationError & e) {
+    GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS, ("%s", e.what ()),
+        ("calibration file %s, key '%s'", e.file ().c_str (), e.key ().c_str ()));
+    return FALSE;
+  } catch (const std::exception & e) {
+    GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS, ("%s", e.what ()), (NULL));
+    return FALSE;
+  }
+
+  cv::Mat rendered;
+  try {
+    mcv::Scene scene;
+    scene.style = s.style == GST_MCVSCENESRC_STYLE_SIMPLE ?
+        mcv::SceneStyle::kSimple : mcv::SceneStyle::kRealistic;
+    const auto shape = make_shape (s);
+    GST_INFO_OBJECT (self, "rendering %s, %.3f cm^3, %dx%d", shape->Describe ().c_str (),
+        shape->VolumeMm3 () / 1000, camera.width, camera.height);
+    scene.Add (shape);
+    mcv::RenderOptions options;
+    options.noise_sigma = s.noise;
+    options.blur_sigma = s.blur;
+    options.supersample = s.supersample;
+    options.seed = s.seed;
+    switch (s.output) {
+      case GST_MCVSCENESRC_OUTPUT_MASK:
+        rendered = mcv::RenderMask (camera, scene);
+        break;
+      case GST_MCVSCENESRC_OUTPUT_BACKGROUND:
+        rendered = mcv::RenderBackground (camera, scene, options);
+        break;
+      case GST_MCVSCENESRC_OUTPUT_IMAGE:
+      default:
+        rendered = mcv::RenderBGR (camera, scene, options);
+        break;
+    }
+  } catch (const std::invalid_argument & e) {
+    GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS, ("%s", e.what ()), (NULL));
+    return FALSE;
+  } catch (const std::exception & e) {
+    /* LoadMesh: the message names the file (and line). */
+    GST_ELEMENT_ERROR (self, RESOURCE, OPEN_READ, ("%s", e.what ()), (NULL));
+    return FALSE;
+  }
+
+  GST_OBJECT_LOCK (self);
+  State & st = *self->state;
+  st.camera = camera;
+  st.rendered = rendered;
+  st.started = true;
+  st.n_frames = 0;
+  GST_OBJECT_UNLOCK (self);
+  return TRUE;
+}
+
+static gboolean
+gst_mcvscenesrc_stop (GstBaseSrc * src)
+{
+  GstMcvSceneSrc *self = GST_MCVSCENESRC (src);
+  GST_OBJECT_LOCK (self);
+  State & st = *self->state;
+  st.started = false;
+  st.rendered.release ();
+  gst_clear_buffer (&st.frame);
+  GST_OBJECT_UNLOCK (self);
+  return TRUE;
+}
+
+/* ------------------------------------------------------------------ caps */
+
+static GstCaps *
+gst_mcvscenesrc_get_caps (GstBaseSrc * src, GstCaps * filter)
+{
+  GstMcvSceneSrc *self = GST_MCVSCENESRC (src);
+  GstCaps *caps;
+  GST_OBJECT_LOCK (self);
+  const State & st = *self->state;
+  if (st.started) {
+    const bool mask = self->settings->output == GST_MCVSCENESRC_OUTPUT_MASK;
+    const bool even = st.camera.width % 2 == 0 && st.camera.height % 2 == 0;
+    /* The mask prefers GRAY8; I420 needs an even size. */
+    const char *formats = mask ? (even ? "{ GRAY8, BGRx, BGR, RGB, I420 }" :
+        "{ GRAY8, BGRx, BGR, RGB }") : (even ? SRC_FORMATS : "{ BGRx, BGR, RGB, GRAY8 }");
+    gchar *str = g_strdup_printf ("video/x-raw, format=(string)%s, width=(int)%d, "
+        "height=(int)%d, framerate=(fraction)[1/2147483647, 2147483647/1], "
+        "pixel-aspect-ratio=(fraction)1/1", formats, st.camera.width, st.camera.height);
+    caps = gst_caps_from_string (str);
+    g_free (str);
+  } else {
+    caps = gst_pad_get_pad_template_caps (GST_BASE_SRC_PAD (src));
+  }
+  GST_OBJECT_UNLOCK (self);
+  if (filter) {
+    GstCaps *tmp = gst_caps_intersect_full (filter, caps, GST_CAPS_INTERSECT_FIRST);
+    gst_caps_unref (caps);
+    caps = tmp;
+  }
+  return caps;
+}
+
+static GstCaps *
+gst_mcvscenesrc_fixate (GstBaseSrc * src, GstCaps * caps)
+{
+  caps = gst_caps_make_writable (caps);
+  caps = gst_caps_truncate (caps);
+  GstStructure *s = gst_caps_get_structure (caps, 0);
+  gst_structure_fixate_field_nearest_fraction (s, "framerate", 30, 1);
+  return GST_BASE_SRC_CLASS (gst_mcvscenesrc_parent_class)->fixate (src, caps);
+}
+
+/* Writes the rendered image (BGR or GRAY8) into a mapped frame of a packed
+ * format, honouring the frame's stride. */
+static void
+write_packed (const cv::Mat & img, GstVideoFrame * frame)
+{
+  const int w = GST_VIDEO_FRAME_WIDTH (frame), h = GST_VIDEO_FRAME_HEIGHT (frame);
+  const bool gray = img.channels () == 1;
+  void *data = GST_VIDEO_FRAME_PLANE_DATA (frame, 0);
+  const size_t stride = GST_VIDEO_FRAME_PLANE_STRIDE (frame, 0);
+  switch (GST_VIDEO_FRAME_FORMAT (frame)) {
+    case GST_VIDEO_FORMAT_GRAY8:{
+      cv::Mat out (h, w, CV_8UC1, data, stride);
+      if (gray)
+        img.copyTo (out);
+      else
+        cv::cvtColor (img, out, cv::COLOR_BGR2GRAY);
+      break;
+    }
+    case GST_VIDEO_FORMAT_BGR:{
+      cv::Mat out (h, w, CV_8UC3, data, stride);
+      if (gray)
+        cv::cvtColor (img, out, cv::COLOR_GRAY2BGR);
+      else
+        img.copyTo (out);
+      break;
+    }
+    case GST_VIDEO_FORMAT_RGB:{
+      cv::Mat out (h, w, CV_8UC3, data, stride);
+      cv::cvtColor (img, out, gray ? cv::COLOR_GRAY2RGB : cv::COLOR_BGR2RGB);
+      break;
+    }
+    case GST_VIDEO_FORMAT_BGRx:
+    default:{
+      cv::Mat out (h, w, CV_8UC4, data, stride);
+      cv::cvtColor (img, out, gray ? cv::COLOR_GRAY2BGRA : cv::COLOR_BGR2BGRA);
+      break;
+    }
+  }
+}
+
+/* The rendered image as a buffer of the negotiated format. */
+static GstBuffer *
+make_frame (const cv::Mat & img, const GstVideoInfo * info)
+{
+  GstBuffer *buf = gst_buffer_new_allocate (NULL, GST_VIDEO_INFO_SIZE (info), NULL);
+  GstVideoFrame frame;
+  if (!gst_video_frame_map (&frame, info, buf, GST_MAP_WRITE)) {
+    gst_buffer_unref (buf);
+    return NULL;
+  }
+  if (GST_VIDEO_INFO_FORMAT (info) == GST_VIDEO_FORMAT_I420) {
+    /* Planar YUV: let GStreamer's converter apply the colorimetry. */
+    GstVideoInfo bgr_info;
+    gst_video_info_set_format (&bgr_info, GST_VIDEO_FORMAT_BGR, GST_VIDEO_INFO_WIDTH (info),
+        GST_VIDEO_INFO_HEIGHT (info));
+    GstBuffer *bgr = gst_buffer_new_allocate (NULL, GST_VIDEO_INFO_SIZE (&bgr_info), NULL);
+    GstVideoFrame bgr_frame;
+    gst_video_frame_map (&bgr_frame, &bgr_info, bgr, GST_MAP_WRITE);
+    write_packed (img, &bgr_frame);
+    GstVideoConverter *conv = gst_video_converter_new (&bgr_info, (GstVideoInfo *) info, NULL);
+    gst_video_converter_frame (conv, &bgr_frame, &frame);
+    gst_video_converter_free (conv);
+    gst_video_frame_unmap (&bgr_frame);
+    gst_buffer_unref (bgr);
+  } else {
+    write_packed (img, &frame);
+  }
+  gst_video_frame_unmap (&frame);
+  return buf;
+}
+
+static gboolean
+gst_mcvscenesrc_set_caps (GstBaseSrc * src, GstCaps * caps)
+{
+  GstMcvSceneSrc *self = GST_MCVSCENESRC (src);
+  GstVideoInfo info;
+  if (!gst_video_info_from_caps (&info, caps) || GST_VIDEO_INFO_FPS_N (&info) <= 0) {
+    GST_ERROR_OBJECT (self, "unusable caps %" GST_PTR_FORMAT, caps);
+    return FALSE;
+  }
+  GST_OBJECT_LOCK (self);
+  State & st = *self->state;
+  if (!st.started || info.width != st.camera.width || info.height != st.camera.height) {
+    GST_OBJECT_UNLOCK (self);
+    GST_ERROR_OBJECT (self, "caps %" GST_PTR_FORMAT " do not match the camera", caps);
+    return FALSE;
+  }
+  const cv::Mat img = st.rendered;
+  GST_OBJECT_UNLOCK (self);
+
+  GstBuffer *frame = make_frame (img, &info);
+  if (!frame)
+    return FALSE;
+  GST_OBJECT_LOCK (self);
+  gst_clear_buffer (&st.frame);
+  st.frame = frame;
+  st.info = info;
+  GST_OBJECT_UNLOCK (self);
+  GST_DEBUG_OBJECT (self, "negotiated %" GST_PTR_FORMAT, caps);
+  return TRUE;
+}
+
+/* ------------------------------------------------------------- streaming */
+
+static GstClockTime
+frame_time (const GstVideoInfo * info, guint64 n)
+{
+  return gst_util_uint64_scale (n, GST_VIDEO_INFO_FPS_D (info) * GST_SECOND,
+      GST_VIDEO_INFO_FPS_N (info));
+}
+
+static GstFlowReturn
+gst_mcvscenesrc_create (GstPushSrc * psrc, GstBuffer ** outbuf)
+{
+  GstMcvSceneSrc *self = GST_MCVSCENESRC (psrc);
+  GST_OBJECT_LOCK (self);
+  State & st = *self->state;
+  if (!st.frame) {
+    GST_OBJECT_UNLOCK (self);
+    GST_ELEMENT_ERROR (self, CORE, NEGOTIATION, ("No format negotiated"), (NULL));
+    return GST_FLOW_NOT_NEGOTIATED;
+  }
+  /* A shallow copy: every buffer shares the one rendered image. */
+  GstBuffer *buf = gst_buffer_copy (st.frame);
+  const GstClockTime pts = frame_time (&st.info, st.n_frames);
+  const GstClockTime next = frame_time (&st.info, st.n_frames + 1);
+  GST_BUFFER_PTS (buf) = pts;
+  GST_BUFFER_DTS (buf) = GST_CLOCK_TIME_NONE;
+  GST_BUFFER_DURATION (buf) = next - pts;
+  GST_BUFFER_OFFSET (buf) = st.n_frames;
+  GST_BUFFER_OFFSET_END (buf) = st.n_frames + 1;
+  if (st.n_frames == 0)
+    GST_BUFFER_FLAG_SET (buf, GST_BUFFER_FLAG_DISCONT);
+  st.n_frames++;
+  GST_OBJECT_UNLOCK (self);
+  *outbuf = buf;
+  return GST_FLOW_OK;
+}
+
+/* Live: the base class waits on the clock until each buffer's time. */
+static void
+gst_mcvscenesrc_get_times (GstBaseSrc * src, GstBuffer * buffer, GstClockTime * start,
+    GstClockTime * end)
+{
+  if (gst_base_src_is_live (src)) {
+    const GstClockTime pts = GST_BUFFER_PTS (buffer);
+    if (GST_CLOCK_TIME_IS_VALID (pts)) {
+      *start = pts;
+      *end = GST_BUFFER_DURATION_IS_VALID (buffer) ?
+          pts + GST_BUFFER_DURATION (buffer) : GST_CLOCK_TIME_NONE;
+      return;
+    }
+  }
+  *start = GST_CLOCK_TIME_NONE;
+  *end = GST_CLOCK_TIME_NONE;
+}
+
+static gboolean
+gst_mcvscenesrc_query (GstBaseSrc * src, GstQuery * query)
+{
+  GstMcvSceneSrc *self = GST_MCVSCENESRC (src);
+  if (GST_QUERY_TYPE (query) == GST_QUERY_LATENCY) {
+    GST_OBJECT_LOCK (self);
+    const bool have = self->state->frame != nullptr;
+    const GstClockTime frame = have ? frame_time (&self->state->info, 1) : 0;
+    GST_OBJECT_UNLOCK (self);
+    if (!have)
+      return FALSE;
+    /* A live frame is ready one frame duration after its timestamp. */
+    const gboolean live = gst_base_src_is_live (src);
+    gst_query_set_latency (query, live, live ? frame : 0, live ? frame : 0);
+    return TRUE;
+  }
+  return GST_BASE_SRC_CLASS (gst_mcvscenesrc_parent_class)->query (src, query);
+}
+
+/* ------------------------------------------------------------ boilerplate */
+
+static void
+gst_mcvscenesrc_finalize (GObject * object)
+{
+  GstMcvSceneSrc *self = GST_MCVSCENESRC (object);
+  gst_clear_buffer (&self->state->frame);
+  delete self->state;
+  delete self->settings;
+  G_OBJECT_CLASS (gst_mcvscenesrc_parent_class)->finalize (object);
+}
 
 static void
 gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
 {
-  gst_element_class_set_static_metadata (GST_ELEMENT_CLASS (klass), "Synthetic scene source",
-      "Source/Video", "Renders one camera's view of a synthetic object", "gst-mcvolume");
+  GObjectClass *gobject_class = G_OBJECT_CLASS (klass);
+  GstElementClass *element_class = GST_ELEMENT_CLASS (klass);
+  GstBaseSrcClass *basesrc_class = GST_BASE_SRC_CLASS (klass);
+  GstPushSrcClass *pushsrc_class = GST_PUSH_SRC_CLASS (klass);
+
+  gobject_class->set_property = gst_mcvscenesrc_set_property;
+  gobject_class->get_property = gst_mcvscenesrc_get_property;
+  gobject_class->finalize = gst_mcvscenesrc_finalize;
+
+  g_object_class_install_property (gobject_class, PROP_CALIBRATION,
+      g_param_spec_string ("calibration", "Calibration",
+          "One-camera calibration file (DESIGN.md format); overrides the default rig",
+          NULL, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_RIG,
+      g_param_spec_string ("rig", "Rig",
+          "Rig calibration file (camera_0, camera_1, ... maps); the camera is 'camera'",
+          NULL, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_CAMERA,
+      g_param_spec_int ("camera", "Camera",
+          "Camera index in 'rig', or in the built-in default rig (0 top, 1 east, 2 north, "
+          "3 west, 4 south)", 0, G_MAXINT, DEFAULT_CAMERA, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_SHAPE,
+      g_param_spec_enum ("shape", "Shape", "The object's shape",
+          gst_mcvscenesrc_shape_get_type (), DEFAULT_SHAPE, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_RADIUS,
+      g_param_spec_double ("radius", "Radius", "Sphere radius (mm)",
+          0.001, 10000, DEFAULT_RADIUS, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_SEMI_AXES,
+      gst_param_spec_array ("semi-axes", "Semi-axes",
+          "Ellipsoid / superquadric semi-axes a, b, c along the object axes (mm)",
+          g_param_spec_double ("semi-axis", "Semi-axis", "mm", 0.001, 10000, 30,
+              MCV_PARAM_RW), MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_EXPONENTS,
+      gst_param_spec_array ("exponents", "Exponents",
+          "Superquadric exponents e1 (north-south), e2 (east-west), 0.02..4: 1, 1 is the "
+          "ellipsoid, small values a box",
+          g_param_spec_double ("exponent", "Exponent", "Superquadric exponent", 0.02, 4, 1,
+              MCV_PARAM_RW), MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_MESH,
+      g_param_spec_string ("mesh", "Mesh",
+          "Closed triangle mesh file for shape=mesh: OBJ, or ASCII or binary STL (mm)",
+          NULL, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_POSITION,
+      gst_param_spec_array ("position", "Position",
+          "World position x, y, z of the object's origin (mm); empty: resting on the belt "
+          "with its origin above the default rig centre (80, -50)",
+          g_param_spec_double ("coordinate", "Coordinate", "mm", -G_MAXDOUBLE, G_MAXDOUBLE, 0,
+              MCV_PARAM_RW), MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_ORIENTATION,
+      gst_param_spec_array ("orientation", "Orientation",
+          "Yaw, roll, pitch in degrees: R = Rz(yaw) Rx(roll) Ry(pitch)",
+          g_param_spec_double ("angle", "Angle", "degrees", -G_MAXDOUBLE, G_MAXDOUBLE, 0,
+              MCV_PARAM_RW), MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_STYLE,
+      g_param_spec_enum ("style", "Style", "The look of the scene",
+          gst_mcvscenesrc_style_get_type (), DEFAULT_STYLE, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_NOISE,
+      g_param_spec_double ("noise", "Noise",
+          "Gaussian pixel noise, standard deviation in grey levels",
+          0, 255, DEFAULT_NOISE, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_BLUR,
+      g_param_spec_double ("blur", "Blur", "Gaussian blur, sigma in pixels (0 = none)",
+          0, 100, DEFAULT_BLUR, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_SUPERSAMPLE,
+      g_param_spec_int ("supersample", "Supersample",
+          "Rays per pixel side (anti-aliased edges when > 1)",
+          1, 16, DEFAULT_SUPERSAMPLE, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_SEED,
+      g_param_spec_uint64 ("seed", "Seed", "Seed of the pixel noise",
+          0, G_MAXUINT64, DEFAULT_SEED, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_OUTPUT,
+      g_param_spec_enum ("output", "Output", "What to render",
+          gst_mcvscenesrc_output_get_type (), DEFAULT_OUTPUT, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_IS_LIVE,
+      g_param_spec_boolean ("is-live", "Is live",
+          "Act as a live source (frames in real time against the clock)",
+          DEFAULT_IS_LIVE, MCV_PARAM_RW_READY));
+
+  gst_element_class_add_static_pad_template (element_class, &src_template);
+  gst_element_class_set_static_metadata (element_class, "Synthetic scene source",
+      "Source/Video",
+      "Renders one calibrated camera's view of a synthetic object of known volume on the belt",
+      "gst-mcvolume");
+
+  basesrc_class->start = GST_DEBUG_FUNCPTR (gst_mcvscenesrc_start);
+  basesrc_class->stop = GST_DEBUG_FUNCPTR (gst_mcvscenesrc_stop);
+  basesrc_class->get_caps = GST_DEBUG_FUNCPTR (gst_mcvscenesrc_get_caps);
+  basesrc_class->fixate = GST_DEBUG_FUNCPTR (gst_mcvscenesrc_fixate);
+  basesrc_class->set_caps = GST_DEBUG_FUNCPTR (gst_mcvscenesrc_set_caps);
+  basesrc_class->get_times = GST_DEBUG_FUNCPTR (gst_mcvscenesrc_get_times);
+  basesrc_class->query = GST_DEBUG_FUNCPTR (gst_mcvscenesrc_query);
+  pushsrc_class->create = GST_DEBUG_FUNCPTR (gst_mcvscenesrc_create);
+
+  gst_type_mark_as_plugin_api (gst_mcvscenesrc_shape_get_type (), (GstPluginAPIFlags) 0);
+  gst_type_mark_as_plugin_api (gst_mcvscenesrc_style_get_type (), (GstPluginAPIFlags) 0);
+  gst_type_mark_as_plugin_api (gst_mcvscenesrc_output_get_type (), (GstPluginAPIFlags) 0);
 }
 
 static void
-gst_mcvscenesrc_init (GstMcvSceneSrc *)
+gst_mcvscenesrc_init (GstMcvSceneSrc * self)
 {
+  self->settings = new Settings ();
+  self->state = new State ();
+  gst_video_info_init (&self->state->info);
+  gst_base_src_set_format (GST_BASE_SRC (self), GST_FORMAT_TIME);
+  gst_base_src_set_live (GST_BASE_SRC (self), DEFAULT_IS_LIVE);
 }

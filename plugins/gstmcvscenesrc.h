@@ -1,3 +1,8 @@
+/* gst-mcvolume
+ *
+ * mcvscenesrc: renders one calibrated camera's view of a synthetic object of
+ * known volume on the belt (the paper's "simulation").
+ */
 #pragma once
 
 #include <gst/base/gstpushsrc.h>
@@ -6,6 +11,31 @@ G_BEGIN_DECLS
 
 #define GST_TYPE_MCVSCENESRC (gst_mcvscenesrc_get_type ())
 G_DECLARE_FINAL_TYPE (GstMcvSceneSrc, gst_mcvscenesrc, GST, MCVSCENESRC, GstPushSrc)
+
+typedef enum
+{
+  GST_MCVSCENESRC_SHAPE_SPHERE,
+  GST_MCVSCENESRC_SHAPE_ELLIPSOID,
+  GST_MCVSCENESRC_SHAPE_SUPERQUADRIC,
+  GST_MCVSCENESRC_SHAPE_MESH,
+} GstMcvSceneSrcShape;
+
+typedef enum
+{
+  GST_MCVSCENESRC_STYLE_SIMPLE,
+  GST_MCVSCENESRC_STYLE_REALISTIC,
+} GstMcvSceneSrcStyle;
+
+typedef enum
+{
+  GST_MCVSCENESRC_OUTPUT_IMAGE,
+  GST_MCVSCENESRC_OUTPUT_MASK,
+  GST_MCVSCENESRC_OUTPUT_BACKGROUND,
+} GstMcvSceneSrcOutput;
+
+GType gst_mcvscenesrc_shape_get_type (void);
+GType gst_mcvscenesrc_style_get_type (void);
+GType gst_mcvscenesrc_output_get_type (void);
 
 GST_ELEMENT_REGISTER_DECLARE (mcvscenesrc);
 
