@@ -190,6 +190,27 @@ double RobustSigma(const std::vector<const cv::Mat*>& images) {
   return RobustSigmaFromHistogram(hist.data(), static_cast<int>(hist.size())) / 4.0;
 }
 
+// Median of frame / reference luma over well-lit reference pixels, sampled
+// on a grid: the global gain of the belt (auto exposure, lamp drift). The
+// object and its shadow are a minority of the frame and do not move the
+// median much. Clamped to [0.5, 2]: beyond that the reference is not this
+// scene.
+double RobustGain(const cv::Mat& y, const cv::Mat& y_ref) {
+  constexpr float kMinRef = 8.0f;  // black walls say nothing about the gain
+  std::vector<float> ratios;
+  ratios.reserve(y.total() / 9 + 1);
+  for (int r = 0; r < y.rows; r += 3) {
+    const float* a = y.ptr<float>(r);
+    const float* b = y_ref.ptr<float>(r);
+    for (int c = 0; c < y.cols; c += 3)
+      if (b[c] >= kMinRef) ratios.push_back(a[c] / b[c]);
+  }
+  if (ratios.size() < 16) return 1.0;
+  auto mid = ratios.begin() + ratios.size() / 2;
+  std::nth_element(ratios.begin(), mid, ratios.end());
+  return std::clamp(static_cast<double>(*mid), 0.5, 2.0);
+}
+
 // Quantisation alone gives a difference of two 8-bit images a std of about
 // 0.4 levels; below this the measured noise is not trusted.
 constexpr double kMinNoiseSigma = 0.5;
@@ -256,21 +277,24 @@ cv::Mat Hysteresis(const cv::Mat& weak, const cv::Mat& strong) {
 // neighbour level is above the weak level, so noise cannot vote).
 // The neighbourhood is as wide as the blur kernel (at least 3x3): blurring
 // spreads an edge over that width, so the full object level is found only
-// that far inside.
+// that far inside. (Subsampled chroma spreads its edges further, but a
+// wider window there loses dark undersides, where the chroma level keeps
+// rising inwards, more than it gains at bright edges: one window for both.)
 void HalfCoverageEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double weak, int blur,
                        cv::Mat* mask) {
   const int window = std::max(3, OddKernel(blur));
-  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(window, window));
-  auto local_level = [&](const cv::Mat& e) {
+  const cv::Size luma_window(window, window);
+  const cv::Size chroma_window = luma_window;
+  auto local_level = [&](const cv::Mat& e, cv::Size size) {
     cv::Mat masked = cv::Mat::zeros(e.size(), CV_32F);
     e.copyTo(masked, *mask);
     cv::Mat level;
-    cv::dilate(masked, level, kernel);
+    cv::dilate(masked, level, cv::getStructuringElement(cv::MORPH_RECT, size));
     return level;
   };
-  const cv::Mat level_luma = local_level(e_luma);
+  const cv::Mat level_luma = local_level(e_luma, luma_window);
   cv::Mat level_chroma;
-  if (!e_chroma.empty()) level_chroma = local_level(e_chroma);
+  if (!e_chroma.empty()) level_chroma = local_level(e_chroma, chroma_window);
   const float w = static_cast<float>(weak);
   for (int r = 0; r < mask->rows; ++r) {
     uint8_t* m = mask->ptr<uint8_t>(r);
@@ -712,7 +736,11 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame) {
   Planes p = PlanesFromImage(frame);
   BlurPlanes(&p, params_.blur, layout);
 
-  const cv::Mat d_luma = p.y - bg.y;
+  // Exposure and lighting drift scale the whole belt: measure that gain
+  // where the belt is, and compare against the belt as it looks now.
+  const double gain = RobustGain(p.y, bg.y);
+  const cv::Mat belt_y = bg.y * gain;
+  const cv::Mat d_luma = p.y - belt_y;
   const double sigma_luma = std::max(RobustSigma({&d_luma}), kMinNoiseSigma);
 
   // Luma evidence: brightening (a shadow never brightens the belt). Without
@@ -730,16 +758,16 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame) {
   cv::Mat e_chroma;
   if (p.has_chroma()) {
     const cv::Size cs = p.cb.size();
-    cv::Mat y_small = p.y, yb_small = bg.y;
+    cv::Mat y_small = p.y, yb_small = belt_y;
     if (cs != p.y.size()) {
       cv::resize(p.y, y_small, cs, 0, 0, cv::INTER_AREA);
-      cv::resize(bg.y, yb_small, cs, 0, 0, cv::INTER_AREA);
+      cv::resize(belt_y, yb_small, cs, 0, 0, cv::INTER_AREA);
     }
     cv::Mat ratio;
     cv::divide(cv::max(y_small, 0.0), cv::max(yb_small, 1.0), ratio);
     ratio = cv::min(ratio, 1.0);
-    const cv::Mat r_cb = p.cb - ratio.mul(bg.cb);
-    const cv::Mat r_cr = p.cr - ratio.mul(bg.cr);
+    const cv::Mat r_cb = p.cb - ratio.mul(bg.cb) * gain;
+    const cv::Mat r_cr = p.cr - ratio.mul(bg.cr) * gain;
     const double sigma_chroma = std::max(RobustSigma({&r_cb, &r_cr}), kMinNoiseSigma);
     cv::Mat distance;
     cv::magnitude(r_cb, r_cr, distance);
@@ -755,6 +783,7 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame) {
 
   SegmentResult result;
   result.noise_sigma = sigma_luma;
+  result.belt_gain = gain;
   double strong, weak;
   if (params_.method == ThresholdMethod::kFixed) {
     strong = weak = params_.threshold;

@@ -109,12 +109,17 @@ struct SegmentResult {
   // difference and the weak level used; 0 without a background.
   double noise_sigma = 0;
   double weak_threshold = 0;
+  // With a background: the belt's brightness relative to the reference
+  // (median ratio; 1 = unchanged), compensated before the difference.
+  double belt_gain = 1;
 };
 
 // Segments frames of one camera. Without a background it is the paper's
 // pipeline on grey. With a background (set from an image, or learned from the
 // first frames while the belt is empty) the threshold applies to a
 // shadow-aware colour difference against it:
+//   - the reference is first scaled by the belt's measured gain (exposure
+//     or lamp drift);
 //   - brightness: luma increase over the belt (a shadow never brightens);
 //   - chroma: the chroma left after removing a pure darkening of the belt's
 //     colour (a shadow scales the belt's colour, it does not change its hue),

@@ -477,6 +477,19 @@ TEST(Segmenter, BackgroundDifferenceKeepsObjectsAndDropsTheShadow) {
   EXPECT_LT(MaskIoU(paper.Segment(ImageView::FromMat(s.frame)).mask, s.truth), 0.9);
 }
 
+TEST(Segmenter, ExposureDriftOfTheWholeBeltIsCompensated) {
+  const Scene s = MakeScene(15);
+  for (const double gain : {0.9, 1.08}) {
+    cv::Mat brighter;
+    s.frame.convertTo(brighter, CV_8UC3, gain);
+    Segmenter segmenter;
+    segmenter.SetBackground(s.background);
+    const SegmentResult r = segmenter.Segment(ImageView::FromMat(brighter));
+    EXPECT_NEAR(r.belt_gain, gain, 0.02);
+    EXPECT_GT(MaskIoU(r.mask, s.truth), 0.97) << "gain " << gain;
+  }
+}
+
 TEST(Segmenter, AnEmptyBeltGivesAnEmptyMask) {
   const Scene s = MakeScene(5, /*with_objects=*/false);
   Segmenter segmenter;
