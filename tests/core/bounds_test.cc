@@ -103,6 +103,51 @@ TEST(BoundsTest, PaperBoxContainsBall) {
   EXPECT_EQ(box.z_l, 0.0);
 }
 
+// The paper's construction, checked piece by piece: x and y are the bounds
+// of the top view's bounding rectangle (outer pixel edges) reprojected on
+// the belt; z_u is where some side view's "middle top" ray (the top edge of
+// its rectangle, at the middle column) meets a vertical face of the box,
+// entering it from the camera's side.
+TEST(BoundsTest, PaperBoxFollowsThePapersConstruction) {
+  const std::vector<View>& views = S().ellipsoid_cover;
+  const Box box = PaperBox(views, 0);
+  const cv::Rect r = cv::boundingRect(views[0].mask);
+  double x_l = 1e9, x_u = -1e9, y_l = 1e9, y_u = -1e9;
+  for (double u : {r.x - 0.5, r.x + r.width - 0.5})
+    for (double v : {r.y - 0.5, r.y + r.height - 0.5}) {
+      const Ray ray = views[0].camera.WorldRayFromImg({u, v});
+      const double s = -ray.origin[2] / ray.direction[2];
+      const cv::Vec3d hit = ray.At(s);
+      x_l = std::min(x_l, hit[0]);
+      x_u = std::max(x_u, hit[0]);
+      y_l = std::min(y_l, hit[1]);
+      y_u = std::max(y_u, hit[1]);
+    }
+  EXPECT_NEAR(box.x_l, x_l, 1e-9);
+  EXPECT_NEAR(box.x_u, x_u, 1e-9);
+  EXPECT_NEAR(box.y_l, y_l, 1e-9);
+  EXPECT_NEAR(box.y_u, y_u, 1e-9);
+  EXPECT_EQ(box.z_l, 0.0);
+  // Each side view's ray, where it crosses into the box's footprint.
+  double z_u = 0;
+  for (int i = 1; i < 5; ++i) {
+    const cv::Rect ri = cv::boundingRect(views[i].mask);
+    const Ray ray = views[i].camera.WorldRayFromImg({ri.x + 0.5 * (ri.width - 1), ri.y - 0.5});
+    // March along the ray: the first point inside the footprint.
+    double first = -1;
+    for (double s = 0; s < 1000; s += 1e-3) {
+      const cv::Vec3d p = ray.At(s);
+      if (p[0] >= box.x_l && p[0] <= box.x_u && p[1] >= box.y_l && p[1] <= box.y_u) {
+        first = p[2];
+        break;
+      }
+    }
+    ASSERT_GE(first, 0) << "view " << i << " misses the box";
+    z_u = std::max(z_u, first);
+  }
+  EXPECT_NEAR(box.z_u, z_u, 1e-2);  // the march's step, 1 um along the ray
+}
+
 TEST(BoundsTest, PaperBoxContainsTiltedEllipsoid) {
   const Box box = PaperBox(S().ellipsoid_cover, 0);
   ExpectContainsShape(box, S().ellipsoid);
