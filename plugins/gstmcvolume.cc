@@ -340,6 +340,7 @@ struct State
   guint64 sets = 0;                     /* measured sets */
   guint64 dropped = 0;                  /* frames dropped as unmatched */
   guint64 skipped = 0;                  /* sets with fewer than min-views */
+  std::vector<GstMcVolumePad *> ended;  /* pads warned about ending early */
 };
 
 struct _GstMcVolume
@@ -932,8 +933,19 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
   for (GstMcVolumePad * pad : st->pads) {
     bool present = std::any_of (heads.begin (), heads.end (),
         [pad] (const Head & h) { return h.pad == pad; });
-    if (!present)
-      rec.missing.push_back (GST_OBJECT_NAME (pad));
+    if (present)
+      continue;
+    rec.missing.push_back (GST_OBJECT_NAME (pad));
+    /* A camera that ended (unplugged, or its file done) while others still
+     * deliver frames: say so once, and keep measuring from the rest. */
+    if (gst_aggregator_pad_is_eos (GST_AGGREGATOR_PAD (pad)) &&
+        std::find (st->ended.begin (), st->ended.end (), pad) == st->ended.end ()) {
+      st->ended.push_back (pad);
+      GST_ELEMENT_WARNING (self, STREAM, FAILED,
+          ("Pad %s ended; measuring from the other views", GST_OBJECT_NAME (pad)),
+          ("end of stream on %s while other pads still deliver frames",
+              GST_OBJECT_NAME (pad)));
+    }
   }
 
   gint top = -1;

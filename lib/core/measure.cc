@@ -59,7 +59,10 @@ MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std:
     return rec;
   }
   rec.estimate = EstimateVolume(views, box, params.estimator);
-  if (box.Empty()) rec.note = "the silhouette cones do not meet";
+  if (box.Empty()) {
+    rec.complete = false;
+    rec.note = "the silhouette cones do not meet";
+  }
   return rec;
 }
 

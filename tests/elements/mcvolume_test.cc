@@ -496,3 +496,106 @@ TEST_F(McVolume, InlineCalibrationTakesImageSizeFromCaps) {
 }
 
 }  // namespace
+
+namespace {
+
+// Live sources on a GstTestClock: a set waits for its frames until the
+// aggregator's latency passes, then is measured from the views present.
+TEST_F(McVolume, LateCameraNeverBlocksTheOthers) {
+  const Masks& b = BallMasks();
+  const GstClockTime frame = GST_SECOND / 30;
+  Rig rig(3, "rig=" + b.rig_file + " points=2000 latency=10000000");
+  rig.Attach();
+  gst_harness_use_testclock(rig.h(0));
+  for (int i = 0; i < 3; ++i) {
+    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(b.masks[i].cols, b.masks[i].rows).c_str());
+  }
+  // Set 0: every camera on time.
+  PushSet(rig, {b.masks[0], b.masks[1], b.masks[2]}, 0);
+  GstBuffer* out = gst_harness_pull(rig.h(0));
+  ASSERT_NE(out, nullptr);
+  EXPECT_TRUE(gst_buffer_get_mcvolume_meta(out)->complete);
+  gst_buffer_unref(out);
+
+  // Set 1: sink_2 is late. Once the clock passes the set's time plus the
+  // latency, the set is measured from sink_0 and sink_1.
+  for (int i = 0; i < 2; ++i)
+    ASSERT_EQ(gst_harness_push(rig.h(i), MaskBuffer(b.masks[i], frame, frame)), GST_FLOW_OK);
+  ASSERT_TRUE(gst_harness_crank_single_clock_wait(rig.h(0)));
+  out = gst_harness_pull(rig.h(0));
+  ASSERT_NE(out, nullptr);
+  GstMcVolumeMeta* meta = gst_buffer_get_mcvolume_meta(out);
+  EXPECT_FALSE(meta->complete);
+  EXPECT_EQ(meta->views, 2u);
+  EXPECT_EQ(meta->running_time, frame);
+  const std::string json = JsonOf(out);
+  EXPECT_NE(json.find("\"missing\":[\"sink_2\"]"), std::string::npos) << json;
+  gst_buffer_unref(out);
+
+  // sink_2's frame of set 1 arrives after it was measured: it is dropped,
+  // and set 2 is whole again.
+  ASSERT_EQ(gst_harness_push(rig.h(2), MaskBuffer(b.masks[2], frame, frame)), GST_FLOW_OK);
+  for (int i = 0; i < 3; ++i)
+    ASSERT_EQ(gst_harness_push(rig.h(i), MaskBuffer(b.masks[i], 2 * frame, frame)), GST_FLOW_OK);
+  out = gst_harness_pull(rig.h(0));
+  ASSERT_NE(out, nullptr);
+  meta = gst_buffer_get_mcvolume_meta(out);
+  EXPECT_TRUE(meta->complete) << JsonOf(out);
+  EXPECT_EQ(meta->views, 3u);
+  EXPECT_EQ(meta->running_time, 2 * frame);
+  gst_buffer_unref(out);
+}
+
+TEST_F(McVolume, SetsBelowMinViewsAreSkipped) {
+  const Masks& b = BallMasks();
+  const GstClockTime frame = GST_SECOND / 30;
+  Rig rig(3, "rig=" + b.rig_file + " points=2000 latency=10000000 min-views=3");
+  rig.Attach();
+  gst_harness_use_testclock(rig.h(0));
+  for (int i = 0; i < 3; ++i)
+    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(b.masks[i].cols, b.masks[i].rows).c_str());
+  for (int i = 0; i < 2; ++i)
+    ASSERT_EQ(gst_harness_push(rig.h(i), MaskBuffer(b.masks[i], 0, frame)), GST_FLOW_OK);
+  ASSERT_TRUE(gst_harness_crank_single_clock_wait(rig.h(0)));
+  // The two-view set is not measured; the next whole set is.
+  for (int i = 0; i < 3; ++i)
+    ASSERT_EQ(gst_harness_push(rig.h(i), MaskBuffer(b.masks[i], frame, frame)), GST_FLOW_OK);
+  GstBuffer* out = gst_harness_pull(rig.h(0));
+  ASSERT_NE(out, nullptr);
+  GstMcVolumeMeta* meta = gst_buffer_get_mcvolume_meta(out);
+  EXPECT_EQ(meta->running_time, frame);
+  EXPECT_EQ(meta->views, 3u);
+  gst_buffer_unref(out);
+}
+
+TEST_F(McVolume, EndedCameraIsNamedAndTheRestKeepsMeasuring) {
+  const Masks& b = BallMasks();
+  const GstClockTime frame = GST_SECOND / 30;
+  Rig rig(3, "rig=" + b.rig_file + " points=2000");
+  rig.Attach();
+  for (int i = 0; i < 3; ++i)
+    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(b.masks[i].cols, b.masks[i].rows).c_str());
+  PushSet(rig, {b.masks[0], b.masks[1], b.masks[2]}, 0);
+  GstBuffer* out = gst_harness_pull(rig.h(0));
+  ASSERT_NE(out, nullptr);
+  gst_buffer_unref(out);
+  ASSERT_TRUE(gst_harness_push_event(rig.h(1), gst_event_new_eos()));
+  ASSERT_EQ(gst_harness_push(rig.h(0), MaskBuffer(b.masks[0], frame, frame)), GST_FLOW_OK);
+  ASSERT_EQ(gst_harness_push(rig.h(2), MaskBuffer(b.masks[2], frame, frame)), GST_FLOW_OK);
+  out = gst_harness_pull(rig.h(0));
+  ASSERT_NE(out, nullptr);
+  GstMcVolumeMeta* meta = gst_buffer_get_mcvolume_meta(out);
+  EXPECT_EQ(meta->views, 2u);
+  EXPECT_FALSE(meta->complete);
+  EXPECT_NE(JsonOf(out).find("\"missing\":[\"sink_1\"]"), std::string::npos) << JsonOf(out);
+  gst_buffer_unref(out);
+  GstMessage* warning = rig.Pop(GST_MESSAGE_WARNING);
+  ASSERT_NE(warning, nullptr);
+  GError* err = nullptr;
+  gst_message_parse_warning(warning, &err, nullptr);
+  EXPECT_NE(std::string(err->message).find("sink_1"), std::string::npos) << err->message;
+  g_error_free(err);
+  gst_message_unref(warning);
+}
+
+}  // namespace
