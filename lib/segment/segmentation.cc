@@ -128,25 +128,6 @@ void YCbCrFromRgb(const cv::Mat& pixels, const RgbLayout& layout, YuvMatrix matr
   *cr = out[2];
 }
 
-// Normalises 8-bit YUV samples to full range: luma 0..255, chroma centred.
-cv::Mat LumaToFloat(const cv::Mat& y8, bool full_range) {
-  cv::Mat y;
-  if (full_range)
-    y8.convertTo(y, CV_32F);
-  else
-    y8.convertTo(y, CV_32F, 255.0 / 219.0, -16.0 * 255.0 / 219.0);
-  return y;
-}
-
-cv::Mat ChromaToFloat(const cv::Mat& c8, bool full_range) {
-  cv::Mat c;
-  if (full_range)
-    c8.convertTo(c, CV_32F, 1.0, -128.0);
-  else
-    c8.convertTo(c, CV_32F, 255.0 / 224.0, -128.0 * 255.0 / 224.0);
-  return c;
-}
-
 int OddKernel(int size) {
   if (size <= 1) return 0;
   return size % 2 == 1 ? size : size + 1;
@@ -167,27 +148,12 @@ void BlurPlanes(Segmenter::Planes* planes, int blur, ChromaLayout layout) {
   cv::GaussianBlur(planes->cr, planes->cr, ks, 0, 0, cv::BORDER_REPLICATE);
 }
 
-// Robust std of a float image, sampled on a grid (every `step` px), using a
-// histogram with quarter-level bins over [-64, 64].
-void AccumulateQuarterHistogram(const cv::Mat& values, int step, std::vector<double>* hist) {
-  const int bins = static_cast<int>(hist->size());
-  const int centre = bins / 2;
-  for (int r = 0; r < values.rows; r += step) {
-    const float* row = values.ptr<float>(r);
-    for (int c = 0; c < values.cols; c += step) {
-      const int bin = static_cast<int>(std::lround(row[c] * 4.0f)) + centre;
-      (*hist)[std::clamp(bin, 0, bins - 1)] += 1.0;
-    }
-  }
-}
-
-double RobustSigma(const std::vector<const cv::Mat*>& images) {
-  std::vector<double> hist(513, 0.0);
-  for (const cv::Mat* image : images) {
-    const int step = image->total() > 200000 ? 2 : 1;
-    AccumulateQuarterHistogram(*image, step, &hist);
-  }
-  return RobustSigmaFromHistogram(hist.data(), static_cast<int>(hist.size())) / 4.0;
+// Quarter-level histogram over [-64, 64] (513 bins) for robust noise
+// estimates of float differences; values beyond land in the end bins.
+inline void AddQuarter(float value, std::vector<double>* hist) {
+  // Nearest bin; the offset keeps the argument positive so the cast rounds.
+  const float at = std::clamp(value * 4.0f + 256.5f, 0.0f, 512.0f);
+  (*hist)[static_cast<int>(at)] += 1.0;
 }
 
 // Median of frame / reference luma over well-lit reference pixels, sampled
@@ -195,10 +161,10 @@ double RobustSigma(const std::vector<const cv::Mat*>& images) {
 // object and its shadow are a minority of the frame and do not move the
 // median much. Clamped to [0.5, 2]: beyond that the reference is not this
 // scene.
-double RobustGain(const cv::Mat& y, const cv::Mat& y_ref) {
+double RobustGain(const cv::Mat& y, const cv::Mat& y_ref, std::vector<float>* buffer) {
   constexpr float kMinRef = 8.0f;  // black walls say nothing about the gain
-  std::vector<float> ratios;
-  ratios.reserve(y.total() / 9 + 1);
+  std::vector<float>& ratios = *buffer;
+  ratios.clear();
   for (int r = 0; r < y.rows; r += 3) {
     const float* a = y.ptr<float>(r);
     const float* b = y_ref.ptr<float>(r);
@@ -235,37 +201,38 @@ double PickThreshold(const SegmentParams& params, const std::array<double, 256>&
   }
 }
 
-// Histogram of a float image clamped to [0, 255], rounded to levels.
-std::array<double, 256> FloatHistogram(const cv::Mat& values) {
-  std::array<double, 256> hist{};
-  for (int r = 0; r < values.rows; ++r) {
-    const float* row = values.ptr<float>(r);
-    for (int c = 0; c < values.cols; ++c) {
-      const int bin = static_cast<int>(std::lround(std::clamp(row[c], 0.0f, 255.0f)));
-      hist[bin] += 1.0;
-    }
-  }
-  return hist;
-}
-
-// Pixels of `weak` (8-connected) that belong to a component holding at
-// least one pixel of `strong`.
-cv::Mat Hysteresis(const cv::Mat& weak, const cv::Mat& strong) {
-  cv::Mat labels;
-  const int n = cv::connectedComponents(weak, labels, 8, CV_32S);
-  std::vector<uint8_t> keep(n, 0);
-  for (int r = 0; r < labels.rows; ++r) {
-    const int* lab = labels.ptr<int>(r);
-    const uint8_t* s = strong.ptr<uint8_t>(r);
-    for (int c = 0; c < labels.cols; ++c)
-      if (s[c]) keep[lab[c]] = 1;
-  }
-  keep[0] = 0;
-  cv::Mat out(weak.size(), CV_8UC1);
-  for (int r = 0; r < labels.rows; ++r) {
-    const int* lab = labels.ptr<int>(r);
+// Pixels above `weak` that are 8-connected, through pixels above `weak`,
+// to a pixel above `strong`: a flood from every seed. Visits only the
+// silhouettes, not the belt's noise.
+cv::Mat Hysteresis(const cv::Mat& evidence, float weak, float strong, std::vector<int>* stack) {
+  const int w = evidence.cols, h = evidence.rows;
+  cv::Mat out = cv::Mat::zeros(evidence.size(), CV_8UC1);
+  stack->clear();
+  for (int r = 0; r < h; ++r) {
+    const float* e = evidence.ptr<float>(r);
     uint8_t* o = out.ptr<uint8_t>(r);
-    for (int c = 0; c < labels.cols; ++c) o[c] = keep[lab[c]] ? 255 : 0;
+    for (int c = 0; c < w; ++c) {
+      if (e[c] <= strong || o[c]) continue;
+      o[c] = 255;
+      stack->push_back(r * w + c);
+      while (!stack->empty()) {
+        const int at = stack->back();
+        stack->pop_back();
+        const int y = at / w, x = at % w;
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int ny = y + dy;
+          if (ny < 0 || ny >= h) continue;
+          const float* en = evidence.ptr<float>(ny);
+          uint8_t* on = out.ptr<uint8_t>(ny);
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int nx = x + dx;
+            if (nx < 0 || nx >= w || on[nx] || en[nx] <= weak) continue;
+            on[nx] = 255;
+            stack->push_back(ny * w + nx);
+          }
+        }
+      }
+    }
   }
   return out;
 }
@@ -572,52 +539,97 @@ void Segmenter::ClearBackground() {
 }
 
 Segmenter::Planes Segmenter::PlanesFromImage(const ImageView& frame) {
+  Planes p;
+  PlanesInto(frame, &p);
+  return p;
+}
+
+// Fills (reusing) the normalised planes of a frame: one pass over the
+// samples, no intermediate images.
+void Segmenter::PlanesInto(const ImageView& frame, Planes* p) {
   CheckFrame(frame);
   const int w = frame.width, h = frame.height;
-  Planes p;
+  const ChromaLayout layout = ChromaLayoutOf(frame.format);
+  const cv::Size cs = ChromaSize(layout, w, h);
+  p->y.create(h, w, CV_32F);
+  if (layout == ChromaLayout::kNone) {
+    p->cb.release();
+    p->cr.release();
+  } else {
+    p->cb.create(cs, CV_32F);
+    p->cr.create(cs, CV_32F);
+  }
+  const bool full = frame.yuv_full_range;
+  const float ys = full ? 1.0f : 255.0f / 219.0f, yo = full ? 0.0f : -16.0f * ys;
+  const float cscale = full ? 1.0f : 255.0f / 224.0f;
+  auto luma = [&](uint8_t v) { return v * ys + yo; };
+  auto chroma = [&](uint8_t v) { return (v - 128.0f) * cscale; };
   switch (frame.format) {
     case PixelFormat::kGray8:
-      Wrap(frame, 0, h, w, CV_8UC1).convertTo(p.y, CV_32F);
-      break;
-    case PixelFormat::kI420: {
-      const cv::Size cs = ChromaSize(ChromaLayout::k420, w, h);
-      p.y = LumaToFloat(Wrap(frame, 0, h, w, CV_8UC1), frame.yuv_full_range);
-      p.cb = ChromaToFloat(Wrap(frame, 1, cs.height, cs.width, CV_8UC1), frame.yuv_full_range);
-      p.cr = ChromaToFloat(Wrap(frame, 2, cs.height, cs.width, CV_8UC1), frame.yuv_full_range);
-      break;
-    }
-    case PixelFormat::kNV12: {
-      const cv::Size cs = ChromaSize(ChromaLayout::k420, w, h);
-      p.y = LumaToFloat(Wrap(frame, 0, h, w, CV_8UC1), frame.yuv_full_range);
-      const cv::Mat uv = Wrap(frame, 1, cs.height, cs.width, CV_8UC2);
-      cv::Mat u, v;
-      cv::extractChannel(uv, u, 0);
-      cv::extractChannel(uv, v, 1);
-      p.cb = ChromaToFloat(u, frame.yuv_full_range);
-      p.cr = ChromaToFloat(v, frame.yuv_full_range);
-      break;
-    }
+      Wrap(frame, 0, h, w, CV_8UC1).convertTo(p->y, CV_32F);
+      return;
+    case PixelFormat::kI420:
+    case PixelFormat::kNV12:
     case PixelFormat::kYUY2: {
-      const cv::Size cs = ChromaSize(ChromaLayout::k422, w, h);
-      cv::Mat y8, u, v;
-      cv::extractChannel(Wrap(frame, 0, h, w, CV_8UC2), y8, 0);
-      // One macropixel Y0 U Y1 V = 4 bytes; there are ceil(w/2) per row.
-      const cv::Mat macro = Wrap(frame, 0, h, cs.width, CV_8UC4);
-      cv::extractChannel(macro, u, 1);
-      cv::extractChannel(macro, v, 3);
-      p.y = LumaToFloat(y8, frame.yuv_full_range);
-      p.cb = ChromaToFloat(u, frame.yuv_full_range);
-      p.cr = ChromaToFloat(v, frame.yuv_full_range);
-      break;
+      const bool yuy2 = frame.format == PixelFormat::kYUY2;
+      for (int r = 0; r < h; ++r) {
+        const uint8_t* src = frame.planes[0] + static_cast<size_t>(r) * frame.strides[0];
+        float* y = p->y.ptr<float>(r);
+        for (int c = 0; c < w; ++c) y[c] = luma(src[yuy2 ? 2 * c : c]);
+      }
+      for (int r = 0; r < cs.height; ++r) {
+        float* u = p->cb.ptr<float>(r);
+        float* v = p->cr.ptr<float>(r);
+        if (frame.format == PixelFormat::kI420) {
+          if (!frame.planes[1] || !frame.planes[2])
+            throw std::invalid_argument("segmentation: I420 frame without chroma planes");
+          const uint8_t* su = frame.planes[1] + static_cast<size_t>(r) * frame.strides[1];
+          const uint8_t* sv = frame.planes[2] + static_cast<size_t>(r) * frame.strides[2];
+          for (int c = 0; c < cs.width; ++c) {
+            u[c] = chroma(su[c]);
+            v[c] = chroma(sv[c]);
+          }
+        } else if (frame.format == PixelFormat::kNV12) {
+          if (!frame.planes[1])
+            throw std::invalid_argument("segmentation: NV12 frame without a UV plane");
+          const uint8_t* suv = frame.planes[1] + static_cast<size_t>(r) * frame.strides[1];
+          for (int c = 0; c < cs.width; ++c) {
+            u[c] = chroma(suv[2 * c]);
+            v[c] = chroma(suv[2 * c + 1]);
+          }
+        } else {  // YUY2 macropixels Y0 U Y1 V
+          const uint8_t* src = frame.planes[0] + static_cast<size_t>(r) * frame.strides[0];
+          for (int c = 0; c < cs.width; ++c) {
+            u[c] = chroma(src[4 * c + 1]);
+            v[c] = chroma(src[4 * c + 3]);
+          }
+        }
+      }
+      return;
     }
     default: {
-      const RgbLayout layout = RgbLayoutOf(frame.format);
-      YCbCrFromRgb(Wrap(frame, 0, h, w, CV_8UC(layout.channels)), layout, YuvMatrix::kBT601,
-                   &p.y, &p.cb, &p.cr);
-      break;
+      if (!frame.planes[0]) throw std::invalid_argument("segmentation: frame plane is missing");
+      const RgbLayout l = RgbLayoutOf(frame.format);
+      const LumaWeights wt = WeightsOf(YuvMatrix::kBT601);
+      const float kr = static_cast<float>(wt.kr), kb = static_cast<float>(wt.kb);
+      const float kg = 1.0f - kr - kb;
+      const float sb = 1.0f / (2.0f * (1.0f - kb)), sr = 1.0f / (2.0f * (1.0f - kr));
+      for (int r = 0; r < h; ++r) {
+        const uint8_t* src = frame.planes[0] + static_cast<size_t>(r) * frame.strides[0];
+        float* y = p->y.ptr<float>(r);
+        float* u = p->cb.ptr<float>(r);
+        float* v = p->cr.ptr<float>(r);
+        for (int c = 0; c < w; ++c, src += l.channels) {
+          const float R = src[l.r], G = src[l.g], B = src[l.b];
+          const float Y = kr * R + kg * G + kb * B;
+          y[c] = Y;
+          u[c] = (B - Y) * sb;
+          v[c] = (R - Y) * sr;
+        }
+      }
+      return;
     }
   }
-  return p;
 }
 
 const Segmenter::Planes& Segmenter::BackgroundFor(const ImageView& frame) {
@@ -659,6 +671,8 @@ const Segmenter::Planes& Segmenter::BackgroundFor(const ImageView& frame) {
     }
   }
   BlurPlanes(&p, blur, layout);
+  if (p.has_chroma() && p.cb.size() != p.y.size())
+    cv::resize(p.y, cached_y_small_, p.cb.size(), 0, 0, cv::INTER_AREA);
   cached_ = p;
   cached_key_ = key;
   cached_blur_ = blur;
@@ -733,53 +747,93 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame) {
                                 std::to_string(frame.width) + "x" +
                                 std::to_string(frame.height));
   const ChromaLayout layout = ChromaLayoutOf(frame.format);
-  Planes p = PlanesFromImage(frame);
-  BlurPlanes(&p, params_.blur, layout);
+  PlanesInto(frame, &work_);
+  BlurPlanes(&work_, params_.blur, layout);
+  const Planes& p = work_;
+  const bool chroma = p.has_chroma();
+  const cv::Size size = p.y.size();
 
   // Exposure and lighting drift scale the whole belt: measure that gain
   // where the belt is, and compare against the belt as it looks now.
-  const double gain = RobustGain(p.y, bg.y);
-  const cv::Mat belt_y = bg.y * gain;
-  const cv::Mat d_luma = p.y - belt_y;
-  const double sigma_luma = std::max(RobustSigma({&d_luma}), kMinNoiseSigma);
+  const float gain = static_cast<float>(RobustGain(p.y, bg.y, &ratios_));
 
   // Luma evidence: brightening (a shadow never brightens the belt). Without
   // chroma a darkening cannot be told from a shadow: take both signs.
-  cv::Mat e_luma;
-  if (p.has_chroma())
-    e_luma = cv::max(d_luma, 0.0);
-  else
-    e_luma = cv::abs(d_luma);
+  std::vector<double> luma_hist(513, 0.0);
+  e_luma_.create(size, CV_32F);
+  for (int r = 0; r < size.height; ++r) {
+    const float* y = p.y.ptr<float>(r);
+    const float* yb = bg.y.ptr<float>(r);
+    float* e = e_luma_.ptr<float>(r);
+    const bool sample = r % 2 == 0;
+    for (int c = 0; c < size.width; ++c) {
+      const float d = y[c] - gain * yb[c];
+      e[c] = chroma ? std::max(d, 0.0f) : std::abs(d);
+      if (sample && c % 2 == 0) AddQuarter(d, &luma_hist);
+    }
+  }
+  const double sigma_luma =
+      std::max(RobustSigmaFromHistogram(luma_hist.data(), 513) / 4.0, kMinNoiseSigma);
 
   // Chroma evidence: what is left of the frame's chroma after removing the
   // belt's chroma scaled by the luma ratio (a shadow multiplies the belt's
   // RGB by a factor <= 1, which scales its centred chroma by the same
-  // factor), at the chroma planes' own resolution.
-  cv::Mat e_chroma;
-  if (p.has_chroma()) {
+  // factor), at the chroma planes' own resolution; subsampled chroma is
+  // compared there and only the small distance image is upsampled.
+  if (chroma) {
     const cv::Size cs = p.cb.size();
-    cv::Mat y_small = p.y, yb_small = belt_y;
-    if (cs != p.y.size()) {
-      cv::resize(p.y, y_small, cs, 0, 0, cv::INTER_AREA);
-      cv::resize(belt_y, yb_small, cs, 0, 0, cv::INTER_AREA);
+    const cv::Mat* y_at_chroma = &p.y;
+    const cv::Mat* yb_at_chroma = &bg.y;
+    if (cs != size) {
+      cv::resize(p.y, y_small_, cs, 0, 0, cv::INTER_AREA);
+      y_at_chroma = &y_small_;
+      yb_at_chroma = &cached_y_small_;
     }
-    cv::Mat ratio;
-    cv::divide(cv::max(y_small, 0.0), cv::max(yb_small, 1.0), ratio);
-    ratio = cv::min(ratio, 1.0);
-    const cv::Mat r_cb = p.cb - ratio.mul(bg.cb) * gain;
-    const cv::Mat r_cr = p.cr - ratio.mul(bg.cr) * gain;
-    const double sigma_chroma = std::max(RobustSigma({&r_cb, &r_cr}), kMinNoiseSigma);
-    cv::Mat distance;
-    cv::magnitude(r_cb, r_cr, distance);
+    cv::Mat& distance = cs != size ? chroma_small_ : e_chroma_;
+    distance.create(cs, CV_32F);
+    std::vector<double> chroma_hist(513, 0.0);
+    const int step = cs.area() > 200000 ? 2 : 1;
+    for (int r = 0; r < cs.height; ++r) {
+      const float* y = y_at_chroma->ptr<float>(r);
+      const float* yb = yb_at_chroma->ptr<float>(r);
+      const float* cb = p.cb.ptr<float>(r);
+      const float* cr = p.cr.ptr<float>(r);
+      const float* bcb = bg.cb.ptr<float>(r);
+      const float* bcr = bg.cr.ptr<float>(r);
+      float* out = distance.ptr<float>(r);
+      const bool sample = r % step == 0;
+      for (int c = 0; c < cs.width; ++c) {
+        const float belt = gain * yb[c];
+        const float ratio = std::clamp(y[c] / std::max(belt, 1.0f), 0.0f, 1.0f) * gain;
+        const float rcb = cb[c] - ratio * bcb[c];
+        const float rcr = cr[c] - ratio * bcr[c];
+        out[c] = std::sqrt(rcb * rcb + rcr * rcr);
+        if (sample && c % step == 0) {
+          AddQuarter(rcb, &chroma_hist);
+          AddQuarter(rcr, &chroma_hist);
+        }
+      }
+    }
+    const double sigma_chroma =
+        std::max(RobustSigmaFromHistogram(chroma_hist.data(), 513) / 4.0, kMinNoiseSigma);
+    if (cs != size) cv::resize(chroma_small_, e_chroma_, size, 0, 0, cv::INTER_LINEAR);
     // In noise-equivalent luma levels, so one weak level serves both cues.
-    distance *= sigma_luma / sigma_chroma;
-    if (cs != p.y.size())
-      cv::resize(distance, e_chroma, p.y.size(), 0, 0, cv::INTER_LINEAR);
-    else
-      e_chroma = distance;
+    e_chroma_ *= sigma_luma / sigma_chroma;
+  } else {
+    e_chroma_.release();
   }
 
-  cv::Mat evidence = e_chroma.empty() ? e_luma : cv::max(e_luma, e_chroma);
+  evidence_.create(size, CV_32F);
+  std::array<double, 256> evidence_hist{};
+  for (int r = 0; r < size.height; ++r) {
+    const float* el = e_luma_.ptr<float>(r);
+    const float* ec = chroma ? e_chroma_.ptr<float>(r) : nullptr;
+    float* ev = evidence_.ptr<float>(r);
+    for (int c = 0; c < size.width; ++c) {
+      ev[c] = ec ? std::max(el[c], ec[c]) : el[c];
+      evidence_hist[static_cast<int>(std::min(ev[c], 255.0f) + 0.5f)] += 1.0;
+    }
+  }
 
   SegmentResult result;
   result.noise_sigma = sigma_luma;
@@ -791,15 +845,14 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame) {
     // Seeds must stand clearly out of the noise even when the automatic
     // threshold has only noise to split (an empty belt): twice the weak level.
     weak = params_.noise_factor * sigma_luma;
-    strong = std::max(PickThreshold(params_, FloatHistogram(evidence)), 2.0 * weak);
+    strong = std::max(PickThreshold(params_, evidence_hist), 2.0 * weak);
   }
   result.threshold = strong;
   result.weak_threshold = weak;
 
-  cv::Mat weak_mask = evidence > weak;
-  cv::Mat strong_mask = evidence > strong;
-  result.mask = Hysteresis(weak_mask, strong_mask);
-  HalfCoverageEdges(e_luma, e_chroma, weak, params_.blur, &result.mask);
+  result.mask = Hysteresis(evidence_, static_cast<float>(weak), static_cast<float>(strong),
+                           &stack_);
+  HalfCoverageEdges(e_luma_, e_chroma_, weak, params_.blur, &result.mask);
   PostProcess(params_, &result.mask);
   FillStats(&result);
   return result;

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace mcv {
 
@@ -173,6 +174,7 @@ class Segmenter {
   const Planes& BackgroundFor(const ImageView& frame);
   SegmentResult SegmentGrey(const ImageView& frame);
   SegmentResult SegmentDifference(const ImageView& frame);
+  static void PlanesInto(const ImageView& frame, Planes* planes);
 
   SegmentParams params_;
   cv::Mat background_image_;  // reference image as given (BGR or grey)
@@ -183,6 +185,13 @@ class Segmenter {
   int cached_blur_ = -1;
   Planes learn_sum_;
   int learn_total_ = 0;
+  // Working images, kept between frames so a stream does not allocate (and
+  // page-fault) megabytes per frame.
+  Planes work_;
+  cv::Mat cached_y_small_;  // reference luma at chroma resolution
+  cv::Mat y_small_, chroma_small_, e_luma_, e_chroma_, evidence_;
+  std::vector<float> ratios_;
+  std::vector<int> stack_;
   int learn_remaining_ = 0;
 };
 
