@@ -610,15 +610,26 @@ make_frame (const cv::Mat & img, const GstVideoInfo * info)
     GstVideoInfo bgr_info;
     gst_video_info_set_format (&bgr_info, GST_VIDEO_FORMAT_BGR, GST_VIDEO_INFO_WIDTH (info),
         GST_VIDEO_INFO_HEIGHT (info));
+    GST_VIDEO_INFO_FPS_N (&bgr_info) = GST_VIDEO_INFO_FPS_N (info);
+    GST_VIDEO_INFO_FPS_D (&bgr_info) = GST_VIDEO_INFO_FPS_D (info);
+    GST_VIDEO_INFO_PAR_N (&bgr_info) = GST_VIDEO_INFO_PAR_N (info);
+    GST_VIDEO_INFO_PAR_D (&bgr_info) = GST_VIDEO_INFO_PAR_D (info);
     GstBuffer *bgr = gst_buffer_new_allocate (NULL, GST_VIDEO_INFO_SIZE (&bgr_info), NULL);
     GstVideoFrame bgr_frame;
     gst_video_frame_map (&bgr_frame, &bgr_info, bgr, GST_MAP_WRITE);
     write_packed (img, &bgr_frame);
     GstVideoConverter *conv = gst_video_converter_new (&bgr_info, (GstVideoInfo *) info, NULL);
-    gst_video_converter_frame (conv, &bgr_frame, &frame);
-    gst_video_converter_free (conv);
+    if (conv) {
+      gst_video_converter_frame (conv, &bgr_frame, &frame);
+      gst_video_converter_free (conv);
+    }
     gst_video_frame_unmap (&bgr_frame);
     gst_buffer_unref (bgr);
+    if (!conv) {
+      gst_video_frame_unmap (&frame);
+      gst_buffer_unref (buf);
+      return NULL;
+    }
   } else {
     write_packed (img, &frame);
   }

@@ -15,3 +15,10 @@ endforeach
 # calibration/rig files.
 executable('render_preview', 'render_preview.cc', dependencies : [mcv_dep, opencv_dep])
 executable('write_default_rig', 'write_default_rig.cc', dependencies : [mcv_dep])
+
+# The element, with GstHarness, against the build tree's plugin.
+scenesrc_test = executable('render_scenesrc_test', 'scenesrc_test.cc',
+  dependencies : [mcv_dep, gtest_dep, gstcheck_dep, gst_dep, gstbase_dep, gstvideo_dep, opencv_dep],
+  include_directories : [test_inc])
+test('render_scenesrc', scenesrc_test, env : test_env, suite : 'render', depends : mcvolume_plugin,
+  timeout : 180)
