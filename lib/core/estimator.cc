@@ -63,8 +63,17 @@ VolumeEstimate Run(const Inside& inside, const Box& box, const EstimatorParams& 
 
   std::unique_ptr<Sampler> sampler = MakeSampler(params.sampler);
   const bool qmc = params.sampler == SamplerKind::kSobol;
-  const uint32_t reps = qmc ? std::max<uint32_t>(2, params.replicates) : 1;
-  const uint64_t per_rep = std::max<uint64_t>(1, (params.points + reps - 1) / reps);
+  // Quasi-Monte Carlo: independent randomizations of 2^k points each (a
+  // Sobol' sequence is balanced on powers of two), at least
+  // params.replicates of them, covering the points asked for.
+  uint32_t reps = 1;
+  uint64_t per_rep = params.points;
+  if (qmc) {
+    const uint64_t min_reps = std::max<uint32_t>(2, params.replicates);
+    per_rep = 1;
+    while (per_rep * 2 * min_reps <= params.points) per_rep *= 2;
+    reps = static_cast<uint32_t>(std::max<uint64_t>(min_reps, (params.points + per_rep - 1) / per_rep));
+  }
 
   double sum = 0, sum_sq = 0;
   for (uint32_t r = 0; r < reps; ++r) {

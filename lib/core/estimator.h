@@ -17,9 +17,11 @@ struct EstimatorParams {
   SamplerKind sampler = SamplerKind::kSobol;
   uint64_t seed = 0;
   double adjustment = 1.0;
-  // Independent randomizations for quasi-Monte Carlo; their spread is the
-  // standard error. (Pseudo-random points use the binomial formula.)
-  uint32_t replicates = 16;
+  // Fewest independent randomizations for quasi-Monte Carlo; their spread
+  // is the standard error. Each has a power of two of points, so the points
+  // drawn are between N and N (1 + 1 / replicates), and reported. (Pseudo-random points use the
+  // binomial formula.)
+  uint32_t replicates = 8;
 };
 
 struct VolumeEstimate {

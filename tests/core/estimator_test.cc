@@ -224,13 +224,24 @@ TEST(EstimatorTest, FullAndEmptyIndicatorsAreExact) {
 
 TEST(EstimatorTest, PointsAreDrawnInWholeReplicates) {
   const AnalyticBall s;
-  EXPECT_EQ(s.Estimate(Params(SamplerKind::kSobol, 100000, 1)).points, 100000u);
-  EXPECT_EQ(s.Estimate(Params(SamplerKind::kSobol, 1000, 1)).points, 16u * 63u);
+  // Quasi-Monte Carlo: R >= replicates randomizations of 2^k points each,
+  // covering N: N <= points < N (1 + 1 / replicates).
+  for (uint64_t n : {1000u, 12345u, 100000u}) {
+    const EstimatorParams p = Params(SamplerKind::kSobol, n, 1);
+    const uint64_t points = s.Estimate(p).points;
+    EXPECT_GE(points, n);
+    EXPECT_LT(points, n + n / p.replicates + 1) << n;
+    uint64_t block = 1;
+    while (block * 2 * p.replicates <= n) block *= 2;
+    EXPECT_EQ(points % block, 0u) << n;
+    EXPECT_GE(points / block, p.replicates) << n;
+  }
+  EXPECT_EQ(s.Estimate(Params(SamplerKind::kSobol, 100000, 1)).points, 13u * 8192u);
   EXPECT_EQ(s.Estimate(Params(SamplerKind::kRandom, 1001, 1)).points, 1001u);
   EstimatorParams p = Params(SamplerKind::kSobol, 1000, 1);
   p.replicates = 1;  // the spread needs two at least
   const VolumeEstimate e = s.Estimate(p);
-  EXPECT_EQ(e.points, 1000u);
+  EXPECT_EQ(e.points, 1024u);  // two randomizations of 512
   EXPECT_GT(e.stderr_mm3, 0.0);
   // Every point drawn is in the box.
   const Box& box = s.box;
