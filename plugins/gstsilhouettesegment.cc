@@ -24,7 +24,8 @@
  * object pixels; weaker pixels above `noise-factor` times the noise that
  * connect to them join the silhouette (dark undersides); edges sit at half
  * coverage. For YUV input the chroma comes from the U/V planes at their own
- * resolution. GRAY8 input has no chroma, so there shadows count as object.
+ * resolution. GRAY8 input has no chroma: there only a brightening counts
+ * (with `invert`, only a darkening), since a darker pixel may be a shadow.
  *
  * Every output buffer carries a #GstVideoRegionOfInterestMeta of type
  * `silhouette` with the bounding rectangle of the mask (0x0 when the mask
@@ -524,7 +525,8 @@ gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
           "Fill belt regions enclosed by the silhouette", FALSE, MCV_PARAM_RW_PLAYING));
   g_object_class_install_property (gobject_class, PROP_INVERT,
       g_param_spec_boolean ("invert", "Invert",
-          "Object darker than the belt (grey threshold only; ignored with a background)",
+          "Object darker than the belt (grey threshold, or GRAY8 input with a background; "
+          "no effect on colour input with a background)",
           FALSE, MCV_PARAM_RW_PLAYING));
   g_object_class_install_property (gobject_class, PROP_NOISE_FACTOR,
       g_param_spec_double ("noise-factor", "Noise factor",

@@ -758,7 +758,10 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame) {
   const float gain = static_cast<float>(RobustGain(p.y, bg.y, &ratios_));
 
   // Luma evidence: brightening (a shadow never brightens the belt). Without
-  // chroma a darkening cannot be told from a shadow: take both signs.
+  // chroma a darkening cannot be told from a shadow, so it never counts:
+  // grey frames see only objects brighter than the belt, or with `invert`
+  // only darker ones (shadows then count too).
+  const float flip = !chroma && params_.invert ? -1.0f : 1.0f;
   std::vector<double> luma_hist(513, 0.0);
   e_luma_.create(size, CV_32F);
   for (int r = 0; r < size.height; ++r) {
@@ -768,7 +771,7 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame) {
     const bool sample = r % 2 == 0;
     for (int c = 0; c < size.width; ++c) {
       const float d = y[c] - gain * yb[c];
-      e[c] = chroma ? std::max(d, 0.0f) : std::abs(d);
+      e[c] = std::max(flip * d, 0.0f);
       if (sample && c % 2 == 0) AddQuarter(d, &luma_hist);
     }
   }

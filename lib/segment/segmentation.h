@@ -93,7 +93,9 @@ struct SegmentParams {
   int close = 5;           // elliptical closing kernel size, 0 = off
   bool keep_largest = false;
   bool fill_holes = false;
-  bool invert = false;     // object darker than the background (no background image)
+  bool invert = false;     // object darker than the background (grey threshold, or the
+                           // luma difference of GRAY8 frames; no effect on colour frames
+                           // with a background)
   // With a background: the weak (hysteresis) level in multiples of the
   // measured noise of the difference; pixels above it join the silhouette
   // when connected to pixels above the automatic threshold.
@@ -130,8 +132,8 @@ struct SegmentResult {
 // (noise_factor times the measured noise) that connect to them are added
 // (hysteresis), then each boundary pixel is kept when its evidence reaches
 // half the local object level (half-coverage edge). Grey-only frames (GRAY8)
-// have no chroma: the difference is then the absolute luma difference, and
-// shadows count as foreground.
+// have no chroma, and a darkening cannot be told from a shadow there: only
+// brightening counts (with `invert`, only darkening, shadows included).
 class Segmenter {
  public:
   explicit Segmenter(const SegmentParams& params = SegmentParams());

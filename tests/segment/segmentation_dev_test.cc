@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cstdio>
+#include <algorithm>
 #include <cstdlib>
 #include <string>
 
@@ -88,6 +89,30 @@ TEST_F(DevRenders, EveryViewFromI420FramesReachesTheIoU) {
       std::printf("I420 %-10s %-10s IoU %.4f  area %6d (true %6d)\n", scene, camera, iou, r.area,
                   cv::countNonZero(v.truth));
       EXPECT_GE(iou, kMinIoU) << scene << " " << camera;
+    }
+  }
+}
+
+// GRAY8 frames have no chroma: only a brightening counts, so shadows never
+// enter the mask (precision stays high) but dark undersides are lost (the
+// IoU is printed, not required).
+TEST_F(DevRenders, GreyFramesNeverTakeShadowsForTheObject) {
+  for (const char* scene : kScenes) {
+    for (const char* camera : kCameras) {
+      View v;
+      ASSERT_TRUE(LoadView(scene, camera, &v)) << scene << " " << camera;
+      cv::Mat grey;
+      cv::cvtColor(v.rgb, grey, cv::COLOR_BGR2GRAY);
+      Segmenter segmenter;
+      segmenter.LoadBackground(v.background);
+      const SegmentResult r = segmenter.Segment(ImageView::FromMat(grey));
+      cv::Mat inside;
+      cv::bitwise_and(r.mask, v.truth, inside);
+      const double precision = static_cast<double>(cv::countNonZero(inside)) / std::max(1, r.area);
+      std::printf("GRAY8 %-10s %-10s IoU %.4f  precision %.4f\n", scene, camera,
+                  MaskIoU(r.mask, v.truth), precision);
+      EXPECT_GE(precision, 0.99) << scene << " " << camera;
+      EXPECT_GT(r.area, cv::countNonZero(v.truth) / 2) << scene << " " << camera;
     }
   }
 }

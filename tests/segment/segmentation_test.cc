@@ -490,6 +490,32 @@ TEST(Segmenter, ExposureDriftOfTheWholeBeltIsCompensated) {
   }
 }
 
+TEST(Segmenter, GreyFramesCountOnlyBrighteningAgainstTheBelt) {
+  const Scene s = MakeScene(16);
+  cv::Mat grey, grey_background;
+  cv::cvtColor(s.frame, grey, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(s.background, grey_background, cv::COLOR_BGR2GRAY);
+  Segmenter segmenter;
+  segmenter.SetBackground(grey_background);
+  const SegmentResult r = segmenter.Segment(ImageView::FromMat(grey));
+  cv::Mat in_shadow;
+  cv::bitwise_and(r.mask, ShadowMask(), in_shadow);
+  EXPECT_EQ(cv::countNonZero(in_shadow), 0);   // a darkening may be a shadow
+  EXPECT_EQ(r.mask.at<uint8_t>(110, 230), 255);  // the egg
+  EXPECT_EQ(r.mask.at<uint8_t>(80, 80), 255);    // the lit top of the ball
+  EXPECT_EQ(r.mask.at<uint8_t>(127, 80), 0);     // its dark underside is lost
+
+  // invert: a dark object on the belt, found by its darkening.
+  cv::Mat dark = grey_background.clone();
+  cv::Mat disc = cv::Mat::zeros(dark.size(), CV_8UC1);
+  cv::circle(disc, {160, 120}, 30, cv::Scalar(255), cv::FILLED);
+  dark.setTo(8, disc);
+  SegmentParams params;
+  params.invert = true;
+  segmenter.set_params(params);
+  EXPECT_GT(MaskIoU(segmenter.Segment(ImageView::FromMat(dark)).mask, disc), 0.97);
+}
+
 TEST(Segmenter, AnEmptyBeltGivesAnEmptyMask) {
   const Scene s = MakeScene(5, /*with_objects=*/false);
   Segmenter segmenter;
