@@ -36,6 +36,10 @@ subdir('lib')
 subdir('plugins')
 subdir('calibration')
 subdir('pipelines')
+subdir('tools')
+if get_option('benchmarks').allowed()
+  subdir('benches')
+endif
 if get_option('tests').allowed()
   subdir('tests')
 endif

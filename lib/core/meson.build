@@ -7,4 +7,7 @@ mcv_lib_sources += files(
   'estimator.cc',
   'record.cc',
   'measure.cc',
+  'kernel.cc',
+  'adaptive.cc',
+  'carving.cc',
 )

@@ -1,0 +1,1 @@
+# benchmarks (Google Benchmark and pipeline benchmarks): see issue 5
