@@ -522,21 +522,23 @@ gst_mcvscenesrc_get_caps (GstBaseSrc * src, GstCaps * filter)
   GstCaps *caps;
   GST_OBJECT_LOCK (self);
   const State & st = *self->state;
-  if (st.started) {
-    const bool mask = self->settings->output == GST_MCVSCENESRC_OUTPUT_MASK;
-    const bool even = st.camera.width % 2 == 0 && st.camera.height % 2 == 0;
+  const bool started = st.started;
+  const int width = st.camera.width, height = st.camera.height;
+  const bool mask = self->settings->output == GST_MCVSCENESRC_OUTPUT_MASK;
+  GST_OBJECT_UNLOCK (self);
+  if (started) {
+    const bool even = width % 2 == 0 && height % 2 == 0;
     /* The mask prefers GRAY8; I420 needs an even size. */
     const char *formats = mask ? (even ? "{ GRAY8, BGRx, BGR, RGB, I420 }" :
         "{ GRAY8, BGRx, BGR, RGB }") : (even ? SRC_FORMATS : "{ BGRx, BGR, RGB, GRAY8 }");
     gchar *str = g_strdup_printf ("video/x-raw, format=(string)%s, width=(int)%d, "
         "height=(int)%d, framerate=(fraction)[1/2147483647, 2147483647/1], "
-        "pixel-aspect-ratio=(fraction)1/1", formats, st.camera.width, st.camera.height);
+        "pixel-aspect-ratio=(fraction)1/1", formats, width, height);
     caps = gst_caps_from_string (str);
     g_free (str);
   } else {
     caps = gst_pad_get_pad_template_caps (GST_BASE_SRC_PAD (src));
   }
-  GST_OBJECT_UNLOCK (self);
   if (filter) {
     GstCaps *tmp = gst_caps_intersect_full (filter, caps, GST_CAPS_INTERSECT_FIRST);
     gst_caps_unref (caps);

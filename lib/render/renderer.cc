@@ -88,9 +88,7 @@ class Tracer {
     for (size_t i = 0; i < scene_.objects.size(); ++i) {
       double lo = eps_, hi = len;
       if (!bounds_[i].ClipRay(ray, &lo, &hi)) continue;
-      double s;
-      cv::Vec3d n;
-      if (scene_.objects[i]->Intersect(ray, eps_, &s, &n) && s < len) return true;
+      if (scene_.objects[i]->HitsSegment(ray, eps_, len)) return true;
     }
     return false;
   }

@@ -393,6 +393,16 @@ class MeshShape : public Shape {
     return true;
   }
 
+  bool HitsSegment(const Ray& ray, double s_min, double s_max) const override {
+    const Ray r = pose_.ObjectFromWorld(ray);
+    bool hit = false;
+    ForEachHit(r, s_min, s_max, [&](int, const TriangleHit&) {
+      hit = true;
+      return false;  // any hit will do
+    });
+    return hit;
+  }
+
   Aabb Bounds() const override { return bounds_; }
   double VolumeMm3() const override { return volume_; }
   void BoundingSphere(cv::Vec3d* centre, double* radius) const override {
@@ -735,6 +745,12 @@ void OrientOutward(TriangleMesh* mesh) {
 }  // namespace
 
 // ------------------------------------------------------------------ public
+
+bool Shape::HitsSegment(const Ray& ray, double s_min, double s_max) const {
+  double s;
+  cv::Vec3d n;
+  return Intersect(ray, s_min, &s, &n) && s < s_max;
+}
 
 void Shape::BoundingSphere(cv::Vec3d* centre, double* radius) const {
   const Aabb b = Bounds();

@@ -58,6 +58,9 @@ class Shape {
   // A sphere containing the solid (renderer's quick rejections); by
   // default the sphere around Bounds().
   virtual void BoundingSphere(cv::Vec3d* centre, double* radius) const;
+  // Any intersection with s_min < s < s_max (shadow rays); by default
+  // through Intersect, meshes stop at the first triangle found.
+  virtual bool HitsSegment(const Ray& ray, double s_min, double s_max) const;
 };
 
 std::unique_ptr<Shape> MakeSphere(const cv::Vec3d& centre, double radius);

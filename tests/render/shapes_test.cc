@@ -86,8 +86,8 @@ TEST(ShapesTest, SuperquadricVolumeClosedFormLimits) {
   EXPECT_NEAR(SuperquadricVolumeMm3(abc, 1, 1), 4.0 / 3 * kPi * 30 * 20 * 15, 1e-8);
   // e1 = e2 = 2: the octahedron |x/a| + |y/b| + |z/c| <= 1, 4/3 a b c.
   EXPECT_NEAR(SuperquadricVolumeMm3(abc, 2, 2), 4.0 / 3 * 30 * 20 * 15, 1e-8);
-  // e1 = 1, e2 = 2: a double cone over... no: a "spindle" with a square
-  // cross-section; e1 = 2, e2 = 1: a double cone, 2 * (1/3) pi a b c.
+  // e1 = 2, e2 = 1: sqrt((x/a)^2 + (y/b)^2) + |z/c| <= 1, the double cone,
+  // 2 * (1/3) pi a b c.
   EXPECT_NEAR(SuperquadricVolumeMm3(abc, 2, 1), 2.0 / 3 * kPi * 30 * 20 * 15, 1e-8);
   // e2 -> 0 with e1 = 1: a cylinder-like "pillow"; e1, e2 -> 0: the box.
   const double box = 8 * 30 * 20 * 15;
@@ -271,9 +271,8 @@ TEST(ShapesTest, GeneratedMeshesAreClosedAndNonConvex) {
   const TriangleMesh potato = MakeBumpyMesh(30, 0.3, 4, 11);
   EXPECT_TRUE(potato.IsClosed());
   EXPECT_EQ(potato.triangles.size(), 20u * 256u);
-  // Non-convex: some vertex lies strictly inside the convex combination of
-  // neighbours... simpler: some mid-edge point of the surface is inside
-  // while some is outside.
+  // Non-convex: in a convex solid the midpoint of two surface points is
+  // always inside; here some chords leave the solid.
   const auto pt = MakeMesh(Pose(), potato);
   int inside_mid = 0, outside_mid = 0;
   for (size_t i = 0; i < potato.triangles.size(); ++i) {
