@@ -564,4 +564,7 @@ gst_silhouettesegment_init (GstSilhouetteSegment * self)
   self->settings = new SilhouetteSettings ();
   self->segmenter = new mcv::Segmenter ();
   self->loaded_background = new std::string ();
+  /* Every frame is a view of a measurement: a late frame is still needed
+   * (mcvolume matches sets by running time), so QoS must not drop it. */
+  gst_base_transform_set_qos_enabled (GST_BASE_TRANSFORM (self), FALSE);
 }
