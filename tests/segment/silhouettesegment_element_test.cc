@@ -327,6 +327,9 @@ TEST_F(SilhouetteSegmentTest, PropertiesRoundTrip) {
   EXPECT_EQ(background, nullptr);
   EXPECT_EQ(learn, 0);
   EXPECT_DOUBLE_EQ(noise, 4.0);
+  gboolean qos = TRUE;
+  g_object_get(e, "qos", &qos, NULL);
+  EXPECT_FALSE(qos) << "a late view is still part of a measurement";
 
   gst_util_set_object_arg(G_OBJECT(e), "method", "otsu");
   g_object_set(e, "threshold", 42.5, "blur", 7, "open", 3, "close", 9, "keep-largest", TRUE,
