@@ -29,9 +29,12 @@
  * camera=N` alone is camera N's view of the paper's ball, r = 36.8 mm,
  * 208.75 cm^3.
  *
- * `style` is the look: `simple` is the paper's lab (black belt, bright
- * object), `realistic` a dark-grey belt with black beyond its edges, soft
- * shadows and dark undersides. `supersample` anti-aliases the edges,
+ * `style` is the look: `simple` (the default) is the paper's lab and its
+ * simulation (black belt, bright object), which the paper's global
+ * threshold segments; `realistic` is what a line camera sees, like the
+ * development images: a dark-grey belt with black beyond its edges, soft
+ * shadows and dark undersides, which needs a segmentation against the empty
+ * belt (`output=background` renders it). `supersample` anti-aliases the edges,
  * `blur` and `noise` imitate a webcam (the noise is seeded by `seed`, so
  * runs repeat exactly). `output=mask` gives the exact silhouette instead
  * (255 where the ray through the pixel centre hits the object, GRAY8
@@ -107,7 +110,7 @@ enum
 #define DEFAULT_CAMERA 0
 #define DEFAULT_SHAPE GST_MCVSCENESRC_SHAPE_SPHERE
 #define DEFAULT_RADIUS 36.8
-#define DEFAULT_STYLE GST_MCVSCENESRC_STYLE_REALISTIC
+#define DEFAULT_STYLE GST_MCVSCENESRC_STYLE_SIMPLE
 #define DEFAULT_NOISE 0.0
 #define DEFAULT_BLUR 0.0
 #define DEFAULT_SUPERSAMPLE 2

@@ -287,7 +287,14 @@ TEST(SceneSrcTest, PropertiesRoundTrip) {
   g_object_get_property(G_OBJECT(src), "position", &v);
   EXPECT_EQ(gst_value_array_get_size(&v), 0u) << "no position: resting at the rig centre";
   g_value_unset(&v);
+  gint default_style = -1, default_supersample = 0;
+  g_object_get(src, "style", &default_style, "supersample", &default_supersample, nullptr);
+  EXPECT_EQ(default_style, 0) << "simple: the paper's look by default";
+  EXPECT_EQ(default_supersample, 2);
   gst_util_set_object_arg(G_OBJECT(src), "position", "<1.5, -2, 3>");
+  gst_util_set_object_arg(G_OBJECT(src), "style", "realistic");
+  g_object_get(src, "style", &default_style, nullptr);
+  EXPECT_EQ(default_style, 1);
   gst_util_set_object_arg(G_OBJECT(src), "shape", "superquadric");
   gst_util_set_object_arg(G_OBJECT(src), "style", "simple");
   gst_util_set_object_arg(G_OBJECT(src), "output", "background");
@@ -309,7 +316,8 @@ TEST(SceneSrcTest, PropertiesRoundTrip) {
 }
 
 TEST(SceneSrcTest, BackgroundOutputIsTheEmptyBelt) {
-  GstHarness* h = StartHarness("mcvscenesrc camera=2 output=background supersample=1 num-buffers=1",
+  GstHarness* h = StartHarness("mcvscenesrc camera=2 output=background style=realistic supersample=1 "
+                               "num-buffers=1",
                                "video/x-raw, format=BGR");
   GstBuffer* buf = gst_harness_pull(h);
   ASSERT_NE(buf, nullptr);
