@@ -17,6 +17,10 @@ struct BoardRenderOptions {
   double black = 25;       // grey levels of the print
   double white = 215;
   double belt = 38;        // the belt plane z = 0 (dark grey, as on the line)
+  // Draw the belt plane. Off for hand-held views taken with the camera off
+  // the rig (intrinsics do not need the belt), where the board may be
+  // anywhere in front of the camera.
+  bool draw_belt = true;
   double far = 12;         // rays that hit neither board nor belt
   double noise_sigma = 1.0;  // Gaussian pixel noise, grey levels
   uint64_t seed = 1;
@@ -34,7 +38,8 @@ struct BoardPose {
 // 8-bit BGR image (grey content) of the board as `camera` sees it. Each pixel
 // averages supersample^2 rays through the camera's WorldRayFromImg; a ray hits
 // the board's printed face if it meets the card plane within the card, else
-// the belt plane z = 0 if it meets it. Rows are rendered in parallel.
+// the belt plane z = 0 if it meets it (and draw_belt). Only pixels near an edge are
+// supersampled (the others see one region); rows run in parallel.
 cv::Mat RenderBoard(const Camera& camera, const BoardSpec& board, const BoardPose& pose,
                     const BoardRenderOptions& options = {});
 
@@ -45,9 +50,10 @@ BoardPose BoardPoseInFrontOf(const Camera& camera, const BoardSpec& board, doubl
                              double y_offset_mm, double depth_mm, double tilt_x_deg,
                              double tilt_y_deg, double roll_deg);
 
-// True when every inner corner, and the card's corners, project inside the
-// image with `border_px` to spare.
+// True when the whole printed pattern (the inner corners and the outer
+// squares) projects inside the image with `border_px` to spare, in front of
+// the camera; the white margin may be cut.
 bool BoardFullyVisible(const Camera& camera, const BoardSpec& board, const BoardPose& pose,
-                       double margin_mm, double border_px);
+                       double border_px);
 
 }  // namespace mcv

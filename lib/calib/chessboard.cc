@@ -113,15 +113,84 @@ cv::Mat Grey(const cv::Mat& image) {
 
 }  // namespace
 
-double OrientationScore(const cv::Mat& grey, const BoardSpec& board,
-                        const std::vector<cv::Point2f>& corners) {
+namespace {
+
+cv::Matx33d GridHomography(const BoardSpec& board, const std::vector<cv::Point2f>& corners) {
   std::vector<cv::Point2f> grid;
   grid.reserve(corners.size());
   for (int r = 0; r < board.rows; ++r)
     for (int c = 0; c < board.cols; ++c) grid.emplace_back(static_cast<float>(c), static_cast<float>(r));
   const cv::Mat Hm = cv::findHomography(grid, corners, 0);
-  if (Hm.empty()) return 0;
-  const cv::Matx33d H(Hm);
+  return Hm.empty() ? cv::Matx33d::zeros() : cv::Matx33d(Hm);
+}
+
+double SampleAt(const cv::Mat& grey, const cv::Matx33d& H, double c, double r) {
+  const cv::Vec3d q = H * cv::Vec3d(c, r, 1);
+  const double u = q[0] / q[2], v = q[1] / q[2];
+  const int x = static_cast<int>(std::lround(u)), y = static_cast<int>(std::lround(v));
+  if (x < 1 || y < 1 || x + 1 >= grey.cols || y + 1 >= grey.rows)
+    return std::numeric_limits<double>::quiet_NaN();
+  double sum = 0;
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) sum += grey.at<uchar>(y + dy, x + dx);
+  return sum / 9;
+}
+
+}  // namespace
+
+std::string PatternContinues(const cv::Mat& grey, const BoardSpec& board,
+                             const std::vector<cv::Point2f>& corners) {
+  const cv::Matx33d H = GridHomography(board, corners);
+  if (H == cv::Matx33d::zeros()) return "";
+  // Black and white levels from the inner squares.
+  double black = 0, white = 0;
+  int nb = 0, nw = 0;
+  for (int b = 0; b + 1 < board.rows; ++b)
+    for (int a = 0; a + 1 < board.cols; ++a) {
+      const double m = SampleAt(grey, H, a + 0.5, b + 0.5);
+      if (std::isnan(m)) continue;
+      (BoardSpec::SquareIsBlack(a, b) ? black : white) += m;
+      (BoardSpec::SquareIsBlack(a, b) ? nb : nw) += 1;
+    }
+  if (nb == 0 || nw == 0) return "";
+  const double mid = 0.5 * (black / nb + white / nw);
+  // Just beyond the outer squares (a fifth of a square into the margin),
+  // next to each white outer square: white card on a real board edge, a
+  // black square when the pattern goes on.
+  const double d = 1.2;
+  int dark = 0;
+  std::string sides;
+  for (int side = 0; side < 4; ++side) {
+    int side_dark = 0;
+    const int n = side < 2 ? board.rows + 1 : board.cols + 1;  // outer squares along the side
+    for (int k = 0; k < n; ++k) {
+      int a, b;
+      double c, r;
+      if (side == 0) { a = -1; b = k - 1; c = -d; r = b + 0.5; }
+      else if (side == 1) { a = board.cols - 1; b = k - 1; c = board.cols - 1 + d; r = b + 0.5; }
+      else if (side == 2) { a = k - 1; b = -1; c = a + 0.5; r = -d; }
+      else { a = k - 1; b = board.rows - 1; c = a + 0.5; r = board.rows - 1 + d; }
+      if (BoardSpec::SquareIsBlack(a, b)) continue;
+      const double m = SampleAt(grey, H, c, r);
+      if (std::isnan(m)) continue;
+      if (m < mid) ++side_dark, ++dark;
+    }
+    if (side_dark >= 2) {
+      static const char* kNames[] = {"left", "right", "top", "bottom"};
+      sides += sides.empty() ? kNames[side] : std::string(", ") + kNames[side];
+    }
+  }
+  if (sides.empty()) return "";
+  return "the chessboard pattern goes on beyond the " + std::to_string(board.cols) + "x" +
+         std::to_string(board.rows) + " corners (" + sides +
+         " side, in the board's own frame): is --board the board's count of inner corners, "
+         "and does the board have a white margin?";
+}
+
+double OrientationScore(const cv::Mat& grey, const BoardSpec& board,
+                        const std::vector<cv::Point2f>& corners) {
+  const cv::Matx33d H = GridHomography(board, corners);
+  if (H == cv::Matx33d::zeros()) return 0;
   std::vector<double> means;
   std::vector<int> signs;  // +1 white, -1 black
   for (int b = 0; b + 1 < board.rows; ++b)
@@ -153,32 +222,44 @@ Detection DetectBoard(const cv::Mat& image, const BoardSpec& board, Detector det
   std::vector<cv::Point2f> corners;
   const cv::Size pattern = board.PatternSize();
 
+  // Both detectors search at most ~800 px wide: the classic one takes
+  // seconds to give up on a full 1280x720 frame (a tenth of that at half
+  // size), and the corners are refined at full resolution anyway.
+  int scale = 1;
+  while (std::max(grey.cols, grey.rows) / (scale * 2) >= 640) scale *= 2;
+  cv::Mat small = grey;
+  if (scale > 1) cv::resize(grey, small, cv::Size(), 1.0 / scale, 1.0 / scale, cv::INTER_AREA);
+
   if (detector != Detector::kSectorBased) {
     const int flags = cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE;
-    if (cv::findChessboardCorners(grey, pattern, corners, flags)) {
-      // The refinement window must stay inside the squares next to each
-      // corner: a bit over a third of the shortest corner spacing.
-      double spacing = 1e9;
-      for (int r = 0; r < board.rows; ++r)
-        for (int c = 0; c < board.cols; ++c) {
-          const cv::Point2f p = corners[r * board.cols + c];
-          if (c + 1 < board.cols) spacing = std::min(spacing, cv::norm(corners[r * board.cols + c + 1] - p));
-          if (r + 1 < board.rows) spacing = std::min(spacing, cv::norm(corners[(r + 1) * board.cols + c] - p));
-        }
-      const int half = std::clamp(static_cast<int>(spacing * 0.35), 2, 11);
-      cv::cornerSubPix(grey, corners, cv::Size(half, half), cv::Size(-1, -1),
-                       cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
+    if (cv::findChessboardCorners(small, pattern, corners, flags)) {
       det.found = true;
       det.detector = "classic";
     }
   }
   if (!det.found && detector != Detector::kClassic) {
     corners.clear();
-    if (cv::findChessboardCornersSB(grey, pattern, corners,
-                                    cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY)) {
+    if (cv::findChessboardCornersSB(small, pattern, corners, cv::CALIB_CB_ACCURACY)) {
       det.found = true;
       det.detector = "sector-based";
     }
+  }
+  if (det.found && static_cast<int>(corners.size()) == board.CornerCount()) {
+    // Back to full-resolution pixels (INTER_AREA: small pixel centre i is at
+    // scale * i + (scale - 1) / 2), then sub-pixel refinement there. The
+    // window must stay inside the squares next to each corner: a bit over a
+    // third of the shortest corner spacing.
+    for (cv::Point2f& p : corners) p = p * static_cast<float>(scale) + cv::Point2f(0.5f, 0.5f) * static_cast<float>(scale - 1);
+    double spacing = 1e9;
+    for (int r = 0; r < board.rows; ++r)
+      for (int c = 0; c < board.cols; ++c) {
+        const cv::Point2f p = corners[r * board.cols + c];
+        if (c + 1 < board.cols) spacing = std::min(spacing, cv::norm(corners[r * board.cols + c + 1] - p));
+        if (r + 1 < board.rows) spacing = std::min(spacing, cv::norm(corners[(r + 1) * board.cols + c] - p));
+      }
+    const int half = std::clamp(static_cast<int>(spacing * 0.35), 2, 11);
+    cv::cornerSubPix(grey, corners, cv::Size(half, half), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
   }
   if (!det.found || static_cast<int>(corners.size()) != board.CornerCount()) {
     det.found = false;
@@ -197,6 +278,12 @@ Detection DetectBoard(const cv::Mat& image, const BoardSpec& board, Detector det
     corners = ReversedOrder(board, corners);
     score = -score;
     reordered = reordered.empty() ? "reversed" : reordered + "+reversed";
+  }
+  const std::string continues = PatternContinues(grey, board, corners);
+  if (!continues.empty()) {
+    det.found = false;
+    det.note = continues;
+    return det;
   }
   det.corners = std::move(corners);
   det.reordered = reordered;

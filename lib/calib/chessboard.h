@@ -68,7 +68,9 @@ struct Detection {
 //  2. 180 degrees: with an odd and an even count, rotating the board by 180
 //     degrees swaps every square's colour, so the order whose inner square
 //     (0, 0) -- and with it the outer square diagonally beyond the first
-//     corner -- is black is kept.
+//     corner -- is black is kept;
+//  3. the pattern must end at the outer squares (PatternContinues), so a
+//     sub-grid of a bigger board is not taken for the board.
 Detection DetectBoard(const cv::Mat& image, const BoardSpec& board,
                       Detector detector = Detector::kAuto);
 
@@ -77,6 +79,13 @@ Detection DetectBoard(const cv::Mat& image, const BoardSpec& board,
 // the corners, correlated with the board's colouring. Exposed for tests.
 double OrientationScore(const cv::Mat& grey, const BoardSpec& board,
                         const std::vector<cv::Point2f>& corners);
+
+// Empty when the pattern ends at the outer squares (white card just beyond
+// them); otherwise a message: a bigger board, or a wrong --board, would let
+// a detector find a sub-grid and put the origin on the wrong corner. Needs a
+// white margin of at least a quarter square, as printed boards have.
+std::string PatternContinues(const cv::Mat& grey, const BoardSpec& board,
+                             const std::vector<cv::Point2f>& corners);
 
 // Sum of the image cross products of the row and column directions over the
 // grid: positive for the order seen from the printed face. Exposed for tests.
