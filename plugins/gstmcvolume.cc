@@ -69,6 +69,10 @@
 
 #include "core/calibration.h"
 #include "core/measure.h"
+#include "core/objects.h"
+#include "core/tracker.h"
+
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <memory>
@@ -134,6 +138,37 @@ gst_mcvolume_bounds_get_type (void)
   };
   if (g_once_init_enter (&type))
     g_once_init_leave (&type, g_enum_register_static ("GstMcVolumeBounds", values));
+  return type;
+}
+
+static GType
+gst_mcvolume_trigger_get_type (void)
+{
+  static GType type = 0;
+  static const GEnumValue values[] = {
+    {GST_MCVOLUME_TRIGGER_EVERY_SET, "One record per frame set (per object when the top "
+          "view shows several)", "every-set"},
+    {GST_MCVOLUME_TRIGGER_PER_OBJECT, "One record per object, when it leaves the view: "
+          "followed across sets on a moving belt, combined over the sets where it is "
+          "fully inside every view", "per-object"},
+    {0, NULL, NULL},
+  };
+  if (g_once_init_enter (&type))
+    g_once_init_leave (&type, g_enum_register_static ("GstMcVolumeTrigger", values));
+  return type;
+}
+
+static GType
+gst_mcvolume_combine_get_type (void)
+{
+  static GType type = 0;
+  static const GEnumValue values[] = {
+    {GST_MCVOLUME_COMBINE_MEDIAN, "Median of the per-set volumes", "median"},
+    {GST_MCVOLUME_COMBINE_MEAN, "Mean of the per-set volumes", "mean"},
+    {0, NULL, NULL},
+  };
+  if (g_once_init_enter (&type))
+    g_once_init_leave (&type, g_enum_register_static ("GstMcVolumeCombine", values));
   return type;
 }
 
@@ -332,6 +367,11 @@ struct Settings
   GstClockTime sync_tolerance = 0;      /* 0: half a frame */
   guint min_views = 2;
   gdouble density = 0.0;
+  GstMcVolumeTrigger trigger = GST_MCVOLUME_TRIGGER_EVERY_SET;
+  GstMcVolumeCombine combine = GST_MCVOLUME_COMBINE_MEDIAN;
+  guint border_margin = 4;
+  guint min_object_area = 200;
+  gdouble track_gate = 30.0;
 };
 
 struct State
@@ -341,6 +381,8 @@ struct State
   guint64 dropped = 0;                  /* frames dropped as unmatched */
   guint64 skipped = 0;                  /* sets with fewer than min-views */
   std::vector<GstMcVolumePad *> ended;  /* pads warned about ending early */
+  std::unique_ptr<mcv::ObjectTracker> tracker = std::make_unique<mcv::ObjectTracker> ();
+  GstClockTime last_duration = GST_CLOCK_TIME_NONE;
 };
 
 struct _GstMcVolume
@@ -364,6 +406,11 @@ enum
   PROP_SYNC_TOLERANCE,
   PROP_MIN_VIEWS,
   PROP_DENSITY,
+  PROP_TRIGGER,
+  PROP_COMBINE,
+  PROP_BORDER_MARGIN,
+  PROP_MIN_OBJECT_AREA,
+  PROP_TRACK_GATE,
 };
 
 static void gst_mcvolume_child_proxy_init (gpointer g_iface, gpointer iface_data);
@@ -415,6 +462,21 @@ gst_mcvolume_set_property (GObject * object, guint prop_id, const GValue * value
     case PROP_DENSITY:
       s->density = g_value_get_double (value);
       break;
+    case PROP_TRIGGER:
+      s->trigger = (GstMcVolumeTrigger) g_value_get_enum (value);
+      break;
+    case PROP_COMBINE:
+      s->combine = (GstMcVolumeCombine) g_value_get_enum (value);
+      break;
+    case PROP_BORDER_MARGIN:
+      s->border_margin = g_value_get_uint (value);
+      break;
+    case PROP_MIN_OBJECT_AREA:
+      s->min_object_area = g_value_get_uint (value);
+      break;
+    case PROP_TRACK_GATE:
+      s->track_gate = g_value_get_double (value);
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
       break;
@@ -460,6 +522,21 @@ gst_mcvolume_get_property (GObject * object, guint prop_id, GValue * value,
       break;
     case PROP_DENSITY:
       g_value_set_double (value, s->density);
+      break;
+    case PROP_TRIGGER:
+      g_value_set_enum (value, s->trigger);
+      break;
+    case PROP_COMBINE:
+      g_value_set_enum (value, s->combine);
+      break;
+    case PROP_BORDER_MARGIN:
+      g_value_set_uint (value, s->border_margin);
+      break;
+    case PROP_MIN_OBJECT_AREA:
+      g_value_set_uint (value, s->min_object_area);
+      break;
+    case PROP_TRACK_GATE:
+      g_value_set_double (value, s->track_gate);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
@@ -684,6 +761,11 @@ gst_mcvolume_start (GstAggregator * agg)
             (guint) st->pads.size ()), (NULL));
     return FALSE;
   }
+  mcv::TrackerParams tp;
+  tp.gate_mm = s.track_gate;
+  tp.combine = s.combine == GST_MCVOLUME_COMBINE_MEAN ?
+      mcv::CombineKind::kMean : mcv::CombineKind::kMedian;
+  st->tracker = std::make_unique<mcv::ObjectTracker> (tp);
   return gst_mcvolume_load_cameras (self, s);
 }
 
@@ -858,9 +940,73 @@ gst_mcvolume_push_record (GstMcVolume * self, const mcv::MeasurementRecord & rec
   GST_BUFFER_PTS (out) = pts;
   GST_BUFFER_DURATION (out) = duration;
   record_to_meta (rec, gst_buffer_add_mcvolume_meta (out));
-  if (GST_CLOCK_TIME_IS_VALID (pts))
-    seg->position = pts + (GST_CLOCK_TIME_IS_VALID (duration) ? duration : 0);
+  if (GST_CLOCK_TIME_IS_VALID (pts)) {
+    GstClockTime end = pts + (GST_CLOCK_TIME_IS_VALID (duration) ? duration : 0);
+    if (!GST_CLOCK_TIME_IS_VALID (seg->position) || end > seg->position)
+      seg->position = end;
+  }
   return gst_aggregator_finish_buffer (agg, out);
+}
+
+static mcv::MeasureParams
+measure_params (const Settings & s, guint64 set_index, gint top)
+{
+  mcv::MeasureParams mp;
+  mp.estimator.points = s.points;
+  mp.estimator.sampler = s.sampler == GST_MCVOLUME_SAMPLER_RANDOM ?
+      mcv::SamplerKind::kRandom : mcv::SamplerKind::kSobol;
+  mp.estimator.seed = mcv::MixSeed (s.seed + set_index);
+  mp.estimator.adjustment = s.adjustment;
+  mp.bounds = s.bounds == GST_MCVOLUME_BOUNDS_PAPER ?
+      mcv::BoundsKind::kPaper : mcv::BoundsKind::kTight;
+  mp.top_view = top;
+  mp.density_g_cm3 = s.density;
+  return mp;
+}
+
+/* Top-view connected components large enough to be objects. */
+static int
+count_top_objects (const cv::Mat & mask, int min_area)
+{
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats (mask, labels, stats, centroids, 8, CV_32S);
+  int objects = 0;
+  for (int i = 1; i < n; i++)
+    objects += stats.at < int >(i, cv::CC_STAT_AREA) >= min_area;
+  return objects;
+}
+
+/* Pushes records in order; per-object records carry their own set's time. */
+static GstFlowReturn
+gst_mcvolume_push_records (GstMcVolume * self,
+    const std::vector < mcv::MeasurementRecord > &records, GstClockTime set_rt,
+    GstClockTime duration, gboolean post)
+{
+  GstAggregator *agg = GST_AGGREGATOR (self);
+  GstSegment *seg = &GST_AGGREGATOR_PAD (agg->srcpad)->segment;
+  GstFlowReturn ret = GST_FLOW_OK;
+
+  for (const mcv::MeasurementRecord & r : records) {
+    GstClockTime rt = r.object_id >= 0 && r.running_time_ns >= 0 ?
+        (GstClockTime) r.running_time_ns : set_rt;
+    GstClockTime pts = GST_CLOCK_TIME_IS_VALID (rt) ?
+        gst_segment_position_from_running_time (seg, GST_FORMAT_TIME, rt) :
+        GST_CLOCK_TIME_NONE;
+    ret = gst_mcvolume_push_record (self, r, pts, duration, post);
+    if (ret != GST_FLOW_OK)
+      break;
+  }
+  /* Keep the output position moving with the sets even when a set gave no
+   * record (per-object trigger, empty belt), so live timeouts advance. */
+  if (GST_CLOCK_TIME_IS_VALID (set_rt)) {
+    GstClockTime pos = gst_segment_position_from_running_time (seg, GST_FORMAT_TIME, set_rt);
+    if (GST_CLOCK_TIME_IS_VALID (pos)) {
+      pos += GST_CLOCK_TIME_IS_VALID (duration) ? duration : 0;
+      if (!GST_CLOCK_TIME_IS_VALID (seg->position) || pos > seg->position)
+        seg->position = pos;
+    }
+  }
+  return ret;
 }
 
 static GstFlowReturn
@@ -890,8 +1036,20 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
     GST_OBJECT_UNLOCK (pad);
     heads.push_back ({pad, buf, rt, pts});
   }
-  if (heads.empty ())
-    return all_eos ? GST_FLOW_EOS : GST_FLOW_OK;
+  if (heads.empty ()) {
+    if (!all_eos)
+      return GST_FLOW_OK;
+    /* End of stream: objects still in view are measured from the sets they
+     * had, and reported now. */
+    const std::vector<mcv::MeasurementRecord> last = st->tracker->Finish ();
+    if (!last.empty ()) {
+      GstFlowReturn ret = gst_mcvolume_push_records (self, last, GST_CLOCK_TIME_NONE,
+          st->last_duration, s.post_messages);
+      if (ret != GST_FLOW_OK)
+        return ret;
+    }
+    return GST_FLOW_EOS;
+  }
 
   /* The set is anchored at the newest head; older heads further than the
    * tolerance from it belong to an earlier set that cannot be completed. */
@@ -978,28 +1136,60 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
   }
 
   GstFlowReturn ret = GST_FLOW_OK;
+  std::vector<mcv::MeasurementRecord> records;
   if (views.size () == heads.size () && views.size () >= s.min_views) {
-    mcv::MeasureParams mp;
-    mp.estimator.points = s.points;
-    mp.estimator.sampler = s.sampler == GST_MCVOLUME_SAMPLER_RANDOM ?
-        mcv::SamplerKind::kRandom : mcv::SamplerKind::kSobol;
-    mp.estimator.seed = mcv::MixSeed (s.seed + st->sets);
-    mp.estimator.adjustment = s.adjustment;
-    mp.bounds = s.bounds == GST_MCVOLUME_BOUNDS_PAPER ?
-        mcv::BoundsKind::kPaper : mcv::BoundsKind::kTight;
-    mp.top_view = top;
-    mp.density_g_cm3 = s.density;
-
-    std::vector<std::string> missing = rec.missing;
-    rec = mcv::Measure (views, names, mp);
-    rec.missing = missing;
-    if (!missing.empty ())
-      rec.complete = false;
-    rec.views = (int) views.size ();
-    rec.set_index = st->sets++;
     const Head & anchor = heads.front ();
-    rec.pts_ns = GST_CLOCK_TIME_IS_VALID (anchor.pts) ? (gint64) anchor.pts : -1;
-    rec.running_time_ns = GST_CLOCK_TIME_IS_VALID (newest) ? (gint64) newest : -1;
+    const guint64 set_index = st->sets++;
+    auto stamp = [&](mcv::MeasurementRecord & r) {
+      r.missing = rec.missing;
+      if (!r.missing.empty ())
+        r.complete = false;
+      r.views = (int) views.size ();
+      r.set_index = set_index;
+      r.pts_ns = GST_CLOCK_TIME_IS_VALID (anchor.pts) ? (gint64) anchor.pts : -1;
+      r.running_time_ns = GST_CLOCK_TIME_IS_VALID (newest) ? (gint64) newest : -1;
+    };
+    const mcv::MeasureParams mp = measure_params (s, set_index, top);
+    const gint top_index = top >= 0 ? top : mcv::FindTopView (views);
+    mcv::SeparateParams sp;
+    sp.min_area_px = (int) s.min_object_area;
+    sp.margin_px = (int) s.border_margin;
+    std::vector<mcv::ObjectViews> objects;
+    if (s.trigger == GST_MCVOLUME_TRIGGER_PER_OBJECT || count_top_objects (views[top_index].mask,
+            sp.min_area_px) > 1)
+      objects = mcv::SeparateObjects (views, top_index, sp);
+
+    if (s.trigger == GST_MCVOLUME_TRIGGER_PER_OBJECT) {
+      std::vector<mcv::Observation> seen;
+      for (mcv::ObjectViews & obj : objects) {
+        mcv::Observation o;
+        o.footprint_mm = obj.footprint_mm;
+        o.record = mcv::Measure (obj.views, names, mp);
+        stamp (o.record);
+        if (!obj.bounded) {
+          o.record.complete = false;
+          o.record.note = obj.note;
+        }
+        o.clear = obj.bounded && obj.clear_of_border && o.record.complete;
+        seen.push_back (std::move (o));
+      }
+      records = st->tracker->Update (seen);
+    } else if (objects.size () > 1) {
+      /* Several objects in one set: each measured on its own. */
+      for (mcv::ObjectViews & obj : objects) {
+        mcv::MeasurementRecord r = mcv::Measure (obj.views, names, mp);
+        stamp (r);
+        if (!obj.bounded) {
+          r.complete = false;
+          r.note = obj.note;
+        }
+        records.push_back (std::move (r));
+      }
+    } else {
+      mcv::MeasurementRecord r = mcv::Measure (views, names, mp);
+      stamp (r);
+      records.push_back (std::move (r));
+    }
   } else if (views.size () == heads.size ()) {
     st->skipped++;
     GST_DEBUG_OBJECT (self, "skipping a set of %u views (min-views %u)",
@@ -1016,18 +1206,14 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
     gst_buffer_unref (h.buffer);
     gst_aggregator_pad_drop_buffer (GST_AGGREGATOR_PAD (h.pad));
   }
-  if (ret != GST_FLOW_OK || views.size () < s.min_views)
+  st->last_duration = duration;
+  if (ret != GST_FLOW_OK)
     return ret;
 
   if (timeout && !rec.missing.empty ())
-    GST_DEBUG_OBJECT (self, "measured set %" G_GUINT64_FORMAT " without %u late views",
-        rec.set_index, (guint) rec.missing.size ());
-
-  GstSegment *seg = &GST_AGGREGATOR_PAD (agg->srcpad)->segment;
-  GstClockTime out_pts = GST_CLOCK_TIME_IS_VALID (newest) ?
-      gst_segment_position_from_running_time (seg, GST_FORMAT_TIME, newest) :
-      GST_CLOCK_TIME_NONE;
-  return gst_mcvolume_push_record (self, rec, out_pts, duration, s.post_messages);
+    GST_DEBUG_OBJECT (self, "measured a set without %u late views",
+        (guint) rec.missing.size ());
+  return gst_mcvolume_push_records (self, records, newest, duration, s.post_messages);
 }
 
 /* ------------------------------------------------------------- class init */
@@ -1084,6 +1270,28 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
           "Density in g/cm^3 to report the mass; 0 = no mass", 0, 100, 0,
           MCV_PARAM_RW_PLAYING));
 
+  g_object_class_install_property (gobject_class, PROP_TRIGGER,
+      g_param_spec_enum ("trigger", "Trigger", "When a record is emitted",
+          gst_mcvolume_trigger_get_type (), GST_MCVOLUME_TRIGGER_EVERY_SET,
+          MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_COMBINE,
+      g_param_spec_enum ("combine", "Combine",
+          "trigger=per-object: how an object's per-set volumes are combined",
+          gst_mcvolume_combine_get_type (), GST_MCVOLUME_COMBINE_MEDIAN, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_BORDER_MARGIN,
+      g_param_spec_uint ("border-margin", "Border margin",
+          "trigger=per-object: an object is measured only in sets where its silhouette "
+          "keeps this many pixels from every image border", 0, 1000, 4, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_MIN_OBJECT_AREA,
+      g_param_spec_uint ("min-object-area", "Minimum object area",
+          "Top-view silhouettes smaller than this (px) are not objects", 1, G_MAXINT, 200,
+          MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_TRACK_GATE,
+      g_param_spec_double ("track-gate", "Track gate",
+          "trigger=per-object: largest move (mm) of an object's footprint between sets, "
+          "beyond its predicted motion, still taken as the same object", 1, 1000, 30,
+          MCV_PARAM_RW_READY));
+
   gst_element_class_add_static_pad_template_with_gtype (element_class, &src_template,
       GST_TYPE_AGGREGATOR_PAD);
   {
@@ -1111,6 +1319,8 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
   gst_type_mark_as_plugin_api (gst_mcvolume_role_get_type (), (GstPluginAPIFlags) 0);
   gst_type_mark_as_plugin_api (gst_mcvolume_sampler_get_type (), (GstPluginAPIFlags) 0);
   gst_type_mark_as_plugin_api (gst_mcvolume_bounds_get_type (), (GstPluginAPIFlags) 0);
+  gst_type_mark_as_plugin_api (gst_mcvolume_trigger_get_type (), (GstPluginAPIFlags) 0);
+  gst_type_mark_as_plugin_api (gst_mcvolume_combine_get_type (), (GstPluginAPIFlags) 0);
 }
 
 static void

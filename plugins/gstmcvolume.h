@@ -31,6 +31,18 @@ typedef enum
   GST_MCVOLUME_BOUNDS_TIGHT,
 } GstMcVolumeBounds;
 
+typedef enum
+{
+  GST_MCVOLUME_TRIGGER_EVERY_SET,
+  GST_MCVOLUME_TRIGGER_PER_OBJECT,
+} GstMcVolumeTrigger;
+
+typedef enum
+{
+  GST_MCVOLUME_COMBINE_MEDIAN,
+  GST_MCVOLUME_COMBINE_MEAN,
+} GstMcVolumeCombine;
+
 GST_ELEMENT_REGISTER_DECLARE (mcvolume);
 
 G_END_DECLS

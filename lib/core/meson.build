@@ -10,4 +10,6 @@ mcv_lib_sources += files(
   'kernel.cc',
   'adaptive.cc',
   'carving.cc',
+  'objects.cc',
+  'tracker.cc',
 )

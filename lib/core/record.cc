@@ -80,6 +80,12 @@ std::string MeasurementRecord::ToJson() const {
   List(out, missing);
   out << ",\"incomplete-views\":";
   List(out, incomplete_views);
+  if (!sets.empty()) {
+    out << ",\"sets\":[";
+    for (size_t i = 0; i < sets.size(); ++i) out << (i ? "," : "") << sets[i];
+    out << ']';
+  }
+  if (spread_mm3 >= 0) out << ",\"spread\":" << Number(spread_mm3 / 1000.0);
   if (!note.empty()) out << ",\"note\":" << JsonString(note);
   out << '}';
   return out.str();

@@ -24,6 +24,8 @@ struct MeasurementRecord {
   std::string sampler;         // "random" / "sobol"
   std::string bounds;          // "paper" / "tight"
   std::string note;            // why a measurement could not be made, empty otherwise
+  std::vector<uint64_t> sets;  // per-object records: the sets combined
+  double spread_mm3 = -1;      // per-object records: sd of the per-set volumes (< 0: one set)
 
   double volume_cm3() const { return estimate.volume_mm3 / 1000.0; }
   double stderr_cm3() const { return estimate.stderr_mm3 / 1000.0; }

@@ -1,0 +1,106 @@
+#include "core/objects.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+
+namespace mcv {
+
+namespace {
+
+bool ClearOfBorder(const cv::Mat& mask, int margin) {
+  const cv::Rect r = cv::boundingRect(mask);
+  if (r.area() == 0) return false;
+  return r.x >= margin && r.y >= margin && r.x + r.width <= mask.cols - margin &&
+         r.y + r.height <= mask.rows - margin;
+}
+
+}  // namespace
+
+cv::Mat ClipMaskToBox(const cv::Mat& mask, const Camera& camera, const Box& box, int grow_px) {
+  if (box.Empty()) return cv::Mat::zeros(mask.size(), CV_8UC1);
+  // Points along the twelve edges, so that a distorted image of an edge is
+  // followed, not just its corners.
+  constexpr int kSteps = 16;
+  std::vector<cv::Point> image;
+  const double xs[2] = {box.x_l, box.x_u}, ys[2] = {box.y_l, box.y_u}, zs[2] = {box.z_l, box.z_u};
+  for (int axis = 0; axis < 3; ++axis)
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b)
+        for (int k = 0; k <= kSteps; ++k) {
+          const double t = double(k) / kSteps;
+          cv::Vec3d p;
+          if (axis == 0) p = {xs[0] + t * (xs[1] - xs[0]), ys[a], zs[b]};
+          if (axis == 1) p = {xs[a], ys[0] + t * (ys[1] - ys[0]), zs[b]};
+          if (axis == 2) p = {xs[a], ys[b], zs[0] + t * (zs[1] - zs[0])};
+          cv::Point2d px;
+          // A box reaching behind the camera has no bounded image: keep all.
+          if (!camera.ImgFromWorld(p, &px)) return mask.clone();
+          image.emplace_back(cvRound(std::clamp(px.x, -1e6, 1e6)),
+                             cvRound(std::clamp(px.y, -1e6, 1e6)));
+        }
+  std::vector<cv::Point> hull;
+  cv::convexHull(image, hull);
+  cv::Mat region = cv::Mat::zeros(mask.size(), CV_8UC1);
+  cv::fillConvexPoly(region, hull, cv::Scalar(255));
+  if (grow_px > 0)
+    cv::dilate(region, region,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * grow_px + 1, 2 * grow_px + 1}));
+  cv::Mat clipped;
+  cv::bitwise_and(mask, region, clipped);
+  return clipped;
+}
+
+std::vector<ObjectViews> SeparateObjects(const std::vector<View>& views, int top,
+                                         const SeparateParams& params) {
+  std::vector<ObjectViews> objects;
+  if (top < 0 || top >= static_cast<int>(views.size())) return objects;
+  const View& top_view = views[top];
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(top_view.mask, labels, stats, centroids, 8,
+                                                 CV_32S);
+  for (int label = 1; label < n; ++label) {
+    if (stats.at<int>(label, cv::CC_STAT_AREA) < params.min_area_px) continue;
+    ObjectViews obj;
+    obj.top_rect = cv::Rect(stats.at<int>(label, cv::CC_STAT_LEFT),
+                            stats.at<int>(label, cv::CC_STAT_TOP),
+                            stats.at<int>(label, cv::CC_STAT_WIDTH),
+                            stats.at<int>(label, cv::CC_STAT_HEIGHT));
+    cv::Vec3d foot;
+    const cv::Point2d c(centroids.at<double>(label, 0), centroids.at<double>(label, 1));
+    if (IntersectPlane(top_view.camera.WorldRayFromImg(c), {0, 0, 1}, 0, &foot))
+      obj.footprint_mm = {foot[0], foot[1]};
+    obj.views = views;
+    // A new buffer: assigning the expression to the copied header would
+    // write into the caller's mask.
+    const cv::Mat own = (labels == label);
+    obj.views[top].mask = own;
+    try {
+      // First box: this object's top silhouette with the whole side masks;
+      // then the side masks clipped to its image, and the box again.
+      Box box = TightBox(obj.views);
+      for (size_t v = 0; v < views.size(); ++v)
+        if (static_cast<int>(v) != top)
+          obj.views[v].mask =
+              ClipMaskToBox(views[v].mask, views[v].camera, box, params.clip_grow_px);
+      for (size_t v = 0; v < views.size(); ++v)
+        if (cv::countNonZero(obj.views[v].mask) == 0) {
+          obj.bounded = false;
+          obj.note = "object not seen by view " + std::to_string(v);
+        }
+      if (obj.bounded) obj.box = TightBox(obj.views);
+    } catch (const BoundsError& e) {
+      obj.bounded = false;
+      obj.note = e.what();
+    }
+    for (const View& v : obj.views)
+      obj.clear_of_border = obj.clear_of_border && ClearOfBorder(v.mask, params.margin_px);
+    objects.push_back(std::move(obj));
+  }
+  std::sort(objects.begin(), objects.end(), [](const ObjectViews& a, const ObjectViews& b) {
+    return a.footprint_mm.x > b.footprint_mm.x;
+  });
+  return objects;
+}
+
+}  // namespace mcv

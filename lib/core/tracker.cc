@@ -1,0 +1,157 @@
+#include "core/tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace mcv {
+
+MeasurementRecord CombineRecords(const std::vector<MeasurementRecord>& sets, CombineKind kind) {
+  MeasurementRecord out;
+  if (sets.empty()) return out;
+  const size_t n = sets.size();
+  std::vector<size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return sets[a].estimate.volume_mm3 < sets[b].estimate.volume_mm3;
+  });
+  // The representative set: the median's (lower median for even n).
+  const MeasurementRecord& rep = sets[order[(n - 1) / 2]];
+  out = rep;
+  double sum_sq_se = 0, sum_sq_raw_se = 0, mean = 0, raw_mean = 0;
+  uint64_t points = 0, hits = 0;
+  for (const MeasurementRecord& r : sets) {
+    sum_sq_se += r.estimate.stderr_mm3 * r.estimate.stderr_mm3;
+    sum_sq_raw_se += r.estimate.raw_stderr_mm3 * r.estimate.raw_stderr_mm3;
+    mean += r.estimate.volume_mm3 / n;
+    raw_mean += r.estimate.raw_volume_mm3 / n;
+    points += r.estimate.points;
+    hits += r.estimate.hits;
+  }
+  const double se_mean = std::sqrt(sum_sq_se) / n, raw_se_mean = std::sqrt(sum_sq_raw_se) / n;
+  if (kind == CombineKind::kMean || n < 3) {
+    out.estimate.volume_mm3 = mean;
+    out.estimate.raw_volume_mm3 = raw_mean;
+    out.estimate.stderr_mm3 = se_mean;
+    out.estimate.raw_stderr_mm3 = raw_se_mean;
+  } else {
+    auto median = [&](auto value) {
+      std::vector<double> v;
+      for (const MeasurementRecord& r : sets) v.push_back(value(r));
+      std::sort(v.begin(), v.end());
+      return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    };
+    out.estimate.volume_mm3 = median([](const MeasurementRecord& r) { return r.estimate.volume_mm3; });
+    out.estimate.raw_volume_mm3 =
+        median([](const MeasurementRecord& r) { return r.estimate.raw_volume_mm3; });
+    out.estimate.stderr_mm3 = 1.2533 * se_mean;
+    out.estimate.raw_stderr_mm3 = 1.2533 * raw_se_mean;
+  }
+  out.estimate.points = points;
+  out.estimate.hits = hits;
+  double var = 0;
+  for (const MeasurementRecord& r : sets)
+    var += (r.estimate.volume_mm3 - mean) * (r.estimate.volume_mm3 - mean);
+  out.spread_mm3 = n > 1 ? std::sqrt(var / (n - 1)) : -1;
+  out.sets.clear();
+  for (const MeasurementRecord& r : sets) out.sets.push_back(r.set_index);
+  out.complete = std::all_of(sets.begin(), sets.end(), [](const MeasurementRecord& r) {
+    return r.complete;
+  });
+  return out;
+}
+
+ObjectTracker::ObjectTracker(const TrackerParams& params) : params_(params) {}
+
+MeasurementRecord ObjectTracker::Combine(const Track& track) const {
+  MeasurementRecord rec;
+  if (!track.clear.empty()) {
+    rec = CombineRecords(track.clear, params_.combine);
+  } else {
+    // Never fully inside every view: what its sets allow, flagged.
+    rec = CombineRecords(track.partial, params_.combine);
+    rec.complete = false;
+    rec.note = "never fully inside every view (" + std::to_string(track.partial.size()) +
+               " partial sets)";
+  }
+  rec.object_id = track.id;
+  return rec;
+}
+
+std::vector<MeasurementRecord> ObjectTracker::Update(const std::vector<Observation>& observations) {
+  // Greedy nearest matching of predicted footprints to observations.
+  struct Pair {
+    double dist;
+    size_t track, obs;
+  };
+  std::vector<Pair> pairs;
+  for (size_t t = 0; t < tracks_.size(); ++t) {
+    const cv::Point2d predicted = tracks_[t].last + tracks_[t].velocity * (1 + tracks_[t].missed);
+    for (size_t o = 0; o < observations.size(); ++o) {
+      const double d = cv::norm(observations[o].footprint_mm - predicted);
+      if (d <= params_.gate_mm) pairs.push_back({d, t, o});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.dist < b.dist; });
+  std::vector<int> track_of(observations.size(), -1);
+  std::vector<bool> track_used(tracks_.size(), false);
+  for (const Pair& p : pairs) {
+    if (track_used[p.track] || track_of[p.obs] >= 0) continue;
+    track_used[p.track] = true;
+    track_of[p.obs] = static_cast<int>(p.track);
+  }
+  for (size_t o = 0; o < observations.size(); ++o) {
+    if (track_of[o] < 0) continue;
+    Track& t = tracks_[track_of[o]];
+    const Observation& obs = observations[o];
+    const cv::Point2d step = (obs.footprint_mm - t.last) * (1.0 / (1 + t.missed));
+    t.velocity = t.updates == 1 ? step : 0.5 * (t.velocity + step);
+    t.last = obs.footprint_mm;
+    t.missed = 0;
+    t.updates++;
+    (obs.clear ? t.clear : t.partial).push_back(obs.record);
+  }
+  // New objects, numbered in belt order: the one furthest along (+x) first.
+  std::vector<size_t> fresh;
+  for (size_t o = 0; o < observations.size(); ++o)
+    if (track_of[o] < 0) fresh.push_back(o);
+  std::sort(fresh.begin(), fresh.end(), [&](size_t a, size_t b) {
+    return observations[a].footprint_mm.x > observations[b].footprint_mm.x;
+  });
+  std::vector<Track> added;
+  for (size_t o : fresh) {
+    Track t;
+    t.id = next_id_++;
+    t.last = observations[o].footprint_mm;
+    t.updates = 1;
+    (observations[o].clear ? t.clear : t.partial).push_back(observations[o].record);
+    added.push_back(std::move(t));
+  }
+  // Objects not seen for more than max_missed sets have left.
+  std::vector<MeasurementRecord> done;
+  std::vector<Track> kept;
+  for (size_t t = 0; t < tracks_.size(); ++t) {
+    if (!track_used[t] && ++tracks_[t].missed > params_.max_missed)
+      done.push_back(Combine(tracks_[t]));
+    else
+      kept.push_back(std::move(tracks_[t]));
+  }
+  for (Track& t : added) kept.push_back(std::move(t));
+  tracks_ = std::move(kept);
+  std::sort(done.begin(), done.end(), [](const MeasurementRecord& a, const MeasurementRecord& b) {
+    return a.object_id < b.object_id;
+  });
+  return done;
+}
+
+std::vector<MeasurementRecord> ObjectTracker::Finish() {
+  std::vector<MeasurementRecord> done;
+  for (const Track& t : tracks_) done.push_back(Combine(t));
+  tracks_.clear();
+  std::sort(done.begin(), done.end(), [](const MeasurementRecord& a, const MeasurementRecord& b) {
+    return a.object_id < b.object_id;
+  });
+  return done;
+}
+
+}  // namespace mcv
