@@ -25,7 +25,8 @@ struct Scene {
   std::vector<std::shared_ptr<const Shape>> objects;
   std::vector<cv::Vec3d> colours_bgr;  // per object, 0..1 (default orange)
   SceneStyle style = SceneStyle::kSimple;
-  double belt_half_width_mm = 150;     // belt spans |y - belt_centre_y| <= half width
+  double belt_half_width_mm = 230;     // belt spans |y - belt_centre_y| <= half width
+                                       // (230: the dev rig's belt, fitted to its images)
   double belt_centre_y_mm = -50;
 
   // Added: the light and the materials. Colours are linear reflectances

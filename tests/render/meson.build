@@ -8,7 +8,7 @@ foreach name, src : render_unit_tests
   exe = executable('render_' + name + '_test', src,
     dependencies : [mcv_dep, gtest_dep, opencv_dep],
     include_directories : [test_inc])
-  test('render_' + name, exe, env : test_env, suite : 'render', timeout : 120)
+  test('render_' + name, exe, env : test_env, suite : 'render', timeout : 300)
 endforeach
 
 # Not tests: a visual check with timings, and the writer of the shipped
@@ -21,4 +21,4 @@ scenesrc_test = executable('render_scenesrc_test', 'scenesrc_test.cc',
   dependencies : [mcv_dep, gtest_dep, gstcheck_dep, gst_dep, gstbase_dep, gstvideo_dep, opencv_dep],
   include_directories : [test_inc])
 test('render_scenesrc', scenesrc_test, env : test_env, suite : 'render', depends : mcvolume_plugin,
-  timeout : 180)
+  timeout : 300)

@@ -143,6 +143,35 @@ TEST(RendererTest, MasksAgreeWithTheIndependentRenderer) {
   }
 }
 
+TEST(RendererTest, RealisticLooksLikeTheIndependentRenderer) {
+  // The realistic style against Blender Cycles' renders of the same ball
+  // from the same cameras: belt, floor, shading and shadow agree to a few
+  // grey levels on average (their render noise is 0.5-2.5 levels).
+  const char* dev = std::getenv("MCV_DEV_DATA");
+  const std::string dir = dev ? dev : "";
+  cv::FileStorage fs;
+  if (dir.empty() || !fs.open(dir + "/gt_cameras.yml", cv::FileStorage::READ))
+    GTEST_SKIP() << "dev data not found (MCV_DEV_DATA)";
+  const double r = 36.80166244506836;
+  const char* names[] = {"top", "east", "north", "west", "south"};
+  for (int i = 0; i < 5; ++i) {
+    const Camera cam = DevCamera(fs["cam" + std::to_string(i)]);
+    Scene scene;
+    scene.style = SceneStyle::kRealistic;
+    scene.Add(MakeSphere(cv::Vec3d(80, -50, r), r));
+    const std::string path = dir + "/static/s01_ball_a/rgb_cam" + std::to_string(i) + "_" +
+                             names[i] + ".png";
+    const cv::Mat theirs = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(theirs.empty()) << path;
+    cv::Mat mine, diff;
+    cv::cvtColor(RenderBGR(cam, scene), mine, cv::COLOR_BGR2GRAY);
+    cv::absdiff(mine, theirs, diff);
+    const double mean_diff = cv::mean(diff)[0];
+    std::printf("dev camera %d: mean |grey difference| to Cycles %.2f\n", i, mean_diff);
+    EXPECT_LT(mean_diff, 6) << path;
+  }
+}
+
 TEST(RendererTest, SuperquadricWithUnitExponentsRendersLikeTheEllipsoid) {
   const Camera cam = DefaultRig()[3];
   const Pose pose = Pose::FromYawRollPitch(30, 15, -20, DefaultRigCentre() + cv::Vec3d(0, 0, 30));
