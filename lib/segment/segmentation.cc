@@ -252,9 +252,16 @@ void HalfCoverageEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double we
   const int window = std::max(3, OddKernel(blur));
   const cv::Size luma_window(window, window);
   const cv::Size chroma_window = luma_window;
+  // Only the silhouettes' surroundings matter: work in their bounding box.
+  cv::Rect roi = cv::boundingRect(*mask);
+  if (roi.empty()) return;
+  roi -= cv::Point(window, window);
+  roi += cv::Size(2 * window, 2 * window);
+  roi &= cv::Rect(0, 0, mask->cols, mask->rows);
+  cv::Mat m_roi = (*mask)(roi);
   auto local_level = [&](const cv::Mat& e, cv::Size size) {
-    cv::Mat masked = cv::Mat::zeros(e.size(), CV_32F);
-    e.copyTo(masked, *mask);
+    cv::Mat masked = cv::Mat::zeros(roi.size(), CV_32F);
+    e(roi).copyTo(masked, m_roi);
     cv::Mat level;
     cv::dilate(masked, level, cv::getStructuringElement(cv::MORPH_RECT, size));
     return level;
@@ -263,13 +270,13 @@ void HalfCoverageEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double we
   cv::Mat level_chroma;
   if (!e_chroma.empty()) level_chroma = local_level(e_chroma, chroma_window);
   const float w = static_cast<float>(weak);
-  for (int r = 0; r < mask->rows; ++r) {
-    uint8_t* m = mask->ptr<uint8_t>(r);
-    const float* el = e_luma.ptr<float>(r);
+  for (int r = 0; r < roi.height; ++r) {
+    uint8_t* m = m_roi.ptr<uint8_t>(r);
+    const float* el = e_luma.ptr<float>(roi.y + r) + roi.x;
     const float* ll = level_luma.ptr<float>(r);
-    const float* ec = e_chroma.empty() ? nullptr : e_chroma.ptr<float>(r);
+    const float* ec = e_chroma.empty() ? nullptr : e_chroma.ptr<float>(roi.y + r) + roi.x;
     const float* lc = e_chroma.empty() ? nullptr : level_chroma.ptr<float>(r);
-    for (int c = 0; c < mask->cols; ++c) {
+    for (int c = 0; c < roi.width; ++c) {
       if (!m[c]) continue;
       const bool by_luma = ll[c] > w && el[c] >= 0.5f * ll[c];
       const bool by_chroma = ec && lc[c] > w && ec[c] >= 0.5f * lc[c];
