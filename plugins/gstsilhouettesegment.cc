@@ -41,10 +41,18 @@
  *
  * ## Example launch line
  * |[
- * gst-launch-1.0 filesrc location=rgb_cam1_east.png ! pngdec ! videoconvert ! \
- *   silhouettesegment background=background/cam1_east.png ! videoconvert ! \
- *   pngenc ! filesink location=mask_cam1_east.png
- * ]| Segments one view against its empty-belt image and writes the mask.
+ * gst-launch-1.0 filesrc location=static/s04_egg_a/rgb_cam1_east.png ! pngdec ! \
+ *   videoconvert ! silhouettesegment background=background/cam1_east.png ! \
+ *   videoconvert ! pngenc ! filesink location=/tmp/mask_cam1_east.png
+ * ]| Run in the dev data folder (shared/data/dev): segments one view of the
+ * egg against the empty-belt image of its camera and writes the mask.
+ *
+ * |[
+ * gst-launch-1.0 v4l2src device=/dev/video1 ! videoconvert ! \
+ *   silhouettesegment learn-background=25 keep-largest=true ! videoconvert ! \
+ *   autovideosink
+ * ]| Live: learns the belt from the first 25 frames (start with it empty) and
+ * shows the silhouettes.
  */
 
 #ifdef HAVE_CONFIG_H
