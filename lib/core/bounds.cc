@@ -1,5 +1,6 @@
 #include "core/bounds.h"
 
+#include <opencv2/core/optim.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -54,10 +55,42 @@ cv::Point2d Normalized(const Camera& cam, const cv::Point2d& px) {
   return {d[0], d[1]};
 }
 
-// Half-spaces whose intersection is the cone over an octagon that contains
-// the silhouette: support lines a x + b y <= h in normalized coordinates
-// become a X_c + b Y_c - h Z_c <= 0 in the camera frame, plus Z_c >= 0.
-void AddSilhouetteCone(const View& view, std::vector<HalfSpace>* planes) {
+// Outward normals of the support lines taken for one silhouette: the edge
+// normals of the convex hull of its corner points (the exact convex cone)
+// when the hull is small, else `fallback` evenly spaced directions; and the
+// eight octagon directions always.
+std::vector<cv::Point2d> SupportDirections(const std::vector<cv::Point2d>& pts, int fallback) {
+  std::vector<cv::Point2d> dirs;
+  for (int k = 0; k < 8; ++k) dirs.emplace_back(std::cos(k * CV_PI / 4), std::sin(k * CV_PI / 4));
+  std::vector<cv::Point2f> f(pts.begin(), pts.end());
+  std::vector<int> hull;
+  if (f.size() >= 3) cv::convexHull(f, hull, false, false);
+  if (hull.size() >= 3 && hull.size() <= 256) {
+    cv::Point2d centroid(0, 0);
+    for (int i : hull) centroid += pts[i];
+    centroid *= 1.0 / hull.size();
+    for (size_t i = 0; i < hull.size(); ++i) {
+      const cv::Point2d a = pts[hull[i]], b = pts[hull[(i + 1) % hull.size()]];
+      cv::Point2d n(b.y - a.y, a.x - b.x);
+      const double len = std::hypot(n.x, n.y);
+      if (len < 1e-12) continue;
+      n *= 1.0 / len;
+      if (n.dot(a - centroid) < 0) n = -n;  // outwards
+      dirs.push_back(n);
+    }
+  } else {
+    for (int k = 0; k < fallback; ++k)
+      dirs.emplace_back(std::cos(2 * k * CV_PI / fallback), std::sin(2 * k * CV_PI / fallback));
+  }
+  return dirs;
+}
+
+// Half-spaces whose intersection is a cone containing the silhouette's
+// cone: support lines a x + b y <= h in normalized coordinates (h the exact
+// maximum over the silhouette's pixel corners, computed in double whatever
+// chose the direction) become a X_c + b Y_c - h Z_c <= 0 in the camera frame,
+// plus Z_c >= 0. `octagon_only` keeps the eight octagon directions.
+void AddSilhouetteCone(const View& view, bool octagon_only, std::vector<HalfSpace>* planes) {
   const Camera& cam = view.camera;
   std::vector<cv::Point2d> pts;
   for (const cv::Point2d& c : BoundaryCorners(view.mask, !cam.HasDistortion())) pts.push_back(Normalized(cam, c));
@@ -65,8 +98,10 @@ void AddSilhouetteCone(const View& view, std::vector<HalfSpace>* planes) {
   // corners bound it exactly only for a pinhole camera.
   const double slack = cam.HasDistortion() ? 0.05 / std::min(cam.K(0, 0), cam.K(1, 1)) : 0.0;
   const cv::Matx33d Rt = cam.R.t();
-  for (int k = 0; k < 8; ++k) {
-    const double a = std::cos(k * CV_PI / 4), b = std::sin(k * CV_PI / 4);
+  std::vector<cv::Point2d> dirs = SupportDirections(pts, 128);
+  if (octagon_only) dirs.resize(8);
+  for (const cv::Point2d& dir : dirs) {
+    const double a = dir.x, b = dir.y;
     double h = -std::numeric_limits<double>::infinity();
     for (const cv::Point2d& p : pts) h = std::max(h, a * p.x + b * p.y);
     h += slack;
@@ -75,6 +110,123 @@ void AddSilhouetteCone(const View& view, std::vector<HalfSpace>* planes) {
   }
   const cv::Vec3d back(0, 0, -1);  // in front of the camera
   planes->push_back({Rt * back, -back.dot(cam.t)});
+}
+
+// A far enclosure (100 m) turns an unbounded intersection into a detectable
+// one: a bound that reaches it means the views do not enclose the object.
+constexpr double kFar = 1e5;
+
+std::vector<HalfSpace> ConePlanes(const std::vector<View>& views, bool octagon_only) {
+  std::vector<HalfSpace> planes;
+  planes.push_back({{0, 0, -1}, 0});  // on or above the belt: z >= 0
+  for (size_t i = 0; i < views.size(); ++i) {
+    MaskRect(views[i], static_cast<int>(i));
+    AddSilhouetteCone(views[i], octagon_only, &planes);
+  }
+  for (int a = 0; a < 3; ++a)
+    for (double s : {1.0, -1.0}) {
+      cv::Vec3d n(0, 0, 0);
+      n[a] = s;
+      planes.push_back({n, kFar});
+    }
+  return planes;
+}
+
+// Axis-aligned bounds of {x : n_i . x <= d_i} by enumerating its vertices
+// (every feasible intersection of three planes): O(n^4), for the octagon
+// cones only. Returns false when the polyhedron is empty.
+bool VertexBounds(const std::vector<HalfSpace>& planes, cv::Vec3d* lo_out, cv::Vec3d* hi_out) {
+  cv::Vec3d lo(kFar, kFar, kFar), hi(-kFar, -kFar, -kFar);
+  bool any = false;
+  const size_t n = planes.size();
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j) {
+      const cv::Vec3d nij = planes[i].n.cross(planes[j].n);
+      if (cv::norm(nij) < 1e-12) continue;
+      for (size_t k = j + 1; k < n; ++k) {
+        const double det = nij.dot(planes[k].n);
+        if (std::abs(det) < 1e-12) continue;
+        // Cramer's rule in cross-product form.
+        const cv::Vec3d x = (planes[i].d * planes[j].n.cross(planes[k].n) +
+                             planes[j].d * planes[k].n.cross(planes[i].n) +
+                             planes[k].d * nij) / det;
+        bool feasible = true;
+        for (size_t m = 0; m < n && feasible; ++m) {
+          const double scale = 1e-9 * (1 + std::abs(planes[m].d) + cv::norm(x));
+          feasible = planes[m].n.dot(x) <= planes[m].d + scale;
+        }
+        if (!feasible) continue;
+        any = true;
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = std::min(lo[a], x[a]);
+          hi[a] = std::max(hi[a], x[a]);
+        }
+      }
+    }
+  *lo_out = lo;
+  *hi_out = hi;
+  return any;
+}
+
+// An upper bound of c . x over {x : n_i . x <= d_i, |x_j| <= kFar} proved by
+// a dual certificate: y >= 0 on three planes with sum y_i n_i = c + r gives
+// c . x = sum y_i n_i . x - r . x <= sum y_i d_i + |r|_1 kFar for every
+// feasible x (weak duality), whatever found the three planes. The linear
+// program (cv::solveLP) only proposes them: the planes active at its optimum.
+// Returns false when no certificate is found (the caller keeps its bound).
+bool CertifiedMax(const std::vector<HalfSpace>& planes, const cv::Vec3d& c, double* bound,
+                  bool* infeasible) {
+  const int m = static_cast<int>(planes.size());
+  // solveLP maximizes f . z subject to A z <= b, z >= 0: z = x + kFar.
+  cv::Mat constr(m, 4, CV_64F);
+  for (int i = 0; i < m; ++i) {
+    const cv::Vec3d& n = planes[i].n;
+    for (int a = 0; a < 3; ++a) constr.at<double>(i, a) = n[a];
+    constr.at<double>(i, 3) = planes[i].d + kFar * (n[0] + n[1] + n[2]);
+  }
+  cv::Mat func = (cv::Mat_<double>(1, 3) << c[0], c[1], c[2]);
+  cv::Mat z;
+  int status;
+  try {
+    status = cv::solveLP(func, constr, z);
+  } catch (const cv::Exception&) {
+    return false;
+  }
+  if (status == cv::SOLVELP_UNFEASIBLE) {
+    *infeasible = true;
+    return false;
+  }
+  if (status != cv::SOLVELP_SINGLE && status != cv::SOLVELP_MULTI) return false;
+  const cv::Vec3d x(z.at<double>(0) - kFar, z.at<double>(1) - kFar, z.at<double>(2) - kFar);
+  // The planes nearest to active at x, most active first.
+  std::vector<std::pair<double, int>> slack;
+  for (int i = 0; i < m; ++i) {
+    const double scale = 1 + std::abs(planes[i].d) + cv::norm(x);
+    slack.emplace_back(std::abs(planes[i].d - planes[i].n.dot(x)) / scale, i);
+  }
+  const int keep = std::min(m, 10);
+  std::partial_sort(slack.begin(), slack.begin() + keep, slack.end());
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < keep; ++i)
+    for (int j = i + 1; j < keep; ++j)
+      for (int k = j + 1; k < keep; ++k) {
+        const HalfSpace* p[3] = {&planes[slack[i].second], &planes[slack[j].second],
+                                 &planes[slack[k].second]};
+        cv::Matx33d M;
+        for (int r = 0; r < 3; ++r)
+          for (int q = 0; q < 3; ++q) M(r, q) = p[q]->n[r];  // columns are the normals
+        if (std::abs(cv::determinant(M)) < 1e-12) continue;
+        const cv::Vec3d y = M.solve(c, cv::DECOMP_LU);
+        if (y[0] < 0 || y[1] < 0 || y[2] < 0) continue;
+        const cv::Vec3d r = M * y - c;
+        const double ub = y[0] * p[0]->d + y[1] * p[1]->d + y[2] * p[2]->d +
+                          (std::abs(r[0]) + std::abs(r[1]) + std::abs(r[2])) * kFar;
+        best = std::min(best, ub);
+      }
+  if (!std::isfinite(best)) return false;
+  // Outward by a hair more than the arithmetic's rounding.
+  *bound = best + 1e-9 * (1 + std::abs(best));
+  return true;
 }
 
 }  // namespace
@@ -151,54 +303,29 @@ Box PaperBox(const std::vector<View>& views, int top) {
 }
 
 Box TightBox(const std::vector<View>& views) {
-  std::vector<HalfSpace> planes;
-  planes.push_back({{0, 0, -1}, 0});  // on or above the belt: z >= 0
-  for (size_t i = 0; i < views.size(); ++i) {
-    MaskRect(views[i], static_cast<int>(i));
-    AddSilhouetteCone(views[i], &planes);
-  }
-  // A far enclosure (100 m) turns an unbounded intersection into a detectable
-  // one: a bound that reaches it means the views do not enclose the object.
-  constexpr double kFar = 1e5;
-  for (int a = 0; a < 3; ++a)
-    for (double s : {1.0, -1.0}) {
-      cv::Vec3d n(0, 0, 0);
-      n[a] = s;
-      planes.push_back({n, kFar});
-    }
-  // Vertices of the polyhedron: every feasible intersection of three planes.
-  cv::Vec3d lo(kFar, kFar, kFar), hi(-kFar, -kFar, -kFar);
-  bool any = false;
-  const size_t n = planes.size();
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = i + 1; j < n; ++j) {
-      const cv::Vec3d nij = planes[i].n.cross(planes[j].n);
-      if (cv::norm(nij) < 1e-12) continue;
-      for (size_t k = j + 1; k < n; ++k) {
-        const double det = nij.dot(planes[k].n);
-        if (std::abs(det) < 1e-12) continue;
-        // Cramer's rule in cross-product form.
-        const cv::Vec3d x = (planes[i].d * planes[j].n.cross(planes[k].n) +
-                             planes[j].d * planes[k].n.cross(planes[i].n) +
-                             planes[k].d * nij) / det;
-        bool feasible = true;
-        for (size_t m = 0; m < n && feasible; ++m) {
-          const double scale = 1e-9 * (1 + std::abs(planes[m].d) + cv::norm(x));
-          feasible = planes[m].n.dot(x) <= planes[m].d + scale;
-        }
-        if (!feasible) continue;
-        any = true;
-        for (int a = 0; a < 3; ++a) {
-          lo[a] = std::min(lo[a], x[a]);
-          hi[a] = std::max(hi[a], x[a]);
-        }
-      }
-    }
-  if (!any) return Box();  // the cones do not meet: nothing can be inside all views
+  // The octagon cones' box first (vertex enumeration): a certain, slightly
+  // loose bound, kept wherever the linear programs cannot certify a tighter one.
+  cv::Vec3d lo, hi;
+  if (!VertexBounds(ConePlanes(views, true), &lo, &hi))
+    return Box();  // the cones do not meet: nothing can be inside all views
   for (int a = 0; a < 3; ++a)
     if (hi[a] > 0.999 * kFar || lo[a] < -0.999 * kFar)
       throw BoundsError("tight box: the views do not enclose the object (unbounded along axis " +
                         std::string(1, "xyz"[a]) + ")");
+  // Then the convex-hull cones: six linear programs, each bound certified.
+  const std::vector<HalfSpace> planes = ConePlanes(views, false);
+  for (int a = 0; a < 3; ++a)
+    for (double sign : {1.0, -1.0}) {
+      cv::Vec3d c(0, 0, 0);
+      c[a] = sign;
+      double bound;
+      bool infeasible = false;
+      if (!CertifiedMax(planes, c, &bound, &infeasible)) continue;
+      if (sign > 0)
+        hi[a] = std::min(hi[a], bound);
+      else
+        lo[a] = std::max(lo[a], -bound);
+    }
   Box box;
   box.x_l = lo[0];
   box.x_u = hi[0];

@@ -50,14 +50,49 @@ void UnscrambledDirections(uint32_t v[3][SobolSampler::kBits]) {
 
 inline uint32_t Parity(uint32_t x) { return static_cast<uint32_t>(__builtin_parity(x)); }
 
+inline uint32_t ReverseBits(uint32_t x) {
+  x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+  x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+  x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
+  x = ((x >> 8) & 0x00ff00ffu) | ((x & 0x00ff00ffu) << 8);
+  return (x >> 16) | (x << 16);
+}
+
 }  // namespace
 
-SobolSampler::SobolSampler() { Reset(0, 0); }
+uint32_t OwenScramble(uint32_t x, uint64_t seed) {
+  // With the digits reversed, digit j is bit j counted from the least
+  // significant end; each step below changes bit j only by a function of the
+  // bits below it (multiplication by an odd or even constant, addition), so
+  // the map is a nested (tree) permutation: Owen's scrambling with the
+  // per-node random flips drawn from a hash (Laine and Karras 2011, in the
+  // improved constants of Vegdahl 2021 after Burley 2020).
+  const uint32_t s = static_cast<uint32_t>(seed);
+  x = ReverseBits(x);
+  x ^= x * 0x3d20adeau;
+  x += s;
+  x *= (s >> 16) | 1u;
+  x ^= x * 0x05526c56u;
+  x ^= x * 0x53a22864u;
+  x ^= static_cast<uint32_t>(seed >> 32);  // digital shift: exact uniformity
+  return ReverseBits(x);
+}
+
+SobolSampler::SobolSampler(Scramble scramble) : scramble_(scramble) { Reset(0, 0); }
 
 void SobolSampler::Reset(uint64_t seed, uint32_t replicate) {
   uint32_t v[3][kBits];
   UnscrambledDirections(v);
   std::mt19937_64 rng(MixSeed(seed ^ MixSeed(0x5eed0000ull + replicate)));
+  if (scramble_ == Scramble::kOwen) {
+    for (int d = 0; d < 3; ++d) {
+      for (int k = 0; k < kBits; ++k) direction_[d][k] = v[d][k];
+      state_[d] = 0;
+      owen_seed_[d] = rng();
+    }
+    index_ = 0;
+    return;
+  }
   for (int d = 0; d < 3; ++d) {
     // Random lower-triangular binary matrix with unit diagonal, acting on the
     // digits (most significant first): row j mixes digits 0..j.
@@ -78,7 +113,12 @@ void SobolSampler::Reset(uint64_t seed, uint32_t replicate) {
 
 void SobolSampler::Next(double u[3]) {
   constexpr double kScale = 1.0 / 4294967296.0;
-  for (int d = 0; d < 3; ++d) u[d] = (static_cast<double>(state_[d]) + 0.5) * kScale;
+  if (scramble_ == Scramble::kOwen) {
+    for (int d = 0; d < 3; ++d)
+      u[d] = (static_cast<double>(OwenScramble(state_[d], owen_seed_[d])) + 0.5) * kScale;
+  } else {
+    for (int d = 0; d < 3; ++d) u[d] = (static_cast<double>(state_[d]) + 0.5) * kScale;
+  }
   // Gray-code step: flip the direction number of the lowest zero bit.
   const int c = __builtin_ctz(~index_);
   for (int d = 0; d < 3; ++d) state_[d] ^= direction_[d][c];
@@ -87,7 +127,7 @@ void SobolSampler::Next(double u[3]) {
 
 std::unique_ptr<Sampler> MakeSampler(SamplerKind kind) {
   if (kind == SamplerKind::kRandom) return std::make_unique<RandomSampler>();
-  return std::make_unique<SobolSampler>();
+  return std::make_unique<SobolSampler>(Scramble::kOwen);
 }
 
 }  // namespace mcv

@@ -1,6 +1,7 @@
 // Point sequences in the unit cube: the paper's pseudo-random points, and
-// randomized quasi-Monte Carlo (Sobol' points with a random linear matrix
-// scramble and a digital shift), both seedable and reproducible.
+// randomized quasi-Monte Carlo (Sobol' points, randomized either by nested
+// uniform "Owen" scrambling, the default, or by a random linear matrix
+// scramble plus a digital shift), all seedable and reproducible.
 #pragma once
 
 #include <cstdint>
@@ -9,7 +10,11 @@
 
 namespace mcv {
 
+// kSobol: Owen-scrambled Sobol' points (the default). The linear scramble
+// is kept as SobolSampler(Scramble::kLinear), for comparisons.
 enum class SamplerKind { kRandom, kSobol };
+
+enum class Scramble { kOwen, kLinear };
 
 class Sampler {
  public:
@@ -31,23 +36,43 @@ class RandomSampler : public Sampler {
 };
 
 // Three-dimensional Sobol' sequence (direction numbers of Joe and Kuo for
-// dimensions 2 and 3), generated in Gray-code order, each randomization an
-// independent Matousek linear matrix scramble plus digital shift: every point
-// is uniform on the cube, so each randomization is an unbiased estimate and
-// their spread gives the standard error.
+// dimensions 2 and 3), in natural order (point i is the i-th point of the
+// sequence up to a reordering inside aligned blocks of 2^k points: Gray-code
+// order, so every such block is a (1, k, 3)-net).
+// Each randomization is independent:
+// - kOwen: nested uniform scrambling (Owen 1995) in the hash-based form of
+//   Laine and Karras (2011) and Burley (2020): digit j of a coordinate is
+//   flipped by a pseudo-random function of the seed and of digits 0..j-1.
+//   Every point is uniform on the cube and the net structure is kept; the
+//   variance for an indicator of a smooth solid falls as N^(-1-2/3) with a
+//   smaller constant than the linear scramble's (docs/ACCURACY.md).
+// - kLinear: a Matousek random lower-triangular linear matrix scramble plus
+//   a digital shift, generated in Gray-code order.
+// Either way each randomization is an unbiased estimate and their spread
+// gives the standard error.
 class SobolSampler : public Sampler {
  public:
-  SobolSampler();
+  explicit SobolSampler(Scramble scramble = Scramble::kOwen);
   void Reset(uint64_t seed, uint32_t replicate) override;
   void Next(double u[3]) override;
+  Scramble scramble() const { return scramble_; }
 
   static constexpr int kBits = 32;
 
  private:
-  uint32_t direction_[3][kBits];  // scrambled direction numbers
-  uint32_t state_[3];
+  Scramble scramble_;
+  uint32_t direction_[3][kBits];  // linear: scrambled direction numbers; Owen: plain ones
+  uint32_t state_[3];             // linear: current (shifted) point; Owen: unscrambled point
+  uint64_t owen_seed_[3];         // Owen: per-coordinate scrambling seeds
   uint32_t index_ = 0;
 };
+
+// The nested uniform scramble of one 32-bit coordinate (digits most
+// significant first) under `seed`: a bijection on 32-bit words that flips
+// digit j by a function of the seed and of the digits above it, ending with
+// a digital shift by the seed's high word (which alone makes every point
+// exactly uniform over seeds).
+uint32_t OwenScramble(uint32_t x, uint64_t seed);
 
 std::unique_ptr<Sampler> MakeSampler(SamplerKind kind);
 
