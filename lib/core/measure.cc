@@ -1,6 +1,11 @@
 #include "core/measure.h"
 
+#include "core/adaptive.h"
+#include "core/carving.h"
+
 #include <opencv2/core.hpp>
+
+#include <algorithm>
 
 namespace mcv {
 
@@ -16,6 +21,10 @@ const char* SamplerName(SamplerKind kind) {
 }
 
 const char* BoundsName(BoundsKind kind) { return kind == BoundsKind::kPaper ? "paper" : "tight"; }
+
+const char* MethodName(MethodKind kind) {
+  return kind == MethodKind::kCarving ? "carving" : "monte-carlo";
+}
 
 MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std::string>& names,
                           const MeasureParams& params) {
@@ -58,7 +67,19 @@ MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std:
     rec.note = e.what();
     return rec;
   }
-  rec.estimate = EstimateVolume(views, box, params.estimator);
+  if (params.method == MethodKind::kCarving) {
+    rec.sampler = "grid";  // voxel centres on a regular grid
+    rec.estimate = CarveVolume(views, box, params.voxels);
+    const double adjustment = params.estimator.adjustment;
+    rec.estimate.adjustment = adjustment;
+    rec.estimate.volume_mm3 = rec.estimate.raw_volume_mm3 * adjustment;
+    rec.estimate.stderr_mm3 = rec.estimate.raw_stderr_mm3 * adjustment;
+  } else if (params.target_rel_error > 0) {
+    rec.estimate = EstimateVolumeAdaptive(views, box, params.estimator, params.target_rel_error,
+                                          std::max(params.max_points, params.estimator.points));
+  } else {
+    rec.estimate = EstimateVolume(views, box, params.estimator);
+  }
   if (box.Empty()) {
     rec.complete = false;
     rec.note = "the silhouette cones do not meet";

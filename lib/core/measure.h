@@ -12,10 +12,20 @@
 namespace mcv {
 
 enum class BoundsKind { kPaper, kTight };
+// kMonteCarlo: the estimator (EstimateVolume, or EstimateVolumeAdaptive when
+// target_rel_error > 0); kCarving: voxel counting (CarveVolume), the paper's
+// comparison.
+enum class MethodKind { kMonteCarlo, kCarving };
 
 struct MeasureParams {
   EstimatorParams estimator;
   BoundsKind bounds = BoundsKind::kTight;
+  MethodKind method = MethodKind::kMonteCarlo;
+  uint64_t voxels = 100000;       // kCarving: voxels in the box
+  // kMonteCarlo: > 0 draws more points, from estimator.points on, until the
+  // relative standard error is below it or max_points are drawn.
+  double target_rel_error = 0;
+  uint64_t max_points = 10000000;
   int top_view = -1;          // index of the top view for the paper's box; -1 = find it
   double density_g_cm3 = 0;   // 0 = no mass
 };
@@ -32,5 +42,6 @@ MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std:
 
 const char* SamplerName(SamplerKind kind);
 const char* BoundsName(BoundsKind kind);
+const char* MethodName(MethodKind kind);  // "monte-carlo" / "carving"
 
 }  // namespace mcv
