@@ -140,6 +140,7 @@ struct Settings
   int supersample = DEFAULT_SUPERSAMPLE;
   guint64 seed = DEFAULT_SEED;
   GstMcvSceneSrcOutput output = DEFAULT_OUTPUT;
+  std::string bad_value;        /* a malformed array property, reported by start() */
 };
 
 /* Running state, set up in start() and negotiate; streaming thread only
@@ -232,9 +233,15 @@ set_doubles (const GValue * value, double *out, gint n, GstMcvSceneSrc * self,
     return;
   }
   if (got != n) {
-    GST_WARNING_OBJECT (self, "%s needs %d numbers, got %d; ignored", name, n, got);
+    /* Reported as an error when the element starts, not silently ignored. */
+    self->settings->bad_value = std::string ("property '") + name + "' needs " +
+        std::to_string (n) + " numbers, got " + (got < 0 ? "something else" :
+        std::to_string (got));
+    GST_WARNING_OBJECT (self, "%s", self->settings->bad_value.c_str ());
     return;
   }
+  if (self->settings->bad_value.find (std::string ("'") + name + "'") != std::string::npos)
+    self->settings->bad_value.clear ();
   for (gint i = 0; i < n; i++)
     out[i] = tmp[i];
   if (set)
@@ -446,6 +453,10 @@ gst_mcvscenesrc_start (GstBaseSrc * src)
   const Settings s = *self->settings;
   GST_OBJECT_UNLOCK (self);
 
+  if (!s.bad_value.empty ()) {
+    GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS, ("%s", s.bad_value.c_str ()), (NULL));
+    return FALSE;
+  }
   mcv::Camera camera;
   try {
     camera = resolve_camera (s);

@@ -398,6 +398,11 @@ TEST(SceneSrcTest, BadInputFailsTheStateChangeNamingTheFile) {
   EXPECT_NE(e.find(open_path), std::string::npos) << e;
   EXPECT_NE(e.find("not closed"), std::string::npos) << e;
   std::remove(open_path.c_str());
+  // Malformed array properties are errors, not silently ignored.
+  e = StartError("shape=ellipsoid semi-axes=<40.0,30.0>");
+  EXPECT_NE(e.find("semi-axes"), std::string::npos) << e;
+  e = StartError("position=<80.0,-50.0>");
+  EXPECT_NE(e.find("position"), std::string::npos) << e;
   // And good input starts.
   EXPECT_EQ(StartError("camera=4 output=mask"), "");
 }
