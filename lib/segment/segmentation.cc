@@ -269,15 +269,24 @@ void HalfCoverageEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double we
   const cv::Mat level_luma = local_level(e_luma, luma_window);
   cv::Mat level_chroma;
   if (!e_chroma.empty()) level_chroma = local_level(e_chroma, chroma_window);
+  // Partial coverage exists only along the outline: pixels more than a
+  // window inside it are kept whatever their level (a dark part next to a
+  // bright one is not an edge). The band is a whole window deep because a
+  // blurred, upsampled chroma edge can spread that far outwards.
+  cv::Mat interior;
+  cv::erode(m_roi, interior,
+            cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * window + 1, 2 * window + 1)),
+            cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
   const float w = static_cast<float>(weak);
   for (int r = 0; r < roi.height; ++r) {
     uint8_t* m = m_roi.ptr<uint8_t>(r);
+    const uint8_t* inside = interior.ptr<uint8_t>(r);
     const float* el = e_luma.ptr<float>(roi.y + r) + roi.x;
     const float* ll = level_luma.ptr<float>(r);
     const float* ec = e_chroma.empty() ? nullptr : e_chroma.ptr<float>(roi.y + r) + roi.x;
     const float* lc = e_chroma.empty() ? nullptr : level_chroma.ptr<float>(r);
     for (int c = 0; c < roi.width; ++c) {
-      if (!m[c]) continue;
+      if (!m[c] || inside[c]) continue;
       const bool by_luma = ll[c] > w && el[c] >= 0.5f * ll[c];
       const bool by_chroma = ec && lc[c] > w && ec[c] >= 0.5f * lc[c];
       if (!by_luma && !by_chroma) m[c] = 0;

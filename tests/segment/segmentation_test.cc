@@ -477,6 +477,30 @@ TEST(Segmenter, BackgroundDifferenceKeepsObjectsAndDropsTheShadow) {
   EXPECT_LT(MaskIoU(paper.Segment(ImageView::FromMat(s.frame)).mask, s.truth), 0.9);
 }
 
+TEST(Segmenter, WeakPartsConnectedToStrongOnesJoinIsolatedOnesDoNot) {
+  // Noise-free belt: the measured noise floors at 0.5 levels, weak level 2.
+  cv::Mat background(150, 200, CV_8UC3, cv::Scalar(40, 40, 40));
+  cv::Mat frame = background.clone();
+  const cv::Rect bright(40, 50, 50, 50), dark(90, 50, 50, 50), lone(160, 10, 20, 20);
+  frame(bright).setTo(cv::Scalar(30, 100, 180));  // orange: far above any threshold
+  frame(dark).setTo(cv::Scalar(20, 22, 28));      // darker than the belt, faint colour
+  frame(lone).setTo(cv::Scalar(20, 22, 28));      // the same, touching nothing strong
+  SegmentParams params;
+  params.blur = params.open = params.close = 0;
+  Segmenter segmenter(params);
+  segmenter.SetBackground(background);
+  const SegmentResult r = segmenter.Segment(ImageView::FromMat(frame));
+  EXPECT_DOUBLE_EQ(r.weak_threshold, 2.0);
+  EXPECT_GT(r.threshold, 10.0);
+  EXPECT_EQ(cv::countNonZero(r.mask(lone)), 0);             // not connected: noise-like
+  EXPECT_EQ(cv::countNonZero(r.mask(bright)), bright.area());
+  // The faint part is kept whole, also along its seam with the bright part
+  // (only the few seam pixels next to the outline may go).
+  EXPECT_GE(cv::countNonZero(r.mask(dark)), dark.area() - 12);
+  EXPECT_EQ(cv::countNonZero(r.mask.col(dark.x).rowRange(60, 90)), 30);
+  EXPECT_EQ(r.bbox, bright | dark);
+}
+
 TEST(Segmenter, ExposureDriftOfTheWholeBeltIsCompensated) {
   const Scene s = MakeScene(15);
   for (const double gain : {0.9, 1.08}) {
