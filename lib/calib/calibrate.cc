@@ -276,8 +276,7 @@ CameraCalibration CalibrateCameraFromFiles(const CameraInputs& inputs, const Boa
                          std::to_string(flat.rows) + ", the board images " +
                          std::to_string(size.width) + "x" + std::to_string(size.height));
   const Detection flat_det = DetectBoard(flat, board);
-  out.extrinsics = EstimateWorldFrame(flat_det, board, intr.K, intr.distortion,
-                                      label + " (" + inputs.extrinsic_file + ")");
+  out.extrinsics = EstimateWorldFrame(flat_det, board, intr.K, intr.distortion, inputs.extrinsic_file);
   if (keep_images) out.extrinsic_image = flat;
 
   Camera& cam = out.camera;

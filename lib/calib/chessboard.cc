@@ -138,8 +138,9 @@ double SampleAt(const cv::Mat& grey, const cv::Matx33d& H, double c, double r) {
 
 }  // namespace
 
-std::string PatternContinues(const cv::Mat& grey, const BoardSpec& board,
+std::string PatternContinues(const cv::Mat& image, const BoardSpec& board,
                              const std::vector<cv::Point2f>& corners) {
+  const cv::Mat grey = Grey(image);
   const cv::Matx33d H = GridHomography(board, corners);
   if (H == cv::Matx33d::zeros()) return "";
   // Black and white levels from the inner squares.
@@ -187,8 +188,9 @@ std::string PatternContinues(const cv::Mat& grey, const BoardSpec& board,
          "and does the board have a white margin?";
 }
 
-double OrientationScore(const cv::Mat& grey, const BoardSpec& board,
+double OrientationScore(const cv::Mat& image, const BoardSpec& board,
                         const std::vector<cv::Point2f>& corners) {
+  const cv::Mat grey = Grey(image);
   const cv::Matx33d H = GridHomography(board, corners);
   if (H == cv::Matx33d::zeros()) return 0;
   std::vector<double> means;
@@ -226,10 +228,17 @@ Detection DetectBoard(const cv::Mat& image, const BoardSpec& board, Detector det
   // seconds to give up on a full 1280x720 frame (a tenth of that at half
   // size), and the corners are refined at full resolution anyway.
   int scale = 1;
-  while (std::max(grey.cols, grey.rows) / (scale * 2) >= 640) scale *= 2;
+  while (std::max(grey.cols, grey.rows) / scale > 700) scale *= 2;
   cv::Mat small = grey;
   if (scale > 1) cv::resize(grey, small, cv::Size(), 1.0 / scale, 1.0 / scale, cv::INTER_AREA);
 
+  // The quick test for anything chessboard-like first: both detectors take
+  // long to give up on a frame without a board.
+  if (!cv::checkChessboard(small, pattern)) {
+    det.note = "no " + std::to_string(board.cols) + "x" + std::to_string(board.rows) +
+               " chessboard found";
+    return det;
+  }
   if (detector != Detector::kSectorBased) {
     const int flags = cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE;
     if (cv::findChessboardCorners(small, pattern, corners, flags)) {
