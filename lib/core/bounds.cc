@@ -90,7 +90,8 @@ std::vector<cv::Point2d> SupportDirections(const std::vector<cv::Point2d>& pts, 
 // maximum over the silhouette's pixel corners, computed in double whatever
 // chose the direction) become a X_c + b Y_c - h Z_c <= 0 in the camera frame,
 // plus Z_c >= 0. `octagon_only` keeps the eight octagon directions.
-void AddSilhouetteCone(const View& view, bool octagon_only, std::vector<HalfSpace>* planes) {
+void AddSilhouetteCone(const View& view, std::vector<HalfSpace>* octagon,
+                       std::vector<HalfSpace>* planes) {
   const Camera& cam = view.camera;
   std::vector<cv::Point2d> pts;
   for (const cv::Point2d& c : BoundaryCorners(view.mask, !cam.HasDistortion())) pts.push_back(Normalized(cam, c));
@@ -98,38 +99,42 @@ void AddSilhouetteCone(const View& view, bool octagon_only, std::vector<HalfSpac
   // corners bound it exactly only for a pinhole camera.
   const double slack = cam.HasDistortion() ? 0.05 / std::min(cam.K(0, 0), cam.K(1, 1)) : 0.0;
   const cv::Matx33d Rt = cam.R.t();
-  std::vector<cv::Point2d> dirs = SupportDirections(pts, 128);
-  if (octagon_only) dirs.resize(8);
-  for (const cv::Point2d& dir : dirs) {
-    const double a = dir.x, b = dir.y;
+  const std::vector<cv::Point2d> dirs = SupportDirections(pts, 128);
+  for (size_t k = 0; k < dirs.size(); ++k) {
+    const double a = dirs[k].x, b = dirs[k].y;
     double h = -std::numeric_limits<double>::infinity();
     for (const cv::Point2d& p : pts) h = std::max(h, a * p.x + b * p.y);
     h += slack;
     const cv::Vec3d n_cam(a, b, -h);
-    planes->push_back({Rt * n_cam, -n_cam.dot(cam.t)});
+    const HalfSpace plane{Rt * n_cam, -n_cam.dot(cam.t)};
+    planes->push_back(plane);
+    if (k < 8) octagon->push_back(plane);  // the first eight: the octagon
   }
   const cv::Vec3d back(0, 0, -1);  // in front of the camera
   planes->push_back({Rt * back, -back.dot(cam.t)});
+  octagon->push_back(planes->back());
 }
 
 // A far enclosure (100 m) turns an unbounded intersection into a detectable
 // one: a bound that reaches it means the views do not enclose the object.
 constexpr double kFar = 1e5;
 
-std::vector<HalfSpace> ConePlanes(const std::vector<View>& views, bool octagon_only) {
-  std::vector<HalfSpace> planes;
-  planes.push_back({{0, 0, -1}, 0});  // on or above the belt: z >= 0
+// The half-spaces of the octagon cones and of the convex-hull cones, each
+// with the belt and the far enclosure.
+void ConePlanes(const std::vector<View>& views, std::vector<HalfSpace>* octagon,
+                std::vector<HalfSpace>* planes) {
+  for (std::vector<HalfSpace>* set : {octagon, planes}) set->push_back({{0, 0, -1}, 0});  // z >= 0
   for (size_t i = 0; i < views.size(); ++i) {
     MaskRect(views[i], static_cast<int>(i));
-    AddSilhouetteCone(views[i], octagon_only, &planes);
+    AddSilhouetteCone(views[i], octagon, planes);
   }
-  for (int a = 0; a < 3; ++a)
-    for (double s : {1.0, -1.0}) {
-      cv::Vec3d n(0, 0, 0);
-      n[a] = s;
-      planes.push_back({n, kFar});
-    }
-  return planes;
+  for (std::vector<HalfSpace>* set : {octagon, planes})
+    for (int a = 0; a < 3; ++a)
+      for (double s : {1.0, -1.0}) {
+        cv::Vec3d n(0, 0, 0);
+        n[a] = s;
+        set->push_back({n, kFar});
+      }
 }
 
 // Axis-aligned bounds of {x : n_i . x <= d_i} by enumerating its vertices
@@ -305,15 +310,16 @@ Box PaperBox(const std::vector<View>& views, int top) {
 Box TightBox(const std::vector<View>& views) {
   // The octagon cones' box first (vertex enumeration): a certain, slightly
   // loose bound, kept wherever the linear programs cannot certify a tighter one.
+  std::vector<HalfSpace> octagon, planes;
+  ConePlanes(views, &octagon, &planes);
   cv::Vec3d lo, hi;
-  if (!VertexBounds(ConePlanes(views, true), &lo, &hi))
+  if (!VertexBounds(octagon, &lo, &hi))
     return Box();  // the cones do not meet: nothing can be inside all views
   for (int a = 0; a < 3; ++a)
     if (hi[a] > 0.999 * kFar || lo[a] < -0.999 * kFar)
       throw BoundsError("tight box: the views do not enclose the object (unbounded along axis " +
                         std::string(1, "xyz"[a]) + ")");
   // Then the convex-hull cones: six linear programs, each bound certified.
-  const std::vector<HalfSpace> planes = ConePlanes(views, false);
   for (int a = 0; a < 3; ++a)
     for (double sign : {1.0, -1.0}) {
       cv::Vec3d c(0, 0, 0);

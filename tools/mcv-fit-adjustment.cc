@@ -1,0 +1,248 @@
+// mcv-fit-adjustment: the adjustment factor of a product class from
+// measurements of reference objects of known volume.
+//
+//   mcv-fit-adjustment --reference refs.csv [--method ratio|ls] [--value]
+//                      measurements.jsonl [more.jsonl ...]
+//
+// refs.csv: lines "id,true_volume_cm3" (a header line and # comments are
+// skipped). The measurements are mcvolume's JSON lines; each is matched to
+// a reference by its "object-id", or, when no line has one, by order (the
+// i-th measurement is the i-th reference). The fit uses "raw-volume" (before
+// any adjustment already applied), else "volume".
+//
+// The default estimator is the mean ratio a = mean(t_i / m_i) with standard
+// error sd(t/m) / sqrt(n): a visual hull's excess is a fraction of the
+// object's volume set by its shape, not a fixed amount, so the ratios of one
+// class scatter alike whatever the size and each object counts once. The
+// least-squares factor through the origin, a = sum(t m) / sum(m^2)
+// (--method ls), weights objects by m^2, i.e. is right for an additive error;
+// both are printed. Output: a JSON object with the adjustment, its standard
+// error, the prediction error for one new object, and per-object residuals,
+// each also left out of the fit (leave-one-out); --value prints the number
+// alone, for `mcvolume adjustment=$(mcv-fit-adjustment --value ...)`.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+[[noreturn]] void Fail(const std::string& what) {
+  std::fprintf(stderr, "mcv-fit-adjustment: %s\n", what.c_str());
+  std::exit(2);
+}
+
+// The raw text of a top-level key's value in one JSON object line ("" when
+// absent). Enough for mcvolume's flat records: numbers, null, strings.
+std::string JsonValue(const std::string& line, const std::string& key) {
+  const std::string quoted = "\"" + key + "\"";
+  size_t pos = 0;
+  while ((pos = line.find(quoted, pos)) != std::string::npos) {
+    size_t p = pos + quoted.size();
+    while (p < line.size() && (line[p] == ' ' || line[p] == '\t')) ++p;
+    if (p < line.size() && line[p] == ':') {
+      ++p;
+      while (p < line.size() && (line[p] == ' ' || line[p] == '\t')) ++p;
+      size_t end = p;
+      if (end < line.size() && line[end] == '"') {
+        end = line.find('"', end + 1);
+        return end == std::string::npos ? "" : line.substr(p + 1, end - p - 1);
+      }
+      while (end < line.size() && line[end] != ',' && line[end] != '}' && line[end] != ']') ++end;
+      std::string v = line.substr(p, end - p);
+      while (!v.empty() && (v.back() == ' ' || v.back() == '\t')) v.pop_back();
+      return v;
+    }
+    pos = p;
+  }
+  return "";
+}
+
+bool ParseDouble(const std::string& s, double* v) {
+  if (s.empty() || s == "null") return false;
+  char* end = nullptr;
+  *v = std::strtod(s.c_str(), &end);
+  return end && *end == '\0' && std::isfinite(*v);
+}
+
+std::string Trim(std::string s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
+  size_t i = 0;
+  while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+  return s.substr(i);
+}
+
+struct Pair {
+  std::string id;
+  double truth, measured;
+};
+
+// Mean ratio or least-squares factor of the pairs, leaving out `skip`.
+double Fit(const std::vector<Pair>& pairs, bool ls, size_t skip = SIZE_MAX) {
+  double a = 0, b = 0;
+  size_t n = 0;
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    if (i == skip) continue;
+    if (ls) {
+      a += pairs[i].truth * pairs[i].measured;
+      b += pairs[i].measured * pairs[i].measured;
+    } else {
+      a += pairs[i].truth / pairs[i].measured;
+      b += 1;
+    }
+    ++n;
+  }
+  return n ? a / b : NAN;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string reference, method = "ratio";
+  bool value_only = false;
+  std::vector<std::string> inputs;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--reference" && i + 1 < argc) {
+      reference = argv[++i];
+    } else if (a == "--method" && i + 1 < argc) {
+      method = argv[++i];
+    } else if (a == "--value") {
+      value_only = true;
+    } else if (a == "-h" || a == "--help") {
+      std::printf("usage: mcv-fit-adjustment --reference refs.csv [--method ratio|ls] [--value] "
+                  "measurements.jsonl...\n");
+      return 0;
+    } else if (!a.empty() && a[0] == '-' && a != "-") {
+      Fail("unknown option " + a);
+    } else {
+      inputs.push_back(a);
+    }
+  }
+  if (reference.empty()) Fail("--reference refs.csv is required");
+  if (method != "ratio" && method != "ls") Fail("--method must be ratio or ls");
+  if (inputs.empty()) inputs.push_back("-");
+
+  // References, in file order.
+  std::vector<std::pair<std::string, double>> refs;
+  {
+    std::ifstream in(reference);
+    if (!in) Fail("cannot read " + reference);
+    std::string line;
+    int number = 0;
+    while (std::getline(in, line)) {
+      ++number;
+      line = Trim(line);
+      if (line.empty() || line[0] == '#') continue;
+      const size_t comma = line.find(',');
+      if (comma == std::string::npos) Fail(reference + ":" + std::to_string(number) + ": expected id,true_volume_cm3");
+      const std::string id = Trim(line.substr(0, comma));
+      double v;
+      if (!ParseDouble(Trim(line.substr(comma + 1)), &v)) {
+        if (refs.empty()) continue;  // a header line
+        Fail(reference + ":" + std::to_string(number) + ": not a volume: " + line);
+      }
+      if (v <= 0) Fail(reference + ":" + std::to_string(number) + ": volume must be positive");
+      refs.emplace_back(id, v);
+    }
+  }
+  if (refs.empty()) Fail(reference + ": no references");
+
+  // Measurements.
+  struct Measured {
+    std::string id;  // "" when the record has none
+    double volume;
+  };
+  std::vector<Measured> measured;
+  for (const std::string& path : inputs) {
+    std::ifstream file;
+    std::istream* in = &std::cin;
+    if (path != "-") {
+      file.open(path);
+      if (!file) Fail("cannot read " + path);
+      in = &file;
+    }
+    std::string line;
+    int number = 0;
+    while (std::getline(*in, line)) {
+      ++number;
+      line = Trim(line);
+      if (line.empty() || line[0] != '{') continue;
+      double v;
+      if (!ParseDouble(JsonValue(line, "raw-volume"), &v) && !ParseDouble(JsonValue(line, "volume"), &v))
+        Fail(path + ":" + std::to_string(number) + ": no volume");
+      if (v <= 0) {
+        std::fprintf(stderr, "mcv-fit-adjustment: %s:%d: volume %g skipped\n", path.c_str(), number, v);
+        continue;
+      }
+      std::string id = JsonValue(line, "object-id");
+      if (id == "null") id.clear();
+      measured.push_back({id, v});
+    }
+  }
+  bool by_id = false;
+  for (const Measured& m : measured) by_id = by_id || !m.id.empty();
+  std::vector<Pair> pairs;
+  if (by_id) {
+    std::map<std::string, double> truth(refs.begin(), refs.end());
+    for (const Measured& m : measured) {
+      const auto it = truth.find(m.id);
+      if (m.id.empty() || it == truth.end()) {
+        std::fprintf(stderr, "mcv-fit-adjustment: measurement of object %s has no reference, skipped\n",
+                     m.id.empty() ? "(no id)" : m.id.c_str());
+        continue;
+      }
+      pairs.push_back({m.id, it->second, m.volume});
+    }
+  } else {
+    if (measured.size() != refs.size())
+      Fail("no object-id in the measurements and " + std::to_string(measured.size()) +
+           " measurements for " + std::to_string(refs.size()) + " references");
+    for (size_t i = 0; i < refs.size(); ++i) pairs.push_back({refs[i].first, refs[i].second, measured[i].volume});
+  }
+  if (pairs.size() < 2) Fail("need at least two measured references, have " + std::to_string(pairs.size()));
+
+  const size_t n = pairs.size();
+  const double a_ratio = Fit(pairs, false), a_ls = Fit(pairs, true);
+  double ss = 0;
+  for (const Pair& p : pairs) ss += std::pow(p.truth / p.measured - a_ratio, 2);
+  const double sd_ratio = std::sqrt(ss / (n - 1));
+  const double se_ratio = sd_ratio / std::sqrt(double(n));
+  // Least squares through the origin: residual variance and the factor's SE.
+  double rss = 0, smm = 0;
+  for (const Pair& p : pairs) {
+    rss += std::pow(p.truth - a_ls * p.measured, 2);
+    smm += p.measured * p.measured;
+  }
+  const double se_ls = std::sqrt(rss / (n - 1) / smm);
+  const bool ls = method == "ls";
+  const double a = ls ? a_ls : a_ratio, se = ls ? se_ls : se_ratio;
+  if (value_only) {
+    std::printf("%.6g\n", a);
+    return 0;
+  }
+  std::ostringstream out;
+  out.precision(6);
+  out << "{\"adjustment\":" << a << ",\"stderr\":" << se << ",\"method\":\"" << method << "\""
+      << ",\"objects\":" << n << ",\"mean-ratio\":" << a_ratio << ",\"mean-ratio-stderr\":" << se_ratio
+      << ",\"least-squares\":" << a_ls << ",\"least-squares-stderr\":" << se_ls
+      // One new object of the class: its ratio scatters by sd, plus the fit's own error.
+      << ",\"prediction-rel-error\":" << sd_ratio * std::sqrt(1 + 1.0 / n) / a_ratio << ",\"residuals\":[";
+  double loo_sum = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const Pair& p = pairs[i];
+    const double fit = a * p.measured, loo = Fit(pairs, ls, i) * p.measured;
+    loo_sum += std::abs(loo / p.truth - 1);
+    out << (i ? "," : "") << "{\"id\":\"" << p.id << "\",\"true\":" << p.truth << ",\"measured\":" << p.measured
+        << ",\"adjusted\":" << fit << ",\"rel-error\":" << fit / p.truth - 1
+        << ",\"loo-rel-error\":" << loo / p.truth - 1 << "}";
+  }
+  out << "],\"loo-mean-abs-rel-error\":" << loo_sum / n << "}";
+  std::printf("%s\n", out.str().c_str());
+  return 0;
+}
