@@ -1,0 +1,114 @@
+// mcv-fit-adjustment, run as a program: it recovers a known factor from
+// synthetic measurements (matched by object-id, and by order), within the
+// standard error it reports, and rejects bad input with a message.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+std::string g_tool;
+
+std::string RunTool(const std::string& args, int* status) {
+  const std::string cmd = g_tool + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int rc = pclose(p);
+  *status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return out;
+}
+
+double Field(const std::string& json, const std::string& key) {
+  const size_t k = json.find("\"" + key + "\":");
+  if (k == std::string::npos) return NAN;
+  return std::strtod(json.c_str() + k + key.size() + 3, nullptr);
+}
+
+std::string Dir() {
+  const char* build = std::getenv("MCV_BUILD_ROOT");
+  return std::string(build ? build : ".") + "/tests/quality";
+}
+
+// 20 reference objects of 50-300 cm^3 measured 5 % high with a 1 % scatter
+// of the ratio: the factor is 1 / 1.05 and the tool must find it within 4 of
+// its standard errors (about 0.2 %), in either matching mode.
+TEST(FitAdjustment, RecoversAKnownFactor) {
+  const double factor = 1 / 1.05;
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> size(50, 300);
+  std::normal_distribution<double> scatter(0, 0.01);
+  const std::string csv = Dir() + "/fit-refs.csv", jsonl = Dir() + "/fit-meas.jsonl",
+                    ordered = Dir() + "/fit-meas-ordered.jsonl";
+  std::vector<double> truth, measured;
+  for (int i = 0; i < 20; ++i) {
+    truth.push_back(size(rng));
+    measured.push_back(truth.back() / factor * (1 + scatter(rng)));
+  }
+  {
+    std::ofstream refs(csv), meas(jsonl), ord(ordered);
+    refs << "id,true_volume_cm3\n";
+    for (int i = 0; i < 20; ++i) {
+      refs << (100 + i) << "," << truth[i] << "\n";
+      ord << "{\"volume\":" << measured[i] << ",\"object-id\":null}\n";
+    }
+    // By id, in reverse order, with an adjustment already applied (the
+    // tool must fit the raw volume).
+    for (int i = 19; i >= 0; --i)
+      meas << "{\"volume\":" << 0.9 * measured[i] << ",\"stderr\":0.1,\"raw-volume\":" << measured[i]
+           << ",\"object-id\":" << (100 + i) << "}\n";
+  }
+  for (const std::string& file : {jsonl, ordered}) {
+    int status;
+    const std::string out = RunTool("--reference " + csv + " " + file, &status);
+    ASSERT_EQ(status, 0) << out;
+    const double a = Field(out, "adjustment"), se = Field(out, "stderr");
+    std::printf("%s: adjustment %.5f +- %.5f (true %.5f)\n", file.c_str(), a, se, factor);
+    EXPECT_GT(se, 0.0);
+    EXPECT_LT(se, 0.005);
+    EXPECT_NEAR(a, factor, 4 * se) << out;
+    EXPECT_EQ(Field(out, "objects"), 20);
+    EXPECT_NE(out.find("\"loo-rel-error\""), std::string::npos);
+    // --value prints the number alone.
+    const std::string value = RunTool("--value --reference " + csv + " " + file, &status);
+    EXPECT_EQ(status, 0);
+    EXPECT_NEAR(std::strtod(value.c_str(), nullptr), a, 1e-5);
+  }
+  int status;
+  const std::string ls = RunTool("--method ls --reference " + csv + " " + ordered, &status);
+  EXPECT_EQ(status, 0);
+  EXPECT_NEAR(Field(ls, "adjustment"), factor, 4 * Field(ls, "stderr"));
+}
+
+TEST(FitAdjustment, BadInputGivesAMessage) {
+  int status;
+  std::string out = RunTool("--reference /nonexistent.csv -", &status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(out.find("/nonexistent.csv"), std::string::npos) << out;
+  const std::string csv = Dir() + "/fit-bad.csv", jsonl = Dir() + "/fit-bad.jsonl";
+  std::ofstream(csv) << "a,100\nb,200\nc,300\n";
+  std::ofstream(jsonl) << "{\"volume\":105}\n{\"volume\":210}\n";
+  out = RunTool("--reference " + csv + " " + jsonl, &status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(out.find("2 measurements for 3 references"), std::string::npos) << out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s PATH/TO/mcv-fit-adjustment\n", argv[0]);
+    return 2;
+  }
+  g_tool = argv[1];
+  return RUN_ALL_TESTS();
+}
