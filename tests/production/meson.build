@@ -1,0 +1,15 @@
+# Production-line behaviour: several objects at once, one record per object.
+production_objects_test = executable('production_objects_test', 'objects_test.cc',
+  dependencies : [mcv_dep, gtest_dep])
+test('several objects at once', production_objects_test,
+  env : test_env, suite : 'production', timeout : 300)
+
+production_tracker_test = executable('production_tracker_test', 'tracker_test.cc',
+  dependencies : [mcv_dep, gtest_dep])
+test('one record per object', production_tracker_test,
+  env : test_env, suite : 'production')
+
+production_per_object_test = executable('production_per_object_test', 'per_object_test.cc',
+  dependencies : [mcv_dep, gtest_dep, gstcheck_dep, gst_dep, gstvideo_dep, mcvmeta_dep])
+test('per-object trigger on a belt', production_per_object_test,
+  env : test_env, suite : 'production', depends : mcvolume_plugin, timeout : 300)
