@@ -22,6 +22,10 @@ struct EstimatorParams {
   // drawn are between N and N (1 + 1 / replicates), and reported. (Pseudo-random points use the
   // binomial formula.)
   uint32_t replicates = 8;
+  // Threads for the replicates of one measurement: 0 = automatic (every
+  // core for measurements of 2^19 points or more, else one). Any count gives
+  // the same result.
+  uint32_t threads = 0;
 };
 
 struct VolumeEstimate {
@@ -38,9 +42,17 @@ struct VolumeEstimate {
 };
 
 // Volume of the intersection of the views' silhouette cones inside `box`.
-// A point is rejected at the first view it falls outside of.
+// Counted by the fast kernel (core/kernel.h): the same points and the same
+// hits as projecting each point into each view in double precision, except
+// possibly for points within 1e-3 px of a pixel edge.
 VolumeEstimate EstimateVolume(const std::vector<View>& views, const Box& box,
                               const EstimatorParams& params);
+
+// The same estimate by the straightforward loop: each point projected into
+// each view in double precision, one at a time (the reference the fast
+// kernel of core/kernel.h agrees with, and the benchmarks' yardstick).
+VolumeEstimate EstimateVolumeReference(const std::vector<View>& views, const Box& box,
+                                       const EstimatorParams& params);
 
 // The same estimator on any indicator function (for tests with exact shapes).
 VolumeEstimate EstimateVolume(const std::function<bool(const cv::Vec3d&)>& inside, const Box& box,

@@ -1,1 +1,472 @@
-// in progress
+#include "core/kernel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <thread>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define MCV_X86 1
+#endif
+
+namespace mcv {
+
+// ---------------------------------------------------------------------------
+// The exact reference.
+
+ExactProjector::ExactProjector(const View& view) : camera_(&view.camera) {
+  const Camera& cam = view.camera;
+  distorted_ = cam.HasDistortion();
+  const cv::Matx33d KR = cam.K * cam.R;
+  const cv::Vec3d Kt = cam.K * cam.t;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) P_[r][c] = KR(r, c);
+    P_[r][3] = Kt[r];
+  }
+  mask_ = view.mask.ptr<uint8_t>();
+  step_ = view.mask.step[0];
+  cols_ = view.mask.cols;
+  rows_ = view.mask.rows;
+}
+
+bool ExactProjector::Project(const cv::Vec3d& x, double* u, double* v) const {
+  if (!distorted_) {
+    const double w = P_[2][0] * x[0] + P_[2][1] * x[1] + P_[2][2] * x[2] + P_[2][3];
+    if (w <= 0) return false;
+    *u = (P_[0][0] * x[0] + P_[0][1] * x[1] + P_[0][2] * x[2] + P_[0][3]) / w;
+    *v = (P_[1][0] * x[0] + P_[1][1] * x[1] + P_[1][2] * x[2] + P_[1][3]) / w;
+    return true;
+  }
+  cv::Point2d px;
+  if (!camera_->ImgFromWorld(x, &px)) return false;
+  *u = px.x;
+  *v = px.y;
+  return true;
+}
+
+bool ExactProjector::Inside(const cv::Vec3d& x) const {
+  double u, v;
+  if (!Project(x, &u, &v)) return false;
+  const double col = std::floor(u + 0.5), row = std::floor(v + 0.5);
+  if (!(col >= 0 && row >= 0 && col < cols_ && row < rows_)) return false;
+  return mask_[static_cast<size_t>(row) * step_ + static_cast<size_t>(col)] != 0;
+}
+
+// ---------------------------------------------------------------------------
+// Kernel state.
+
+namespace {
+
+constexpr size_t kBlock = 1024;  // points per block (a multiple of 8)
+
+}  // namespace
+
+struct HitKernel::ViewState {
+  int index = 0;             // position in Prepare's views
+  ExactProjector exact;
+  bool fast = false;         // float path (pinhole, box in front, small error)
+  // Window pixel coordinates (q_u, q_v) = (A0 . p, A1 . p) / (A2 . p) for
+  // p = (u - 0.5, 1), u the unit-box coordinates; pixel (floor q_u, floor q_v)
+  // of the window is image pixel (wx0 + floor q_u, wy0 + floor q_v).
+  float a[3][4] = {};
+  float den_min = 0;         // a point with A2 . p below this is tested exactly
+  float guard = 0;           // px: closer to a pixel edge than this: tested exactly
+  int wx0 = 0, wy0 = 0, ww = 0, wh = 0;
+  int row_bits = 0;          // bits per window row (a multiple of 32)
+  std::vector<uint32_t> bits;  // window mask, 1 bit per pixel, capacity kept
+  double reject = 0;         // estimated fraction of the box's points it rejects
+};
+
+struct HitKernel::Worker {
+  std::unique_ptr<Sampler> sampler[2];
+  std::vector<double> u = std::vector<double>(3 * kBlock);
+  std::vector<float> x = std::vector<float>(kBlock), y = std::vector<float>(kBlock),
+                     z = std::vector<float>(kBlock);
+  std::vector<uint32_t> alive = std::vector<uint32_t>(kBlock),
+                        flags = std::vector<uint32_t>(kBlock);
+  KernelStats stats;
+};
+
+bool KernelHasAvx2() {
+#if MCV_X86 && defined(__GNUC__)
+  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return has;
+#else
+  return false;
+#endif
+}
+
+HitKernel::HitKernel() = default;
+HitKernel::~HitKernel() = default;
+
+namespace {
+
+// Packs row `r` of a byte mask window into bits (1 = non-zero byte).
+void PackRow(const uint8_t* src, int n, uint32_t* dst) {
+  int c = 0;
+#if MCV_X86
+  const __m128i zero = _mm_setzero_si128();
+  for (; c + 32 <= n; c += 32) {
+    const __m128i lo = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + c));
+    const __m128i hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + c + 16));
+    const uint32_t zlo = static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(lo, zero)));
+    const uint32_t zhi = static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(hi, zero)));
+    dst[c >> 5] = ~(zlo | (zhi << 16));
+  }
+#endif
+  for (; c < n; ++c) {
+    if (src[c]) dst[c >> 5] |= 1u << (c & 31);
+  }
+}
+
+}  // namespace
+
+void HitKernel::Prepare(const std::vector<View>& views, const Box& box,
+                        const KernelOptions& options) {
+  options_ = options;
+  box_ = box;
+  isa_ = options.isa;
+  if (isa_ == KernelIsa::kAuto || (isa_ == KernelIsa::kAvx2 && !KernelHasAvx2()))
+    isa_ = KernelHasAvx2() ? KernelIsa::kAvx2 : KernelIsa::kScalar;
+  view_count_ = views.size();
+  if (views_.size() < views.size()) views_.resize(views.size());
+  for (auto& w : workers_) w->stats = KernelStats();
+
+  const double ext[3] = {box.x_u - box.x_l, box.y_u - box.y_l, box.z_u - box.z_l};
+  const double mid[3] = {box.x_l + 0.5 * ext[0], box.y_l + 0.5 * ext[1], box.z_l + 0.5 * ext[2]};
+  constexpr double kEps = 1.0 / 16777216.0;  // float's unit roundoff, 2^-24
+
+  for (size_t i = 0; i < views.size(); ++i) {
+    ViewState& s = views_[i];
+    const View& view = views[i];
+    s.index = static_cast<int>(i);
+    s.exact = ExactProjector(view);
+    s.fast = false;
+    s.guard = -1;
+    s.reject = 0;
+    const Camera& cam = view.camera;
+    const int cols = view.mask.cols, rows = view.mask.rows;
+    if (cam.HasDistortion() || box.Empty() || cols <= 0 || rows <= 0) continue;
+
+    // P = K [R | t], as the exact projector has it.
+    const cv::Matx33d KR = cam.K * cam.R;
+    const cv::Vec3d Kt = cam.K * cam.t;
+    double P[3][4];
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) P[r][c] = KR(r, c);
+      P[r][3] = Kt[r];
+    }
+    // The box's corners: all in front, and the window they span.
+    double d_min = std::numeric_limits<double>::infinity();
+    double umin = d_min, vmin = d_min, umax = -d_min, vmax = -d_min;
+    for (int c = 0; c < 8; ++c) {
+      const double X[3] = {c & 1 ? box.x_u : box.x_l, c & 2 ? box.y_u : box.y_l,
+                           c & 4 ? box.z_u : box.z_l};
+      const double w = P[2][0] * X[0] + P[2][1] * X[1] + P[2][2] * X[2] + P[2][3];
+      d_min = std::min(d_min, w);
+      if (!(w > 0)) break;
+      const double u = (P[0][0] * X[0] + P[0][1] * X[1] + P[0][2] * X[2] + P[0][3]) / w;
+      const double v = (P[1][0] * X[0] + P[1][1] * X[1] + P[1][2] * X[2] + P[1][3]) / w;
+      umin = std::min(umin, u);
+      umax = std::max(umax, u);
+      vmin = std::min(vmin, v);
+      vmax = std::max(vmax, v);
+    }
+    if (!(d_min > 0) || !std::isfinite(umin + umax + vmin + vmax)) continue;
+    // Pixels the box can reach, with a margin of two, inside the image.
+    const double lim = 1e7;
+    const int c0 = static_cast<int>(std::max(0.0, std::floor(std::max(-lim, umin) + 0.5) - 2));
+    const int c1 = static_cast<int>(std::min<double>(cols, std::floor(std::min(lim, umax) + 0.5) + 3));
+    const int r0 = static_cast<int>(std::max(0.0, std::floor(std::max(-lim, vmin) + 0.5) - 2));
+    const int r1 = static_cast<int>(std::min<double>(rows, std::floor(std::min(lim, vmax) + 0.5) + 3));
+    s.wx0 = c0;
+    s.wy0 = r0;
+    s.ww = std::max(0, c1 - c0);
+    s.wh = std::max(0, r1 - r0);
+
+    // The projection on centred unit coordinates p = u - 0.5, giving window
+    // coordinates shifted by half a pixel so that floor() picks the pixel.
+    double A[3][4];
+    for (int r = 0; r < 3; ++r) {
+      double at_mid = P[r][3];
+      for (int c = 0; c < 3; ++c) {
+        A[r][c] = P[r][c] * ext[c];
+        at_mid += P[r][c] * mid[c];
+      }
+      A[r][3] = at_mid;
+    }
+    const double shift[2] = {0.5 - c0, 0.5 - r0};
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < 4; ++c) A[r][c] += shift[r] * A[2][c];
+    // Rounding error bound of the float evaluation for points of the box:
+    // numerator and denominator each within 8 eps of the sum of their terms'
+    // magnitudes (coefficient and input rounding, four operations), then the
+    // quotient's own rounding.
+    double S[3];
+    for (int r = 0; r < 3; ++r)
+      S[r] = 0.5 * (std::abs(A[r][0]) + std::abs(A[r][1]) + std::abs(A[r][2])) + std::abs(A[r][3]);
+    const double Q = std::max(s.ww, s.wh) + 4.0;
+    const double bound = 8 * kEps * (std::max(S[0], S[1]) + Q * S[2]) / d_min + 2 * kEps * Q;
+    const double guard = options.guard_factor * bound;
+    if (!(guard < 0.05)) continue;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) s.a[r][c] = static_cast<float>(A[r][c]);
+    s.den_min = static_cast<float>(0.5 * d_min);
+    s.guard = static_cast<float>(guard);
+    s.fast = true;
+
+    // The window's mask, one bit per pixel.
+    s.row_bits = (s.ww + 31) & ~31;
+    const size_t words = static_cast<size_t>(s.row_bits / 32) * s.wh + 1;
+    s.bits.assign(words, 0u);
+    uint64_t set = 0;
+    for (int r = 0; r < s.wh; ++r) {
+      uint32_t* dst = s.bits.data() + static_cast<size_t>(r) * (s.row_bits / 32);
+      PackRow(view.mask.ptr<uint8_t>(r0 + r) + c0, s.ww, dst);
+      for (int k = 0; k < s.row_bits / 32; ++k) set += __builtin_popcount(dst[k]);
+    }
+    const double area = double(s.ww) * double(s.wh);
+    s.reject = area > 0 ? 1.0 - double(set) / area : 1.0;
+  }
+  // Fast views first, each group most rejecting first.
+  std::stable_sort(views_.begin(), views_.begin() + views.size(),
+                   [](const ViewState& a, const ViewState& b) {
+                     if (a.fast != b.fast) return a.fast;
+                     return a.reject > b.reject;
+                   });
+}
+
+double HitKernel::guard_px(size_t view) const {
+  for (size_t i = 0; i < view_count_; ++i)
+    if (views_[i].index == static_cast<int>(view)) return views_[i].fast ? views_[i].guard : -1.0;
+  return -1.0;
+}
+
+std::vector<int> HitKernel::view_order() const {
+  std::vector<int> order;
+  for (size_t i = 0; i < view_count_; ++i) order.push_back(views_[i].index);
+  return order;
+}
+
+KernelStats HitKernel::stats() const {
+  KernelStats total;
+  for (const auto& w : workers_) {
+    total.points += w->stats.points;
+    total.exact_tests += w->stats.exact_tests;
+    total.float_tests += w->stats.float_tests;
+  }
+  return total;
+}
+
+// ---------------------------------------------------------------------------
+// The float pass of one view over a block: alive[i] (all ones or zero) keeps
+// the points the view accepts; flags[i] gets bit k for points the view must
+// test exactly.
+
+namespace {
+
+void PassScalar(const HitKernel::ViewState& s, int k, const float* X, const float* Y,
+                const float* Z, uint32_t* alive, uint32_t* flags, size_t n) {
+  const float(*a)[4] = s.a;
+  const float ww = static_cast<float>(s.ww), wh = static_cast<float>(s.wh);
+  const float g = s.guard, g1 = 1.0f - s.guard;
+  const uint32_t* bits = s.bits.data();
+  for (size_t i = 0; i < n; ++i) {
+    if (!alive[i]) continue;
+    const float x = X[i], y = Y[i], z = Z[i];
+    const float den = a[2][0] * x + a[2][1] * y + a[2][2] * z + a[2][3];
+    const float qu = (a[0][0] * x + a[0][1] * y + a[0][2] * z + a[0][3]) / den;
+    const float qv = (a[1][0] * x + a[1][1] * y + a[1][2] * z + a[1][3]) / den;
+    const float fu = std::floor(qu), fv = std::floor(qv);
+    const float du = qu - fu, dv = qv - fv;
+    const bool front = den > s.den_min;
+    const bool edge = !front || !(du >= g && du <= g1 && dv >= g && dv <= g1);
+    if (edge) {
+      flags[i] |= 1u << k;
+      continue;
+    }
+    const bool in = fu >= 0 && fu < ww && fv >= 0 && fv < wh;
+    if (!in) {
+      alive[i] = 0;
+      continue;
+    }
+    const uint32_t idx = static_cast<uint32_t>(fv) * static_cast<uint32_t>(s.row_bits) +
+                         static_cast<uint32_t>(fu);
+    if (!((bits[idx >> 5] >> (idx & 31)) & 1u)) alive[i] = 0;
+  }
+}
+
+#if MCV_X86 && defined(__GNUC__)
+__attribute__((target("avx2,fma"))) void PassAvx2(const HitKernel::ViewState& s, int k,
+                                                  const float* X, const float* Y, const float* Z,
+                                                  uint32_t* alive, uint32_t* flags, size_t n) {
+  const __m256 a00 = _mm256_set1_ps(s.a[0][0]), a01 = _mm256_set1_ps(s.a[0][1]),
+               a02 = _mm256_set1_ps(s.a[0][2]), a03 = _mm256_set1_ps(s.a[0][3]);
+  const __m256 a10 = _mm256_set1_ps(s.a[1][0]), a11 = _mm256_set1_ps(s.a[1][1]),
+               a12 = _mm256_set1_ps(s.a[1][2]), a13 = _mm256_set1_ps(s.a[1][3]);
+  const __m256 a20 = _mm256_set1_ps(s.a[2][0]), a21 = _mm256_set1_ps(s.a[2][1]),
+               a22 = _mm256_set1_ps(s.a[2][2]), a23 = _mm256_set1_ps(s.a[2][3]);
+  const __m256 ww = _mm256_set1_ps(static_cast<float>(s.ww));
+  const __m256 wh = _mm256_set1_ps(static_cast<float>(s.wh));
+  const __m256 g = _mm256_set1_ps(s.guard), g1 = _mm256_set1_ps(1.0f - s.guard);
+  const __m256 dmin = _mm256_set1_ps(s.den_min), zero = _mm256_setzero_ps();
+  const __m256i row_bits = _mm256_set1_epi32(s.row_bits);
+  const __m256i flag = _mm256_set1_epi32(static_cast<int>(1u << k));
+  const __m256i c31 = _mm256_set1_epi32(31), one = _mm256_set1_epi32(1);
+  const int* bits = reinterpret_cast<const int*>(s.bits.data());
+  for (size_t i = 0; i < n; i += 8) {
+    const __m256i al = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(alive + i));
+    if (_mm256_testz_si256(al, al)) continue;
+    const __m256 x = _mm256_loadu_ps(X + i), y = _mm256_loadu_ps(Y + i), z = _mm256_loadu_ps(Z + i);
+    const __m256 den = _mm256_fmadd_ps(a20, x, _mm256_fmadd_ps(a21, y, _mm256_fmadd_ps(a22, z, a23)));
+    const __m256 nu = _mm256_fmadd_ps(a00, x, _mm256_fmadd_ps(a01, y, _mm256_fmadd_ps(a02, z, a03)));
+    const __m256 nv = _mm256_fmadd_ps(a10, x, _mm256_fmadd_ps(a11, y, _mm256_fmadd_ps(a12, z, a13)));
+    const __m256 qu = _mm256_div_ps(nu, den), qv = _mm256_div_ps(nv, den);
+    const __m256 fu = _mm256_floor_ps(qu), fv = _mm256_floor_ps(qv);
+    const __m256 du = _mm256_sub_ps(qu, fu), dv = _mm256_sub_ps(qv, fv);
+    // ok: in front and clear of every pixel edge (false for NaN)
+    __m256 ok = _mm256_cmp_ps(den, dmin, _CMP_GT_OQ);
+    ok = _mm256_and_ps(ok, _mm256_cmp_ps(du, g, _CMP_GE_OQ));
+    ok = _mm256_and_ps(ok, _mm256_cmp_ps(du, g1, _CMP_LE_OQ));
+    ok = _mm256_and_ps(ok, _mm256_cmp_ps(dv, g, _CMP_GE_OQ));
+    ok = _mm256_and_ps(ok, _mm256_cmp_ps(dv, g1, _CMP_LE_OQ));
+    __m256 in = _mm256_and_ps(_mm256_cmp_ps(fu, zero, _CMP_GE_OQ), _mm256_cmp_ps(fu, ww, _CMP_LT_OQ));
+    in = _mm256_and_ps(in, _mm256_cmp_ps(fv, zero, _CMP_GE_OQ));
+    in = _mm256_and_ps(in, _mm256_cmp_ps(fv, wh, _CMP_LT_OQ));
+    in = _mm256_and_ps(in, ok);
+    const __m256i in_i = _mm256_castps_si256(in);
+    const __m256i ok_i = _mm256_castps_si256(ok);
+    const __m256i ci = _mm256_cvttps_epi32(fu), ri = _mm256_cvttps_epi32(fv);
+    const __m256i idx =
+        _mm256_and_si256(_mm256_add_epi32(_mm256_mullo_epi32(ri, row_bits), ci), in_i);
+    const __m256i word = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), bits,
+                                                      _mm256_srli_epi32(idx, 5), in_i, 4);
+    const __m256i bit = _mm256_and_si256(_mm256_srlv_epi32(word, _mm256_and_si256(idx, c31)), one);
+    // Inside: in the window with the bit set. Not ok: keep, test exactly.
+    const __m256i inside = _mm256_and_si256(_mm256_cmpeq_epi32(bit, one), in_i);
+    const __m256i keep = _mm256_or_si256(inside, _mm256_andnot_si256(ok_i, _mm256_set1_epi32(-1)));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(alive + i), _mm256_and_si256(al, keep));
+    const __m256i fl = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(flags + i));
+    const __m256i add = _mm256_andnot_si256(ok_i, _mm256_and_si256(al, flag));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(flags + i), _mm256_or_si256(fl, add));
+  }
+}
+#endif
+
+}  // namespace
+
+uint64_t HitKernel::CountBlock(Worker& w, const double* u, size_t n, uint8_t* inside) {
+  const size_t n8 = (n + 7) & ~size_t(7);
+  float* X = w.x.data();
+  float* Y = w.y.data();
+  float* Z = w.z.data();
+  uint32_t* alive = w.alive.data();
+  uint32_t* flags = w.flags.data();
+  for (size_t i = 0; i < n; ++i) {
+    X[i] = static_cast<float>(u[3 * i] - 0.5);
+    Y[i] = static_cast<float>(u[3 * i + 1] - 0.5);
+    Z[i] = static_cast<float>(u[3 * i + 2] - 0.5);
+    alive[i] = ~0u;
+    flags[i] = 0;
+  }
+  for (size_t i = n; i < n8; ++i) {
+    X[i] = Y[i] = Z[i] = 0;
+    alive[i] = 0;
+    flags[i] = 0;
+  }
+  size_t fast_views = 0;
+  while (fast_views < view_count_ && views_[fast_views].fast) ++fast_views;
+  for (size_t k = 0; k < fast_views; ++k) {
+#if MCV_X86 && defined(__GNUC__)
+    if (isa_ == KernelIsa::kAvx2) {
+      PassAvx2(views_[k], static_cast<int>(k), X, Y, Z, alive, flags, n8);
+      continue;
+    }
+#endif
+    PassScalar(views_[k], static_cast<int>(k), X, Y, Z, alive, flags, n);
+  }
+  w.stats.float_tests += n * fast_views;  // upper bound: dead points skip later views
+  // Exact tests: flagged fast views, then the views without a float path.
+  uint64_t hits = 0;
+  uint64_t exact = 0;
+  for (size_t i = 0; i < n; ++i) {
+    bool in = alive[i] != 0;
+    if (in && (flags[i] || fast_views < view_count_)) {
+      const cv::Vec3d x = box_.At(u[3 * i], u[3 * i + 1], u[3 * i + 2]);
+      for (uint32_t f = flags[i]; in && f; f &= f - 1) {
+        ++exact;
+        in = views_[__builtin_ctz(f)].exact.Inside(x);
+      }
+      for (size_t k = fast_views; in && k < view_count_; ++k) {
+        ++exact;
+        in = views_[k].exact.Inside(x);
+      }
+    }
+    hits += in;
+    if (inside) inside[i] = in;
+  }
+  w.stats.exact_tests += exact;
+  w.stats.points += n;
+  return hits;
+}
+
+uint64_t HitKernel::CountPoints(const double* u, size_t n, uint8_t* inside) {
+  if (workers_.empty()) workers_.push_back(std::make_unique<Worker>());
+  Worker& w = *workers_[0];
+  uint64_t hits = 0;
+  for (size_t i = 0; i < n; i += kBlock) {
+    const size_t m = std::min(kBlock, n - i);
+    hits += CountBlock(w, u + 3 * i, m, inside ? inside + i : nullptr);
+  }
+  return hits;
+}
+
+int HitKernel::ThreadsFor(uint32_t reps, uint64_t per_rep) const {
+  int threads = options_.threads;
+  if (threads <= 0) {
+    const uint64_t total = uint64_t(reps) * per_rep;
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    threads = total >= kParallelPoints ? cores : 1;
+  }
+  return static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(threads, reps)));
+}
+
+void HitKernel::RunWorker(int index, SamplerKind kind, uint64_t seed, uint32_t reps,
+                          uint64_t per_rep, int stride, uint64_t* hits) {
+  Worker& w = *workers_[index];
+  std::unique_ptr<Sampler>& sampler = w.sampler[kind == SamplerKind::kRandom ? 0 : 1];
+  if (!sampler) sampler = MakeSampler(kind);
+  double* u = w.u.data();
+  for (uint32_t r = static_cast<uint32_t>(index); r < reps; r += static_cast<uint32_t>(stride)) {
+    sampler->Reset(seed, r);
+    uint64_t h = 0;
+    for (uint64_t done = 0; done < per_rep;) {
+      const size_t m = static_cast<size_t>(std::min<uint64_t>(kBlock, per_rep - done));
+      for (size_t i = 0; i < m; ++i) sampler->Next(u + 3 * i);
+      h += CountBlock(w, u, m, nullptr);
+      done += m;
+    }
+    hits[r] = h;
+  }
+}
+
+void HitKernel::CountReplicates(SamplerKind kind, uint64_t seed, uint32_t reps, uint64_t per_rep,
+                                uint64_t* hits) {
+  const int threads = ThreadsFor(reps, per_rep);
+  while (workers_.size() < static_cast<size_t>(threads))
+    workers_.push_back(std::make_unique<Worker>());
+  if (threads == 1) {
+    RunWorker(0, kind, seed, reps, per_rep, 1, hits);
+    return;
+  }
+  std::vector<std::thread> pool;
+  pool.reserve(threads - 1);
+  for (int t = 1; t < threads; ++t)
+    pool.emplace_back(&HitKernel::RunWorker, this, t, kind, seed, reps, per_rep, threads, hits);
+  RunWorker(0, kind, seed, reps, per_rep, threads, hits);
+  for (std::thread& t : pool) t.join();
+}
+
+}  // namespace mcv

@@ -12,3 +12,8 @@ foreach name : ['camera', 'calibration', 'bounds', 'sampler', 'estimator', 'meas
   test('core-' + name, exe, env : test_env, suite : 'core',
     timeout : 120)
 endforeach
+
+# The fast Monte Carlo kernel against the straightforward projection.
+core_kernel_test = executable('core-kernel-test', 'kernel_test.cc',
+  dependencies : core_test_rig_dep)
+test('core-kernel', core_kernel_test, env : test_env, suite : 'core', timeout : 300)
