@@ -178,19 +178,81 @@ class SuperquadricShape : public Shape {
 
   // The implicit function made homogeneous of degree 1, so that G <= 1 is
   // the solid and G is a (nested) norm, hence convex, for e1, e2 <= 2.
-  double G(const cv::Vec3d& p) const {
+  double G(const cv::Vec3d& p, double e1, double e2) const {
     const double x = std::fabs(p[0] / abc_[0]);
     const double y = std::fabs(p[1] / abc_[1]);
     const double z = std::fabs(p[2] / abc_[2]);
-    const double u = std::pow(x, 2 / e2_) + std::pow(y, 2 / e2_);
-    const double w = std::pow(u, e2_ / e1_) + std::pow(z, 2 / e1_);
-    return std::pow(w, e1_ / 2);
+    const double u = std::pow(x, 2 / e2) + std::pow(y, 2 / e2);
+    const double w = std::pow(u, e2 / e1) + std::pow(z, 2 / e1);
+    return std::pow(w, e1 / 2);
   }
+  double G(const cv::Vec3d& p) const { return G(p, e1_, e2_); }
 
   bool Inside(const cv::Vec3d& x_world) const override {
     const cv::Vec3d p = pose_.ObjectFromWorld(x_world);
     if (!object_box_.Contains(p)) return false;
     return G(p) <= 1.0;
+  }
+
+  // Brackets the first crossing of a convex g (g < 0 inside) on [s0, s1],
+  // where g(s1) >= 0 (the box face). Returns 0 when the ray misses, 1 for
+  // an entry bracket (glo >= 0 > ghi), 2 when s0 is already inside (an exit
+  // bracket, glo < 0 <= ghi). Golden-section search for an inside point,
+  // stopped early once convexity proves g > 0 on the whole interval.
+  template <typename F>
+  static int ConvexBracket(const F& g, double s0, double s1, double tol, double* lo, double* glo,
+                           double* hi, double* ghi) {
+    const double g0 = g(s0);
+    double g1 = g(s1);
+    if (g1 < 0) g1 = 0;  // rounding at the box face
+    if (g0 < 0) {
+      *lo = s0, *glo = g0, *hi = s1, *ghi = g1;
+      return 2;
+    }
+    auto line = [](double x0, double y0, double x1, double y1, double x) {
+      return y0 + (y1 - y0) * (x - x0) / (x1 - x0);
+    };
+    const double phi = 0.5 * (std::sqrt(5.0) - 1);
+    double a = s0, b = s1, ga = g0, gb = g1;
+    double c = b - phi * (b - a), d = a + phi * (b - a);
+    double gc = g(c), gd = g(d);
+    for (int it = 0; it < 200; ++it) {
+      if (gc < 0 || gd < 0) {
+        // a is outside and before the inside point: the entry is between.
+        *lo = a, *glo = ga;
+        if (gc < 0) *hi = c, *ghi = gc;
+        else *hi = d, *ghi = gd;
+        return 1;
+      }
+      if (b - a <= tol || !(a < c && c < d && d < b)) return 0;
+      // Lower bounds of a convex function from its chords: on [a, c] and
+      // [d, b] the extension of chord (c, d); on [c, d] the larger of the
+      // extensions of chords (a, c) and (d, b).
+      double lb = std::min({gc, gd, line(c, gc, d, gd, a), line(c, gc, d, gd, b)});
+      {
+        auto upper = [&](double x) {
+          return std::max(line(a, ga, c, gc, x), line(d, gd, b, gb, x));
+        };
+        double m = std::min(upper(c), upper(d));
+        const double k1 = (gc - ga) / (c - a), k2 = (gb - gd) / (b - d);
+        if (k1 != k2) {
+          const double x = (gd - k2 * d - gc + k1 * c) / (k1 - k2);
+          if (x > c && x < d) m = std::min(m, upper(x));
+        }
+        lb = std::min(lb, m);
+      }
+      if (lb > 0) return 0;  // proven miss
+      if (gc < gd) {
+        b = d, gb = gd, d = c, gd = gc;
+        c = b - phi * (b - a);
+        gc = g(c);
+      } else {
+        a = c, ga = gc, c = d, gc = gd;
+        d = a + phi * (b - a);
+        gd = g(d);
+      }
+    }
+    return 0;
   }
 
   bool Intersect(const Ray& ray, double s_min, double* s, cv::Vec3d* normal) const override {
@@ -201,63 +263,46 @@ class SuperquadricShape : public Shape {
     const double tol = 1e-10 * (abc_[0] + abc_[1] + abc_[2]) + 1e-12;
     if (s0 <= s_min) s0 = s_min + tol;
     if (s1 <= s0) return false;
+    // The convex superquadric with exponents clamped to 2 contains this one
+    // (G grows with the exponents), and is the solid itself when convex.
+    const double ce1 = std::min(e1_, 2.0), ce2 = std::min(e2_, 2.0);
+    auto g_hull = [&](double sp) { return G(r.At(sp), ce1, ce2) - 1.0; };
+    double lo, glo, hi, ghi;
+    const int kind = ConvexBracket(g_hull, s0, s1, tol, &lo, &glo, &hi, &ghi);
+    if (kind == 0) return false;
+    double root;
     auto g = [&](double sp) { return G(r.At(sp)) - 1.0; };
-    const double g0 = g(s0);
-    double lo = s0, glo = g0, hi = 0, ghi = 0;
-    bool bracketed = false;
     if (convex_) {
-      if (g0 < 0) {
-        // Inside already: the next crossing is the exit, where the box face
-        // is outside (G >= 1 on the box boundary).
-        hi = s1;
-        ghi = g(s1);
-        if (ghi < 0) ghi = 0;  // rounding at the box face
-        bracketed = true;
-      } else {
-        // Convex along the ray: golden-section search for a point inside,
-        // stopping at the first one found.
-        const double phi = 0.5 * (std::sqrt(5.0) - 1);
-        double a = s0, b = s1;
-        double c = b - phi * (b - a), d = a + phi * (b - a);
-        double gc = g(c), gd = g(d);
-        for (int it = 0; it < 200; ++it) {
-          if (gc < 0) {
-            hi = c, ghi = gc, bracketed = true;
-            break;
-          }
-          if (gd < 0) {
-            hi = d, ghi = gd, bracketed = true;
-            break;
-          }
-          if (b - a <= tol) break;
-          if (gc < gd) {
-            b = d, d = c, gd = gc;
-            c = b - phi * (b - a);
-            gc = g(c);
-          } else {
-            a = c, c = d, gc = gd;
-            d = a + phi * (b - a);
-            gd = g(d);
-          }
-        }
-      }
+      root = BracketedRoot(g, lo, glo, hi, ghi, tol);
     } else {
-      // Non-convex (exponent > 2): march for the first sign change.
-      const int steps = 512;
-      double prev_s = s0, prev_g = g0;
-      for (int i = 1; i <= steps; ++i) {
-        const double sp = s0 + (s1 - s0) * i / steps;
+      // Non-convex (an exponent > 2): march over the hull's chord for the
+      // first sign change of the true function, then refine.
+      double enter = s0, exit = s1;
+      if (kind == 1) {
+        enter = BracketedRoot(g_hull, lo, glo, hi, ghi, tol);
+        double g1 = g_hull(s1);
+        exit = g1 >= 0 ? BracketedRoot(g_hull, hi, ghi, s1, g1, tol) : s1;
+      } else {
+        exit = BracketedRoot(g_hull, lo, glo, hi, ghi, tol);
+      }
+      enter = std::max(s0, enter - 4 * tol);
+      exit = std::min(s1, exit + 4 * tol);
+      // Steps of at most 1/64 of the smallest semi-axis (and at most 256).
+      const double step = std::min({abc_[0], abc_[1], abc_[2]}) / 64;
+      const int steps = std::clamp(static_cast<int>(std::ceil((exit - enter) / step)), 8, 256);
+      double prev_s = enter, prev_g = g(enter);
+      bool found = false;
+      for (int i = 1; i <= steps && !found; ++i) {
+        const double sp = enter + (exit - enter) * i / steps;
         const double gp = g(sp);
         if ((gp < 0) != (prev_g < 0)) {
-          lo = prev_s, glo = prev_g, hi = sp, ghi = gp, bracketed = true;
-          break;
+          lo = prev_s, glo = prev_g, hi = sp, ghi = gp, found = true;
         }
         prev_s = sp, prev_g = gp;
       }
+      if (!found) return false;
+      root = BracketedRoot(g, lo, glo, hi, ghi, tol);
     }
-    if (!bracketed) return false;
-    if (ghi == 0 && glo == 0) return false;
-    const double root = BracketedRoot(g, lo, glo, hi, ghi, tol);
     *s = root;
     if (normal) *normal = Normal(r.At(root));
     return true;

@@ -138,7 +138,8 @@ TEST(ShapesTest, SuperquadricWithUnitExponentsIsTheEllipsoid) {
     // A ray from far away through a random point near the object.
     const cv::Vec3d o = pose.t + 300 * cv::normalize(cv::Vec3d(u(rng), u(rng), u(rng)));
     const Ray ray{o, cv::normalize(p - o)};
-    double s1, s2;
+    // NaN until written: an Intersect that reports a hit must set s.
+    double s1 = NAN, s2 = NAN;
     cv::Vec3d n1, n2;
     const bool h1 = sq->Intersect(ray, 0, &s1, &n1);
     const bool h2 = el->Intersect(ray, 0, &s2, &n2);
@@ -176,9 +177,10 @@ void CheckInsideIntersectAgreement(const Shape& shape, uint32_t seed, double nor
                                                  u(rng) * (b.hi[1] - b.lo[1]),
                                                  u(rng) * (b.hi[2] - b.lo[2]));
     const Ray ray{o, cv::normalize(target - o)};
-    double s;
+    double s = NAN;
     cv::Vec3d n;
     if (shape.Intersect(ray, 0, &s, &n)) {
+      ASSERT_TRUE(std::isfinite(s)) << shape.Describe();
       ++hits;
       EXPECT_NEAR(cv::norm(n), 1, 1e-9);
       EXPECT_LT(n.dot(ray.direction), normal_slack) << shape.Describe() << " ray " << i;
@@ -187,7 +189,7 @@ void CheckInsideIntersectAgreement(const Shape& shape, uint32_t seed, double nor
       for (int k = 1; k < 20; ++k)
         EXPECT_FALSE(shape.Inside(ray.At(s * k / 20.0))) << shape.Describe() << " ray " << i;
       // Unless the ray grazes (a chord shorter than delta), it leaves again.
-      double s_exit;
+      double s_exit = NAN;
       cv::Vec3d n_exit;
       if (!shape.Inside(ray.At(s + delta))) continue;
       ASSERT_TRUE(shape.Intersect(ray, s + delta, &s_exit, &n_exit)) << shape.Describe();
@@ -238,9 +240,10 @@ TEST(ShapesTest, NonConvexShapesInsideAndIntersect) {
       const cv::Vec3d o = c + 200 * cv::normalize(cv::Vec3d(u(rng), u(rng), u(rng)));
       const cv::Vec3d target = c + 15 * cv::Vec3d(u(rng), u(rng), u(rng));
       const Ray ray{o, cv::normalize(target - o)};
-      double s;
+      double s = NAN;
       cv::Vec3d n;
       if (!shape->Intersect(ray, 0, &s, &n)) continue;
+      ASSERT_TRUE(std::isfinite(s)) << shape->Describe();
       ++hits;
       EXPECT_FALSE(shape->Inside(ray.At(s - delta))) << shape->Describe();
       for (int k = 1; k < 20; ++k) EXPECT_FALSE(shape->Inside(ray.At(s * k / 20.0)));
