@@ -67,6 +67,7 @@
 
 #include <gst/video/video.h>
 
+#include "core/annotate.h"
 #include "core/calibration.h"
 #include "core/measure.h"
 #include "core/objects.h"
@@ -87,9 +88,14 @@ GST_DEBUG_CATEGORY_STATIC (gst_mcvolume_debug);
   "width = " GST_VIDEO_SIZE_RANGE ", height = " GST_VIDEO_SIZE_RANGE ", " \
   "framerate = " GST_VIDEO_FPS_RANGE
 #define MCV_RECORD_CAPS "text/x-raw, format = (string) utf8"
+/* The operator's view, negotiated when downstream asks for video. */
+#define MCV_ANNOTATION_CAPS "video/x-raw, format = (string) BGRx, " \
+  "width = (int) [ 96, 8192 ], height = (int) [ 64, 8192 ], framerate = " GST_VIDEO_FPS_RANGE
+#define MCV_ANNOTATION_WIDTH 960
+#define MCV_ANNOTATION_HEIGHT 360
 
 static GstStaticPadTemplate src_template = GST_STATIC_PAD_TEMPLATE ("src",
-    GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS (MCV_RECORD_CAPS));
+    GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS (MCV_RECORD_CAPS "; " MCV_ANNOTATION_CAPS));
 
 /* ------------------------------------------------------------------ enums */
 
@@ -383,6 +389,8 @@ struct State
   std::vector<GstMcVolumePad *> ended;  /* pads warned about ending early */
   std::unique_ptr<mcv::ObjectTracker> tracker = std::make_unique<mcv::ObjectTracker> ();
   GstClockTime last_duration = GST_CLOCK_TIME_NONE;
+  bool video_out = false;               /* src negotiated video/x-raw */
+  GstVideoInfo out_info;
 };
 
 struct _GstMcVolume
@@ -917,34 +925,88 @@ frame_duration (const PadState * ps, GstBuffer * buf)
   return GST_CLOCK_TIME_NONE;
 }
 
+/* Negotiates the src caps once: JSON text unless downstream asks for video. */
+static gboolean
+gst_mcvolume_ensure_caps (GstMcVolume * self)
+{
+  GstAggregator *agg = GST_AGGREGATOR (self);
+  if (gst_pad_has_current_caps (GST_AGGREGATOR_SRC_PAD (agg)))
+    return TRUE;
+  if (!gst_aggregator_negotiate (agg)) {
+    GST_ELEMENT_ERROR (self, CORE, NEGOTIATION,
+        ("Downstream accepts neither JSON records (text/x-raw, format=utf8) nor "
+            "the annotated view (video/x-raw, format=BGRx)"), (NULL));
+    return FALSE;
+  }
+  return TRUE;
+}
+
+static void
+gst_mcvolume_post_record (GstMcVolume * self, const mcv::MeasurementRecord & rec)
+{
+  gst_element_post_message (GST_ELEMENT (self),
+      gst_message_new_element (GST_OBJECT (self), record_to_structure (rec)));
+}
+
+static void
+advance_position (GstAggregator * agg, GstClockTime pts, GstClockTime duration)
+{
+  GstSegment *seg = &GST_AGGREGATOR_PAD (agg->srcpad)->segment;
+  if (!GST_CLOCK_TIME_IS_VALID (pts))
+    return;
+  GstClockTime end = pts + (GST_CLOCK_TIME_IS_VALID (duration) ? duration : 0);
+  if (!GST_CLOCK_TIME_IS_VALID (seg->position) || end > seg->position)
+    seg->position = end;
+}
+
 static GstFlowReturn
 gst_mcvolume_push_record (GstMcVolume * self, const mcv::MeasurementRecord & rec,
     GstClockTime pts, GstClockTime duration, gboolean post)
 {
   GstAggregator *agg = GST_AGGREGATOR (self);
 
-  if (post) {
-    gst_element_post_message (GST_ELEMENT (self),
-        gst_message_new_element (GST_OBJECT (self), record_to_structure (rec)));
-  }
-
-  if (!gst_pad_has_current_caps (GST_AGGREGATOR_SRC_PAD (agg))) {
-    GstCaps *caps = gst_caps_from_string (MCV_RECORD_CAPS);
-    gst_aggregator_set_src_caps (agg, caps);
-    gst_caps_unref (caps);
-  }
-
+  if (post)
+    gst_mcvolume_post_record (self, rec);
   const std::string line = rec.ToJson () + "\n";
   GstBuffer *out = gst_buffer_new_memdup (line.data (), line.size ());
-  GstSegment *seg = &GST_AGGREGATOR_PAD (agg->srcpad)->segment;
   GST_BUFFER_PTS (out) = pts;
   GST_BUFFER_DURATION (out) = duration;
   record_to_meta (rec, gst_buffer_add_mcvolume_meta (out));
-  if (GST_CLOCK_TIME_IS_VALID (pts)) {
-    GstClockTime end = pts + (GST_CLOCK_TIME_IS_VALID (duration) ? duration : 0);
-    if (!GST_CLOCK_TIME_IS_VALID (seg->position) || end > seg->position)
-      seg->position = end;
+  advance_position (agg, pts, duration);
+  return gst_aggregator_finish_buffer (agg, out);
+}
+
+/* One annotated frame: the views' masks with the shown records drawn in,
+ * carrying a meta for each emitted record. */
+static GstFlowReturn
+gst_mcvolume_push_annotation (GstMcVolume * self, const std::vector < mcv::View > &views,
+    const std::vector < std::string > &names,
+    const std::vector < mcv::MeasurementRecord > &shown,
+    const std::vector < mcv::MeasurementRecord > &emitted, GstClockTime pts,
+    GstClockTime duration, gboolean post)
+{
+  GstAggregator *agg = GST_AGGREGATOR (self);
+  const GstVideoInfo *info = &self->state->out_info;
+
+  for (const mcv::MeasurementRecord & r : emitted)
+    if (post)
+      gst_mcvolume_post_record (self, r);
+  GstBuffer *out = gst_buffer_new_allocate (NULL, info->size, NULL);
+  GstVideoFrame frame;
+  if (!gst_video_frame_map (&frame, info, out, GST_MAP_WRITE)) {
+    gst_buffer_unref (out);
+    GST_ELEMENT_ERROR (self, STREAM, FAILED, ("Cannot map the annotation frame"), (NULL));
+    return GST_FLOW_ERROR;
   }
+  cv::Mat canvas (info->height, info->width, CV_8UC4, GST_VIDEO_FRAME_PLANE_DATA (&frame, 0),
+      GST_VIDEO_FRAME_PLANE_STRIDE (&frame, 0));
+  mcv::RenderAnnotation (views, names, shown, canvas);
+  gst_video_frame_unmap (&frame);
+  for (const mcv::MeasurementRecord & r : emitted)
+    record_to_meta (r, gst_buffer_add_mcvolume_meta (out));
+  GST_BUFFER_PTS (out) = pts;
+  GST_BUFFER_DURATION (out) = duration;
+  advance_position (agg, pts, duration);
   return gst_aggregator_finish_buffer (agg, out);
 }
 
@@ -986,6 +1048,15 @@ gst_mcvolume_push_records (GstMcVolume * self,
   GstSegment *seg = &GST_AGGREGATOR_PAD (agg->srcpad)->segment;
   GstFlowReturn ret = GST_FLOW_OK;
 
+  if (!gst_mcvolume_ensure_caps (self))
+    return GST_FLOW_NOT_NEGOTIATED;
+  if (self->state->video_out) {
+    /* Only at end of stream: the last objects' records on a frame of their own. */
+    if (records.empty ())
+      return GST_FLOW_OK;
+    GstClockTime pts = GST_CLOCK_TIME_IS_VALID (seg->position) ? seg->position : 0;
+    return gst_mcvolume_push_annotation (self, {}, {}, records, records, pts, duration, post);
+  }
   for (const mcv::MeasurementRecord & r : records) {
     GstClockTime rt = r.object_id >= 0 && r.running_time_ns >= 0 ?
         (GstClockTime) r.running_time_ns : set_rt;
@@ -1137,6 +1208,7 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
 
   GstFlowReturn ret = GST_FLOW_OK;
   std::vector<mcv::MeasurementRecord> records;
+  std::vector<mcv::MeasurementRecord> shown;   /* this set's measurements, for the picture */
   if (views.size () == heads.size () && views.size () >= s.min_views) {
     const Head & anchor = heads.front ();
     const guint64 set_index = st->sets++;
@@ -1171,9 +1243,12 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
           o.record.note = obj.note;
         }
         o.clear = obj.bounded && obj.clear_of_border && o.record.complete;
+        shown.push_back (o.record);
         seen.push_back (std::move (o));
       }
       records = st->tracker->Update (seen);
+      for (const mcv::MeasurementRecord & r : records)
+        shown.push_back (r);
     } else if (objects.size () > 1) {
       /* Several objects in one set: each measured on its own. */
       for (mcv::ObjectViews & obj : objects) {
@@ -1197,11 +1272,29 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
   } else {
     ret = GST_FLOW_ERROR;
   }
+  if (s.trigger != GST_MCVOLUME_TRIGGER_PER_OBJECT)
+    shown = records;
+
+  GstClockTime duration = frame_duration (heads.front ().pad->state, heads.front ().buffer);
+  bool pushed = false;
+  if (ret == GST_FLOW_OK && views.size () >= s.min_views) {
+    if (!gst_mcvolume_ensure_caps (self))
+      ret = GST_FLOW_NOT_NEGOTIATED;
+    else if (st->video_out) {
+      /* The picture needs the masks: drawn before they are unmapped. */
+      GstSegment *seg = &GST_AGGREGATOR_PAD (agg->srcpad)->segment;
+      GstClockTime pts = GST_CLOCK_TIME_IS_VALID (newest) ?
+          gst_segment_position_from_running_time (seg, GST_FORMAT_TIME, newest) :
+          GST_CLOCK_TIME_NONE;
+      ret = gst_mcvolume_push_annotation (self, views, names, shown, records, pts, duration,
+          s.post_messages);
+      pushed = true;
+    }
+  }
 
   for (size_t i = 0; i < heads.size (); ++i)
     if (mapped[i])
       gst_video_frame_unmap (&frames[i]);
-  GstClockTime duration = frame_duration (heads.front ().pad->state, heads.front ().buffer);
   for (Head & h : heads) {
     gst_buffer_unref (h.buffer);
     gst_aggregator_pad_drop_buffer (GST_AGGREGATOR_PAD (h.pad));
@@ -1213,7 +1306,48 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
   if (timeout && !rec.missing.empty ())
     GST_DEBUG_OBJECT (self, "measured a set without %u late views",
         (guint) rec.missing.size ());
+  if (pushed)
+    return GST_FLOW_OK;
   return gst_mcvolume_push_records (self, records, newest, duration, s.post_messages);
+}
+
+/* ------------------------------------------------------------ negotiation */
+
+static GstCaps *
+gst_mcvolume_fixate_src_caps (GstAggregator * agg, GstCaps * caps)
+{
+  GstMcVolume *self = GST_MCVOLUME (agg);
+  caps = gst_caps_truncate (caps);
+  caps = gst_caps_make_writable (caps);
+  GstStructure *st = gst_caps_get_structure (caps, 0);
+  if (gst_structure_has_name (st, "video/x-raw")) {
+    gint fps_n = 30, fps_d = 1;
+    for (GstMcVolumePad * pad : self->state->pads)
+      if (pad->state->have_info && pad->state->info.fps_n > 0) {
+        fps_n = pad->state->info.fps_n;
+        fps_d = pad->state->info.fps_d;
+        break;
+      }
+    gst_structure_fixate_field_nearest_int (st, "width", MCV_ANNOTATION_WIDTH);
+    gst_structure_fixate_field_nearest_int (st, "height", MCV_ANNOTATION_HEIGHT);
+    gst_structure_fixate_field_nearest_fraction (st, "framerate", fps_n, fps_d);
+  }
+  return gst_caps_fixate (caps);
+}
+
+static gboolean
+gst_mcvolume_negotiated_src_caps (GstAggregator * agg, GstCaps * caps)
+{
+  GstMcVolume *self = GST_MCVOLUME (agg);
+  State *st = self->state;
+  const GstStructure *s = gst_caps_get_structure (caps, 0);
+
+  st->video_out = gst_structure_has_name (s, "video/x-raw");
+  if (st->video_out && !gst_video_info_from_caps (&st->out_info, caps))
+    return FALSE;
+  GST_INFO_OBJECT (self, "output: %s", st->video_out ? "annotated video" : "JSON records");
+  GstAggregatorClass *parent = GST_AGGREGATOR_CLASS (gst_mcvolume_parent_class);
+  return parent->negotiated_src_caps ? parent->negotiated_src_caps (agg, caps) : TRUE;
 }
 
 /* ------------------------------------------------------------- class init */
@@ -1314,6 +1448,8 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
   agg_class->sink_event = GST_DEBUG_FUNCPTR (gst_mcvolume_sink_event);
   agg_class->aggregate = GST_DEBUG_FUNCPTR (gst_mcvolume_aggregate);
   agg_class->get_next_time = gst_aggregator_simple_get_next_time;
+  agg_class->fixate_src_caps = GST_DEBUG_FUNCPTR (gst_mcvolume_fixate_src_caps);
+  agg_class->negotiated_src_caps = GST_DEBUG_FUNCPTR (gst_mcvolume_negotiated_src_caps);
 
   gst_type_mark_as_plugin_api (GST_TYPE_MCVOLUME_PAD, (GstPluginAPIFlags) 0);
   gst_type_mark_as_plugin_api (gst_mcvolume_role_get_type (), (GstPluginAPIFlags) 0);

@@ -12,4 +12,5 @@ mcv_lib_sources += files(
   'carving.cc',
   'objects.cc',
   'tracker.cc',
+  'annotate.cc',
 )

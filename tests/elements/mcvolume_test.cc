@@ -599,3 +599,58 @@ TEST_F(McVolume, EndedCameraIsNamedAndTheRestKeepsMeasuring) {
 }
 
 }  // namespace
+
+namespace {
+
+// Downstream asking for video gets the operator's view: the masks tiled
+// with the box drawn in, the same meta, the same bus message.
+TEST_F(McVolume, AnnotatedVideoWhenDownstreamAsksForIt) {
+  const Masks& b = BallMasks();
+  Rig rig(5, "rig=" + b.rig_file + " points=5000 seed=4");
+  rig.Attach();
+  gst_harness_set_sink_caps_str(rig.h(0), "video/x-raw,format=BGRx");
+  for (int i = 0; i < 5; ++i)
+    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(b.masks[i].cols, b.masks[i].rows).c_str());
+  PushSet(rig, b.masks, 0);
+  GstBuffer* out = gst_harness_pull(rig.h(0));
+  ASSERT_NE(out, nullptr);
+  GstCaps* caps = gst_pad_get_current_caps(rig.h(0)->sinkpad);
+  ASSERT_NE(caps, nullptr);
+  GstVideoInfo info;
+  ASSERT_TRUE(gst_video_info_from_caps(&info, caps));
+  gst_caps_unref(caps);
+  EXPECT_EQ(GST_VIDEO_INFO_FORMAT(&info), GST_VIDEO_FORMAT_BGRx);
+  EXPECT_EQ(info.width, 960);
+  EXPECT_EQ(info.height, 360);
+  EXPECT_EQ(info.fps_n, 30);
+  EXPECT_EQ(gst_buffer_get_size(out), info.size);
+  GstMcVolumeMeta* meta = gst_buffer_get_mcvolume_meta(out);
+  ASSERT_NE(meta, nullptr);
+  EXPECT_TRUE(meta->complete);
+  EXPECT_GT(meta->volume, 208.75);
+  // The top view's tile shows the ball: white pixels at its centre, and the
+  // box outline in green somewhere in the tile.
+  GstVideoFrame frame;
+  ASSERT_TRUE(gst_video_frame_map(&frame, &info, out, GST_MAP_READ));
+  const uint8_t* data = (const uint8_t*)GST_VIDEO_FRAME_PLANE_DATA(&frame, 0);
+  const int stride = GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0);
+  const cv::Rect ball = cv::boundingRect(b.masks[0]);
+  const int cx = (ball.x + ball.width / 2) * 320 / 1280, cy = (ball.y + ball.height / 2) * 180 / 720;
+  EXPECT_EQ(data[cy * stride + cx * 4 + 1], 255);
+  int green = 0;
+  for (int y = 0; y < 180; ++y)
+    for (int x = 0; x < 320; ++x) {
+      const uint8_t* p = data + y * stride + x * 4;
+      green += p[1] > 150 && p[0] < 140 && p[2] < 140;
+    }
+  EXPECT_GT(green, 50);
+  gst_video_frame_unmap(&frame);
+  gst_buffer_unref(out);
+  GstMessage* msg = nullptr;
+  while ((msg = rig.Pop(GST_MESSAGE_ELEMENT)) && !gst_message_has_name(msg, "mcvolume"))
+    gst_message_unref(msg);
+  ASSERT_NE(msg, nullptr);
+  gst_message_unref(msg);
+}
+
+}  // namespace
