@@ -184,6 +184,41 @@ TEST(RendererTest, SuperquadricWithUnitExponentsRendersLikeTheEllipsoid) {
   EXPECT_GT(cv::countNonZero(RenderMask(cam, a)), 10000);
 }
 
+TEST(RendererTest, MasksOfNonConvexShapesAgreeWithTheInsideTest) {
+  // Along the ray through each pixel centre, a fine walk with Inside finds
+  // the solid iff the mask says so (away from the silhouette boundary).
+  const Camera cam = DefaultRig()[2];
+  const Pose pose = Pose::FromYawRollPitch(35, 20, 10, DefaultRigCentre() + cv::Vec3d(0, 0, 30));
+  const std::shared_ptr<const Shape> shapes[] = {
+      MakeSuperquadric(pose, cv::Vec3d(35, 30, 28), 3.0, 2.6),
+      MakeSuperquadric(pose, cv::Vec3d(35, 30, 28), 0.4, 0.7),
+      MakeMesh(pose, MakeDumbbellMesh(40, 20, 9))};
+  for (const auto& shape : shapes) {
+    Scene scene;
+    scene.Add(shape);
+    const cv::Mat mask = RenderMask(cam, scene);
+    cv::Mat boundary;
+    cv::morphologyEx(mask, boundary, cv::MORPH_GRADIENT, cv::Mat());
+    const Aabb b = shape->Bounds();
+    int checked = 0, inside_pixels = 0;
+    for (int row = 0; row < cam.height; row += 4)
+      for (int col = 0; col < cam.width; col += 4) {
+        if (boundary.at<uint8_t>(row, col)) continue;
+        const Ray ray = cam.WorldRayFromImg(cv::Point2d(col, row));
+        double lo = 0, hi = 1e9;
+        bool hit = false;
+        if (b.ClipRay(ray, &lo, &hi))
+          for (int k = 0; k <= 3000 && !hit; ++k) hit = shape->Inside(ray.At(lo + (hi - lo) * k / 3000));
+        const bool in_mask = mask.at<uint8_t>(row, col) != 0;
+        ++checked;
+        inside_pixels += in_mask;
+        ASSERT_EQ(hit, in_mask) << shape->Describe() << " pixel " << col << "," << row;
+      }
+    EXPECT_GT(inside_pixels, 500) << shape->Describe();
+    EXPECT_GT(checked, 50000);
+  }
+}
+
 TEST(RendererTest, RealisticLook) {
   const std::vector<Camera> rig = DefaultRig();
   const Scene scene = BallScene(SceneStyle::kRealistic);
