@@ -214,6 +214,11 @@ CameraCalibration CalibrateCameraFromFiles(const CameraInputs& inputs, const Boa
   if (inputs.intrinsic_files.empty())
     throw CalibrateError(label + ": no board images for the intrinsics");
 
+  // Every file must be an image before any work is done: a stray file in
+  // the list is a mistake to fix, not a view to leave out.
+  for (const std::string& file : inputs.intrinsic_files)
+    if (!cv::haveImageReader(file)) throw CalibrateError(file + ": not an image OpenCV can read");
+
   CameraCalibration out;
   cv::Size size;
   std::vector<BoardView> views;

@@ -6,6 +6,9 @@
 #include "calib/board_render.h"
 #include "calib_test_util.h"
 #include "core/calibration.h"
+#include "core/measure.h"
+#include "render/renderer.h"
+#include "render/shapes.h"
 #include "synthetic_rig.h"
 
 #include <gtest/gtest.h>
@@ -24,11 +27,19 @@ std::string g_tool;
 
 class Tool : public ::testing::Test {
  protected:
+  // Renders the captures and calibrates the whole rig once; the tests look
+  // at the result.
   static void SetUpTestSuite() {
     captures_ = test::MakeTempDir("mcv-calib-captures");
     truth_ = test::WriteSyntheticCaptures(captures_, test::SyntheticBoard());
+    rig_out_ = test::MakeTempDir("mcv-calib-rig");
+    rig_run_ = test::RunTool(g_tool, Args({"--rig", captures_, "--output", rig_out_ + "/rig",
+                                           "--annotate", rig_out_ + "/annotated"}));
   }
-  static void TearDownTestSuite() { fs::remove_all(captures_); }
+  static void TearDownTestSuite() {
+    fs::remove_all(captures_);
+    fs::remove_all(rig_out_);
+  }
 
   void SetUp() override { out_ = test::MakeTempDir("mcv-calib-out"); }
   void TearDown() override { fs::remove_all(out_); }
@@ -43,23 +54,26 @@ class Tool : public ::testing::Test {
 
   static std::string captures_;
   static std::vector<Camera> truth_;
+  static std::string rig_out_;
+  static test::RunResult rig_run_;
   std::string out_;
 };
 std::string Tool::captures_;
 std::vector<Camera> Tool::truth_;
+std::string Tool::rig_out_;
+test::RunResult Tool::rig_run_;
 
 TEST_F(Tool, RigModeRecoversEveryCamera) {
-  const std::string annotate = out_ + "/annotated";
-  const test::RunResult r =
-      test::RunTool(g_tool, Args({"--rig", captures_, "--output", out_ + "/rig", "--annotate", annotate}));
+  const std::string annotate = rig_out_ + "/annotated";
+  const test::RunResult& r = rig_run_;
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // Progress and the summary table.
   EXPECT_NE(r.output.find("[cam3] 5/12 board_04.png: board found"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("viewing direction"), std::string::npos);
-  const std::vector<Camera> rig = LoadRig(out_ + "/rig/rig.yml");
+  const std::vector<Camera> rig = LoadRig(rig_out_ + "/rig/rig.yml");
   ASSERT_EQ(rig.size(), 5u);
   for (size_t i = 0; i < rig.size(); ++i) {
-    const Camera one = LoadCamera(out_ + "/rig/cam" + std::to_string(i) + ".yml");
+    const Camera one = LoadCamera(rig_out_ + "/rig/cam" + std::to_string(i) + ".yml");
     EXPECT_EQ(one.K, rig[i].K);
     EXPECT_EQ(one.R, rig[i].R);
     const test::CameraErrors e = test::Compare(rig[i], truth_[i]);
@@ -71,6 +85,41 @@ TEST_F(Tool, RigModeRecoversEveryCamera) {
     EXPECT_TRUE(fs::is_regular_file(annotate + "/cam" + std::to_string(i) + "_belt_axes.png"));
   }
   EXPECT_TRUE(fs::is_regular_file(annotate + "/cam0_board_00_corners.png"));
+}
+
+// The end-to-end check: the paper's ball measured through the
+// recovered calibration comes out as through the true one.
+TEST_F(Tool, BallMeasuresTheSameWithTheRecoveredCalibration) {
+  ASSERT_EQ(rig_run_.exit_code, 0) << rig_run_.output;
+  const std::vector<Camera> recovered = LoadRig(rig_out_ + "/rig/rig.yml");
+  ASSERT_EQ(recovered.size(), truth_.size());
+  const BoardSpec b = test::SyntheticBoard();
+  const double radius = 36.8;
+  Scene scene;
+  scene.objects.push_back(MakeSphere(
+      {b.square_mm * (b.cols - 1) / 2, -b.square_mm * (b.rows - 1) / 2, radius}, radius));
+  std::vector<View> true_views, recovered_views;
+  std::vector<std::string> names;
+  for (size_t i = 0; i < truth_.size(); ++i) {
+    const cv::Mat mask = RenderMask(truth_[i], scene);  // what the cameras really see
+    true_views.push_back({truth_[i], mask});
+    recovered_views.push_back({recovered[i], mask});
+    names.push_back("cam" + std::to_string(i));
+  }
+  MeasureParams params;
+  params.estimator.points = 1 << 20;
+  params.estimator.seed = 7;
+  const MeasurementRecord with_truth = Measure(true_views, names, params);
+  const MeasurementRecord with_recovered = Measure(recovered_views, names, params);
+  const double v_true = with_truth.estimate.volume_mm3, v_rec = with_recovered.estimate.volume_mm3;
+  ASSERT_GT(v_true, 0);
+  EXPECT_TRUE(with_truth.complete);
+  EXPECT_TRUE(with_recovered.complete);
+  const double rel = v_rec / v_true - 1;
+  std::printf("ball: true calibration %.1f mm^3 (stderr %.1f), recovered %.1f mm^3 (stderr %.1f): %+.3f %%\n",
+              v_true, with_truth.estimate.stderr_mm3, v_rec, with_recovered.estimate.stderr_mm3,
+              100 * rel);
+  EXPECT_LT(std::abs(rel), 0.005);
 }
 
 TEST_F(Tool, OneCameraWithGlobAndQuiet) {
@@ -187,22 +236,25 @@ TEST_F(Tool, SquareSizeOfZeroAndOtherUsageErrors) {
 }
 
 TEST_F(Tool, RigCameraWhoseBeltImageShowsNoBoard) {
+  // A two-camera rig (any count works; two keep the test quick) whose
+  // cam1's belt image has no board on it.
   const fs::path rig = fs::path(out_) / "captures";
-  fs::copy(captures_, rig, fs::copy_options::recursive);
-  // cam3's belt image without the board on it.
+  fs::create_directories(rig);
+  for (const char* cam : {"cam0", "cam1"})
+    fs::copy(fs::path(captures_) / cam, rig / cam, fs::copy_options::recursive);
   BoardPose away;
   away.t = cv::Vec3d(5000, 0, 0);
-  cv::imwrite((rig / "cam3" / "belt.png").string(),
-              RenderBoard(truth_[3], test::SyntheticBoard(), away));
+  cv::imwrite((rig / "cam1" / "belt.png").string(),
+              RenderBoard(truth_[1], test::SyntheticBoard(), away));
   const fs::path out = fs::path(out_) / "rig-out";
   const test::RunResult r =
       test::RunTool(g_tool, Args({"--rig", rig.string(), "--output", out.string()}));
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("error: cam3: " + (rig / "cam3" / "belt.png").string() +
+  EXPECT_NE(r.output.find("error: cam1: " + (rig / "cam1" / "belt.png").string() +
                           ": the board flat on the belt is not found"),
             std::string::npos)
       << r.output;
-  EXPECT_NE(r.output.find("1 of 5 cameras failed; nothing written"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1 of 2 cameras failed; nothing written"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
 }
 
