@@ -880,6 +880,19 @@ record_to_structure (const mcv::MeasurementRecord & r)
     }
     gst_structure_take_value (st, field, &list);
   }
+  if (!r.sets.empty ()) {
+    GValue sets = G_VALUE_INIT;
+    g_value_init (&sets, GST_TYPE_ARRAY);
+    for (guint64 index : r.sets) {
+      GValue v = G_VALUE_INIT;
+      g_value_init (&v, G_TYPE_UINT64);
+      g_value_set_uint64 (&v, index);
+      gst_value_array_append_and_take_value (&sets, &v);
+    }
+    gst_structure_take_value (st, "sets", &sets);
+  }
+  if (r.spread_mm3 >= 0)
+    gst_structure_set (st, "spread", G_TYPE_DOUBLE, r.spread_mm3 / 1000.0, NULL);
   if (!r.note.empty ())
     gst_structure_set (st, "note", G_TYPE_STRING, r.note.c_str (), NULL);
   return st;
@@ -1438,7 +1451,17 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
   gst_element_class_set_static_metadata (element_class, "Monte Carlo volume",
       "Filter/Analyzer/Video",
       "Measures an object's volume from the silhouettes of calibrated cameras "
-      "(Monte Carlo method)", "gst-mcvolume developers");
+      "(Monte Carlo method). Every measurement is posted as an element message "
+      "'mcvolume', attached as GstMcVolumeMeta and sent as one JSON line "
+      "(text/x-raw, format=utf8; or an annotated video/x-raw view when downstream asks "
+      "for it), with the fields: volume (double, cm^3, adjustment applied), stderr "
+      "(double, cm^3), raw-volume (double, cm^3), adjustment (double), points (guint64), "
+      "hits (guint64), hit-fraction (double), box (array of 6 doubles x_l x_u y_l y_u "
+      "z_l z_u, mm), box-volume (double, cm^3), views (guint), complete (boolean), "
+      "object-id (gint64, -1 none), set (guint64), pts and running-time (guint64 ns), "
+      "mass (double, g, with density), missing and incomplete-views (lists of pad names), "
+      "sampler and bounds (strings), note (string, when no volume could be computed); "
+      "per-object records also sets (list) and spread (cm^3)", "gst-mcvolume developers");
 
   element_class->request_new_pad = GST_DEBUG_FUNCPTR (gst_mcvolume_request_new_pad);
   element_class->release_pad = GST_DEBUG_FUNCPTR (gst_mcvolume_release_pad);
