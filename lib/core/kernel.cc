@@ -81,12 +81,149 @@ struct HitKernel::ViewState {
 
 struct HitKernel::Worker {
   std::unique_ptr<Sampler> sampler[2];
+  std::unique_ptr<FastRandom> fast_random;
   std::vector<double> u = std::vector<double>(3 * kBlock);
   std::vector<float> x = std::vector<float>(kBlock), y = std::vector<float>(kBlock),
                      z = std::vector<float>(kBlock);
   std::vector<uint32_t> alive = std::vector<uint32_t>(kBlock),
                         flags = std::vector<uint32_t>(kBlock);
   KernelStats stats;
+};
+
+namespace {
+
+// std::mt19937_64's sequence through std::uniform_real_distribution<double>
+// (libstdc++: generate_canonical = double(x) / 2^64, clamped below 1), a
+// whole state of 312 outputs at a time: what RandomSampler draws, without a
+// virtual call, a distribution object and a branch per coordinate.
+class FastMt64 {
+ public:
+  static constexpr int kN = 312, kM = 156;
+  void Seed(uint64_t s) {
+    mt_[0] = s;
+    for (int i = 1; i < kN; ++i) mt_[i] = 6364136223846793005ull * (mt_[i - 1] ^ (mt_[i - 1] >> 62)) + i;
+    next_ = kN;
+  }
+  // The next n values in [0, 1).
+  void Fill(double* out, size_t n);
+
+ private:
+  void Twist();
+  uint64_t mt_[kN];
+  double ready_[kN];
+  int next_ = kN;
+};
+
+#if MCV_X86 && defined(__GNUC__)
+// The same twist, tempering and conversion, four 64-bit lanes at a time.
+// The conversion splits z into 32-bit halves, each exact as a double
+// (2^52 + half, minus 2^52), and adds hi * 2^32 + lo with one rounding: the
+// correctly rounded double(z) that the scalar conversion gives.
+__attribute__((target("avx2"))) void TwistAvx2(uint64_t* mt, double* ready) {
+  constexpr int kN = FastMt64::kN, kM = FastMt64::kM;
+  const __m256i upper = _mm256_set1_epi64x(static_cast<long long>(0xFFFFFFFF80000000ull));
+  const __m256i lower = _mm256_set1_epi64x(0x7FFFFFFFll);
+  const __m256i matrix = _mm256_set1_epi64x(static_cast<long long>(0xB5026F5AA96619E9ull));
+  const __m256i one = _mm256_set1_epi64x(1), zero = _mm256_setzero_si256();
+  // mt[i..i+3] from mt[i..i+4] and mt[j..j+3] (a macro: a lambda would not
+  // inherit the target attribute).
+#define MCV_TWIST_STEP(i, j)                                                                    \
+  do {                                                                                          \
+    const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(mt + (i)));           \
+    const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(mt + (i) + 1));       \
+    const __m256i c = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(mt + (j)));           \
+    const __m256i y = _mm256_or_si256(_mm256_and_si256(a, upper), _mm256_and_si256(b, lower));  \
+    const __m256i odd = _mm256_sub_epi64(zero, _mm256_and_si256(y, one));                       \
+    const __m256i r = _mm256_xor_si256(_mm256_xor_si256(c, _mm256_srli_epi64(y, 1)),            \
+                                       _mm256_and_si256(odd, matrix));                          \
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(mt + (i)), r);                              \
+  } while (0)
+  int i = 0;
+  for (; i < kN - kM; i += 4) MCV_TWIST_STEP(i, i + kM);           // 156 = 39 x 4
+  for (; i + 4 <= kN - 1; i += 4) MCV_TWIST_STEP(i, i + kM - kN);  // 156 .. 307
+#undef MCV_TWIST_STEP
+  constexpr uint64_t kUpper = 0xFFFFFFFF80000000ull, kLower = 0x7FFFFFFFull;
+  constexpr uint64_t kMatrix = 0xB5026F5AA96619E9ull;
+  for (; i < kN - 1; ++i) {
+    const uint64_t y = (mt[i] & kUpper) | (mt[i + 1] & kLower);
+    mt[i] = mt[i + kM - kN] ^ (y >> 1) ^ ((y & 1) ? kMatrix : 0);
+  }
+  const uint64_t y = (mt[kN - 1] & kUpper) | (mt[0] & kLower);
+  mt[kN - 1] = mt[kM - 1] ^ (y >> 1) ^ ((y & 1) ? kMatrix : 0);
+
+  const __m256i t1 = _mm256_set1_epi64x(0x5555555555555555ll);
+  const __m256i t2 = _mm256_set1_epi64x(0x71D67FFFEDA60000ll);
+  const __m256i t3 = _mm256_set1_epi64x(static_cast<long long>(0xFFF7EEE000000000ull));
+  const __m256i low32 = _mm256_set1_epi64x(0xFFFFFFFFll);
+  const __m256i magic = _mm256_set1_epi64x(0x4330000000000000ll);  // 2^52
+  const __m256d two52 = _mm256_set1_pd(0x1p52), two32 = _mm256_set1_pd(0x1p32);
+  const __m256d two_m64 = _mm256_set1_pd(0x1p-64), below_one = _mm256_set1_pd(0x1.fffffffffffffp-1);
+  for (int k = 0; k < kN; k += 4) {
+    __m256i z = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(mt + k));
+    z = _mm256_xor_si256(z, _mm256_and_si256(_mm256_srli_epi64(z, 29), t1));
+    z = _mm256_xor_si256(z, _mm256_and_si256(_mm256_slli_epi64(z, 17), t2));
+    z = _mm256_xor_si256(z, _mm256_and_si256(_mm256_slli_epi64(z, 37), t3));
+    z = _mm256_xor_si256(z, _mm256_srli_epi64(z, 43));
+    const __m256d hi =
+        _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(_mm256_srli_epi64(z, 32), magic)), two52);
+    const __m256d lo =
+        _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(_mm256_and_si256(z, low32), magic)), two52);
+    const __m256d d = _mm256_add_pd(_mm256_mul_pd(hi, two32), lo);
+    _mm256_storeu_pd(ready + k, _mm256_min_pd(_mm256_mul_pd(d, two_m64), below_one));
+  }
+}
+#endif
+
+void FastMt64::Twist() {
+#if MCV_X86 && defined(__GNUC__)
+  if (KernelHasAvx2()) {
+    TwistAvx2(mt_, ready_);
+    next_ = 0;
+    return;
+  }
+#endif
+  constexpr uint64_t kUpper = 0xFFFFFFFF80000000ull, kLower = 0x7FFFFFFFull;
+  constexpr uint64_t kMatrix = 0xB5026F5AA96619E9ull;
+  int i = 0;
+  for (; i < kN - kM; ++i) {
+    const uint64_t y = (mt_[i] & kUpper) | (mt_[i + 1] & kLower);
+    mt_[i] = mt_[i + kM] ^ (y >> 1) ^ ((y & 1) ? kMatrix : 0);
+  }
+  for (; i < kN - 1; ++i) {
+    const uint64_t y = (mt_[i] & kUpper) | (mt_[i + 1] & kLower);
+    mt_[i] = mt_[i + kM - kN] ^ (y >> 1) ^ ((y & 1) ? kMatrix : 0);
+  }
+  const uint64_t y = (mt_[kN - 1] & kUpper) | (mt_[0] & kLower);
+  mt_[kN - 1] = mt_[kM - 1] ^ (y >> 1) ^ ((y & 1) ? kMatrix : 0);
+  // Tempering and the conversion to [0, 1).
+  constexpr double kBelowOne = 0x1.fffffffffffffp-1;
+  for (int k = 0; k < kN; ++k) {
+    uint64_t z = mt_[k];
+    z ^= (z >> 29) & 0x5555555555555555ull;
+    z ^= (z << 17) & 0x71D67FFFEDA60000ull;
+    z ^= (z << 37) & 0xFFF7EEE000000000ull;
+    z ^= z >> 43;
+    const double r = static_cast<double>(z) * 0x1p-64;
+    ready_[k] = r >= 1.0 ? kBelowOne : r;
+  }
+  next_ = 0;
+}
+
+void FastMt64::Fill(double* out, size_t n) {
+  while (n > 0) {
+    if (next_ >= kN) Twist();
+    const size_t m = std::min<size_t>(n, static_cast<size_t>(kN - next_));
+    std::memcpy(out, ready_ + next_, m * sizeof(double));
+    next_ += static_cast<int>(m);
+    out += m;
+    n -= m;
+  }
+}
+
+}  // namespace
+
+struct HitKernel::FastRandom {
+  FastMt64 mt;
 };
 
 bool KernelHasAvx2() {
@@ -441,10 +578,31 @@ void HitKernel::RunWorker(int index, SamplerKind kind, uint64_t seed, uint32_t r
   double* u = w.u.data();
   for (uint32_t r = static_cast<uint32_t>(index); r < reps; r += static_cast<uint32_t>(stride)) {
     sampler->Reset(seed, r);
+    // Pseudo-random points: the same stream without the per-point calls,
+    // when it is the sampler's (its first point is checked; were
+    // RandomSampler seeded differently, the sampler itself is used).
+    bool fast = false;
+    if (kind == SamplerKind::kRandom && options_.fast_random) {
+      if (!w.fast_random) w.fast_random = std::make_unique<FastRandom>();
+      w.fast_random->mt.Seed(MixSeed(seed ^ MixSeed(r)));
+      double a[3], b[3];
+      sampler->Next(a);
+      w.fast_random->mt.Fill(b, 3);
+      fast = std::memcmp(a, b, sizeof a) == 0;
+      if (fast) {
+        w.fast_random->mt.Seed(MixSeed(seed ^ MixSeed(r)));
+      } else {
+        sampler->Reset(seed, r);
+      }
+    }
     uint64_t h = 0;
     for (uint64_t done = 0; done < per_rep;) {
       const size_t m = static_cast<size_t>(std::min<uint64_t>(kBlock, per_rep - done));
-      for (size_t i = 0; i < m; ++i) sampler->Next(u + 3 * i);
+      if (fast) {
+        w.fast_random->mt.Fill(u, 3 * m);
+      } else {
+        for (size_t i = 0; i < m; ++i) sampler->Next(u + 3 * i);
+      }
       h += CountBlock(w, u, m, nullptr);
       done += m;
     }

@@ -11,7 +11,9 @@
 //     chosen at run time; a scalar path elsewhere);
 //   - views are tried in order of how much of their window they reject;
 //   - points come from the sampler in blocks into buffers kept between
-//     measurements (no allocation per frame set once warm);
+//     measurements (no allocation per frame set once warm); pseudo-random
+//     ones from the kernel's own copy of the same std::mt19937_64 stream,
+//     a state (312 values) at a time;
 //   - replicates (independent randomizations) run on several threads, each
 //     into its own slot, so the result does not depend on the thread count.
 // How it stays exact: the float projection's rounding error is bounded per
@@ -60,7 +62,10 @@ struct KernelOptions {
   int threads = 0;
   KernelIsa isa = KernelIsa::kAuto;
   // Pixel-edge guard of the float path, in multiples of its error bound.
-  double guard_factor = 8.0;
+  double guard_factor = 2.0;
+  // Pseudo-random points from the kernel's own copy of RandomSampler's
+  // stream (std::mt19937_64, checked against the sampler's first point).
+  bool fast_random = true;
 };
 
 // Measurements with at least this many points use several threads by default.
@@ -108,6 +113,7 @@ class HitKernel {
 
   struct ViewState;
   struct Worker;
+  struct FastRandom;
 
  private:
   uint64_t CountBlock(Worker& w, const double* u, size_t n, uint8_t* inside);

@@ -164,10 +164,10 @@ TEST(KernelTest, PointsNearPixelEdgesAgree) {
   for (KernelIsa isa : Isas()) CheckAgreement(views, box, u, isa, std::string("edges ") + IsaName(isa));
 }
 
-// The float path's guard band (twice its rounding error bound) is a few
-// thousandths of a pixel on the rig's pinhole views: points closer than that
-// to a pixel edge are re-tested in double, so the float path can only
-// disagree where the bound is wrong. Distorted views go exact, and last.
+// The float path's guard band (twice its rounding error bound) is below
+// 1e-3 px on the rig's pinhole views: points closer than that to a pixel
+// edge are re-tested in double, so any disagreement is within 1e-3 px of an
+// edge. Distorted views go exact, and last.
 TEST(KernelTest, GuardBandsAndViewOrder) {
   HitKernel kernel;
   kernel.Prepare(R().mixed, TightBox(R().mixed));
@@ -177,7 +177,7 @@ TEST(KernelTest, GuardBandsAndViewOrder) {
       EXPECT_LT(g, 0.0) << "distorted view " << i;
     } else {
       EXPECT_GT(g, 0.0) << i;
-      EXPECT_LT(g, 0.01) << i;
+      EXPECT_LT(g, 1e-3) << i;
     }
   }
   const std::vector<int> order = kernel.view_order();
@@ -241,6 +241,26 @@ TEST(KernelTest, ThreadCountDoesNotChangeTheResult) {
   EXPECT_EQ(kernel.ThreadsFor(13, 8192), 1);  // N = 1e5 stays on one core
   if (std::thread::hardware_concurrency() >= 2) {
     EXPECT_GE(kernel.ThreadsFor(16, 65536), 2);
+  }
+}
+
+// The kernel's own copy of the pseudo-random stream gives the points of
+// RandomSampler: the same hits per replicate with and without it.
+TEST(KernelTest, FastRandomStreamIsTheSamplers) {
+  const Box box = TightBox(R().pinhole);
+  for (uint64_t seed : {0u, 1u, 77u}) {
+    uint64_t with[1], without[1];
+    HitKernel kernel;
+    KernelOptions opt;
+    kernel.Prepare(R().pinhole, box, opt);
+    kernel.CountReplicates(SamplerKind::kRandom, seed, 1, 200003, with);
+    opt.fast_random = false;
+    kernel.Prepare(R().pinhole, box, opt);
+    kernel.CountReplicates(SamplerKind::kRandom, seed, 1, 200003, without);
+    EXPECT_EQ(with[0], without[0]) << seed;
+    // And point by point on the sampler's own points.
+    const std::vector<double> u = SamplerPoints(SamplerKind::kRandom, seed, 0, 200003);
+    EXPECT_EQ(kernel.CountPoints(u.data(), u.size() / 3), with[0]) << seed;
   }
 }
 
