@@ -35,6 +35,7 @@ plot "ball.dat" u 1:2 w lp lw 2 t "paper's Table 3 (vs exact, real ball)", \
      "" u 8:10 w lp t "random, tight box (vs hull)", \
      "" u 12:14 w lp lw 2 t "Sobol' Owen, tight box, R=8 (vs hull)", \
      "" u 16:18 w lp t "Sobol' Owen, tight box, R=4 (vs hull)", \
+     "" u 20:22 w lp t "Sobol' Owen, tight box, R=2 (vs hull)", \
      "" u 12:(0.36*(100000/$12)**0.5) w l dt 2 t "N^-1/2", \
      "" u 12:(0.05*(100000/$12)**(5.0/6)) w l dt 3 t "N^-5/6"
 set output "accuracy-cv.png"
@@ -45,6 +46,7 @@ plot "ball.dat" u 1:3 w lp lw 2 t "paper's Table 3", \
      "" u 8:11 w lp t "random, tight box", \
      "" u 12:15 w lp lw 2 t "Sobol' Owen, tight box, R=8", \
      "" u 16:19 w lp t "Sobol' Owen, tight box, R=4", \
+     "" u 20:23 w lp t "Sobol' Owen, tight box, R=2", \
      0.05 w l dt 2 t "goal 0.05 %"
 set output "accuracy-carving.png"
 set title "Space carving (voxel centres), ball, exact masks"

@@ -15,6 +15,7 @@
 #include "core/sampler.h"
 #include "render/renderer.h"
 #include "render/shapes.h"
+#include "segment/segmentation.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -192,6 +193,8 @@ struct DevScene {
   std::string id;
   double exact = 0, hull_ref = 0;
   std::vector<View> views;
+  std::vector<View> segmented;  // masks from Segmenter on the rendered frames (empty-belt reference)
+  std::vector<double> iou;
 };
 
 std::vector<DevScene> LoadDev(const std::string& dir) {
@@ -230,6 +233,23 @@ std::vector<DevScene> LoadDev(const std::string& dir) {
       if (mask.empty()) break;
       s.views.push_back({rig[i], mask});
     }
+    // The real segmentation of the rendered frames, against the empty belt.
+    cv::FileNode images = (*it)["images"];
+    i = 0;
+    for (cv::FileNodeIterator m = images.begin(); m != images.end() && i < static_cast<int>(s.views.size()); ++m, ++i) {
+      const std::string path = static_cast<std::string>(*m);
+      std::string base = path.substr(path.find_last_of('/') + 1);
+      if (base.rfind("rgb_", 0) == 0) base = base.substr(4);
+      const cv::Mat rgb = cv::imread(dir + "/" + path, cv::IMREAD_COLOR);
+      const cv::Mat background = cv::imread(dir + "/background/" + base, cv::IMREAD_COLOR);
+      if (rgb.empty() || background.empty()) break;
+      Segmenter segmenter;
+      segmenter.SetBackground(background);
+      const SegmentResult r = segmenter.Segment(ImageView::FromMat(rgb));
+      s.segmented.push_back({rig[i], r.mask});
+      s.iou.push_back(MaskIoU(r.mask, s.views[i].mask));
+    }
+    if (s.segmented.size() != s.views.size()) s.segmented.clear();
     if (s.views.size() == rig.size() && !rig.empty()) out.push_back(std::move(s));
   }
   return out;
@@ -289,6 +309,7 @@ int main(int argc, char** argv) {
       {"random points, tight box", SamplerKind::kRandom, BoundsKind::kTight, 8},
       {"Sobol' (Owen), tight box, 8 randomizations (default)", SamplerKind::kSobol, BoundsKind::kTight, 8},
       {"Sobol' (Owen), tight box, 4 randomizations", SamplerKind::kSobol, BoundsKind::kTight, 4},
+      {"Sobol' (Owen), tight box, 2 randomizations", SamplerKind::kSobol, BoundsKind::kTight, 2},
   };
   const std::vector<uint64_t> ns = {1000, 10000, 20000, 30000, 40000, 50000, 60000, 70000, 80000, 90000, 100000};
   std::vector<std::vector<Stats>> table(methods.size());
@@ -342,7 +363,7 @@ int main(int argc, char** argv) {
   struct ScrambleRow { uint64_t per_rep; uint32_t reps; double lin, owen; };
   std::vector<ScrambleRow> scramble_rows;
   for (auto [per_rep, reps] : std::vector<std::pair<uint64_t, uint32_t>>{{4096, 25}, {8192, 13}, {16384, 7}, {1024, 10}}) {
-    const int m = quick ? 20 : 60;
+    const int m = quick ? 20 : 100;
     scramble_rows.push_back({per_rep, reps, scramble_cv(Scramble::kLinear, per_rep, reps, m),
                              scramble_cv(Scramble::kOwen, per_rep, reps, m)});
   }
@@ -441,7 +462,8 @@ int main(int argc, char** argv) {
   // ===== Dev scenes =====
   std::vector<DevScene> dev;
   if (!dev_dir.empty()) dev = LoadDev(dev_dir);
-  struct DevRow { std::string id; double exact, hull_ref, hull, hull_se; Stats qmc, paper; double hit_tight, hit_paper; };
+  struct DevRow { std::string id; double exact, hull_ref, hull, hull_se; Stats qmc, paper; double hit_tight, hit_paper;
+                  bool seg = false; Stats seg_qmc; double seg_hull = 0, min_iou = 1; };
   std::vector<DevRow> dev_rows;
   for (const DevScene& s : dev) {
     log("dev: " + s.id);
@@ -451,6 +473,17 @@ int main(int argc, char** argv) {
                h.volume_mm3 / pb.VolumeMm3()};
     row.qmc = Repeat(s.views, tb, methods[2], 100000, runs, s.exact, s.hull_ref);
     row.paper = Repeat(s.views, pb, methods[0], 100000, runs, s.exact, s.hull_ref);
+    if (!s.segmented.empty()) {
+      try {
+        const Box sb = TightBox(s.segmented);
+        row.seg = true;
+        row.seg_hull = DenseHull(s.segmented).volume_mm3;
+        row.seg_qmc = Repeat(s.segmented, sb, methods[2], 100000, runs, s.exact, s.hull_ref);
+        for (double x : s.iou) row.min_iou = std::min(row.min_iou, x);
+      } catch (const BoundsError& e) {
+        log(std::string("  segmented masks give no box: ") + e.what());
+      }
+    }
     dev_rows.push_back(row);
   }
 
@@ -534,6 +567,7 @@ int main(int argc, char** argv) {
   const Stats& q = table[2].back();
   const Stats& q4 = table[3].back();
   const Stats& pp = table[0].back();
+  const Stats& q2 = table[4].back();
   P("### At N = 100,000");
   P("");
   P("| method | CV (%) | mean abs. error vs hull (%) | vs exact (%) | figure to reach |");
@@ -546,6 +580,9 @@ int main(int argc, char** argv) {
   P(F("| ours, Sobol' + tight box (R = 4) | %.4f | %.4f | %.2f | CV <= 0.05: %s; error <= 0.05: %s |", 100 * q4.cv,
       100 * q4.mean_abs_hull, 100 * q4.mean_abs_exact, q4.cv <= 5e-4 ? "**met**" : "**not met**",
       q4.mean_abs_hull <= 5e-4 ? "**met**" : "**not met**"));
+  P(F("| ours, Sobol' + tight box (R = 2; draws %.0f points) | %.4f | %.4f | %.2f | CV <= 0.05: %s; error <= 0.05: %s |", q2.mean_points, 100 * q2.cv,
+      100 * q2.mean_abs_hull, 100 * q2.mean_abs_exact, q2.cv <= 5e-4 ? "**met**" : "**not met**",
+      q2.mean_abs_hull <= 5e-4 ? "**met**" : "**not met**"));
   P(F("| space carving, 100,000 voxels in the paper's box (paper: 12.59 %% vs exact) | 0 (deterministic) | %.3f | %.2f | |",
       100 * std::abs(carve[2].paper_v / hull - 1), 100 * std::abs(carve[2].paper_v / exact - 1)));
   P("");
@@ -566,31 +603,42 @@ int main(int argc, char** argv) {
   P("## How the standard error of quasi-Monte Carlo is computed");
   P("");
   P("Sobol' points are deterministic; their error cannot be read off one run. Each measurement draws R "
-    "independent randomizations (at least `replicates`, default 8) of the same 2^k-point Sobol' net (k the "
-    "largest with 2^k 2R <= N, so there are between 2R and 4R of them), each scrambled afresh. Under nested "
+    "independent randomizations (at least `replicates` R, default 8) of the same 2^k-point Sobol' net (k the "
+    "smallest with 2^k 2R > N, so there are between R and 2R of them and N to N (1 + 1/R) points), each scrambled afresh. Under nested "
     "uniform (Owen) scrambling every point is uniform on the box, so each randomization's hit fraction f_r is "
     "an unbiased estimate of the hull fraction, and the R of them are independent and identically distributed. "
     "The estimate is their mean and its standard error is s / sqrt(R), s the sample standard deviation of the "
     "f_r (times the box volume). The reported SE is itself an estimate with R - 1 degrees of freedom (relative "
-    "noise about 1 / sqrt(2 (R - 1)), 14 % for 25 randomizations); the tables compare its mean to the observed CV.");
+    "noise about 1 / sqrt(2 (R - 1)), 20 % for 13 randomizations); the tables compare its mean to the observed CV.");
   P("");
   P("Why fewer randomizations help: for the indicator of a solid with a smooth surface the variance of one "
     "scrambled net of n points falls as n^(-1-2/3) (the surface discontinuity limits it; higher-order digital "
     "nets do not help an indicator, and we checked better direction numbers are moot in three dimensions: "
     "Joe and Kuo's and Sobol's original numbers coincide for the first three coordinates). With N = R n fixed the variance of the mean "
     "is proportional to R^(2/3) N^(-5/3): fewer, larger randomizations give a smaller error, at the price of a "
-    "noisier SE. R = 8 (25 randomizations of 4096 at N = 1e5) is the default; R = 4 (13 of 8192) is in the "
-    "table above.");
+    "noisier SE. At N = 1e5, R = 8 (the default) draws 13 randomizations of 8192 points (106,496); R = 4 draws 7 of "
+    "16384 (114,688) and R = 2 draws 4 of 32768 (131,072): the tables above show each with the points it drew. "
+    "Scaled to the default's points by N^(-5/6), their CVs at N = 1e5 would be " +
+    F("%.4f %% (R = 8), %.4f %% (R = 4) and %.4f %% (R = 2)", 100 * table[2].back().cv,
+      100 * table[3].back().cv * std::pow(table[3].back().mean_points / table[2].back().mean_points, 5.0 / 6),
+      100 * table[4].back().cv * std::pow(table[4].back().mean_points / table[2].back().mean_points, 5.0 / 6)) +
+    ": fewer randomizations are better per point too, at the price of a noisier reported SE.");
   P("");
-  P("Scrambles compared (ball, tight box, the same points through the exact projection; CV over independent seeds):");
+  P(F("Scrambles compared (ball, tight box, the same points through the exact projection; CV over %d independent "
+      "seeds, so each CV is itself uncertain by about 1 / sqrt(2 (%d - 1)) = %.0f %%):", quick ? 20 : 100, quick ? 20 : 100,
+      100 / std::sqrt(2.0 * ((quick ? 20 : 100) - 1))));
   P("");
   P("| randomizations x points | linear scramble + digital shift (Matousek) CV (%) | nested uniform (Owen, hash-based) CV (%) |");
   P("| --- | --- | --- |");
   for (const ScrambleRow& r : scramble_rows)
     P(F("| %u x %llu | %.4f | %.4f |", r.reps, (unsigned long long)r.per_rep, 100 * r.lin, 100 * r.owen));
   P("");
-  P("Owen scrambling (Laine-Karras / Burley hash form: each digit flipped by a hash of the seed and the digits "
-    "above it, then a random digital shift so that each point is exactly uniform) is now the default.");
+  P("On this indicator the two scrambles are within each other's noise: the gain of the last months' QMC work is "
+    "the box and the number of randomizations, not the scramble. Owen scrambling (Laine-Karras / Burley hash form: "
+    "each digit flipped by a hash of the seed and the digits above it, then a random digital shift so that each "
+    "point is exactly uniform) is nevertheless the default, because its variance is provably never more than a "
+    "constant times plain Monte Carlo's for any square-integrable integrand (Owen 1997), which the linear "
+    "scramble does not guarantee, and it costs a few integer operations per coordinate.");
   P("");
   P("## Adaptive N (`target-rel-error`, `max-points`)");
   P("");
@@ -652,7 +700,7 @@ int main(int argc, char** argv) {
     "Leave-one-out: each member is adjusted by the factor fitted on the *other* members of its class. For "
     "comparison, the error when the ball's factor is used for everything.");
   P("");
-  P("| class | members | fitted factor | LOO mean abs. error (%) | LOO max abs. error (%) | unadjusted mean abs. error (%) | with the ball's factor (%.4f): mean abs. error (%) |");
+  P(F("| class | members | fitted factor | LOO mean abs. error (%%) | LOO max abs. error (%%) | unadjusted mean abs. error (%%) | with the ball's factor (%.4f): mean abs. error (%%) |", ball_adjust));
   P("| --- | --- | --- | --- | --- | --- | --- |");
   std::map<std::string, std::vector<const ShapeRow*>> classes;
   for (const ShapeRow& r : shape_rows) classes[r.cls].push_back(&r);
@@ -702,12 +750,59 @@ int main(int argc, char** argv) {
       P(F("| | | | | Sobol' + tight box | %.3f | %+.2f | %.4f | %.4f | %.3f |", r.qmc.mean_v / 1000,
           100 * (r.qmc.mean_v / r.exact - 1), 100 * r.qmc.mean_abs_hull, 100 * r.qmc.cv, r.hit_tight));
     }
+    P("");
+    P("The same scenes through the real segmentation (`Segmenter` with the empty-belt reference, default "
+      "parameters) of the rendered frames instead of the true masks: the segmentation's error adds to the hull's.");
+    P("");
+    P("| scene | lowest IoU of the five masks | dense hull of the segmented masks (cm^3) | vs true-mask hull (%) | Sobol' + tight box mean V (cm^3) | vs exact (%) | CV (%) |");
+    P("| --- | --- | --- | --- | --- | --- | --- |");
+    for (const DevRow& r : dev_rows) {
+      if (!r.seg) {
+        P("| " + r.id + " | (no usable masks) | | | | | |");
+        continue;
+      }
+      P(F("| %s | %.4f | %.3f | %+.2f | %.3f | %+.2f | %.4f |", r.id.c_str(), r.min_iou, r.seg_hull / 1000,
+          100 * (r.seg_hull / r.hull_ref - 1), r.seg_qmc.mean_v / 1000, 100 * (r.seg_qmc.mean_v / r.exact - 1),
+          100 * r.seg_qmc.cv));
+    }
   }
+  P("");
+  P("## Using it on a line");
+  P("");
+  P("The `mcvolume` properties behind these figures: `points` (N), `sampler` (random / sobol), `bounds` "
+    "(paper / tight), `method` (monte-carlo / carving), `voxels` (for carving), `target-rel-error` (0 = off; "
+    "else N grows from `points` until the relative standard error is below it), `max-points` (the cap), "
+    "`adjustment` (the product class's factor). The record's `points` says how many points were drawn, "
+    "`stderr` the standard error.");
+  P("");
+  P("To fit the adjustment of a product class, measure reference objects of known volume (water "
+    "displacement, or a calibrated solid), write their volumes as `id,true_volume_cm3` lines, and run");
+  P("");
+  P("```");
+  P("mcv-fit-adjustment --reference refs.csv measurements.jsonl");
+  P("```");
+  P("");
+  P("on mcvolume's JSON lines (matched by `object-id`, or in file order when they carry none; the raw "
+    "volume is used, so an adjustment already applied does not matter). It prints the factor (mean of the "
+    "ratios true / measured), its standard error, the expected error of one new object (the ratios' scatter), "
+    "the least-squares factor for comparison, and every object's residual, also left out of the fit. "
+    "`--value` prints the factor alone: `adjustment=$(mcv-fit-adjustment --value --reference refs.csv m.jsonl)`. "
+    "The mean ratio is the default because a hull's excess is a fraction of the volume set by the shape: "
+    "ratios of one class scatter alike at any size, and each object counts once (least squares through the "
+    "origin, `--method ls`, would weight large objects by the square of their volume).");
   P("");
   P("## Not covered here");
   P("");
-  P("- Masks from the real segmentation of rendered frames (segmentation error on top of the hull's): not in this report yet.");
-  P("- Timings are of the estimator alone on this machine, not of a whole frame set; see docs/PERFORMANCE.md.");
+  P("- The real segmentation is shown on the development renders only, not on the synthetic ball of Table 3 "
+    "(its renderer's frames would need the same empty-belt reference).");
+  P("- Timings are of the estimator alone (box given) on this machine, which was shared with other builds while "
+    "the report ran (2 cores, load average above 10): read them as upper bounds; the tight box itself takes about "
+    "6 ms unloaded (2 ms silhouette corners and support lines, 1 ms octagon vertices, 3 ms the six linear "
+    "programs). See docs/PERFORMANCE.md for the kernel's timings.");
+  if (q.cv > 5e-4)
+    P(F("- The goal CV <= 0.05 %% at N = 1e5 (paper 0.32 %%) is not reached with the default 8 randomizations "
+        "(%.3f %%); see the table at N = 100,000 for what fewer randomizations give, at the price of a noisier "
+        "reported SE.", 100 * q.cv));
   std::ofstream(out_dir + "/ACCURACY.md") << md.str();
   log("written " + out_dir + "/ACCURACY.md");
   return 0;

@@ -57,7 +57,7 @@ TEST(QmcQuality, SobolSpreadIsSmallerThanRandomAtEqualN) {
 
 // The reported standard error of Sobol' matches the observed spread: with
 // 40 runs s / sigma is within [0.66, 1.38] at 0.1 %; the mean reported SE is
-// slightly low (c4 of about 25 randomizations, 0.99) and noisy by about 2 %.
+// slightly low (c4 of 13 randomizations, 0.98) and noisy by about 3 %.
 TEST(QmcQuality, SobolStandardErrorMatchesItsSpread) {
   const Spread sobol = Repeat(SamplerKind::kSobol, 100000, 40);
   std::printf("N 1e5: Sobol' sd %.1f mm^3 (%.4f %%), mean reported SE %.1f mm^3\n", sobol.sd,
