@@ -1,1 +1,16 @@
-# benchmarks (Google Benchmark and pipeline benchmarks): see issue 5
+# Benchmarks (issue 5): Google Benchmark programs for lib/, and the pipeline
+# benchmark script. Built by meson, never run as (timed) tests:
+#   build/benches/mcv-bench-kernel     the Monte Carlo kernel against the
+#                                      straightforward loop, bounds, renderer
+#   build/benches/mcv-bench-segment    segmentation per frame and format
+#   benches/pipeline-bench.sh BUILD    the elements in gst-launch pipelines
+# docs/PERFORMANCE.md has the figures and how to rerun them.
+benchmark_dep = dependency('benchmark', required : get_option('benchmarks'))
+if benchmark_dep.found()
+  bench_common = static_library('mcv-bench-common', 'bench_scene.cc',
+    dependencies : [mcv_dep, opencv_dep])
+  bench_common_dep = declare_dependency(link_with : bench_common,
+    dependencies : [mcv_dep, opencv_dep, benchmark_dep, thread_dep])
+  executable('mcv-bench-kernel', 'kernel_bench.cc', dependencies : bench_common_dep)
+  executable('mcv-bench-segment', 'segment_bench.cc', dependencies : bench_common_dep)
+endif

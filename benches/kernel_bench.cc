@@ -1,0 +1,288 @@
+// Google Benchmark of the Monte Carlo kernel (core/kernel.h) against the
+// straightforward loop, on five exact 1280x720 silhouettes of the paper's
+// ball from the default rig; and of the other steps of one measurement.
+// Never a test: run build/benches/mcv-bench-kernel (docs/PERFORMANCE.md).
+#include "bench_scene.h"
+#include "core/bounds.h"
+#include "core/estimator.h"
+#include "core/kernel.h"
+#include "core/measure.h"
+#include "render/renderer.h"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+#include <random>
+
+namespace mcv::bench {
+namespace {
+
+void PerPoint(benchmark::State& state, double points_per_iteration) {
+  const double total = points_per_iteration * double(state.iterations());
+  state.counters["points/s"] = benchmark::Counter(total, benchmark::Counter::kIsRate);
+  state.counters["ns/point"] = benchmark::Counter(
+      total * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+const Box& BallBox(double scale = 1.0) {
+  static std::map<double, Box> boxes;
+  auto it = boxes.find(scale);
+  if (it == boxes.end()) it = boxes.emplace(scale, TightBox(BallViews(scale))).first;
+  return it->second;
+}
+
+// The baseline: the straightforward scalar loop of the paper's algorithm 1 as
+// one would first write it. std::mt19937_64 through uniform_real_distribution
+// (the same points as SamplerKind::kRandom, replicate 0), a float 3x4
+// projection with a division per view, a byte mask lookup, early exit.
+struct Baseline {
+  struct FloatView {
+    float P[3][4];
+    const uint8_t* mask;
+    size_t step;
+    int cols, rows;
+  };
+  std::vector<FloatView> views;
+  Box box;
+
+  Baseline(const std::vector<View>& vs, const Box& b) : box(b) {
+    for (const View& v : vs) {
+      FloatView f;
+      const cv::Matx33d KR = v.camera.K * v.camera.R;
+      const cv::Vec3d Kt = v.camera.K * v.camera.t;
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) f.P[r][c] = static_cast<float>(KR(r, c));
+        f.P[r][3] = static_cast<float>(Kt[r]);
+      }
+      f.mask = v.mask.ptr<uint8_t>();
+      f.step = v.mask.step[0];
+      f.cols = v.mask.cols;
+      f.rows = v.mask.rows;
+      views.push_back(f);
+    }
+  }
+
+  uint64_t Count(uint64_t seed, uint64_t n) const {
+    std::mt19937_64 rng(MixSeed(seed ^ MixSeed(0)));
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    uint64_t hits = 0;
+    for (uint64_t i = 0; i < n; ++i) {
+      const double u0 = uniform(rng), u1 = uniform(rng), u2 = uniform(rng);
+      const cv::Vec3d xd = box.At(u0, u1, u2);
+      const float x = static_cast<float>(xd[0]), y = static_cast<float>(xd[1]),
+                  z = static_cast<float>(xd[2]);
+      bool inside = true;
+      for (const FloatView& v : views) {
+        const float w = v.P[2][0] * x + v.P[2][1] * y + v.P[2][2] * z + v.P[2][3];
+        if (w <= 0) { inside = false; break; }
+        const float u = (v.P[0][0] * x + v.P[0][1] * y + v.P[0][2] * z + v.P[0][3]) / w;
+        const float vv = (v.P[1][0] * x + v.P[1][1] * y + v.P[1][2] * z + v.P[1][3]) / w;
+        const int col = static_cast<int>(std::floor(u + 0.5f));
+        const int row = static_cast<int>(std::floor(vv + 0.5f));
+        if (col < 0 || row < 0 || col >= v.cols || row >= v.rows ||
+            !v.mask[static_cast<size_t>(row) * v.step + col]) {
+          inside = false;
+          break;
+        }
+      }
+      hits += inside;
+    }
+    return hits;
+  }
+};
+
+void BM_Baseline(benchmark::State& state) {
+  const double scale = state.range(1) / 100.0;
+  const Baseline base(BallViews(scale), BallBox(scale));
+  const uint64_t n = state.range(0);
+  uint64_t hits = 0;
+  for (auto _ : state) {
+    hits = base.Count(1, n);
+    benchmark::DoNotOptimize(hits);
+  }
+  state.counters["hits"] = double(hits);
+  PerPoint(state, double(n));
+}
+
+EstimatorParams Params(SamplerKind kind, uint64_t n, int threads) {
+  EstimatorParams p;
+  p.points = n;
+  p.sampler = kind;
+  p.seed = 1;
+  p.threads = static_cast<uint32_t>(threads);
+  return p;
+}
+
+// The straightforward estimator (double projection, virtual sampler per
+// point): what EstimateVolume did before the kernel.
+void BM_Reference(benchmark::State& state) {
+  const SamplerKind kind = static_cast<SamplerKind>(state.range(0));
+  const EstimatorParams p = Params(kind, state.range(1), 1);
+  VolumeEstimate e;
+  for (auto _ : state) {
+    e = EstimateVolumeReference(BallViews(), BallBox(), p);
+    benchmark::DoNotOptimize(e);
+  }
+  state.counters["hits"] = double(e.hits);
+  PerPoint(state, double(e.points));
+}
+
+// EstimateVolume through the kernel: Prepare (bit masks, projections) and
+// the count, as every frame set does.
+void BM_Kernel(benchmark::State& state) {
+  const SamplerKind kind = static_cast<SamplerKind>(state.range(0));
+  const EstimatorParams p = Params(kind, state.range(1), static_cast<int>(state.range(2)));
+  VolumeEstimate e;
+  for (auto _ : state) {
+    e = EstimateVolume(BallViews(), BallBox(), p);
+    benchmark::DoNotOptimize(e);
+  }
+  state.counters["hits"] = double(e.hits);
+  PerPoint(state, double(e.points));
+}
+
+// The kernel on one instruction set, without Prepare in the loop.
+void BM_KernelIsa(benchmark::State& state) {
+  const KernelIsa isa = state.range(0) ? KernelIsa::kAvx2 : KernelIsa::kScalar;
+  if (isa == KernelIsa::kAvx2 && !KernelHasAvx2()) {
+    state.SkipWithError("no AVX2");
+    return;
+  }
+  HitKernel kernel;
+  KernelOptions opt;
+  opt.isa = isa;
+  opt.threads = 1;
+  kernel.Prepare(BallViews(), BallBox(), opt);
+  const uint64_t per_rep = 8192;
+  const uint32_t reps = 13;  // N = 1e5 as the estimator draws it
+  std::vector<uint64_t> hits(reps);
+  for (auto _ : state) {
+    kernel.CountReplicates(SamplerKind::kSobol, 1, reps, per_rep, hits.data());
+    benchmark::DoNotOptimize(hits.data());
+  }
+  const KernelStats st = kernel.stats();
+  state.counters["exact/point"] = double(st.exact_tests) / double(st.points);
+  PerPoint(state, double(per_rep) * reps);
+}
+
+// Prepare alone: the per-set setup (window, bit masks, view order).
+void BM_KernelPrepare(benchmark::State& state) {
+  HitKernel kernel;
+  for (auto _ : state) kernel.Prepare(BallViews(), BallBox());
+}
+
+// Cost against the image size (scale 0.5 .. 2 of 1280x720): sobol N = 1e5.
+void BM_KernelImageSize(benchmark::State& state) {
+  const double scale = state.range(0) / 100.0;
+  const EstimatorParams p = Params(SamplerKind::kSobol, 100000, 1);
+  VolumeEstimate e;
+  for (auto _ : state) {
+    e = EstimateVolume(BallViews(scale), BallBox(scale), p);
+    benchmark::DoNotOptimize(e);
+  }
+  state.counters["hits"] = double(e.hits);
+  PerPoint(state, double(e.points));
+}
+
+// Cost against the number of views (the first k of the rig, their own box).
+void BM_KernelViews(benchmark::State& state) {
+  const int k = static_cast<int>(state.range(0));
+  const std::vector<View> views(BallViews().begin(), BallViews().begin() + k);
+  const Box box = TightBox(views);
+  const EstimatorParams p = Params(SamplerKind::kSobol, 100000, 1);
+  VolumeEstimate e;
+  for (auto _ : state) {
+    e = EstimateVolume(views, box, p);
+    benchmark::DoNotOptimize(e);
+  }
+  state.counters["hit_fraction"] = e.hit_fraction();
+  PerPoint(state, double(e.points));
+}
+
+// The sampler alone (points per second through the virtual Next).
+void BM_Sampler(benchmark::State& state) {
+  const SamplerKind kind = static_cast<SamplerKind>(state.range(0));
+  std::unique_ptr<Sampler> s = MakeSampler(kind);
+  const int n = 65536;
+  double u[3], acc = 0;
+  for (auto _ : state) {
+    s->Reset(1, 0);
+    for (int i = 0; i < n; ++i) {
+      s->Next(u);
+      acc += u[0];
+    }
+    benchmark::DoNotOptimize(acc);
+  }
+  PerPoint(state, n);
+}
+
+void BM_TightBox(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(TightBox(BallViews()));
+}
+
+void BM_PaperBox(benchmark::State& state) {
+  const int top = FindTopView(BallViews());
+  for (auto _ : state) benchmark::DoNotOptimize(PaperBox(BallViews(), top));
+}
+
+// One whole measurement from five masks (checks, tight box, N = 1e5 sobol).
+void BM_Measure(benchmark::State& state) {
+  MeasureParams mp;
+  mp.estimator.points = state.range(0);
+  mp.estimator.threads = 1;
+  const std::vector<std::string> names = {"top", "east", "north", "west", "south"};
+  for (auto _ : state) benchmark::DoNotOptimize(Measure(BallViews(), names, mp));
+}
+
+void BM_RenderMask(benchmark::State& state) {
+  Scene scene;
+  scene.Add(std::shared_ptr<const Shape>(PaperBall()));
+  const Camera cam = DefaultRig()[0];
+  for (auto _ : state) benchmark::DoNotOptimize(RenderMask(cam, scene));
+  state.counters["ns/pixel"] = benchmark::Counter(
+      double(cam.width) * cam.height * state.iterations() * 1e-9,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_RenderBGR(benchmark::State& state) {
+  Scene scene;
+  scene.style = state.range(0) ? SceneStyle::kRealistic : SceneStyle::kSimple;
+  scene.Add(std::shared_ptr<const Shape>(PaperBall()));
+  const Camera cam = DefaultRig()[0];
+  for (auto _ : state) benchmark::DoNotOptimize(RenderBGR(cam, scene));
+}
+
+constexpr int kRandom = static_cast<int>(SamplerKind::kRandom);
+constexpr int kSobol = static_cast<int>(SamplerKind::kSobol);
+
+BENCHMARK(BM_Baseline)->ArgNames({"N", "scale%"})
+    ->Args({10000, 100})->Args({100000, 100})->Args({1000000, 100})
+    ->Args({100000, 50})->Args({100000, 150})->Args({100000, 200})
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Reference)->ArgNames({"sampler", "N"})
+    ->ArgsProduct({{kRandom, kSobol}, {10000, 100000, 1000000}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Kernel)->ArgNames({"sampler", "N", "threads"})
+    ->ArgsProduct({{kRandom, kSobol}, {10000, 100000, 1000000}, {1}})
+    ->Args({kSobol, 100000, 2})->Args({kSobol, 1000000, 2})
+    ->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_KernelIsa)->ArgNames({"avx2"})->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_KernelPrepare)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_KernelImageSize)->ArgNames({"scale%"})->Arg(50)->Arg(100)->Arg(150)->Arg(200)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_KernelViews)->ArgNames({"views"})->DenseRange(2, 5)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Sampler)->ArgNames({"sampler"})->Arg(kRandom)->Arg(kSobol)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TightBox)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PaperBox)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Measure)->ArgNames({"N"})->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RenderMask)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderBGR)->ArgNames({"realistic"})->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace mcv::bench
+
+BENCHMARK_MAIN();

@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# Pipeline benchmark: five 1280x720 views through silhouettesegment and
+# mcvolume (fakesink sync=false, so as fast as the machine goes), from
+#   (a) raw frames from memory: mcvscenesrc renders each camera's view of the
+#       paper's ball once and pushes the same frame again and again;
+#   (b) MJPEG: each view JPEG-encoded once to a file, then
+#       multifilesrc ! jpegdec per camera (what a USB webcam's MJPEG gives);
+#   (c) the same as (b) with our two elements replaced by fakesink: the cost
+#       of decoding alone, measured in the same run.
+# Each case runs twice, with SHORT and LONG frame sets; the difference
+# cancels start-up (plugin loading, rendering, the first frames), so
+#   sets/s = (LONG - SHORT) / (wall_LONG - wall_SHORT)
+#   CPU ms per set = (cpu_LONG - cpu_SHORT) / (LONG - SHORT)  (user + sys)
+# and the peak RSS is that of the LONG run (/usr/bin/time -f %M).
+#
+#   benches/pipeline-bench.sh [BUILD_DIR] [--points N] [--short N] [--long N]
+#
+# BUILD_DIR defaults to build; the plugin is taken from BUILD_DIR/plugins.
+set -euo pipefail
+here="$(cd "$(dirname "$0")/.." && pwd)"
+build="$here/build"
+if [ $# -gt 0 ] && [ "${1#--}" = "$1" ]; then build="$(cd "$1" && pwd)"; shift; fi
+points=100000
+short=20
+long=320
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --points) points="$2"; shift 2 ;;
+    --short) short="$2"; shift 2 ;;
+    --long) long="$2"; shift 2 ;;
+    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+    *) echo "pipeline-bench.sh: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+done
+[ -f "$build/plugins/libgstmcvolume.so" ] || ls "$build"/plugins/*.so >/dev/null 2>&1 || {
+  echo "pipeline-bench.sh: no plugin in $build/plugins (build first)" >&2; exit 1; }
+export GST_PLUGIN_PATH_1_0="$build/plugins"
+export GST_REGISTRY_1_0="$build/benches/pipeline-bench-registry.bin"
+rig="$here/calibration/rig/default-rig.yml"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+
+# The JPEG files, once (simple style, as mcvscenesrc renders by default).
+for cam in 0 1 2 3 4; do
+  gst-launch-1.0 -q mcvscenesrc camera=$cam num-buffers=1 ! videoconvert ! \
+    jpegenc quality=90 ! filesink location="$tmp/cam$cam.jpg"
+done
+
+launch_a() {  # frames
+  local l="mcvolume name=mcv rig=$rig points=$points ! fakesink sync=false"
+  for cam in 0 1 2 3 4; do
+    l+=" mcvscenesrc camera=$cam num-buffers=$1 ! silhouettesegment ! mcv.sink_$cam"
+  done
+  echo "$l"
+}
+jpeg_src() {  # cam frames
+  echo "multifilesrc location=$tmp/cam$1.jpg loop=true num-buffers=$2 caps=image/jpeg,framerate=30/1 ! jpegdec"
+}
+launch_b() {
+  local l="mcvolume name=mcv rig=$rig points=$points ! fakesink sync=false"
+  for cam in 0 1 2 3 4; do l+=" $(jpeg_src $cam "$1") ! silhouettesegment ! mcv.sink_$cam"; done
+  echo "$l"
+}
+launch_c() {
+  local l=""
+  for cam in 0 1 2 3 4; do l+=" $(jpeg_src $cam "$1") ! fakesink sync=false"; done
+  echo "$l"
+}
+
+# run CASE FRAMES -> "wall user sys maxrss_kb"
+run() {
+  local line
+  line="$(launch_$1 "$2")"
+  /usr/bin/time -f "%e %U %S %M" -o "$tmp/time" gst-launch-1.0 -q $line > "$tmp/out" 2> "$tmp/err" || {
+    echo "pipeline-bench.sh: case $1 failed:" >&2; cat "$tmp/err" >&2; exit 1; }
+  cat "$tmp/time"
+}
+
+echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), load $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "points per measurement: $points; frame sets: $short and $long"
+printf '%-34s %9s %12s %12s\n' case "sets/s" "cpu ms/set" "peak RSS MB"
+declare -A rate
+for c in a b c; do
+  read -r ws us ss _ < <(run $c "$short")
+  read -r wl ul sl rss < <(run $c "$long")
+  sets=$((long - short))
+  r="$(awk -v n=$sets -v a="$ws" -v b="$wl" 'BEGIN { printf "%.1f", n / (b - a) }')"
+  cpu="$(awk -v n=$sets -v a="$us" -v b="$ss" -v c="$ul" -v d="$sl" 'BEGIN { printf "%.2f", 1000 * ((c + d) - (a + b)) / n }')"
+  rate[$c]="$r"
+  case $c in
+    a) name="(a) raw frames, segment+measure" ;;
+    b) name="(b) MJPEG decode, segment+measure" ;;
+    c) name="(c) MJPEG decode only" ;;
+  esac
+  printf '%-34s %9s %12s %12s\n' "$name" "$r" "$cpu" "$(awk -v k="$rss" 'BEGIN { printf "%.0f", k / 1024 }')"
+  echo "$c $r $cpu $rss" >> "$tmp/results"
+done
+awk '{ cpu[$1] = $3 } END { printf "CPU per set, (b) / (c): %.2f (our elements add %.2f ms per set of five frames)\n", cpu["b"] / cpu["c"], cpu["b"] - cpu["c"] }' "$tmp/results"
+echo "gst-launch-1.0 $(launch_b N)" | sed "s|$tmp|TMP|g"
