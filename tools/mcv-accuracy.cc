@@ -535,8 +535,9 @@ int main(int argc, char** argv) {
     "solver only *proposes* the bound: the three planes active at its optimum give a dual certificate "
     "(y >= 0 with y1 n1 + y2 n2 + y3 n3 = e, so e . x <= y . d for every point of the intersection), checked "
     "in double precision, and a face without a certificate keeps the octagon-cone bound of the previous "
-    "construction (vertex enumeration). It reaches exactly the visual hull's extent here: its top lies "
-    "above the ball because the hull itself does (the side cameras look down at 40 degrees). Under lens "
+    "construction (vertex enumeration). On the core tests' rig it matches the visual hull's own extent (found "
+    "by a hill climb inside the hull) to 0.1 % in volume (tests/core/bounds_test.cc prints it); its top lies "
+    "above the ball because the hull itself does (the side cameras look down at about 40 degrees). Under lens "
     "distortion every boundary pixel's corners are used, with a slack for curved pixel edges.");
   P("");
   P("## Table 3, reproduced");
@@ -598,7 +599,10 @@ int main(int argc, char** argv) {
       "mean **%.0f** points (target met in %.0f %% of runs), i.e. **%.1fx fewer** than the paper's method (goal: at least 10x)",
       adapt_runs, qmc_points_01, 100 * qmc_reached_01, n_plain_paper / qmc_points_01));
   if (table_n_01)
-    P(F("- from the fixed-N table: the first N whose observed CV is below 0.1 %% draws %llu points", (unsigned long long)table_n_01));
+    P(F("- from the fixed-N table: the first N whose observed CV is below 0.1 %% draws %llu points (%.1fx fewer than "
+        "the paper's method); the adaptive rule draws %.1fx that, because it stops on the *estimated* SE and grows N "
+        "by at least doubling", (unsigned long long)table_n_01, n_plain_paper / table_n_01,
+        qmc_points_01 / table_n_01));
   P("");
   P("## How the standard error of quasi-Monte Carlo is computed");
   P("");
@@ -612,9 +616,12 @@ int main(int argc, char** argv) {
     "noise about 1 / sqrt(2 (R - 1)), 20 % for 13 randomizations); the tables compare its mean to the observed CV.");
   P("");
   P("Why fewer randomizations help: for the indicator of a solid with a smooth surface the variance of one "
-    "scrambled net of n points falls as n^(-1-2/3) (the surface discontinuity limits it; higher-order digital "
-    "nets do not help an indicator, and we checked better direction numbers are moot in three dimensions: "
-    "Joe and Kuo's and Sobol's original numbers coincide for the first three coordinates). With N = R n fixed the variance of the mean "
+    "scrambled net of n points falls as n^(-1-2/3) (the surface discontinuity limits it; by the same theory "
+    "higher-order digital nets, which need a smooth integrand, cannot help an indicator: not tried). Other "
+    "direction numbers cannot help either where it counts: any valid choice makes three Sobol' coordinates a "
+    "(1, 3)-sequence in base 2 (t = sum of the polynomial degrees minus one), and t = 0 is impossible for a "
+    "three-dimensional base-2 sequence; a (0, m, 3)-net exists only as a fixed-size net (the index i / n as one "
+    "coordinate), which the extensible Sampler interface does not offer (not tried). With N = R n fixed the variance of the mean "
     "is proportional to R^(2/3) N^(-5/3): fewer, larger randomizations give a smaller error, at the price of a "
     "noisier SE. At N = 1e5, R = 8 (the default) draws 13 randomizations of 8192 points (106,496); R = 4 draws 7 of "
     "16384 (114,688) and R = 2 draws 4 of 32768 (131,072): the tables above show each with the points it drew. "
@@ -633,8 +640,8 @@ int main(int argc, char** argv) {
   for (const ScrambleRow& r : scramble_rows)
     P(F("| %u x %llu | %.4f | %.4f |", r.reps, (unsigned long long)r.per_rep, 100 * r.lin, 100 * r.owen));
   P("");
-  P("On this indicator the two scrambles are within each other's noise: the gain of the last months' QMC work is "
-    "the box and the number of randomizations, not the scramble. Owen scrambling (Laine-Karras / Burley hash form: "
+  P("On this indicator the two scrambles are within each other's noise: the gain comes from the tight box and "
+    "the number of randomizations, not from the scramble. Owen scrambling (Laine-Karras / Burley hash form: "
     "each digit flipped by a hash of the seed and the digits above it, then a random digital shift so that each "
     "point is exactly uniform) is nevertheless the default, because its variance is provably never more than a "
     "constant times plain Monte Carlo's for any square-integrable integrand (Owen 1997), which the linear "
@@ -677,7 +684,13 @@ int main(int argc, char** argv) {
     "paper's comparison (Chalidabhongse et al.'s space carving, 100,000 voxels in the bounding box, 235.04 "
     "cm^3, +12.59 %) is not specified further; a carving that keeps a voxel when any part of it projects "
     "inside the silhouettes (the conservative variant, common in carving) overestimates by about the surface "
-    "area times half a voxel, which at 100,000 voxels in the paper's box (voxel edge ~2 mm) is of that order. "
+    "area times half a voxel edge: " +
+    F("at 100,000 voxels in the paper's box (edge %.2f mm) that is %.1f cm^2 x %.2f mm = %.1f %% of the ball, which "
+      "with the hull's own %+.1f %% gives about %+.1f %%, consistent with the paper's +12.59 %%. ",
+      std::cbrt(paper_box.VolumeMm3() / 1e5), 4 * CV_PI * 36.8 * 36.8 / 100, std::cbrt(paper_box.VolumeMm3() / 1e5) / 2,
+      100 * 4 * CV_PI * 36.8 * 36.8 * std::cbrt(paper_box.VolumeMm3() / 1e5) / 2 / exact, 100 * (hull / exact - 1),
+      100 * ((hull + 4 * CV_PI * 36.8 * 36.8 * std::cbrt(paper_box.VolumeMm3() / 1e5) / 2) / exact - 1)) +
+    "(A guess at their variant, not a reproduction.) "
     "Our centre rule has no such systematic excess, but its error is not random either: it is a "
     "deterministic function of where the grid falls, with no standard error to report.");
   P("");
