@@ -37,14 +37,14 @@ with open(tmp + "/size.dat", "w") as f:
             ms(s["BM_Segment/format:2/background:1/scale%%:%d" % sc])))
 PY
 gnuplot <<GP
-set terminal pngcairo size 800,500 font "sans,11"
+set terminal pngcairo size 800,500 font "sans,11" noenhanced
 set grid
 set key top left
 set output "$out/perf-time-vs-n.png"
 set title "Monte Carlo count of one frame set (five 1280x720 views), one core"
 set xlabel "points N"; set ylabel "CPU time (ms)"
 set logscale xy
-plot "$tmp/n.dat" u 1:2 w lp lw 2 t "baseline (float loop, mt19937\\_64)", \
+plot "$tmp/n.dat" u 1:2 w lp lw 2 t "baseline (float loop, mt19937_64)", \
      "" u 1:3 w lp t "reference estimator, random", "" u 1:4 w lp t "reference estimator, sobol", \
      "" u 1:5 w lp lw 2 t "kernel, random", "" u 1:6 w lp lw 2 t "kernel, sobol"
 set output "$out/perf-time-vs-image-size.png"
