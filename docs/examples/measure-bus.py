@@ -1,0 +1,80 @@
+#!/usr/bin/env python3
+"""Measures the paper's ball from five synthetic cameras and prints every
+measurement as it arrives on the bus (the `mcvolume` element message).
+
+    python3 measure-bus.py [--rig RIG] [--frames N] [--points N]
+
+Needs Debian's python3-gi, python3-gst-1.0 and gir1.2-gstreamer-1.0, and the
+plugin where GStreamer finds it (installed, or GST_PLUGIN_PATH_1_0 set to
+the build tree's plugins folder). Exits non-zero if the pipeline fails or
+gives no measurement.
+"""
+import argparse
+import sys
+
+import gi
+
+gi.require_version('Gst', '1.0')
+from gi.repository import Gst  # noqa: E402
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--rig', default='calibration/rig/default-rig.yml')
+    parser.add_argument('--frames', type=int, default=3)
+    parser.add_argument('--points', type=int, default=100000)
+    args = parser.parse_args()
+
+    Gst.init(None)
+    desc = f'mcvolume name=m rig="{args.rig}" points={args.points} ! fakesink'
+    for cam in range(5):
+        desc += (f' mcvscenesrc camera={cam} num-buffers={args.frames}'
+                 f' ! silhouettesegment ! m.sink_{cam}')
+    print('pipeline:', desc, flush=True)
+    pipeline = Gst.parse_launch(desc)
+
+    bus = pipeline.get_bus()
+    if pipeline.set_state(Gst.State.PLAYING) == Gst.StateChangeReturn.FAILURE:
+        msg = bus.pop_filtered(Gst.MessageType.ERROR)
+        print('cannot start:', msg.parse_error()[0].message if msg else '?', file=sys.stderr)
+        return 2
+
+    measured = 0
+    status = 0
+    while True:
+        msg = bus.timed_pop_filtered(
+            Gst.CLOCK_TIME_NONE,
+            Gst.MessageType.ELEMENT | Gst.MessageType.EOS | Gst.MessageType.ERROR)
+        if msg.type == Gst.MessageType.ELEMENT and msg.has_name('mcvolume'):
+            s = msg.get_structure()
+            # Fields as in docs/RECORD.md; mass only when a density is set.
+            ok_v, volume = s.get_double('volume')
+            ok_e, stderr = s.get_double('stderr')
+            ok_c, complete = s.get_boolean('complete')
+            ok_p, pts = s.get_uint64('pts')
+            if not (ok_v and ok_e and ok_c and ok_p):
+                print('malformed message:', s.to_string(), file=sys.stderr)
+                status = 2
+                continue
+            _, views = s.get_uint('views')
+            mass = f'  mass {s.get_double("mass")[1]:.1f} g' if s.has_field('mass') else ''
+            print(f'volume {volume:.2f} cm^3 +- {stderr:.3f} cm^3 (standard error)'
+                  f'  views {views}  complete {"yes" if complete else "no"}'
+                  f'  pts {pts / Gst.SECOND:.3f} s{mass}', flush=True)
+            measured += 1
+        elif msg.type == Gst.MessageType.ERROR:
+            err, debug = msg.parse_error()
+            print(f'error from {msg.src.get_name()}: {err.message}\n{debug}', file=sys.stderr)
+            status = 2
+            break
+        elif msg.type == Gst.MessageType.EOS:
+            break
+    pipeline.set_state(Gst.State.NULL)
+    print(f'{measured} measurements')
+    if measured == 0:
+        status = status or 1
+    return status
+
+
+if __name__ == '__main__':
+    sys.exit(main())
