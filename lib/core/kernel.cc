@@ -528,6 +528,30 @@ uint64_t HitKernel::CountBlock(Worker& w, const double* u, size_t n, uint8_t* in
   // Exact tests: flagged fast views, then the views without a float path.
   uint64_t hits = 0;
   uint64_t exact = 0;
+  if (fast_views == view_count_) {
+    // All views on the float path: a point counts by its alive bit unless
+    // a view flagged it (rare, so the branch predicts well; a branch on
+    // alive itself would mispredict half the time).
+    for (size_t i = 0; i < n; ++i) {
+      const uint32_t a = alive[i] & 1u;
+      if (flags[i] & (0u - a)) {
+        const cv::Vec3d x = box_.At(u[3 * i], u[3 * i + 1], u[3 * i + 2]);
+        bool in = true;
+        for (uint32_t f = flags[i]; in && f; f &= f - 1) {
+          ++exact;
+          in = views_[__builtin_ctz(f)].exact.Inside(x);
+        }
+        hits += in;
+        if (inside) inside[i] = in;
+      } else {
+        hits += a;
+        if (inside) inside[i] = static_cast<uint8_t>(a);
+      }
+    }
+    w.stats.exact_tests += exact;
+    w.stats.points += n;
+    return hits;
+  }
   for (size_t i = 0; i < n; ++i) {
     bool in = alive[i] != 0;
     if (in && (flags[i] || fast_views < view_count_)) {
