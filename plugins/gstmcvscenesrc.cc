@@ -105,6 +105,9 @@ enum
   PROP_SEED,
   PROP_OUTPUT,
   PROP_IS_LIVE,
+  PROP_BELT_SPEED,
+  PROP_COUNT,
+  PROP_SPACING,
 };
 
 #define DEFAULT_CAMERA 0
@@ -140,6 +143,9 @@ struct Settings
   int supersample = DEFAULT_SUPERSAMPLE;
   guint64 seed = DEFAULT_SEED;
   GstMcvSceneSrcOutput output = DEFAULT_OUTPUT;
+  double belt_speed = 0;        /* mm/s along +x; 0: the scene stands still */
+  int count = 1;                /* objects, one behind the other along the belt */
+  double spacing = 120;         /* mm between consecutive objects' origins */
   std::string bad_value;        /* a malformed array property, reported by start() */
 };
 
@@ -153,6 +159,8 @@ struct State
   GstVideoInfo info;
   GstBuffer *frame = nullptr;   /* the rendered image in the negotiated format */
   guint64 n_frames = 0;
+  bool moving = false;          /* belt-speed set: every frame is rendered anew */
+  Settings scene;               /* what is rendered, as of start() */
 };
 
 }  // namespace
@@ -304,6 +312,15 @@ gst_mcvscenesrc_set_property (GObject * object, guint prop_id, const GValue * va
     case PROP_OUTPUT:
       s.output = (GstMcvSceneSrcOutput) g_value_get_enum (value);
       break;
+    case PROP_BELT_SPEED:
+      s.belt_speed = g_value_get_double (value);
+      break;
+    case PROP_COUNT:
+      s.count = g_value_get_int (value);
+      break;
+    case PROP_SPACING:
+      s.spacing = g_value_get_double (value);
+      break;
     case PROP_IS_LIVE:
       GST_OBJECT_UNLOCK (self);
       gst_base_src_set_live (GST_BASE_SRC (self), g_value_get_boolean (value));
@@ -376,6 +393,15 @@ gst_mcvscenesrc_get_property (GObject * object, guint prop_id, GValue * value,
     case PROP_OUTPUT:
       g_value_set_enum (value, s.output);
       break;
+    case PROP_BELT_SPEED:
+      g_value_set_double (value, s.belt_speed);
+      break;
+    case PROP_COUNT:
+      g_value_set_int (value, s.count);
+      break;
+    case PROP_SPACING:
+      g_value_set_double (value, s.spacing);
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
       break;
@@ -407,7 +433,7 @@ resolve_camera (const Settings & s)
 /* The shape at the pose of the settings (resting on the belt under the
  * default rig centre when no position is set). */
 static std::shared_ptr < const mcv::Shape >
-make_shape (const Settings & s)
+make_shape (const Settings & s, double dx = 0.0)
 {
   auto build = [&](const mcv::Pose & pose) -> std::shared_ptr < const mcv::Shape > {
     const cv::Vec3d axes (s.semi_axes[0], s.semi_axes[1], s.semi_axes[2]);
@@ -436,13 +462,40 @@ make_shape (const Settings & s)
   mcv::Pose pose = mcv::Pose::FromYawRollPitch (s.orientation[0], s.orientation[1],
       s.orientation[2], cv::Vec3d (0, 0, 0));
   if (s.position_set) {
-    pose.t = cv::Vec3d (s.position[0], s.position[1], s.position[2]);
+    pose.t = cv::Vec3d (s.position[0] + dx, s.position[1], s.position[2]);
     return build (pose);
   }
   const double lowest = build (pose)->Bounds ().lo[2];
   const cv::Vec3d centre = mcv::DefaultRigCentre ();
-  pose.t = cv::Vec3d (centre[0], centre[1], -lowest);
+  pose.t = cv::Vec3d (centre[0] + dx, centre[1], -lowest);
   return build (pose);
+}
+
+/* The scene at `seconds` into the stream: `count` objects, spaced along the
+ * belt behind the first, all moved by belt-speed * seconds along +x. */
+static cv::Mat
+render_scene (const Settings & s, const mcv::Camera & camera, double seconds)
+{
+  mcv::Scene scene;
+  scene.style = s.style == GST_MCVSCENESRC_STYLE_SIMPLE ?
+      mcv::SceneStyle::kSimple : mcv::SceneStyle::kRealistic;
+  const double travel = s.belt_speed * seconds;
+  for (int k = 0; k < s.count; k++)
+    scene.Add (make_shape (s, travel - k * s.spacing));
+  mcv::RenderOptions options;
+  options.noise_sigma = s.noise;
+  options.blur_sigma = s.blur;
+  options.supersample = s.supersample;
+  options.seed = s.seed;
+  switch (s.output) {
+    case GST_MCVSCENESRC_OUTPUT_MASK:
+      return mcv::RenderMask (camera, scene);
+    case GST_MCVSCENESRC_OUTPUT_BACKGROUND:
+      return mcv::RenderBackground (camera, scene, options);
+    case GST_MCVSCENESRC_OUTPUT_IMAGE:
+    default:
+      return mcv::RenderBGR (camera, scene, options);
+  }
 }
 
 static gboolean
@@ -471,30 +524,10 @@ gst_mcvscenesrc_start (GstBaseSrc * src)
 
   cv::Mat rendered;
   try {
-    mcv::Scene scene;
-    scene.style = s.style == GST_MCVSCENESRC_STYLE_SIMPLE ?
-        mcv::SceneStyle::kSimple : mcv::SceneStyle::kRealistic;
     const auto shape = make_shape (s);
-    GST_INFO_OBJECT (self, "rendering %s, %.3f cm^3, %dx%d", shape->Describe ().c_str (),
-        shape->VolumeMm3 () / 1000, camera.width, camera.height);
-    scene.Add (shape);
-    mcv::RenderOptions options;
-    options.noise_sigma = s.noise;
-    options.blur_sigma = s.blur;
-    options.supersample = s.supersample;
-    options.seed = s.seed;
-    switch (s.output) {
-      case GST_MCVSCENESRC_OUTPUT_MASK:
-        rendered = mcv::RenderMask (camera, scene);
-        break;
-      case GST_MCVSCENESRC_OUTPUT_BACKGROUND:
-        rendered = mcv::RenderBackground (camera, scene, options);
-        break;
-      case GST_MCVSCENESRC_OUTPUT_IMAGE:
-      default:
-        rendered = mcv::RenderBGR (camera, scene, options);
-        break;
-    }
+    GST_INFO_OBJECT (self, "rendering %d x %s, %.3f cm^3 each, %dx%d", s.count,
+        shape->Describe ().c_str (), shape->VolumeMm3 () / 1000, camera.width, camera.height);
+    rendered = render_scene (s, camera, 0.0);
   } catch (const std::invalid_argument & e) {
     GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS, ("%s", e.what ()), (NULL));
     return FALSE;
@@ -510,6 +543,8 @@ gst_mcvscenesrc_start (GstBaseSrc * src)
   st.rendered = rendered;
   st.started = true;
   st.n_frames = 0;
+  st.moving = s.belt_speed != 0;
+  st.scene = s;
   GST_OBJECT_UNLOCK (self);
   return TRUE;
 }
@@ -704,8 +739,31 @@ gst_mcvscenesrc_create (GstPushSrc * psrc, GstBuffer ** outbuf)
     GST_ELEMENT_ERROR (self, CORE, NEGOTIATION, ("No format negotiated"), (NULL));
     return GST_FLOW_NOT_NEGOTIATED;
   }
-  /* A shallow copy: every buffer shares the one rendered image. */
-  GstBuffer *buf = gst_buffer_copy (st.frame);
+  GstBuffer *buf;
+  if (st.moving && st.n_frames > 0) {
+    /* The belt moves: this frame's scene, rendered without the lock held. */
+    const Settings scene = st.scene;
+    const mcv::Camera camera = st.camera;
+    const GstVideoInfo info = st.info;
+    const double seconds = (double) frame_time (&info, st.n_frames) / GST_SECOND;
+    GST_OBJECT_UNLOCK (self);
+    cv::Mat img;
+    try {
+      img = render_scene (scene, camera, seconds);
+    } catch (const std::exception & e) {
+      GST_ELEMENT_ERROR (self, STREAM, FAILED, ("%s", e.what ()), (NULL));
+      return GST_FLOW_ERROR;
+    }
+    buf = make_frame (img, &info);
+    if (!buf) {
+      GST_ELEMENT_ERROR (self, STREAM, FAILED, ("Cannot convert the rendered frame"), (NULL));
+      return GST_FLOW_ERROR;
+    }
+    GST_OBJECT_LOCK (self);
+  } else {
+    /* A shallow copy: every buffer shares the one rendered image. */
+    buf = gst_buffer_copy (st.frame);
+  }
   const GstClockTime pts = frame_time (&st.info, st.n_frames);
   const GstClockTime next = frame_time (&st.info, st.n_frames + 1);
   GST_BUFFER_PTS (buf) = pts;
@@ -846,6 +904,19 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
   g_object_class_install_property (gobject_class, PROP_OUTPUT,
       g_param_spec_enum ("output", "Output", "What to render",
           gst_mcvscenesrc_output_get_type (), DEFAULT_OUTPUT, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_BELT_SPEED,
+      g_param_spec_double ("belt-speed", "Belt speed",
+          "Speed of the belt along +x in mm/s (0: a still scene, rendered once; otherwise "
+          "every frame is rendered with the objects moved by speed x time)",
+          -10000, 10000, 0, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_COUNT,
+      g_param_spec_int ("count", "Count",
+          "Number of objects, one behind the other along the belt (-x), 'spacing' apart",
+          1, 100, 1, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_SPACING,
+      g_param_spec_double ("spacing", "Spacing",
+          "Distance in mm between consecutive objects along the belt", 0, 100000, 120,
+          MCV_PARAM_RW_READY));
   g_object_class_install_property (gobject_class, PROP_IS_LIVE,
       g_param_spec_boolean ("is-live", "Is live",
           "Act as a live source (frames in real time against the clock)",
