@@ -6,7 +6,7 @@ examples_rig = meson.project_source_root() / 'calibration' / 'rig' / 'default-ri
 measure_bus_and_meta = executable('measure-bus-and-meta',
   examples_dir / 'measure-bus-and-meta.c',
   dependencies : [mcvmeta_dep, gst_dep])
-test('embedding: C example, bus and meta agree', find_program('check-c-example.sh'),
+test('embedding C example, bus and meta agree', find_program('check-c-example.sh'),
   args : [measure_bus_and_meta, examples_rig],
   env : test_env, suite : 'production', depends : mcvolume_plugin, timeout : 120)
 
@@ -14,8 +14,8 @@ test('embedding: C example, bus and meta agree', find_program('check-c-example.s
 # (the build tree's uninstalled gstmcvolumemeta-1.0.pc stands in for the
 # installed one).
 cc_prog = find_program(meson.get_compiler('c').cmd_array()[0])
-test('embedding: C example built with pkg-config', find_program('check-c-pkg-config.sh'),
-  args : [cc_prog, examples_dir / 'measure-bus-and-meta.c', examples_rig],
+test('embedding C example built with pkg-config', find_program('check-c-pkg-config.sh'),
+  args : [cc_prog.full_path(), examples_dir / 'measure-bus-and-meta.c', examples_rig],
   env : test_env, suite : 'production', depends : [mcvolume_plugin, mcvmeta_lib],
   timeout : 120)
 
@@ -23,7 +23,7 @@ test('embedding: C example built with pkg-config', find_program('check-c-pkg-con
 # dist-packages; prefer /usr/bin/python3 over another python3 on PATH.
 python_gi = find_program('/usr/bin/python3', 'python3', required : false)
 if python_gi.found()
-  test('embedding: Python example reads the bus', find_program('check-python-example.sh'),
-    args : [python_gi, examples_dir / 'measure-bus.py', examples_rig],
+  test('embedding Python example reads the bus', find_program('check-python-example.sh'),
+    args : [python_gi.full_path(), examples_dir / 'measure-bus.py', examples_rig],
     env : test_env, suite : 'production', depends : mcvolume_plugin, timeout : 120)
 endif
