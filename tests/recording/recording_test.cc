@@ -80,7 +80,7 @@ class Recording : public ::testing::Test {
     int status = 0;
     std::string err;
     live_ = RunCommand({"bash", Script("record.sh"), "--synthetic", "--format", "GRAY8", "--frames",
-                 "6", "--seed", "7", "--points", "20000", "--latency", Latency(), "--measure",
+                 "8", "--seed", "7", "--points", "20000", "--latency", Latency(), "--measure",
                  Measure(), file_},
                 &status, &err);
     record_status_ = status;
@@ -195,7 +195,7 @@ TEST_F(Recording, FileHoldsFiveCamerasAndOneTextTrack) {
     EXPECT_EQ(std::string(title), "camera_" + std::to_string(n));
     g_free(title);
   }
-  // Six frames at 10 fps: about 0.6 s in the file, time-aligned.
+  // Eight frames at 10 fps: about 0.8 s in the file, time-aligned.
   const GstClockTime duration = gst_discoverer_info_get_duration(info);
   EXPECT_GT(duration, 400 * GST_MSECOND);
   EXPECT_LT(duration, 2 * GST_SECOND);
