@@ -178,6 +178,22 @@ gst_mcvolume_combine_get_type (void)
   return type;
 }
 
+static GType
+gst_mcvolume_method_get_type (void)
+{
+  static GType type = 0;
+  static const GEnumValue values[] = {
+    {GST_MCVOLUME_METHOD_MONTE_CARLO, "Monte Carlo points in the box (the paper's method)",
+        "monte-carlo"},
+    {GST_MCVOLUME_METHOD_CARVING, "Space carving: voxels of a regular grid in the box whose "
+          "centres project inside every silhouette (the paper's comparison)", "carving"},
+    {0, NULL, NULL},
+  };
+  if (g_once_init_enter (&type))
+    g_once_init_leave (&type, g_enum_register_static ("GstMcVolumeMethod", values));
+  return type;
+}
+
 /* -------------------------------------------------------------------- pad */
 
 /* The pad's calibration as resolved at start() and completed at caps. */
@@ -378,6 +394,10 @@ struct Settings
   guint border_margin = 4;
   guint min_object_area = 200;
   gdouble track_gate = 30.0;
+  GstMcVolumeMethod method = GST_MCVOLUME_METHOD_MONTE_CARLO;
+  guint64 voxels = 100000;
+  gdouble target_rel_error = 0.0;
+  guint64 max_points = 10000000;
 };
 
 struct State
@@ -419,6 +439,10 @@ enum
   PROP_BORDER_MARGIN,
   PROP_MIN_OBJECT_AREA,
   PROP_TRACK_GATE,
+  PROP_METHOD,
+  PROP_VOXELS,
+  PROP_TARGET_REL_ERROR,
+  PROP_MAX_POINTS,
 };
 
 static void gst_mcvolume_child_proxy_init (gpointer g_iface, gpointer iface_data);
@@ -485,6 +509,18 @@ gst_mcvolume_set_property (GObject * object, guint prop_id, const GValue * value
     case PROP_TRACK_GATE:
       s->track_gate = g_value_get_double (value);
       break;
+    case PROP_METHOD:
+      s->method = (GstMcVolumeMethod) g_value_get_enum (value);
+      break;
+    case PROP_VOXELS:
+      s->voxels = g_value_get_uint64 (value);
+      break;
+    case PROP_TARGET_REL_ERROR:
+      s->target_rel_error = g_value_get_double (value);
+      break;
+    case PROP_MAX_POINTS:
+      s->max_points = g_value_get_uint64 (value);
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
       break;
@@ -545,6 +581,18 @@ gst_mcvolume_get_property (GObject * object, guint prop_id, GValue * value,
       break;
     case PROP_TRACK_GATE:
       g_value_set_double (value, s->track_gate);
+      break;
+    case PROP_METHOD:
+      g_value_set_enum (value, s->method);
+      break;
+    case PROP_VOXELS:
+      g_value_set_uint64 (value, s->voxels);
+      break;
+    case PROP_TARGET_REL_ERROR:
+      g_value_set_double (value, s->target_rel_error);
+      break;
+    case PROP_MAX_POINTS:
+      g_value_set_uint64 (value, s->max_points);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
@@ -1036,6 +1084,11 @@ measure_params (const Settings & s, guint64 set_index, gint top)
       mcv::BoundsKind::kPaper : mcv::BoundsKind::kTight;
   mp.top_view = top;
   mp.density_g_cm3 = s.density;
+  mp.method = s.method == GST_MCVOLUME_METHOD_CARVING ?
+      mcv::MethodKind::kCarving : mcv::MethodKind::kMonteCarlo;
+  mp.voxels = s.voxels;
+  mp.target_rel_error = s.target_rel_error;
+  mp.max_points = std::max (s.max_points, s.points);
   return mp;
 }
 
@@ -1439,6 +1492,23 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
           "beyond its predicted motion, still taken as the same object", 1, 1000, 30,
           MCV_PARAM_RW_READY));
 
+  g_object_class_install_property (gobject_class, PROP_METHOD,
+      g_param_spec_enum ("method", "Method", "How the volume inside the box is counted",
+          gst_mcvolume_method_get_type (), GST_MCVOLUME_METHOD_MONTE_CARLO,
+          MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_VOXELS,
+      g_param_spec_uint64 ("voxels", "Voxels", "method=carving: voxels in the box",
+          8, G_MAXUINT32, 100000, MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_TARGET_REL_ERROR,
+      g_param_spec_double ("target-rel-error", "Target relative error",
+          "Draw more points, from 'points' on, until the relative standard error is "
+          "below this (the record says how many were used); 0 = off", 0, 1, 0,
+          MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_MAX_POINTS,
+      g_param_spec_uint64 ("max-points", "Maximum points",
+          "target-rel-error: the most points one measurement may draw", 1, G_MAXUINT32,
+          10000000, MCV_PARAM_RW_PLAYING));
+
   gst_element_class_add_static_pad_template_with_gtype (element_class, &src_template,
       GST_TYPE_AGGREGATOR_PAD);
   {
@@ -1480,6 +1550,7 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
   gst_type_mark_as_plugin_api (gst_mcvolume_bounds_get_type (), (GstPluginAPIFlags) 0);
   gst_type_mark_as_plugin_api (gst_mcvolume_trigger_get_type (), (GstPluginAPIFlags) 0);
   gst_type_mark_as_plugin_api (gst_mcvolume_combine_get_type (), (GstPluginAPIFlags) 0);
+  gst_type_mark_as_plugin_api (gst_mcvolume_method_get_type (), (GstPluginAPIFlags) 0);
 }
 
 static void

@@ -43,6 +43,12 @@ typedef enum
   GST_MCVOLUME_COMBINE_MEAN,
 } GstMcVolumeCombine;
 
+typedef enum
+{
+  GST_MCVOLUME_METHOD_MONTE_CARLO,
+  GST_MCVOLUME_METHOD_CARVING,
+} GstMcVolumeMethod;
+
 GST_ELEMENT_REGISTER_DECLARE (mcvolume);
 
 G_END_DECLS

@@ -654,3 +654,39 @@ TEST_F(McVolume, AnnotatedVideoWhenDownstreamAsksForIt) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(McVolume, TargetRelativeErrorAndCarving) {
+  const Masks& b = BallMasks();
+  {
+    Rig rig(5, "rig=" + b.rig_file + " points=10000 target-rel-error=0.001 seed=8");
+    rig.Attach();
+    for (int i = 0; i < 5; ++i)
+      gst_harness_set_src_caps_str(rig.h(i), MaskCaps(b.masks[i].cols, b.masks[i].rows).c_str());
+    PushSet(rig, b.masks, 0);
+    GstBuffer* out = gst_harness_pull(rig.h(0));
+    ASSERT_NE(out, nullptr);
+    GstMcVolumeMeta* meta = gst_buffer_get_mcvolume_meta(out);
+    EXPECT_LE(meta->stderr_ / meta->volume, 0.001);
+    EXPECT_GT(meta->points, 10000u);  // it had to draw more than it started with
+    gst_buffer_unref(out);
+  }
+  {
+    Rig rig(5, "rig=" + b.rig_file + " method=carving voxels=50000");
+    rig.Attach();
+    for (int i = 0; i < 5; ++i)
+      gst_harness_set_src_caps_str(rig.h(i), MaskCaps(b.masks[i].cols, b.masks[i].rows).c_str());
+    PushSet(rig, b.masks, 0);
+    GstBuffer* out = gst_harness_pull(rig.h(0));
+    ASSERT_NE(out, nullptr);
+    GstMcVolumeMeta* meta = gst_buffer_get_mcvolume_meta(out);
+    EXPECT_EQ(meta->stderr_, 0.0);  // a grid count has no sampling error
+    EXPECT_NEAR((double)meta->points, 50000.0, 0.1 * 50000);
+    EXPECT_GT(meta->volume, 208.75);
+    EXPECT_NE(JsonOf(out).find("\"sampler\":\"grid\""), std::string::npos) << JsonOf(out);
+    gst_buffer_unref(out);
+  }
+}
+
+}  // namespace
