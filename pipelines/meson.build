@@ -1,3 +1,4 @@
-install_data('synthetic.sh', 'measure-images.sh', 'live.sh',
+install_data('synthetic.sh', 'measure-images.sh', 'live.sh', 'record.sh', 'replay.sh',
+  'capture.sh',
   install_dir : get_option('datadir') / 'gst-mcvolume' / 'pipelines',
   install_mode : 'rwxr-xr-x')
