@@ -87,6 +87,17 @@ if [ -z "$rig" ]; then
   done
 fi
 [ -f "$rig" ] || { echo "record.sh: rig file '$rig' not found (give --rig FILE)" >&2; exit 1; }
+# matroskamux waits for a buffer on every track before it writes; with
+# trigger=per-object the record track stays empty until an object leaves the
+# view, the camera queues fill, and the pipeline stalls. Refuse rather than
+# hang until mcvolume marks the empty stretches with GAP events.
+case " $measure_props " in
+  *" trigger=per-object "*|*" trigger=1 "*)
+    echo "record.sh: trigger=per-object cannot be recorded into the file yet (the record track is" \
+         "sparse and matroskamux waits for it); record with the default every-set trigger and" \
+         "replay the file with --measure trigger=per-object" >&2
+    exit 2 ;;
+esac
 command -v gst-launch-1.0 >/dev/null || { echo "record.sh: gst-launch-1.0 not found (install gstreamer1.0-tools)" >&2; exit 1; }
 
 if [ -n "$output" ]; then sink="filesink location=$output"; else sink="fdsink fd=1"; fi
