@@ -1202,9 +1202,12 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
   if (tolerance == 0)
     tolerance = GST_CLOCK_TIME_IS_VALID (min_duration) ? min_duration / 2 : GST_SECOND / 60;
 
+  /* A set's frames lie within +-tolerance of its time, so within a window of
+   * twice the tolerance ending at the newest: with the default (half a
+   * frame) free-running cameras of any phase always fall into one set. */
   bool dropped = false;
   for (const Head & h : heads) {
-    if (GST_CLOCK_TIME_IS_VALID (h.running_time) && h.running_time + tolerance < newest) {
+    if (GST_CLOCK_TIME_IS_VALID (h.running_time) && h.running_time + 2 * tolerance <= newest) {
       GST_LOG_OBJECT (h.pad, "dropping frame at %" GST_TIME_FORMAT
           ", older than the set at %" GST_TIME_FORMAT, GST_TIME_ARGS (h.running_time),
           GST_TIME_ARGS (newest));
@@ -1459,8 +1462,8 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
           TRUE, MCV_PARAM_RW_PLAYING));
   g_object_class_install_property (gobject_class, PROP_SYNC_TOLERANCE,
       g_param_spec_uint64 ("sync-tolerance", "Sync tolerance",
-          "Largest running-time difference (ns) between frames of one set; "
-          "0 = half a frame", 0, G_MAXUINT64, 0, MCV_PARAM_RW_PLAYING));
+          "Frames of one set lie within +- this (ns) of the set's running time "
+          "(a window of twice it); 0 = half a frame", 0, G_MAXUINT64, 0, MCV_PARAM_RW_PLAYING));
   g_object_class_install_property (gobject_class, PROP_MIN_VIEWS,
       g_param_spec_uint ("min-views", "Minimum views",
           "Sets with fewer views (late or ended cameras) are skipped", 2, 64, 2,
