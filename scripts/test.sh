@@ -9,4 +9,12 @@ here="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$here"
 # The 'targets' suite holds open accuracy targets that do not pass yet
 # (see tests/e2e/meson.build); everything else must pass.
-meson test -C build --print-errorlogs --num-processes 2 --no-suite targets "$@"
+set +e
+meson test -C build --print-errorlogs --num-processes 2 --no-suite targets "$@" 2>&1 \
+  | tee build/meson-logs/test-run.txt
+status=${PIPESTATUS[0]}
+set -e
+count() { awk -v k="$1" '$1 == k ":" { print $2 }' build/meson-logs/test-run.txt | tail -n 1; }
+ok=$(count Ok); fail=$(count Fail); timeouts=$(count Timeout)
+echo "${ok:-0} passed, $(( ${fail:-0} + ${timeouts:-0} )) failed"
+exit "$status"
