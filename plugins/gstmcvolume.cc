@@ -109,9 +109,7 @@ gst_mcvolume_role_get_type (void)
     {GST_MCVOLUME_ROLE_SIDE, "A camera beside the belt", "side"},
     {0, NULL, NULL},
   };
-  if (g_once_init_enter (&type))
-    g_once_init_leave (&type, g_enum_register_static ("GstMcVolumeRole", values));
-  return type;
+  return mcv_enum_type_once (&type, "GstMcVolumeRole", values);
 }
 
 static GType
@@ -124,9 +122,7 @@ gst_mcvolume_sampler_get_type (void)
         "Randomized quasi-Monte Carlo: scrambled Sobol' points", "sobol"},
     {0, NULL, NULL},
   };
-  if (g_once_init_enter (&type))
-    g_once_init_leave (&type, g_enum_register_static ("GstMcVolumeSampler", values));
-  return type;
+  return mcv_enum_type_once (&type, "GstMcVolumeSampler", values);
 }
 
 static GType
@@ -142,9 +138,7 @@ gst_mcvolume_bounds_get_type (void)
         "tight"},
     {0, NULL, NULL},
   };
-  if (g_once_init_enter (&type))
-    g_once_init_leave (&type, g_enum_register_static ("GstMcVolumeBounds", values));
-  return type;
+  return mcv_enum_type_once (&type, "GstMcVolumeBounds", values);
 }
 
 static GType
@@ -159,9 +153,7 @@ gst_mcvolume_trigger_get_type (void)
           "fully inside every view", "per-object"},
     {0, NULL, NULL},
   };
-  if (g_once_init_enter (&type))
-    g_once_init_leave (&type, g_enum_register_static ("GstMcVolumeTrigger", values));
-  return type;
+  return mcv_enum_type_once (&type, "GstMcVolumeTrigger", values);
 }
 
 static GType
@@ -173,9 +165,7 @@ gst_mcvolume_combine_get_type (void)
     {GST_MCVOLUME_COMBINE_MEAN, "Mean of the per-set volumes", "mean"},
     {0, NULL, NULL},
   };
-  if (g_once_init_enter (&type))
-    g_once_init_leave (&type, g_enum_register_static ("GstMcVolumeCombine", values));
-  return type;
+  return mcv_enum_type_once (&type, "GstMcVolumeCombine", values);
 }
 
 static GType
@@ -189,9 +179,7 @@ gst_mcvolume_method_get_type (void)
           "centres project inside every silhouette (the paper's comparison)", "carving"},
     {0, NULL, NULL},
   };
-  if (g_once_init_enter (&type))
-    g_once_init_leave (&type, g_enum_register_static ("GstMcVolumeMethod", values));
-  return type;
+  return mcv_enum_type_once (&type, "GstMcVolumeMethod", values);
 }
 
 /* -------------------------------------------------------------------- pad */
@@ -1305,12 +1293,8 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
       for (mcv::ObjectViews & obj : objects) {
         mcv::Observation o;
         o.footprint_mm = obj.footprint_mm;
-        o.record = mcv::Measure (obj.views, names, mp);
+        o.record = mcv::MeasureObject (obj, names, mp);
         stamp (o.record);
-        if (!obj.bounded) {
-          o.record.complete = false;
-          o.record.note = obj.note;
-        }
         o.clear = obj.bounded && obj.clear_of_border && o.record.complete;
         shown.push_back (o.record);
         seen.push_back (std::move (o));
@@ -1321,12 +1305,8 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
     } else if (objects.size () > 1) {
       /* Several objects in one set: each measured on its own. */
       for (mcv::ObjectViews & obj : objects) {
-        mcv::MeasurementRecord r = mcv::Measure (obj.views, names, mp);
+        mcv::MeasurementRecord r = mcv::MeasureObject (obj, names, mp);
         stamp (r);
-        if (!obj.bounded) {
-          r.complete = false;
-          r.note = obj.note;
-        }
         records.push_back (std::move (r));
       }
     } else {

@@ -193,9 +193,7 @@ gst_mcvscenesrc_shape_get_type (void)
     {GST_MCVSCENESRC_SHAPE_MESH, "Closed triangle mesh from an OBJ or STL file", "mesh"},
     {0, NULL, NULL},
   };
-  if (g_once_init_enter (&type))
-    g_once_init_leave (&type, g_enum_register_static ("GstMcvSceneSrcShape", values));
-  return type;
+  return mcv_enum_type_once (&type, "GstMcvSceneSrcShape", values);
 }
 
 GType
@@ -208,9 +206,7 @@ gst_mcvscenesrc_style_get_type (void)
         "Dark-grey belt, black beyond it, soft shadows, dark undersides", "realistic"},
     {0, NULL, NULL},
   };
-  if (g_once_init_enter (&type))
-    g_once_init_leave (&type, g_enum_register_static ("GstMcvSceneSrcStyle", values));
-  return type;
+  return mcv_enum_type_once (&type, "GstMcvSceneSrcStyle", values);
 }
 
 GType
@@ -223,9 +219,7 @@ gst_mcvscenesrc_output_get_type (void)
     {GST_MCVSCENESRC_OUTPUT_BACKGROUND, "The empty belt", "background"},
     {0, NULL, NULL},
   };
-  if (g_once_init_enter (&type))
-    g_once_init_leave (&type, g_enum_register_static ("GstMcvSceneSrcOutput", values));
-  return type;
+  return mcv_enum_type_once (&type, "GstMcvSceneSrcOutput", values);
 }
 
 /* ------------------------------------------------------------ properties */

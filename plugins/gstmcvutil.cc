@@ -32,3 +32,11 @@ mcv_value_array_from_doubles (GValue * value, const gdouble * in, gint n)
     gst_value_array_append_and_take_value (value, &v);
   }
 }
+
+GType
+mcv_enum_type_once (GType * type, const gchar * name, const GEnumValue * values)
+{
+  if (g_once_init_enter (type))
+    g_once_init_leave (type, g_enum_register_static (name, values));
+  return *type;
+}

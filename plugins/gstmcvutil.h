@@ -21,4 +21,8 @@ gint mcv_value_array_to_doubles (const GValue * value, gdouble * out, gint max);
 /* Fills a GValue (already initialised to GST_TYPE_ARRAY) with doubles. */
 void mcv_value_array_from_doubles (GValue * value, const gdouble * in, gint n);
 
+/* Registers an enum type once (thread-safe) and returns it: the body of
+ * every element enum's get_type function. */
+GType mcv_enum_type_once (GType * type, const gchar * name, const GEnumValue * values);
+
 G_END_DECLS

@@ -136,11 +136,7 @@ gst_silhouette_segment_method_get_type (void)
     {GST_SILHOUETTE_SEGMENT_METHOD_FIXED, "The threshold property", "fixed"},
     {0, NULL, NULL},
   };
-  if (g_once_init_enter (&type)) {
-    GType t = g_enum_register_static ("GstSilhouetteSegmentMethod", values);
-    g_once_init_leave (&type, t);
-  }
-  return type;
+  return mcv_enum_type_once (&type, "GstSilhouetteSegmentMethod", values);
 }
 
 #define gst_silhouettesegment_parent_class parent_class
