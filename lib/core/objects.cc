@@ -51,6 +51,16 @@ cv::Mat ClipMaskToBox(const cv::Mat& mask, const Camera& camera, const Box& box,
   return clipped;
 }
 
+MeasurementRecord MeasureObject(const ObjectViews& object, const std::vector<std::string>& names,
+                                const MeasureParams& params) {
+  MeasurementRecord rec = Measure(object.views, names, params);
+  if (!object.bounded) {
+    rec.complete = false;
+    rec.note = object.note;
+  }
+  return rec;
+}
+
 std::vector<ObjectViews> SeparateObjects(const std::vector<View>& views, int top,
                                          const SeparateParams& params) {
   std::vector<ObjectViews> objects;

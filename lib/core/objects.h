@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/bounds.h"
+#include "core/measure.h"
 #include "core/view.h"
 
 #include <vector>
@@ -36,6 +37,11 @@ struct ObjectViews {
 // belt runs along +x, so the object furthest along comes first).
 std::vector<ObjectViews> SeparateObjects(const std::vector<View>& views, int top,
                                          const SeparateParams& params = {});
+
+// Measures one object's views; an object whose box could not be built is
+// flagged incomplete with the reason as its note.
+MeasurementRecord MeasureObject(const ObjectViews& object, const std::vector<std::string>& names,
+                                const MeasureParams& params);
 
 // The part of `mask` inside the image of `box` under `camera` (the convex
 // hull of its projected edges, grown by grow_px).
