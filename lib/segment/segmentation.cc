@@ -1,5 +1,7 @@
 #include "segment/segmentation.h"
 
+#include "core/measure.h"
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -184,7 +186,7 @@ constexpr double kMinNoiseSigma = 0.5;
 void FillStats(SegmentResult* result) {
   result->area = cv::countNonZero(result->mask);
   result->bbox = result->area > 0 ? cv::boundingRect(result->mask) : cv::Rect();
-  result->touches_border = MaskTouchesBorder(result->mask);
+  result->touches_border = TouchesBorder(result->mask);
 }
 
 void PostProcess(const SegmentParams& params, cv::Mat* mask) {
@@ -488,14 +490,6 @@ void FillHoles(cv::Mat* mask) {
   cv::Mat reached;
   cv::compare(inner, 128, reached, cv::CMP_EQ);
   cv::bitwise_not(reached, *mask);
-}
-
-bool MaskTouchesBorder(const cv::Mat& mask) {
-  if (mask.empty()) return false;
-  const int last_row = mask.rows - 1, last_col = mask.cols - 1;
-  if (cv::countNonZero(mask.row(0)) > 0 || cv::countNonZero(mask.row(last_row)) > 0) return true;
-  if (cv::countNonZero(mask.col(0)) > 0 || cv::countNonZero(mask.col(last_col)) > 0) return true;
-  return false;
 }
 
 double MaskIoU(const cv::Mat& a, const cv::Mat& b) {

@@ -80,8 +80,7 @@ void OpenClose(cv::Mat* mask, int open_size, int close_size);
 void KeepLargestComponent(cv::Mat* mask);
 // Fills background regions that do not reach the image border.
 void FillHoles(cv::Mat* mask);
-// True when a foreground pixel lies on the outermost row or column.
-bool MaskTouchesBorder(const cv::Mat& mask);
+// (Whether a mask touches the image border: mcv::TouchesBorder, core/measure.h.)
 // Intersection over union of two masks (nonzero = foreground); 1 if both empty.
 double MaskIoU(const cv::Mat& a, const cv::Mat& b);
 

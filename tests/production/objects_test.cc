@@ -34,16 +34,6 @@ MeasureParams Params(uint64_t seed) {
   return p;
 }
 
-void ExpectSame(const MeasurementRecord& together, const MeasurementRecord& alone,
-                const char* what) {
-  const double a = together.estimate.volume_mm3, b = alone.estimate.volume_mm3;
-  const double se = std::hypot(together.estimate.stderr_mm3, alone.estimate.stderr_mm3);
-  EXPECT_NEAR(a, b, 3 * se) << what << ": measured with its neighbour " << a << " +- "
-                            << together.estimate.stderr_mm3 << " mm^3, alone " << b << " +- "
-                            << alone.estimate.stderr_mm3;
-  EXPECT_GT(se, 0.0);
-}
-
 struct Layout {
   const char* name;
   cv::Vec3d offset_a, offset_b;  // from the rig centre, mm

@@ -1,6 +1,7 @@
 // Unit tests of lib/segment: thresholds with hand-computed answers, grey and
 // plane extraction from every pixel format (padded strides, odd widths),
 // mask helpers, and the segmenter on constructed frames.
+#include "core/measure.h"
 #include "segment/segmentation.h"
 
 #include <gtest/gtest.h>
@@ -337,13 +338,13 @@ TEST(FillHoles, FillsEnclosedBackgroundOnly) {
 TEST(TouchesBorder, OnlyTheOutermostRowsAndColumnsCount) {
   cv::Mat mask = cv::Mat::zeros(30, 40, CV_8UC1);
   mask(cv::Rect(1, 1, 38, 28)).setTo(255);
-  EXPECT_FALSE(MaskTouchesBorder(mask));
+  EXPECT_FALSE(TouchesBorder(mask));
   for (const cv::Point p : {cv::Point(0, 10), cv::Point(39, 10), cv::Point(10, 0), cv::Point(10, 29)}) {
     cv::Mat m = mask.clone();
     m.at<uint8_t>(p) = 255;
-    EXPECT_TRUE(MaskTouchesBorder(m)) << p;
+    EXPECT_TRUE(TouchesBorder(m)) << p;
   }
-  EXPECT_FALSE(MaskTouchesBorder(cv::Mat()));
+  EXPECT_FALSE(TouchesBorder(cv::Mat()));
 }
 
 TEST(MaskIoU, ByHand) {
