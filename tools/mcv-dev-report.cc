@@ -1,0 +1,744 @@
+// mcv-dev-report: the accuracy report on the development renders with
+// per-view diagnostics (issue #4). scripts/dev-report.sh runs it and writes
+// docs/ACCURACY-DEV.md.
+//
+//   mcv-dev-report --dev DATA_DIR [--calib RIG.yml] [--points N] [--seed S]
+//                  [--scene ID]... [--md FILE] [--json FILE]
+//                  [--segmented-masks DIR] [--save-masks DIR]
+//   mcv-dev-report --dev DATA_DIR --board-spec      (prints "COLSxROWS SQUARE_MM")
+//
+// For every scene of DATA_DIR/ground_truth.json (every top-level list whose
+// entries have "images" and "masks"): the frames are segmented by lib's
+// Segmenter with the scene's empty-belt references and silhouettesegment's
+// default parameters, and by the paper's pipeline (no reference); each view's
+// mask is compared with the true mask (IoU, symmetric boundary distance,
+// signed area error); the volume is estimated with the true masks, with the
+// segmented masks, and with each view's segmented mask alone swapped into the
+// true set, with the true cameras (gt_cameras.yml) and, given --calib, with
+// the project's own calibration.
+//
+// --segmented-masks DIR reads the "segmented" masks from DIR/<scene>/<name of
+// the true mask> instead of segmenting (for checking the report against masks
+// of known error); --save-masks DIR writes the segmented masks in that layout.
+#include "core/bounds.h"
+#include "core/calibration.h"
+#include "core/estimator.h"
+#include "core/measure.h"
+#include "segment/segmentation.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using namespace mcv;
+
+namespace {
+
+std::string F(const char* fmt, ...) {
+  char buf[1024];
+  va_list ap;
+  va_start(ap, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  return buf;
+}
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// ---- input ----
+
+struct DevCamera {
+  std::string key;   // "cam0" (gt_cameras.yml's map name)
+  std::string name;  // "top"
+  int index = -1;    // N of camN: the calibration tool's camera_N
+  Camera camera;
+};
+
+struct DevView {
+  DevCamera cam;
+  std::string image, mask, background;  // paths
+};
+
+struct DevScene {
+  std::string id, object, list;
+  double exact_mm3 = 0;
+  double hull_mm3 = 0, hull_err_mm3 = 0;  // 0 when the file has no dense hull
+  std::vector<DevView> views;
+};
+
+cv::Mat ReadMat(const cv::FileNode& n, const std::string& file, const std::string& key) {
+  cv::Mat m;
+  if (n.empty()) throw std::runtime_error(file + ": missing key '" + key + "'");
+  n >> m;
+  if (m.empty()) throw std::runtime_error(file + ": key '" + key + "' is not a matrix");
+  m.convertTo(m, CV_64F);
+  return m;
+}
+
+// gt_cameras.yml: camN maps with image_width, image_height, camera_matrix,
+// distortion_coefficients, R (world to camera), t (mm), name.
+DevCamera LoadDevCamera(const cv::FileStorage& fs, const std::string& file, const std::string& key) {
+  const cv::FileNode n = fs[key];
+  if (n.empty() || !n.isMap()) throw std::runtime_error(file + ": no camera '" + key + "'");
+  DevCamera d;
+  d.key = key;
+  d.index = std::stoi(key.substr(3));
+  d.name = n["name"].empty() ? key : static_cast<std::string>(n["name"]);
+  Camera& c = d.camera;
+  c.width = static_cast<int>(n["image_width"]);
+  c.height = static_cast<int>(n["image_height"]);
+  const cv::Mat K = ReadMat(n["camera_matrix"], file, key + ".camera_matrix");
+  const cv::Mat D = ReadMat(n["distortion_coefficients"], file, key + ".distortion_coefficients");
+  const cv::Mat R = ReadMat(n["R"], file, key + ".R");
+  const cv::Mat t = ReadMat(n["t"], file, key + ".t");
+  if (K.total() != 9 || R.total() != 9 || t.total() != 3)
+    throw std::runtime_error(file + ": camera '" + key + "' has a matrix of the wrong shape");
+  c.K = cv::Matx33d(K.ptr<double>());
+  c.R = cv::Matx33d(R.ptr<double>());
+  c.t = cv::Vec3d(t.ptr<double>());
+  for (size_t j = 0; j < D.total(); ++j) c.distortion.push_back(D.ptr<double>()[j]);
+  ValidateCamera(c, file + " (" + key + ")");
+  return d;
+}
+
+// "static/s01_ball_a/rgb_cam2_north.png" -> "cam2" (or "" when it names no camera).
+std::string CameraKeyOf(const std::string& path) {
+  static const std::regex re("(^|[_/])(cam[0-9]+)(_|\\.|$)");
+  std::smatch m;
+  const std::string base = fs::path(path).filename().string();
+  return std::regex_search(base, m, re) ? m[2].str() : "";
+}
+
+std::vector<std::string> Strings(const cv::FileNode& n) {
+  std::vector<std::string> out;
+  for (auto it = n.begin(); it != n.end(); ++it) out.push_back(static_cast<std::string>(*it));
+  return out;
+}
+
+std::vector<DevScene> LoadScenes(const std::string& dir, const std::vector<std::string>& only) {
+  const std::string gt_file = dir + "/ground_truth.json", cam_file = dir + "/gt_cameras.yml";
+  cv::FileStorage gt(gt_file, cv::FileStorage::READ);
+  if (!gt.isOpened()) throw std::runtime_error(gt_file + ": cannot be read");
+  cv::FileStorage cams(cam_file, cv::FileStorage::READ);
+  if (!cams.isOpened()) throw std::runtime_error(cam_file + ": cannot be read");
+  std::vector<DevScene> out;
+  const cv::FileNode root = gt.root();
+  for (auto top = root.begin(); top != root.end(); ++top) {
+    const cv::FileNode list = *top;
+    if (!list.isSeq()) continue;
+    for (auto it = list.begin(); it != list.end(); ++it) {
+      const cv::FileNode s = *it;
+      if (!s.isMap() || !s["images"].isSeq() || !s["masks"].isSeq()) continue;
+      DevScene scene;
+      scene.list = list.name();
+      scene.id = static_cast<std::string>(s["id"]);
+      if (!only.empty() && std::find(only.begin(), only.end(), scene.id) == only.end()) continue;
+      scene.object = s["object"].empty() ? "" : static_cast<std::string>(s["object"]);
+      if (s["volume_mm3"].empty())
+        throw std::runtime_error(gt_file + ": scene '" + scene.id + "' has no volume_mm3");
+      scene.exact_mm3 = static_cast<double>(s["volume_mm3"]);
+      if (!s["visual_hull"].empty()) {
+        scene.hull_mm3 = static_cast<double>(s["visual_hull"]["volume_mm3"]);
+        if (!s["visual_hull"]["numerical_error_mm3"].empty())
+          scene.hull_err_mm3 = static_cast<double>(s["visual_hull"]["numerical_error_mm3"]);
+      }
+      const std::vector<std::string> images = Strings(s["images"]), masks = Strings(s["masks"]);
+      if (images.size() != masks.size())
+        throw std::runtime_error(gt_file + ": scene '" + scene.id + "' lists " +
+                                 std::to_string(images.size()) + " images but " +
+                                 std::to_string(masks.size()) + " masks");
+      const std::vector<std::string> backgrounds =
+          s["backgrounds"].isSeq() ? Strings(s["backgrounds"]) : std::vector<std::string>();
+      for (size_t i = 0; i < images.size(); ++i) {
+        DevView v;
+        std::string key = CameraKeyOf(images[i]);
+        if (key.empty()) key = "cam" + std::to_string(i);
+        v.cam = LoadDevCamera(cams, cam_file, key);
+        v.image = dir + "/" + images[i];
+        v.mask = dir + "/" + masks[i];
+        if (i < backgrounds.size()) {
+          v.background = dir + "/" + backgrounds[i];
+        } else {
+          // The empty belt of the same camera: background/<image name without "rgb_">.
+          std::string base = fs::path(images[i]).filename().string();
+          if (base.rfind("rgb_", 0) == 0) base = base.substr(4);
+          v.background = dir + "/background/" + base;
+        }
+        scene.views.push_back(v);
+      }
+      if (scene.views.size() < 2)
+        throw std::runtime_error(gt_file + ": scene '" + scene.id + "' has fewer than two views");
+      out.push_back(scene);
+    }
+  }
+  for (const std::string& id : only)
+    if (std::none_of(out.begin(), out.end(), [&](const DevScene& s) { return s.id == id; }))
+      throw UsageError("--scene " + id + ": no such scene in " + gt_file);
+  if (out.empty()) throw std::runtime_error(gt_file + ": no scenes (lists of entries with images and masks)");
+  return out;
+}
+
+cv::Mat ReadImage(const std::string& path, int flags) {
+  cv::Mat m = cv::imread(path, flags);
+  if (m.empty()) throw std::runtime_error(path + ": cannot be read as an image");
+  return m;
+}
+
+cv::Mat ReadMask(const std::string& path, const Camera& cam) {
+  cv::Mat m = ReadImage(path, cv::IMREAD_GRAYSCALE);
+  if (m.cols != cam.width || m.rows != cam.height)
+    throw std::runtime_error(path + F(": mask is %dx%d, the camera's images are %dx%d", m.cols, m.rows,
+                                      cam.width, cam.height));
+  return m != 0;  // 0 / 255
+}
+
+// ---- per-view mask diagnostics ----
+
+// Pixels of the mask with a 4-neighbour outside it (the image border counts as outside).
+cv::Mat Boundary(const cv::Mat& mask) {
+  cv::Mat eroded;
+  cv::erode(mask, eroded, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)), cv::Point(-1, -1), 1,
+            cv::BORDER_CONSTANT, cv::Scalar(0));
+  return mask & ~eroded;
+}
+
+struct MaskStats {
+  int area_true = 0, area_seg = 0;
+  double iou = 0;
+  double area_error = 0;  // (seg - true) / true
+  // Mean edge offset (px, + outwards): the area difference spread over the
+  // true outline's length.
+  double edge_offset = 0;
+  // Symmetric boundary distance (px): the distance of every boundary pixel of
+  // one mask to the nearest boundary pixel of the other, both ways, pooled.
+  double boundary_mean = -1, boundary_p95 = -1, boundary_max = -1;  // < 0: a mask is empty
+};
+
+void DistancesFrom(const cv::Mat& from_boundary, const cv::Mat& to_boundary, std::vector<float>* out) {
+  cv::Mat dist;
+  // Distance to the nearest zero pixel: zeros on to_boundary.
+  const cv::Mat not_boundary = ~to_boundary;
+  cv::distanceTransform(not_boundary, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  for (int r = 0; r < from_boundary.rows; ++r) {
+    const uint8_t* b = from_boundary.ptr<uint8_t>(r);
+    const float* d = dist.ptr<float>(r);
+    for (int c = 0; c < from_boundary.cols; ++c)
+      if (b[c]) out->push_back(d[c]);
+  }
+}
+
+MaskStats CompareMasks(const cv::Mat& seg, const cv::Mat& truth) {
+  MaskStats s;
+  s.area_true = cv::countNonZero(truth);
+  s.area_seg = cv::countNonZero(seg);
+  s.iou = MaskIoU(seg, truth);
+  s.area_error = s.area_true ? double(s.area_seg - s.area_true) / s.area_true : 0;
+  if (s.area_true == 0 || s.area_seg == 0) return s;
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(truth.clone(), contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
+  double perimeter = 0;
+  for (const auto& c : contours) perimeter += cv::arcLength(c, true);
+  if (perimeter > 0) s.edge_offset = (s.area_seg - s.area_true) / perimeter;
+  const cv::Mat bs = Boundary(seg), bt = Boundary(truth);
+  std::vector<float> d;
+  DistancesFrom(bs, bt, &d);
+  DistancesFrom(bt, bs, &d);
+  double sum = 0;
+  for (float x : d) sum += x;
+  s.boundary_mean = sum / d.size();
+  // Nearest-rank 95th percentile.
+  const size_t k = static_cast<size_t>(std::ceil(0.95 * d.size())) - 1;
+  std::nth_element(d.begin(), d.begin() + k, d.end());
+  s.boundary_p95 = d[k];
+  s.boundary_max = *std::max_element(d.begin(), d.end());
+  return s;
+}
+
+// ---- volumes ----
+
+struct Volume {
+  bool ok = false;
+  std::string note;  // why there is no volume
+  double v = 0, se = 0, hit_fraction = 0;
+  uint64_t points = 0;
+};
+
+std::vector<View> MakeViews(const std::vector<Camera>& cams, const std::vector<cv::Mat>& masks) {
+  std::vector<View> v;
+  for (size_t i = 0; i < cams.size(); ++i) v.push_back({cams[i], masks[i]});
+  return v;
+}
+
+Box Union(const Box& a, const Box& b) {
+  if (a.Empty()) return b;
+  if (b.Empty()) return a;
+  return {std::min(a.x_l, b.x_l), std::max(a.x_u, b.x_u), std::min(a.y_l, b.y_l),
+          std::max(a.y_u, b.y_u), std::min(a.z_l, b.z_l), std::max(a.z_u, b.z_u)};
+}
+
+Volume Estimate(const std::vector<View>& views, const Box& box, const EstimatorParams& p) {
+  Volume out;
+  if (box.Empty()) {
+    out.note = "the silhouette cones do not meet";
+    return out;
+  }
+  const VolumeEstimate e = EstimateVolume(views, box, p);
+  out.ok = true;
+  out.v = e.volume_mm3;
+  out.se = e.stderr_mm3;
+  out.points = e.points;
+  out.hit_fraction = e.hit_fraction();
+  return out;
+}
+
+// Volumes of one scene with one set of cameras. The true, segmented and
+// swapped sets share one box (the union of their tight boxes, which contains
+// every one of their hulls) and one seed: the same points, so a difference
+// between two of them comes from the points where the masks differ.
+struct CameraRun {
+  std::string label;
+  Volume truth, seg, paper;
+  std::vector<Volume> swap;  // view i's segmented mask in the true set
+  Box box;
+};
+
+CameraRun RunCameras(const std::string& label, const std::vector<Camera>& cams,
+                     const std::vector<cv::Mat>& truth, const std::vector<cv::Mat>& seg,
+                     const std::vector<cv::Mat>& paper, const EstimatorParams& p) {
+  CameraRun run;
+  run.label = label;
+  std::vector<std::vector<cv::Mat>> sets = {truth, seg};
+  for (size_t i = 0; i < truth.size(); ++i) {
+    sets.push_back(truth);
+    sets.back()[i] = seg[i];
+  }
+  std::vector<std::string> notes(sets.size());
+  Box box;
+  for (size_t k = 0; k < sets.size(); ++k) {
+    try {
+      if (std::any_of(sets[k].begin(), sets[k].end(), [](const cv::Mat& m) { return cv::countNonZero(m) == 0; }))
+        notes[k] = "an empty silhouette";
+      else
+        box = Union(box, TightBox(MakeViews(cams, sets[k])));
+    } catch (const BoundsError& e) {
+      notes[k] = e.what();
+    }
+  }
+  run.box = box;
+  std::vector<Volume> v(sets.size());
+  for (size_t k = 0; k < sets.size(); ++k) {
+    if (!notes[k].empty()) {
+      v[k].note = notes[k];
+      continue;
+    }
+    v[k] = Estimate(MakeViews(cams, sets[k]), box, p);
+  }
+  run.truth = v[0];
+  run.seg = v[1];
+  run.swap.assign(v.begin() + 2, v.end());
+  // The paper's pipeline gets its own box (its masks may bound a far larger region).
+  try {
+    if (std::any_of(paper.begin(), paper.end(), [](const cv::Mat& m) { return cv::countNonZero(m) == 0; })) {
+      run.paper.note = "an empty silhouette";
+    } else {
+      const std::vector<View> pv = MakeViews(cams, paper);
+      run.paper = Estimate(pv, TightBox(pv), p);
+    }
+  } catch (const BoundsError& e) {
+    run.paper.note = e.what();
+  }
+  return run;
+}
+
+// ---- calibration against the true cameras ----
+
+double RotationAngleDeg(const cv::Matx33d& a, const cv::Matx33d& b) {
+  const cv::Matx33d d = a * b.t();
+  const double c = std::clamp((cv::trace(d) - 1) / 2, -1.0, 1.0);
+  return std::acos(c) * 180 / CV_PI;
+}
+
+// ---- output ----
+
+struct SceneResult {
+  DevScene scene;
+  std::vector<MaskStats> seg_stats, paper_stats;
+  std::vector<double> seg_thresholds, paper_thresholds, noise_sigma;
+  std::vector<CameraRun> runs;  // true cameras, then own calibration
+};
+
+std::string Pct(double x, int digits = 2) { return F("%+.*f", digits, 100 * x); }
+
+std::string VolCell(const Volume& v) {
+  if (!v.ok) return "n/a (" + v.note + ")";
+  return F("%.3f +- %.3f", v.v / 1000, v.se / 1000);
+}
+
+std::string Rel(const Volume& v, double ref) {
+  if (!v.ok || ref <= 0) return "n/a";
+  return Pct(v.v / ref - 1);
+}
+
+std::string ViewLabel(const DevView& v) { return v.cam.key + " " + v.cam.name; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string dev, calib, md_path, json_path, seg_dir, save_dir;
+  std::vector<std::string> only;
+  uint64_t points = 1u << 22;
+  uint64_t seed = 20261214;
+  bool board_spec = false;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw UsageError(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--dev") dev = value();
+      else if (a == "--calib") calib = value();
+      else if (a == "--md") md_path = value();
+      else if (a == "--json") json_path = value();
+      else if (a == "--scene") only.push_back(value());
+      else if (a == "--segmented-masks") seg_dir = value();
+      else if (a == "--save-masks") save_dir = value();
+      else if (a == "--board-spec") board_spec = true;
+      else if (a == "--points" || a == "--seed") {
+        const std::string s = value();
+        size_t used = 0;
+        unsigned long long x = 0;
+        try {
+          x = std::stoull(s, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != s.size() || s.empty() || s[0] == '-') throw UsageError(a + " " + s + ": not a whole number");
+        (a == "--points" ? points : seed) = x;
+      } else {
+        throw UsageError("unknown argument '" + a + "'");
+      }
+    }
+    if (dev.empty()) throw UsageError("--dev DATA_DIR is required");
+    if (points < 1024) throw UsageError("--points must be at least 1024");
+  } catch (const UsageError& e) {
+    std::fprintf(stderr,
+                 "mcv-dev-report: %s\n"
+                 "usage: mcv-dev-report --dev DATA_DIR [--calib RIG.yml] [--points N] [--seed S] [--scene ID]...\n"
+                 "                      [--md FILE] [--json FILE] [--segmented-masks DIR] [--save-masks DIR]\n"
+                 "       mcv-dev-report --dev DATA_DIR --board-spec\n",
+                 e.what());
+    return 2;
+  }
+
+  try {
+    if (board_spec) {
+      const std::string gt_file = dev + "/ground_truth.json";
+      cv::FileStorage gt(gt_file, cv::FileStorage::READ);
+      if (!gt.isOpened()) throw std::runtime_error(gt_file + ": cannot be read");
+      const cv::FileNode b = gt["board"];
+      if (b.empty() || b["inner_corners"].size() != 2 || b["square_mm"].empty())
+        throw std::runtime_error(gt_file + ": no board.inner_corners / board.square_mm");
+      std::printf("%dx%d %g\n", static_cast<int>(b["inner_corners"][0]), static_cast<int>(b["inner_corners"][1]),
+                  static_cast<double>(b["square_mm"]));
+      return 0;
+    }
+
+    const std::vector<DevScene> scenes = LoadScenes(dev, only);
+    std::vector<Camera> own;
+    if (!calib.empty()) own = LoadRig(calib);
+
+    // silhouettesegment's defaults are SegmentParams' defaults (the element
+    // copies every property into SegmentParams; tests/report checks the two
+    // agree). With a reference: the element's background= property.
+    const SegmentParams element_params;
+    EstimatorParams est;  // Sobol' (Owen-scrambled), 8 randomizations: the element's default sampler
+    est.points = points;
+    est.seed = seed;
+
+    std::vector<SceneResult> results;
+    for (const DevScene& scene : scenes) {
+      std::fprintf(stderr, "mcv-dev-report: %s (%zu views)\n", scene.id.c_str(), scene.views.size());
+      SceneResult r;
+      r.scene = scene;
+      std::vector<cv::Mat> truth, seg, paper;
+      std::vector<Camera> true_cams, own_cams;
+      for (const DevView& v : scene.views) {
+        true_cams.push_back(v.cam.camera);
+        truth.push_back(ReadMask(v.mask, v.cam.camera));
+        const cv::Mat rgb = ReadImage(v.image, cv::IMREAD_COLOR);
+        if (rgb.cols != v.cam.camera.width || rgb.rows != v.cam.camera.height)
+          throw std::runtime_error(v.image + F(": image is %dx%d, the camera's are %dx%d", rgb.cols, rgb.rows,
+                                               v.cam.camera.width, v.cam.camera.height));
+        if (!seg_dir.empty()) {
+          seg.push_back(ReadMask(seg_dir + "/" + scene.id + "/" + fs::path(v.mask).filename().string(),
+                                 v.cam.camera));
+          r.seg_thresholds.push_back(-1);
+          r.noise_sigma.push_back(-1);
+        } else {
+          Segmenter segmenter(element_params);
+          segmenter.SetBackground(ReadImage(v.background, cv::IMREAD_COLOR));
+          const SegmentResult s = segmenter.Segment(ImageView::FromMat(rgb));
+          seg.push_back(s.mask != 0);
+          r.seg_thresholds.push_back(s.threshold);
+          r.noise_sigma.push_back(s.noise_sigma);
+        }
+        Segmenter paper_segmenter(element_params);  // no reference: the paper's grey pipeline
+        const SegmentResult ps = paper_segmenter.Segment(ImageView::FromMat(rgb));
+        paper.push_back(ps.mask != 0);
+        r.paper_thresholds.push_back(ps.threshold);
+        r.seg_stats.push_back(CompareMasks(seg.back(), truth.back()));
+        r.paper_stats.push_back(CompareMasks(paper.back(), truth.back()));
+        if (!own.empty()) {
+          if (v.cam.index < 0 || v.cam.index >= static_cast<int>(own.size()))
+            throw std::runtime_error(calib + ": no camera_" + std::to_string(v.cam.index) + " for " + v.image);
+          own_cams.push_back(own[v.cam.index]);
+        }
+        if (!save_dir.empty()) {
+          const fs::path d = fs::path(save_dir) / scene.id;
+          fs::create_directories(d);
+          const std::string out = (d / fs::path(v.mask).filename()).string();
+          if (!cv::imwrite(out, seg.back())) throw std::runtime_error(out + ": cannot be written");
+        }
+      }
+      r.runs.push_back(RunCameras("true cameras", true_cams, truth, seg, paper, est));
+      if (!own_cams.empty()) r.runs.push_back(RunCameras("own calibration", own_cams, truth, seg, paper, est));
+      results.push_back(std::move(r));
+    }
+
+    // ---- JSON (for tests and scripts) ----
+    if (!json_path.empty()) {
+      cv::FileStorage js(json_path, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
+      if (!js.isOpened()) throw std::runtime_error(json_path + ": cannot be written");
+      js << "points" << static_cast<double>(points) << "seed" << static_cast<double>(seed);
+      js << "scenes" << "[";
+      for (const SceneResult& r : results) {
+        js << "{" << "id" << r.scene.id << "exact_mm3" << r.scene.exact_mm3 << "hull_mm3" << r.scene.hull_mm3;
+        js << "views" << "[";
+        for (size_t i = 0; i < r.scene.views.size(); ++i) {
+          const MaskStats& s = r.seg_stats[i];
+          const MaskStats& p = r.paper_stats[i];
+          js << "{" << "camera" << r.scene.views[i].cam.key << "name" << r.scene.views[i].cam.name
+             << "area_true" << s.area_true << "area_seg" << s.area_seg << "iou" << s.iou << "area_error"
+             << s.area_error << "edge_offset_px" << s.edge_offset << "boundary_mean_px" << s.boundary_mean << "boundary_p95_px" << s.boundary_p95
+             << "boundary_max_px" << s.boundary_max << "paper_area" << p.area_seg << "paper_iou" << p.iou
+             << "}";
+        }
+        js << "]";
+        js << "cameras" << "[";
+        for (const CameraRun& run : r.runs) {
+          auto put = [&](const char* key, const Volume& v) {
+            js << key << "{" << "ok" << static_cast<int>(v.ok) << "volume_mm3" << v.v << "stderr_mm3" << v.se
+               << "points" << static_cast<double>(v.points) << "hit_fraction" << v.hit_fraction << "note"
+               << v.note << "}";
+          };
+          js << "{" << "label" << run.label;
+          put("true_masks", run.truth);
+          put("segmented", run.seg);
+          put("paper", run.paper);
+          js << "swap" << "[";
+          for (const Volume& v : run.swap)
+            js << "{" << "ok" << static_cast<int>(v.ok) << "volume_mm3" << v.v << "stderr_mm3" << v.se << "}";
+          js << "]" << "}";
+        }
+        js << "]" << "}";
+      }
+      js << "]";
+    }
+
+    // ---- Markdown ----
+    std::ostringstream md;
+    auto P = [&](const std::string& s) { md << s << "\n"; };
+    const double rel_se_hint = [&] {
+      double worst = 0;
+      for (const SceneResult& r : results)
+        for (const CameraRun& run : r.runs)
+          for (const Volume* v : {&run.truth, &run.seg})
+            if (v->ok && v->v > 0) worst = std::max(worst, v->se / v->v);
+      return worst;
+    }();
+    P("## Setting");
+    P("");
+    P(F("- Scenes: every entry of `ground_truth.json` with images and masks (%zu here); cameras matched to "
+        "images by the `camN` in the image name.",
+        results.size()));
+    P(seg_dir.empty()
+          ? F("- Segmentation: lib's `Segmenter` on the BGR frames with the scene camera's empty-belt image as "
+              "reference, at silhouettesegment's defaults (method iterative, blur %d, open %d, close %d, "
+              "noise-factor %g, keep-largest %s, fill-holes %s): what `silhouettesegment background=...` does.",
+              element_params.blur, element_params.open, element_params.close, element_params.noise_factor,
+              element_params.keep_largest ? "true" : "false", element_params.fill_holes ? "true" : "false")
+          : "- Segmentation: masks read from `" + seg_dir + "` (`--segmented-masks`).");
+    P("- Paper's pipeline (comparison): the same `Segmenter` without a reference: grey, Gaussian, isodata "
+      "threshold, opening then closing.");
+    P("- Per view: IoU with the true mask; boundary distance = distance (px, Euclidean) from each boundary "
+      "pixel (a mask pixel with a 4-neighbour outside) of one mask to the nearest boundary pixel of the other, "
+      "both ways, pooled: mean and 95th percentile; signed area error (segmented - true) / true, and the same as a mean edge offset: the area difference "
+      "divided by the true outline's length (px, + = outwards).");
+    P(F("- Volumes: `EstimateVolume`, Sobol' points with Owen scrambling, 8 randomizations, %llu points, seed "
+        "%llu. The true, segmented and swapped sets of one scene and one camera set share one box (the union of "
+        "their tight boxes) and the same points, so their differences come only from the pixels where the masks "
+        "differ. Largest relative standard error of any volume below: %.4f %%; a difference between two volumes "
+        "has at most the sum of their SEs.",
+        static_cast<unsigned long long>(points), static_cast<unsigned long long>(seed), 100 * rel_se_hint));
+    P("- \"swap\": the true set with that one view's segmented mask: the volume error that view's "
+      "segmentation causes on its own.");
+    P("- References: `visual_hull.volume_mm3` of ground_truth.json (dense carving of the true masks with the "
+      "true cameras) and the exact volume of the object.");
+    P(own.empty() ? "- Own calibration: not run (no `--calib`)."
+                  : "- Own calibration: `" + fs::path(calib).filename().string() +
+                        "` from `mcv-calibrate --rig` on the data's `calib/` folder.");
+    P("");
+
+    // Summary.
+    P("## Summary");
+    P("");
+    P("Volume error of the segmented masks (the product's measurement before adjustment), and of the true masks "
+      "(the floor of five-view silhouettes):");
+    P("");
+    P("| scene | exact (cm^3) | hull (cm^3) | cameras | true masks vs hull (%) | segmented (cm^3) | vs hull (%) | "
+      "vs exact (%) | paper's pipeline vs hull (%) |");
+    P("| --- | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: |");
+    std::vector<double> sum_abs(2, 0), sum_abs_exact(2, 0);
+    std::vector<int> count(2, 0);
+    for (const SceneResult& r : results) {
+      for (size_t k = 0; k < r.runs.size(); ++k) {
+        const CameraRun& run = r.runs[k];
+        const double hull = r.scene.hull_mm3;
+        P("| " + r.scene.id + " | " + F("%.3f", r.scene.exact_mm3 / 1000) + " | " +
+          (hull > 0 ? F("%.3f", hull / 1000) : "n/a") + " | " + run.label + " | " + Rel(run.truth, hull) + " | " +
+          (run.seg.ok ? F("%.3f", run.seg.v / 1000) : "n/a") + " | " + Rel(run.seg, hull) + " | " +
+          Rel(run.seg, r.scene.exact_mm3) + " | " + Rel(run.paper, hull) + " |");
+        if (run.seg.ok && hull > 0) {
+          sum_abs[k] += std::fabs(run.seg.v / hull - 1);
+          sum_abs_exact[k] += std::fabs(run.seg.v / r.scene.exact_mm3 - 1);
+          ++count[k];
+        }
+      }
+    }
+    P("");
+    for (size_t k = 0; k < 2; ++k) {
+      if (count[k] == 0) continue;
+      P(F("- Mean absolute error of the segmented masks against the dense hull, %s: **%.2f %%** over %d scenes "
+          "(issue #4: at most 2 %%, goal 0.5 %%); against the exact volume %.2f %%.",
+          k == 0 ? "true cameras" : "own calibration", 100 * sum_abs[k] / count[k], count[k],
+          100 * sum_abs_exact[k] / count[k]));
+    }
+    P("");
+
+    for (const SceneResult& r : results) {
+      const DevScene& s = r.scene;
+      P("## " + s.id + (s.object.empty() ? "" : " (" + s.object + ")"));
+      P("");
+      P(F("Exact volume %.3f cm^3; dense hull %s.", s.exact_mm3 / 1000,
+          s.hull_mm3 > 0 ? F("%.3f cm^3 (%s %% over exact)", s.hull_mm3 / 1000, Pct(s.hull_mm3 / s.exact_mm3 - 1).c_str()).c_str()
+                         : "not given"));
+      P("");
+      P("Per view (segmented masks; the volume columns: swap that view's segmented mask alone into the true "
+        "set, change against the true set):");
+      P("");
+      std::string head = "| view | true px | segmented px | area error (%) | edge offset (px) | IoU | "
+                         "boundary mean (px) | boundary p95 (px) | threshold |";
+      std::string rule = "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |";
+      for (const CameraRun& run : r.runs) {
+        head += " swap, " + run.label + " (%) |";
+        rule += " ---: |";
+      }
+      P(head);
+      P(rule);
+      for (size_t i = 0; i < s.views.size(); ++i) {
+        const MaskStats& m = r.seg_stats[i];
+        std::string row = "| " + ViewLabel(s.views[i]) + F(" | %d | %d | ", m.area_true, m.area_seg) +
+                          Pct(m.area_error) + F(" | %+.3f | %.4f | ", m.edge_offset, m.iou) +
+                          (m.boundary_mean >= 0 ? F("%.3f | %.2f", m.boundary_mean, m.boundary_p95) : "n/a | n/a") +
+                          " | " + (r.seg_thresholds[i] >= 0 ? F("%.1f", r.seg_thresholds[i]) : "-") + " |";
+        for (const CameraRun& run : r.runs)
+          row += " " + (run.swap[i].ok && run.truth.ok ? Pct(run.swap[i].v / run.truth.v - 1, 3) : "n/a") + " |";
+        P(row);
+      }
+      // Sum of the swaps against the whole effect.
+      for (const CameraRun& run : r.runs) {
+        if (!run.truth.ok || !run.seg.ok) continue;
+        double sum = 0;
+        bool all = true;
+        for (const Volume& v : run.swap) {
+          all = all && v.ok;
+          sum += v.v / run.truth.v - 1;
+        }
+        if (all)
+          P(F("\n%s: the single-view effects add up to %s %%; all segmented masks together give %s %% "
+              "against the true masks.",
+              run.label.c_str(), Pct(sum, 3).c_str(), Pct(run.seg.v / run.truth.v - 1, 3).c_str()));
+      }
+      P("");
+      P("Volumes:");
+      P("");
+      P("| masks | cameras | volume (cm^3) +- SE | vs hull (%) | vs exact (%) | hit fraction |");
+      P("| --- | --- | ---: | ---: | ---: | ---: |");
+      for (const CameraRun& run : r.runs) {
+        const std::pair<const char*, const Volume*> rows[] = {
+            {"true", &run.truth}, {"segmented", &run.seg}, {"paper's pipeline", &run.paper}};
+        for (const auto& [name, v] : rows)
+          P(std::string("| ") + name + " | " + run.label + " | " + VolCell(*v) + " | " + Rel(*v, s.hull_mm3) +
+            " | " + Rel(*v, s.exact_mm3) + " | " + (v->ok ? F("%.3f", v->hit_fraction) : "n/a") + " |");
+      }
+      P("");
+      P("Paper's pipeline per view:");
+      P("");
+      P("| view | threshold (grey) | pixels | area error (%) | IoU | boundary mean (px) | boundary p95 (px) |");
+      P("| --- | ---: | ---: | ---: | ---: | ---: | ---: |");
+      for (size_t i = 0; i < s.views.size(); ++i) {
+        const MaskStats& m = r.paper_stats[i];
+        P("| " + ViewLabel(s.views[i]) + F(" | %.1f | %d | ", r.paper_thresholds[i], m.area_seg) + Pct(m.area_error) +
+          F(" | %.4f | ", m.iou) +
+          (m.boundary_mean >= 0 ? F("%.2f | %.2f", m.boundary_mean, m.boundary_p95) : "n/a | n/a") + " |");
+      }
+      P("");
+    }
+
+    if (!own.empty() && !results.empty()) {
+      P("## Own calibration against the true cameras");
+      P("");
+      P("| camera | focal length (%) | principal point (px) | centre (mm) | rotation (deg) | RMS (px) |");
+      P("| --- | ---: | ---: | ---: | ---: | ---: |");
+      for (const DevView& v : results.front().scene.views) {
+        const Camera& t = v.cam.camera;
+        const Camera& o = own[v.cam.index];
+        const double df = std::max(std::fabs(o.K(0, 0) / t.K(0, 0) - 1), std::fabs(o.K(1, 1) / t.K(1, 1) - 1));
+        const double dc = std::hypot(o.K(0, 2) - t.K(0, 2), o.K(1, 2) - t.K(1, 2));
+        P("| " + v.cam.key + " " + v.cam.name +
+          F(" | %.3f | %.2f | %.2f | %.3f | %.3f |", 100 * df, dc, cv::norm(o.Centre() - t.Centre()),
+            RotationAngleDeg(o.R, t.R), o.rms_reprojection_error));
+      }
+      P("");
+    }
+
+    if (md_path.empty()) {
+      std::cout << md.str();
+    } else {
+      std::ofstream out(md_path);
+      out << md.str();
+      if (!out) throw std::runtime_error(md_path + ": cannot be written");
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mcv-dev-report: %s\n", e.what());
+    return 1;
+  }
+}
