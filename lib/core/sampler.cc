@@ -1,5 +1,10 @@
 #include "core/sampler.h"
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define MCV_SAMPLER_X86 1
+#endif
+
 namespace mcv {
 
 uint64_t MixSeed(uint64_t x) {
@@ -7,6 +12,10 @@ uint64_t MixSeed(uint64_t x) {
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
   return x ^ (x >> 31);
+}
+
+void Sampler::Fill(double* out, size_t n) {
+  for (size_t i = 0; i < n; ++i) Next(out + 3 * i);
 }
 
 void RandomSampler::Reset(uint64_t seed, uint32_t replicate) {
@@ -58,6 +67,21 @@ inline uint32_t ReverseBits(uint32_t x) {
   return (x >> 16) | (x << 16);
 }
 
+// Point 8 m + j of a Gray-code sequence is point 8 m XOR the direction
+// numbers of the bits of gray(8 m + j) XOR gray(8 m) = j XOR (j >> 1), which
+// does not depend on m.
+void FillBlockTable(const uint32_t v[3][SobolSampler::kBits], uint32_t table[3][8]) {
+  for (int d = 0; d < 3; ++d) {
+    for (int j = 0; j < 8; ++j) {
+      const int g = j ^ (j >> 1);
+      uint32_t x = 0;
+      for (int b = 0; b < 3; ++b)
+        if ((g >> b) & 1) x ^= v[d][b];
+      table[d][j] = x;
+    }
+  }
+}
+
 }  // namespace
 
 uint32_t OwenScramble(uint32_t x, uint64_t seed) {
@@ -91,6 +115,7 @@ void SobolSampler::Reset(uint64_t seed, uint32_t replicate) {
       owen_seed_[d] = rng();
     }
     index_ = 0;
+    FillBlockTable(direction_, block_);
     return;
   }
   for (int d = 0; d < 3; ++d) {
@@ -109,6 +134,7 @@ void SobolSampler::Reset(uint64_t seed, uint32_t replicate) {
     state_[d] = static_cast<uint32_t>(rng());  // the digital shift
   }
   index_ = 0;
+  FillBlockTable(direction_, block_);
 }
 
 void SobolSampler::Next(double u[3]) {
@@ -123,6 +149,138 @@ void SobolSampler::Next(double u[3]) {
   const int c = __builtin_ctz(~index_);
   for (int d = 0; d < 3; ++d) state_[d] ^= direction_[d][c];
   ++index_;
+}
+
+namespace {
+
+constexpr double kCellScale = 1.0 / 4294967296.0;
+
+#if MCV_SAMPLER_X86 && defined(__GNUC__)
+// Bit reversal of each 32-bit lane: bytes reversed by a shuffle, the bits of
+// each byte by two nibble lookups.
+__attribute__((target("avx2"))) inline __m256i ReverseBits8(__m256i x) {
+  const __m256i bytes = _mm256_setr_epi8(3, 2, 1, 0, 7, 6, 5, 4, 11, 10, 9, 8, 15, 14, 13, 12,
+                                         3, 2, 1, 0, 7, 6, 5, 4, 11, 10, 9, 8, 15, 14, 13, 12);
+  // rev4(n) in the high nibble, and in the low nibble.
+  const __m256i rev_hi = _mm256_setr_epi8(
+      0x00, 0x80, 0x40, 0xc0, 0x20, 0xa0, 0x60, 0xe0, 0x10, 0x90, 0x50, 0xd0, 0x30, 0xb0, 0x70, 0xf0,
+      0x00, 0x80, 0x40, 0xc0, 0x20, 0xa0, 0x60, 0xe0, 0x10, 0x90, 0x50, 0xd0, 0x30, 0xb0, 0x70, 0xf0);
+  const __m256i rev_lo = _mm256_setr_epi8(
+      0x0, 0x8, 0x4, 0xc, 0x2, 0xa, 0x6, 0xe, 0x1, 0x9, 0x5, 0xd, 0x3, 0xb, 0x7, 0xf,
+      0x0, 0x8, 0x4, 0xc, 0x2, 0xa, 0x6, 0xe, 0x1, 0x9, 0x5, 0xd, 0x3, 0xb, 0x7, 0xf);
+  const __m256i nibble = _mm256_set1_epi8(0x0f);
+  x = _mm256_shuffle_epi8(x, bytes);
+  const __m256i lo = _mm256_and_si256(x, nibble);
+  const __m256i hi = _mm256_and_si256(_mm256_srli_epi16(x, 4), nibble);
+  return _mm256_or_si256(_mm256_shuffle_epi8(rev_hi, lo), _mm256_shuffle_epi8(rev_lo, hi));
+}
+
+// OwenScramble on eight lanes, step for step.
+__attribute__((target("avx2"))) inline __m256i OwenScramble8(__m256i x, uint64_t seed) {
+  const uint32_t s = static_cast<uint32_t>(seed);
+  const __m256i vs = _mm256_set1_epi32(static_cast<int>(s));
+  const __m256i vm = _mm256_set1_epi32(static_cast<int>((s >> 16) | 1u));
+  const __m256i shift = _mm256_set1_epi32(static_cast<int>(static_cast<uint32_t>(seed >> 32)));
+  x = ReverseBits8(x);
+  x = _mm256_xor_si256(x, _mm256_mullo_epi32(x, _mm256_set1_epi32(0x3d20adea)));
+  x = _mm256_add_epi32(x, vs);
+  x = _mm256_mullo_epi32(x, vm);
+  x = _mm256_xor_si256(x, _mm256_mullo_epi32(x, _mm256_set1_epi32(0x05526c56)));
+  x = _mm256_xor_si256(x, _mm256_mullo_epi32(x, _mm256_set1_epi32(0x53a22864)));
+  x = _mm256_xor_si256(x, shift);
+  return ReverseBits8(x);
+}
+
+// (double(x) + 0.5) / 2^32 of four unsigned lanes: x - 2^31 converted as a
+// signed integer, plus 2^31 + 0.5, all exact; the scaling by a power of two
+// too.
+__attribute__((target("avx2"))) inline __m256d CellCentre4(__m128i x) {
+  const __m128i bias = _mm_set1_epi32(static_cast<int>(0x80000000u));
+  const __m256d d = _mm256_cvtepi32_pd(_mm_xor_si128(x, bias));
+  return _mm256_mul_pd(_mm256_add_pd(d, _mm256_set1_pd(2147483648.5)),
+                       _mm256_set1_pd(kCellScale));
+}
+
+// Blocks of eight points from an aligned index: `state` is point 8 m's
+// (unscrambled for Owen), `block` the XOR table, `next` the direction number
+// to step by after each block (dir[ctz(~(8 m + 7))], fetched per block).
+__attribute__((target("avx2"))) void FillBlocksAvx2(uint32_t state[3], const uint32_t block[3][8],
+                                                    const uint32_t dir[3][SobolSampler::kBits],
+                                                    const uint64_t owen_seed[3], bool owen,
+                                                    uint32_t* index, double* out, size_t blocks) {
+  __m256i table[3];
+  for (int d = 0; d < 3; ++d)
+    table[d] = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(block[d]));
+  alignas(32) double c[3][8];
+  for (size_t b = 0; b < blocks; ++b) {
+    for (int d = 0; d < 3; ++d) {
+      __m256i x = _mm256_xor_si256(_mm256_set1_epi32(static_cast<int>(state[d])), table[d]);
+      if (owen) x = OwenScramble8(x, owen_seed[d]);
+      _mm256_store_pd(c[d], CellCentre4(_mm256_castsi256_si128(x)));
+      _mm256_store_pd(c[d] + 4, CellCentre4(_mm256_extracti128_si256(x, 1)));
+    }
+    // Interleave into points: out[3 j + d] = c[d][j].
+    for (int j = 0; j < 8; ++j) {
+      out[3 * j] = c[0][j];
+      out[3 * j + 1] = c[1][j];
+      out[3 * j + 2] = c[2][j];
+    }
+    out += 24;
+    const int k = __builtin_ctz(~(*index + 7u));
+    for (int d = 0; d < 3; ++d) state[d] ^= block[d][7] ^ dir[d][k];
+    *index += 8;
+  }
+}
+#endif
+
+bool HasAvx2() {
+#if MCV_SAMPLER_X86 && defined(__GNUC__)
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+#else
+  return false;
+#endif
+}
+
+}  // namespace
+
+bool SobolSampler::FillUsesAvx2() const { return simd_ && HasAvx2(); }
+
+void SobolSampler::Fill(double* out, size_t n) {
+  const bool owen = scramble_ == Scramble::kOwen;
+  // Up to the next multiple of eight (and any tail) point by point.
+  while (n > 0 && (index_ & 7u) != 0) {
+    Next(out);
+    out += 3;
+    --n;
+  }
+  size_t blocks = n / 8;
+#if MCV_SAMPLER_X86 && defined(__GNUC__)
+  if (FillUsesAvx2() && blocks > 0) {
+    FillBlocksAvx2(state_, block_, direction_, owen_seed_, owen, &index_, out, blocks);
+    out += 24 * blocks;
+    n -= 8 * blocks;
+    blocks = 0;
+  }
+#endif
+  for (; blocks > 0; --blocks) {
+    for (int j = 0; j < 8; ++j) {
+      for (int d = 0; d < 3; ++d) {
+        const uint32_t x = state_[d] ^ block_[d][j];
+        out[3 * j + d] = (static_cast<double>(owen ? OwenScramble(x, owen_seed_[d]) : x) + 0.5) *
+                         kCellScale;
+      }
+    }
+    out += 24;
+    const int k = __builtin_ctz(~(index_ + 7u));
+    for (int d = 0; d < 3; ++d) state_[d] ^= block_[d][7] ^ direction_[d][k];
+    index_ += 8;
+    n -= 8;
+  }
+  for (; n > 0; --n) {
+    Next(out);
+    out += 3;
+  }
 }
 
 std::unique_ptr<Sampler> MakeSampler(SamplerKind kind) {

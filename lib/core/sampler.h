@@ -4,6 +4,7 @@
 // scramble plus a digital shift), all seedable and reproducible.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <random>
@@ -23,6 +24,10 @@ class Sampler {
   virtual void Reset(uint64_t seed, uint32_t replicate) = 0;
   // Next point, each coordinate in [0, 1).
   virtual void Next(double u[3]) = 0;
+  // The next n points, exactly the ones n calls of Next would give:
+  // out[3 i + d] is coordinate d of point i. Samplers override it with a
+  // batch generator; this default calls Next.
+  virtual void Fill(double* out, size_t n);
 };
 
 // Uniform pseudo-random points (the paper's), from std::mt19937_64.
@@ -55,16 +60,28 @@ class SobolSampler : public Sampler {
   explicit SobolSampler(Scramble scramble = Scramble::kOwen);
   void Reset(uint64_t seed, uint32_t replicate) override;
   void Next(double u[3]) override;
+  // Batch generation, bit-identical to Next: eight points at a time from one
+  // Gray-code state (point 8 m + j is the state of 8 m XOR a fixed
+  // combination of the three lowest direction numbers), the scramble and
+  // the conversion vectorized with AVX2 when the CPU has it (chosen at run
+  // time), else the same steps in scalar code.
+  void Fill(double* out, size_t n) override;
   Scramble scramble() const { return scramble_; }
 
   static constexpr int kBits = 32;
+  // Whether Fill uses the AVX2 path on this CPU (and not turned off by
+  // set_simd(false), which tests use to check the scalar path).
+  bool FillUsesAvx2() const;
+  void set_simd(bool on) { simd_ = on; }
 
  private:
   Scramble scramble_;
   uint32_t direction_[3][kBits];  // linear: scrambled direction numbers; Owen: plain ones
   uint32_t state_[3];             // linear: current (shifted) point; Owen: unscrambled point
   uint64_t owen_seed_[3];         // Owen: per-coordinate scrambling seeds
+  uint32_t block_[3][8];          // XOR of point 8 m + j with point 8 m, j = 0..7
   uint32_t index_ = 0;
+  bool simd_ = true;
 };
 
 // The nested uniform scramble of one 32-bit coordinate (digits most

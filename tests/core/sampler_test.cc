@@ -224,6 +224,70 @@ TEST(SobolSamplerTest, PointsAreCellCentres) {
     for (double x : p.u) EXPECT_EQ(std::fmod(x * 4294967296.0, 1.0), 0.5);
 }
 
+// Fill is a batch form of Next: the same bits, whatever the mix of Fill and
+// Next calls, the batch sizes (aligned to eight or not), the scramble, the
+// replicate and the instruction set (AVX2 where the CPU has it, scalar).
+TEST(SobolSamplerTest, FillGivesExactlyTheNextSequence) {
+  const size_t batches[] = {1, 7, 8, 9, 64, 1000, 3, 4096, 13, 0, 8191, 5};
+  size_t total = 0;
+  for (size_t b : batches) total += b;
+  for (Scramble scramble : {Scramble::kOwen, Scramble::kLinear}) {
+    for (bool simd : {true, false}) {
+      for (uint32_t replicate : {0u, 1u, 12u}) {
+        SobolSampler ref(scramble), batch(scramble);
+        batch.set_simd(simd);
+        const uint64_t seed = 0x1234567ull + replicate;
+        const auto expect = Draw(ref, seed, replicate, total + 100);
+        batch.Reset(seed, replicate);
+        std::vector<double> got(3 * (total + 100));
+        size_t at = 0;
+        for (size_t b : batches) {
+          batch.Fill(got.data() + 3 * at, b);
+          at += b;
+          if (b % 2) {  // interleave single Next calls
+            batch.Next(got.data() + 3 * at);
+            ++at;
+          }
+        }
+        batch.Fill(got.data() + 3 * at, total + 100 - at);
+        for (size_t i = 0; i < total + 100; ++i)
+          for (int d = 0; d < 3; ++d)
+            ASSERT_EQ(got[3 * i + d], expect[i].u[d])
+                << "point " << i << " dim " << d << " simd " << simd << " replicate " << replicate
+                << (scramble == Scramble::kOwen ? " owen" : " linear");
+      }
+    }
+  }
+}
+
+// A long run: 2^20 points in blocks of 1000 (past many carries of the Gray
+// code's index), bit for bit.
+TEST(SobolSamplerTest, FillMatchesNextOverAMillionPoints) {
+  SobolSampler ref, batch;
+  ref.Reset(99, 3);
+  batch.Reset(99, 3);
+  std::vector<double> got(3 * 1000);
+  double u[3];
+  for (size_t done = 0; done < (1u << 20); done += 1000) {
+    batch.Fill(got.data(), 1000);
+    for (size_t i = 0; i < 1000; ++i) {
+      ref.Next(u);
+      for (int d = 0; d < 3; ++d) ASSERT_EQ(got[3 * i + d], u[d]) << "point " << done + i;
+    }
+  }
+}
+
+// The default Fill (pseudo-random points) is Next repeated.
+TEST(RandomSamplerTest, FillGivesTheNextSequence) {
+  RandomSampler a, b;
+  const auto expect = Draw(a, 5, 2, 1000);
+  b.Reset(5, 2);
+  std::vector<double> got(3 * 1000);
+  b.Fill(got.data(), 1000);
+  for (size_t i = 0; i < 1000; ++i)
+    for (int d = 0; d < 3; ++d) ASSERT_EQ(got[3 * i + d], expect[i].u[d]) << "point " << i;
+}
+
 TEST(SamplerTest, MakeSamplerGivesTheKindAsked) {
   EXPECT_NE(dynamic_cast<RandomSampler*>(MakeSampler(SamplerKind::kRandom).get()), nullptr);
   EXPECT_NE(dynamic_cast<SobolSampler*>(MakeSampler(SamplerKind::kSobol).get()), nullptr);
