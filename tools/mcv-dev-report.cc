@@ -737,6 +737,9 @@ int main(int argc, char** argv) {
       if (!out) throw std::runtime_error(md_path + ": cannot be written");
     }
     return 0;
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "mcv-dev-report: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mcv-dev-report: %s\n", e.what());
     return 1;
