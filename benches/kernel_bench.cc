@@ -220,6 +220,25 @@ void BM_Sampler(benchmark::State& state) {
   PerPoint(state, n);
 }
 
+// The sampler's batch generator (Fill), 1024 points a call as the kernel
+// draws them.
+void BM_SamplerFill(benchmark::State& state) {
+  const SamplerKind kind = static_cast<SamplerKind>(state.range(0));
+  std::unique_ptr<Sampler> s = MakeSampler(kind);
+  const int n = 65536, block = 1024;
+  std::vector<double> u(3 * block);
+  double acc = 0;
+  for (auto _ : state) {
+    s->Reset(1, 0);
+    for (int i = 0; i < n; i += block) {
+      s->Fill(u.data(), block);
+      acc += u[0];
+    }
+    benchmark::DoNotOptimize(acc);
+  }
+  PerPoint(state, n);
+}
+
 void BM_TightBox(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(TightBox(BallViews()));
 }
@@ -275,6 +294,8 @@ BENCHMARK(BM_KernelImageSize)->ArgNames({"scale%"})->Arg(50)->Arg(100)->Arg(150)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KernelViews)->ArgNames({"views"})->DenseRange(2, 5)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Sampler)->ArgNames({"sampler"})->Arg(kRandom)->Arg(kSobol)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SamplerFill)->ArgNames({"sampler"})->Arg(kRandom)->Arg(kSobol)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TightBox)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PaperBox)->Unit(benchmark::kMicrosecond);

@@ -625,7 +625,7 @@ void HitKernel::RunWorker(int index, SamplerKind kind, uint64_t seed, uint32_t r
       if (fast) {
         w.fast_random->mt.Fill(u, 3 * m);
       } else {
-        for (size_t i = 0; i < m; ++i) sampler->Next(u + 3 * i);
+        sampler->Fill(u, m);
       }
       h += CountBlock(w, u, m, nullptr);
       done += m;
