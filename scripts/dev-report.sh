@@ -1,5 +1,5 @@
 #!/bin/sh
-# Regenerates docs/ACCURACY-DEV.md: the accuracy on the development renders
+# Regenerates docs/ACCURACY-DEV.md and docs/images/dev-<scene>.png: the accuracy on the development renders
 # (data/dev) with per-view diagnostics. Builds tools/mcv-dev-report and
 # mcv-calibrate, calibrates the rig from the data's calib/ folder with the
 # project's own tool, then runs the report with the true cameras and with
@@ -33,7 +33,9 @@ board=$1 square=$2
 shift 2
 mkdir -p "$work/calib"
 "$calibrate" --board "$board" --square "$square" --rig "$dev/calib" --output "$work/calib" >"$work/calib.log"
-"$report" --dev "$dev" --calib "$work/calib/rig.yml" --md "$work/body.md" --json "$work/dev-report.json" "$@"
+mkdir -p "$root/docs/images"
+"$report" --dev "$dev" --calib "$work/calib/rig.yml" --md "$work/body.md" --json "$work/dev-report.json" \
+  --images "$root/docs/images" "$@"
 
 cpu=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo 2>/dev/null | head -n 1)
 commit=$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)

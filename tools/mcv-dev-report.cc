@@ -4,7 +4,7 @@
 //
 //   mcv-dev-report --dev DATA_DIR [--calib RIG.yml] [--points N] [--seed S]
 //                  [--scene ID]... [--md FILE] [--json FILE]
-//                  [--segmented-masks DIR] [--save-masks DIR]
+//                  [--segmented-masks DIR] [--save-masks DIR] [--images DIR]
 //   mcv-dev-report --dev DATA_DIR --board-spec      (prints "COLSxROWS SQUARE_MM")
 //
 // For every scene of DATA_DIR/ground_truth.json (every top-level list whose
@@ -19,7 +19,8 @@
 //
 // --segmented-masks DIR reads the "segmented" masks from DIR/<scene>/<name of
 // the true mask> instead of segmenting (for checking the report against masks
-// of known error); --save-masks DIR writes the segmented masks in that layout.
+// of known error); --save-masks DIR writes the segmented masks in that layout;
+// --images DIR writes DIR/dev-<scene>.png, the masks' differences per view.
 #include "core/bounds.h"
 #include "core/calibration.h"
 #include "core/estimator.h"
@@ -315,6 +316,7 @@ struct CameraRun {
   std::string label;
   Volume truth, seg, paper;
   std::vector<Volume> swap;  // view i's segmented mask in the true set
+  std::vector<Volume> grow;  // view i's true mask grown by one pixel (4-neighbour dilation)
   Box box;
 };
 
@@ -327,6 +329,12 @@ CameraRun RunCameras(const std::string& label, const std::vector<Camera>& cams,
   for (size_t i = 0; i < truth.size(); ++i) {
     sets.push_back(truth);
     sets.back()[i] = seg[i];
+  }
+  for (size_t i = 0; i < truth.size(); ++i) {
+    cv::Mat grown;  // a new image: the sets' cv::Mat copies share the true masks' pixels
+    cv::dilate(truth[i], grown, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)));
+    sets.push_back(truth);
+    sets.back()[i] = grown;
   }
   std::vector<std::string> notes(sets.size());
   Box box;
@@ -351,7 +359,8 @@ CameraRun RunCameras(const std::string& label, const std::vector<Camera>& cams,
   }
   run.truth = v[0];
   run.seg = v[1];
-  run.swap.assign(v.begin() + 2, v.end());
+  run.swap.assign(v.begin() + 2, v.begin() + 2 + truth.size());
+  run.grow.assign(v.begin() + 2 + truth.size(), v.end());
   // The paper's pipeline gets its own box (its masks may bound a far larger region).
   try {
     if (std::any_of(paper.begin(), paper.end(), [](const cv::Mat& m) { return cv::countNonZero(m) == 0; })) {
@@ -374,6 +383,50 @@ double RotationAngleDeg(const cv::Matx33d& a, const cv::Matx33d& b) {
   return std::acos(c) * 180 / CV_PI;
 }
 
+// ---- pictures ----
+
+// One view's panel: the frame around the object with the segmented-only
+// pixels in red and the true-only pixels in blue (top: whole object; bottom:
+// a 4x zoom where the two masks disagree most), labelled.
+cv::Mat ViewPanel(const cv::Mat& rgb, const cv::Mat& seg, const cv::Mat& truth, const std::string& label) {
+  const int kHeight = 240, kZoomWindow = 60, kZoom = 4;
+  cv::Mat tinted;
+  rgb.copyTo(tinted);
+  tinted.setTo(cv::Scalar(0, 0, 255), seg & ~truth);
+  tinted.setTo(cv::Scalar(255, 64, 0), truth & ~seg);
+  cv::Rect box = cv::boundingRect(truth) | cv::boundingRect(seg);
+  box = cv::Rect(box.x - 8, box.y - 8, box.width + 16, box.height + 16) & cv::Rect(0, 0, rgb.cols, rgb.rows);
+  if (box.empty()) box = cv::Rect(0, 0, rgb.cols, rgb.rows);
+  const int side = std::max(box.width, box.height);
+  const double scale = double(kHeight) / side;
+  cv::Mat top(kHeight, kHeight, CV_8UC3, cv::Scalar(0, 0, 0)), crop;
+  cv::resize(tinted(box), crop, cv::Size(), scale, scale, cv::INTER_AREA);
+  crop.copyTo(top(cv::Rect(0, 0, std::min(crop.cols, kHeight), std::min(crop.rows, kHeight)) &
+                  cv::Rect(0, 0, crop.cols, crop.rows)));
+  // Where the masks disagree most (density of differing pixels).
+  cv::Mat diff = (seg != truth) / 255, density;
+  diff.convertTo(diff, CV_32F);
+  cv::boxFilter(diff, density, -1, cv::Size(kZoomWindow, kZoomWindow), cv::Point(-1, -1), false);
+  cv::Point worst;
+  double most = 0;
+  cv::minMaxLoc(density, nullptr, &most, nullptr, &worst);
+  if (most == 0) {  // identical masks: zoom on the boundary's top
+    const cv::Rect t = cv::boundingRect(truth);
+    worst = cv::Point(t.x + t.width / 2, t.y);
+  }
+  cv::Rect zoom(worst.x - kZoomWindow / 2, worst.y - kZoomWindow / 2, kZoomWindow, kZoomWindow);
+  zoom.x = std::clamp(zoom.x, 0, rgb.cols - kZoomWindow);
+  zoom.y = std::clamp(zoom.y, 0, rgb.rows - kZoomWindow);
+  cv::Mat bottom;
+  cv::resize(tinted(zoom), bottom, cv::Size(), kZoom, kZoom, cv::INTER_NEAREST);
+  cv::Mat panel;
+  cv::vconcat(top, bottom, panel);
+  cv::rectangle(panel, cv::Rect(0, kHeight, panel.cols, panel.rows - kHeight), cv::Scalar(255, 255, 255), 1);
+  cv::putText(panel, label, cv::Point(6, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1,
+              cv::LINE_AA);
+  return panel;
+}
+
 // ---- output ----
 
 struct SceneResult {
@@ -381,6 +434,7 @@ struct SceneResult {
   std::vector<MaskStats> seg_stats, paper_stats;
   std::vector<double> seg_thresholds, paper_thresholds, noise_sigma;
   std::vector<CameraRun> runs;  // true cameras, then own calibration
+  std::string image;            // file name of its picture under --images, or empty
 };
 
 std::string Pct(double x, int digits = 2) { return F("%+.*f", digits, 100 * x); }
@@ -400,7 +454,7 @@ std::string ViewLabel(const DevView& v) { return v.cam.key + " " + v.cam.name; }
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string dev, calib, md_path, json_path, seg_dir, save_dir;
+  std::string dev, calib, md_path, json_path, seg_dir, save_dir, image_dir;
   std::vector<std::string> only;
   uint64_t points = 1u << 22;
   uint64_t seed = 20261214;
@@ -419,6 +473,7 @@ int main(int argc, char** argv) {
       else if (a == "--scene") only.push_back(value());
       else if (a == "--segmented-masks") seg_dir = value();
       else if (a == "--save-masks") save_dir = value();
+      else if (a == "--images") image_dir = value();
       else if (a == "--board-spec") board_spec = true;
       else if (a == "--points" || a == "--seed") {
         const std::string s = value();
@@ -442,6 +497,7 @@ int main(int argc, char** argv) {
                  "mcv-dev-report: %s\n"
                  "usage: mcv-dev-report --dev DATA_DIR [--calib RIG.yml] [--points N] [--seed S] [--scene ID]...\n"
                  "                      [--md FILE] [--json FILE] [--segmented-masks DIR] [--save-masks DIR]\n"
+                 "                      [--images DIR]\n"
                  "       mcv-dev-report --dev DATA_DIR --board-spec\n",
                  e.what());
     return 2;
@@ -479,6 +535,7 @@ int main(int argc, char** argv) {
       r.scene = scene;
       std::vector<cv::Mat> truth, seg, paper;
       std::vector<Camera> true_cams, own_cams;
+      std::vector<cv::Mat> panels;
       for (const DevView& v : scene.views) {
         true_cams.push_back(v.cam.camera);
         truth.push_back(ReadMask(v.mask, v.cam.camera));
@@ -510,12 +567,23 @@ int main(int argc, char** argv) {
             throw std::runtime_error(calib + ": no camera_" + std::to_string(v.cam.index) + " for " + v.image);
           own_cams.push_back(own[v.cam.index]);
         }
+        if (!image_dir.empty())
+          panels.push_back(ViewPanel(rgb, seg.back(), truth.back(),
+                                     F("%s %s IoU %.4f", v.cam.key.c_str(), v.cam.name.c_str(), r.seg_stats.back().iou)));
         if (!save_dir.empty()) {
           const fs::path d = fs::path(save_dir) / scene.id;
           fs::create_directories(d);
           const std::string out = (d / fs::path(v.mask).filename()).string();
           if (!cv::imwrite(out, seg.back())) throw std::runtime_error(out + ": cannot be written");
         }
+      }
+      if (!image_dir.empty()) {
+        fs::create_directories(image_dir);
+        cv::Mat tiled;
+        cv::hconcat(panels, tiled);
+        const std::string out = (fs::path(image_dir) / ("dev-" + scene.id + ".png")).string();
+        if (!cv::imwrite(out, tiled)) throw std::runtime_error(out + ": cannot be written");
+        r.image = "dev-" + scene.id + ".png";
       }
       r.runs.push_back(RunCameras("true cameras", true_cams, truth, seg, paper, est));
       if (!own_cams.empty()) r.runs.push_back(RunCameras("own calibration", own_cams, truth, seg, paper, est));
@@ -554,6 +622,10 @@ int main(int argc, char** argv) {
           put("paper", run.paper);
           js << "swap" << "[";
           for (const Volume& v : run.swap)
+            js << "{" << "ok" << static_cast<int>(v.ok) << "volume_mm3" << v.v << "stderr_mm3" << v.se << "}";
+          js << "]";
+          js << "grow" << "[";
+          for (const Volume& v : run.grow)
             js << "{" << "ok" << static_cast<int>(v.ok) << "volume_mm3" << v.v << "stderr_mm3" << v.se << "}";
           js << "]" << "}";
         }
@@ -598,7 +670,9 @@ int main(int argc, char** argv) {
         "has at most the sum of their SEs.",
         static_cast<unsigned long long>(points), static_cast<unsigned long long>(seed), 100 * rel_se_hint));
     P("- \"swap\": the true set with that one view's segmented mask: the volume error that view's "
-      "segmentation causes on its own.");
+      "segmentation causes on its own. \"1 px growth\": the true set with that view's true mask grown by one "
+      "pixel (4-neighbour dilation, an edge offset of about 0.9 px): the volume's sensitivity to that view's "
+      "boundary, to read an edge offset as a volume error.");
     P("- References: `visual_hull.volume_mm3` of ground_truth.json (dense carving of the true masks with the "
       "true cameras) and the exact volume of the object.");
     P(own.empty() ? "- Own calibration: not run (no `--calib`)."
@@ -650,6 +724,13 @@ int main(int argc, char** argv) {
           s.hull_mm3 > 0 ? F("%.3f cm^3 (%s %% over exact)", s.hull_mm3 / 1000, Pct(s.hull_mm3 / s.exact_mm3 - 1).c_str()).c_str()
                          : "not given"));
       P("");
+      if (!r.image.empty()) {
+        P("![" + s.id + ": segmented-only pixels red, true-only blue](images/" + r.image + ")");
+        P("");
+        P("Segmented-only pixels red, true-only pixels blue; below each view, a 4x zoom of the 60 x 60 px window "
+          "where the two masks differ most.");
+        P("");
+      }
       P("Per view (segmented masks; the volume columns: swap that view's segmented mask alone into the true "
         "set, change against the true set):");
       P("");
@@ -660,6 +741,8 @@ int main(int argc, char** argv) {
         head += " swap, " + run.label + " (%) |";
         rule += " ---: |";
       }
+      head += " 1 px growth, " + r.runs.front().label + " (%) |";
+      rule += " ---: |";
       P(head);
       P(rule);
       for (size_t i = 0; i < s.views.size(); ++i) {
@@ -670,6 +753,8 @@ int main(int argc, char** argv) {
                           " | " + (r.seg_thresholds[i] >= 0 ? F("%.1f", r.seg_thresholds[i]) : "-") + " |";
         for (const CameraRun& run : r.runs)
           row += " " + (run.swap[i].ok && run.truth.ok ? Pct(run.swap[i].v / run.truth.v - 1, 3) : "n/a") + " |";
+        const CameraRun& first = r.runs.front();
+        row += " " + (first.grow[i].ok && first.truth.ok ? Pct(first.grow[i].v / first.truth.v - 1, 3) : "n/a") + " |";
         P(row);
       }
       // Sum of the swaps against the whole effect.
