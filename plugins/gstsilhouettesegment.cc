@@ -313,10 +313,27 @@ gst_silhouettesegment_transform_caps (GstBaseTransform * trans, GstPadDirection 
     g_value_init (&formats, G_TYPE_STRING);
     g_value_set_string (&formats, "GRAY8");
   } else {
-    GstCaps *sink_caps = gst_static_pad_template_get_caps (&sink_template);
-    gst_value_init_and_copy (&formats,
-        gst_structure_get_value (gst_caps_get_structure (sink_caps, 0), "format"));
-    gst_caps_unref (sink_caps);
+    /* Every input format is accepted, in order of preference: with an
+     * empty-belt reference colour comes first (a darker pixel of the
+     * object is told from a shadow by its chroma, which GRAY8 lacks), and
+     * full-resolution chroma before subsampled; without one the paper's
+     * grey threshold needs only luma, so GRAY8 and the Y-plane formats
+     * come first. */
+    GST_OBJECT_LOCK (trans);
+    const gboolean reference = !GST_SILHOUETTESEGMENT (trans)->settings->background.empty ()
+        || GST_SILHOUETTESEGMENT (trans)->settings->learn_background > 0;
+    GST_OBJECT_UNLOCK (trans);
+    static const char *const colour_first[] = { "BGRx", "RGBx", "xRGB", "xBGR", "BGRA",
+      "RGBA", "BGR", "RGB", "I420", "NV12", "YUY2", "GRAY8", NULL };
+    static const char *const grey_first[] = { "GRAY8", "I420", "NV12", "YUY2", "BGRx",
+      "RGBx", "xRGB", "xBGR", "BGRA", "RGBA", "BGR", "RGB", NULL };
+    g_value_init (&formats, GST_TYPE_LIST);
+    for (const char *const *f = reference ? colour_first : grey_first; *f; f++) {
+      GValue v = G_VALUE_INIT;
+      g_value_init (&v, G_TYPE_STRING);
+      g_value_set_string (&v, *f);
+      gst_value_list_append_and_take_value (&formats, &v);
+    }
   }
 
   const guint n = gst_caps_get_size (caps);
@@ -340,6 +357,39 @@ gst_silhouettesegment_transform_caps (GstBaseTransform * trans, GstPadDirection 
   GST_DEBUG_OBJECT (trans, "%s %" GST_PTR_FORMAT " -> %" GST_PTR_FORMAT,
       direction == GST_PAD_SINK ? "downstream" : "upstream", caps, result);
   return result;
+}
+
+/* With a reference, upstream is asked for colour before grey. GstBaseTransform
+ * puts the passthrough caps (GRAY8, as downstream has it) first in its answer
+ * to a caps query, which would make a source that offers GRAY8 deliver grey
+ * frames, where a dark object cannot be told from a shadow: colour
+ * structures are moved ahead of it. */
+static gboolean
+gst_silhouettesegment_query (GstBaseTransform * trans, GstPadDirection direction,
+    GstQuery * query)
+{
+  if (!GST_BASE_TRANSFORM_CLASS (parent_class)->query (trans, direction, query))
+    return FALSE;
+  if (direction != GST_PAD_SINK || GST_QUERY_TYPE (query) != GST_QUERY_CAPS)
+    return TRUE;
+  GST_OBJECT_LOCK (trans);
+  const gboolean reference = !GST_SILHOUETTESEGMENT (trans)->settings->background.empty ()
+      || GST_SILHOUETTESEGMENT (trans)->settings->learn_background > 0;
+  GST_OBJECT_UNLOCK (trans);
+  if (!reference)
+    return TRUE;
+  GstCaps *caps = NULL;
+  gst_query_parse_caps_result (query, &caps);
+  if (!caps || gst_caps_is_any (caps) || gst_caps_is_empty (caps))
+    return TRUE;
+  GstCaps *colour = gst_caps_from_string ("video/x-raw, format=(string){ BGRx, RGBx, xRGB, "
+      "xBGR, BGRA, RGBA, BGR, RGB, I420, NV12, YUY2 }");
+  GstCaps *first = gst_caps_intersect_full (caps, colour, GST_CAPS_INTERSECT_FIRST);
+  gst_caps_unref (colour);
+  GstCaps *ordered = gst_caps_merge (first, gst_caps_ref (caps));
+  gst_query_set_caps_result (query, ordered);
+  gst_caps_unref (ordered);
+  return TRUE;
 }
 
 /* Fixes the other side to the nearest size and rate of this side. */
@@ -556,6 +606,7 @@ gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
   trans_class->stop = GST_DEBUG_FUNCPTR (gst_silhouettesegment_stop);
   trans_class->transform_caps = GST_DEBUG_FUNCPTR (gst_silhouettesegment_transform_caps);
   trans_class->fixate_caps = GST_DEBUG_FUNCPTR (gst_silhouettesegment_fixate_caps);
+  trans_class->query = GST_DEBUG_FUNCPTR (gst_silhouettesegment_query);
   filter_class->set_info = GST_DEBUG_FUNCPTR (gst_silhouettesegment_set_info);
   filter_class->transform_frame = GST_DEBUG_FUNCPTR (gst_silhouettesegment_transform_frame);
 

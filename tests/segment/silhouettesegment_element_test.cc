@@ -527,3 +527,39 @@ TEST_F(SilhouetteSegmentTest, LearnsTheBeltFromTheFirstFrames) {
 }
 
 }  // namespace
+
+namespace {
+
+// The input format a source that offers both grey and colour settles on.
+std::string NegotiatedInput(const std::string& segment) {
+  const std::string desc = "videotestsrc num-buffers=1 ! video/x-raw,width=64,height=48 ! " +
+                           segment + " name=seg ! fakesink";
+  GError* err = nullptr;
+  GstElement* pipe = gst_parse_launch(desc.c_str(), &err);
+  EXPECT_EQ(err, nullptr) << (err ? err->message : "");
+  if (!pipe) return "";
+  EXPECT_NE(gst_element_set_state(pipe, GST_STATE_PAUSED), GST_STATE_CHANGE_FAILURE);
+  gst_element_get_state(pipe, nullptr, nullptr, 10 * GST_SECOND);
+  GstElement* seg = gst_bin_get_by_name(GST_BIN(pipe), "seg");
+  GstPad* pad = gst_element_get_static_pad(seg, "sink");
+  GstCaps* caps = gst_pad_get_current_caps(pad);
+  std::string format;
+  if (caps) format = gst_structure_get_string(gst_caps_get_structure(caps, 0), "format");
+  if (caps) gst_caps_unref(caps);
+  gst_object_unref(pad);
+  gst_object_unref(seg);
+  gst_element_set_state(pipe, GST_STATE_NULL);
+  gst_object_unref(pipe);
+  return format;
+}
+
+}  // namespace
+
+// With an empty-belt reference the element needs chroma (a dark part of the
+// object is told from a shadow by it), so a source that can give colour or
+// grey gives colour; without one the paper's threshold needs only grey.
+TEST_F(SilhouetteSegmentTest, AReferenceAsksUpstreamForColourBeforeGrey) {
+  EXPECT_NE(NegotiatedInput("silhouettesegment learn-background=1"), "GRAY8");
+  EXPECT_NE(NegotiatedInput("silhouettesegment learn-background=1"), "");
+  EXPECT_EQ(NegotiatedInput("silhouettesegment"), "GRAY8");
+}
