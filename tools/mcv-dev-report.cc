@@ -315,6 +315,7 @@ Volume Estimate(const std::vector<View>& views, const Box& box, const EstimatorP
 struct CameraRun {
   std::string label;
   Volume truth, seg, paper;
+  Volume element;  // segmented masks through Measure at mcvolume's defaults (100,000 points, tight box)
   std::vector<Volume> swap;  // view i's segmented mask in the true set
   std::vector<Volume> grow;  // view i's true mask grown by one pixel (4-neighbour dilation)
   Box box;
@@ -361,6 +362,18 @@ CameraRun RunCameras(const std::string& label, const std::vector<Camera>& cams,
   run.seg = v[1];
   run.swap.assign(v.begin() + 2, v.begin() + 2 + truth.size());
   run.grow.assign(v.begin() + 2 + truth.size(), v.end());
+  {
+    MeasureParams mp;  // mcvolume's defaults: Sobol', tight box, 100,000 points
+    mp.estimator.seed = p.seed;
+    std::vector<std::string> names;
+    const MeasurementRecord rec = Measure(MakeViews(cams, seg), names, mp);
+    run.element.ok = rec.note.empty();
+    run.element.note = rec.note;
+    run.element.v = rec.estimate.volume_mm3;
+    run.element.se = rec.estimate.stderr_mm3;
+    run.element.points = rec.estimate.points;
+    run.element.hit_fraction = rec.estimate.hit_fraction();
+  }
   // The paper's pipeline gets its own box (its masks may bound a far larger region).
   try {
     if (std::any_of(paper.begin(), paper.end(), [](const cv::Mat& m) { return cv::countNonZero(m) == 0; })) {
@@ -620,6 +633,7 @@ int main(int argc, char** argv) {
           put("true_masks", run.truth);
           put("segmented", run.seg);
           put("paper", run.paper);
+          put("element", run.element);
           js << "swap" << "[";
           for (const Volume& v : run.swap)
             js << "{" << "ok" << static_cast<int>(v.ok) << "volume_mm3" << v.v << "stderr_mm3" << v.se << "}";
@@ -778,7 +792,10 @@ int main(int argc, char** argv) {
       P("| --- | --- | ---: | ---: | ---: | ---: |");
       for (const CameraRun& run : r.runs) {
         const std::pair<const char*, const Volume*> rows[] = {
-            {"true", &run.truth}, {"segmented", &run.seg}, {"paper's pipeline", &run.paper}};
+            {"true", &run.truth},
+            {"segmented", &run.seg},
+            {"segmented, `Measure` at mcvolume's defaults (100,000 points)", &run.element},
+            {"paper's pipeline", &run.paper}};
         for (const auto& [name, v] : rows)
           P(std::string("| ") + name + " | " + run.label + " | " + VolCell(*v) + " | " + Rel(*v, s.hull_mm3) +
             " | " + Rel(*v, s.exact_mm3) + " | " + (v->ok ? F("%.3f", v->hit_fraction) : "n/a") + " |");
