@@ -308,6 +308,34 @@ Volume Estimate(const std::vector<View>& views, const Box& box, const EstimatorP
   return out;
 }
 
+// The volume change from replacing view i's true mask by `seg_i`: the region
+// inside every true silhouette but outside seg_i is lost, the region inside
+// seg_i and every other true silhouette but outside true mask i is gained.
+Volume SwapDelta(const std::vector<Camera>& cams, const std::vector<cv::Mat>& truth, const cv::Mat& seg_i, size_t i,
+                 const Box& box, const EstimatorParams& p) {
+  Volume out;
+  if (box.Empty()) {
+    out.note = "no box";
+    return out;
+  }
+  const std::vector<View> tv = MakeViews(cams, truth);
+  const View sv{cams[i], seg_i};
+  auto others = [&](const cv::Vec3d& x) {
+    for (size_t j = 0; j < tv.size(); ++j)
+      if (j != i && !InsideSilhouette(tv[j], x)) return false;
+    return true;
+  };
+  const VolumeEstimate lost = EstimateVolume(
+      [&](const cv::Vec3d& x) { return InsideSilhouette(tv[i], x) && !InsideSilhouette(sv, x) && others(x); }, box, p);
+  const VolumeEstimate gained = EstimateVolume(
+      [&](const cv::Vec3d& x) { return InsideSilhouette(sv, x) && !InsideSilhouette(tv[i], x) && others(x); }, box, p);
+  out.ok = true;
+  out.v = gained.volume_mm3 - lost.volume_mm3;
+  out.se = gained.stderr_mm3 + lost.stderr_mm3;
+  out.points = gained.points;
+  return out;
+}
+
 // Volumes of one scene with one set of cameras. The true, segmented and
 // swapped sets share one box (the union of their tight boxes, which contains
 // every one of their hulls) and one seed: the same points, so a difference
@@ -317,6 +345,10 @@ struct CameraRun {
   Volume truth, seg, paper;
   Volume element;  // segmented masks through Measure at mcvolume's defaults (100,000 points, tight box)
   std::vector<Volume> swap;  // view i's segmented mask in the true set
+  // The change swap[i] - truth measured directly: the volume the swap gains
+  // minus the volume it loses, each estimated on its own (v = change, se = the
+  // sum of the two SEs), so its SE is that of two small regions.
+  std::vector<Volume> swap_delta;
   std::vector<Volume> grow;  // view i's true mask grown by one pixel (4-neighbour dilation)
   Box box;
 };
@@ -361,6 +393,7 @@ CameraRun RunCameras(const std::string& label, const std::vector<Camera>& cams,
   run.truth = v[0];
   run.seg = v[1];
   run.swap.assign(v.begin() + 2, v.begin() + 2 + truth.size());
+  for (size_t i = 0; i < truth.size(); ++i) run.swap_delta.push_back(SwapDelta(cams, truth, seg[i], i, box, p));
   run.grow.assign(v.begin() + 2 + truth.size(), v.end());
   {
     MeasureParams mp;  // mcvolume's defaults: Sobol', tight box, 100,000 points
@@ -635,8 +668,10 @@ int main(int argc, char** argv) {
           put("paper", run.paper);
           put("element", run.element);
           js << "swap" << "[";
-          for (const Volume& v : run.swap)
-            js << "{" << "ok" << static_cast<int>(v.ok) << "volume_mm3" << v.v << "stderr_mm3" << v.se << "}";
+          for (size_t i = 0; i < run.swap.size(); ++i)
+            js << "{" << "ok" << static_cast<int>(run.swap[i].ok) << "volume_mm3" << run.swap[i].v << "stderr_mm3"
+               << run.swap[i].se << "delta_mm3" << run.swap_delta[i].v << "delta_stderr_mm3" << run.swap_delta[i].se
+               << "}";
           js << "]";
           js << "grow" << "[";
           for (const Volume& v : run.grow)
@@ -684,7 +719,8 @@ int main(int argc, char** argv) {
         "has at most the sum of their SEs.",
         static_cast<unsigned long long>(points), static_cast<unsigned long long>(seed), 100 * rel_se_hint));
     P("- \"swap\": the true set with that one view's segmented mask: the volume error that view's "
-      "segmentation causes on its own. \"1 px growth\": the true set with that view's true mask grown by one "
+      "segmentation causes on its own, estimated directly as the volume it gains minus the volume it loses "
+      "(each region counted on its own in the same box, +- the sum of their SEs). \"1 px growth\": the true set with that view's true mask grown by one "
       "pixel (4-neighbour dilation, an edge offset of about 0.9 px): the volume's sensitivity to that view's "
       "boundary, to read an edge offset as a volume error.");
     P("- References: `visual_hull.volume_mm3` of ground_truth.json (dense carving of the true masks with the "
@@ -766,7 +802,10 @@ int main(int argc, char** argv) {
                           (m.boundary_mean >= 0 ? F("%.3f | %.2f", m.boundary_mean, m.boundary_p95) : "n/a | n/a") +
                           " | " + (r.seg_thresholds[i] >= 0 ? F("%.1f", r.seg_thresholds[i]) : "-") + " |";
         for (const CameraRun& run : r.runs)
-          row += " " + (run.swap[i].ok && run.truth.ok ? Pct(run.swap[i].v / run.truth.v - 1, 3) : "n/a") + " |";
+          row += " " + (run.swap_delta[i].ok && run.truth.ok
+                            ? Pct(run.swap_delta[i].v / run.truth.v, 3) + " +- " + F("%.3f", 100 * run.swap_delta[i].se / run.truth.v)
+                            : "n/a") +
+                 " |";
         const CameraRun& first = r.runs.front();
         row += " " + (first.grow[i].ok && first.truth.ok ? Pct(first.grow[i].v / first.truth.v - 1, 3) : "n/a") + " |";
         P(row);
@@ -776,9 +815,9 @@ int main(int argc, char** argv) {
         if (!run.truth.ok || !run.seg.ok) continue;
         double sum = 0;
         bool all = true;
-        for (const Volume& v : run.swap) {
+        for (const Volume& v : run.swap_delta) {
           all = all && v.ok;
-          sum += v.v / run.truth.v - 1;
+          sum += v.v / run.truth.v;
         }
         if (all)
           P(F("\n%s: the single-view effects add up to %s %%; all segmented masks together give %s %% "

@@ -120,6 +120,7 @@ struct ViewOut {
 struct VolOut {
   bool ok;
   double v, se;
+  double delta = 0, delta_se = 0;  // swaps: the change measured directly
 };
 struct ReportOut {
   std::vector<ViewOut> views;
@@ -149,7 +150,11 @@ ReportOut ReadJson(const std::string& path) {
   const cv::FileNode cam = s["cameras"][0];
   r.truth = ReadVol(cam["true_masks"]);
   r.seg = ReadVol(cam["segmented"]);
-  for (auto it = cam["swap"].begin(); it != cam["swap"].end(); ++it) r.swap.push_back(ReadVol(*it));
+  for (auto it = cam["swap"].begin(); it != cam["swap"].end(); ++it) {
+    r.swap.push_back(ReadVol(*it));
+    r.swap.back().delta = static_cast<double>((*it)["delta_mm3"]);
+    r.swap.back().delta_se = static_cast<double>((*it)["delta_stderr_mm3"]);
+  }
   return r;
 }
 
@@ -245,6 +250,8 @@ TEST(DevReport, KnownMaskErrors) {
       EXPECT_DOUBLE_EQ(v.b_mean, 0.0);
       EXPECT_DOUBLE_EQ(v.b_p95, 0.0);
       EXPECT_DOUBLE_EQ(r.swap[i].v, r.truth.v) << "view " << i;
+      EXPECT_EQ(r.swap[i].delta, 0.0) << "view " << i;  // nothing gained, nothing lost
+      EXPECT_EQ(r.swap[i].delta_se, 0.0) << "view " << i;
       continue;
     }
     const int a_true = cv::countNonZero(truth_grown), a_grown = cv::countNonZero(grown_mask);
@@ -264,14 +271,20 @@ TEST(DevReport, KnownMaskErrors) {
     // (pixel-centre chain) overstates the true length by at most 8.3 % (an
     // 8-connected chain at 22.5 degrees), and understates it by the half-pixel
     // inset, well under 1 % at these sizes.
-    std::printf("grown view %zu: IoU %.4f, boundary mean %.3f p95 %.3f px, edge offset %.3f px, volume %+.3f %%\n",
-                i, v.iou, v.b_mean, v.b_p95, v.edge_offset, 100 * (r.swap[i].v / r.truth.v - 1));
+    std::printf("grown view %zu: IoU %.4f, boundary mean %.3f p95 %.3f px, edge offset %.3f px, volume %+.3f %% (direct %+.3f +- %.3f %%)\n",
+                i, v.iou, v.b_mean, v.b_p95, v.edge_offset, 100 * (r.swap[i].v / r.truth.v - 1),
+                100 * r.swap[i].delta / r.truth.v, 100 * r.swap[i].delta_se / r.truth.v);
     EXPECT_GT(v.edge_offset, std::sqrt(0.5) / 1.0824);
     EXPECT_LT(v.edge_offset, 1.01);
     // The grown view only adds points: with the same points the volume can
     // only rise, and the whole segmented set is that one swap.
     EXPECT_GT(r.swap[i].v, r.truth.v);
     EXPECT_DOUBLE_EQ(r.seg.v, r.swap[i].v);
+    // The change measured directly (only gained, nothing lost) agrees with
+    // the difference of the two volumes within their standard errors.
+    EXPECT_GT(r.swap[i].delta, 0);
+    EXPECT_GT(r.swap[i].delta_se, 0);
+    EXPECT_NEAR(r.swap[i].delta, r.swap[i].v - r.truth.v, 4 * (r.swap[i].delta_se + r.swap[i].se + r.truth.se));
   }
 }
 
