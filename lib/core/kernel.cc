@@ -82,10 +82,13 @@ struct HitKernel::ViewState {
 struct HitKernel::Worker {
   std::unique_ptr<Sampler> sampler[2];
   std::unique_ptr<FastRandom> fast_random;
-  std::vector<double> u = std::vector<double>(3 * kBlock);
+  std::vector<double> u = std::vector<double>(3 * kBlock);  // interleaved, for copies
+  // The block's points in unit-box coordinates, one array per coordinate.
+  std::vector<double> ux = std::vector<double>(kBlock), uy = std::vector<double>(kBlock),
+                      uz = std::vector<double>(kBlock);
   std::vector<float> x = std::vector<float>(kBlock), y = std::vector<float>(kBlock),
                      z = std::vector<float>(kBlock);
-  std::vector<uint32_t> alive = std::vector<uint32_t>(kBlock),
+  std::vector<uint32_t> id = std::vector<uint32_t>(kBlock),
                         flags = std::vector<uint32_t>(kBlock);
   KernelStats stats;
 };
@@ -340,12 +343,13 @@ void HitKernel::Prepare(const std::vector<View>& views, const Box& box,
     // Rounding error bound of the float evaluation for points of the box:
     // numerator and denominator each within 8 eps of the sum of their terms'
     // magnitudes (coefficient and input rounding, four operations), then the
-    // quotient's own rounding.
+    // quotient's: a rounded reciprocal and a rounded product, within
+    // (2 eps + eps^2) |q|, taken as 3 eps Q.
     double S[3];
     for (int r = 0; r < 3; ++r)
       S[r] = 0.5 * (std::abs(A[r][0]) + std::abs(A[r][1]) + std::abs(A[r][2])) + std::abs(A[r][3]);
     const double Q = std::max(s.ww, s.wh) + 4.0;
-    const double bound = 8 * kEps * (std::max(S[0], S[1]) + Q * S[2]) / d_min + 2 * kEps * Q;
+    const double bound = 8 * kEps * (std::max(S[0], S[1]) + Q * S[2]) / d_min + 3 * kEps * Q;
     const double guard = options.guard_factor * bound;
     if (!(guard < 0.05)) continue;
     for (int r = 0; r < 3; ++r)
@@ -398,47 +402,72 @@ KernelStats HitKernel::stats() const {
 }
 
 // ---------------------------------------------------------------------------
-// The float pass of one view over a block: alive[i] (all ones or zero) keeps
-// the points the view accepts; flags[i] gets bit k for points the view must
-// test exactly.
+// The float pass of one view over the block's surviving points, compacting
+// them in place: of the n points (X, Y, Z, id, flags)[0 .. n), those the view
+// surely rejects are dropped, the others are moved to the front in order;
+// the ones the float path cannot decide get bit k in flags (tested exactly
+// afterwards). Returns how many survive. The quotients use one correctly
+// rounded reciprocal and two products (bounded as such at Prepare).
 
 namespace {
 
-void PassScalar(const HitKernel::ViewState& s, int k, const float* X, const float* Y,
-                const float* Z, uint32_t* alive, uint32_t* flags, size_t n) {
+size_t PassScalar(const HitKernel::ViewState& s, int k, float* X, float* Y, float* Z,
+                  uint32_t* id, uint32_t* flags, size_t n) {
   const float(*a)[4] = s.a;
   const float ww = static_cast<float>(s.ww), wh = static_cast<float>(s.wh);
   const float g = s.guard, g1 = 1.0f - s.guard;
   const uint32_t* bits = s.bits.data();
+  size_t out = 0;
   for (size_t i = 0; i < n; ++i) {
-    if (!alive[i]) continue;
     const float x = X[i], y = Y[i], z = Z[i];
     const float den = a[2][0] * x + a[2][1] * y + a[2][2] * z + a[2][3];
-    const float qu = (a[0][0] * x + a[0][1] * y + a[0][2] * z + a[0][3]) / den;
-    const float qv = (a[1][0] * x + a[1][1] * y + a[1][2] * z + a[1][3]) / den;
+    const float r = 1.0f / den;
+    const float qu = (a[0][0] * x + a[0][1] * y + a[0][2] * z + a[0][3]) * r;
+    const float qv = (a[1][0] * x + a[1][1] * y + a[1][2] * z + a[1][3]) * r;
     const float fu = std::floor(qu), fv = std::floor(qv);
     const float du = qu - fu, dv = qv - fv;
     const bool front = den > s.den_min;
     const bool edge = !front || !(du >= g && du <= g1 && dv >= g && dv <= g1);
+    uint32_t f = flags[i];
     if (edge) {
-      flags[i] |= 1u << k;
-      continue;
+      f |= 1u << k;
+    } else {
+      const bool in = fu >= 0 && fu < ww && fv >= 0 && fv < wh;
+      if (!in) continue;
+      const uint32_t idx = static_cast<uint32_t>(fv) * static_cast<uint32_t>(s.row_bits) +
+                           static_cast<uint32_t>(fu);
+      if (!((bits[idx >> 5] >> (idx & 31)) & 1u)) continue;
     }
-    const bool in = fu >= 0 && fu < ww && fv >= 0 && fv < wh;
-    if (!in) {
-      alive[i] = 0;
-      continue;
-    }
-    const uint32_t idx = static_cast<uint32_t>(fv) * static_cast<uint32_t>(s.row_bits) +
-                         static_cast<uint32_t>(fu);
-    if (!((bits[idx >> 5] >> (idx & 31)) & 1u)) alive[i] = 0;
+    X[out] = x;
+    Y[out] = y;
+    Z[out] = z;
+    id[out] = id[i];
+    flags[out] = f;
+    ++out;
   }
+  return out;
 }
 
+// For each 8-bit lane mask, the indices of its set lanes in order, one per
+// 4-bit nibble (the permutation that moves the kept lanes to the front).
+struct CompactTable {
+  uint32_t perm[256] = {};
+  constexpr CompactTable() {
+    for (int m = 0; m < 256; ++m) {
+      uint32_t p = 0;
+      int at = 0;
+      for (int lane = 0; lane < 8; ++lane)
+        if ((m >> lane) & 1) p |= static_cast<uint32_t>(lane) << (4 * at++);
+      perm[m] = p;
+    }
+  }
+};
+constexpr CompactTable kCompact;
+
 #if MCV_X86 && defined(__GNUC__)
-__attribute__((target("avx2,fma"))) void PassAvx2(const HitKernel::ViewState& s, int k,
-                                                  const float* X, const float* Y, const float* Z,
-                                                  uint32_t* alive, uint32_t* flags, size_t n) {
+__attribute__((target("avx2,fma,popcnt"))) size_t PassAvx2(const HitKernel::ViewState& s, int k,
+                                                         float* X, float* Y, float* Z,
+                                                         uint32_t* id, uint32_t* flags, size_t n) {
   const __m256 a00 = _mm256_set1_ps(s.a[0][0]), a01 = _mm256_set1_ps(s.a[0][1]),
                a02 = _mm256_set1_ps(s.a[0][2]), a03 = _mm256_set1_ps(s.a[0][3]);
   const __m256 a10 = _mm256_set1_ps(s.a[1][0]), a11 = _mm256_set1_ps(s.a[1][1]),
@@ -449,18 +478,24 @@ __attribute__((target("avx2,fma"))) void PassAvx2(const HitKernel::ViewState& s,
   const __m256 wh = _mm256_set1_ps(static_cast<float>(s.wh));
   const __m256 g = _mm256_set1_ps(s.guard), g1 = _mm256_set1_ps(1.0f - s.guard);
   const __m256 dmin = _mm256_set1_ps(s.den_min), zero = _mm256_setzero_ps();
+  const __m256 one_f = _mm256_set1_ps(1.0f);
   const __m256i row_bits = _mm256_set1_epi32(s.row_bits);
   const __m256i flag = _mm256_set1_epi32(static_cast<int>(1u << k));
   const __m256i c31 = _mm256_set1_epi32(31), one = _mm256_set1_epi32(1);
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m256i nibble_shift = _mm256_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28);
+  const __m256i nibble = _mm256_set1_epi32(7);
   const int* bits = reinterpret_cast<const int*>(s.bits.data());
+  size_t out = 0;
   for (size_t i = 0; i < n; i += 8) {
-    const __m256i al = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(alive + i));
-    if (_mm256_testz_si256(al, al)) continue;
+    // Lanes past n hold stale values: never kept.
+    const __m256i valid = _mm256_cmpgt_epi32(_mm256_set1_epi32(static_cast<int>(n - i)), lanes);
     const __m256 x = _mm256_loadu_ps(X + i), y = _mm256_loadu_ps(Y + i), z = _mm256_loadu_ps(Z + i);
     const __m256 den = _mm256_fmadd_ps(a20, x, _mm256_fmadd_ps(a21, y, _mm256_fmadd_ps(a22, z, a23)));
     const __m256 nu = _mm256_fmadd_ps(a00, x, _mm256_fmadd_ps(a01, y, _mm256_fmadd_ps(a02, z, a03)));
     const __m256 nv = _mm256_fmadd_ps(a10, x, _mm256_fmadd_ps(a11, y, _mm256_fmadd_ps(a12, z, a13)));
-    const __m256 qu = _mm256_div_ps(nu, den), qv = _mm256_div_ps(nv, den);
+    const __m256 r = _mm256_div_ps(one_f, den);
+    const __m256 qu = _mm256_mul_ps(nu, r), qv = _mm256_mul_ps(nv, r);
     const __m256 fu = _mm256_floor_ps(qu), fv = _mm256_floor_ps(qv);
     const __m256 du = _mm256_sub_ps(qu, fu), dv = _mm256_sub_ps(qv, fv);
     // ok: in front and clear of every pixel edge (false for NaN)
@@ -473,7 +508,7 @@ __attribute__((target("avx2,fma"))) void PassAvx2(const HitKernel::ViewState& s,
     in = _mm256_and_ps(in, _mm256_cmp_ps(fv, zero, _CMP_GE_OQ));
     in = _mm256_and_ps(in, _mm256_cmp_ps(fv, wh, _CMP_LT_OQ));
     in = _mm256_and_ps(in, ok);
-    const __m256i in_i = _mm256_castps_si256(in);
+    const __m256i in_i = _mm256_and_si256(_mm256_castps_si256(in), valid);
     const __m256i ok_i = _mm256_castps_si256(ok);
     const __m256i ci = _mm256_cvttps_epi32(fu), ri = _mm256_cvttps_epi32(fv);
     const __m256i idx =
@@ -481,82 +516,116 @@ __attribute__((target("avx2,fma"))) void PassAvx2(const HitKernel::ViewState& s,
     const __m256i word = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), bits,
                                                       _mm256_srli_epi32(idx, 5), in_i, 4);
     const __m256i bit = _mm256_and_si256(_mm256_srlv_epi32(word, _mm256_and_si256(idx, c31)), one);
-    // Inside: in the window with the bit set. Not ok: keep, test exactly.
+    // Kept: in the window with the bit set, or not decidable here (flagged).
     const __m256i inside = _mm256_and_si256(_mm256_cmpeq_epi32(bit, one), in_i);
-    const __m256i keep = _mm256_or_si256(inside, _mm256_andnot_si256(ok_i, _mm256_set1_epi32(-1)));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(alive + i), _mm256_and_si256(al, keep));
-    const __m256i fl = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(flags + i));
-    const __m256i add = _mm256_andnot_si256(ok_i, _mm256_and_si256(al, flag));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(flags + i), _mm256_or_si256(fl, add));
+    const __m256i undecided = _mm256_andnot_si256(ok_i, valid);
+    const __m256i keep = _mm256_or_si256(inside, undecided);
+    const int m = _mm256_movemask_ps(_mm256_castsi256_ps(keep));
+    if (m == 0) continue;
+    const __m256i perm = _mm256_and_si256(
+        _mm256_srlv_epi32(_mm256_set1_epi32(static_cast<int>(kCompact.perm[m])), nibble_shift),
+        nibble);
+    const __m256i fl = _mm256_or_si256(
+        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(flags + i)),
+        _mm256_and_si256(undecided, flag));
+    const __m256i ids = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(id + i));
+    // In place: out <= i, and the eight lanes at i are already loaded.
+    _mm256_storeu_ps(X + out, _mm256_permutevar8x32_ps(x, perm));
+    _mm256_storeu_ps(Y + out, _mm256_permutevar8x32_ps(y, perm));
+    _mm256_storeu_ps(Z + out, _mm256_permutevar8x32_ps(z, perm));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(id + out), _mm256_permutevar8x32_epi32(ids, perm));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(flags + out),
+                        _mm256_permutevar8x32_epi32(fl, perm));
+    out += static_cast<size_t>(__builtin_popcount(static_cast<unsigned>(m)));
+  }
+  return out;
+}
+#endif
+
+}  // namespace
+
+namespace {
+
+// Centred float coordinates (float(u - 0.5), u - 0.5 exact in double) and
+// the points' initial ids and flags, for n points rounded up to eight.
+void StartBlockScalar(const double* ux, const double* uy, const double* uz, float* X, float* Y,
+                      float* Z, uint32_t* id, uint32_t* flags, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    X[i] = static_cast<float>(ux[i] - 0.5);
+    Y[i] = static_cast<float>(uy[i] - 0.5);
+    Z[i] = static_cast<float>(uz[i] - 0.5);
+    id[i] = static_cast<uint32_t>(i);
+    flags[i] = 0;
+  }
+}
+
+#if MCV_X86 && defined(__GNUC__)
+__attribute__((target("avx2"))) void StartBlockAvx2(const double* ux, const double* uy,
+                                                    const double* uz, float* X, float* Y, float* Z,
+                                                    uint32_t* id, uint32_t* flags, size_t n) {
+  const __m256d half = _mm256_set1_pd(0.5);
+  const __m256i eight = _mm256_set1_epi32(8);
+  __m256i ids = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const double* u[3] = {ux, uy, uz};
+  float* out[3] = {X, Y, Z};
+  for (size_t i = 0; i < n; i += 8) {
+    for (int d = 0; d < 3; ++d) {
+      const __m128 lo = _mm256_cvtpd_ps(_mm256_sub_pd(_mm256_loadu_pd(u[d] + i), half));
+      const __m128 hi = _mm256_cvtpd_ps(_mm256_sub_pd(_mm256_loadu_pd(u[d] + i + 4), half));
+      _mm256_storeu_ps(out[d] + i, _mm256_insertf128_ps(_mm256_castps128_ps256(lo), hi, 1));
+    }
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(id + i), ids);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(flags + i), _mm256_setzero_si256());
+    ids = _mm256_add_epi32(ids, eight);
   }
 }
 #endif
 
 }  // namespace
 
-uint64_t HitKernel::CountBlock(Worker& w, const double* u, size_t n, uint8_t* inside) {
-  const size_t n8 = (n + 7) & ~size_t(7);
+// The block's n points are in w.ux, w.uy, w.uz.
+uint64_t HitKernel::CountBlock(Worker& w, size_t n, uint8_t* inside) {
   float* X = w.x.data();
   float* Y = w.y.data();
   float* Z = w.z.data();
-  uint32_t* alive = w.alive.data();
+  uint32_t* id = w.id.data();
   uint32_t* flags = w.flags.data();
-  for (size_t i = 0; i < n; ++i) {
-    X[i] = static_cast<float>(u[3 * i] - 0.5);
-    Y[i] = static_cast<float>(u[3 * i + 1] - 0.5);
-    Z[i] = static_cast<float>(u[3 * i + 2] - 0.5);
-    alive[i] = ~0u;
-    flags[i] = 0;
-  }
-  for (size_t i = n; i < n8; ++i) {
-    X[i] = Y[i] = Z[i] = 0;
-    alive[i] = 0;
-    flags[i] = 0;
+  const double* ux = w.ux.data();
+  const double* uy = w.uy.data();
+  const double* uz = w.uz.data();
+#if MCV_X86 && defined(__GNUC__)
+  if (isa_ == KernelIsa::kAvx2) {
+    StartBlockAvx2(ux, uy, uz, X, Y, Z, id, flags, n);  // lanes past n: never kept
+  } else
+#endif
+  {
+    StartBlockScalar(ux, uy, uz, X, Y, Z, id, flags, n);
   }
   size_t fast_views = 0;
   while (fast_views < view_count_ && views_[fast_views].fast) ++fast_views;
-  for (size_t k = 0; k < fast_views; ++k) {
+  size_t live = n;
+  for (size_t k = 0; k < fast_views && live > 0; ++k) {
+    w.stats.float_tests += live;
 #if MCV_X86 && defined(__GNUC__)
     if (isa_ == KernelIsa::kAvx2) {
-      PassAvx2(views_[k], static_cast<int>(k), X, Y, Z, alive, flags, n8);
+      live = PassAvx2(views_[k], static_cast<int>(k), X, Y, Z, id, flags, live);
       continue;
     }
 #endif
-    PassScalar(views_[k], static_cast<int>(k), X, Y, Z, alive, flags, n);
+    live = PassScalar(views_[k], static_cast<int>(k), X, Y, Z, id, flags, live);
   }
-  w.stats.float_tests += n * fast_views;  // upper bound: dead points skip later views
-  // Exact tests: flagged fast views, then the views without a float path.
+  // The survivors: counted as they are unless a view flagged them (rare) or
+  // views without a float path remain; those are tested exactly.
+  if (inside) std::memset(inside, 0, n);
+  const bool all_fast = fast_views == view_count_;
   uint64_t hits = 0;
   uint64_t exact = 0;
-  if (fast_views == view_count_) {
-    // All views on the float path: a point counts by its alive bit unless
-    // a view flagged it (rare, so the branch predicts well; a branch on
-    // alive itself would mispredict half the time).
-    for (size_t i = 0; i < n; ++i) {
-      const uint32_t a = alive[i] & 1u;
-      if (flags[i] & (0u - a)) {
-        const cv::Vec3d x = box_.At(u[3 * i], u[3 * i + 1], u[3 * i + 2]);
-        bool in = true;
-        for (uint32_t f = flags[i]; in && f; f &= f - 1) {
-          ++exact;
-          in = views_[__builtin_ctz(f)].exact.Inside(x);
-        }
-        hits += in;
-        if (inside) inside[i] = in;
-      } else {
-        hits += a;
-        if (inside) inside[i] = static_cast<uint8_t>(a);
-      }
-    }
-    w.stats.exact_tests += exact;
-    w.stats.points += n;
-    return hits;
-  }
-  for (size_t i = 0; i < n; ++i) {
-    bool in = alive[i] != 0;
-    if (in && (flags[i] || fast_views < view_count_)) {
-      const cv::Vec3d x = box_.At(u[3 * i], u[3 * i + 1], u[3 * i + 2]);
-      for (uint32_t f = flags[i]; in && f; f &= f - 1) {
+  for (size_t j = 0; j < live; ++j) {
+    const uint32_t i = id[j];
+    bool in = true;
+    if (flags[j] || !all_fast) {
+      const cv::Vec3d x = box_.At(ux[i], uy[i], uz[i]);
+      for (uint32_t f = flags[j]; in && f; f &= f - 1) {
         ++exact;
         in = views_[__builtin_ctz(f)].exact.Inside(x);
       }
@@ -573,13 +642,26 @@ uint64_t HitKernel::CountBlock(Worker& w, const double* u, size_t n, uint8_t* in
   return hits;
 }
 
+namespace {
+
+void Deinterleave(const double* u, size_t n, double* x, double* y, double* z) {
+  for (size_t i = 0; i < n; ++i) {
+    x[i] = u[3 * i];
+    y[i] = u[3 * i + 1];
+    z[i] = u[3 * i + 2];
+  }
+}
+
+}  // namespace
+
 uint64_t HitKernel::CountPoints(const double* u, size_t n, uint8_t* inside) {
   if (workers_.empty()) workers_.push_back(std::make_unique<Worker>());
   Worker& w = *workers_[0];
   uint64_t hits = 0;
   for (size_t i = 0; i < n; i += kBlock) {
     const size_t m = std::min(kBlock, n - i);
-    hits += CountBlock(w, u + 3 * i, m, inside ? inside + i : nullptr);
+    Deinterleave(u + 3 * i, m, w.ux.data(), w.uy.data(), w.uz.data());
+    hits += CountBlock(w, m, inside ? inside + i : nullptr);
   }
   return hits;
 }
@@ -624,10 +706,11 @@ void HitKernel::RunWorker(int index, SamplerKind kind, uint64_t seed, uint32_t r
       const size_t m = static_cast<size_t>(std::min<uint64_t>(kBlock, per_rep - done));
       if (fast) {
         w.fast_random->mt.Fill(u, 3 * m);
+        Deinterleave(u, m, w.ux.data(), w.uy.data(), w.uz.data());
       } else {
-        sampler->Fill(u, m);
+        sampler->FillPlanar(w.ux.data(), w.uy.data(), w.uz.data(), m);
       }
-      h += CountBlock(w, u, m, nullptr);
+      h += CountBlock(w, m, nullptr);
       done += m;
     }
     hits[r] = h;

@@ -116,7 +116,7 @@ class HitKernel {
   struct FastRandom;
 
  private:
-  uint64_t CountBlock(Worker& w, const double* u, size_t n, uint8_t* inside);
+  uint64_t CountBlock(Worker& w, size_t n, uint8_t* inside);
   void RunWorker(int index, SamplerKind kind, uint64_t seed, uint32_t reps, uint64_t per_rep,
                  int stride, uint64_t* hits);
 

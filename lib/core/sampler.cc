@@ -18,6 +18,16 @@ void Sampler::Fill(double* out, size_t n) {
   for (size_t i = 0; i < n; ++i) Next(out + 3 * i);
 }
 
+void Sampler::FillPlanar(double* x, double* y, double* z, size_t n) {
+  double u[3];
+  for (size_t i = 0; i < n; ++i) {
+    Next(u);
+    x[i] = u[0];
+    y[i] = u[1];
+    z[i] = u[2];
+  }
+}
+
 void RandomSampler::Reset(uint64_t seed, uint32_t replicate) {
   rng_.seed(MixSeed(seed ^ MixSeed(replicate)));
 }
@@ -201,34 +211,17 @@ __attribute__((target("avx2"))) inline __m256d CellCentre4(__m128i x) {
                        _mm256_set1_pd(kCellScale));
 }
 
-// Blocks of eight points from an aligned index: `state` is point 8 m's
-// (unscrambled for Owen), `block` the XOR table, `next` the direction number
-// to step by after each block (dir[ctz(~(8 m + 7))], fetched per block).
-__attribute__((target("avx2"))) void FillBlocksAvx2(uint32_t state[3], const uint32_t block[3][8],
-                                                    const uint32_t dir[3][SobolSampler::kBits],
-                                                    const uint64_t owen_seed[3], bool owen,
-                                                    uint32_t* index, double* out, size_t blocks) {
-  __m256i table[3];
-  for (int d = 0; d < 3; ++d)
-    table[d] = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(block[d]));
-  alignas(32) double c[3][8];
-  for (size_t b = 0; b < blocks; ++b) {
-    for (int d = 0; d < 3; ++d) {
-      __m256i x = _mm256_xor_si256(_mm256_set1_epi32(static_cast<int>(state[d])), table[d]);
-      if (owen) x = OwenScramble8(x, owen_seed[d]);
-      _mm256_store_pd(c[d], CellCentre4(_mm256_castsi256_si128(x)));
-      _mm256_store_pd(c[d] + 4, CellCentre4(_mm256_extracti128_si256(x, 1)));
-    }
-    // Interleave into points: out[3 j + d] = c[d][j].
-    for (int j = 0; j < 8; ++j) {
-      out[3 * j] = c[0][j];
-      out[3 * j + 1] = c[1][j];
-      out[3 * j + 2] = c[2][j];
-    }
-    out += 24;
-    const int k = __builtin_ctz(~(*index + 7u));
-    for (int d = 0; d < 3; ++d) state[d] ^= block[d][7] ^ dir[d][k];
-    *index += 8;
+// Eight points of a block: the state of point 8 m (unscrambled for Owen)
+// XOR the block table, scrambled, as cell centres.
+__attribute__((target("avx2"))) void Block8Avx2(const uint32_t state[3], const uint32_t block[3][8],
+                                                const uint64_t owen_seed[3], bool owen,
+                                                double* out[3]) {
+  for (int d = 0; d < 3; ++d) {
+    __m256i x = _mm256_xor_si256(_mm256_set1_epi32(static_cast<int>(state[d])),
+                                 _mm256_loadu_si256(reinterpret_cast<const __m256i*>(block[d])));
+    if (owen) x = OwenScramble8(x, owen_seed[d]);
+    _mm256_storeu_pd(out[d], CellCentre4(_mm256_castsi256_si128(x)));
+    _mm256_storeu_pd(out[d] + 4, CellCentre4(_mm256_extracti128_si256(x, 1)));
   }
 }
 #endif
@@ -246,40 +239,63 @@ bool HasAvx2() {
 
 bool SobolSampler::FillUsesAvx2() const { return simd_ && HasAvx2(); }
 
-void SobolSampler::Fill(double* out, size_t n) {
+void SobolSampler::Block8(double* x, double* y, double* z) {
   const bool owen = scramble_ == Scramble::kOwen;
-  // Up to the next multiple of eight (and any tail) point by point.
+  double* out[3] = {x, y, z};
+#if MCV_SAMPLER_X86 && defined(__GNUC__)
+  if (FillUsesAvx2()) {
+    Block8Avx2(state_, block_, owen_seed_, owen, out);
+  } else
+#endif
+  {
+    for (int d = 0; d < 3; ++d) {
+      for (int j = 0; j < 8; ++j) {
+        const uint32_t v = state_[d] ^ block_[d][j];
+        out[d][j] = (static_cast<double>(owen ? OwenScramble(v, owen_seed_[d]) : v) + 0.5) *
+                    kCellScale;
+      }
+    }
+  }
+  // Step to point 8 (m + 1): point 8 m + 7, then the Gray-code step.
+  const int k = __builtin_ctz(~(index_ + 7u));
+  for (int d = 0; d < 3; ++d) state_[d] ^= block_[d][7] ^ direction_[d][k];
+  index_ += 8;
+}
+
+void SobolSampler::Fill(double* out, size_t n) {
+  // Point by point up to the next multiple of eight, and for the tail.
   while (n > 0 && (index_ & 7u) != 0) {
     Next(out);
     out += 3;
     --n;
   }
-  size_t blocks = n / 8;
-#if MCV_SAMPLER_X86 && defined(__GNUC__)
-  if (FillUsesAvx2() && blocks > 0) {
-    FillBlocksAvx2(state_, block_, direction_, owen_seed_, owen, &index_, out, blocks);
-    out += 24 * blocks;
-    n -= 8 * blocks;
-    blocks = 0;
-  }
-#endif
-  for (; blocks > 0; --blocks) {
+  alignas(32) double c[3][8];
+  for (; n >= 8; n -= 8, out += 24) {
+    Block8(c[0], c[1], c[2]);
     for (int j = 0; j < 8; ++j) {
-      for (int d = 0; d < 3; ++d) {
-        const uint32_t x = state_[d] ^ block_[d][j];
-        out[3 * j + d] = (static_cast<double>(owen ? OwenScramble(x, owen_seed_[d]) : x) + 0.5) *
-                         kCellScale;
-      }
+      out[3 * j] = c[0][j];
+      out[3 * j + 1] = c[1][j];
+      out[3 * j + 2] = c[2][j];
     }
-    out += 24;
-    const int k = __builtin_ctz(~(index_ + 7u));
-    for (int d = 0; d < 3; ++d) state_[d] ^= block_[d][7] ^ direction_[d][k];
-    index_ += 8;
-    n -= 8;
   }
-  for (; n > 0; --n) {
-    Next(out);
-    out += 3;
+  for (; n > 0; --n, out += 3) Next(out);
+}
+
+void SobolSampler::FillPlanar(double* x, double* y, double* z, size_t n) {
+  double u[3];
+  size_t i = 0;
+  for (; i < n && (index_ & 7u) != 0; ++i) {
+    Next(u);
+    x[i] = u[0];
+    y[i] = u[1];
+    z[i] = u[2];
+  }
+  for (; i + 8 <= n; i += 8) Block8(x + i, y + i, z + i);
+  for (; i < n; ++i) {
+    Next(u);
+    x[i] = u[0];
+    y[i] = u[1];
+    z[i] = u[2];
   }
 }
 

@@ -28,6 +28,9 @@ class Sampler {
   // out[3 i + d] is coordinate d of point i. Samplers override it with a
   // batch generator; this default calls Next.
   virtual void Fill(double* out, size_t n);
+  // The same n points as Fill, one array per coordinate: point i is
+  // (x[i], y[i], z[i]).
+  virtual void FillPlanar(double* x, double* y, double* z, size_t n);
 };
 
 // Uniform pseudo-random points (the paper's), from std::mt19937_64.
@@ -66,6 +69,7 @@ class SobolSampler : public Sampler {
   // the conversion vectorized with AVX2 when the CPU has it (chosen at run
   // time), else the same steps in scalar code.
   void Fill(double* out, size_t n) override;
+  void FillPlanar(double* x, double* y, double* z, size_t n) override;
   Scramble scramble() const { return scramble_; }
 
   static constexpr int kBits = 32;
@@ -82,6 +86,9 @@ class SobolSampler : public Sampler {
   uint32_t block_[3][8];          // XOR of point 8 m + j with point 8 m, j = 0..7
   uint32_t index_ = 0;
   bool simd_ = true;
+
+  // Eight points from the aligned index_ into x[0..8), y[0..8), z[0..8).
+  void Block8(double* x, double* y, double* z);
 };
 
 // The nested uniform scramble of one 32-bit coordinate (digits most

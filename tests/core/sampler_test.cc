@@ -260,6 +260,32 @@ TEST(SobolSamplerTest, FillGivesExactlyTheNextSequence) {
   }
 }
 
+// FillPlanar: the same points, one array per coordinate.
+TEST(SobolSamplerTest, FillPlanarGivesExactlyTheNextSequence) {
+  const size_t batches[] = {3, 8, 1024, 5, 1000, 16, 1};
+  for (Scramble scramble : {Scramble::kOwen, Scramble::kLinear}) {
+    for (bool simd : {true, false}) {
+      SobolSampler ref(scramble), batch(scramble);
+      batch.set_simd(simd);
+      size_t total = 0;
+      for (size_t b : batches) total += b;
+      const auto expect = Draw(ref, 77, 4, total);
+      batch.Reset(77, 4);
+      std::vector<double> x(total), y(total), z(total);
+      size_t at = 0;
+      for (size_t b : batches) {
+        batch.FillPlanar(x.data() + at, y.data() + at, z.data() + at, b);
+        at += b;
+      }
+      for (size_t i = 0; i < total; ++i) {
+        ASSERT_EQ(x[i], expect[i].u[0]) << "point " << i << " simd " << simd;
+        ASSERT_EQ(y[i], expect[i].u[1]) << "point " << i << " simd " << simd;
+        ASSERT_EQ(z[i], expect[i].u[2]) << "point " << i << " simd " << simd;
+      }
+    }
+  }
+}
+
 // A long run: 2^20 points in blocks of 1000 (past many carries of the Gray
 // code's index), bit for bit.
 TEST(SobolSamplerTest, FillMatchesNextOverAMillionPoints) {
