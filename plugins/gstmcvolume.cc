@@ -42,6 +42,9 @@
  * - `mass` (double, g): only when `density` is set
  * - `missing` (string list): pads without a frame in the set
  * - `incomplete-views` (string list): pads whose silhouette is empty or cut
+ * - `shared-views` (string list): with several objects in view, pads where
+ *   this object's silhouette merges with a neighbour's (the volume is then
+ *   an upper bound)
  * - `sampler`, `bounds` (strings); `note` (string) when no volume could be
  *   computed
  *
@@ -905,7 +908,9 @@ record_to_structure (const mcv::MeasurementRecord & r)
   for (const auto & [field, names] : {std::pair < const char *,
           const std::vector < std::string > *>("missing", &r.missing),
           std::pair < const char *,
-          const std::vector < std::string > *>("incomplete-views", &r.incomplete_views)}) {
+          const std::vector < std::string > *>("incomplete-views", &r.incomplete_views),
+          std::pair < const char *,
+          const std::vector < std::string > *>("shared-views", &r.shared_views)}) {
     GValue list = G_VALUE_INIT;
     g_value_init (&list, GST_TYPE_LIST);
     for (const std::string & n : *names) {
@@ -954,6 +959,7 @@ record_to_meta (const mcv::MeasurementRecord & r, GstMcVolumeMeta * m)
   m->running_time = r.running_time_ns >= 0 ? (GstClockTime) r.running_time_ns :
       GST_CLOCK_TIME_NONE;
   m->mass = r.has_mass ()? r.mass_g () : -1.0;
+  m->shared_views = (guint) r.shared_views.size ();
 }
 
 struct Head
@@ -1512,7 +1518,9 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
       "hits (guint64), hit-fraction (double), box (array of 6 doubles x_l x_u y_l y_u "
       "z_l z_u, mm), box-volume (double, cm^3), views (guint), complete (boolean), "
       "object-id (gint64, -1 none), set (guint64), pts and running-time (guint64 ns), "
-      "mass (double, g, with density), missing and incomplete-views (lists of pad names), "
+      "mass (double, g, with density), missing, incomplete-views and shared-views (lists "
+      "of pad names; shared-views: this object's silhouette merges with a neighbour's "
+      "there, so the volume is an upper bound), "
       "sampler and bounds (strings), note (string, when no volume could be computed); "
       "per-object records also sets (list) and spread (cm^3)", "gst-mcvolume developers");
 

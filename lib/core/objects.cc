@@ -15,6 +15,46 @@ bool ClearOfBorder(const cv::Mat& mask, int margin) {
          r.y + r.height <= mask.rows - margin;
 }
 
+// In every side view: an object shares the view when its mask (the view's
+// mask inside its box image) holds pixels that another object's mask holds
+// too, or takes part of a connected component that reaches outside it (the
+// silhouette merges with something beyond the object's box: a neighbour,
+// also one the top view does not see yet). Both are sound: a neighbour's
+// silhouette lies inside its own box image, and the object's inside its own.
+void MarkSharedViews(const std::vector<View>& views, int top, std::vector<ObjectViews>* objects) {
+  for (size_t v = 0; v < views.size(); ++v) {
+    if (static_cast<int>(v) == top) continue;  // its components are the objects
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(views[v].mask, labels, stats, centroids, 8,
+                                                   CV_32S);
+    for (size_t o = 0; o < objects->size(); ++o) {
+      const cv::Mat& own = (*objects)[o].views[v].mask;
+      if (own.empty() || own.size() != labels.size()) continue;
+      bool shared = false;
+      for (size_t other = 0; other < objects->size() && !shared; ++other) {
+        if (other == o) continue;
+        const cv::Mat& theirs = (*objects)[other].views[v].mask;
+        if (theirs.size() != own.size()) continue;
+        cv::Mat common;
+        cv::bitwise_and(own, theirs, common);
+        shared = cv::countNonZero(common) > 0;
+      }
+      if (!shared) {
+        std::vector<int> inside(n, 0);
+        for (int y = 0; y < own.rows; ++y) {
+          const uint8_t* m = own.ptr<uint8_t>(y);
+          const int* l = labels.ptr<int>(y);
+          for (int x = 0; x < own.cols; ++x)
+            if (m[x] && l[x] > 0) inside[l[x]]++;
+        }
+        for (int c = 1; c < n && !shared; ++c)
+          shared = inside[c] > 0 && inside[c] < stats.at<int>(c, cv::CC_STAT_AREA);
+      }
+      if (shared) (*objects)[o].shared_views.push_back(static_cast<int>(v));
+    }
+  }
+}
+
 }  // namespace
 
 cv::Mat ClipMaskToBox(const cv::Mat& mask, const Camera& camera, const Box& box, int grow_px) {
@@ -54,6 +94,9 @@ cv::Mat ClipMaskToBox(const cv::Mat& mask, const Camera& camera, const Box& box,
 MeasurementRecord MeasureObject(const ObjectViews& object, const std::vector<std::string>& names,
                                 const MeasureParams& params) {
   MeasurementRecord rec = Measure(object.views, names, params);
+  for (int v : object.shared_views)
+    rec.shared_views.push_back(v < static_cast<int>(names.size()) ? names[v]
+                                                                  : "view " + std::to_string(v));
   if (!object.bounded) {
     rec.complete = false;
     rec.note = object.note;
@@ -107,6 +150,7 @@ std::vector<ObjectViews> SeparateObjects(const std::vector<View>& views, int top
       obj.clear_of_border = obj.clear_of_border && ClearOfBorder(v.mask, params.margin_px);
     objects.push_back(std::move(obj));
   }
+  MarkSharedViews(views, top, &objects);
   std::sort(objects.begin(), objects.end(), [](const ObjectViews& a, const ObjectViews& b) {
     return a.footprint_mm.x > b.footprint_mm.x;
   });

@@ -24,6 +24,13 @@ struct ObjectViews {
   cv::Rect top_rect;           // its top-view bounding rectangle, px
   bool clear_of_border = true; // every view's mask keeps margin_px from the image border
   bool bounded = true;         // false when its box could not be built (note says why)
+  // Views (indices) where this object's mask may hold a neighbour's pixels:
+  // it shares pixels with another object's mask, or it is part of a
+  // silhouette component that reaches beyond it (merged with something
+  // outside this object's box image). The view cannot say which of those
+  // pixels are whose, so the object's volume is then an upper bound (a
+  // neighbour's silhouette can only add to its hull).
+  std::vector<int> shared_views;
   std::string note;
 };
 
@@ -33,13 +40,15 @@ struct ObjectViews {
 // the mask inside the projection of the object's box (built from its top
 // component and the other views' masks). Silhouettes of a neighbour that
 // project outside that box are cut away, so a point drawn in one object's
-// box can only count for that object. Returned in decreasing world x (the
-// belt runs along +x, so the object furthest along comes first).
+// box can only count for that object. Views where an object's mask may
+// still hold a neighbour's pixels are named in its shared_views. Returned in decreasing world x (the belt runs along
+// +x, so the object furthest along comes first).
 std::vector<ObjectViews> SeparateObjects(const std::vector<View>& views, int top,
                                          const SeparateParams& params = {});
 
 // Measures one object's views; an object whose box could not be built is
-// flagged incomplete with the reason as its note.
+// flagged incomplete with the reason as its note. The record names the
+// object's shared views (names[v], or "view v").
 MeasurementRecord MeasureObject(const ObjectViews& object, const std::vector<std::string>& names,
                                 const MeasureParams& params);
 

@@ -80,6 +80,8 @@ std::string MeasurementRecord::ToJson() const {
   List(out, missing);
   out << ",\"incomplete-views\":";
   List(out, incomplete_views);
+  out << ",\"shared-views\":";
+  List(out, shared_views);
   if (!sets.empty()) {
     out << ",\"sets\":[";
     for (size_t i = 0; i < sets.size(); ++i) out << (i ? "," : "") << sets[i];

@@ -21,6 +21,9 @@ struct MeasurementRecord {
   double density_g_cm3 = 0;    // 0: no mass reported
   std::vector<std::string> missing;  // views that had no frame in the set
   std::vector<std::string> incomplete_views;  // views whose silhouette is empty or cut
+  // Several objects: views whose silhouette of this object merges with a
+  // neighbour's (the volume is then an upper bound; see SeparateObjects).
+  std::vector<std::string> shared_views;
   std::string sampler;         // "random" / "sobol"
   std::string bounds;          // "paper" / "tight"
   std::string note;            // why a measurement could not be made, empty otherwise

@@ -55,6 +55,12 @@ MeasurementRecord CombineRecords(const std::vector<MeasurementRecord>& sets, Com
   out.spread_mm3 = n > 1 ? std::sqrt(var / (n - 1)) : -1;
   out.sets.clear();
   for (const MeasurementRecord& r : sets) out.sets.push_back(r.set_index);
+  out.shared_views.clear();
+  for (const MeasurementRecord& r : sets)
+    for (const std::string& v : r.shared_views)
+      if (std::find(out.shared_views.begin(), out.shared_views.end(), v) == out.shared_views.end())
+        out.shared_views.push_back(v);
+  std::sort(out.shared_views.begin(), out.shared_views.end());
   out.complete = std::all_of(sets.begin(), sets.end(), [](const MeasurementRecord& r) {
     return r.complete;
   });
@@ -67,6 +73,14 @@ MeasurementRecord ObjectTracker::Combine(const Track& track) const {
   MeasurementRecord rec;
   if (!track.clear.empty()) {
     rec = CombineRecords(track.clear, params_.combine);
+  } else if (!track.shared.empty()) {
+    // Fully seen only while a neighbour's silhouette merged with its own in
+    // some view: the best there is, an upper bound, and said so.
+    rec = CombineRecords(track.shared, params_.combine);
+    std::string list;
+    for (const std::string& v : rec.shared_views) list += (list.empty() ? "" : ", ") + v;
+    rec.note = "every set with the object fully in view shares a view with a neighbour (" +
+               list + "): the volume is an upper bound";
   } else {
     // Never fully inside every view: what its sets allow, flagged.
     rec = CombineRecords(track.partial, params_.combine);
@@ -109,7 +123,7 @@ std::vector<MeasurementRecord> ObjectTracker::Update(const std::vector<Observati
     t.last = obs.footprint_mm;
     t.missed = 0;
     t.updates++;
-    (obs.clear ? t.clear : t.partial).push_back(obs.record);
+    t.Add(obs);
   }
   // New objects, numbered in belt order: the one furthest along (+x) first.
   std::vector<size_t> fresh;
@@ -124,7 +138,7 @@ std::vector<MeasurementRecord> ObjectTracker::Update(const std::vector<Observati
     t.id = next_id_++;
     t.last = observations[o].footprint_mm;
     t.updates = 1;
-    (observations[o].clear ? t.clear : t.partial).push_back(observations[o].record);
+    t.Add(observations[o]);
     added.push_back(std::move(t));
   }
   // Objects not seen for more than max_missed sets have left.

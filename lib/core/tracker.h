@@ -1,7 +1,9 @@
 // One measurement per object on a moving belt: objects are followed from
 // frame set to frame set by their footprint on the belt, measured in every
 // set where they are fully inside every view, and reported once, when they
-// leave, with the volume combined over those sets.
+// leave, with the volume combined over those sets. Sets where a view's
+// silhouette of the object merges with a neighbour's (record.shared_views)
+// are combined only when the object had no set without one.
 #pragma once
 
 #include "core/record.h"
@@ -47,8 +49,15 @@ class ObjectTracker {
     cv::Point2d velocity;
     int updates = 0;
     int missed = 0;
-    std::vector<MeasurementRecord> clear;    // sets with the object fully in view
+    std::vector<MeasurementRecord> clear;    // sets with the object fully in view, alone in every view
+    std::vector<MeasurementRecord> shared;   // fully in view, some view shared with a neighbour
     std::vector<MeasurementRecord> partial;  // the others
+    void Add(const Observation& obs) {
+      if (!obs.clear)
+        partial.push_back(obs.record);
+      else
+        (obs.record.shared_views.empty() ? clear : shared).push_back(obs.record);
+    }
   };
   MeasurementRecord Combine(const Track& track) const;
 
@@ -60,6 +69,7 @@ class ObjectTracker {
 // Combines one object's per-set measurements: median (or mean) of the
 // volumes; the standard error of the mean is sqrt(sum se^2) / n, that of the
 // median 1.2533 times it (its asymptotic efficiency for normal errors).
+// shared_views is the union of the sets' shared views.
 MeasurementRecord CombineRecords(const std::vector<MeasurementRecord>& sets, CombineKind kind);
 
 }  // namespace mcv

@@ -28,6 +28,7 @@ mcvolume_meta_init (GstMeta * meta, gpointer params, GstBuffer * buffer)
   m->adjustment = 1.0;
   m->object_id = -1;
   m->mass = -1.0;
+  m->shared_views = 0;
   m->pts = GST_CLOCK_TIME_NONE;
   m->running_time = GST_CLOCK_TIME_NONE;
   return TRUE;

@@ -30,6 +30,8 @@ typedef struct _GstMcVolumeMeta GstMcVolumeMeta;
  * @pts: PTS of the frame set
  * @running_time: running time of the frame set
  * @mass: mass in g, or a negative value when no density is set
+ * @shared_views: views where the object's silhouette merges with a
+ *   neighbour's (the record's shared-views names them); 0 when none
  */
 struct _GstMcVolumeMeta
 {
@@ -49,6 +51,7 @@ struct _GstMcVolumeMeta
   GstClockTime pts;
   GstClockTime running_time;
   gdouble mass;
+  guint shared_views;
 };
 
 GType gst_mcvolume_meta_api_get_type (void);

@@ -13,3 +13,8 @@ production_per_object_test = executable('production_per_object_test', 'per_objec
   dependencies : [mcv_dep, gtest_dep, gstcheck_dep, gst_dep, gstvideo_dep, mcvmeta_dep])
 test('per-object trigger on a belt', production_per_object_test,
   env : test_env, suite : 'production', depends : mcvolume_plugin, timeout : 300)
+
+production_shared_views_test = executable('production_shared_views_test', 'shared_views_test.cc',
+  dependencies : [mcv_dep, gtest_dep])
+test('objects sharing a view', production_shared_views_test,
+  env : test_env, suite : 'production', timeout : 600)

@@ -10,6 +10,7 @@
 #include "render/renderer.h"
 #include "render/shapes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -90,6 +91,19 @@ TEST_P(TwoObjects, EachMeasuresAsIfAlone) {
       }
     }
     EXPECT_LT(best, 0.2 * shapes[k]->Bounds().hi[2]) << l.name;
+    // Every view where the neighbour's silhouette has pixels in this
+    // object's mask is named shared (the detector may name more: it sees
+    // only the merged masks, so it names a view where the object's mask
+    // lies partly inside the neighbour's box image too).
+    for (size_t v = 0; v < rig.size(); ++v) {
+      cv::Mat common;
+      cv::bitwise_and(obj.views[v].mask, alone[1 - k][v].mask, common);
+      if (cv::countNonZero(common) > 0)
+        EXPECT_NE(std::find(obj.shared_views.begin(), obj.shared_views.end(), int(v)),
+                  obj.shared_views.end())
+            << l.name << " ball " << k << ": view " << v << " holds the neighbour";
+    }
+    if (l.overlap) EXPECT_FALSE(obj.shared_views.empty()) << l.name << " ball " << k;
     const MeasurementRecord together = Measure(obj.views, {}, Params(10 + k));
     const MeasurementRecord solo = Measure(alone[k], {}, Params(20 + k));
     const double se = std::hypot(together.estimate.stderr_mm3, solo.estimate.stderr_mm3);
