@@ -10,10 +10,11 @@ test('pipeline scripts', e2e_scripts_test,
 
 e2e_realistic_segmentation_test = executable('e2e_realistic_segmentation_test',
   'realistic_segmentation_test.cc',
-  dependencies : [gtest_dep, gst_dep, gstvideo_dep, gstapp_dep, opencv_dep])
-# An open accuracy target (issue 4): on this project's own realistic renders
-# the side views' dark undersides are still lost (IoU 0.77-0.88 measured;
-# the independent dev renders pass, tests/segment). Run with
-# `meson test -C build --suite targets`; the default run leaves it out.
+  dependencies : [mcv_dep, gtest_dep, gst_dep, gstvideo_dep, gstapp_dep, opencv_dep])
+# Issue 4's accuracy target on this project's own realistic renders: every
+# view of an orange ball and egg (mcvscenesrc), a low-saturation potato and a
+# pale egg (lib/render through appsrc) at IoU >= 0.97 against the exact
+# silhouette (measured 0.993-0.998), the empty belt empty, two objects two
+# silhouettes. Part of the normal run; `--suite targets` runs it alone.
 test('segmentation of realistic renders', e2e_realistic_segmentation_test,
-  env : test_env, suite : 'targets', depends : mcvolume_plugin, timeout : 300)
+  env : test_env, suite : ['e2e', 'targets'], depends : mcvolume_plugin, timeout : 600)
