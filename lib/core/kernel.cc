@@ -583,6 +583,26 @@ __attribute__((target("avx2"))) void StartBlockAvx2(const double* ux, const doub
 
 }  // namespace
 
+namespace {
+
+// The exact test of a fast view: the double projection, as ExactProjector
+// does, and the pixel looked up in the view's bit window (the mask's own
+// bits, 1 for a non-zero byte) when it falls there, which it does for every
+// point of the box; else in the full mask.
+inline bool ExactInside(const HitKernel::ViewState& s, const cv::Vec3d& x) {
+  double u, v;
+  if (!s.exact.Project(x, &u, &v)) return false;
+  const double col = std::floor(u + 0.5) - s.wx0, row = std::floor(v + 0.5) - s.wy0;
+  if (col >= 0 && row >= 0 && col < s.ww && row < s.wh) {
+    const uint32_t idx = static_cast<uint32_t>(row) * static_cast<uint32_t>(s.row_bits) +
+                         static_cast<uint32_t>(col);
+    return (s.bits[idx >> 5] >> (idx & 31)) & 1u;
+  }
+  return s.exact.Inside(x);
+}
+
+}  // namespace
+
 // The block's n points are in w.ux, w.uy, w.uz.
 uint64_t HitKernel::CountBlock(Worker& w, size_t n, uint8_t* inside) {
   float* X = w.x.data();
@@ -627,7 +647,7 @@ uint64_t HitKernel::CountBlock(Worker& w, size_t n, uint8_t* inside) {
       const cv::Vec3d x = box_.At(ux[i], uy[i], uz[i]);
       for (uint32_t f = flags[j]; in && f; f &= f - 1) {
         ++exact;
-        in = views_[__builtin_ctz(f)].exact.Inside(x);
+        in = ExactInside(views_[__builtin_ctz(f)], x);
       }
       for (size_t k = fast_views; in && k < view_count_; ++k) {
         ++exact;
