@@ -132,7 +132,10 @@ std::vector<std::string> Strings(const cv::FileNode& n) {
   return out;
 }
 
-std::vector<DevScene> LoadScenes(const std::string& dir, const std::vector<std::string>& only) {
+// Scenes the report cannot evaluate (no single exact volume, e.g. a
+// multi-object sequence) are named in *skipped with the reason.
+std::vector<DevScene> LoadScenes(const std::string& dir, const std::vector<std::string>& only,
+                                 std::vector<std::string>* skipped) {
   const std::string gt_file = dir + "/ground_truth.json", cam_file = dir + "/gt_cameras.yml";
   cv::FileStorage gt(gt_file, cv::FileStorage::READ);
   if (!gt.isOpened()) throw std::runtime_error(gt_file + ": cannot be read");
@@ -151,8 +154,10 @@ std::vector<DevScene> LoadScenes(const std::string& dir, const std::vector<std::
       scene.id = static_cast<std::string>(s["id"]);
       if (!only.empty() && std::find(only.begin(), only.end(), scene.id) == only.end()) continue;
       scene.object = s["object"].empty() ? "" : static_cast<std::string>(s["object"]);
-      if (s["volume_mm3"].empty())
-        throw std::runtime_error(gt_file + ": scene '" + scene.id + "' has no volume_mm3");
+      if (s["volume_mm3"].empty() || !s["volume_mm3"].isReal()) {
+        skipped->push_back(scene.id + " (" + scene.list + "): no single exact volume_mm3");
+        continue;
+      }
       scene.exact_mm3 = static_cast<double>(s["volume_mm3"]);
       if (!s["visual_hull"].empty()) {
         scene.hull_mm3 = static_cast<double>(s["visual_hull"]["volume_mm3"]);
@@ -189,9 +194,11 @@ std::vector<DevScene> LoadScenes(const std::string& dir, const std::vector<std::
     }
   }
   for (const std::string& id : only)
-    if (std::none_of(out.begin(), out.end(), [&](const DevScene& s) { return s.id == id; }))
+    if (std::none_of(out.begin(), out.end(), [&](const DevScene& s) { return s.id == id; }) &&
+        std::none_of(skipped->begin(), skipped->end(), [&](const std::string& s) { return s.rfind(id + " (", 0) == 0; }))
       throw UsageError("--scene " + id + ": no such scene in " + gt_file);
-  if (out.empty()) throw std::runtime_error(gt_file + ": no scenes (lists of entries with images and masks)");
+  if (out.empty())
+    throw std::runtime_error(gt_file + ": no scenes with images, masks and an exact volume_mm3");
   return out;
 }
 
@@ -562,7 +569,9 @@ int main(int argc, char** argv) {
       return 0;
     }
 
-    const std::vector<DevScene> scenes = LoadScenes(dev, only);
+    std::vector<std::string> skipped;
+    const std::vector<DevScene> scenes = LoadScenes(dev, only, &skipped);
+    for (const std::string& s : skipped) std::fprintf(stderr, "mcv-dev-report: skipped %s\n", s.c_str());
     std::vector<Camera> own;
     if (!calib.empty()) own = LoadRig(calib);
 
@@ -699,6 +708,11 @@ int main(int argc, char** argv) {
     P(F("- Scenes: every entry of `ground_truth.json` with images and masks (%zu here); cameras matched to "
         "images by the `camN` in the image name.",
         results.size()));
+    if (!skipped.empty()) {
+      std::string list;
+      for (const std::string& s : skipped) list += (list.empty() ? "" : "; ") + s;
+      P("- Not evaluated: " + list + ".");
+    }
     P(seg_dir.empty()
           ? F("- Segmentation: lib's `Segmenter` on the BGR frames with the scene camera's empty-belt image as "
               "reference, at silhouettesegment's defaults (method iterative, blur %d, open %d, close %d, "
