@@ -30,12 +30,14 @@ cv::Rect MaskRect(const View& view, int index) {
 // (a union of pixel squares centred on integer coordinates) reaches furthest.
 // Under an affine map (a pinhole camera) the convex hull's pixels suffice;
 // under distortion every boundary pixel is kept, since the map bends lines.
-std::vector<cv::Point2d> BoundaryCorners(const cv::Mat& mask, bool hull_only) {
+// Throws BoundsError (naming view `index`) when the silhouette is empty.
+std::vector<cv::Point2d> BoundaryCorners(const cv::Mat& mask, bool hull_only, int index) {
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(mask, contours, cv::RETR_EXTERNAL,
                    hull_only ? cv::CHAIN_APPROX_SIMPLE : cv::CHAIN_APPROX_NONE);
   std::vector<cv::Point> all;
   for (const auto& c : contours) all.insert(all.end(), c.begin(), c.end());
+  if (all.empty()) throw BoundsError("view " + std::to_string(index) + ": empty silhouette");
   std::vector<cv::Point> hull;
   if (hull_only)
     cv::convexHull(all, hull);
@@ -90,11 +92,12 @@ std::vector<cv::Point2d> SupportDirections(const std::vector<cv::Point2d>& pts, 
 // maximum over the silhouette's pixel corners, computed in double whatever
 // chose the direction) become a X_c + b Y_c - h Z_c <= 0 in the camera frame,
 // plus Z_c >= 0. `octagon_only` keeps the eight octagon directions.
-void AddSilhouetteCone(const View& view, std::vector<HalfSpace>* octagon,
+void AddSilhouetteCone(const View& view, int index, std::vector<HalfSpace>* octagon,
                        std::vector<HalfSpace>* planes) {
   const Camera& cam = view.camera;
   std::vector<cv::Point2d> pts;
-  for (const cv::Point2d& c : BoundaryCorners(view.mask, !cam.HasDistortion())) pts.push_back(Normalized(cam, c));
+  for (const cv::Point2d& c : BoundaryCorners(view.mask, !cam.HasDistortion(), index))
+    pts.push_back(Normalized(cam, c));
   // Slack for the curvature of a pixel edge under distortion: a pixel's
   // corners bound it exactly only for a pinhole camera.
   const double slack = cam.HasDistortion() ? 0.05 / std::min(cam.K(0, 0), cam.K(1, 1)) : 0.0;
@@ -125,8 +128,9 @@ void ConePlanes(const std::vector<View>& views, std::vector<HalfSpace>* octagon,
                 std::vector<HalfSpace>* planes) {
   for (std::vector<HalfSpace>* set : {octagon, planes}) set->push_back({{0, 0, -1}, 0});  // z >= 0
   for (size_t i = 0; i < views.size(); ++i) {
-    MaskRect(views[i], static_cast<int>(i));
-    AddSilhouetteCone(views[i], octagon, planes);
+    if (views[i].mask.empty() || views[i].mask.type() != CV_8UC1)
+      throw BoundsError("view " + std::to_string(i) + ": mask missing or not 8-bit single-channel");
+    AddSilhouetteCone(views[i], static_cast<int>(i), octagon, planes);
   }
   for (std::vector<HalfSpace>* set : {octagon, planes})
     for (int a = 0; a < 3; ++a)
@@ -173,21 +177,18 @@ bool VertexBounds(const std::vector<HalfSpace>& planes, cv::Vec3d* lo_out, cv::V
   return any;
 }
 
-// An upper bound of c . x over {x : n_i . x <= d_i, |x_j| <= kFar} proved by
-// a dual certificate: y >= 0 on three planes with sum y_i n_i = c + r gives
-// c . x = sum y_i n_i . x - r . x <= sum y_i d_i + |r|_1 kFar for every
-// feasible x (weak duality), whatever found the three planes. The linear
-// program (cv::solveLP) only proposes them: the planes active at its optimum.
-// Returns false when no certificate is found (the caller keeps its bound).
-bool CertifiedMax(const std::vector<HalfSpace>& planes, const cv::Vec3d& c, double* bound,
-                  bool* infeasible) {
+// The linear program max c . x over {x : n_i . x <= d_i} (cv::solveLP, on
+// z = x + kFar >= 0, which the far enclosure makes harmless). False when it
+// fails; *infeasible when the planes have no common point.
+bool SolveLP(const std::vector<HalfSpace>& planes, const cv::Vec3d& c, cv::Vec3d* x_out,
+             bool* infeasible) {
   const int m = static_cast<int>(planes.size());
-  // solveLP maximizes f . z subject to A z <= b, z >= 0: z = x + kFar.
   cv::Mat constr(m, 4, CV_64F);
   for (int i = 0; i < m; ++i) {
     const cv::Vec3d& n = planes[i].n;
-    for (int a = 0; a < 3; ++a) constr.at<double>(i, a) = n[a];
-    constr.at<double>(i, 3) = planes[i].d + kFar * (n[0] + n[1] + n[2]);
+    double* row = constr.ptr<double>(i);
+    for (int a = 0; a < 3; ++a) row[a] = n[a];
+    row[3] = planes[i].d + kFar * (n[0] + n[1] + n[2]);
   }
   cv::Mat func = (cv::Mat_<double>(1, 3) << c[0], c[1], c[2]);
   cv::Mat z;
@@ -202,9 +203,23 @@ bool CertifiedMax(const std::vector<HalfSpace>& planes, const cv::Vec3d& c, doub
     return false;
   }
   if (status != cv::SOLVELP_SINGLE && status != cv::SOLVELP_MULTI) return false;
-  const cv::Vec3d x(z.at<double>(0) - kFar, z.at<double>(1) - kFar, z.at<double>(2) - kFar);
+  *x_out = cv::Vec3d(z.at<double>(0) - kFar, z.at<double>(1) - kFar, z.at<double>(2) - kFar);
+  return true;
+}
+
+// An upper bound of c . x over {x : n_i . x <= d_i, |x_j| <= kFar} proved by
+// a dual certificate: y >= 0 on three planes with sum y_i n_i = c + r gives
+// c . x = sum y_i n_i . x - r . x <= sum y_i d_i + |r|_1 kFar for every
+// feasible x (weak duality), whatever found the three planes: here the
+// planes nearest to active at the linear program's optimum x. The bound holds
+// for any superset of the planes too (its feasible set is smaller). Returns
+// false when no certificate is found (the caller keeps its bound).
+bool Certify(const std::vector<HalfSpace>& planes, const cv::Vec3d& c, const cv::Vec3d& x,
+             double* bound) {
+  const int m = static_cast<int>(planes.size());
   // The planes nearest to active at x, most active first.
   std::vector<std::pair<double, int>> slack;
+  slack.reserve(m);
   for (int i = 0; i < m; ++i) {
     const double scale = 1 + std::abs(planes[i].d) + cv::norm(x);
     slack.emplace_back(std::abs(planes[i].d - planes[i].n.dot(x)) / scale, i);
@@ -232,6 +247,47 @@ bool CertifiedMax(const std::vector<HalfSpace>& planes, const cv::Vec3d& c, doub
   // Outward by a hair more than the arithmetic's rounding.
   *bound = best + 1e-9 * (1 + std::abs(best));
   return true;
+}
+
+// How far x lies outside the plane, relative to the plane's scale (> 0:
+// outside).
+double Violation(const HalfSpace& p, const cv::Vec3d& x) {
+  return (p.n.dot(x) - p.d) / (1 + std::abs(p.d) + cv::norm(x));
+}
+
+// max c . x over all `planes` by constraint generation: the linear program
+// on a working set that starts as the octagon cones' planes and grows by the
+// planes most violated at each optimum, until none is (a few rounds; each
+// round's program has tens of constraints where the full one has hundreds).
+// The bound is certified on the final working set, a subset of the planes,
+// so it holds for all of them whether or not every round converged.
+enum class MaxResult { kBound, kEmpty, kNone };
+MaxResult GeneratedMax(const std::vector<HalfSpace>& octagon, const std::vector<HalfSpace>& planes,
+                       const cv::Vec3d& c, cv::Vec3d* octagon_x, double* bound) {
+  std::vector<HalfSpace> work = octagon;
+  std::vector<char> in_work(planes.size(), 0);
+  cv::Vec3d x;
+  constexpr double kTol = 1e-10;
+  constexpr int kRounds = 30, kAddPerRound = 24;
+  for (int round = 0; round < kRounds; ++round) {
+    bool infeasible = false;
+    if (!SolveLP(work, c, &x, &infeasible)) return infeasible ? MaxResult::kEmpty : MaxResult::kNone;
+    if (round == 0) *octagon_x = x;
+    std::vector<std::pair<double, size_t>> violated;
+    for (size_t i = 0; i < planes.size(); ++i) {
+      if (in_work[i]) continue;
+      const double v = Violation(planes[i], x);
+      if (v > kTol) violated.emplace_back(-v, i);
+    }
+    if (violated.empty()) break;
+    const size_t add = std::min<size_t>(kAddPerRound, violated.size());
+    std::partial_sort(violated.begin(), violated.begin() + add, violated.end());
+    for (size_t k = 0; k < add; ++k) {
+      in_work[violated[k].second] = 1;
+      work.push_back(planes[violated[k].second]);
+    }
+  }
+  return Certify(work, c, x, bound) ? MaxResult::kBound : MaxResult::kNone;
 }
 
 }  // namespace
@@ -308,30 +364,59 @@ Box PaperBox(const std::vector<View>& views, int top) {
 }
 
 Box TightBox(const std::vector<View>& views) {
-  // The octagon cones' box first (vertex enumeration): a certain, slightly
-  // loose bound, kept wherever the linear programs cannot certify a tighter one.
+  // Per axis and side: the octagon cones' extreme (the first round of the
+  // constraint generation), which detects an unbounded or empty
+  // intersection; then the convex-hull cones' certified bound. Where a bound
+  // cannot be certified, the octagon cones' box by vertex enumeration (a
+  // certain, slightly loose bound) is kept.
   std::vector<HalfSpace> octagon, planes;
   ConePlanes(views, &octagon, &planes);
   cv::Vec3d lo, hi;
-  if (!VertexBounds(octagon, &lo, &hi))
-    return Box();  // the cones do not meet: nothing can be inside all views
+  bool have_vertex_box = false;
+  auto vertex_box = [&]() {
+    if (!have_vertex_box) {
+      cv::Vec3d vlo, vhi;
+      if (!VertexBounds(octagon, &vlo, &vhi)) return false;
+      lo = vlo;
+      hi = vhi;
+      have_vertex_box = true;
+    }
+    return true;
+  };
+  double side[3][2];
+  bool certified[3][2];
   for (int a = 0; a < 3; ++a)
-    if (hi[a] > 0.999 * kFar || lo[a] < -0.999 * kFar)
-      throw BoundsError("tight box: the views do not enclose the object (unbounded along axis " +
-                        std::string(1, "xyz"[a]) + ")");
-  // Then the convex-hull cones: six linear programs, each bound certified.
-  for (int a = 0; a < 3; ++a)
-    for (double sign : {1.0, -1.0}) {
+    for (int s = 0; s < 2; ++s) {
+      const double sign = s == 0 ? 1.0 : -1.0;
       cv::Vec3d c(0, 0, 0);
       c[a] = sign;
-      double bound;
-      bool infeasible = false;
-      if (!CertifiedMax(planes, c, &bound, &infeasible)) continue;
-      if (sign > 0)
-        hi[a] = std::min(hi[a], bound);
-      else
-        lo[a] = std::max(lo[a], -bound);
+      cv::Vec3d octagon_x(0, 0, 0);
+      double bound = 0;
+      const MaxResult r = GeneratedMax(octagon, planes, c, &octagon_x, &bound);
+      if (r == MaxResult::kEmpty) return Box();  // the cones do not meet
+      certified[a][s] = r == MaxResult::kBound;
+      side[a][s] = sign * bound;
+      if (std::abs(octagon_x[a]) > 0.999 * kFar)
+        throw BoundsError("tight box: the views do not enclose the object (unbounded along axis " +
+                          std::string(1, "xyz"[a]) + ")");
     }
+  for (int a = 0; a < 3; ++a)
+    for (int s = 0; s < 2; ++s)
+      if (!certified[a][s]) {
+        if (!vertex_box()) return Box();
+        for (int b = 0; b < 3; ++b)
+          if (hi[b] > 0.999 * kFar || lo[b] < -0.999 * kFar)
+            throw BoundsError("tight box: the views do not enclose the object (unbounded along "
+                              "axis " + std::string(1, "xyz"[b]) + ")");
+      }
+  if (!have_vertex_box) {
+    lo = cv::Vec3d(-kFar, -kFar, -kFar);
+    hi = cv::Vec3d(kFar, kFar, kFar);
+  }
+  for (int a = 0; a < 3; ++a) {
+    if (certified[a][0]) hi[a] = std::min(hi[a], side[a][0]);
+    if (certified[a][1]) lo[a] = std::max(lo[a], side[a][1]);
+  }
   Box box;
   box.x_l = lo[0];
   box.x_u = hi[0];
