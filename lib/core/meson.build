@@ -13,4 +13,5 @@ mcv_lib_sources += files(
   'objects.cc',
   'tracker.cc',
   'annotate.cc',
+  'subpixel.cc',
 )

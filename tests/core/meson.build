@@ -17,3 +17,9 @@ endforeach
 core_kernel_test = executable('core-kernel-test', 'kernel_test.cc',
   dependencies : core_test_rig_dep)
 test('core-kernel', core_kernel_test, env : test_env, suite : 'core', timeout : 300)
+
+# Sub-pixel silhouettes from soft masks (core/subpixel.h).
+core_subpixel_test = executable('core-subpixel-test', 'subpixel_test.cc',
+  dependencies : core_test_rig_dep)
+test('core-subpixel', core_subpixel_test, env : test_env, suite : ['core', 'segment'],
+  timeout : 300)
