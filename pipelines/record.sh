@@ -22,6 +22,8 @@
 #                       milliseconds, which Matroska stores exactly)
 #   --format F          synthetic pixel format: BGR (default), RGB, GRAY8 or I420,
 #                       stored uncompressed
+#   --scene "PROPS"     extra mcvscenesrc properties for --synthetic, e.g. a moving
+#                       belt: "belt-speed=400 count=2 spacing=200"
 #   --seed N            mcvolume seed (default 0)
 #   --points N          points per measurement (default 100000)
 #   --latency NS        extra mcvolume latency in ns (default 500000000): how long a
@@ -45,6 +47,7 @@ points=100000
 latency=500000000
 measure_props=""
 segment_props=""
+scene_props=""
 output=""
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -59,8 +62,9 @@ while [ $# -gt 0 ]; do
     --latency) latency="$2"; shift 2 ;;
     --measure) measure_props="$2"; shift 2 ;;
     --segment) segment_props="$2"; shift 2 ;;
+    --scene) scene_props="$2"; shift 2 ;;
     --output) output="$2"; shift 2 ;;
-    -h|--help) sed -n '2,34p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,35p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     --) shift; break ;;
     -*) echo "record.sh: unknown option '$1'" >&2; exit 2 ;;
     *) break ;;
@@ -87,17 +91,6 @@ if [ -z "$rig" ]; then
   done
 fi
 [ -f "$rig" ] || { echo "record.sh: rig file '$rig' not found (give --rig FILE)" >&2; exit 1; }
-# matroskamux waits for a buffer on every track before it writes; with
-# trigger=per-object the record track stays empty until an object leaves the
-# view, the camera queues fill, and the pipeline stalls. Refuse rather than
-# hang until mcvolume marks the empty stretches with GAP events.
-case " $measure_props " in
-  *" trigger=per-object "*|*" trigger=1 "*)
-    echo "record.sh: trigger=per-object cannot be recorded into the file yet (the record track is" \
-         "sparse and matroskamux waits for it); record with the default every-set trigger and" \
-         "replay the file with --measure trigger=per-object" >&2
-    exit 2 ;;
-esac
 command -v gst-launch-1.0 >/dev/null || { echo "record.sh: gst-launch-1.0 not found (install gstreamer1.0-tools)" >&2; exit 1; }
 
 if [ -n "$output" ]; then sink="filesink location=$output"; else sink="fdsink fd=1"; fi
@@ -113,13 +106,17 @@ if [ "$frames" -ge 0 ]; then num_buffers="num-buffers=$frames"; fi
 # every timestamp to the nanosecond (Matroska's default is 1 ms), so a replay
 # sees exactly the times the live run matched its frame sets by.
 launch="matroskamux name=mux timecodescale=1 ! filesink location=$out"
-launch+=" mcvolume name=mcv rig=$rig seed=$seed points=$points latency=$latency $measure_props"
+# gap-buffers: with trigger=per-object most sets give no record; an empty
+# GAP buffer for each keeps the text track a track that matroskamux waits
+# for, so the records of objects still in view at the end are written before
+# the file is closed (a GAP event would make the track sparse).
+launch+=" mcvolume name=mcv rig=$rig seed=$seed points=$points latency=$latency gap-buffers=true $measure_props"
 launch+=" ! tee name=records records. ! $mux_queue ! mux.subtitle_0 records. ! queue ! $sink"
 n=0
 for dev in "$@"; do
   if [ "$synthetic" -eq 1 ]; then
     # Raw frames: lossless, and matroskamux stores them as V_UNCOMPRESSED.
-    src="mcvscenesrc camera=$n rig=$rig is-live=true $num_buffers ! video/x-raw,format=$format,framerate=$fps/1"
+    src="mcvscenesrc camera=$n rig=$rig is-live=true $num_buffers $scene_props ! video/x-raw,format=$format,framerate=$fps/1"
     decode="videoconvert"
   else
     src="v4l2src device=$dev do-timestamp=true $num_buffers ! $caps"

@@ -377,6 +377,7 @@ struct Settings
   gdouble adjustment = 1.0;
   GstMcVolumeBounds bounds = GST_MCVOLUME_BOUNDS_TIGHT;
   gboolean post_messages = TRUE;
+  gboolean gap_buffers = FALSE;
   GstClockTime sync_tolerance = 0;      /* 0: half a frame */
   guint min_views = 2;
   gdouble density = 0.0;
@@ -422,6 +423,7 @@ enum
   PROP_ADJUSTMENT,
   PROP_BOUNDS,
   PROP_POST_MESSAGES,
+  PROP_GAP_BUFFERS,
   PROP_SYNC_TOLERANCE,
   PROP_MIN_VIEWS,
   PROP_DENSITY,
@@ -475,6 +477,9 @@ gst_mcvolume_set_property (GObject * object, guint prop_id, const GValue * value
       break;
     case PROP_POST_MESSAGES:
       s->post_messages = g_value_get_boolean (value);
+      break;
+    case PROP_GAP_BUFFERS:
+      s->gap_buffers = g_value_get_boolean (value);
       break;
     case PROP_SYNC_TOLERANCE:
       s->sync_tolerance = g_value_get_uint64 (value);
@@ -548,6 +553,9 @@ gst_mcvolume_get_property (GObject * object, guint prop_id, GValue * value,
       break;
     case PROP_POST_MESSAGES:
       g_value_set_boolean (value, s->post_messages);
+      break;
+    case PROP_GAP_BUFFERS:
+      g_value_set_boolean (value, s->gap_buffers);
       break;
     case PROP_SYNC_TOLERANCE:
       g_value_set_uint64 (value, s->sync_tolerance);
@@ -1098,11 +1106,11 @@ count_top_objects (const cv::Mat & mask, int min_area)
   return objects;
 }
 
-/* Pushes records in order; per-object records carry their own set's time. */
+/* Pushes records in order, and a GAP event for a set without one. */
 static GstFlowReturn
 gst_mcvolume_push_records (GstMcVolume * self,
     const std::vector < mcv::MeasurementRecord > &records, GstClockTime set_rt,
-    GstClockTime duration, gboolean post)
+    GstClockTime duration, gboolean post, gboolean gap_buffers)
 {
   GstAggregator *agg = GST_AGGREGATOR (self);
   GstSegment *seg = &GST_AGGREGATOR_PAD (agg->srcpad)->segment;
@@ -1118,21 +1126,46 @@ gst_mcvolume_push_records (GstMcVolume * self,
     return gst_mcvolume_push_annotation (self, {}, {}, records, records, pts, duration, post);
   }
   for (const mcv::MeasurementRecord & r : records) {
-    GstClockTime rt = r.object_id >= 0 && r.running_time_ns >= 0 ?
-        (GstClockTime) r.running_time_ns : set_rt;
-    GstClockTime pts = GST_CLOCK_TIME_IS_VALID (rt) ?
-        gst_segment_position_from_running_time (seg, GST_FORMAT_TIME, rt) :
+    /* A buffer is stamped with the set it is emitted at (a per-object
+     * record: the set where its object was found gone; at end of stream,
+     * the end of the last set), so the text stream's times never go back;
+     * the record's own pts and running-time fields name its set. */
+    GstClockTime pts = GST_CLOCK_TIME_IS_VALID (set_rt) ?
+        gst_segment_position_from_running_time (seg, GST_FORMAT_TIME, set_rt) :
         GST_CLOCK_TIME_NONE;
+    if (!GST_CLOCK_TIME_IS_VALID (set_rt) && GST_CLOCK_TIME_IS_VALID (seg->position))
+      pts = seg->position;
+    else if (!GST_CLOCK_TIME_IS_VALID (pts) && r.running_time_ns >= 0)
+      pts = gst_segment_position_from_running_time (seg, GST_FORMAT_TIME,
+          (GstClockTime) r.running_time_ns);
     ret = gst_mcvolume_push_record (self, r, pts, duration, post);
     if (ret != GST_FLOW_OK)
       break;
   }
   /* Keep the output position moving with the sets even when a set gave no
-   * record (per-object trigger, empty belt), so live timeouts advance. */
+   * record (per-object trigger, empty belt), so live timeouts advance; and
+   * say so downstream with a GAP event, so that a muxer interleaving the
+   * record stream with the cameras' (matroskamux) need not wait for it. */
   if (GST_CLOCK_TIME_IS_VALID (set_rt)) {
-    GstClockTime pos = gst_segment_position_from_running_time (seg, GST_FORMAT_TIME, set_rt);
-    if (GST_CLOCK_TIME_IS_VALID (pos)) {
-      pos += GST_CLOCK_TIME_IS_VALID (duration) ? duration : 0;
+    GstClockTime start = gst_segment_position_from_running_time (seg, GST_FORMAT_TIME, set_rt);
+    if (GST_CLOCK_TIME_IS_VALID (start)) {
+      GstClockTime pos = start + (GST_CLOCK_TIME_IS_VALID (duration) ? duration : 0);
+      const bool forward = !GST_CLOCK_TIME_IS_VALID (seg->position) || start >= seg->position;
+      if (records.empty () && ret == GST_FLOW_OK && forward && gap_buffers) {
+        GstBuffer *gap = gst_buffer_new ();
+        GST_BUFFER_PTS (gap) = start;
+        GST_BUFFER_DURATION (gap) = duration;
+        GST_BUFFER_FLAG_SET (gap, GST_BUFFER_FLAG_GAP);
+        GST_BUFFER_FLAG_SET (gap, GST_BUFFER_FLAG_DROPPABLE);
+        ret = gst_aggregator_finish_buffer (agg, gap);
+      } else if (records.empty () && ret == GST_FLOW_OK && forward) {
+        /* The stream-start, caps and segment events go first: an empty
+         * buffer list makes the base class send whichever are pending. */
+        ret = gst_aggregator_finish_buffer_list (agg, gst_buffer_list_new ());
+        if (ret == GST_FLOW_OK)
+          gst_pad_push_event (GST_AGGREGATOR_SRC_PAD (agg), gst_event_new_gap (start,
+                  GST_CLOCK_TIME_IS_VALID (duration) ? duration : GST_CLOCK_TIME_NONE));
+      }
       if (!GST_CLOCK_TIME_IS_VALID (seg->position) || pos > seg->position)
         seg->position = pos;
     }
@@ -1175,7 +1208,7 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
     const std::vector<mcv::MeasurementRecord> last = st->tracker->Finish ();
     if (!last.empty ()) {
       GstFlowReturn ret = gst_mcvolume_push_records (self, last, GST_CLOCK_TIME_NONE,
-          st->last_duration, s.post_messages);
+          st->last_duration, s.post_messages, s.gap_buffers);
       if (ret != GST_FLOW_OK)
         return ret;
     }
@@ -1363,7 +1396,8 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
         (guint) rec.missing.size ());
   if (pushed)
     return GST_FLOW_OK;
-  return gst_mcvolume_push_records (self, records, newest, duration, s.post_messages);
+  return gst_mcvolume_push_records (self, records, newest, duration, s.post_messages,
+      s.gap_buffers);
 }
 
 /* ------------------------------------------------------------ negotiation */
@@ -1446,6 +1480,12 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
       g_param_spec_boolean ("post-messages", "Post messages",
           "Post an element message named mcvolume on the bus for every measurement",
           TRUE, MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_GAP_BUFFERS,
+      g_param_spec_boolean ("gap-buffers", "Gap buffers",
+          "JSON output: a set that gives no record (trigger=per-object) is marked by an "
+          "empty buffer flagged GAP instead of a GAP event, so that a muxer that waits "
+          "for every track (matroskamux, see pipelines/record.sh) keeps waiting for the "
+          "records up to the end of stream", FALSE, MCV_PARAM_RW_PLAYING));
   g_object_class_install_property (gobject_class, PROP_SYNC_TOLERANCE,
       g_param_spec_uint64 ("sync-tolerance", "Sync tolerance",
           "Frames of one set lie within +- this (ns) of the set's running time "

@@ -206,6 +206,46 @@ TEST_F(Recording, FileHoldsFiveCamerasAndOneTextTrack) {
 }
 
 // A recording without a frame limit, ended by SIGINT as Ctrl-C ends it.
+// trigger=per-object into the file: two objects stand in view for the whole
+// run, so every set but none of the records is written until the stream
+// ends; the record track is kept going by mcvolume's gap buffers
+// (record.sh sets gap-buffers=true), so matroskamux waits for it and the
+// two records made at end of stream are in the file. The replay with the
+// same trigger gives them again, digit for digit.
+TEST(RecordingPerObject, RecordsAreStoredAndReplayed) {
+  gchar* dir = g_dir_make_tmp("mcv-recording-XXXXXX", nullptr);
+  const std::string file = std::string(dir) + "/per-object.mkv";
+  const std::string measure = "trigger=per-object sync-tolerance=99000000 min-views=5";
+  int status = 0;
+  std::string err;
+  const std::string live =
+      RunCommand({"bash", Script("record.sh"), "--synthetic", "--format", "GRAY8", "--frames", "8",
+                  "--seed", "7", "--points", "20000", "--latency", "3000000000", "--scene",
+                  "count=2 spacing=160", "--measure", measure, file},
+                 &status, &err);
+  ASSERT_EQ(status, 0) << err;
+  const std::vector<std::string> a = Lines(live);
+  ASSERT_EQ(a.size(), 2u) << live << err;
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(Integer(a[i], "object-id"), static_cast<long long>(i)) << a[i];
+    EXPECT_NE(a[i].find("\"sets\":["), std::string::npos) << a[i];
+  }
+  const std::string stored =
+      RunCommand({"bash", Script("replay.sh"), "--recorded", file}, &status, &err);
+  ASSERT_EQ(status, 0) << err;
+  EXPECT_EQ(Lines(stored), a) << "the file's record track:\n" << stored;
+  const std::string replayed = RunCommand({"bash", Script("replay.sh"), "--seed", "7", "--points",
+                                           "20000", "--measure", measure, file, Rig()},
+                                          &status, &err);
+  ASSERT_EQ(status, 0) << err;
+  const std::vector<std::string> b = Lines(replayed);
+  ASSERT_EQ(b.size(), a.size()) << replayed;
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(WithoutRunningTime(b[i]), WithoutRunningTime(a[i]));
+  g_remove(file.c_str());
+  g_rmdir(dir);
+  g_free(dir);
+}
+
 TEST(RecordingInterrupted, IsStillAPlayableFileWithItsRecords) {
   gchar* dir = g_dir_make_tmp("mcv-recording-XXXXXX", nullptr);
   const std::string file = std::string(dir) + "/interrupted.mkv";
