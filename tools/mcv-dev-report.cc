@@ -233,6 +233,9 @@ struct MaskStats {
   // Mean edge offset (px, + outwards): the area difference spread over the
   // true outline's length.
   double edge_offset = 0;
+  // Mean absolute edge error (px): the pixels where the masks differ, spread
+  // over the true outline's length.
+  double edge_error = 0;
   // Symmetric boundary distance (px): the distance of every boundary pixel of
   // one mask to the nearest boundary pixel of the other, both ways, pooled.
   double boundary_mean = -1, boundary_p95 = -1, boundary_max = -1;  // < 0: a mask is empty
@@ -262,7 +265,10 @@ MaskStats CompareMasks(const cv::Mat& seg, const cv::Mat& truth) {
   cv::findContours(truth.clone(), contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
   double perimeter = 0;
   for (const auto& c : contours) perimeter += cv::arcLength(c, true);
-  if (perimeter > 0) s.edge_offset = (s.area_seg - s.area_true) / perimeter;
+  if (perimeter > 0) {
+    s.edge_offset = (s.area_seg - s.area_true) / perimeter;
+    s.edge_error = cv::countNonZero(seg != truth) / perimeter;
+  }
   const cv::Mat bs = Boundary(seg), bt = Boundary(truth);
   std::vector<float> d;
   DistancesFrom(bs, bt, &d);
@@ -659,7 +665,7 @@ int main(int argc, char** argv) {
           const MaskStats& p = r.paper_stats[i];
           js << "{" << "camera" << r.scene.views[i].cam.key << "name" << r.scene.views[i].cam.name
              << "area_true" << s.area_true << "area_seg" << s.area_seg << "iou" << s.iou << "area_error"
-             << s.area_error << "edge_offset_px" << s.edge_offset << "boundary_mean_px" << s.boundary_mean << "boundary_p95_px" << s.boundary_p95
+             << s.area_error << "edge_offset_px" << s.edge_offset << "edge_error_px" << s.edge_error << "boundary_mean_px" << s.boundary_mean << "boundary_p95_px" << s.boundary_p95
              << "boundary_max_px" << s.boundary_max << "paper_area" << p.area_seg << "paper_iou" << p.iou
              << "}";
         }
@@ -725,7 +731,8 @@ int main(int argc, char** argv) {
     P("- Per view: IoU with the true mask; boundary distance = distance (px, Euclidean) from each boundary "
       "pixel (a mask pixel with a 4-neighbour outside) of one mask to the nearest boundary pixel of the other, "
       "both ways, pooled: mean and 95th percentile; signed area error (segmented - true) / true, and the same as a mean edge offset: the area difference "
-      "divided by the true outline's length (px, + = outwards).");
+      "divided by the true outline's length (px, + = outwards); edge error: the pixels where the masks differ divided "
+      "by that length (px), the mean absolute displacement of the outline below the pixel grid's 1 px steps.");
     P(F("- Volumes: `EstimateVolume`, Sobol' points with Owen scrambling, 8 randomizations, %llu points, seed "
         "%llu. The true, segmented and swapped sets of one scene and one camera set share one box (the union of "
         "their tight boxes) and the same points, so their differences come only from the pixels where the masks "
@@ -798,9 +805,9 @@ int main(int argc, char** argv) {
       P("Per view (segmented masks; the volume columns: swap that view's segmented mask alone into the true "
         "set, change against the true set):");
       P("");
-      std::string head = "| view | true px | segmented px | area error (%) | edge offset (px) | IoU | "
+      std::string head = "| view | true px | segmented px | area error (%) | edge offset (px) | edge error (px) | IoU | "
                          "boundary mean (px) | boundary p95 (px) | threshold |";
-      std::string rule = "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |";
+      std::string rule = "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |";
       for (const CameraRun& run : r.runs) {
         head += " swap, " + run.label + " (%) |";
         rule += " ---: |";
@@ -812,7 +819,7 @@ int main(int argc, char** argv) {
       for (size_t i = 0; i < s.views.size(); ++i) {
         const MaskStats& m = r.seg_stats[i];
         std::string row = "| " + ViewLabel(s.views[i]) + F(" | %d | %d | ", m.area_true, m.area_seg) +
-                          Pct(m.area_error) + F(" | %+.3f | %.4f | ", m.edge_offset, m.iou) +
+                          Pct(m.area_error) + F(" | %+.3f | %.3f | %.4f | ", m.edge_offset, m.edge_error, m.iou) +
                           (m.boundary_mean >= 0 ? F("%.3f | %.2f", m.boundary_mean, m.boundary_p95) : "n/a | n/a") +
                           " | " + (r.seg_thresholds[i] >= 0 ? F("%.1f", r.seg_thresholds[i]) : "-") + " |";
         for (const CameraRun& run : r.runs)

@@ -115,7 +115,7 @@ std::vector<double> BoundaryDistances(const cv::Mat& a, const cv::Mat& b) {
 
 struct ViewOut {
   int area_true, area_seg;
-  double iou, area_error, edge_offset, b_mean, b_p95;
+  double iou, area_error, edge_offset, edge_error, b_mean, b_p95;
 };
 struct VolOut {
   bool ok;
@@ -144,7 +144,7 @@ ReportOut ReadJson(const std::string& path) {
   for (auto it = s["views"].begin(); it != s["views"].end(); ++it) {
     const cv::FileNode v = *it;
     r.views.push_back({static_cast<int>(v["area_true"]), static_cast<int>(v["area_seg"]), static_cast<double>(v["iou"]),
-                       static_cast<double>(v["area_error"]), static_cast<double>(v["edge_offset_px"]),
+                       static_cast<double>(v["area_error"]), static_cast<double>(v["edge_offset_px"]), static_cast<double>(v["edge_error_px"]),
                        static_cast<double>(v["boundary_mean_px"]), static_cast<double>(v["boundary_p95_px"])});
   }
   const cv::FileNode cam = s["cameras"][0];
@@ -249,6 +249,7 @@ TEST(DevReport, KnownMaskErrors) {
       EXPECT_DOUBLE_EQ(v.iou, 1.0);
       EXPECT_DOUBLE_EQ(v.b_mean, 0.0);
       EXPECT_DOUBLE_EQ(v.b_p95, 0.0);
+      EXPECT_DOUBLE_EQ(v.edge_error, 0.0);
       EXPECT_DOUBLE_EQ(r.swap[i].v, r.truth.v) << "view " << i;
       EXPECT_EQ(r.swap[i].delta, 0.0) << "view " << i;  // nothing gained, nothing lost
       EXPECT_EQ(r.swap[i].delta_se, 0.0) << "view " << i;
@@ -276,6 +277,8 @@ TEST(DevReport, KnownMaskErrors) {
                 100 * r.swap[i].delta / r.truth.v, 100 * r.swap[i].delta_se / r.truth.v);
     EXPECT_GT(v.edge_offset, std::sqrt(0.5) / 1.0824);
     EXPECT_LT(v.edge_offset, 1.01);
+    // The grown mask contains the true one: the differing pixels are the added ones.
+    EXPECT_DOUBLE_EQ(v.edge_error, v.edge_offset);
     // The grown view only adds points: with the same points the volume can
     // only rise, and the whole segmented set is that one swap.
     EXPECT_GT(r.swap[i].v, r.truth.v);
