@@ -11,7 +11,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <string>
@@ -143,6 +145,39 @@ void BM_Kernel(benchmark::State& state) {
   }
   state.counters["hits"] = double(e.hits);
   PerPoint(state, double(e.points));
+}
+
+// One core against two on the same measurement, as a ratio in one run:
+// every iteration times the count with threads = 1 and then threads = 2
+// (wall clock, sobol, Prepare included), so load that drifts during the
+// run weighs on both alike. Reports both times, the speed-up, whether the
+// two gave the same hits, and the load average when it ran (a second core
+// busy with other work caps the speed-up, whatever the kernel does).
+void BM_KernelThreads(benchmark::State& state) {
+  const uint64_t n = state.range(0);
+  double wall[2] = {0, 0};
+  bool same = true;
+  for (auto _ : state) {
+    uint64_t hits[2];
+    for (int t = 0; t < 2; ++t) {
+      const auto start = std::chrono::steady_clock::now();
+      const VolumeEstimate e = EstimateVolume(BallViews(), BallBox(), Params(SamplerKind::kSobol, n, t + 1));
+      wall[t] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      hits[t] = e.hits;
+    }
+    same = same && hits[0] == hits[1];
+  }
+  const double it = double(state.iterations());
+  state.counters["ms_1thread"] = 1e3 * wall[0] / it;
+  state.counters["ms_2threads"] = 1e3 * wall[1] / it;
+  state.counters["speedup"] = wall[0] / wall[1];
+  state.counters["same_hits"] = same ? 1 : 0;
+  double load = -1;
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &load) != 1) load = -1;
+    std::fclose(f);
+  }
+  state.counters["loadavg1"] = load;
 }
 
 // The kernel on one instruction set, without Prepare in the loop.
@@ -288,6 +323,8 @@ BENCHMARK(BM_Kernel)->ArgNames({"sampler", "N", "threads"})
     ->ArgsProduct({{kRandom, kSobol}, {10000, 100000, 1000000}, {1}})
     ->Args({kSobol, 100000, 2})->Args({kSobol, 1000000, 2})
     ->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_KernelThreads)->ArgNames({"N"})->Arg(1000000)->Arg(4000000)
+    ->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KernelIsa)->ArgNames({"avx2"})->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KernelPrepare)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KernelImageSize)->ArgNames({"scale%"})->Arg(50)->Arg(100)->Arg(150)->Arg(200)

@@ -11,7 +11,8 @@
 # cancels start-up (plugin loading, rendering, the first frames), so
 #   sets/s = (LONG - SHORT) / (wall_LONG - wall_SHORT)
 #   CPU ms per set = (cpu_LONG - cpu_SHORT) / (LONG - SHORT)  (user + sys)
-# and the peak RSS is that of the LONG run (/usr/bin/time -f %M).
+# and the peak RSS of both runs (/usr/bin/time -f %M): equal peaks for SHORT
+# and LONG sets mean memory stays flat over a long run.
 #
 #   benches/pipeline-bench.sh [BUILD_DIR] [--points N] [--short N] [--long N]
 #
@@ -78,10 +79,10 @@ run() {
 
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "points per measurement: $points; frame sets: $short and $long"
-printf '%-34s %9s %12s %12s\n' case "sets/s" "cpu ms/set" "peak RSS MB"
+printf '%-34s %9s %12s %20s\n' case "sets/s" "cpu ms/set" "peak RSS MB short/long"
 declare -A rate
 for c in a b c; do
-  read -r ws us ss _ < <(run $c "$short")
+  read -r ws us ss rss_short < <(run $c "$short")
   read -r wl ul sl rss < <(run $c "$long")
   sets=$((long - short))
   r="$(awk -v n=$sets -v a="$ws" -v b="$wl" 'BEGIN { printf "%.1f", n / (b - a) }')"
@@ -92,7 +93,8 @@ for c in a b c; do
     b) name="(b) MJPEG decode, segment+measure" ;;
     c) name="(c) MJPEG decode only" ;;
   esac
-  printf '%-34s %9s %12s %12s\n' "$name" "$r" "$cpu" "$(awk -v k="$rss" 'BEGIN { printf "%.0f", k / 1024 }')"
+  printf '%-34s %9s %12s %20s\n' "$name" "$r" "$cpu" \
+    "$(awk -v s="$rss_short" -v k="$rss" 'BEGIN { printf "%.0f / %.0f", s / 1024, k / 1024 }')"
   echo "$c $r $cpu $rss" >> "$tmp/results"
 done
 awk '{ cpu[$1] = $3 } END { printf "CPU per set, (b) / (c): %.2f (our elements add %.2f ms per set of five frames)\n", cpu["b"] / cpu["c"], cpu["b"] - cpu["c"] }' "$tmp/results"

@@ -9,17 +9,21 @@
 //     matrix acting on the point's unit-box coordinates and giving window
 //     pixel coordinates directly; eight points go through it at once (AVX2,
 //     chosen at run time; a scalar path elsewhere);
-//   - views are tried in order of how much of their window they reject;
+//   - views are tried in order of how much of their window they reject, and
+//     after each view the surviving points are compacted (an AVX2 permute
+//     per eight points), so later views only see the points still inside;
 //   - points come from the sampler in blocks into buffers kept between
-//     measurements (no allocation per frame set once warm); pseudo-random
-//     ones from the kernel's own copy of the same std::mt19937_64 stream,
-//     a state (312 values) at a time;
+//     measurements (no allocation per frame set once warm): Sobol' points
+//     from SobolSampler::FillPlanar (eight per Gray-code step, the Owen hash
+//     in AVX2), pseudo-random ones from the kernel's own copy of the same
+//     std::mt19937_64 stream, a state (312 values) at a time;
 //   - replicates (independent randomizations) run on several threads, each
 //     into its own slot, so the result does not depend on the thread count.
-// How it stays exact: the float projection's rounding error is bounded per
-// view at Prepare(); any point whose float pixel coordinate lies within that
-// bound (times a safety factor) of a pixel edge or of the window's border is
-// re-tested with the exact double-precision projection. Views with lens
+// How it stays exact: the float projection's rounding error (one reciprocal
+// and two products for the quotients) is bounded per view at Prepare(); any
+// point whose float pixel coordinate lies within that bound (times a safety
+// factor) of a pixel edge or of the window's border is re-tested with the
+// exact double-precision projection (its pixel looked up in the same bits). Views with lens
 // distortion always use the exact projection (the full model per point).
 #pragma once
 
