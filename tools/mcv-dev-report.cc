@@ -613,13 +613,13 @@ int main(int argc, char** argv) {
           Segmenter segmenter(element_params);
           segmenter.SetBackground(ReadImage(v.background, cv::IMREAD_COLOR));
           const SegmentResult s = segmenter.Segment(ImageView::FromMat(rgb));
-          seg.push_back(s.mask != 0);
+          seg.push_back(s.mask >= 128);  // the hard mask (0/255; of a soft mask, its pixels >= 128)
           r.seg_thresholds.push_back(s.threshold);
           r.noise_sigma.push_back(s.noise_sigma);
         }
         Segmenter paper_segmenter(element_params);  // no reference: the paper's grey pipeline
         const SegmentResult ps = paper_segmenter.Segment(ImageView::FromMat(rgb));
-        paper.push_back(ps.mask != 0);
+        paper.push_back(ps.mask >= 128);
         r.paper_thresholds.push_back(ps.threshold);
         r.seg_stats.push_back(CompareMasks(seg.back(), truth.back()));
         r.paper_stats.push_back(CompareMasks(paper.back(), truth.back()));
