@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <map>
 #include <memory>
 #include <string>
@@ -155,14 +156,22 @@ void BM_Kernel(benchmark::State& state) {
 // busy with other work caps the speed-up, whatever the kernel does).
 void BM_KernelThreads(benchmark::State& state) {
   const uint64_t n = state.range(0);
-  double wall[2] = {0, 0};
+  double wall[2] = {0, 0}, own[2] = {0, 0}, proc[2] = {0, 0};
+  auto clock_s = [](clockid_t id) {
+    timespec ts;
+    clock_gettime(id, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+  };
   bool same = true;
   for (auto _ : state) {
     uint64_t hits[2];
     for (int t = 0; t < 2; ++t) {
       const auto start = std::chrono::steady_clock::now();
+      const double own0 = clock_s(CLOCK_THREAD_CPUTIME_ID), proc0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
       const VolumeEstimate e = EstimateVolume(BallViews(), BallBox(), Params(SamplerKind::kSobol, n, t + 1));
       wall[t] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      own[t] += clock_s(CLOCK_THREAD_CPUTIME_ID) - own0;
+      proc[t] += clock_s(CLOCK_PROCESS_CPUTIME_ID) - proc0;
       hits[t] = e.hits;
     }
     same = same && hits[0] == hits[1];
@@ -171,6 +180,12 @@ void BM_KernelThreads(benchmark::State& state) {
   state.counters["ms_1thread"] = 1e3 * wall[0] / it;
   state.counters["ms_2threads"] = 1e3 * wall[1] / it;
   state.counters["speedup"] = wall[0] / wall[1];
+  // CPU of the calling thread (halves when the work splits) and of the
+  // whole process (stays: the same work), per measurement.
+  state.counters["cpu_ms_caller_1"] = 1e3 * own[0] / it;
+  state.counters["cpu_ms_caller_2"] = 1e3 * own[1] / it;
+  state.counters["cpu_ms_process_1"] = 1e3 * proc[0] / it;
+  state.counters["cpu_ms_process_2"] = 1e3 * proc[1] / it;
   state.counters["same_hits"] = same ? 1 : 0;
   double load = -1;
   if (FILE* f = std::fopen("/proc/loadavg", "r")) {
