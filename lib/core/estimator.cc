@@ -1,6 +1,9 @@
 #include "core/estimator.h"
 
+#include "core/carving.h"
 #include "core/kernel.h"
+
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -140,6 +143,178 @@ VolumeEstimate EstimateVolumeReference(const std::vector<View>& views, const Box
 VolumeEstimate EstimateVolume(const std::function<bool(const cv::Vec3d&)>& inside, const Box& box,
                               const EstimatorParams& params) {
   return Run(inside, box, params);
+}
+
+std::vector<CellClass> ClassifyCells(const std::vector<View>& views, const Box& box, int nx,
+                                     int ny, int nz) {
+  const size_t count = size_t(nx) * size_t(ny) * size_t(nz);
+  std::vector<CellClass> cls(count, CellClass::kInside);
+  if (views.empty() || count == 0 || box.Empty()) {
+    std::fill(cls.begin(), cls.end(), CellClass::kOutside);
+    return cls;
+  }
+  const double dx = (box.x_u - box.x_l) / nx, dy = (box.y_u - box.y_l) / ny,
+               dz = (box.z_u - box.z_l) / nz;
+  const int vx = nx + 1, vy = ny + 1, vz = nz + 1;
+  std::vector<double> pu(size_t(vx) * vy * vz), pv(pu.size());
+  std::vector<uint8_t> front(pu.size());
+  // Far beyond any rounding of the corners' projections (about 1e-10 px
+  // here), and far below a pixel.
+  constexpr double kMargin = 1e-6;
+  for (const View& view : views) {
+    const Camera& cam = view.camera;
+    if (cam.HasDistortion()) {  // decides nothing
+      for (CellClass& c : cls)
+        if (c == CellClass::kInside) c = CellClass::kBoundary;
+      continue;
+    }
+    const cv::Matx33d KR = cam.K * cam.R;
+    const cv::Vec3d Kt = cam.K * cam.t;
+    for (int k = 0; k < vz; ++k)
+      for (int j = 0; j < vy; ++j)
+        for (int i = 0; i < vx; ++i) {
+          const cv::Vec3d X(box.x_l + i * dx, box.y_l + j * dy, box.z_l + k * dz);
+          const cv::Vec3d q = KR * X + Kt;
+          const size_t at = size_t(i) + size_t(vx) * (size_t(j) + size_t(vy) * k);
+          front[at] = q[2] > 0;
+          pu[at] = front[at] ? q[0] / q[2] : 0;
+          pv[at] = front[at] ? q[1] / q[2] : 0;
+        }
+    cv::Mat ones = view.mask != 0;  // 255 where set
+    ones /= 255;
+    cv::Mat sum;
+    cv::integral(ones, sum, CV_32S);
+    const int cols = view.mask.cols, rows = view.mask.rows;
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          CellClass& c = cls[size_t(i) + size_t(nx) * (size_t(j) + size_t(ny) * k)];
+          if (c == CellClass::kOutside) continue;
+          double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
+          bool all_front = true;
+          for (int corner = 0; corner < 8; ++corner) {
+            const size_t at = size_t(i + (corner & 1)) +
+                              size_t(vx) * (size_t(j + ((corner >> 1) & 1)) +
+                                            size_t(vy) * (k + ((corner >> 2) & 1)));
+            all_front = all_front && front[at];
+            umin = std::min(umin, pu[at]);
+            umax = std::max(umax, pu[at]);
+            vmin = std::min(vmin, pv[at]);
+            vmax = std::max(vmax, pv[at]);
+          }
+          if (!all_front) {  // a part of the cell may be behind: undecided
+            if (c == CellClass::kInside) c = CellClass::kBoundary;
+            continue;
+          }
+          // Pixels the cell's points can fall in (DESIGN.md: pixel floor(u + 0.5)).
+          const double lim = 1e7;
+          const double c0 = std::floor(std::max(-lim, umin - kMargin) + 0.5);
+          const double c1 = std::floor(std::min(lim, umax + kMargin) + 0.5);
+          const double r0 = std::floor(std::max(-lim, vmin - kMargin) + 0.5);
+          const double r1 = std::floor(std::min(lim, vmax + kMargin) + 0.5);
+          const double reach = (c1 - c0 + 1) * (r1 - r0 + 1);
+          const int cc0 = static_cast<int>(std::max(0.0, c0));
+          const int cc1 = static_cast<int>(std::min<double>(cols - 1, c1));
+          const int rr0 = static_cast<int>(std::max(0.0, r0));
+          const int rr1 = static_cast<int>(std::min<double>(rows - 1, r1));
+          double set = 0;
+          if (cc0 <= cc1 && rr0 <= rr1)
+            set = double(sum.at<int>(rr1 + 1, cc1 + 1)) - sum.at<int>(rr0, cc1 + 1) -
+                  sum.at<int>(rr1 + 1, cc0) + sum.at<int>(rr0, cc0);
+          if (set == 0) {
+            c = CellClass::kOutside;
+          } else if (set < reach && c == CellClass::kInside) {
+            c = CellClass::kBoundary;  // some reachable pixel unset or off the image
+          }
+        }
+  }
+  return cls;
+}
+
+VolumeEstimate EstimateVolumeStratified(const std::vector<View>& views, const Box& box,
+                                        const EstimatorParams& params, uint64_t cells,
+                                        StratifiedInfo* info) {
+  if (views.empty()) return Empty(Box(), params);
+  if (box.Empty() || params.points == 0 || cells == 0) return Empty(box, params);
+  const VoxelGrid g = MakeVoxelGrid(box, cells);
+  const std::vector<CellClass> cls = ClassifyCells(views, box, g.nx, g.ny, g.nz);
+  std::vector<uint32_t> boundary;
+  uint64_t inside = 0;
+  for (size_t c = 0; c < cls.size(); ++c) {
+    if (cls[c] == CellClass::kInside) ++inside;
+    if (cls[c] == CellClass::kBoundary) boundary.push_back(static_cast<uint32_t>(c));
+  }
+  const double cell_mm3 = g.voxel_volume_mm3();
+  const double inside_mm3 = double(inside) * cell_mm3;
+  const double boundary_mm3 = double(boundary.size()) * cell_mm3;
+  if (info) {
+    info->nx = g.nx;
+    info->ny = g.ny;
+    info->nz = g.nz;
+    info->inside = inside;
+    info->boundary = boundary.size();
+    info->outside = cls.size() - inside - boundary.size();
+    info->inside_mm3 = inside_mm3;
+    info->boundary_mm3 = boundary_mm3;
+  }
+  VolumeEstimate est = Empty(box, params);
+  if (boundary.empty()) {
+    est.raw_volume_mm3 = inside_mm3;
+    est.volume_mm3 = inside_mm3 * params.adjustment;
+    return est;
+  }
+  uint32_t reps;
+  uint64_t per_rep;
+  Replicates(params, &reps, &per_rep);
+  KernelSlot& slot = ThreadKernel();
+  KernelOptions options;
+  options.threads = 1;
+  slot.kernel.Prepare(views, box, options);
+  std::unique_ptr<Sampler> sampler = MakeSampler(params.sampler);
+  constexpr size_t kChunk = 4096;
+  std::vector<double> u(3 * kChunk);
+  std::vector<uint64_t> rep_hits(reps);
+  const double m = double(boundary.size());
+  for (uint32_t r = 0; r < reps; ++r) {
+    sampler->Reset(params.seed, r);
+    uint64_t hits = 0;
+    for (uint64_t done = 0; done < per_rep;) {
+      const size_t n = static_cast<size_t>(std::min<uint64_t>(kChunk, per_rep - done));
+      sampler->Fill(u.data(), n);
+      for (size_t i = 0; i < n; ++i) {
+        double* p = &u[3 * i];
+        // u0 in [0, 1) -> cell index and the position along x inside it
+        // (for Sobol' points, 33-bit cell centres, u0 m is exact in double
+        // while m < 2^20, and so is its fractional part).
+        const double s = p[0] * m;
+        const double idx = std::min(m - 1, std::floor(s));
+        const uint32_t c = boundary[static_cast<size_t>(idx)];
+        const uint32_t ci = c % static_cast<uint32_t>(g.nx);
+        const uint32_t cj = (c / static_cast<uint32_t>(g.nx)) % static_cast<uint32_t>(g.ny);
+        const uint32_t ck = c / (static_cast<uint32_t>(g.nx) * static_cast<uint32_t>(g.ny));
+        p[0] = (ci + (s - idx)) / g.nx;
+        p[1] = (cj + p[1]) / g.ny;
+        p[2] = (ck + p[2]) / g.nz;
+      }
+      hits += slot.kernel.CountPoints(u.data(), n);
+      done += n;
+    }
+    rep_hits[r] = hits;
+  }
+  // The fraction and its error as the plain estimator has them, on the
+  // boundary cells' volume.
+  Box unit;
+  unit.x_u = unit.y_u = unit.z_u = 1;  // volume 1: FromHits gives the fraction
+  EstimatorParams plain = params;
+  plain.adjustment = 1;
+  const VolumeEstimate f = FromHits(unit, plain, reps, per_rep, rep_hits.data());
+  est.points = f.points;
+  est.hits = f.hits;
+  est.raw_volume_mm3 = inside_mm3 + boundary_mm3 * f.raw_volume_mm3;
+  est.raw_stderr_mm3 = boundary_mm3 * f.raw_stderr_mm3;
+  est.volume_mm3 = est.raw_volume_mm3 * params.adjustment;
+  est.stderr_mm3 = est.raw_stderr_mm3 * params.adjustment;
+  return est;
 }
 
 }  // namespace mcv

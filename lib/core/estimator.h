@@ -54,6 +54,39 @@ VolumeEstimate EstimateVolume(const std::vector<View>& views, const Box& box,
 VolumeEstimate EstimateVolumeReference(const std::vector<View>& views, const Box& box,
                                        const EstimatorParams& params);
 
+// Opt-in variance reduction by stratification on a coarse grid (not the
+// default: its volume is not box volume x hits / points).
+// The box is divided into about `cells` near-cubic cells (MakeVoxelGrid of
+// core/carving.h). Each cell is classified by conservative tests on the
+// masks: for a pinhole view the cell's projection lies inside the bounding
+// rectangle of its eight corners' projections, so when every pixel that
+// rectangle can reach is set in every view the whole cell is inside the
+// hull, and when none is set in some view (or the cell is behind it) the
+// whole cell is outside; views with distortion decide nothing. Only the
+// boundary cells are sampled: the sampler's point u is mapped onto their
+// union (u0 picks the cell and, scaled, the position along x inside it), a
+// measure-preserving map, so each randomization's hit fraction f is an
+// unbiased estimate of the hull's share of the boundary cells, and
+//   volume = (V_inside + V_boundary x f) x adjustment,
+// with the standard error V_boundary x (that of f: spread of the
+// randomizations, or binomial). points and hits are those of the boundary
+// cells; hit_fraction() is f, not volume / box volume.
+enum class CellClass : uint8_t { kOutside = 0, kBoundary = 1, kInside = 2 };
+
+struct StratifiedInfo {
+  int nx = 0, ny = 0, nz = 0;     // the grid
+  uint64_t inside = 0, boundary = 0, outside = 0;  // cells of each class
+  double inside_mm3 = 0, boundary_mm3 = 0;
+};
+
+// The classification alone, cell (i, j, k) at index i + nx (j + ny k).
+std::vector<CellClass> ClassifyCells(const std::vector<View>& views, const Box& box, int nx,
+                                     int ny, int nz);
+
+VolumeEstimate EstimateVolumeStratified(const std::vector<View>& views, const Box& box,
+                                        const EstimatorParams& params, uint64_t cells = 32768,
+                                        StratifiedInfo* info = nullptr);
+
 // The same estimator on any indicator function (for tests with exact shapes).
 VolumeEstimate EstimateVolume(const std::function<bool(const cv::Vec3d&)>& inside, const Box& box,
                               const EstimatorParams& params);

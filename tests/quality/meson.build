@@ -1,6 +1,6 @@
 # Estimator quality: statistical tests with fixed seeds, tolerances from the
 # estimators' own standard errors (docs/ACCURACY.md has the full figures).
-foreach name : ['sampler', 'bounds', 'adaptive', 'carving']
+foreach name : ['sampler', 'bounds', 'adaptive', 'carving', 'stratified']
   exe = executable('quality-' + name + '-test', name + '_quality_test.cc', 'quality_scenes.cc',
     dependencies : [mcv_dep, gtest_dep])
   test('quality-' + name, exe, env : test_env, suite : 'quality', timeout : 300)
