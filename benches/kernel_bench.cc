@@ -289,6 +289,18 @@ void BM_SamplerFill(benchmark::State& state) {
   PerPoint(state, n);
 }
 
+// The opt-in stratified estimator (classification of 32768 cells on the
+// masks, then N points in the boundary cells), sobol, one thread.
+void BM_Stratified(benchmark::State& state) {
+  const EstimatorParams p = Params(SamplerKind::kSobol, state.range(0), 1);
+  VolumeEstimate e;
+  for (auto _ : state) {
+    e = EstimateVolumeStratified(BallViews(), BallBox(), p);
+    benchmark::DoNotOptimize(e);
+  }
+  PerPoint(state, double(e.points));
+}
+
 void BM_TightBox(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(TightBox(BallViews()));
 }
@@ -349,6 +361,7 @@ BENCHMARK(BM_Sampler)->ArgNames({"sampler"})->Arg(kRandom)->Arg(kSobol)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SamplerFill)->ArgNames({"sampler"})->Arg(kRandom)->Arg(kSobol)
     ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Stratified)->ArgNames({"N"})->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TightBox)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PaperBox)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Measure)->ArgNames({"N"})->Arg(100000)->Unit(benchmark::kMicrosecond);

@@ -158,6 +158,7 @@ std::vector<CellClass> ClassifyCells(const std::vector<View>& views, const Box& 
   const int vx = nx + 1, vy = ny + 1, vz = nz + 1;
   std::vector<double> pu(size_t(vx) * vy * vz), pv(pu.size());
   std::vector<uint8_t> front(pu.size());
+  std::vector<int> lo_u(pu.size()), hi_u(pu.size()), lo_v(pu.size()), hi_v(pu.size());
   // Far beyond any rounding of the corners' projections (about 1e-10 px
   // here), and far below a pixel.
   constexpr double kMargin = 1e-6;
@@ -180,45 +181,94 @@ std::vector<CellClass> ClassifyCells(const std::vector<View>& views, const Box& 
           pu[at] = front[at] ? q[0] / q[2] : 0;
           pv[at] = front[at] ? q[1] / q[2] : 0;
         }
-    cv::Mat ones = view.mask != 0;  // 255 where set
-    ones /= 255;
+    // Only the pixels the grid can reach: the rectangle of all its vertices'
+    // projections (every cell's lies inside it), clipped to the image.
+    const int cols_img = view.mask.cols, rows_img = view.mask.rows;
+    double gu0 = 1e300, gu1 = -1e300, gv0 = 1e300, gv1 = -1e300;
+    bool all_front = true;
+    for (size_t at = 0; at < pu.size(); ++at) {
+      all_front = all_front && front[at];
+      gu0 = std::min(gu0, pu[at]);
+      gu1 = std::max(gu1, pu[at]);
+      gv0 = std::min(gv0, pv[at]);
+      gv1 = std::max(gv1, pv[at]);
+    }
+    cv::Rect roi(0, 0, cols_img, rows_img);
+    if (all_front) {
+      const double lim = 1e7;
+      const int x0 = static_cast<int>(std::max(0.0, std::floor(std::max(-lim, gu0 - kMargin) + 0.5)));
+      const int x1 = static_cast<int>(std::min<double>(cols_img - 1, std::floor(std::min(lim, gu1 + kMargin) + 0.5)));
+      const int y0 = static_cast<int>(std::max(0.0, std::floor(std::max(-lim, gv0 - kMargin) + 0.5)));
+      const int y1 = static_cast<int>(std::min<double>(rows_img - 1, std::floor(std::min(lim, gv1 + kMargin) + 0.5)));
+      roi = x0 <= x1 && y0 <= y1 ? cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1) : cv::Rect();
+    }
     cv::Mat sum;
-    cv::integral(ones, sum, CV_32S);
-    const int cols = view.mask.cols, rows = view.mask.rows;
+    if (roi.area() > 0) {
+      cv::Mat ones = view.mask(roi) != 0;  // 255 where set
+      ones /= 255;
+      cv::integral(ones, sum, CV_32S);
+    }
+    // Pixel (c, r) of the image is (c - roi.x, r - roi.y) of the sums; the
+    // cells' rectangles are clipped to the ROI (the image's reachable part).
+    const int ox = roi.x, oy = roi.y, cols = roi.x + roi.width, rows = roi.y + roi.height;
+    // Per vertex, the pixels its neighbourhood can fall in (DESIGN.md:
+    // pixel floor(u + 0.5)), widened by the margin; a vertex behind the
+    // camera marks its cells undecided. Then per cell the extremes over its
+    // eight vertices, by three separable passes (min of lows, max of highs).
+    constexpr int kBehind = -(1 << 30);
+    const double lim = 1e7;
+    for (size_t at = 0; at < pu.size(); ++at) {
+      if (!front[at]) {
+        lo_u[at] = lo_v[at] = kBehind;
+        hi_u[at] = hi_v[at] = 0;
+        continue;
+      }
+      lo_u[at] = static_cast<int>(std::floor(std::max(-lim, pu[at] - kMargin) + 0.5));
+      hi_u[at] = static_cast<int>(std::floor(std::min(lim, pu[at] + kMargin) + 0.5));
+      lo_v[at] = static_cast<int>(std::floor(std::max(-lim, pv[at] - kMargin) + 0.5));
+      hi_v[at] = static_cast<int>(std::floor(std::min(lim, pv[at] + kMargin) + 0.5));
+    }
+    int* arrays[4] = {lo_u.data(), hi_u.data(), lo_v.data(), hi_v.data()};
+    for (int q = 0; q < 4; ++q) {
+      int* A = arrays[q];
+      const bool low = q % 2 == 0;
+      auto pick = [low](int x, int y) { return low ? std::min(x, y) : std::max(x, y); };
+      // In place on the vertex layout: after the passes, entry (i, j, k)
+      // holds the extreme over vertices (i..i+1, j..j+1, k..k+1).
+      for (int k = 0; k < vz; ++k)
+        for (int j = 0; j < vy; ++j) {
+          int* row = A + size_t(vx) * (size_t(j) + size_t(vy) * k);
+          for (int i = 0; i < nx; ++i) row[i] = pick(row[i], row[i + 1]);
+        }
+      for (int k = 0; k < vz; ++k)
+        for (int j = 0; j < ny; ++j) {
+          int* row = A + size_t(vx) * (size_t(j) + size_t(vy) * k);
+          const int* next = row + vx;
+          for (int i = 0; i < nx; ++i) row[i] = pick(row[i], next[i]);
+        }
+      for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j) {
+          int* row = A + size_t(vx) * (size_t(j) + size_t(vy) * k);
+          const int* next = row + size_t(vx) * vy;
+          for (int i = 0; i < nx; ++i) row[i] = pick(row[i], next[i]);
+        }
+    }
     for (int k = 0; k < nz; ++k)
       for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
           CellClass& c = cls[size_t(i) + size_t(nx) * (size_t(j) + size_t(ny) * k)];
           if (c == CellClass::kOutside) continue;
-          double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
-          bool all_front = true;
-          for (int corner = 0; corner < 8; ++corner) {
-            const size_t at = size_t(i + (corner & 1)) +
-                              size_t(vx) * (size_t(j + ((corner >> 1) & 1)) +
-                                            size_t(vy) * (k + ((corner >> 2) & 1)));
-            all_front = all_front && front[at];
-            umin = std::min(umin, pu[at]);
-            umax = std::max(umax, pu[at]);
-            vmin = std::min(vmin, pv[at]);
-            vmax = std::max(vmax, pv[at]);
-          }
-          if (!all_front) {  // a part of the cell may be behind: undecided
+          const size_t at = size_t(i) + size_t(vx) * (size_t(j) + size_t(vy) * k);
+          const int c0 = lo_u[at], c1 = hi_u[at], r0 = lo_v[at], r1 = hi_v[at];
+          if (c0 == kBehind || r0 == kBehind) {  // a part of the cell may be behind
             if (c == CellClass::kInside) c = CellClass::kBoundary;
             continue;
           }
-          // Pixels the cell's points can fall in (DESIGN.md: pixel floor(u + 0.5)).
-          const double lim = 1e7;
-          const double c0 = std::floor(std::max(-lim, umin - kMargin) + 0.5);
-          const double c1 = std::floor(std::min(lim, umax + kMargin) + 0.5);
-          const double r0 = std::floor(std::max(-lim, vmin - kMargin) + 0.5);
-          const double r1 = std::floor(std::min(lim, vmax + kMargin) + 0.5);
-          const double reach = (c1 - c0 + 1) * (r1 - r0 + 1);
-          const int cc0 = static_cast<int>(std::max(0.0, c0));
-          const int cc1 = static_cast<int>(std::min<double>(cols - 1, c1));
-          const int rr0 = static_cast<int>(std::max(0.0, r0));
-          const int rr1 = static_cast<int>(std::min<double>(rows - 1, r1));
+          const double reach = (double(c1) - c0 + 1) * (double(r1) - r0 + 1);
+          const int cc0 = std::max(ox, c0) - ox, cc1 = std::min(cols - 1, c1) - ox;
+          const int rr0 = std::max(oy, r0) - oy, rr1 = std::min(rows - 1, r1) - oy;
           double set = 0;
-          if (cc0 <= cc1 && rr0 <= rr1)
+          if (!sum.empty() && cc0 <= cc1 && rr0 <= rr1)
             set = double(sum.at<int>(rr1 + 1, cc1 + 1)) - sum.at<int>(rr0, cc1 + 1) -
                   sum.at<int>(rr1 + 1, cc0) + sum.at<int>(rr0, cc0);
           if (set == 0) {
