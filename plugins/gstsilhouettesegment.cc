@@ -27,6 +27,15 @@
  * resolution. GRAY8 input has no chroma: there only a brightening counts
  * (with `invert`, only a darkening), since a darker pixel may be a shadow.
  *
+ * With `soft-edges=true` (and a reference) the pixels along the outline
+ * carry the object's coverage, 0..255, read from the anti-aliased edge
+ * (the pixel's evidence as a fraction of the object's beside it); exactly
+ * the pixels of the hard mask are >= 128. Interpolated at a projected point
+ * and compared with one half (mcv::SubpixelView, core/subpixel.h) it
+ * locates the outline between pixel centres. Off by default: a consumer
+ * that counts every non-zero pixel as object would take the belt side of
+ * the ramp for object.
+ *
  * Every output buffer carries a #GstVideoRegionOfInterestMeta of type
  * `silhouette` with the bounding rectangle of the mask (0x0 when the mask
  * is empty) and a param structure named `silhouette`:
@@ -89,6 +98,7 @@ enum
   PROP_NOISE_FACTOR,
   PROP_BACKGROUND,
   PROP_LEARN_BACKGROUND,
+  PROP_SOFT_EDGES,
 };
 
 #define DEFAULT_METHOD GST_SILHOUETTE_SEGMENT_METHOD_ITERATIVE
@@ -114,6 +124,7 @@ struct SilhouetteSettings
   gdouble noise_factor = DEFAULT_NOISE_FACTOR;
   std::string background;
   gint learn_background = 0;
+  gboolean soft_edges = FALSE;
 };
 
 struct _GstSilhouetteSegment
@@ -198,6 +209,9 @@ gst_silhouettesegment_set_property (GObject * object, guint prop_id,
     case PROP_LEARN_BACKGROUND:
       s->learn_background = g_value_get_int (value);
       break;
+    case PROP_SOFT_EDGES:
+      s->soft_edges = g_value_get_boolean (value);
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
       break;
@@ -246,6 +260,9 @@ gst_silhouettesegment_get_property (GObject * object, guint prop_id,
       break;
     case PROP_LEARN_BACKGROUND:
       g_value_set_int (value, s->learn_background);
+      break;
+    case PROP_SOFT_EDGES:
+      g_value_set_boolean (value, s->soft_edges);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
@@ -501,6 +518,7 @@ gst_silhouettesegment_transform_frame (GstVideoFilter * filter, GstVideoFrame * 
   params.fill_holes = s.fill_holes;
   params.invert = s.invert;
   params.noise_factor = s.noise_factor;
+  params.soft_edges = s.soft_edges;
   self->segmenter->set_params (params);
 
   const bool learning = self->segmenter->learning ();
@@ -594,6 +612,13 @@ gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
       g_param_spec_int ("learn-background", "Learn background",
           "Learn the empty belt from the first N frames (their masks are empty; 0 = off; "
           "replaces background= once learned)", 0, G_MAXINT, 0, MCV_PARAM_RW_READY));
+
+  g_object_class_install_property (gobject_class, PROP_SOFT_EDGES,
+      g_param_spec_boolean ("soft-edges", "Soft edges",
+          "With a background: pixels along the outline carry the object's coverage 0..255 "
+          "(from the anti-aliased edge; >= 128 is inside, exactly the hard mask) for a "
+          "sub-pixel point test; off: 0/255 (consumers that count any non-zero pixel as "
+          "object need it off)", FALSE, MCV_PARAM_RW_PLAYING));
 
   gst_element_class_set_static_metadata (element_class, "Silhouette segmentation",
       "Filter/Analyzer/Video",

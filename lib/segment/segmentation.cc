@@ -296,6 +296,57 @@ void HalfCoverageEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double we
   }
 }
 
+// Soft edges: along the outline of the hard mask, the coverage of each
+// pixel by the object, read from the anti-aliased edge as its evidence over
+// the object's level next to it (the same local level as the half-coverage
+// rule, so a pixel is >= 128 exactly when it is in the hard mask). Belt
+// pixels within a window of the silhouette get their fraction too (< 128);
+// the interior (a window inside the outline) stays 255 and the rest 0.
+void SoftEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double weak, int blur,
+               cv::Mat* mask) {
+  const int window = std::max(3, OddKernel(blur));
+  cv::Rect roi = cv::boundingRect(*mask);
+  if (roi.empty()) return;
+  roi -= cv::Point(2 * window, 2 * window);
+  roi += cv::Size(4 * window, 4 * window);
+  roi &= cv::Rect(0, 0, mask->cols, mask->rows);
+  cv::Mat m_roi = (*mask)(roi);
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(window, window));
+  auto local_level = [&](const cv::Mat& e) {
+    cv::Mat masked = cv::Mat::zeros(roi.size(), CV_32F);
+    e(roi).copyTo(masked, m_roi);
+    cv::Mat level;
+    cv::dilate(masked, level, kernel);
+    return level;
+  };
+  const cv::Mat level_luma = local_level(e_luma);
+  cv::Mat level_chroma;
+  if (!e_chroma.empty()) level_chroma = local_level(e_chroma);
+  cv::Mat interior;
+  cv::erode(m_roi, interior,
+            cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * window + 1, 2 * window + 1)),
+            cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+  const float w = static_cast<float>(weak);
+  for (int r = 0; r < roi.height; ++r) {
+    uint8_t* m = m_roi.ptr<uint8_t>(r);
+    const uint8_t* inside = interior.ptr<uint8_t>(r);
+    const float* el = e_luma.ptr<float>(roi.y + r) + roi.x;
+    const float* ll = level_luma.ptr<float>(r);
+    const float* ec = e_chroma.empty() ? nullptr : e_chroma.ptr<float>(roi.y + r) + roi.x;
+    const float* lc = e_chroma.empty() ? nullptr : level_chroma.ptr<float>(r);
+    for (int c = 0; c < roi.width; ++c) {
+      if (inside[c]) continue;
+      float fraction = 0;
+      if (ll[c] > w) fraction = el[c] / ll[c];
+      if (ec && lc[c] > w) fraction = std::max(fraction, ec[c] / lc[c]);
+      const float v = std::clamp(fraction, 0.0f, 1.0f) * 255.0f;
+      // Keep the hard verdict: object pixels >= 128, belt pixels <= 127.
+      m[c] = m[c] ? static_cast<uint8_t>(std::clamp(v + 0.5f, 128.0f, 255.0f))
+                  : static_cast<uint8_t>(std::clamp(v + 0.5f, 0.0f, 127.0f));
+    }
+  }
+}
+
 }  // namespace
 
 bool PixelFormatFromString(const std::string& name, PixelFormat* format) {
@@ -868,6 +919,7 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame) {
   HalfCoverageEdges(e_luma_, e_chroma_, weak, params_.blur, &result.mask);
   PostProcess(params_, &result.mask);
   FillStats(&result);
+  if (params_.soft_edges) SoftEdges(e_luma_, e_chroma_, weak, params_.blur, &result.mask);
   return result;
 }
 

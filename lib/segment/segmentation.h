@@ -99,10 +99,19 @@ struct SegmentParams {
   // measured noise of the difference; pixels above it join the silhouette
   // when connected to pixels above the automatic threshold.
   double noise_factor = 4.0;
+  // With a background: the mask carries each pixel's object coverage along
+  // the outline instead of 0/255 there (see SegmentResult::mask).
+  bool soft_edges = false;
 };
 
 struct SegmentResult {
-  cv::Mat mask;            // CV_8UC1, 0 or 255, frame size
+  // CV_8UC1, frame size: 0 or 255; with soft_edges (and a background) the
+  // pixels along the outline carry the object's coverage instead, 0..255,
+  // from the anti-aliased edge (the pixel's evidence as a fraction of the
+  // object's next to it), and exactly the hard mask's pixels are >= 128:
+  // thresholding at 128 gives the hard mask back. area, bbox and
+  // touches_border describe the hard mask.
+  cv::Mat mask;
   int area = 0;            // foreground pixels
   cv::Rect bbox;           // bounding rectangle of the foreground (empty when area = 0)
   double threshold = 0;    // the threshold used (grey, or difference level)

@@ -19,3 +19,10 @@ silhouettesegment_element_test = executable('silhouettesegment_element_test',
   dependencies : [gtest_dep, gstcheck_dep, gst_dep, gstvideo_dep, opencv_dep])
 test('silhouettesegment-element', silhouettesegment_element_test, env : test_env,
   suite : 'segment', depends : mcvolume_plugin, timeout : 120)
+
+soft_edges_dev_test = executable('soft_edges_dev_test',
+  'soft_edges_dev_test.cc',
+  include_directories : test_inc,
+  dependencies : [mcv_dep, gtest_dep, opencv_dep])
+test('soft-edges-dev-renders', soft_edges_dev_test, env : test_env, suite : 'segment',
+  timeout : 300)

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <cstdio>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -624,6 +626,72 @@ TEST(Segmenter, BorderTouchingSilhouettesAreFlagged) {
   EXPECT_TRUE(r.touches_border);
   EXPECT_EQ(r.bbox.x, 0);
   EXPECT_GT(MaskIoU(r.mask, truth), 0.95);
+}
+
+// Soft edges: an object whose vertical edges lie at x = 60.3 and 140.7 (pixel
+// centres at integers), anti-aliased (each boundary pixel mixes object and
+// belt by its coverage), on a belt with 1 grey level of noise. The soft
+// mask's one-half crossing along each row, interpolated linearly between
+// pixel centres, finds both edges to a tenth of a pixel on average (noise
+// alone moves it by about sigma / contrast x the ramp width, ~0.02 px here,
+// and the mean over 50 rows less); the hard mask can only put them
+// half-way between pixel centres (59.5 or 60.5, 140.5). At 128 the soft mask
+// is the hard mask.
+TEST(Segmenter, SoftEdgesLocateAnAntiAliasedEdgeBetweenPixels) {
+  const double left = 60.3, right = 140.7;
+  const cv::Vec3d belt(40, 40, 40), object(40, 120, 200);  // BGR
+  auto render = [&](bool with_object, int seed) {
+    cv::Mat img(120, 200, CV_8UC3);
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> noise(0, 1);
+    for (int r = 0; r < img.rows; ++r) {
+      for (int c = 0; c < img.cols; ++c) {
+        double cover = 0;
+        if (with_object && r >= 30 && r < 90)
+          cover = std::clamp(std::min(c + 0.5, right) - std::max(c - 0.5, left), 0.0, 1.0);
+        const cv::Vec3d v = belt * (1 - cover) + object * cover;
+        for (int k = 0; k < 3; ++k)
+          img.at<cv::Vec3b>(r, c)[k] = cv::saturate_cast<uint8_t>(v[k] + noise(rng));
+      }
+    }
+    return img;
+  };
+  SegmentParams params;
+  params.soft_edges = true;
+  Segmenter segmenter(params);
+  segmenter.SetBackground(render(false, 1));
+  const SegmentResult r = segmenter.Segment(ImageView::FromMat(render(true, 2)));
+  params.soft_edges = false;
+  segmenter.set_params(params);
+  const cv::Mat hard = segmenter.Segment(ImageView::FromMat(render(true, 2))).mask;
+  EXPECT_EQ(cv::countNonZero((r.mask >= 128) != (hard != 0)), 0);
+  EXPECT_EQ(r.area, cv::countNonZero(hard));
+  // Partial values exist (and only near the outline).
+  EXPECT_GT(cv::countNonZero((r.mask > 0) & (r.mask < 255)), 100);
+
+  auto crossing = [](const cv::Mat& m, int row, int from, int to) {
+    const uint8_t* p = m.ptr<uint8_t>(row);
+    for (int c = from; c != to; c += from < to ? 1 : -1) {
+      const int n = c + (from < to ? 1 : -1);
+      if ((p[c] >= 128) != (p[n] >= 128))
+        return c + (n - c) * (128.0 - p[c]) / (static_cast<double>(p[n]) - p[c]);
+    }
+    return -1.0;
+  };
+  double soft_left = 0, soft_right = 0, hard_left = 0, hard_right = 0;
+  int rows = 0;
+  for (int row = 35; row < 85; ++row, ++rows) {
+    soft_left += crossing(r.mask, row, 40, 80);
+    soft_right += crossing(r.mask, row, 160, 120);
+    hard_left += crossing(hard, row, 40, 80);
+    hard_right += crossing(hard, row, 160, 120);
+  }
+  soft_left /= rows, soft_right /= rows, hard_left /= rows, hard_right /= rows;
+  std::printf("edges at %.1f and %.1f: soft %.3f %.3f, hard %.3f %.3f\n", left, right, soft_left,
+              soft_right, hard_left, hard_right);
+  EXPECT_NEAR(soft_left, left, 0.1);
+  EXPECT_NEAR(soft_right, right, 0.1);
+  EXPECT_GT(std::abs(hard_right - right), 0.15);
 }
 
 }  // namespace

@@ -563,3 +563,39 @@ TEST_F(SilhouetteSegmentTest, AReferenceAsksUpstreamForColourBeforeGrey) {
   EXPECT_NE(NegotiatedInput("silhouettesegment learn-background=1"), "");
   EXPECT_EQ(NegotiatedInput("silhouettesegment"), "GRAY8");
 }
+
+namespace {
+
+// soft-edges: off by default (0/255 masks); on, the outline carries partial
+// coverage and the pixels >= 128 are exactly the hard mask.
+TEST_F(SilhouetteSegmentTest, SoftEdgesCarryCoverageAlongTheOutline) {
+  GstElement* probe = gst_element_factory_make("silhouettesegment", nullptr);
+  gboolean soft = TRUE;
+  g_object_get(probe, "soft-edges", &soft, NULL);
+  EXPECT_FALSE(soft);
+  gst_object_unref(probe);
+
+  const std::string caps = "video/x-raw,format=BGR,width=200,height=150,framerate=25/1";
+  const BeltScene scene = MakeBeltScene(200, 150, 30);
+  cv::Mat masks[2];
+  for (int on = 0; on < 2; ++on) {
+    GstHarness* h = Harness(std::string("silhouettesegment learn-background=1 soft-edges=") +
+                            (on ? "true" : "false"));
+    gst_harness_set_src_caps_str(h, caps.c_str());
+    GstBuffer* out = gst_harness_push_and_pull(
+        h, MakeFrame(caps, [&](int x, int y) { return scene.background.at<cv::Vec3b>(y, x); }));
+    ASSERT_NE(out, nullptr);
+    gst_buffer_unref(out);
+    out = gst_harness_push_and_pull(
+        h, MakeFrame(caps, [&](int x, int y) { return scene.frame.at<cv::Vec3b>(y, x); }));
+    ASSERT_NE(out, nullptr);
+    masks[on] = MaskOf(h, out);
+    gst_buffer_unref(out);
+    gst_harness_teardown(h);
+  }
+  EXPECT_EQ(cv::countNonZero((masks[0] > 0) & (masks[0] < 255)), 0);
+  EXPECT_GT(cv::countNonZero((masks[1] > 0) & (masks[1] < 255)), 0);
+  EXPECT_EQ(cv::countNonZero((masks[1] >= 128) != (masks[0] != 0)), 0);
+}
+
+}  // namespace
