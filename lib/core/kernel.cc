@@ -67,6 +67,7 @@ struct HitKernel::ViewState {
   int index = 0;             // position in Prepare's views
   ExactProjector exact;
   bool fast = false;         // float path (pinhole, box in front, small error)
+  bool inner = false;        // the box's window lies inside the image (not clipped)
   // Window pixel coordinates (q_u, q_v) = (A0 . p, A1 . p) / (A2 . p) for
   // p = (u - 0.5, 1), u the unit-box coordinates; pixel (floor q_u, floor q_v)
   // of the window is image pixel (wx0 + floor q_u, wy0 + floor q_v).
@@ -325,6 +326,14 @@ void HitKernel::Prepare(const std::vector<View>& views, const Box& box,
     s.wy0 = r0;
     s.ww = std::max(0, c1 - c0);
     s.wh = std::max(0, r1 - r0);
+    // Unclipped, the window holds the pixel of every point of the box with
+    // two pixels to spare on each side (the box's projection is the convex
+    // hull of its corners'), so a point the float path decides (clear of
+    // pixel edges, hence in the exact pixel) needs no window test.
+    s.inner = std::floor(std::max(-lim, umin) + 0.5) - 2 >= 0 &&
+              std::floor(std::min(lim, umax) + 0.5) + 3 <= cols &&
+              std::floor(std::max(-lim, vmin) + 0.5) - 2 >= 0 &&
+              std::floor(std::min(lim, vmax) + 0.5) + 3 <= rows;
 
     // The projection on centred unit coordinates p = u - 0.5, giving window
     // coordinates shifted by half a pixel so that floor() picks the pixel.
@@ -403,10 +412,10 @@ KernelStats HitKernel::stats() const {
 
 // ---------------------------------------------------------------------------
 // The float pass of one view over the block's surviving points, compacting
-// them in place: of the n points (X, Y, Z, id, flags)[0 .. n), those the view
+// them in place: of the n points (X, Y, Z, id)[0 .. n), those the view
 // surely rejects are dropped, the others are moved to the front in order;
-// the ones the float path cannot decide get bit k in flags (tested exactly
-// afterwards). Returns how many survive. The quotients use one correctly
+// the ones the float path cannot decide get bit k in flags[id] (tested
+// exactly afterwards; flags stay indexed by the point's place in the block). Returns how many survive. The quotients use one correctly
 // rounded reciprocal and two products (bounded as such at Prepare).
 
 namespace {
@@ -428,9 +437,8 @@ size_t PassScalar(const HitKernel::ViewState& s, int k, float* X, float* Y, floa
     const float du = qu - fu, dv = qv - fv;
     const bool front = den > s.den_min;
     const bool edge = !front || !(du >= g && du <= g1 && dv >= g && dv <= g1);
-    uint32_t f = flags[i];
     if (edge) {
-      f |= 1u << k;
+      flags[id[i]] |= 1u << k;
     } else {
       const bool in = fu >= 0 && fu < ww && fv >= 0 && fv < wh;
       if (!in) continue;
@@ -442,7 +450,6 @@ size_t PassScalar(const HitKernel::ViewState& s, int k, float* X, float* Y, floa
     Y[out] = y;
     Z[out] = z;
     id[out] = id[i];
-    flags[out] = f;
     ++out;
   }
   return out;
@@ -465,9 +472,11 @@ struct CompactTable {
 constexpr CompactTable kCompact;
 
 #if MCV_X86 && defined(__GNUC__)
+template <bool kWindowTest>
 __attribute__((target("avx2,fma,popcnt"))) size_t PassAvx2(const HitKernel::ViewState& s, int k,
                                                          float* X, float* Y, float* Z,
                                                          uint32_t* id, uint32_t* flags, size_t n) {
+  const __m256i last_word = _mm256_set1_epi32(static_cast<int>(s.bits.size() - 1));
   const __m256 a00 = _mm256_set1_ps(s.a[0][0]), a01 = _mm256_set1_ps(s.a[0][1]),
                a02 = _mm256_set1_ps(s.a[0][2]), a03 = _mm256_set1_ps(s.a[0][3]);
   const __m256 a10 = _mm256_set1_ps(s.a[1][0]), a11 = _mm256_set1_ps(s.a[1][1]),
@@ -480,7 +489,6 @@ __attribute__((target("avx2,fma,popcnt"))) size_t PassAvx2(const HitKernel::View
   const __m256 dmin = _mm256_set1_ps(s.den_min), zero = _mm256_setzero_ps();
   const __m256 one_f = _mm256_set1_ps(1.0f);
   const __m256i row_bits = _mm256_set1_epi32(s.row_bits);
-  const __m256i flag = _mm256_set1_epi32(static_cast<int>(1u << k));
   const __m256i c31 = _mm256_set1_epi32(31), one = _mm256_set1_epi32(1);
   const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const __m256i nibble_shift = _mm256_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28);
@@ -504,17 +512,21 @@ __attribute__((target("avx2,fma,popcnt"))) size_t PassAvx2(const HitKernel::View
     ok = _mm256_and_ps(ok, _mm256_cmp_ps(du, g1, _CMP_LE_OQ));
     ok = _mm256_and_ps(ok, _mm256_cmp_ps(dv, g, _CMP_GE_OQ));
     ok = _mm256_and_ps(ok, _mm256_cmp_ps(dv, g1, _CMP_LE_OQ));
-    __m256 in = _mm256_and_ps(_mm256_cmp_ps(fu, zero, _CMP_GE_OQ), _mm256_cmp_ps(fu, ww, _CMP_LT_OQ));
-    in = _mm256_and_ps(in, _mm256_cmp_ps(fv, zero, _CMP_GE_OQ));
-    in = _mm256_and_ps(in, _mm256_cmp_ps(fv, wh, _CMP_LT_OQ));
-    in = _mm256_and_ps(in, ok);
+    __m256 in = ok;
+    if (kWindowTest) {
+      in = _mm256_and_ps(in, _mm256_and_ps(_mm256_cmp_ps(fu, zero, _CMP_GE_OQ),
+                                           _mm256_cmp_ps(fu, ww, _CMP_LT_OQ)));
+      in = _mm256_and_ps(in, _mm256_and_ps(_mm256_cmp_ps(fv, zero, _CMP_GE_OQ),
+                                           _mm256_cmp_ps(fv, wh, _CMP_LT_OQ)));
+    }
     const __m256i in_i = _mm256_and_si256(_mm256_castps_si256(in), valid);
     const __m256i ok_i = _mm256_castps_si256(ok);
     const __m256i ci = _mm256_cvttps_epi32(fu), ri = _mm256_cvttps_epi32(fv);
     const __m256i idx =
         _mm256_and_si256(_mm256_add_epi32(_mm256_mullo_epi32(ri, row_bits), ci), in_i);
-    const __m256i word = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), bits,
-                                                      _mm256_srli_epi32(idx, 5), in_i, 4);
+    // (The clamp only keeps memory safe; decided points are in the window.)
+    const __m256i word = _mm256_mask_i32gather_epi32(
+        _mm256_setzero_si256(), bits, _mm256_min_epu32(_mm256_srli_epi32(idx, 5), last_word), in_i, 4);
     const __m256i bit = _mm256_and_si256(_mm256_srlv_epi32(word, _mm256_and_si256(idx, c31)), one);
     // Kept: in the window with the bit set, or not decidable here (flagged).
     const __m256i inside = _mm256_and_si256(_mm256_cmpeq_epi32(bit, one), in_i);
@@ -522,20 +534,21 @@ __attribute__((target("avx2,fma,popcnt"))) size_t PassAvx2(const HitKernel::View
     const __m256i keep = _mm256_or_si256(inside, undecided);
     const int m = _mm256_movemask_ps(_mm256_castsi256_ps(keep));
     if (m == 0) continue;
+    const __m256i ids = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(id + i));
+    const int um = _mm256_movemask_ps(_mm256_castsi256_ps(undecided));
+    if (um) {  // rare: flag those points for the exact test
+      alignas(32) uint32_t lane_id[8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(lane_id), ids);
+      for (int b = um; b; b &= b - 1) flags[lane_id[__builtin_ctz(b)]] |= 1u << k;
+    }
     const __m256i perm = _mm256_and_si256(
         _mm256_srlv_epi32(_mm256_set1_epi32(static_cast<int>(kCompact.perm[m])), nibble_shift),
         nibble);
-    const __m256i fl = _mm256_or_si256(
-        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(flags + i)),
-        _mm256_and_si256(undecided, flag));
-    const __m256i ids = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(id + i));
     // In place: out <= i, and the eight lanes at i are already loaded.
     _mm256_storeu_ps(X + out, _mm256_permutevar8x32_ps(x, perm));
     _mm256_storeu_ps(Y + out, _mm256_permutevar8x32_ps(y, perm));
     _mm256_storeu_ps(Z + out, _mm256_permutevar8x32_ps(z, perm));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(id + out), _mm256_permutevar8x32_epi32(ids, perm));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(flags + out),
-                        _mm256_permutevar8x32_epi32(fl, perm));
     out += static_cast<size_t>(__builtin_popcount(static_cast<unsigned>(m)));
   }
   return out;
@@ -628,7 +641,9 @@ uint64_t HitKernel::CountBlock(Worker& w, size_t n, uint8_t* inside) {
     w.stats.float_tests += live;
 #if MCV_X86 && defined(__GNUC__)
     if (isa_ == KernelIsa::kAvx2) {
-      live = PassAvx2(views_[k], static_cast<int>(k), X, Y, Z, id, flags, live);
+      live = views_[k].inner
+                 ? PassAvx2<false>(views_[k], static_cast<int>(k), X, Y, Z, id, flags, live)
+                 : PassAvx2<true>(views_[k], static_cast<int>(k), X, Y, Z, id, flags, live);
       continue;
     }
 #endif
@@ -643,9 +658,9 @@ uint64_t HitKernel::CountBlock(Worker& w, size_t n, uint8_t* inside) {
   for (size_t j = 0; j < live; ++j) {
     const uint32_t i = id[j];
     bool in = true;
-    if (flags[j] || !all_fast) {
+    if (flags[i] || !all_fast) {
       const cv::Vec3d x = box_.At(ux[i], uy[i], uz[i]);
-      for (uint32_t f = flags[j]; in && f; f &= f - 1) {
+      for (uint32_t f = flags[i]; in && f; f &= f - 1) {
         ++exact;
         in = ExactInside(views_[__builtin_ctz(f)], x);
       }
