@@ -126,6 +126,7 @@ void SobolSampler::Reset(uint64_t seed, uint32_t replicate) {
     }
     index_ = 0;
     FillBlockTable(direction_, block_);
+    ReverseTables();
     return;
   }
   for (int d = 0; d < 3; ++d) {
@@ -145,6 +146,14 @@ void SobolSampler::Reset(uint64_t seed, uint32_t replicate) {
   }
   index_ = 0;
   FillBlockTable(direction_, block_);
+  ReverseTables();
+}
+
+void SobolSampler::ReverseTables() {
+  for (int d = 0; d < 3; ++d) {
+    for (int j = 0; j < 8; ++j) rev_block_[d][j] = ReverseBits(block_[d][j]);
+    for (int k = 0; k < kBits; ++k) rev_direction_[d][k] = ReverseBits(direction_[d][k]);
+  }
 }
 
 void SobolSampler::Next(double u[3]) {
@@ -226,6 +235,56 @@ __attribute__((target("avx2"))) void Block8Avx2(const uint32_t state[3], const u
 }
 #endif
 
+// Many blocks at once into planar arrays, the constants held in registers.
+// The Owen hash starts by reversing the bits of state XOR table, which is
+// Rev(state) XOR Rev(table): the reversed state is stepped alongside, with
+// reversed tables, and the first reversal disappears.
+__attribute__((target("avx2"))) void BlocksPlanarAvx2(uint32_t state[3], uint32_t* index,
+                                                      const uint32_t block[3][8],
+                                                      const uint32_t rev_block[3][8],
+                                                      const uint32_t dir[3][SobolSampler::kBits],
+                                                      const uint32_t rev_dir[3][SobolSampler::kBits],
+                                                      const uint64_t owen_seed[3], bool owen,
+                                                      size_t blocks, double* out[3]) {
+  __m256i table[3], vs[3], vm[3], shift[3];
+  uint32_t rs[3];
+  for (int d = 0; d < 3; ++d) {
+    table[d] = _mm256_loadu_si256(
+        reinterpret_cast<const __m256i*>(owen ? rev_block[d] : block[d]));
+    const uint32_t s = static_cast<uint32_t>(owen_seed[d]);
+    vs[d] = _mm256_set1_epi32(static_cast<int>(s));
+    vm[d] = _mm256_set1_epi32(static_cast<int>((s >> 16) | 1u));
+    shift[d] = _mm256_set1_epi32(static_cast<int>(static_cast<uint32_t>(owen_seed[d] >> 32)));
+    rs[d] = ReverseBits(state[d]);
+  }
+  const __m256i k1 = _mm256_set1_epi32(0x3d20adea), k2 = _mm256_set1_epi32(0x05526c56),
+                k3 = _mm256_set1_epi32(0x53a22864);
+  for (size_t b = 0; b < blocks; ++b) {
+    for (int d = 0; d < 3; ++d) {
+      __m256i x;
+      if (owen) {
+        x = _mm256_xor_si256(_mm256_set1_epi32(static_cast<int>(rs[d])), table[d]);
+        x = _mm256_xor_si256(x, _mm256_mullo_epi32(x, k1));
+        x = _mm256_add_epi32(x, vs[d]);
+        x = _mm256_mullo_epi32(x, vm[d]);
+        x = _mm256_xor_si256(x, _mm256_mullo_epi32(x, k2));
+        x = _mm256_xor_si256(x, _mm256_mullo_epi32(x, k3));
+        x = ReverseBits8(_mm256_xor_si256(x, shift[d]));
+      } else {
+        x = _mm256_xor_si256(_mm256_set1_epi32(static_cast<int>(state[d])), table[d]);
+      }
+      _mm256_storeu_pd(out[d] + 8 * b, CellCentre4(_mm256_castsi256_si128(x)));
+      _mm256_storeu_pd(out[d] + 8 * b + 4, CellCentre4(_mm256_extracti128_si256(x, 1)));
+    }
+    const int k = __builtin_ctz(~(*index + 7u));
+    for (int d = 0; d < 3; ++d) {
+      state[d] ^= block[d][7] ^ dir[d][k];
+      rs[d] ^= rev_block[d][7] ^ rev_dir[d][k];
+    }
+    *index += 8;
+  }
+}
+
 bool HasAvx2() {
 #if MCV_SAMPLER_X86 && defined(__GNUC__)
   static const bool has = __builtin_cpu_supports("avx2");
@@ -290,6 +349,15 @@ void SobolSampler::FillPlanar(double* x, double* y, double* z, size_t n) {
     y[i] = u[1];
     z[i] = u[2];
   }
+#if MCV_SAMPLER_X86 && defined(__GNUC__)
+  if (FillUsesAvx2() && i + 8 <= n) {
+    const size_t blocks = (n - i) / 8;
+    double* out[3] = {x + i, y + i, z + i};
+    BlocksPlanarAvx2(state_, &index_, block_, rev_block_, direction_, rev_direction_, owen_seed_,
+                     scramble_ == Scramble::kOwen, blocks, out);
+    i += 8 * blocks;
+  }
+#endif
   for (; i + 8 <= n; i += 8) Block8(x + i, y + i, z + i);
   for (; i < n; ++i) {
     Next(u);

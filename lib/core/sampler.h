@@ -84,11 +84,14 @@ class SobolSampler : public Sampler {
   uint32_t state_[3];             // linear: current (shifted) point; Owen: unscrambled point
   uint64_t owen_seed_[3];         // Owen: per-coordinate scrambling seeds
   uint32_t block_[3][8];          // XOR of point 8 m + j with point 8 m, j = 0..7
+  uint32_t rev_block_[3][8];      // the same, bit-reversed (for the Owen hash)
+  uint32_t rev_direction_[3][kBits];
   uint32_t index_ = 0;
   bool simd_ = true;
 
   // Eight points from the aligned index_ into x[0..8), y[0..8), z[0..8).
   void Block8(double* x, double* y, double* z);
+  void ReverseTables();
 };
 
 // The nested uniform scramble of one 32-bit coordinate (digits most
