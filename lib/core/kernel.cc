@@ -616,6 +616,37 @@ inline bool ExactInside(const HitKernel::ViewState& s, const cv::Vec3d& x) {
 
 }  // namespace
 
+#if MCV_X86 && defined(__GNUC__)
+// Survivors id[0 .. live): returns how many have no flag, and moves the ids
+// of the flagged ones to id[0 .. *flagged) (in place: never ahead of the
+// reading position). Lanes past live are ignored.
+__attribute__((target("avx2"))) uint64_t CountUnflaggedAvx2(uint32_t* id, const uint32_t* flags,
+                                                            size_t live, size_t* flagged) {
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  uint64_t clear = 0;
+  size_t out = 0;
+  for (size_t j = 0; j < live; j += 8) {
+    const __m256i valid = _mm256_cmpgt_epi32(_mm256_set1_epi32(static_cast<int>(live - j)), lanes);
+    const __m256i ids = _mm256_and_si256(
+        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(id + j)), valid);
+    const __m256i f = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(),
+                                                  reinterpret_cast<const int*>(flags), ids, valid, 4);
+    const int nonzero = ~_mm256_movemask_ps(_mm256_castsi256_ps(
+                            _mm256_cmpeq_epi32(f, _mm256_setzero_si256()))) &
+                        _mm256_movemask_ps(_mm256_castsi256_ps(valid));
+    const int lanes_valid = __builtin_popcount(static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(valid))));
+    clear += static_cast<uint64_t>(lanes_valid - __builtin_popcount(static_cast<unsigned>(nonzero)));
+    if (nonzero) {
+      alignas(32) uint32_t lane_id[8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(lane_id), ids);
+      for (int b = nonzero; b; b &= b - 1) id[out++] = lane_id[__builtin_ctz(b)];
+    }
+  }
+  *flagged = out;
+  return clear;
+}
+#endif
+
 // The block's n points are in w.ux, w.uy, w.uz.
 uint64_t HitKernel::CountBlock(Worker& w, size_t n, uint8_t* inside) {
   float* X = w.x.data();
@@ -655,6 +686,16 @@ uint64_t HitKernel::CountBlock(Worker& w, size_t n, uint8_t* inside) {
   const bool all_fast = fast_views == view_count_;
   uint64_t hits = 0;
   uint64_t exact = 0;
+
+#if MCV_X86 && defined(__GNUC__)
+  if (isa_ == KernelIsa::kAvx2 && all_fast && !inside) {
+    // Eight survivors at a time: unflagged ones count as hits; the few
+    // flagged ones are listed (compacted into id[0 ..)) for the loop below.
+    size_t flagged = 0;
+    hits = CountUnflaggedAvx2(id, flags, live, &flagged);
+    live = flagged;
+  }
+#endif
   for (size_t j = 0; j < live; ++j) {
     const uint32_t i = id[j];
     bool in = true;
