@@ -25,6 +25,7 @@
 #include "core/calibration.h"
 #include "core/estimator.h"
 #include "core/measure.h"
+#include "core/subpixel.h"
 #include "segment/segmentation.h"
 
 #include <opencv2/core.hpp>
@@ -357,6 +358,7 @@ struct CameraRun {
   std::string label;
   Volume truth, seg, paper;
   Volume element;  // segmented masks through Measure at mcvolume's defaults (100,000 points, tight box)
+  Volume soft;     // soft-edged masks read through SubpixelView (sub-pixel point test)
   std::vector<Volume> swap;  // view i's segmented mask in the true set
   // The change swap[i] - truth measured directly: the volume the swap gains
   // minus the volume it loses, each estimated on its own (v = change, se = the
@@ -366,9 +368,12 @@ struct CameraRun {
   Box box;
 };
 
+constexpr int kSubpixelFactor = 4;
+
 CameraRun RunCameras(const std::string& label, const std::vector<Camera>& cams,
                      const std::vector<cv::Mat>& truth, const std::vector<cv::Mat>& seg,
-                     const std::vector<cv::Mat>& paper, const EstimatorParams& p) {
+                     const std::vector<cv::Mat>& paper, const std::vector<cv::Mat>& soft,
+                     const EstimatorParams& p) {
   CameraRun run;
   run.label = label;
   std::vector<std::vector<cv::Mat>> sets = {truth, seg};
@@ -419,6 +424,18 @@ CameraRun RunCameras(const std::string& label, const std::vector<Camera>& cams,
     run.element.se = rec.estimate.stderr_mm3;
     run.element.points = rec.estimate.points;
     run.element.hit_fraction = rec.estimate.hit_fraction();
+  }
+  // Soft edges through the sub-pixel point test, in their own tight box.
+  if (soft.empty()) {
+    run.soft.note = "not segmented here";
+  } else {
+    try {
+      std::vector<View> sv;
+      for (size_t i = 0; i < cams.size(); ++i) sv.push_back(SubpixelView(View{cams[i], soft[i]}, kSubpixelFactor));
+      run.soft = Estimate(sv, TightBox(sv), p);
+    } catch (const BoundsError& e) {
+      run.soft.note = e.what();
+    }
   }
   // The paper's pipeline gets its own box (its masks may bound a far larger region).
   try {
@@ -594,7 +611,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "mcv-dev-report: %s (%zu views)\n", scene.id.c_str(), scene.views.size());
       SceneResult r;
       r.scene = scene;
-      std::vector<cv::Mat> truth, seg, paper;
+      std::vector<cv::Mat> truth, seg, paper, soft;
       std::vector<Camera> true_cams, own_cams;
       std::vector<cv::Mat> panels;
       for (const DevView& v : scene.views) {
@@ -613,7 +630,11 @@ int main(int argc, char** argv) {
           Segmenter segmenter(element_params);
           segmenter.SetBackground(ReadImage(v.background, cv::IMREAD_COLOR));
           const SegmentResult s = segmenter.Segment(ImageView::FromMat(rgb));
-          seg.push_back(s.mask >= 128);  // the hard mask (0/255; of a soft mask, its pixels >= 128)
+          seg.push_back(s.mask >= 128);
+          SegmentParams soft_params = element_params;  // silhouettesegment soft-edges=true
+          soft_params.soft_edges = true;
+          segmenter.set_params(soft_params);
+          soft.push_back(segmenter.Segment(ImageView::FromMat(rgb)).mask);  // the hard mask (0/255; of a soft mask, its pixels >= 128)
           r.seg_thresholds.push_back(s.threshold);
           r.noise_sigma.push_back(s.noise_sigma);
         }
@@ -646,8 +667,9 @@ int main(int argc, char** argv) {
         if (!cv::imwrite(out, tiled)) throw std::runtime_error(out + ": cannot be written");
         r.image = "dev-" + scene.id + ".png";
       }
-      r.runs.push_back(RunCameras("true cameras", true_cams, truth, seg, paper, est));
-      if (!own_cams.empty()) r.runs.push_back(RunCameras("own calibration", own_cams, truth, seg, paper, est));
+      r.runs.push_back(RunCameras("true cameras", true_cams, truth, seg, paper, soft, est));
+      if (!own_cams.empty())
+        r.runs.push_back(RunCameras("own calibration", own_cams, truth, seg, paper, soft, est));
       results.push_back(std::move(r));
     }
 
@@ -682,6 +704,7 @@ int main(int argc, char** argv) {
           put("segmented", run.seg);
           put("paper", run.paper);
           put("element", run.element);
+          put("soft", run.soft);
           js << "swap" << "[";
           for (size_t i = 0; i < run.swap.size(); ++i)
             js << "{" << "ok" << static_cast<int>(run.swap[i].ok) << "volume_mm3" << run.swap[i].v << "stderr_mm3"
@@ -726,6 +749,11 @@ int main(int argc, char** argv) {
               element_params.blur, element_params.open, element_params.close, element_params.noise_factor,
               element_params.keep_largest ? "true" : "false", element_params.fill_holes ? "true" : "false")
           : "- Segmentation: masks read from `" + seg_dir + "` (`--segmented-masks`).");
+    P(F("- Soft edges (comparison): the same segmentation with `soft-edges=true`, each mask read through "
+        "`SubpixelView` (bilinear coverage at the projected point, inside from one half) on a %dx finer grid, in "
+        "its own tight box. The dense hull of ground_truth.json is carved from pixel-centre masks, so it is the "
+        "reference of the hard masks; a sub-pixel outline aims at the object's own cones instead.",
+        kSubpixelFactor));
     P("- Paper's pipeline (comparison): the same `Segmenter` without a reference: grey, Gaussian, isodata "
       "threshold, opening then closing.");
     P("- Per view: IoU with the true mask; boundary distance = distance (px, Euclidean) from each boundary "
@@ -855,6 +883,7 @@ int main(int argc, char** argv) {
             {"true", &run.truth},
             {"segmented", &run.seg},
             {"segmented, `Measure` at mcvolume's defaults (100,000 points)", &run.element},
+            {"segmented with soft-edges=true, sub-pixel test (`SubpixelView` x4)", &run.soft},
             {"paper's pipeline", &run.paper}};
         for (const auto& [name, v] : rows)
           P(std::string("| ") + name + " | " + run.label + " | " + VolCell(*v) + " | " + Rel(*v, s.hull_mm3) +

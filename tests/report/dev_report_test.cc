@@ -309,10 +309,10 @@ TEST(DevReport, ElementDefaultsAreSegmentParams) {
   const mcv::SegmentParams p;
   gint method = 0, blur = 0, open = 0, close = 0;
   gdouble threshold = 0, noise_factor = 0;
-  gboolean keep_largest = TRUE, fill_holes = TRUE, invert = TRUE;
+  gboolean keep_largest = TRUE, fill_holes = TRUE, invert = TRUE, soft_edges = TRUE;
   g_object_get(e, "method", &method, "blur", &blur, "open", &open, "close", &close, "threshold", &threshold,
                "noise-factor", &noise_factor, "keep-largest", &keep_largest, "fill-holes", &fill_holes, "invert",
-               &invert, nullptr);
+               &invert, "soft-edges", &soft_edges, nullptr);
   GParamSpec* spec = g_object_class_find_property(G_OBJECT_GET_CLASS(e), "method");
   ASSERT_NE(spec, nullptr);
   GEnumClass* enum_class = G_ENUM_CLASS(g_type_class_ref(spec->value_type));
@@ -331,6 +331,7 @@ TEST(DevReport, ElementDefaultsAreSegmentParams) {
   EXPECT_EQ(keep_largest != FALSE, p.keep_largest);
   EXPECT_EQ(fill_holes != FALSE, p.fill_holes);
   EXPECT_EQ(invert != FALSE, p.invert);
+  EXPECT_EQ(soft_edges != FALSE, p.soft_edges);
   gst_object_unref(e);
 }
 
