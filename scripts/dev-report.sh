@@ -5,12 +5,17 @@
 # project's own tool, then runs the report with the true cameras and with
 # that calibration. Fixed seeds: the same tree gives the same numbers.
 #
-#   scripts/dev-report.sh [BUILD_DIR] [mcv-dev-report options, e.g. --points 1048576]
+#   [DEV_REPORT_REV=HEAD] [NINJA_JOBS=2] scripts/dev-report.sh [BUILD_DIR] [mcv-dev-report options, e.g. --points 1048576]
 #
 # The data folder is $MCV_DEV_DATA, or ../shared/data/dev beside the checkout.
+# DEV_REPORT_REV=HEAD (or any commit) builds the two tools from that commit
+# (git archive into a temporary folder, BUILD_DIR unused) instead of the
+# working tree, so uncommitted edits in the checkout cannot enter the figures.
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 invocation="scripts/dev-report.sh${*:+ $*}"
+rev=${DEV_REPORT_REV:-}
+[ -n "$rev" ] && invocation="DEV_REPORT_REV=$rev $invocation"
 build=${1:-"$root/build"}
 [ $# -gt 0 ] && shift
 dev=${MCV_DEV_DATA:-"$root/../shared/data/dev"}
@@ -19,12 +24,25 @@ if [ ! -f "$dev/ground_truth.json" ]; then
   exit 1
 fi
 dev=$(cd "$dev" && pwd)
-[ -d "$build" ] || meson setup "$build" "$root"
-ninja -C "$build" tools/mcv-dev-report calibration/mcv-calibrate
-report="$build/tools/mcv-dev-report"
-calibrate="$build/calibration/mcv-calibrate"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+if [ -n "$rev" ]; then
+  commit=$(git -C "$root" rev-parse --short "$rev")
+  mkdir "$work/src"
+  git -C "$root" archive "$commit" | tar -x -C "$work/src"
+  build="$work/build"
+  meson setup "$build" "$work/src" -Dtests=disabled -Dbenchmarks=disabled >/dev/null
+  commit="$commit (the tools built from that commit alone)"
+else
+  [ -d "$build" ] || meson setup "$build" "$root"
+  commit=$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)
+  dirty=$(git -C "$root" status --porcelain -- lib tools 2>/dev/null | wc -l)
+  [ "$dirty" -gt 0 ] && commit="$commit (with uncommitted changes in lib/ or tools/)"
+fi
+# shellcheck disable=SC2086  # NINJA_JOBS=2 limits the build to two jobs
+ninja -C "$build" ${NINJA_JOBS:+-j$NINJA_JOBS} tools/mcv-dev-report calibration/mcv-calibrate
+report="$build/tools/mcv-dev-report"
+calibrate="$build/calibration/mcv-calibrate"
 
 # The board of the data (COLSxROWS and square size from ground_truth.json).
 # shellcheck disable=SC2046  # two words: COLSxROWS and the square size
@@ -38,9 +56,6 @@ mkdir -p "$root/docs/images"
   --images "$root/docs/images" "$@"
 
 cpu=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo 2>/dev/null | head -n 1)
-commit=$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)
-dirty=$(git -C "$root" status --porcelain -- lib tools 2>/dev/null | wc -l)
-[ "$dirty" -gt 0 ] && commit="$commit (with uncommitted changes in lib/ or tools/)"
 out="$root/docs/ACCURACY-DEV.md"
 {
   echo "# Accuracy on the development renders, per view"
