@@ -179,6 +179,13 @@ double RobustGain(const cv::Mat& y, const cv::Mat& y_ref, std::vector<float>* bu
   return std::clamp(static_cast<double>(*mid), 0.5, 2.0);
 }
 
+// The change search: a sample every kGridStep pixels each way; a change is
+// kChangeSigmas times the samples' noise; the region is padded by kRegionPad
+// pixels (plus the blur and edge windows) of belt.
+constexpr int kGridStep = 8;
+constexpr float kChangeSigmas = 5.0f;
+constexpr int kRegionPad = 16;
+
 // Quantisation alone gives a difference of two 8-bit images a std of about
 // 0.4 levels; below this the measured noise is not trusted.
 constexpr double kMinNoiseSigma = 0.5;
@@ -808,15 +815,214 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame) {
                                 std::to_string(frame.width) + "x" +
                                 std::to_string(frame.height));
   const ChromaLayout layout = ChromaLayoutOf(frame.format);
+  const cv::Rect whole(0, 0, frame.width, frame.height);
+  cv::Rect core, crop = whole;
+  float gain = 1.0f;
+  const ChangeResult change = FindChange(frame, bg, &gain, &core);
+  if (change == ChangeResult::kNone) {
+    SegmentResult result;
+    result.mask = cv::Mat::zeros(frame.height, frame.width, CV_8UC1);
+    result.belt_gain = gain;
+    return result;
+  }
+  if (change == ChangeResult::kRegion) {
+    // The full-resolution work in the changed region, padded so the blur,
+    // the edge windows and the morphology see belt around it, and a ring
+    // of belt beyond the change for the noise measurement; aligned to the
+    // chroma subsampling.
+    const int pad = kRegionPad + 2 * std::max(3, OddKernel(params_.blur)) +
+                    std::max(params_.open, params_.close);
+    crop = core;
+    crop -= cv::Point(pad, pad);
+    crop += cv::Size(2 * pad, 2 * pad);
+    crop.x &= ~1;
+    crop.y &= ~1;
+    crop.width = (crop.width + 1) & ~1;
+    crop.height = (crop.height + 1) & ~1;
+    crop &= whole;
+    // Too much of the frame changed (or too little belt is left around it
+    // to measure the noise): the whole frame, as without the region.
+    if (crop.area() > whole.area() / 2) crop = whole;
+  }
+  if (crop == whole) core = cv::Rect();
+  else core -= crop.tl();
+  return SegmentRegion(frame, bg, static_cast<int>(layout), crop, core,
+                       change == ChangeResult::kWhole ? -1.0f : gain);
+}
+
+// Which part of the frame differs from the reference, on a grid every
+// kGridStep pixels: a sample changed when its luma (after the belt's gain)
+// or a chroma component differs by more than kChangeSigmas times the
+// samples' own robust spread, and counts when another changed sample is
+// among its 8 neighbours (a lone one is noise). Shadows count too: this only
+// bounds the work; the segmentation proper decides what is object.
+Segmenter::ChangeResult Segmenter::FindChange(const ImageView& frame, const Planes& bg,
+                                              float* gain, cv::Rect* core) {
+  const int w = frame.width, h = frame.height;
+  const int gw = w / kGridStep, gh = h / kGridStep;
+  if (gw < 8 || gh < 8) return ChangeResult::kWhole;
+  const ChromaLayout layout = ChromaLayoutOf(frame.format);
+  const bool chroma = layout != ChromaLayout::kNone;
+  grid_.create(gh, 3 * gw, CV_32F);  // per sample: luma frame, luma reference, chroma distance
+  ratios_.clear();
+  const bool full = frame.yuv_full_range;
+  const float ys = full ? 1.0f : 255.0f / 219.0f, yo = full ? 0.0f : -16.0f * ys;
+  const float cscale = full ? 1.0f : 255.0f / 224.0f;
+  const RgbLayout l = RgbLayoutOf(frame.format);
+  const LumaWeights wt = WeightsOf(YuvMatrix::kBT601);
+  const float kr = static_cast<float>(wt.kr), kb = static_cast<float>(wt.kb), kg = 1 - kr - kb;
+  const float sb = 1.0f / (2.0f * (1.0f - kb)), sr = 1.0f / (2.0f * (1.0f - kr));
+  const int csx = layout == ChromaLayout::kFull ? 1 : 2;
+  const int csy = layout == ChromaLayout::k420 ? 2 : 1;
+  std::vector<double> hist_y(513, 0.0), hist_c(513, 0.0);
+  for (int j = 0; j < gh; ++j) {
+    const int r = j * kGridStep + kGridStep / 2;
+    float* g = grid_.ptr<float>(j);
+    const float* yb = bg.y.ptr<float>(r);
+    for (int i = 0; i < gw; ++i) {
+      const int c = i * kGridStep + kGridStep / 2;
+      float Y = 0, Cb = 0, Cr = 0;
+      const uint8_t* row0 = frame.planes[0] + static_cast<size_t>(r) * frame.strides[0];
+      switch (frame.format) {
+        case PixelFormat::kGray8: Y = row0[c]; break;
+        case PixelFormat::kI420: {
+          Y = row0[c] * ys + yo;
+          const int cr_ = r / 2, cc = c / 2;
+          Cb = (frame.planes[1][static_cast<size_t>(cr_) * frame.strides[1] + cc] - 128.0f) * cscale;
+          Cr = (frame.planes[2][static_cast<size_t>(cr_) * frame.strides[2] + cc] - 128.0f) * cscale;
+          break;
+        }
+        case PixelFormat::kNV12: {
+          Y = row0[c] * ys + yo;
+          const uint8_t* uv = frame.planes[1] + static_cast<size_t>(r / 2) * frame.strides[1];
+          Cb = (uv[2 * (c / 2)] - 128.0f) * cscale;
+          Cr = (uv[2 * (c / 2) + 1] - 128.0f) * cscale;
+          break;
+        }
+        case PixelFormat::kYUY2: {
+          Y = row0[2 * c] * ys + yo;
+          Cb = (row0[4 * (c / 2) + 1] - 128.0f) * cscale;
+          Cr = (row0[4 * (c / 2) + 3] - 128.0f) * cscale;
+          break;
+        }
+        default: {
+          const uint8_t* px = row0 + l.channels * c;
+          const float R = px[l.r], G = px[l.g], B = px[l.b];
+          Y = kr * R + kg * G + kb * B;
+          Cb = (B - Y) * sb;
+          Cr = (R - Y) * sr;
+          break;
+        }
+      }
+      g[3 * i] = Y;
+      g[3 * i + 1] = yb[c];
+      if (yb[c] >= 8.0f && (i + j) % 2 == 0) ratios_.push_back(Y / yb[c]);
+      if (chroma) {
+        const int rr = r / csy, cc = c / csx;
+        const float dcb = Cb - bg.cb.ptr<float>(rr)[cc], dcr = Cr - bg.cr.ptr<float>(rr)[cc];
+        g[3 * i + 2] = std::max(std::abs(dcb), std::abs(dcr));
+        AddQuarter(dcb, &hist_c);
+      } else {
+        g[3 * i + 2] = 0;
+      }
+    }
+  }
+  if (ratios_.size() >= 16) {
+    auto mid = ratios_.begin() + ratios_.size() / 2;
+    std::nth_element(ratios_.begin(), mid, ratios_.end());
+    *gain = std::clamp(*mid, 0.5f, 2.0f);
+  }
+  for (int j = 0; j < gh; ++j) {
+    const float* g = grid_.ptr<float>(j);
+    for (int i = 0; i < gw; ++i) AddQuarter(g[3 * i] - *gain * g[3 * i + 1], &hist_y);
+  }
+  const float sigma_y = static_cast<float>(
+      std::max(RobustSigmaFromHistogram(hist_y.data(), 513) / 4.0, kMinNoiseSigma));
+  const float sigma_c = static_cast<float>(
+      std::max(RobustSigmaFromHistogram(hist_c.data(), 513) / 4.0, kMinNoiseSigma));
+  changed_.create(gh, gw, CV_8UC1);
+  for (int j = 0; j < gh; ++j) {
+    const float* g = grid_.ptr<float>(j);
+    uint8_t* o = changed_.ptr<uint8_t>(j);
+    for (int i = 0; i < gw; ++i)
+      o[i] = std::abs(g[3 * i] - *gain * g[3 * i + 1]) > kChangeSigmas * sigma_y ||
+             g[3 * i + 2] > kChangeSigmas * sigma_c;
+  }
+  int x0 = gw, y0 = gh, x1 = -1, y1 = -1;
+  for (int j = 0; j < gh; ++j) {
+    const uint8_t* o = changed_.ptr<uint8_t>(j);
+    for (int i = 0; i < gw; ++i) {
+      if (!o[i]) continue;
+      bool neighbour = false;
+      for (int dj = -1; dj <= 1 && !neighbour; ++dj) {
+        const int jj = j + dj;
+        if (jj < 0 || jj >= gh) continue;
+        const uint8_t* on = changed_.ptr<uint8_t>(jj);
+        for (int di = -1; di <= 1 && !neighbour; ++di) {
+          const int ii = i + di;
+          if ((di || dj) && ii >= 0 && ii < gw && on[ii]) neighbour = true;
+        }
+      }
+      if (!neighbour) continue;
+      x0 = std::min(x0, i), x1 = std::max(x1, i), y0 = std::min(y0, j), y1 = std::max(y1, j);
+    }
+  }
+  if (x1 < 0) return ChangeResult::kNone;
+  // Samples are cell centres: the change reaches up to a cell beyond them.
+  *core = cv::Rect(x0 * kGridStep - kGridStep / 2, y0 * kGridStep - kGridStep / 2,
+                   (x1 - x0 + 2) * kGridStep, (y1 - y0 + 2) * kGridStep) &
+          cv::Rect(0, 0, w, h);
+  return ChangeResult::kRegion;
+}
+
+// The background difference inside `crop` (frame coordinates); noise is
+// measured in the crop outside `core` (crop coordinates; empty = all of it).
+// gain < 0: measure the belt's gain here too.
+SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes& full_bg,
+                                       int chroma_layout, const cv::Rect& crop,
+                                       const cv::Rect& core, float measured_gain) {
+  const ChromaLayout layout = static_cast<ChromaLayout>(chroma_layout);
+  const int csx = layout == ChromaLayout::kFull ? 1 : 2;
+  const int csy = layout == ChromaLayout::k420 ? 2 : 1;
+  ImageView frame = full_frame;
+  frame.width = crop.width;
+  frame.height = crop.height;
+  const int bpp = frame.format == PixelFormat::kGray8 || IsYuv(frame.format)
+                      ? (frame.format == PixelFormat::kYUY2 ? 2 : 1)
+                      : RgbLayoutOf(frame.format).channels;
+  frame.planes[0] = full_frame.planes[0] + static_cast<size_t>(crop.y) * full_frame.strides[0] +
+                    static_cast<size_t>(crop.x) * bpp;
+  if (frame.format == PixelFormat::kI420) {
+    for (int k = 1; k < 3; ++k)
+      frame.planes[k] = full_frame.planes[k] + static_cast<size_t>(crop.y / 2) * full_frame.strides[k] +
+                        crop.x / 2;
+  } else if (frame.format == PixelFormat::kNV12) {
+    frame.planes[1] = full_frame.planes[1] + static_cast<size_t>(crop.y / 2) * full_frame.strides[1] +
+                      crop.x;
+  }
+  Planes bg;
+  bg.y = full_bg.y(crop);
+  cv::Rect ccrop(crop.x / csx, crop.y / csy, 0, 0);
+  if (full_bg.has_chroma()) {
+    const cv::Size cs = ChromaSize(layout, crop.width, crop.height);
+    ccrop.width = cs.width;
+    ccrop.height = cs.height;
+    ccrop &= cv::Rect(0, 0, full_bg.cb.cols, full_bg.cb.rows);
+    bg.cb = full_bg.cb(ccrop);
+    bg.cr = full_bg.cr(ccrop);
+  }
   PlanesInto(frame, &work_);
   BlurPlanes(&work_, params_.blur, layout);
   const Planes& p = work_;
   const bool chroma = p.has_chroma();
   const cv::Size size = p.y.size();
+  // Belt pixels for the noise histograms: outside the change.
+  auto on_belt = [&](int r, int c) { return core.empty() || !core.contains(cv::Point(c, r)); };
 
   // Exposure and lighting drift scale the whole belt: measure that gain
   // where the belt is, and compare against the belt as it looks now.
-  const float gain = static_cast<float>(RobustGain(p.y, bg.y, &ratios_));
+  const float gain = measured_gain >= 0 ? measured_gain
+                                        : static_cast<float>(RobustGain(p.y, bg.y, &ratios_));
 
   // Luma evidence: brightening (a shadow never brightens the belt). Without
   // chroma a darkening cannot be told from a shadow, so it never counts:
@@ -833,7 +1039,7 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame) {
     for (int c = 0; c < size.width; ++c) {
       const float d = y[c] - gain * yb[c];
       e[c] = std::max(flip * d, 0.0f);
-      if (sample && c % 2 == 0) AddQuarter(d, &luma_hist);
+      if (sample && c % 2 == 0 && on_belt(r, c)) AddQuarter(d, &luma_hist);
     }
   }
   const double sigma_luma =
@@ -848,10 +1054,12 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame) {
     const cv::Size cs = p.cb.size();
     const cv::Mat* y_at_chroma = &p.y;
     const cv::Mat* yb_at_chroma = &bg.y;
+    cv::Mat yb_small;
     if (cs != size) {
       cv::resize(p.y, y_small_, cs, 0, 0, cv::INTER_AREA);
       y_at_chroma = &y_small_;
-      yb_at_chroma = &cached_y_small_;
+      yb_small = cached_y_small_(ccrop);
+      yb_at_chroma = &yb_small;
     }
     cv::Mat& distance = cs != size ? chroma_small_ : e_chroma_;
     distance.create(cs, CV_32F);
@@ -872,7 +1080,7 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame) {
         const float rcb = cb[c] - ratio * bcb[c];
         const float rcr = cr[c] - ratio * bcr[c];
         out[c] = std::sqrt(rcb * rcb + rcr * rcr);
-        if (sample && c % step == 0) {
+        if (sample && c % step == 0 && on_belt(r * csy, c * csx)) {
           AddQuarter(rcb, &chroma_hist);
           AddQuarter(rcr, &chroma_hist);
         }
@@ -914,12 +1122,25 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame) {
   result.threshold = strong;
   result.weak_threshold = weak;
 
-  result.mask = Hysteresis(evidence_, static_cast<float>(weak), static_cast<float>(strong),
-                           &stack_);
-  HalfCoverageEdges(e_luma_, e_chroma_, weak, params_.blur, &result.mask);
-  PostProcess(params_, &result.mask);
+  cv::Mat mask = Hysteresis(evidence_, static_cast<float>(weak), static_cast<float>(strong),
+                            &stack_);
+  HalfCoverageEdges(e_luma_, e_chroma_, weak, params_.blur, &mask);
+  PostProcess(params_, &mask);
+  const bool region = crop.size() != full_bg.y.size();
+  if (region) {
+    // keep_largest and fill_holes worked on the region: the belt outside it
+    // has no object (nothing changed there) and reaches the image border
+    // around it, unless the region touches the border itself.
+    result.mask = cv::Mat::zeros(full_bg.y.size(), CV_8UC1);
+    mask.copyTo(result.mask(crop));
+  } else {
+    result.mask = mask;
+  }
   FillStats(&result);
-  if (params_.soft_edges) SoftEdges(e_luma_, e_chroma_, weak, params_.blur, &result.mask);
+  if (params_.soft_edges) {
+    cv::Mat m = region ? result.mask(crop) : result.mask;
+    SoftEdges(e_luma_, e_chroma_, weak, params_.blur, &m);
+  }
   return result;
 }
 

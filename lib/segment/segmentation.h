@@ -182,6 +182,13 @@ class Segmenter {
  private:
   // Background planes for frames like `frame` (same chroma layout/matrix).
   const Planes& BackgroundFor(const ImageView& frame);
+  // The part of a frame that differs from the reference, found on a sparse
+  // grid (the full-resolution work then runs only there); also the belt's
+  // gain. kNone: nothing changed; kWhole: the grid is too coarse for the frame.
+  enum class ChangeResult { kNone, kRegion, kWhole };
+  ChangeResult FindChange(const ImageView& frame, const Planes& bg, float* gain, cv::Rect* core);
+  SegmentResult SegmentRegion(const ImageView& frame, const Planes& bg, int chroma_layout,
+                              const cv::Rect& crop, const cv::Rect& core, float gain);
   SegmentResult SegmentGrey(const ImageView& frame);
   SegmentResult SegmentDifference(const ImageView& frame);
   static void PlanesInto(const ImageView& frame, Planes* planes);
@@ -201,6 +208,7 @@ class Segmenter {
   cv::Mat cached_y_small_;  // reference luma at chroma resolution
   cv::Mat y_small_, chroma_small_, e_luma_, e_chroma_, evidence_;
   std::vector<float> ratios_;
+  cv::Mat grid_, changed_;  // FindChange's samples
   std::vector<int> stack_;
   int learn_remaining_ = 0;
 };

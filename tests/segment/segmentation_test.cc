@@ -694,5 +694,37 @@ TEST(Segmenter, SoftEdgesLocateAnAntiAliasedEdgeBetweenPixels) {
   EXPECT_GT(std::abs(hard_right - right), 0.15);
 }
 
+// A 1280x720 frame whose change is a small part (the constructed scene,
+// pasted into a larger belt): the full-resolution work runs only in the
+// changed region, with the noise measured on the belt around it, and gives
+// the silhouettes of the scene (IoU as for the scene alone) and nothing else.
+TEST(Segmenter, ASmallChangeInALargeFrameIsSegmentedInItsRegion) {
+  const Scene s = MakeScene(21);
+  const cv::Rect at(700, 400, s.frame.cols, s.frame.rows);
+  auto paste = [&](const cv::Mat& small, uint32_t seed) {
+    cv::Mat big(720, 1280, CV_8UC3);
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> noise(0.0, 1.5);
+    for (int y = 0; y < big.rows; ++y)
+      for (int x = 0; x < big.cols; ++x)
+        for (int k = 0; k < 3; ++k)
+          big.at<cv::Vec3b>(y, x)[k] = cv::saturate_cast<uint8_t>(36 + (k == 0) + noise(rng));
+    small.copyTo(big(at));
+    return big;
+  };
+  Segmenter segmenter;
+  segmenter.SetBackground(paste(s.background, 1));
+  const SegmentResult r = segmenter.Segment(ImageView::FromMat(paste(s.frame, 2)));
+  cv::Mat truth = cv::Mat::zeros(720, 1280, CV_8UC1);
+  s.truth.copyTo(truth(at));
+  EXPECT_GT(MaskIoU(r.mask, truth), 0.97);
+  EXPECT_TRUE((r.bbox & at) == r.bbox) << "mask outside the pasted scene";
+  Segmenter alone;
+  alone.SetBackground(s.background);
+  EXPECT_GT(MaskIoU(r.mask(at), alone.Segment(ImageView::FromMat(s.frame)).mask), 0.98);
+  // The same empty belt: nothing.
+  EXPECT_EQ(segmenter.Segment(ImageView::FromMat(paste(s.background, 3))).area, 0);
+}
+
 }  // namespace
 }  // namespace mcv
