@@ -43,7 +43,10 @@
  * The scene is static: it is rendered once, when the element starts, and
  * the same image is pushed for every buffer with timestamps from the
  * negotiated framerate (default 30/1). With `is-live` the element is a live
- * source that produces frames in real time against the clock.
+ * source that produces frames in real time against the clock, timestamped
+ * like a camera by the clock: its first frame is at the next multiple of
+ * the frame duration in running time after it starts, so several live
+ * sources share one frame grid whenever each of them was started.
  *
  * A calibration or mesh file that cannot be read, or a camera index
  * outside the rig, fails the state change with an error naming the file
@@ -159,6 +162,11 @@ struct State
   GstVideoInfo info;
   GstBuffer *frame = nullptr;   /* the rendered image in the negotiated format */
   guint64 n_frames = 0;
+  /* Live: index on the frame grid (multiples of the frame duration in
+   * running time) of the first frame, from the clock when it is made. */
+  guint64 first_index = 0;
+  GstClockID clock_id = nullptr; /* live: the wait for the current frame's time */
+  bool flushing = false;         /* unlock(): no waiting until unlock_stop() */
   bool moving = false;          /* belt-speed set: every frame is rendered anew */
   Settings scene;               /* what is rendered, as of start() */
 };
@@ -537,6 +545,7 @@ gst_mcvscenesrc_start (GstBaseSrc * src)
   st.rendered = rendered;
   st.started = true;
   st.n_frames = 0;
+  st.first_index = 0;
   st.moving = s.belt_speed != 0;
   st.scene = s;
   GST_OBJECT_UNLOCK (self);
@@ -726,31 +735,56 @@ static GstFlowReturn
 gst_mcvscenesrc_create (GstPushSrc * psrc, GstBuffer ** outbuf)
 {
   GstMcvSceneSrc *self = GST_MCVSCENESRC (psrc);
+  /* Like a camera that timestamps frames by the clock at capture, and not
+   * like a pseudo-live source that GstBaseSrc syncs (which shifts every
+   * source's timestamps to the moment its first frame was made): a live
+   * source starts at the next multiple of the frame duration in running
+   * time and waits on the clock itself, so live sources started at
+   * different moments share one frame grid (a late one joins at a later
+   * frame). The clock is read before the object lock is taken. */
+  GstClock *clock = gst_base_src_is_live (GST_BASE_SRC (psrc)) ?
+      gst_element_get_clock (GST_ELEMENT (psrc)) : NULL;
+  const GstClockTime base = gst_element_get_base_time (GST_ELEMENT (psrc));
+  GstClockTime now = GST_CLOCK_TIME_NONE;
+  if (clock) {
+    const GstClockTime t = gst_clock_get_time (clock);
+    now = t > base ? t - base : 0;
+  }
   GST_OBJECT_LOCK (self);
   State & st = *self->state;
+  if (st.n_frames == 0 && GST_CLOCK_TIME_IS_VALID (now) && st.frame)
+    st.first_index = gst_util_uint64_scale_ceil (now, GST_VIDEO_INFO_FPS_N (&st.info),
+        GST_VIDEO_INFO_FPS_D (&st.info) * GST_SECOND);
   if (!st.frame) {
     GST_OBJECT_UNLOCK (self);
+    if (clock)
+      gst_object_unref (clock);
     GST_ELEMENT_ERROR (self, CORE, NEGOTIATION, ("No format negotiated"), (NULL));
     return GST_FLOW_NOT_NEGOTIATED;
   }
+  const guint64 index = st.first_index + st.n_frames;
   GstBuffer *buf;
-  if (st.moving && st.n_frames > 0) {
+  if (st.moving && index > 0) {
     /* The belt moves: this frame's scene, rendered without the lock held. */
     const Settings scene = st.scene;
     const mcv::Camera camera = st.camera;
     const GstVideoInfo info = st.info;
-    const double seconds = (double) frame_time (&info, st.n_frames) / GST_SECOND;
+    const double seconds = (double) frame_time (&info, index) / GST_SECOND;
     GST_OBJECT_UNLOCK (self);
     cv::Mat img;
     try {
       img = render_scene (scene, camera, seconds);
     } catch (const std::exception & e) {
       GST_ELEMENT_ERROR (self, STREAM, FAILED, ("%s", e.what ()), (NULL));
+      if (clock)
+        gst_object_unref (clock);
       return GST_FLOW_ERROR;
     }
     buf = make_frame (img, &info);
     if (!buf) {
       GST_ELEMENT_ERROR (self, STREAM, FAILED, ("Cannot convert the rendered frame"), (NULL));
+      if (clock)
+        gst_object_unref (clock);
       return GST_FLOW_ERROR;
     }
     GST_OBJECT_LOCK (self);
@@ -758,37 +792,60 @@ gst_mcvscenesrc_create (GstPushSrc * psrc, GstBuffer ** outbuf)
     /* A shallow copy: every buffer shares the one rendered image. */
     buf = gst_buffer_copy (st.frame);
   }
-  const GstClockTime pts = frame_time (&st.info, st.n_frames);
-  const GstClockTime next = frame_time (&st.info, st.n_frames + 1);
+  const GstClockTime pts = frame_time (&st.info, index);
+  const GstClockTime next = frame_time (&st.info, index + 1);
   GST_BUFFER_PTS (buf) = pts;
   GST_BUFFER_DTS (buf) = GST_CLOCK_TIME_NONE;
   GST_BUFFER_DURATION (buf) = next - pts;
-  GST_BUFFER_OFFSET (buf) = st.n_frames;
-  GST_BUFFER_OFFSET_END (buf) = st.n_frames + 1;
+  GST_BUFFER_OFFSET (buf) = index;
+  GST_BUFFER_OFFSET_END (buf) = index + 1;
   if (st.n_frames == 0)
     GST_BUFFER_FLAG_SET (buf, GST_BUFFER_FLAG_DISCONT);
   st.n_frames++;
+  GstClockReturn waited = GST_CLOCK_OK;
+  if (clock && !st.flushing) {
+    st.clock_id = gst_clock_new_single_shot_id (clock, base + pts);
+    GstClockID id = gst_clock_id_ref (st.clock_id);
+    GST_OBJECT_UNLOCK (self);
+    waited = gst_clock_id_wait (id, NULL);
+    GST_OBJECT_LOCK (self);
+    gst_clock_id_unref (st.clock_id);
+    st.clock_id = nullptr;
+    gst_clock_id_unref (id);
+  }
+  const bool flushing = st.flushing || waited == GST_CLOCK_UNSCHEDULED;
   GST_OBJECT_UNLOCK (self);
+  if (clock)
+    gst_object_unref (clock);
+  if (flushing) {
+    gst_buffer_unref (buf);
+    return GST_FLOW_FLUSHING;
+  }
   *outbuf = buf;
   return GST_FLOW_OK;
 }
 
-/* Live: the base class waits on the clock until each buffer's time. */
-static void
-gst_mcvscenesrc_get_times (GstBaseSrc * src, GstBuffer * buffer, GstClockTime * start,
-    GstClockTime * end)
+/* Live: a state change or flush ends the wait for the frame's time. */
+static gboolean
+gst_mcvscenesrc_unlock (GstBaseSrc * src)
 {
-  if (gst_base_src_is_live (src)) {
-    const GstClockTime pts = GST_BUFFER_PTS (buffer);
-    if (GST_CLOCK_TIME_IS_VALID (pts)) {
-      *start = pts;
-      *end = GST_BUFFER_DURATION_IS_VALID (buffer) ?
-          pts + GST_BUFFER_DURATION (buffer) : GST_CLOCK_TIME_NONE;
-      return;
-    }
-  }
-  *start = GST_CLOCK_TIME_NONE;
-  *end = GST_CLOCK_TIME_NONE;
+  GstMcvSceneSrc *self = GST_MCVSCENESRC (src);
+  GST_OBJECT_LOCK (self);
+  self->state->flushing = true;
+  if (self->state->clock_id)
+    gst_clock_id_unschedule (self->state->clock_id);
+  GST_OBJECT_UNLOCK (self);
+  return TRUE;
+}
+
+static gboolean
+gst_mcvscenesrc_unlock_stop (GstBaseSrc * src)
+{
+  GstMcvSceneSrc *self = GST_MCVSCENESRC (src);
+  GST_OBJECT_LOCK (self);
+  self->state->flushing = false;
+  GST_OBJECT_UNLOCK (self);
+  return TRUE;
 }
 
 static gboolean
@@ -927,7 +984,8 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
   basesrc_class->get_caps = GST_DEBUG_FUNCPTR (gst_mcvscenesrc_get_caps);
   basesrc_class->fixate = GST_DEBUG_FUNCPTR (gst_mcvscenesrc_fixate);
   basesrc_class->set_caps = GST_DEBUG_FUNCPTR (gst_mcvscenesrc_set_caps);
-  basesrc_class->get_times = GST_DEBUG_FUNCPTR (gst_mcvscenesrc_get_times);
+  basesrc_class->unlock = GST_DEBUG_FUNCPTR (gst_mcvscenesrc_unlock);
+  basesrc_class->unlock_stop = GST_DEBUG_FUNCPTR (gst_mcvscenesrc_unlock_stop);
   basesrc_class->query = GST_DEBUG_FUNCPTR (gst_mcvscenesrc_query);
   pushsrc_class->create = GST_DEBUG_FUNCPTR (gst_mcvscenesrc_create);
 

@@ -123,9 +123,13 @@ TEST_F(Recording, ReplayGivesTheRecordedMeasurements) {
   ASSERT_EQ(record_status_, 0) << record_err_;
   ASSERT_EQ(replay_status_, 0) << replay_err_;
   const std::vector<std::string> live = Lines(live_), replayed = Lines(replayed_);
-  // Frames lost to the cameras' start-up skew leave fewer sets than frames,
-  // but some complete sets must remain.
-  ASSERT_GE(live.size(), 2u) << live_ << record_err_;
+  // The five live sources share one frame grid (each starts at the next
+  // multiple of 100 ms after it is started), so no set is lost after the
+  // first: consecutive frame times, and at most the first and last of the
+  // eight frames unmatched (a camera that started one frame later).
+  ASSERT_GE(live.size(), 7u) << live_ << record_err_;
+  for (size_t i = 1; i < live.size(); ++i)
+    EXPECT_EQ(Integer(live[i], "pts") - Integer(live[i - 1], "pts"), 100000000) << live_;
   ASSERT_EQ(replayed.size(), live.size()) << "live:\n" << live_ << "replayed:\n" << replayed_;
   for (size_t i = 0; i < live.size(); ++i) {
     EXPECT_NE(live[i].find("\"complete\":true"), std::string::npos) << live[i];

@@ -435,5 +435,33 @@ TEST(SceneSrcTest, LiveSourceRunsOnTheClock) {
   gst_harness_teardown(h);
 }
 
+// A live source started late (here: 130 ms after its base time) starts at
+// the next multiple of the frame duration in running time, as a camera
+// timestamping by the clock at capture does, and is not shifted to its own
+// start: sources started at different moments share one frame grid.
+TEST(SceneSrcTest, LiveSourceStartsOnTheFrameGrid) {
+  GstHarness* h = gst_harness_new_parse("mcvscenesrc is-live=true output=mask num-buffers=3");
+  gst_harness_set_sink_caps_str(h, "video/x-raw, format=GRAY8, framerate=25/1");
+  gst_harness_use_testclock(h);
+  GstTestClock* clock = gst_harness_get_testclock(h);
+  ASSERT_NE(clock, nullptr);
+  // The element's base time is 0 (it is in no pipeline): start the
+  // source when the clock reads 130 ms.
+  gst_test_clock_advance_time(clock, 130 * GST_MSECOND);
+  gst_harness_play(h);
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(gst_harness_crank_single_clock_wait(h)) << "frame " << i;
+    GstBuffer* buf = gst_harness_pull(h);
+    ASSERT_NE(buf, nullptr);
+    // 130 ms is between frames 3 (120 ms) and 4 (160 ms) of the 40 ms grid.
+    EXPECT_EQ(GST_BUFFER_PTS(buf), (4 + i) * 40 * GST_MSECOND) << "frame " << i;
+    EXPECT_EQ(GST_BUFFER_DURATION(buf), 40 * GST_MSECOND);
+    EXPECT_EQ(GST_BUFFER_OFFSET(buf), static_cast<guint64>(4 + i));
+    gst_buffer_unref(buf);
+  }
+  gst_object_unref(clock);
+  gst_harness_teardown(h);
+}
+
 }  // namespace
 }  // namespace mcv
