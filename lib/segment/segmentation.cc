@@ -1133,10 +1133,14 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
     // around it, unless the region touches the border itself.
     result.mask = cv::Mat::zeros(full_bg.y.size(), CV_8UC1);
     mask.copyTo(result.mask(crop));
+    // Statistics from the region (the rest is empty).
+    result.area = cv::countNonZero(mask);
+    result.bbox = result.area > 0 ? cv::boundingRect(mask) + crop.tl() : cv::Rect();
+    result.touches_border = TouchesBorder(result.mask);
   } else {
     result.mask = mask;
+    FillStats(&result);
   }
-  FillStats(&result);
   if (params_.soft_edges) {
     cv::Mat m = region ? result.mask(crop) : result.mask;
     SoftEdges(e_luma_, e_chroma_, weak, params_.blur, &m);
