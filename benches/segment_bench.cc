@@ -3,6 +3,7 @@
 // each raw layout a camera or decoder delivers, through mcv::Segmenter.
 // Never a test: run build/benches/mcv-bench-segment (docs/PERFORMANCE.md).
 #include "bench_scene.h"
+#include "core/subpixel.h"
 #include "segment/segmentation.h"
 
 #include <benchmark/benchmark.h>
@@ -128,6 +129,38 @@ void BM_OpenClose(benchmark::State& state) {
   }
 }
 
+// Soft edges on top of the background difference (BGRx), and the sub-pixel
+// view mcvolume would build from such a mask: range(0) = factor.
+void BM_SegmentSoftEdges(benchmark::State& state) {
+  const Frame frame = MakeFrame(BallFrameBGR(0), PixelFormat::kBGRx);
+  SegmentParams params;
+  params.soft_edges = true;
+  Segmenter seg(params);
+  seg.SetBackground(BeltFrameBGR(0));
+  SegmentResult r = seg.Segment(frame.view);
+  for (auto _ : state) {
+    r = seg.Segment(frame.view);
+    benchmark::DoNotOptimize(r.area);
+  }
+}
+
+void BM_SubpixelView(benchmark::State& state) {
+  SegmentParams params;
+  params.soft_edges = true;
+  Segmenter seg(params);
+  seg.SetBackground(BeltFrameBGR(0));
+  const View soft{ScaledRig(1.0)[0],
+                  seg.Segment(MakeFrame(BallFrameBGR(0), PixelFormat::kBGRx).view).mask};
+  const int factor = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    const View fine = SubpixelView(soft, factor);
+    benchmark::DoNotOptimize(fine.mask.data);
+  }
+  state.SetLabel("factor " + std::to_string(factor));
+}
+
+BENCHMARK(BM_SegmentSoftEdges)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SubpixelView)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Segment)->ArgNames({"format", "background", "scale%"})
     ->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1}, {100}})
     ->Args({1, 1, 50})->Args({1, 1, 150})->Args({1, 1, 200})
