@@ -180,6 +180,10 @@ gst_mcvolume_method_get_type (void)
         "monte-carlo"},
     {GST_MCVOLUME_METHOD_CARVING, "Space carving: voxels of a regular grid in the box whose "
           "centres project inside every silhouette (the paper's comparison)", "carving"},
+    {GST_MCVOLUME_METHOD_STRATIFIED, "Monte Carlo points only in the box's cells that the "
+          "silhouettes do not decide: cells surely inside count whole, cells surely outside "
+          "not at all ('cells' of them; volume is not box-volume x hits / points)",
+        "stratified"},
     {0, NULL, NULL},
   };
   return mcv_enum_type_once (&type, "GstMcVolumeMethod", values);
@@ -388,6 +392,9 @@ struct Settings
   gdouble track_gate = 30.0;
   GstMcVolumeMethod method = GST_MCVOLUME_METHOD_MONTE_CARLO;
   guint64 voxels = 100000;
+  guint64 cells = 32768;
+  gboolean soft_masks = FALSE;
+  guint subpixel = 1;
   gdouble target_rel_error = 0.0;
   guint64 max_points = 10000000;
 };
@@ -434,6 +441,9 @@ enum
   PROP_TRACK_GATE,
   PROP_METHOD,
   PROP_VOXELS,
+  PROP_CELLS,
+  PROP_SOFT_MASKS,
+  PROP_SUBPIXEL,
   PROP_TARGET_REL_ERROR,
   PROP_MAX_POINTS,
 };
@@ -511,6 +521,15 @@ gst_mcvolume_set_property (GObject * object, guint prop_id, const GValue * value
     case PROP_VOXELS:
       s->voxels = g_value_get_uint64 (value);
       break;
+    case PROP_CELLS:
+      s->cells = g_value_get_uint64 (value);
+      break;
+    case PROP_SOFT_MASKS:
+      s->soft_masks = g_value_get_boolean (value);
+      break;
+    case PROP_SUBPIXEL:
+      s->subpixel = g_value_get_uint (value);
+      break;
     case PROP_TARGET_REL_ERROR:
       s->target_rel_error = g_value_get_double (value);
       break;
@@ -586,6 +605,15 @@ gst_mcvolume_get_property (GObject * object, guint prop_id, GValue * value,
       break;
     case PROP_VOXELS:
       g_value_set_uint64 (value, s->voxels);
+      break;
+    case PROP_CELLS:
+      g_value_set_uint64 (value, s->cells);
+      break;
+    case PROP_SOFT_MASKS:
+      g_value_set_boolean (value, s->soft_masks);
+      break;
+    case PROP_SUBPIXEL:
+      g_value_set_uint (value, s->subpixel);
       break;
     case PROP_TARGET_REL_ERROR:
       g_value_set_double (value, s->target_rel_error);
@@ -814,6 +842,13 @@ gst_mcvolume_start (GstAggregator * agg)
     GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS,
         ("min-views is %u but mcvolume has only %u sink pads", s.min_views,
             (guint) st->pads.size ()), (NULL));
+    return FALSE;
+  }
+  if (s.subpixel > 1 && !s.soft_masks) {
+    GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS,
+        ("subpixel is %u but soft-masks is false: the sub-pixel test interpolates mask "
+            "coverage (set soft-masks=true, and soft-edges=true on silhouettesegment)",
+            s.subpixel), (NULL));
     return FALSE;
   }
   mcv::TrackerParams tp;
@@ -1086,9 +1121,21 @@ measure_params (const Settings & s, guint64 set_index, gint top)
       mcv::BoundsKind::kPaper : mcv::BoundsKind::kTight;
   mp.top_view = top;
   mp.density_g_cm3 = s.density;
-  mp.method = s.method == GST_MCVOLUME_METHOD_CARVING ?
-      mcv::MethodKind::kCarving : mcv::MethodKind::kMonteCarlo;
+  switch (s.method) {
+    case GST_MCVOLUME_METHOD_CARVING:
+      mp.method = mcv::MethodKind::kCarving;
+      break;
+    case GST_MCVOLUME_METHOD_STRATIFIED:
+      mp.method = mcv::MethodKind::kStratified;
+      break;
+    default:
+      mp.method = mcv::MethodKind::kMonteCarlo;
+      break;
+  }
   mp.voxels = s.voxels;
+  mp.cells = s.cells;
+  mp.soft_masks = s.soft_masks;
+  mp.subpixel = (int) s.subpixel;
   mp.target_rel_error = s.target_rel_error;
   mp.max_points = std::max (s.max_points, s.points);
   return mp;
@@ -1528,9 +1575,25 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
   g_object_class_install_property (gobject_class, PROP_VOXELS,
       g_param_spec_uint64 ("voxels", "Voxels", "method=carving: voxels in the box",
           8, G_MAXUINT32, 100000, MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_CELLS,
+      g_param_spec_uint64 ("cells", "Cells",
+          "method=stratified: cells the box is divided into (each classified inside, outside "
+          "or undecided by the silhouettes)", 8, G_MAXUINT32, 32768, MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_SOFT_MASKS,
+      g_param_spec_boolean ("soft-masks", "Soft masks",
+          "The masks carry per-pixel object coverage 0..255 (silhouettesegment "
+          "soft-edges=true): inside where at least 128; false: inside where non-zero",
+          FALSE, MCV_PARAM_RW_READY));
+  g_object_class_install_property (gobject_class, PROP_SUBPIXEL,
+      g_param_spec_uint ("subpixel", "Sub-pixel factor",
+          "soft-masks=true: locate each silhouette's outline to 1/N px (the coverage "
+          "interpolated bilinearly at the projected point, inside from one half; tested on "
+          "an N-times finer grid); 1 = the pixel the point falls in", 1, 16, 1,
+          MCV_PARAM_RW_READY));
   g_object_class_install_property (gobject_class, PROP_TARGET_REL_ERROR,
       g_param_spec_double ("target-rel-error", "Target relative error",
-          "Draw more points, from 'points' on, until the relative standard error is "
+          "method=monte-carlo: draw more points, from 'points' on, until the relative "
+          "standard error is "
           "below this (the record says how many were used); 0 = off", 0, 1, 0,
           MCV_PARAM_RW_PLAYING));
   g_object_class_install_property (gobject_class, PROP_MAX_POINTS,

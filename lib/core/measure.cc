@@ -2,6 +2,7 @@
 
 #include "core/adaptive.h"
 #include "core/carving.h"
+#include "core/subpixel.h"
 
 #include <opencv2/core.hpp>
 
@@ -23,11 +24,36 @@ const char* SamplerName(SamplerKind kind) {
 const char* BoundsName(BoundsKind kind) { return kind == BoundsKind::kPaper ? "paper" : "tight"; }
 
 const char* MethodName(MethodKind kind) {
-  return kind == MethodKind::kCarving ? "carving" : "monte-carlo";
+  switch (kind) {
+    case MethodKind::kCarving: return "carving";
+    case MethodKind::kStratified: return "stratified";
+    default: return "monte-carlo";
+  }
 }
+
+namespace {
+
+MeasurementRecord MeasureHard(const std::vector<View>& views, const std::vector<std::string>& names,
+                              const MeasureParams& params);
+
+}  // namespace
 
 MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std::string>& names,
                           const MeasureParams& params) {
+  if (!params.soft_masks) return MeasureHard(views, names, params);
+  // Soft masks become hard ones first (on a finer grid when subpixel > 1),
+  // so the checks, the box and the count all see the same silhouettes.
+  std::vector<View> hard;
+  hard.reserve(views.size());
+  for (const View& v : views)
+    hard.push_back(v.mask.empty() ? v : SubpixelView(v, params.subpixel));
+  return MeasureHard(hard, names, params);
+}
+
+namespace {
+
+MeasurementRecord MeasureHard(const std::vector<View>& views, const std::vector<std::string>& names,
+                              const MeasureParams& params) {
   MeasurementRecord rec;
   rec.views = static_cast<int>(views.size());
   rec.sampler = SamplerName(params.estimator.sampler);
@@ -74,6 +100,9 @@ MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std:
     rec.estimate.adjustment = adjustment;
     rec.estimate.volume_mm3 = rec.estimate.raw_volume_mm3 * adjustment;
     rec.estimate.stderr_mm3 = rec.estimate.raw_stderr_mm3 * adjustment;
+  } else if (params.method == MethodKind::kStratified) {
+    rec.sampler += "-stratified";  // points and hits are the boundary cells'
+    rec.estimate = EstimateVolumeStratified(views, box, params.estimator, params.cells);
   } else if (params.target_rel_error > 0) {
     rec.estimate = EstimateVolumeAdaptive(views, box, params.estimator, params.target_rel_error,
                                           std::max(params.max_points, params.estimator.points));
@@ -86,5 +115,7 @@ MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std:
   }
   return rec;
 }
+
+}  // namespace
 
 }  // namespace mcv

@@ -14,20 +14,29 @@ namespace mcv {
 enum class BoundsKind { kPaper, kTight };
 // kMonteCarlo: the estimator (EstimateVolume, or EstimateVolumeAdaptive when
 // target_rel_error > 0); kCarving: voxel counting (CarveVolume), the paper's
-// comparison.
-enum class MethodKind { kMonteCarlo, kCarving };
+// comparison; kStratified: the points only in the box's cells that the masks
+// cannot decide (EstimateVolumeStratified), an opt-in variance reduction
+// whose volume is not box volume x hits / points.
+enum class MethodKind { kMonteCarlo, kCarving, kStratified };
 
 struct MeasureParams {
   EstimatorParams estimator;
   BoundsKind bounds = BoundsKind::kTight;
   MethodKind method = MethodKind::kMonteCarlo;
   uint64_t voxels = 100000;       // kCarving: voxels in the box
+  uint64_t cells = 32768;         // kStratified: cells the box is divided into
   // kMonteCarlo: > 0 draws more points, from estimator.points on, until the
   // relative standard error is below it or max_points are drawn.
   double target_rel_error = 0;
   uint64_t max_points = 10000000;
   int top_view = -1;          // index of the top view for the paper's box; -1 = find it
   double density_g_cm3 = 0;   // 0 = no mass
+  // Soft masks (per-pixel object coverage 0..255, silhouettesegment
+  // soft-edges=true): inside where the coverage is at least 128, located to
+  // 1/subpixel px by SubpixelView (core/subpixel.h). Off: inside where
+  // non-zero, and subpixel is not used.
+  bool soft_masks = false;
+  int subpixel = 1;           // 1..16
 };
 
 // True when any non-zero pixel lies on the outermost rows or columns.
@@ -42,6 +51,6 @@ MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std:
 
 const char* SamplerName(SamplerKind kind);
 const char* BoundsName(BoundsKind kind);
-const char* MethodName(MethodKind kind);  // "monte-carlo" / "carving"
+const char* MethodName(MethodKind kind);  // "monte-carlo" / "carving" / "stratified"
 
 }  // namespace mcv

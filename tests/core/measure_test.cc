@@ -5,6 +5,7 @@
 #include "test_rig.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include <cctype>
 #include <cmath>
@@ -215,6 +216,52 @@ TEST(MeasureTest, TightAndPaperBoxesMeasureTheSameHull) {
   // estimator test's grid count).
   EXPECT_GT(tight.volume_cm3(), 208.75);
   EXPECT_LT(tight.volume_cm3(), 208.75 * 1.10);
+}
+
+TEST(MeasureTest, StratifiedMeasuresTheSameHullWithASmallerError) {
+  const MeasurementRecord plain = Measure(B().views, B().names, Params(BoundsKind::kTight));
+  MeasureParams p = Params(BoundsKind::kTight);
+  p.method = MethodKind::kStratified;
+  p.estimator.seed = 4;  // independent of plain's points
+  const MeasurementRecord strat = Measure(B().views, B().names, p);
+  EXPECT_TRUE(strat.complete);
+  EXPECT_EQ(strat.sampler, "sobol-stratified");
+  EXPECT_STREQ(MethodName(MethodKind::kStratified), "stratified");
+  const double se = std::hypot(plain.stderr_cm3(), strat.stderr_cm3());
+  EXPECT_LE(std::abs(plain.volume_cm3() - strat.volume_cm3()), 3 * se)
+      << plain.volume_cm3() << " vs " << strat.volume_cm3();
+  // Only the undecided cells are sampled: the same points give a smaller error.
+  EXPECT_LT(strat.stderr_cm3(), plain.stderr_cm3());
+}
+
+// Soft masks: a fringe of low coverage (< 128) outside the silhouette is
+// outside with soft_masks, so the record is the hard masks' to the bit; read
+// as hard masks (non-zero inside) the same fringe makes the hull larger.
+TEST(MeasureTest, SoftMasksCountFromOneHalf) {
+  std::vector<View> soft = B().views;
+  for (View& v : soft) {
+    cv::Mat grown;
+    cv::dilate(v.mask, grown, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+    cv::Mat fringe = grown & ~v.mask;
+    v.mask = v.mask.clone();
+    v.mask.setTo(100, fringe);
+  }
+  const MeasureParams hard = Params(BoundsKind::kTight);
+  MeasureParams as_soft = hard;
+  as_soft.soft_masks = true;
+  const MeasurementRecord ref = Measure(B().views, B().names, hard);
+  const MeasurementRecord r = Measure(soft, B().names, as_soft);
+  EXPECT_EQ(r.estimate.hits, ref.estimate.hits);
+  EXPECT_DOUBLE_EQ(r.volume_cm3(), ref.volume_cm3());
+  const MeasurementRecord wrong = Measure(soft, B().names, hard);
+  EXPECT_GT(wrong.volume_cm3() - ref.volume_cm3(),
+            3 * std::hypot(wrong.stderr_cm3(), ref.stderr_cm3()));
+  // On a 4x finer grid the fringe at 100/255 moves the one-half outline out
+  // by less than a pixel: still the same hull within the standard errors.
+  as_soft.subpixel = 4;
+  const MeasurementRecord fine = Measure(soft, B().names, as_soft);
+  EXPECT_TRUE(fine.complete);
+  EXPECT_LT(std::abs(fine.volume_cm3() - ref.volume_cm3()), wrong.volume_cm3() - ref.volume_cm3());
 }
 
 TEST(MeasureTest, MassAndAdjustment) {

@@ -441,6 +441,27 @@ TEST_F(McVolume, FewerThanTwoPadsFails) {
   gst_object_unref(e);
 }
 
+TEST_F(McVolume, SubpixelWithoutSoftMasksFailsNamingBoth) {
+  GstElement* e = gst_element_factory_make("mcvolume", nullptr);
+  gboolean soft = TRUE;
+  guint subpixel = 0;
+  g_object_get(e, "soft-masks", &soft, "subpixel", &subpixel, nullptr);
+  EXPECT_FALSE(soft);
+  EXPECT_EQ(subpixel, 1u);
+  GstBus* bus = gst_bus_new();
+  gst_element_set_bus(e, bus);
+  GstPad* p0 = gst_element_request_pad_simple(e, "sink_%u");
+  GstPad* p1 = gst_element_request_pad_simple(e, "sink_%u");
+  g_object_set(e, "rig", BallMasks().rig_file.c_str(), "subpixel", 4u, nullptr);
+  const std::string text = StartError(e, bus);
+  EXPECT_NE(text.find("subpixel is 4 but soft-masks is false"), std::string::npos) << text;
+  gst_object_unref(p0);
+  gst_object_unref(p1);
+  gst_element_set_bus(e, nullptr);
+  gst_object_unref(bus);
+  gst_object_unref(e);
+}
+
 TEST_F(McVolume, MaskSizeDifferentFromCalibrationIsAnError) {
   const Masks& b = BallMasks();
   Rig rig(2, "rig=" + b.rig_file);
