@@ -45,7 +45,9 @@
  * - `shared-views` (string list): with several objects in view, pads where
  *   this object's silhouette merges with a neighbour's (the volume is then
  *   an upper bound)
- * - `sampler`, `bounds` (strings); `note` (string) when no volume could be
+ * - `sampler`, `bounds` (strings; `sampler` ends in `-stratified` with
+ *   method=stratified, whose points and hits are the undecided cells');
+ *   `note` (string) when no volume could be
  *   computed
  *
  * ## Example launch line
@@ -1624,7 +1626,9 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
       "mass (double, g, with density), missing, incomplete-views and shared-views (lists "
       "of pad names; shared-views: this object's silhouette merges with a neighbour's "
       "there, so the volume is an upper bound), "
-      "sampler and bounds (strings), note (string, when no volume could be computed); "
+      "sampler and bounds (strings; sampler ends in -stratified with method=stratified, "
+      "whose points and hits are the undecided cells'), note (string, when no volume "
+      "could be computed); "
       "per-object records also sets (list) and spread (cm^3)", "gst-mcvolume developers");
 
   element_class->request_new_pad = GST_DEBUG_FUNCPTR (gst_mcvolume_request_new_pad);
