@@ -7,10 +7,8 @@ here="$(cd "$(dirname "$0")/.." && pwd)"
 "$here/scripts/deps.sh"
 "$here/scripts/build.sh"
 cd "$here"
-# The 'targets' suite holds open accuracy targets that do not pass yet
-# (see tests/e2e/meson.build); everything else must pass.
 set +e
-meson test -C build --print-errorlogs --num-processes 2 --no-suite targets "$@" 2>&1 \
+meson test -C build --print-errorlogs --num-processes 2 "$@" 2>&1 \
   | tee build/meson-logs/test-run.txt
 status=${PIPESTATUS[0]}
 set -e

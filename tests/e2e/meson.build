@@ -15,6 +15,6 @@ e2e_realistic_segmentation_test = executable('e2e_realistic_segmentation_test',
 # view of an orange ball and egg (mcvscenesrc), a low-saturation potato and a
 # pale egg (lib/render through appsrc) at IoU >= 0.97 against the exact
 # silhouette (measured 0.993-0.998), the empty belt empty, two objects two
-# silhouettes. Part of the normal run; `--suite targets` runs it alone.
+# silhouettes. Part of the normal run; `--suite realistic` runs it alone.
 test('segmentation of realistic renders', e2e_realistic_segmentation_test,
-  env : test_env, suite : ['e2e', 'targets'], depends : mcvolume_plugin, timeout : 600)
+  env : test_env, suite : ['e2e', 'realistic'], depends : mcvolume_plugin, timeout : 600)
