@@ -256,45 +256,61 @@ cv::Mat Hysteresis(const cv::Mat& evidence, float weak, float strong, std::vecto
 // that far inside. (Subsampled chroma spreads its edges further, but a
 // wider window there loses dark undersides, where the chroma level keeps
 // rising inwards, more than it gains at bright edges: one window for both.)
+// What the half-coverage rule and the soft edges both read: within the
+// silhouettes' bounding box grown by `margin` windows, the local object level
+// of each cue (the largest evidence of a mask pixel within a window) and the
+// interior (pixels a whole window inside the outline, whatever their level).
+struct EdgeLevels {
+  cv::Rect roi;
+  cv::Mat m_roi;                     // the mask inside roi (a view, not a copy)
+  cv::Mat level_luma, level_chroma;  // level_chroma empty without chroma
+  cv::Mat interior;
+};
+
+bool MakeEdgeLevels(const cv::Mat& e_luma, const cv::Mat& e_chroma, int window, int margin,
+                    cv::Mat* mask, EdgeLevels* out) {
+  cv::Rect roi = cv::boundingRect(*mask);
+  if (roi.empty()) return false;
+  roi -= cv::Point(margin * window, margin * window);
+  roi += cv::Size(2 * margin * window, 2 * margin * window);
+  roi &= cv::Rect(0, 0, mask->cols, mask->rows);
+  out->roi = roi;
+  out->m_roi = (*mask)(roi);
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(window, window));
+  auto local_level = [&](const cv::Mat& e) {
+    cv::Mat masked = cv::Mat::zeros(roi.size(), CV_32F);
+    e(roi).copyTo(masked, out->m_roi);
+    cv::Mat level;
+    cv::dilate(masked, level, kernel);
+    return level;
+  };
+  out->level_luma = local_level(e_luma);
+  out->level_chroma = e_chroma.empty() ? cv::Mat() : local_level(e_chroma);
+  cv::erode(out->m_roi, out->interior,
+            cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * window + 1, 2 * window + 1)),
+            cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+  return true;
+}
+
 void HalfCoverageEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double weak, int blur,
                        cv::Mat* mask) {
   const int window = std::max(3, OddKernel(blur));
-  const cv::Size luma_window(window, window);
-  const cv::Size chroma_window = luma_window;
   // Only the silhouettes' surroundings matter: work in their bounding box.
-  cv::Rect roi = cv::boundingRect(*mask);
-  if (roi.empty()) return;
-  roi -= cv::Point(window, window);
-  roi += cv::Size(2 * window, 2 * window);
-  roi &= cv::Rect(0, 0, mask->cols, mask->rows);
-  cv::Mat m_roi = (*mask)(roi);
-  auto local_level = [&](const cv::Mat& e, cv::Size size) {
-    cv::Mat masked = cv::Mat::zeros(roi.size(), CV_32F);
-    e(roi).copyTo(masked, m_roi);
-    cv::Mat level;
-    cv::dilate(masked, level, cv::getStructuringElement(cv::MORPH_RECT, size));
-    return level;
-  };
-  const cv::Mat level_luma = local_level(e_luma, luma_window);
-  cv::Mat level_chroma;
-  if (!e_chroma.empty()) level_chroma = local_level(e_chroma, chroma_window);
+  EdgeLevels lv;
+  if (!MakeEdgeLevels(e_luma, e_chroma, window, 1, mask, &lv)) return;
   // Partial coverage exists only along the outline: pixels more than a
   // window inside it are kept whatever their level (a dark part next to a
   // bright one is not an edge). The band is a whole window deep because a
   // blurred, upsampled chroma edge can spread that far outwards.
-  cv::Mat interior;
-  cv::erode(m_roi, interior,
-            cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * window + 1, 2 * window + 1)),
-            cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
   const float w = static_cast<float>(weak);
-  for (int r = 0; r < roi.height; ++r) {
-    uint8_t* m = m_roi.ptr<uint8_t>(r);
-    const uint8_t* inside = interior.ptr<uint8_t>(r);
-    const float* el = e_luma.ptr<float>(roi.y + r) + roi.x;
-    const float* ll = level_luma.ptr<float>(r);
-    const float* ec = e_chroma.empty() ? nullptr : e_chroma.ptr<float>(roi.y + r) + roi.x;
-    const float* lc = e_chroma.empty() ? nullptr : level_chroma.ptr<float>(r);
-    for (int c = 0; c < roi.width; ++c) {
+  for (int r = 0; r < lv.roi.height; ++r) {
+    uint8_t* m = lv.m_roi.ptr<uint8_t>(r);
+    const uint8_t* inside = lv.interior.ptr<uint8_t>(r);
+    const float* el = e_luma.ptr<float>(lv.roi.y + r) + lv.roi.x;
+    const float* ll = lv.level_luma.ptr<float>(r);
+    const float* ec = e_chroma.empty() ? nullptr : e_chroma.ptr<float>(lv.roi.y + r) + lv.roi.x;
+    const float* lc = e_chroma.empty() ? nullptr : lv.level_chroma.ptr<float>(r);
+    for (int c = 0; c < lv.roi.width; ++c) {
       if (!m[c] || inside[c]) continue;
       const bool by_luma = ll[c] > w && el[c] >= 0.5f * ll[c];
       const bool by_chroma = ec && lc[c] > w && ec[c] >= 0.5f * lc[c];
@@ -312,36 +328,17 @@ void HalfCoverageEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double we
 void SoftEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double weak, int blur,
                cv::Mat* mask) {
   const int window = std::max(3, OddKernel(blur));
-  cv::Rect roi = cv::boundingRect(*mask);
-  if (roi.empty()) return;
-  roi -= cv::Point(2 * window, 2 * window);
-  roi += cv::Size(4 * window, 4 * window);
-  roi &= cv::Rect(0, 0, mask->cols, mask->rows);
-  cv::Mat m_roi = (*mask)(roi);
-  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(window, window));
-  auto local_level = [&](const cv::Mat& e) {
-    cv::Mat masked = cv::Mat::zeros(roi.size(), CV_32F);
-    e(roi).copyTo(masked, m_roi);
-    cv::Mat level;
-    cv::dilate(masked, level, kernel);
-    return level;
-  };
-  const cv::Mat level_luma = local_level(e_luma);
-  cv::Mat level_chroma;
-  if (!e_chroma.empty()) level_chroma = local_level(e_chroma);
-  cv::Mat interior;
-  cv::erode(m_roi, interior,
-            cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * window + 1, 2 * window + 1)),
-            cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+  EdgeLevels lv;
+  if (!MakeEdgeLevels(e_luma, e_chroma, window, 2, mask, &lv)) return;
   const float w = static_cast<float>(weak);
-  for (int r = 0; r < roi.height; ++r) {
-    uint8_t* m = m_roi.ptr<uint8_t>(r);
-    const uint8_t* inside = interior.ptr<uint8_t>(r);
-    const float* el = e_luma.ptr<float>(roi.y + r) + roi.x;
-    const float* ll = level_luma.ptr<float>(r);
-    const float* ec = e_chroma.empty() ? nullptr : e_chroma.ptr<float>(roi.y + r) + roi.x;
-    const float* lc = e_chroma.empty() ? nullptr : level_chroma.ptr<float>(r);
-    for (int c = 0; c < roi.width; ++c) {
+  for (int r = 0; r < lv.roi.height; ++r) {
+    uint8_t* m = lv.m_roi.ptr<uint8_t>(r);
+    const uint8_t* inside = lv.interior.ptr<uint8_t>(r);
+    const float* el = e_luma.ptr<float>(lv.roi.y + r) + lv.roi.x;
+    const float* ll = lv.level_luma.ptr<float>(r);
+    const float* ec = e_chroma.empty() ? nullptr : e_chroma.ptr<float>(lv.roi.y + r) + lv.roi.x;
+    const float* lc = e_chroma.empty() ? nullptr : lv.level_chroma.ptr<float>(r);
+    for (int c = 0; c < lv.roi.width; ++c) {
       if (inside[c]) continue;
       float fraction = 0;
       if (ll[c] > w) fraction = el[c] / ll[c];
