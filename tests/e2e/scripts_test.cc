@@ -11,6 +11,7 @@
 #include "core/measure.h"
 #include "render/renderer.h"
 #include "render/shapes.h"
+#include "run_command.h"
 
 #include <glib/gstdio.h>
 
@@ -23,31 +24,8 @@
 
 namespace {
 
-std::string Env(const char* name) {
-  const char* v = g_getenv(name);
-  return v ? v : "";
-}
-
-// Runs a command line; returns stdout, fills exit status and stderr.
-std::string Capture(const std::vector<std::string>& argv, int* status, std::string* err) {
-  std::vector<gchar*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<gchar*>(a.c_str()));
-  args.push_back(nullptr);
-  gchar* out = nullptr;
-  gchar* errs = nullptr;
-  GError* error = nullptr;
-  gint wait = 0;
-  const gboolean ok = g_spawn_sync(nullptr, args.data(), nullptr, G_SPAWN_SEARCH_PATH, nullptr,
-                                   nullptr, &out, &errs, &wait, &error);
-  EXPECT_TRUE(ok) << (error ? error->message : "");
-  std::string result = out ? out : "";
-  if (err) *err = errs ? errs : "";
-  *status = ok ? (g_spawn_check_wait_status(wait, nullptr) ? 0 : 1) : -1;
-  g_free(out);
-  g_free(errs);
-  if (error) g_error_free(error);
-  return result;
-}
+using mcv::test::Env;
+using mcv::test::RunCommand;
 
 double JsonNumber(const std::string& json, const std::string& key) {
   const std::string k = "\"" + key + "\":";
@@ -60,7 +38,7 @@ TEST(Scripts, SyntheticDemoPrintsMeasuredAndTrueVolume) {
   const std::string script = Env("MCV_SOURCE_ROOT") + "/pipelines/synthetic.sh";
   int status = 0;
   std::string err;
-  const std::string out = Capture({"bash", script, "--points", "50000"}, &status, &err);
+  const std::string out = RunCommand({"bash", script, "--points", "50000"}, &status, &err);
   ASSERT_EQ(status, 0) << err << out;
   EXPECT_NE(err.find("gst-launch-1.0"), std::string::npos) << "the script prints its launch line";
   EXPECT_NE(out.find("true volume: 208.75 cm^3"), std::string::npos) << out;
@@ -134,7 +112,7 @@ TEST(Scripts, MeasureImagesOnDevMasksMatchesTheirVisualHull) {
                      names[i] + ".png");
     int status = 0;
     std::string err;
-    const std::string out = Capture(argv, &status, &err);
+    const std::string out = RunCommand(argv, &status, &err);
     ASSERT_EQ(status, 0) << err;
     const double volume = JsonNumber(out, "volume"), se = JsonNumber(out, "stderr");
     const double tolerance = 3 * std::sqrt(se * se + scene.hull_error_cm3 * scene.hull_error_cm3);
@@ -180,7 +158,7 @@ TEST(Scripts, MeasureSequenceGivesOneRecordPerObjectOfABelt) {
             "for p in $pids; do wait $p; done";
   int status = 0;
   std::string err;
-  Capture({"bash", "-c", render.str()}, &status, &err);
+  RunCommand({"bash", "-c", render.str()}, &status, &err);
   ASSERT_EQ(status, 0) << err;
 
   std::vector<std::string> argv = {"bash", root + "/pipelines/measure-sequence.sh", "--points",
@@ -190,7 +168,7 @@ TEST(Scripts, MeasureSequenceGivesOneRecordPerObjectOfABelt) {
   argv.push_back(bgs);
   argv.push_back(rig);
   for (int c = 0; c < 5; ++c) argv.push_back(dir + "/cam" + std::to_string(c) + "-%02d.png");
-  const std::string out = Capture(argv, &status, &err);
+  const std::string out = RunCommand(argv, &status, &err);
   ASSERT_EQ(status, 0) << err << out;
   EXPECT_NE(err.find("gst-launch-1.0 -q mcvolume"), std::string::npos) << err;
   EXPECT_NE(err.find("trigger=per-object"), std::string::npos) << err;

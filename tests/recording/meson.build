@@ -3,6 +3,6 @@
 # file's tracks.
 gstpbutils_rec_dep = dependency('gstreamer-pbutils-1.0', version : gst_req)
 recording_test = executable('recording_test', 'recording_test.cc',
-  dependencies : [gtest_dep, gst_dep, gstpbutils_rec_dep])
+  include_directories : test_inc, dependencies : [gtest_dep, gst_dep, gstpbutils_rec_dep])
 test('record and replay', recording_test,
   env : test_env, suite : 'production', depends : mcvolume_plugin, timeout : 240)

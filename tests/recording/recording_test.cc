@@ -9,6 +9,8 @@
 #include <glib/gstdio.h>
 #include <gtest/gtest.h>
 
+#include "run_command.h"
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,33 +23,11 @@
 
 namespace {
 
-std::string Env(const char* name) {
-  const char* v = g_getenv(name);
-  return v ? v : "";
-}
+using mcv::test::Env;
+using mcv::test::RunCommand;
 
 std::string Script(const char* name) { return Env("MCV_SOURCE_ROOT") + "/pipelines/" + name; }
 std::string Rig() { return Env("MCV_SOURCE_ROOT") + "/calibration/rig/default-rig.yml"; }
-
-// Runs a command; returns stdout, sets the exit status (0 on success) and stderr.
-std::string RunCommand(const std::vector<std::string>& argv, int* status, std::string* err = nullptr) {
-  std::vector<gchar*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<gchar*>(a.c_str()));
-  args.push_back(nullptr);
-  gchar *out = nullptr, *errs = nullptr;
-  GError* error = nullptr;
-  gint wait = 0;
-  const gboolean ok = g_spawn_sync(nullptr, args.data(), nullptr, G_SPAWN_SEARCH_PATH, nullptr,
-                                   nullptr, &out, &errs, &wait, &error);
-  EXPECT_TRUE(ok) << (error ? error->message : "");
-  std::string result = out ? out : "";
-  if (err) *err = errs ? errs : "";
-  *status = ok ? (g_spawn_check_wait_status(wait, nullptr) ? 0 : 1) : -1;
-  g_free(out);
-  g_free(errs);
-  if (error) g_error_free(error);
-  return result;
-}
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
