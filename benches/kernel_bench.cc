@@ -197,9 +197,13 @@ void BM_KernelThreads(benchmark::State& state) {
 
 // The kernel on one instruction set, without Prepare in the loop.
 void BM_KernelIsa(benchmark::State& state) {
-  const KernelIsa isa = state.range(0) ? KernelIsa::kAvx2 : KernelIsa::kScalar;
-  if (isa == KernelIsa::kAvx2 && !KernelHasAvx2()) {
-    state.SkipWithError("no AVX2");
+  // isa: 0 scalar, 1 AVX2, 2 AVX-512
+  const KernelIsa isa = state.range(0) == 2   ? KernelIsa::kAvx512
+                        : state.range(0) == 1 ? KernelIsa::kAvx2
+                                              : KernelIsa::kScalar;
+  if ((isa == KernelIsa::kAvx2 && !KernelHasAvx2()) ||
+      (isa == KernelIsa::kAvx512 && !KernelHasAvx512())) {
+    state.SkipWithError("this CPU lacks the instruction set");
     return;
   }
   HitKernel kernel;
@@ -352,7 +356,7 @@ BENCHMARK(BM_Kernel)->ArgNames({"sampler", "N", "threads"})
     ->UseRealTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KernelThreads)->ArgNames({"N"})->Arg(1000000)->Arg(4000000)
     ->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_KernelIsa)->ArgNames({"avx2"})->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_KernelIsa)->ArgNames({"isa"})->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KernelPrepare)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KernelImageSize)->ArgNames({"scale%"})->Arg(50)->Arg(100)->Arg(150)->Arg(200)
     ->Unit(benchmark::kMicrosecond);

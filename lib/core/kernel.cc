@@ -59,7 +59,7 @@ bool ExactProjector::Inside(const cv::Vec3d& x) const {
 
 namespace {
 
-constexpr size_t kBlock = 1024;  // points per block (a multiple of 8)
+constexpr size_t kBlock = 1024;  // points per block (a multiple of 16: whole SIMD passes)
 
 }  // namespace
 
@@ -230,6 +230,15 @@ struct HitKernel::FastRandom {
   FastMt64 mt;
 };
 
+bool KernelHasAvx512() {
+#if MCV_X86 && defined(__GNUC__)
+  static const bool has = KernelHasAvx2() && __builtin_cpu_supports("avx512f");
+  return has;
+#else
+  return false;
+#endif
+}
+
 bool KernelHasAvx2() {
 #if MCV_X86 && defined(__GNUC__)
   static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
@@ -269,8 +278,12 @@ void HitKernel::Prepare(const std::vector<View>& views, const Box& box,
   options_ = options;
   box_ = box;
   isa_ = options.isa;
-  if (isa_ == KernelIsa::kAuto || (isa_ == KernelIsa::kAvx2 && !KernelHasAvx2()))
-    isa_ = KernelHasAvx2() ? KernelIsa::kAvx2 : KernelIsa::kScalar;
+  // Asked for a path this CPU lacks: the best it has, down to scalar.
+  if (isa_ == KernelIsa::kAvx512 && !KernelHasAvx512()) isa_ = KernelIsa::kAuto;
+  if (isa_ == KernelIsa::kAvx2 && !KernelHasAvx2()) isa_ = KernelIsa::kAuto;
+  if (isa_ == KernelIsa::kAuto)
+    isa_ = KernelHasAvx512() ? KernelIsa::kAvx512
+                             : KernelHasAvx2() ? KernelIsa::kAvx2 : KernelIsa::kScalar;
   view_count_ = views.size();
   if (views_.size() < views.size()) views_.resize(views.size());
   for (auto& w : workers_) w->stats = KernelStats();
@@ -555,6 +568,93 @@ __attribute__((target("avx2,fma,popcnt"))) size_t PassAvx2(const HitKernel::View
 }
 #endif
 
+#if MCV_X86 && defined(__GNUC__)
+// The same pass, sixteen points at a time with AVX-512 (chosen at run time
+// when the CPU has it): the same operations in the same order, so the same
+// verdicts, with the lane masks in mask registers and the survivors moved to
+// the front by a register compress (vcompressps into a register, then a
+// plain store: the compress-to-memory form is slow on some CPUs).
+// (GCC 12's AVX-512 headers trip -Wmaybe-uninitialized on their own
+// _mm512_undefined_* placeholders (seen here when building); nothing in this
+// function reads an uninitialized value.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+template <bool kWindowTest>
+__attribute__((target("avx512f,avx2,fma,popcnt"))) size_t PassAvx512(
+    const HitKernel::ViewState& s, int k, float* X, float* Y, float* Z, uint32_t* id,
+    uint32_t* flags, size_t n) {
+  const __m512i last_word = _mm512_set1_epi32(static_cast<int>(s.bits.size() - 1));
+  const __m512 a00 = _mm512_set1_ps(s.a[0][0]), a01 = _mm512_set1_ps(s.a[0][1]),
+               a02 = _mm512_set1_ps(s.a[0][2]), a03 = _mm512_set1_ps(s.a[0][3]);
+  const __m512 a10 = _mm512_set1_ps(s.a[1][0]), a11 = _mm512_set1_ps(s.a[1][1]),
+               a12 = _mm512_set1_ps(s.a[1][2]), a13 = _mm512_set1_ps(s.a[1][3]);
+  const __m512 a20 = _mm512_set1_ps(s.a[2][0]), a21 = _mm512_set1_ps(s.a[2][1]),
+               a22 = _mm512_set1_ps(s.a[2][2]), a23 = _mm512_set1_ps(s.a[2][3]);
+  const __m512 ww = _mm512_set1_ps(static_cast<float>(s.ww));
+  const __m512 wh = _mm512_set1_ps(static_cast<float>(s.wh));
+  const __m512 g = _mm512_set1_ps(s.guard), g1 = _mm512_set1_ps(1.0f - s.guard);
+  const __m512 dmin = _mm512_set1_ps(s.den_min), zero = _mm512_setzero_ps();
+  const __m512 one_f = _mm512_set1_ps(1.0f);
+  const __m512i row_bits = _mm512_set1_epi32(s.row_bits);
+  const __m512i c31 = _mm512_set1_epi32(31), one = _mm512_set1_epi32(1);
+  const int* bits = reinterpret_cast<const int*>(s.bits.data());
+  size_t out = 0;
+  for (size_t i = 0; i < n; i += 16) {
+    // Lanes past n hold stale values: never kept.
+    const __mmask16 valid =
+        n - i >= 16 ? static_cast<__mmask16>(0xFFFF)
+                    : static_cast<__mmask16>((1u << (n - i)) - 1u);
+    const __m512 x = _mm512_loadu_ps(X + i), y = _mm512_loadu_ps(Y + i), z = _mm512_loadu_ps(Z + i);
+    const __m512 den = _mm512_fmadd_ps(a20, x, _mm512_fmadd_ps(a21, y, _mm512_fmadd_ps(a22, z, a23)));
+    const __m512 nu = _mm512_fmadd_ps(a00, x, _mm512_fmadd_ps(a01, y, _mm512_fmadd_ps(a02, z, a03)));
+    const __m512 nv = _mm512_fmadd_ps(a10, x, _mm512_fmadd_ps(a11, y, _mm512_fmadd_ps(a12, z, a13)));
+    const __m512 r = _mm512_div_ps(one_f, den);
+    const __m512 qu = _mm512_mul_ps(nu, r), qv = _mm512_mul_ps(nv, r);
+    const __m512 fu = _mm512_roundscale_ps(qu, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+    const __m512 fv = _mm512_roundscale_ps(qv, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+    const __m512 du = _mm512_sub_ps(qu, fu), dv = _mm512_sub_ps(qv, fv);
+    // ok: in front and clear of every pixel edge (false for NaN)
+    __mmask16 ok = _mm512_mask_cmp_ps_mask(valid, den, dmin, _CMP_GT_OQ);
+    ok = _mm512_mask_cmp_ps_mask(ok, du, g, _CMP_GE_OQ);
+    ok = _mm512_mask_cmp_ps_mask(ok, du, g1, _CMP_LE_OQ);
+    ok = _mm512_mask_cmp_ps_mask(ok, dv, g, _CMP_GE_OQ);
+    ok = _mm512_mask_cmp_ps_mask(ok, dv, g1, _CMP_LE_OQ);
+    __mmask16 in = ok;
+    if (kWindowTest) {
+      in = _mm512_mask_cmp_ps_mask(in, fu, zero, _CMP_GE_OQ);
+      in = _mm512_mask_cmp_ps_mask(in, fu, ww, _CMP_LT_OQ);
+      in = _mm512_mask_cmp_ps_mask(in, fv, zero, _CMP_GE_OQ);
+      in = _mm512_mask_cmp_ps_mask(in, fv, wh, _CMP_LT_OQ);
+    }
+    const __m512i ci = _mm512_cvttps_epi32(fu), ri = _mm512_cvttps_epi32(fv);
+    const __m512i idx = _mm512_maskz_add_epi32(in, _mm512_mullo_epi32(ri, row_bits), ci);
+    // (The clamp only keeps memory safe; decided points are in the window.)
+    const __m512i word = _mm512_mask_i32gather_epi32(
+        _mm512_setzero_si512(), in, _mm512_min_epu32(_mm512_srli_epi32(idx, 5), last_word), bits, 4);
+    const __mmask16 inside = _mm512_mask_test_epi32_mask(
+        in, _mm512_srlv_epi32(word, _mm512_and_si512(idx, c31)), one);
+    // Kept: in the window with the bit set, or not decidable here (flagged).
+    const __mmask16 undecided = static_cast<__mmask16>(valid & ~ok);
+    const __mmask16 keep = static_cast<__mmask16>(inside | undecided);
+    if (keep == 0) continue;
+    const __m512i ids = _mm512_loadu_si512(id + i);
+    if (undecided) {  // rare: flag those points for the exact test
+      alignas(64) uint32_t lane_id[16];
+      _mm512_store_si512(lane_id, ids);
+      for (unsigned b = undecided; b; b &= b - 1) flags[lane_id[__builtin_ctz(b)]] |= 1u << k;
+    }
+    // In place: out <= i, and the sixteen lanes at i are already loaded.
+    _mm512_storeu_ps(X + out, _mm512_maskz_compress_ps(keep, x));
+    _mm512_storeu_ps(Y + out, _mm512_maskz_compress_ps(keep, y));
+    _mm512_storeu_ps(Z + out, _mm512_maskz_compress_ps(keep, z));
+    _mm512_storeu_si512(id + out, _mm512_maskz_compress_epi32(keep, ids));
+    out += static_cast<size_t>(__builtin_popcount(static_cast<unsigned>(keep)));
+  }
+  return out;
+}
+#pragma GCC diagnostic pop
+#endif
+
 }  // namespace
 
 namespace {
@@ -658,7 +758,8 @@ uint64_t HitKernel::CountBlock(Worker& w, size_t n, uint8_t* inside) {
   const double* uy = w.uy.data();
   const double* uz = w.uz.data();
 #if MCV_X86 && defined(__GNUC__)
-  if (isa_ == KernelIsa::kAvx2) {
+  const bool simd = isa_ != KernelIsa::kScalar;  // AVX2 or AVX-512: AVX2 helpers
+  if (simd) {
     StartBlockAvx2(ux, uy, uz, X, Y, Z, id, flags, n);  // lanes past n: never kept
   } else
 #endif
@@ -671,6 +772,12 @@ uint64_t HitKernel::CountBlock(Worker& w, size_t n, uint8_t* inside) {
   for (size_t k = 0; k < fast_views && live > 0; ++k) {
     w.stats.float_tests += live;
 #if MCV_X86 && defined(__GNUC__)
+    if (isa_ == KernelIsa::kAvx512) {
+      live = views_[k].inner
+                 ? PassAvx512<false>(views_[k], static_cast<int>(k), X, Y, Z, id, flags, live)
+                 : PassAvx512<true>(views_[k], static_cast<int>(k), X, Y, Z, id, flags, live);
+      continue;
+    }
     if (isa_ == KernelIsa::kAvx2) {
       live = views_[k].inner
                  ? PassAvx2<false>(views_[k], static_cast<int>(k), X, Y, Z, id, flags, live)
@@ -688,7 +795,7 @@ uint64_t HitKernel::CountBlock(Worker& w, size_t n, uint8_t* inside) {
   uint64_t exact = 0;
 
 #if MCV_X86 && defined(__GNUC__)
-  if (isa_ == KernelIsa::kAvx2 && all_fast && !inside) {
+  if (simd && all_fast && !inside) {
     // Eight survivors at a time: unflagged ones count as hits; the few
     // flagged ones are listed (compacted into id[0 ..)) for the loop below.
     size_t flagged = 0;

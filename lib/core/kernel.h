@@ -7,8 +7,8 @@
 //     projects into, so all five fit in L1/L2 cache;
 //   - each pinhole view's projection is folded into one single-precision 3x4
 //     matrix acting on the point's unit-box coordinates and giving window
-//     pixel coordinates directly; eight points go through it at once (AVX2,
-//     chosen at run time; a scalar path elsewhere);
+//     pixel coordinates directly; sixteen points go through it at once
+//     (AVX-512) or eight (AVX2), chosen at run time; a scalar path elsewhere;
 //   - views are tried in order of how much of their window they reject, and
 //     after each view the surviving points are compacted (an AVX2 permute
 //     per eight points), so later views only see the points still inside;
@@ -58,7 +58,9 @@ class ExactProjector {
   int cols_ = 0, rows_ = 0;
 };
 
-enum class KernelIsa { kAuto, kScalar, kAvx2 };
+// kAuto: AVX-512 if the CPU has it, else AVX2, else scalar. A path the CPU
+// lacks falls back the same way.
+enum class KernelIsa { kAuto, kScalar, kAvx2, kAvx512 };
 
 struct KernelOptions {
   // Threads for the replicates: 0 = automatic (every core, up to 2 per
@@ -134,5 +136,8 @@ class HitKernel {
 
 // True when this CPU can run the AVX2 path.
 bool KernelHasAvx2();
+// True when this CPU can run the AVX-512 path (AVX-512F, and AVX2 for the
+// helpers it shares with the AVX2 path).
+bool KernelHasAvx512();
 
 }  // namespace mcv

@@ -2,7 +2,8 @@
 // per-point projection: the same hits for the same points, except possibly
 // for points within 1e-3 px of a pixel edge (checked by computing those
 // points' exact projections), for pinhole and distorted cameras, every
-// sampler, both instruction-set paths, and any number of threads.
+// sampler, every instruction-set path (scalar, AVX2, AVX-512 where the CPU
+// has them), and any number of threads.
 #include "core/bounds.h"
 #include "core/estimator.h"
 #include "core/kernel.h"
@@ -10,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -106,10 +108,13 @@ std::vector<double> SamplerPoints(SamplerKind kind, uint64_t seed, uint32_t rep,
 std::vector<KernelIsa> Isas() {
   std::vector<KernelIsa> isas = {KernelIsa::kScalar};
   if (KernelHasAvx2()) isas.push_back(KernelIsa::kAvx2);
+  if (KernelHasAvx512()) isas.push_back(KernelIsa::kAvx512);
   return isas;
 }
 
-const char* IsaName(KernelIsa isa) { return isa == KernelIsa::kAvx2 ? "avx2" : "scalar"; }
+const char* IsaName(KernelIsa isa) {
+  return isa == KernelIsa::kAvx512 ? "avx512" : isa == KernelIsa::kAvx2 ? "avx2" : "scalar";
+}
 
 TEST(KernelTest, SameHitsAsTheExactProjectionForEverySamplerAndCamera) {
   const struct {
@@ -129,6 +134,47 @@ TEST(KernelTest, SameHitsAsTheExactProjectionForEverySamplerAndCamera) {
                          std::string(rig.name) + (box == &tight ? " tight " : " loose ") +
                              Name(kind) + " " + IsaName(isa));
         }
+  }
+}
+
+// Every SIMD path runs when asked (on a CPU that has it) and gives the
+// scalar path's verdict for every point, flagged edge points included: they
+// compute the same float operations in the same order, so the same floats.
+// Block tails of every length 1 .. 16 come from the odd point count.
+TEST(KernelTest, SimdPathsGiveTheScalarPathsVerdicts) {
+  const std::vector<View>& views = R().pinhole;
+  Box box = TightBox(views);
+  box.x_l -= 10; box.x_u += 10; box.z_u += 10;  // looser: more edges and misses
+  for (SamplerKind kind : {SamplerKind::kRandom, SamplerKind::kSobol}) {
+    const size_t n = 50000 + 1023;
+    const std::vector<double> u = SamplerPoints(kind, 5, 1, n);
+    std::vector<uint8_t> want(n), got(n);
+    HitKernel scalar;
+    KernelOptions opt;
+    opt.isa = KernelIsa::kScalar;
+    scalar.Prepare(views, box, opt);
+    ASSERT_EQ(scalar.isa(), KernelIsa::kScalar);
+    const uint64_t want_hits = scalar.CountPoints(u.data(), n, want.data());
+    ASSERT_GT(want_hits, n / 10);
+    for (KernelIsa isa : Isas()) {
+      HitKernel k;
+      opt.isa = isa;
+      k.Prepare(views, box, opt);
+      EXPECT_EQ(k.isa(), isa) << IsaName(isa);
+      // Several block lengths: whole blocks and the tails.
+      uint64_t hits = 0;
+      for (size_t i = 0; i < n;) {
+        const size_t m = std::min<size_t>(n - i, 1 + (i * 7919) % 3000);
+        hits += k.CountPoints(u.data() + 3 * i, m, got.data() + i);
+        i += m;
+      }
+      EXPECT_EQ(hits, want_hits) << Name(kind) << " " << IsaName(isa);
+      size_t differ = 0;
+      for (size_t i = 0; i < n; ++i) differ += want[i] != got[i];
+      EXPECT_EQ(differ, 0u) << Name(kind) << " " << IsaName(isa);
+      const KernelStats st = k.stats();
+      EXPECT_GT(st.exact_tests, 0u) << "no edge points were flagged: the test lost its point";
+    }
   }
 }
 
