@@ -351,6 +351,19 @@ void SoftEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double weak, int 
   }
 }
 
+// The part of a mask whose foreground lies in `box` that opening then
+// closing (OpenClose) can read or change: the erosion of the opening reads
+// `open` around the foreground, the dilations grow it by `open` and
+// `close`, the closing's erosion reads `close` around that. Each reach is
+// bounded by the kernel size (more than its half-width, for even sizes
+// too), plus one pixel; clipped to the image, whose edge the whole-frame
+// passes meet in the same place.
+cv::Rect MorphologyRegion(const cv::Rect& box, int open_size, int close_size, cv::Size image) {
+  const int pad = std::max(open_size, 0) + 2 * std::max(close_size, 0) + 1;
+  cv::Rect region(box.x - pad, box.y - pad, box.width + 2 * pad, box.height + 2 * pad);
+  return region & cv::Rect(cv::Point(0, 0), image);
+}
+
 }  // namespace
 
 bool PixelFormatFromString(const std::string& name, PixelFormat* format) {
@@ -419,11 +432,24 @@ cv::Mat GreyFromImage(const ImageView& frame) {
 
 std::array<double, 256> Histogram(const cv::Mat& grey) {
   if (grey.type() != CV_8UC1) throw std::invalid_argument("Histogram: expected CV_8UC1");
-  std::array<double, 256> hist{};
+  // Integer counts in four interleaved tables: a run of equal levels (the
+  // belt) then does not wait on one counter's previous increment. Counts are
+  // exact integers either way (up to 2^32 per table, far beyond any frame).
+  std::array<std::array<uint32_t, 256>, 4> counts{};
   for (int r = 0; r < grey.rows; ++r) {
     const uint8_t* row = grey.ptr<uint8_t>(r);
-    for (int c = 0; c < grey.cols; ++c) hist[row[c]] += 1.0;
+    int c = 0;
+    for (; c + 4 <= grey.cols; c += 4) {
+      ++counts[0][row[c]];
+      ++counts[1][row[c + 1]];
+      ++counts[2][row[c + 2]];
+      ++counts[3][row[c + 3]];
+    }
+    for (; c < grey.cols; ++c) ++counts[0][row[c]];
   }
+  std::array<double, 256> hist{};
+  for (int i = 0; i < 256; ++i)
+    hist[i] = static_cast<double>(counts[0][i]) + counts[1][i] + counts[2][i] + counts[3][i];
   return hist;
 }
 
@@ -799,7 +825,20 @@ SegmentResult Segmenter::SegmentGrey(const ImageView& frame) {
   const double level = std::floor(result.threshold);
   cv::threshold(smooth, result.mask, level, 255,
                 params_.invert ? cv::THRESH_BINARY_INV : cv::THRESH_BINARY);
-  PostProcess(params_, &result.mask);
+  // Opening and closing only around the silhouettes: in the bounding box of
+  // the thresholded pixels grown by what the four passes can reach, every
+  // pass sees exactly the pixels (all belt beyond the box) it sees on the
+  // whole frame, so the mask is the same (a unit test compares the two).
+  const cv::Rect box = cv::boundingRect(result.mask);
+  if (box.empty()) {
+    FillStats(&result);
+    return result;
+  }
+  cv::Mat roi = result.mask(MorphologyRegion(box, params_.open, params_.close,
+                                             result.mask.size()));
+  OpenClose(&roi, params_.open, params_.close);
+  if (params_.keep_largest) KeepLargestComponent(&result.mask);
+  if (params_.fill_holes) FillHoles(&result.mask);
   FillStats(&result);
   return result;
 }
@@ -1093,16 +1132,20 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
   }
 
   evidence_.create(size, CV_32F);
-  std::array<double, 256> evidence_hist{};
+  // Integer counts (exact, as the double ones were), accumulated without a
+  // floating-point add per pixel.
+  std::array<uint32_t, 256> evidence_counts{};
   for (int r = 0; r < size.height; ++r) {
     const float* el = e_luma_.ptr<float>(r);
     const float* ec = chroma ? e_chroma_.ptr<float>(r) : nullptr;
     float* ev = evidence_.ptr<float>(r);
     for (int c = 0; c < size.width; ++c) {
       ev[c] = ec ? std::max(el[c], ec[c]) : el[c];
-      evidence_hist[static_cast<int>(std::min(ev[c], 255.0f) + 0.5f)] += 1.0;
+      ++evidence_counts[static_cast<int>(std::min(ev[c], 255.0f) + 0.5f)];
     }
   }
+  std::array<double, 256> evidence_hist{};
+  for (int i = 0; i < 256; ++i) evidence_hist[i] = evidence_counts[i];
 
   SegmentResult result;
   result.noise_sigma = sigma_luma;

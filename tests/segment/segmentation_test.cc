@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <random>
 #include <stdexcept>
@@ -88,6 +89,24 @@ TEST(Histogram, CountsEveryPixelOfAView) {
   const auto h = Histogram(big(cv::Rect(1, 1, 6, 5)));  // non-continuous view
   EXPECT_DOUBLE_EQ(h[9], 12);
   EXPECT_DOUBLE_EQ(h[3], 18);
+}
+
+TEST(Histogram, AgreesWithOpenCVOnARandomImageOfOddWidth) {
+  // Odd width: the tail after the four-way unrolled part is counted too.
+  cv::Mat image(37, 1283, CV_8UC1);
+  cv::randu(image, 0, 256);
+  const auto h = Histogram(image);
+  cv::Mat expected;
+  const int channels[] = {0}, bins[] = {256};
+  const float range[] = {0, 256};
+  const float* ranges[] = {range};
+  cv::calcHist(&image, 1, channels, cv::Mat(), expected, 1, bins, ranges);
+  double total = 0;
+  for (int i = 0; i < 256; ++i) {
+    EXPECT_DOUBLE_EQ(h[i], expected.at<float>(i)) << "level " << i;
+    total += h[i];
+  }
+  EXPECT_DOUBLE_EQ(total, image.total());
 }
 
 TEST(RobustSigma, RecoversTheStdOfGaussianSamplesDespiteOutliers) {
@@ -358,6 +377,52 @@ TEST(MaskIoU, ByHand) {
 }
 
 // ---- the segmenter on constructed frames ---------------------------------
+
+// The grey pipeline opens and closes only around the thresholded pixels;
+// the mask must be the whole-frame one exactly: blobs at the corners and
+// edges (the image border), specks, pinholes, thin gaps, and even and odd
+// kernel sizes.
+TEST(Segmenter, GreyMorphologyAroundTheSilhouettesEqualsTheWholeFrame) {
+  cv::Mat frame(150, 211, CV_8UC1, cv::Scalar(40));
+  cv::circle(frame, {100, 75}, 30, cv::Scalar(210), cv::FILLED);
+  cv::circle(frame, {100, 75}, 2, cv::Scalar(40), cv::FILLED);  // pinhole
+  cv::rectangle(frame, cv::Rect(0, 0, 25, 18), cv::Scalar(200), cv::FILLED);  // corner
+  cv::rectangle(frame, cv::Rect(190, 60, 21, 40), cv::Scalar(220), cv::FILLED);  // right edge
+  cv::rectangle(frame, cv::Rect(140, 120, 30, 4), cv::Scalar(205), cv::FILLED);  // thin bar
+  cv::rectangle(frame, cv::Rect(140, 126, 30, 24), cv::Scalar(205), cv::FILLED);  // bottom edge
+  frame.at<uint8_t>(10, 120) = 230;  // specks
+  frame.at<uint8_t>(140, 20) = 230;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 6.0);
+  for (int r = 0; r < frame.rows; ++r)
+    for (int c = 0; c < frame.cols; ++c)
+      frame.at<uint8_t>(r, c) = cv::saturate_cast<uint8_t>(frame.at<uint8_t>(r, c) + noise(rng));
+  int compared = 0;
+  for (int blur : {0, 5})
+    for (int open : {0, 2, 3, 5, 8, 11})
+      for (int close : {0, 3, 4, 7, 12}) {
+        SegmentParams params;
+        params.blur = blur;
+        params.open = open;
+        params.close = close;
+        Segmenter segmenter(params);
+        const SegmentResult r = segmenter.Segment(ImageView::FromMat(frame));
+        // The whole-frame pipeline, step by step.
+        cv::Mat smooth = frame.clone();
+        if (blur > 0) cv::GaussianBlur(frame, smooth, cv::Size(blur, blur), 0, 0, cv::BORDER_REPLICATE);
+        const double t = IterativeThreshold(Histogram(smooth));
+        cv::Mat expected;
+        cv::threshold(smooth, expected, std::floor(t), 255, cv::THRESH_BINARY);
+        OpenClose(&expected, open, close);
+        EXPECT_DOUBLE_EQ(r.threshold, t);
+        EXPECT_EQ(cv::countNonZero(r.mask != expected), 0)
+            << "blur " << blur << " open " << open << " close " << close;
+        EXPECT_EQ(r.area, cv::countNonZero(expected));
+        EXPECT_EQ(r.touches_border, TouchesBorder(expected));
+        ++compared;
+      }
+  EXPECT_EQ(compared, 60);
+}
 
 TEST(Segmenter, PaperPipelineOnATwoLevelFrame) {
   cv::Mat frame(120, 161, CV_8UC1, cv::Scalar(30));
