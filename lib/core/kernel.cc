@@ -110,6 +110,8 @@ class FastMt64 {
   }
   // The next n values in [0, 1).
   void Fill(double* out, size_t n);
+  // The twist's instruction set (the kernel's path: scalar, AVX2, AVX-512).
+  KernelIsa isa = KernelIsa::kScalar;
 
  private:
   void Twist();
@@ -176,11 +178,78 @@ __attribute__((target("avx2"))) void TwistAvx2(uint64_t* mt, double* ready) {
     _mm256_storeu_pd(ready + k, _mm256_min_pd(_mm256_mul_pd(d, two_m64), below_one));
   }
 }
+
+bool HasAvx512Dq() {
+  static const bool has = KernelHasAvx512() && __builtin_cpu_supports("avx512dq");
+  return has;
+}
+
+// The same twist and tempering, eight lanes at a time, and the conversion by
+// vcvtuqq2pd: the correctly rounded double(z), as the scalar conversion.
+// (The pragmas: as for PassAvx512 below.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+__attribute__((target("avx512f,avx512dq,avx2"))) void TwistAvx512(uint64_t* mt, double* ready) {
+  constexpr int kN = FastMt64::kN, kM = FastMt64::kM;
+  const __m512i upper = _mm512_set1_epi64(static_cast<long long>(0xFFFFFFFF80000000ull));
+  const __m512i lower = _mm512_set1_epi64(0x7FFFFFFFll);
+  const __m512i matrix = _mm512_set1_epi64(static_cast<long long>(0xB5026F5AA96619E9ull));
+  const __m512i one = _mm512_set1_epi64(1);
+  // mt[i..i+7] from mt[i..i+8] and mt[j..j+7]: the odd y's get the matrix.
+#define MCV_TWIST_STEP8(i, j)                                                                   \
+  do {                                                                                          \
+    const __m512i a = _mm512_loadu_si512(mt + (i));                                             \
+    const __m512i b = _mm512_loadu_si512(mt + (i) + 1);                                         \
+    const __m512i c = _mm512_loadu_si512(mt + (j));                                             \
+    const __m512i y = _mm512_or_si512(_mm512_and_si512(a, upper), _mm512_and_si512(b, lower));  \
+    const __mmask8 odd = _mm512_test_epi64_mask(y, one);                                        \
+    const __m512i r0 = _mm512_xor_si512(c, _mm512_srli_epi64(y, 1));                            \
+    _mm512_storeu_si512(mt + (i), _mm512_mask_xor_epi64(r0, odd, r0, matrix));                  \
+  } while (0)
+  constexpr uint64_t kUpper = 0xFFFFFFFF80000000ull, kLower = 0x7FFFFFFFull;
+  constexpr uint64_t kMatrix = 0xB5026F5AA96619E9ull;
+  int i = 0;
+  for (; i + 8 <= kN - kM; i += 8) MCV_TWIST_STEP8(i, i + kM);  // 0 .. 151
+  for (; i < kN - kM; ++i) {                                       // 152 .. 155
+    const uint64_t y = (mt[i] & kUpper) | (mt[i + 1] & kLower);
+    mt[i] = mt[i + kM] ^ (y >> 1) ^ ((y & 1) ? kMatrix : 0);
+  }
+  // From 156 on, mt[i - 156 ..] is already new: eight lanes read only those.
+  for (; i + 8 <= kN - 1; i += 8) MCV_TWIST_STEP8(i, i + kM - kN);  // 156 .. 307
+#undef MCV_TWIST_STEP8
+  for (; i < kN - 1; ++i) {
+    const uint64_t y = (mt[i] & kUpper) | (mt[i + 1] & kLower);
+    mt[i] = mt[i + kM - kN] ^ (y >> 1) ^ ((y & 1) ? kMatrix : 0);
+  }
+  const uint64_t y = (mt[kN - 1] & kUpper) | (mt[0] & kLower);
+  mt[kN - 1] = mt[kM - 1] ^ (y >> 1) ^ ((y & 1) ? kMatrix : 0);
+
+  const __m512i t1 = _mm512_set1_epi64(0x5555555555555555ll);
+  const __m512i t2 = _mm512_set1_epi64(0x71D67FFFEDA60000ll);
+  const __m512i t3 = _mm512_set1_epi64(static_cast<long long>(0xFFF7EEE000000000ull));
+  const __m512d two_m64 = _mm512_set1_pd(0x1p-64), below_one = _mm512_set1_pd(0x1.fffffffffffffp-1);
+  for (int k = 0; k < kN; k += 8) {  // 312 = 39 x 8
+    __m512i z = _mm512_loadu_si512(mt + k);
+    z = _mm512_xor_si512(z, _mm512_and_si512(_mm512_srli_epi64(z, 29), t1));
+    z = _mm512_xor_si512(z, _mm512_and_si512(_mm512_slli_epi64(z, 17), t2));
+    z = _mm512_xor_si512(z, _mm512_and_si512(_mm512_slli_epi64(z, 37), t3));
+    z = _mm512_xor_si512(z, _mm512_srli_epi64(z, 43));
+    const __m512d d = _mm512_cvtepu64_pd(z);  // round to nearest, as static_cast
+    _mm512_storeu_pd(ready + k, _mm512_min_pd(_mm512_mul_pd(d, two_m64), below_one));
+  }
+}
+#pragma GCC diagnostic pop
 #endif
 
 void FastMt64::Twist() {
 #if MCV_X86 && defined(__GNUC__)
-  if (KernelHasAvx2()) {
+  if (isa == KernelIsa::kAvx512 && HasAvx512Dq()) {
+    TwistAvx512(mt_, ready_);
+    next_ = 0;
+    return;
+  }
+  if (isa != KernelIsa::kScalar && KernelHasAvx2()) {
     TwistAvx2(mt_, ready_);
     next_ = 0;
     return;
@@ -574,11 +643,12 @@ __attribute__((target("avx2,fma,popcnt"))) size_t PassAvx2(const HitKernel::View
 // verdicts, with the lane masks in mask registers and the survivors moved to
 // the front by a register compress (vcompressps into a register, then a
 // plain store: the compress-to-memory form is slow on some CPUs).
-// (GCC 12's AVX-512 headers trip -Wmaybe-uninitialized on their own
+// (GCC 12's AVX-512 headers trip -W[maybe-]uninitialized on their own
 // _mm512_undefined_* placeholders (seen here when building); nothing in this
 // function reads an uninitialized value.)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 template <bool kWindowTest>
 __attribute__((target("avx512f,avx2,fma,popcnt"))) size_t PassAvx512(
     const HitKernel::ViewState& s, int k, float* X, float* Y, float* Z, uint32_t* id,
@@ -873,6 +943,7 @@ void HitKernel::RunWorker(int index, SamplerKind kind, uint64_t seed, uint32_t r
     bool fast = false;
     if (kind == SamplerKind::kRandom && options_.fast_random) {
       if (!w.fast_random) w.fast_random = std::make_unique<FastRandom>();
+      w.fast_random->mt.isa = isa_;
       w.fast_random->mt.Seed(MixSeed(seed ^ MixSeed(r)));
       double a[3], b[3];
       sampler->Next(a);

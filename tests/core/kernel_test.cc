@@ -294,19 +294,22 @@ TEST(KernelTest, ThreadCountDoesNotChangeTheResult) {
 // RandomSampler: the same hits per replicate with and without it.
 TEST(KernelTest, FastRandomStreamIsTheSamplers) {
   const Box box = TightBox(R().pinhole);
+  // Every path's copy of the stream (its twist follows the kernel's path).
+  for (KernelIsa isa : Isas())
   for (uint64_t seed : {0u, 1u, 77u}) {
     uint64_t with[1], without[1];
     HitKernel kernel;
     KernelOptions opt;
+    opt.isa = isa;
     kernel.Prepare(R().pinhole, box, opt);
     kernel.CountReplicates(SamplerKind::kRandom, seed, 1, 200003, with);
     opt.fast_random = false;
     kernel.Prepare(R().pinhole, box, opt);
     kernel.CountReplicates(SamplerKind::kRandom, seed, 1, 200003, without);
-    EXPECT_EQ(with[0], without[0]) << seed;
+    EXPECT_EQ(with[0], without[0]) << seed << " " << IsaName(isa);
     // And point by point on the sampler's own points.
     const std::vector<double> u = SamplerPoints(SamplerKind::kRandom, seed, 0, 200003);
-    EXPECT_EQ(kernel.CountPoints(u.data(), u.size() / 3), with[0]) << seed;
+    EXPECT_EQ(kernel.CountPoints(u.data(), u.size() / 3), with[0]) << seed << " " << IsaName(isa);
   }
 }
 
