@@ -152,10 +152,20 @@ void BlurPlanes(Segmenter::Planes* planes, int blur, ChromaLayout layout) {
 
 // Quarter-level histogram over [-64, 64] (513 bins) for robust noise
 // estimates of float differences; values beyond land in the end bins.
-inline void AddQuarter(float value, std::vector<double>* hist) {
+// Integer counts: exact, and cheaper per sample than a double add.
+using QuarterCounts = std::array<uint32_t, 513>;
+
+inline void AddQuarter(float value, QuarterCounts* hist) {
   // Nearest bin; the offset keeps the argument positive so the cast rounds.
   const float at = std::clamp(value * 4.0f + 256.5f, 0.0f, 512.0f);
-  (*hist)[static_cast<int>(at)] += 1.0;
+  ++(*hist)[static_cast<int>(at)];
+}
+
+// Robust std (in levels) of the samples of a quarter-level histogram.
+double QuarterSigma(const QuarterCounts& counts) {
+  std::array<double, 513> hist;
+  for (int i = 0; i < 513; ++i) hist[i] = counts[i];
+  return RobustSigmaFromHistogram(hist.data(), 513) / 4.0;
 }
 
 // Median of frame / reference luma over well-lit reference pixels, sampled
@@ -910,7 +920,7 @@ Segmenter::ChangeResult Segmenter::FindChange(const ImageView& frame, const Plan
   const float sb = 1.0f / (2.0f * (1.0f - kb)), sr = 1.0f / (2.0f * (1.0f - kr));
   const int csx = layout == ChromaLayout::kFull ? 1 : 2;
   const int csy = layout == ChromaLayout::k420 ? 2 : 1;
-  std::vector<double> hist_y(513, 0.0), hist_c(513, 0.0);
+  QuarterCounts hist_y{}, hist_c{};
   for (int j = 0; j < gh; ++j) {
     const int r = j * kGridStep + kGridStep / 2;
     float* g = grid_.ptr<float>(j);
@@ -973,9 +983,9 @@ Segmenter::ChangeResult Segmenter::FindChange(const ImageView& frame, const Plan
     for (int i = 0; i < gw; ++i) AddQuarter(g[3 * i] - *gain * g[3 * i + 1], &hist_y);
   }
   const float sigma_y = static_cast<float>(
-      std::max(RobustSigmaFromHistogram(hist_y.data(), 513) / 4.0, kMinNoiseSigma));
+      std::max(QuarterSigma(hist_y), kMinNoiseSigma));
   const float sigma_c = static_cast<float>(
-      std::max(RobustSigmaFromHistogram(hist_c.data(), 513) / 4.0, kMinNoiseSigma));
+      std::max(QuarterSigma(hist_c), kMinNoiseSigma));
   changed_.create(gh, gw, CV_8UC1);
   for (int j = 0; j < gh; ++j) {
     const float* g = grid_.ptr<float>(j);
@@ -1065,7 +1075,7 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
   // grey frames see only objects brighter than the belt, or with `invert`
   // only darker ones (shadows then count too).
   const float flip = !chroma && params_.invert ? -1.0f : 1.0f;
-  std::vector<double> luma_hist(513, 0.0);
+  QuarterCounts luma_hist{};
   e_luma_.create(size, CV_32F);
   for (int r = 0; r < size.height; ++r) {
     const float* y = p.y.ptr<float>(r);
@@ -1079,7 +1089,7 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
     }
   }
   const double sigma_luma =
-      std::max(RobustSigmaFromHistogram(luma_hist.data(), 513) / 4.0, kMinNoiseSigma);
+      std::max(QuarterSigma(luma_hist), kMinNoiseSigma);
 
   // Chroma evidence: what is left of the frame's chroma after removing the
   // belt's chroma scaled by the luma ratio (a shadow multiplies the belt's
@@ -1099,7 +1109,7 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
     }
     cv::Mat& distance = cs != size ? chroma_small_ : e_chroma_;
     distance.create(cs, CV_32F);
-    std::vector<double> chroma_hist(513, 0.0);
+    QuarterCounts chroma_hist{};
     const int step = cs.area() > 200000 ? 2 : 1;
     for (int r = 0; r < cs.height; ++r) {
       const float* y = y_at_chroma->ptr<float>(r);
@@ -1123,7 +1133,7 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
       }
     }
     const double sigma_chroma =
-        std::max(RobustSigmaFromHistogram(chroma_hist.data(), 513) / 4.0, kMinNoiseSigma);
+        std::max(QuarterSigma(chroma_hist), kMinNoiseSigma);
     if (cs != size) cv::resize(chroma_small_, e_chroma_, size, 0, 0, cv::INTER_LINEAR);
     // In noise-equivalent luma levels, so one weak level serves both cues.
     e_chroma_ *= sigma_luma / sigma_chroma;
