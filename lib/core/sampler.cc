@@ -294,9 +294,92 @@ bool HasAvx2() {
 #endif
 }
 
+#if MCV_SAMPLER_X86 && defined(__GNUC__)
+// Two blocks (sixteen points) per step with AVX-512: lanes 0..7 are block b,
+// lanes 8..15 block b + 1 (its state one Gray-code step on). The same Owen
+// hash; the bit reversal of each 32-bit lane by one GFNI affine transform
+// (the bits of each byte reversed) and one byte shuffle; the cell centre by
+// the exact unsigned conversion (vcvtudq2pd), plus 0.5, times 2^-32, all
+// exact: the same doubles as the scalar path.
+// (GCC 12's AVX-512 headers trip -W[maybe-]uninitialized on their own
+// _mm512_undefined_* placeholders; nothing here reads an uninitialized value.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+__attribute__((target("avx512f,avx512bw,gfni,avx2"))) void BlocksPlanarAvx512(
+    uint32_t state[3], uint32_t* index, const uint32_t block[3][8], const uint32_t rev_block[3][8],
+    const uint32_t dir[3][SobolSampler::kBits], const uint32_t rev_dir[3][SobolSampler::kBits],
+    const uint64_t owen_seed[3], bool owen, size_t pairs, double* out[3]) {
+  __m512i table[3], vs[3], vm[3], shift[3];
+  uint32_t rs[3];
+  for (int d = 0; d < 3; ++d) {
+    const __m256i t = _mm256_loadu_si256(
+        reinterpret_cast<const __m256i*>(owen ? rev_block[d] : block[d]));
+    table[d] = _mm512_inserti64x4(_mm512_castsi256_si512(t), t, 1);
+    const uint32_t s = static_cast<uint32_t>(owen_seed[d]);
+    vs[d] = _mm512_set1_epi32(static_cast<int>(s));
+    vm[d] = _mm512_set1_epi32(static_cast<int>((s >> 16) | 1u));
+    shift[d] = _mm512_set1_epi32(static_cast<int>(static_cast<uint32_t>(owen_seed[d] >> 32)));
+    rs[d] = ReverseBits(state[d]);
+  }
+  const __m512i k1 = _mm512_set1_epi32(0x3d20adea), k2 = _mm512_set1_epi32(0x05526c56),
+                k3 = _mm512_set1_epi32(0x53a22864);
+  const __m512i rev_byte_bits = _mm512_set1_epi64(0x8040201008040201ll);
+  const __m512i rev_bytes = _mm512_set_epi8(
+      12, 13, 14, 15, 8, 9, 10, 11, 4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11, 4, 5, 6,
+      7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11, 4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9,
+      10, 11, 4, 5, 6, 7, 0, 1, 2, 3);
+  const __m512d half = _mm512_set1_pd(0.5), scale = _mm512_set1_pd(kCellScale);
+  for (size_t b = 0; b < pairs; ++b) {
+    // The states of the two blocks: s0 now, s1 one step on, s2 after both.
+    const int k0 = __builtin_ctz(~(*index + 7u));
+    const int k1s = __builtin_ctz(~(*index + 15u));
+    for (int d = 0; d < 3; ++d) {
+      const uint32_t s0 = owen ? rs[d] : state[d];
+      const uint32_t s1 = owen ? s0 ^ rev_block[d][7] ^ rev_dir[d][k0]
+                               : s0 ^ block[d][7] ^ dir[d][k0];
+      __m512i x = _mm512_xor_si512(
+          _mm512_mask_set1_epi32(_mm512_set1_epi32(static_cast<int>(s0)), 0xFF00,
+                                 static_cast<int>(s1)),
+          table[d]);
+      if (owen) {
+        x = _mm512_xor_si512(x, _mm512_mullo_epi32(x, k1));
+        x = _mm512_add_epi32(x, vs[d]);
+        x = _mm512_mullo_epi32(x, vm[d]);
+        x = _mm512_xor_si512(x, _mm512_mullo_epi32(x, k2));
+        x = _mm512_xor_si512(x, _mm512_mullo_epi32(x, k3));
+        x = _mm512_xor_si512(x, shift[d]);
+        x = _mm512_shuffle_epi8(_mm512_gf2p8affine_epi64_epi8(x, rev_byte_bits, 0), rev_bytes);
+      }
+      const __m512d lo = _mm512_cvtepu32_pd(_mm512_castsi512_si256(x));
+      const __m512d hi = _mm512_cvtepu32_pd(_mm512_extracti64x4_epi64(x, 1));
+      _mm512_storeu_pd(out[d] + 16 * b, _mm512_mul_pd(_mm512_add_pd(lo, half), scale));
+      _mm512_storeu_pd(out[d] + 16 * b + 8, _mm512_mul_pd(_mm512_add_pd(hi, half), scale));
+      state[d] ^= block[d][7] ^ dir[d][k0];
+      state[d] ^= block[d][7] ^ dir[d][k1s];
+      rs[d] ^= rev_block[d][7] ^ rev_dir[d][k0];
+      rs[d] ^= rev_block[d][7] ^ rev_dir[d][k1s];
+    }
+    *index += 16;
+  }
+}
+#pragma GCC diagnostic pop
+#endif
+
+bool HasAvx512Gfni() {
+#if MCV_SAMPLER_X86 && defined(__GNUC__)
+  static const bool has = HasAvx2() && __builtin_cpu_supports("avx512f") &&
+                          __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("gfni");
+  return has;
+#else
+  return false;
+#endif
+}
+
 }  // namespace
 
 bool SobolSampler::FillUsesAvx2() const { return simd_ && HasAvx2(); }
+bool SobolSampler::FillUsesAvx512() const { return simd_ && avx512_ && HasAvx512Gfni(); }
 
 void SobolSampler::Block8(double* x, double* y, double* z) {
   const bool owen = scramble_ == Scramble::kOwen;
@@ -350,6 +433,13 @@ void SobolSampler::FillPlanar(double* x, double* y, double* z, size_t n) {
     z[i] = u[2];
   }
 #if MCV_SAMPLER_X86 && defined(__GNUC__)
+  if (FillUsesAvx512() && i + 16 <= n) {
+    const size_t pairs = (n - i) / 16;
+    double* out[3] = {x + i, y + i, z + i};
+    BlocksPlanarAvx512(state_, &index_, block_, rev_block_, direction_, rev_direction_, owen_seed_,
+                       scramble_ == Scramble::kOwen, pairs, out);
+    i += 16 * pairs;
+  }
   if (FillUsesAvx2() && i + 8 <= n) {
     const size_t blocks = (n - i) / 8;
     double* out[3] = {x + i, y + i, z + i};

@@ -76,7 +76,12 @@ class SobolSampler : public Sampler {
   // Whether Fill uses the AVX2 path on this CPU (and not turned off by
   // set_simd(false), which tests use to check the scalar path).
   bool FillUsesAvx2() const;
+  // Whether FillPlanar also uses the AVX-512 path (AVX-512F/BW and GFNI,
+  // sixteen points a step; not turned off by set_avx512(false) or
+  // set_simd(false), which tests use to check the other paths).
+  bool FillUsesAvx512() const;
   void set_simd(bool on) { simd_ = on; }
+  void set_avx512(bool on) { avx512_ = on; }
 
  private:
   Scramble scramble_;
@@ -88,6 +93,7 @@ class SobolSampler : public Sampler {
   uint32_t rev_direction_[3][kBits];
   uint32_t index_ = 0;
   bool simd_ = true;
+  bool avx512_ = true;
 
   // Eight points from the aligned index_ into x[0..8), y[0..8), z[0..8).
   void Block8(double* x, double* y, double* z);

@@ -264,9 +264,14 @@ TEST(SobolSamplerTest, FillGivesExactlyTheNextSequence) {
 TEST(SobolSamplerTest, FillPlanarGivesExactlyTheNextSequence) {
   const size_t batches[] = {3, 8, 1024, 5, 1000, 16, 1};
   for (Scramble scramble : {Scramble::kOwen, Scramble::kLinear}) {
-    for (bool simd : {true, false}) {
+    // simd 2: AVX-512 where the CPU has it; 1: AVX2 only; 0: scalar.
+    for (int simd : {2, 1, 0}) {
       SobolSampler ref(scramble), batch(scramble);
-      batch.set_simd(simd);
+      batch.set_simd(simd > 0);
+      batch.set_avx512(simd == 2);
+      if (simd == 1) {
+        ASSERT_FALSE(batch.FillUsesAvx512());
+      }
       size_t total = 0;
       for (size_t b : batches) total += b;
       const auto expect = Draw(ref, 77, 4, total);
@@ -282,6 +287,25 @@ TEST(SobolSamplerTest, FillPlanarGivesExactlyTheNextSequence) {
         ASSERT_EQ(y[i], expect[i].u[1]) << "point " << i << " simd " << simd;
         ASSERT_EQ(z[i], expect[i].u[2]) << "point " << i << " simd " << simd;
       }
+    }
+  }
+}
+
+// The same long run through FillPlanar (the AVX-512 path where the CPU has
+// it, two blocks a step, so both carries within and between the pairs).
+TEST(SobolSamplerTest, FillPlanarMatchesNextOverAMillionPoints) {
+  SobolSampler ref, batch;
+  ref.Reset(99, 5);
+  batch.Reset(99, 5);
+  std::vector<double> x(1000), y(1000), z(1000);
+  double u[3];
+  for (size_t done = 0; done < (1u << 20); done += 1000) {
+    batch.FillPlanar(x.data(), y.data(), z.data(), 1000);
+    for (size_t i = 0; i < 1000; ++i) {
+      ref.Next(u);
+      ASSERT_EQ(x[i], u[0]) << "point " << done + i;
+      ASSERT_EQ(y[i], u[1]) << "point " << done + i;
+      ASSERT_EQ(z[i], u[2]) << "point " << done + i;
     }
   }
 }
