@@ -374,6 +374,60 @@ cv::Rect MorphologyRegion(const cv::Rect& box, int open_size, int close_size, cv
   return region & cv::Rect(cv::Point(0, 0), image);
 }
 
+// BT.601 luma of RGB-like 8-bit pixels, bit for bit what cv::transform
+// with the 1 x channels weight matrix (zero for a padding byte) returns on
+// an x86 CPU with AVX2 and FMA, where OpenCV runs its AVX2 build of the
+// transform, in which the compiler fused the multiply-adds: for 3 bytes
+// per pixel fma(m2, x2, fma(m0, x0, m1 x1)), for 4 bytes the running sum
+// from m0 x0 fused with each next byte in order; rounded half to even. The
+// unit tests compare the two on all 2^24 colours in every layout. OpenCV's
+// generic loop is about twice as slow on 4-byte pixels. Elsewhere (no FMA,
+// other CPUs) GreyFromImage keeps calling cv::transform.
+#if defined(__x86_64__) || defined(__i386__)
+#define MCV_FAST_LUMA 1
+template <int kChannels>
+__attribute__((target("avx2,fma"))) void FusedLumaRows(const ImageView& frame,
+                                                       const RgbLayout& layout, cv::Mat* grey) {
+  float m[kChannels] = {};
+  m[layout.r] = 0.299f;
+  m[layout.g] = 0.587f;
+  m[layout.b] = 0.114f;
+  for (int r = 0; r < frame.height; ++r) {
+    const uint8_t* src = frame.planes[0] + static_cast<size_t>(r) * frame.strides[0];
+    uint8_t* out = grey->ptr<uint8_t>(r);
+    for (int c = 0; c < frame.width; ++c, src += kChannels) {
+      float s;
+      if constexpr (kChannels == 3) {
+        s = __builtin_fmaf(m[2], static_cast<float>(src[2]),
+                           __builtin_fmaf(m[0], static_cast<float>(src[0]),
+                                          m[1] * static_cast<float>(src[1])));
+      } else {
+        s = m[0] * static_cast<float>(src[0]);
+        s = __builtin_fmaf(m[1], static_cast<float>(src[1]), s);
+        s = __builtin_fmaf(m[2], static_cast<float>(src[2]), s);
+        s = __builtin_fmaf(m[3], static_cast<float>(src[3]), s);
+      }
+      out[c] = cv::saturate_cast<uint8_t>(s);
+    }
+  }
+}
+#endif
+
+bool FastLuma(const ImageView& frame, const RgbLayout& layout, cv::Mat* grey) {
+#ifdef MCV_FAST_LUMA
+  static const bool supported =
+      cv::checkHardwareSupport(CV_CPU_AVX2) && cv::checkHardwareSupport(CV_CPU_FMA3);
+  if (!supported) return false;
+  grey->create(frame.height, frame.width, CV_8UC1);
+  if (layout.channels == 3) FusedLumaRows<3>(frame, layout, grey);
+  else FusedLumaRows<4>(frame, layout, grey);
+  return true;
+#else
+  (void)frame, (void)layout, (void)grey;
+  return false;
+#endif
+}
+
 }  // namespace
 
 bool PixelFormatFromString(const std::string& name, PixelFormat* format) {
@@ -429,6 +483,8 @@ cv::Mat GreyFromImage(const ImageView& frame) {
     default: {
       const RgbLayout layout = RgbLayoutOf(frame.format);
       const cv::Mat pixels = Wrap(frame, 0, h, w, CV_8UC(layout.channels));
+      cv::Mat fast;
+      if (FastLuma(frame, layout, &fast)) return fast;
       cv::Mat m = cv::Mat::zeros(1, layout.channels, CV_32F);
       m.at<float>(0, layout.r) = 0.299f;
       m.at<float>(0, layout.g) = 0.587f;

@@ -274,6 +274,51 @@ TEST(GreyFromImage, LumaPlanesAreBorrowedNotCopied) {
   }
 }
 
+// GreyFromImage's luma of RGB-like frames against cv::transform with the
+// BT.601 weight matrix (what it computed before its own loop), on every
+// 8-bit colour in every layout: one 4096 x 4096 image holds all 2^24
+// colours once (the padding byte varies too).
+TEST(GreyFromImage, RgbLumaIsOpenCVsTransformOnEveryColour) {
+  struct Layout {
+    PixelFormat format;
+    int channels, r, g, b;
+  };
+  const Layout layouts[] = {
+      {PixelFormat::kRGB, 3, 0, 1, 2},  {PixelFormat::kBGR, 3, 2, 1, 0},
+      {PixelFormat::kRGBx, 4, 0, 1, 2}, {PixelFormat::kBGRx, 4, 2, 1, 0},
+      {PixelFormat::kxRGB, 4, 1, 2, 3}, {PixelFormat::kxBGR, 4, 3, 2, 1},
+      {PixelFormat::kRGBA, 4, 0, 1, 2}, {PixelFormat::kBGRA, 4, 2, 1, 0},
+  };
+  for (const Layout& l : layouts) {
+    cv::Mat pixels(4096, 4096, CV_8UC(l.channels));
+    for (int row = 0; row < 4096; ++row) {
+      uint8_t* p = pixels.ptr<uint8_t>(row);
+      for (int col = 0; col < 4096; ++col, p += l.channels) {
+        const uint32_t colour = static_cast<uint32_t>(row) * 4096 + col;
+        p[l.r] = colour & 0xff;
+        p[l.g] = (colour >> 8) & 0xff;
+        p[l.b] = (colour >> 16) & 0xff;
+        if (l.channels == 4) p[6 - l.r - l.g - l.b] = static_cast<uint8_t>(colour * 7);
+      }
+    }
+    cv::Mat m = cv::Mat::zeros(1, l.channels, CV_32F);
+    m.at<float>(0, l.r) = 0.299f;
+    m.at<float>(0, l.g) = 0.587f;
+    m.at<float>(0, l.b) = 0.114f;
+    cv::Mat expected;
+    cv::transform(pixels, expected, m);
+    ImageView view;
+    view.format = l.format;
+    view.width = pixels.cols;
+    view.height = pixels.rows;
+    view.planes[0] = pixels.data;
+    view.strides[0] = static_cast<int>(pixels.step[0]);
+    const cv::Mat grey = GreyFromImage(view);
+    ASSERT_EQ(grey.type(), CV_8UC1);
+    EXPECT_EQ(cv::countNonZero(grey != expected), 0) << PixelFormatName(l.format);
+  }
+}
+
 TEST(Planes, YuvLayoutsGiveTheSameNormalisedPlanes) {
   const TestFrame i420 = MakeFrame(PixelFormat::kI420, 9, 6);
   const TestFrame nv12 = MakeFrame(PixelFormat::kNV12, 9, 6);
