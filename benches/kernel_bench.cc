@@ -276,6 +276,30 @@ void BM_Sampler(benchmark::State& state) {
 
 // The sampler's batch generator (Fill), 1024 points a call as the kernel
 // draws them.
+// SobolSampler::FillPlanar, 1024 points a call, the path the kernel draws
+// through; path: 0 scalar, 1 AVX2, 2 AVX-512 (where the CPU has them).
+void BM_SamplerFillPlanar(benchmark::State& state) {
+  SobolSampler s;
+  s.set_simd(state.range(0) > 0);
+  s.set_avx512(state.range(0) == 2);
+  if ((state.range(0) == 2 && !s.FillUsesAvx512()) || (state.range(0) == 1 && !s.FillUsesAvx2())) {
+    state.SkipWithError("this CPU lacks the instruction set");
+    return;
+  }
+  const int n = 65536, block = 1024;
+  std::vector<double> x(block), y(block), z(block);
+  double acc = 0;
+  for (auto _ : state) {
+    s.Reset(1, 0);
+    for (int i = 0; i < n; i += block) {
+      s.FillPlanar(x.data(), y.data(), z.data(), block);
+      acc += x[0] + y[block - 1] + z[block / 2];
+    }
+    benchmark::DoNotOptimize(acc);
+  }
+  PerPoint(state, n);
+}
+
 void BM_SamplerFill(benchmark::State& state) {
   const SamplerKind kind = static_cast<SamplerKind>(state.range(0));
   std::unique_ptr<Sampler> s = MakeSampler(kind);
@@ -363,6 +387,7 @@ BENCHMARK(BM_KernelImageSize)->ArgNames({"scale%"})->Arg(50)->Arg(100)->Arg(150)
 BENCHMARK(BM_KernelViews)->ArgNames({"views"})->DenseRange(2, 5)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Sampler)->ArgNames({"sampler"})->Arg(kRandom)->Arg(kSobol)
     ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SamplerFillPlanar)->ArgNames({"path"})->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SamplerFill)->ArgNames({"sampler"})->Arg(kRandom)->Arg(kSobol)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Stratified)->ArgNames({"N"})->Arg(100000)->Unit(benchmark::kMicrosecond);
