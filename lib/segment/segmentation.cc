@@ -5,6 +5,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -395,7 +399,31 @@ __attribute__((target("avx2,fma"))) void FusedLumaRows(const ImageView& frame,
   for (int r = 0; r < frame.height; ++r) {
     const uint8_t* src = frame.planes[0] + static_cast<size_t>(r) * frame.strides[0];
     uint8_t* out = grey->ptr<uint8_t>(r);
-    for (int c = 0; c < frame.width; ++c, src += kChannels) {
+    int c = 0;
+    if constexpr (kChannels == 4) {
+      // Eight pixels at a time, the same operations per lane: bytes to
+      // float, m0 x0 then fused multiply-adds in byte order, rounding to
+      // nearest even (the default rounding mode, as cvRound), saturation.
+      const __m256 w0 = _mm256_set1_ps(m[0]), w1 = _mm256_set1_ps(m[1]);
+      const __m256 w2 = _mm256_set1_ps(m[2]), w3 = _mm256_set1_ps(m[3]);
+      const __m256i low = _mm256_set1_epi32(0xff);
+      for (; c + 8 <= frame.width; c += 8, src += 32) {
+        const __m256i px = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(src));
+        const __m256 x0 = _mm256_cvtepi32_ps(_mm256_and_si256(px, low));
+        const __m256 x1 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(px, 8), low));
+        const __m256 x2 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(px, 16), low));
+        const __m256 x3 = _mm256_cvtepi32_ps(_mm256_srli_epi32(px, 24));
+        __m256 sum = _mm256_mul_ps(w0, x0);
+        sum = _mm256_fmadd_ps(w1, x1, sum);
+        sum = _mm256_fmadd_ps(w2, x2, sum);
+        sum = _mm256_fmadd_ps(w3, x3, sum);
+        const __m256i v = _mm256_cvtps_epi32(sum);
+        const __m128i v16 =
+            _mm_packs_epi32(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(out + c), _mm_packus_epi16(v16, v16));
+      }
+    }
+    for (; c < frame.width; ++c, src += kChannels) {
       float s;
       if constexpr (kChannels == 3) {
         s = __builtin_fmaf(m[2], static_cast<float>(src[2]),

@@ -316,6 +316,13 @@ TEST(GreyFromImage, RgbLumaIsOpenCVsTransformOnEveryColour) {
     const cv::Mat grey = GreyFromImage(view);
     ASSERT_EQ(grey.type(), CV_8UC1);
     EXPECT_EQ(cv::countNonZero(grey != expected), 0) << PixelFormatName(l.format);
+    // A width that is no multiple of 8, with padded rows: the pixels after
+    // the last whole group of eight too.
+    view.width = 4093;
+    view.height = 64;
+    const cv::Mat part = GreyFromImage(view);
+    EXPECT_EQ(cv::countNonZero(part != expected(cv::Rect(0, 0, 4093, 64))), 0)
+        << PixelFormatName(l.format) << " odd width";
   }
 }
 
