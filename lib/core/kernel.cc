@@ -340,6 +340,31 @@ void PackRow(const uint8_t* src, int n, uint32_t* dst) {
   }
 }
 
+// Set bits of n words. The plain build's __builtin_popcount is a library
+// call (a third of Prepare's time); with the popcnt instruction, chosen at
+// run time, one instruction a word.
+uint64_t CountBitsPlain(const uint32_t* w, size_t n) {
+  uint64_t set = 0;
+  for (size_t k = 0; k < n; ++k) set += static_cast<uint64_t>(__builtin_popcount(w[k]));
+  return set;
+}
+
+#if MCV_X86 && defined(__GNUC__)
+__attribute__((target("popcnt"))) uint64_t CountBitsPopcnt(const uint32_t* w, size_t n) {
+  uint64_t set = 0;
+  for (size_t k = 0; k < n; ++k) set += static_cast<uint64_t>(__builtin_popcount(w[k]));
+  return set;
+}
+#endif
+
+uint64_t CountBits(const uint32_t* w, size_t n) {
+#if MCV_X86 && defined(__GNUC__)
+  static const bool has = __builtin_cpu_supports("popcnt");
+  if (has) return CountBitsPopcnt(w, n);
+#endif
+  return CountBitsPlain(w, n);
+}
+
 }  // namespace
 
 void HitKernel::Prepare(const std::vector<View>& views, const Box& box,
@@ -457,7 +482,7 @@ void HitKernel::Prepare(const std::vector<View>& views, const Box& box,
     for (int r = 0; r < s.wh; ++r) {
       uint32_t* dst = s.bits.data() + static_cast<size_t>(r) * (s.row_bits / 32);
       PackRow(view.mask.ptr<uint8_t>(r0 + r) + c0, s.ww, dst);
-      for (int k = 0; k < s.row_bits / 32; ++k) set += __builtin_popcount(dst[k]);
+      set += CountBits(dst, static_cast<size_t>(s.row_bits / 32));
     }
     const double area = double(s.ww) * double(s.wh);
     s.reject = area > 0 ? 1.0 - double(set) / area : 1.0;
