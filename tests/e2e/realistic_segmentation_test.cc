@@ -28,6 +28,20 @@
 
 namespace {
 
+// The GRAY8 frame of an appsink sample, copied out; the sample is released.
+cv::Mat TakeGray(GstSample* sample) {
+  GstVideoInfo info;
+  gst_video_info_from_caps(&info, gst_sample_get_caps(sample));
+  GstVideoFrame frame;
+  gst_video_frame_map(&frame, &info, gst_sample_get_buffer(sample), GST_MAP_READ);
+  cv::Mat out = cv::Mat(info.height, info.width, CV_8UC1, GST_VIDEO_FRAME_PLANE_DATA(&frame, 0),
+                        GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0))
+                    .clone();
+  gst_video_frame_unmap(&frame);
+  gst_sample_unref(sample);
+  return out;
+}
+
 cv::Mat PullGray(const std::string& desc) {
   GError* err = nullptr;
   GstElement* pipe = gst_parse_launch(desc.c_str(), &err);
@@ -38,15 +52,7 @@ cv::Mat PullGray(const std::string& desc) {
   GstSample* sample = gst_app_sink_try_pull_sample(GST_APP_SINK(sink), 60 * GST_SECOND);
   cv::Mat out;
   if (sample) {
-    GstVideoInfo info;
-    gst_video_info_from_caps(&info, gst_sample_get_caps(sample));
-    GstVideoFrame frame;
-    gst_video_frame_map(&frame, &info, gst_sample_get_buffer(sample), GST_MAP_READ);
-    out = cv::Mat(info.height, info.width, CV_8UC1, GST_VIDEO_FRAME_PLANE_DATA(&frame, 0),
-                  GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0))
-              .clone();
-    gst_video_frame_unmap(&frame);
-    gst_sample_unref(sample);
+    out = TakeGray(sample);
   } else {
     ADD_FAILURE() << "no frame from: " << desc;
   }
@@ -149,15 +155,7 @@ cv::Mat SegmentThroughElement(const cv::Mat& bgr, const std::string& props) {
   GstSample* sample = gst_app_sink_try_pull_sample(GST_APP_SINK(sink), 60 * GST_SECOND);
   cv::Mat out;
   if (sample) {
-    GstVideoInfo info;
-    gst_video_info_from_caps(&info, gst_sample_get_caps(sample));
-    GstVideoFrame frame;
-    gst_video_frame_map(&frame, &info, gst_sample_get_buffer(sample), GST_MAP_READ);
-    out = cv::Mat(info.height, info.width, CV_8UC1, GST_VIDEO_FRAME_PLANE_DATA(&frame, 0),
-                  GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0))
-              .clone();
-    gst_video_frame_unmap(&frame);
-    gst_sample_unref(sample);
+    out = TakeGray(sample);
   } else {
     ADD_FAILURE() << "no mask from: " << desc;
   }
