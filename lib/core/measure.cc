@@ -34,25 +34,6 @@ const char* MethodName(MethodKind kind) {
 namespace {
 
 MeasurementRecord MeasureHard(const std::vector<View>& views, const std::vector<std::string>& names,
-                              const MeasureParams& params);
-
-}  // namespace
-
-MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std::string>& names,
-                          const MeasureParams& params) {
-  if (!params.soft_masks) return MeasureHard(views, names, params);
-  // Soft masks become hard ones first (on a finer grid when subpixel > 1),
-  // so the checks, the box and the count all see the same silhouettes.
-  std::vector<View> hard;
-  hard.reserve(views.size());
-  for (const View& v : views)
-    hard.push_back(v.mask.empty() ? v : SubpixelView(v, params.subpixel));
-  return MeasureHard(hard, names, params);
-}
-
-namespace {
-
-MeasurementRecord MeasureHard(const std::vector<View>& views, const std::vector<std::string>& names,
                               const MeasureParams& params) {
   MeasurementRecord rec;
   rec.views = static_cast<int>(views.size());
@@ -117,5 +98,17 @@ MeasurementRecord MeasureHard(const std::vector<View>& views, const std::vector<
 }
 
 }  // namespace
+
+MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std::string>& names,
+                          const MeasureParams& params) {
+  if (!params.soft_masks) return MeasureHard(views, names, params);
+  // Soft masks become hard ones first (on a finer grid when subpixel > 1),
+  // so the checks, the box and the count all see the same silhouettes.
+  std::vector<View> hard;
+  hard.reserve(views.size());
+  for (const View& v : views)
+    hard.push_back(v.mask.empty() ? v : SubpixelView(v, params.subpixel));
+  return MeasureHard(hard, names, params);
+}
 
 }  // namespace mcv
