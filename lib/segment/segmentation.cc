@@ -274,11 +274,27 @@ cv::Mat Hysteresis(const cv::Mat& evidence, float weak, float strong, std::vecto
 // silhouettes' bounding box grown by `margin` windows, the local object level
 // of each cue (the largest evidence of a mask pixel within a window) and the
 // interior (pixels a whole window inside the outline, whatever their level).
+// Row r of the region: the mask, the interior, each cue's evidence (e) and
+// local level (l); the chroma pointers are null without chroma.
+struct EdgeRow {
+  uint8_t* m;
+  const uint8_t* inside;
+  const float *el, *ll, *ec, *lc;
+};
+
 struct EdgeLevels {
   cv::Rect roi;
   cv::Mat m_roi;                     // the mask inside roi (a view, not a copy)
   cv::Mat level_luma, level_chroma;  // level_chroma empty without chroma
   cv::Mat interior;
+
+  EdgeRow Row(int r, const cv::Mat& e_luma, const cv::Mat& e_chroma) {
+    const bool chroma = !e_chroma.empty();
+    return {m_roi.ptr<uint8_t>(r), interior.ptr<uint8_t>(r),
+            e_luma.ptr<float>(roi.y + r) + roi.x, level_luma.ptr<float>(r),
+            chroma ? e_chroma.ptr<float>(roi.y + r) + roi.x : nullptr,
+            chroma ? level_chroma.ptr<float>(r) : nullptr};
+  }
 };
 
 bool MakeEdgeLevels(const cv::Mat& e_luma, const cv::Mat& e_chroma, int window, int margin,
@@ -318,12 +334,10 @@ void HalfCoverageEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double we
   // blurred, upsampled chroma edge can spread that far outwards.
   const float w = static_cast<float>(weak);
   for (int r = 0; r < lv.roi.height; ++r) {
-    uint8_t* m = lv.m_roi.ptr<uint8_t>(r);
-    const uint8_t* inside = lv.interior.ptr<uint8_t>(r);
-    const float* el = e_luma.ptr<float>(lv.roi.y + r) + lv.roi.x;
-    const float* ll = lv.level_luma.ptr<float>(r);
-    const float* ec = e_chroma.empty() ? nullptr : e_chroma.ptr<float>(lv.roi.y + r) + lv.roi.x;
-    const float* lc = e_chroma.empty() ? nullptr : lv.level_chroma.ptr<float>(r);
+    const EdgeRow row = lv.Row(r, e_luma, e_chroma);
+    uint8_t* m = row.m;
+    const uint8_t *inside = row.inside;
+    const float *el = row.el, *ll = row.ll, *ec = row.ec, *lc = row.lc;
     for (int c = 0; c < lv.roi.width; ++c) {
       if (!m[c] || inside[c]) continue;
       const bool by_luma = ll[c] > w && el[c] >= 0.5f * ll[c];
@@ -346,12 +360,10 @@ void SoftEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double weak, int 
   if (!MakeEdgeLevels(e_luma, e_chroma, window, 2, mask, &lv)) return;
   const float w = static_cast<float>(weak);
   for (int r = 0; r < lv.roi.height; ++r) {
-    uint8_t* m = lv.m_roi.ptr<uint8_t>(r);
-    const uint8_t* inside = lv.interior.ptr<uint8_t>(r);
-    const float* el = e_luma.ptr<float>(lv.roi.y + r) + lv.roi.x;
-    const float* ll = lv.level_luma.ptr<float>(r);
-    const float* ec = e_chroma.empty() ? nullptr : e_chroma.ptr<float>(lv.roi.y + r) + lv.roi.x;
-    const float* lc = e_chroma.empty() ? nullptr : lv.level_chroma.ptr<float>(r);
+    const EdgeRow row = lv.Row(r, e_luma, e_chroma);
+    uint8_t* m = row.m;
+    const uint8_t *inside = row.inside;
+    const float *el = row.el, *ll = row.ll, *ec = row.ec, *lc = row.lc;
     for (int c = 0; c < lv.roi.width; ++c) {
       if (inside[c]) continue;
       float fraction = 0;
