@@ -463,6 +463,18 @@ gst_silhouettesegment_set_info (GstVideoFilter * filter, GstCaps * incaps,
             GST_VIDEO_INFO_WIDTH (in_info), GST_VIDEO_INFO_HEIGHT (in_info)), (NULL));
     return FALSE;
   }
+  /* Grey frames against a reference: a darker pixel may be a shadow, so
+   * only a brightening counts, and a dark underside is lost. Allowed (a grey
+   * camera over a dark belt is fine), but never silently. */
+  if (format == mcv::PixelFormat::kGray8 && (self->segmenter->learning () || !reference.empty ())) {
+    GST_ELEMENT_WARNING (self, STREAM, FORMAT,
+        ("Grey input with an empty-belt reference: without colour a darker pixel may be a "
+            "shadow, so only pixels %s than the belt count as object (dark undersides are "
+            "lost); give the element colour frames.", self->segmenter->params ().invert ?
+            "darker" : "brighter"),
+        ("input format GRAY8 on %s with background or learn-background set",
+            GST_OBJECT_NAME (self)));
+  }
   GST_DEBUG_OBJECT (self, "segmenting %s %dx%d", GST_VIDEO_INFO_NAME (in_info),
       GST_VIDEO_INFO_WIDTH (in_info), GST_VIDEO_INFO_HEIGHT (in_info));
   return TRUE;

@@ -564,6 +564,44 @@ TEST_F(SilhouetteSegmentTest, AReferenceAsksUpstreamForColourBeforeGrey) {
   EXPECT_EQ(NegotiatedInput("silhouettesegment"), "GRAY8");
 }
 
+// Grey frames against a reference lose the object's dark parts (only a
+// brightening counts): allowed, but the element says so on the bus; with
+// colour, or grey without a reference, it says nothing.
+TEST_F(SilhouetteSegmentTest, GreyFramesWithAReferenceWarnOnTheBus) {
+  struct Case {
+    const char* format;
+    int learn_background;
+    bool warns;
+  };
+  for (const Case& c : {Case{"GRAY8", 2, true}, Case{"BGRx", 2, false}, Case{"GRAY8", 0, false}}) {
+    SCOPED_TRACE(std::string(c.format) + " learn-background=" + std::to_string(c.learn_background));
+    GstElement* seg = gst_element_factory_make("silhouettesegment", nullptr);
+    ASSERT_NE(seg, nullptr);
+    g_object_set(seg, "learn-background", c.learn_background, NULL);
+    GstBus* bus = gst_bus_new();
+    gst_element_set_bus(seg, bus);
+    GstHarness* h = gst_harness_new_with_element(seg, "sink", "src");
+    const std::string caps =
+        std::string("video/x-raw,format=") + c.format + ",width=160,height=120,framerate=25/1";
+    gst_harness_set_src_caps_str(h, caps.c_str());
+    GstBuffer* out = gst_harness_push_and_pull(h, MakeFrame(caps, TwoLevel));
+    ASSERT_NE(out, nullptr);
+    gst_buffer_unref(out);
+    GstMessage* msg = gst_bus_pop_filtered(bus, GST_MESSAGE_WARNING);
+    EXPECT_EQ(msg != nullptr, c.warns);
+    if (msg) {
+      GError* err = nullptr;
+      gst_message_parse_warning(msg, &err, nullptr);
+      EXPECT_NE(std::string(err->message).find("Grey input"), std::string::npos) << err->message;
+      g_error_free(err);
+      gst_message_unref(msg);
+    }
+    gst_harness_teardown(h);
+    gst_object_unref(bus);
+    gst_object_unref(seg);
+  }
+}
+
 namespace {
 
 // soft-edges: off by default (0/255 masks); on, the outline carries partial
