@@ -6,7 +6,11 @@
 #   (b) MJPEG: each view JPEG-encoded once to a file, then
 #       multifilesrc ! jpegdec per camera (what a USB webcam's MJPEG gives);
 #   (c) the same as (b) with our two elements replaced by fakesink: the cost
-#       of decoding alone, measured in the same run.
+#       of decoding alone, measured in the same run;
+#   (d) what a real line runs: realistic frames (grey belt, soft shadows,
+#       dark undersides; rendered once) in a camera's YUV format (I420, or
+#       --format), each silhouettesegment with the empty belt as its
+#       reference (background=, the shadow-aware difference).
 # Each case runs twice, with SHORT and LONG frame sets; the difference
 # cancels start-up (plugin loading, rendering, the first frames), so
 #   sets/s = (LONG - SHORT) / (wall_LONG - wall_SHORT)
@@ -15,6 +19,7 @@
 # and LONG sets mean memory stays flat over a long run.
 #
 #   benches/pipeline-bench.sh [BUILD_DIR] [--points N] [--short N] [--long N]
+#                             [--format FMT] [--cases "a b c d"]
 #
 # BUILD_DIR defaults to build; the plugin is taken from BUILD_DIR/plugins.
 set -euo pipefail
@@ -24,12 +29,16 @@ if [ $# -gt 0 ] && [ "${1#--}" = "$1" ]; then build="$(cd "$1" && pwd)"; shift; 
 points=100000
 short=20
 long=320
+format=I420
+cases="a b c d"
 while [ $# -gt 0 ]; do
   case "$1" in
     --points) points="$2"; shift 2 ;;
     --short) short="$2"; shift 2 ;;
     --long) long="$2"; shift 2 ;;
-    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+    --format) format="$2"; shift 2 ;;
+    --cases) cases="$2"; shift 2 ;;
+    -h|--help) sed -n '2,25p' "$0"; exit 0 ;;
     *) echo "pipeline-bench.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -46,6 +55,13 @@ for cam in 0 1 2 3 4; do
   gst-launch-1.0 -q mcvscenesrc camera=$cam num-buffers=1 ! videoconvert ! \
     jpegenc quality=90 ! filesink location="$tmp/cam$cam.jpg"
 done
+# The empty belt of the realistic scene, once per camera, for (d).
+case " $cases " in *" d "*)
+  for cam in 0 1 2 3 4; do
+    gst-launch-1.0 -q mcvscenesrc camera=$cam style=realistic output=background num-buffers=1 ! \
+      videoconvert ! pngenc ! filesink location="$tmp/empty$cam.png"
+  done ;;
+esac
 
 launch_a() {  # frames
   local l="mcvolume name=mcv rig=$rig points=$points ! fakesink sync=false"
@@ -60,6 +76,14 @@ jpeg_src() {  # cam frames
 launch_b() {
   local l="mcvolume name=mcv rig=$rig points=$points ! fakesink sync=false"
   for cam in 0 1 2 3 4; do l+=" $(jpeg_src $cam "$1") ! silhouettesegment ! mcv.sink_$cam"; done
+  echo "$l"
+}
+launch_d() {
+  local l="mcvolume name=mcv rig=$rig points=$points ! fakesink sync=false"
+  for cam in 0 1 2 3 4; do
+    l+=" mcvscenesrc camera=$cam style=realistic num-buffers=$1 ! video/x-raw,format=$format"
+    l+=" ! silhouettesegment background=$tmp/empty$cam.png ! mcv.sink_$cam"
+  done
   echo "$l"
 }
 launch_c() {
@@ -81,7 +105,7 @@ echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -
 echo "points per measurement: $points; frame sets: $short and $long"
 printf '%-34s %9s %12s %20s\n' case "sets/s" "cpu ms/set" "peak RSS MB short/long"
 declare -A rate
-for c in a b c; do
+for c in $cases; do
   read -r ws us ss rss_short < <(run $c "$short")
   read -r wl ul sl rss < <(run $c "$long")
   sets=$((long - short))
@@ -92,10 +116,11 @@ for c in a b c; do
     a) name="(a) raw frames, segment+measure" ;;
     b) name="(b) MJPEG decode, segment+measure" ;;
     c) name="(c) MJPEG decode only" ;;
+    d) name="(d) realistic $format, vs empty belt" ;;
   esac
   printf '%-34s %9s %12s %20s\n' "$name" "$r" "$cpu" \
     "$(awk -v s="$rss_short" -v k="$rss" 'BEGIN { printf "%.0f / %.0f", s / 1024, k / 1024 }')"
   echo "$c $r $cpu $rss" >> "$tmp/results"
 done
-awk '{ cpu[$1] = $3 } END { printf "CPU per set, (b) / (c): %.2f (our elements add %.2f ms per set of five frames)\n", cpu["b"] / cpu["c"], cpu["b"] - cpu["c"] }' "$tmp/results"
+awk '{ cpu[$1] = $3 } END { if (!("b" in cpu) || !("c" in cpu)) exit; printf "CPU per set, (b) / (c): %.2f (our elements add %.2f ms per set of five frames)\n", cpu["b"] / cpu["c"], cpu["b"] - cpu["c"] }' "$tmp/results"
 echo "gst-launch-1.0 $(launch_b N)" | sed "s|$tmp|TMP|g"
