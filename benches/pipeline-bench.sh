@@ -122,5 +122,17 @@ for c in $cases; do
     "$(awk -v s="$rss_short" -v k="$rss" 'BEGIN { printf "%.0f / %.0f", s / 1024, k / 1024 }')"
   echo "$c $r $cpu $rss" >> "$tmp/results"
 done
+# What (d) measures, against the same measurement on the exact silhouettes
+# (mcvscenesrc output=mask): the segmentation's share of the error.
+case " $cases " in *" d "*)
+  volume() { gst-launch-1.0 -q $1 | head -1 | sed 's/^{"volume":\([0-9.]*\).*/\1/'; }
+  exact="mcvolume name=mcv rig=$rig points=$points ! fdsink fd=1"
+  for cam in 0 1 2 3 4; do exact+=" mcvscenesrc camera=$cam output=mask num-buffers=1 ! mcv.sink_$cam"; done
+  vd="$(volume "$(launch_d 1 | sed 's/fakesink sync=false/fdsink fd=1/')")"
+  ve="$(volume "$exact")"
+  awk -v d="$vd" -v e="$ve" -v f="$format" 'BEGIN {
+    printf "(d) volume %.2f cm^3 from realistic %s frames, %.2f cm^3 from the exact masks (%+.2f %%)\n",
+      d, f, e, 100 * (d - e) / e }' ;;
+esac
 awk '{ cpu[$1] = $3 } END { if (!("b" in cpu) || !("c" in cpu)) exit; printf "CPU per set, (b) / (c): %.2f (our elements add %.2f ms per set of five frames)\n", cpu["b"] / cpu["c"], cpu["b"] - cpu["c"] }' "$tmp/results"
 echo "gst-launch-1.0 $(launch_b N)" | sed "s|$tmp|TMP|g"
