@@ -1,3 +1,4 @@
 mcv_lib_sources += files(
+  'hysteresis.cc',
   'segmentation.cc',
 )

@@ -204,6 +204,21 @@ constexpr int kRegionPad = 16;
 // 0.4 levels; below this the measured noise is not trusted.
 constexpr double kMinNoiseSigma = 0.5;
 
+// Sets the pixels of `mask` outside `keep` to 0 (those inside are about to
+// be written).
+void ZeroOutside(const cv::Rect& keep, cv::Mat* mask) {
+  const int w = mask->cols;
+  for (int r = 0; r < mask->rows; ++r) {
+    uint8_t* m = mask->ptr<uint8_t>(r);
+    if (r < keep.y || r >= keep.y + keep.height) {
+      std::memset(m, 0, w);
+    } else {
+      std::memset(m, 0, keep.x);
+      std::memset(m + keep.x + keep.width, 0, w - keep.x - keep.width);
+    }
+  }
+}
+
 void FillStats(SegmentResult* result) {
   result->area = cv::countNonZero(result->mask);
   result->bbox = result->area > 0 ? cv::boundingRect(result->mask) : cv::Rect();
@@ -222,42 +237,6 @@ double PickThreshold(const SegmentParams& params, const std::array<double, 256>&
     case ThresholdMethod::kFixed: return params.threshold;
     default: return IterativeThreshold(histogram);
   }
-}
-
-// Pixels above `weak` that are 8-connected, through pixels above `weak`,
-// to a pixel above `strong`: a flood from every seed. Visits only the
-// silhouettes, not the belt's noise.
-cv::Mat Hysteresis(const cv::Mat& evidence, float weak, float strong, std::vector<int>* stack) {
-  const int w = evidence.cols, h = evidence.rows;
-  cv::Mat out = cv::Mat::zeros(evidence.size(), CV_8UC1);
-  stack->clear();
-  for (int r = 0; r < h; ++r) {
-    const float* e = evidence.ptr<float>(r);
-    uint8_t* o = out.ptr<uint8_t>(r);
-    for (int c = 0; c < w; ++c) {
-      if (e[c] <= strong || o[c]) continue;
-      o[c] = 255;
-      stack->push_back(r * w + c);
-      while (!stack->empty()) {
-        const int at = stack->back();
-        stack->pop_back();
-        const int y = at / w, x = at % w;
-        for (int dy = -1; dy <= 1; ++dy) {
-          const int ny = y + dy;
-          if (ny < 0 || ny >= h) continue;
-          const float* en = evidence.ptr<float>(ny);
-          uint8_t* on = out.ptr<uint8_t>(ny);
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int nx = x + dx;
-            if (nx < 0 || nx >= w || on[nx] || en[nx] <= weak) continue;
-            on[nx] = 255;
-            stack->push_back(ny * w + nx);
-          }
-        }
-      }
-    }
-  }
-  return out;
 }
 
 // Half-coverage edge: an anti-aliased boundary pixel mixes object and belt
@@ -878,6 +857,25 @@ const Segmenter::Planes& Segmenter::BackgroundFor(const ImageView& frame) {
 
 SegmentResult Segmenter::Segment(const ImageView& frame) {
   CheckFrame(frame);
+  cv::Mat mask(frame.height, frame.width, CV_8UC1);
+  return SegmentInto(frame, &mask);
+}
+
+SegmentResult Segmenter::Segment(const ImageView& frame, cv::Mat* mask_out) {
+  CheckFrame(frame);
+  if (!mask_out) throw std::invalid_argument("Segmenter::Segment: mask_out is null");
+  if (mask_out->type() != CV_8UC1)
+    throw std::invalid_argument("Segmenter::Segment: mask_out must be CV_8UC1");
+  if (mask_out->cols != frame.width || mask_out->rows != frame.height)
+    throw std::invalid_argument("Segmenter::Segment: mask_out is " +
+                                std::to_string(mask_out->cols) + "x" +
+                                std::to_string(mask_out->rows) + " but the frame is " +
+                                std::to_string(frame.width) + "x" +
+                                std::to_string(frame.height));
+  return SegmentInto(frame, mask_out);
+}
+
+SegmentResult Segmenter::SegmentInto(const ImageView& frame, cv::Mat* out) {
   if (learn_remaining_ > 0) {
     Planes p = PlanesFromImage(frame);
     if (learn_total_ == 0) {
@@ -911,13 +909,14 @@ SegmentResult Segmenter::Segment(const ImageView& frame) {
       cached_key_ = -1;
     }
     SegmentResult result;
-    result.mask = cv::Mat::zeros(frame.height, frame.width, CV_8UC1);
+    out->setTo(0);
+    result.mask = *out;
     return result;
   }
-  return has_background() ? SegmentDifference(frame) : SegmentGrey(frame);
+  return has_background() ? SegmentDifference(frame, out) : SegmentGrey(frame, out);
 }
 
-SegmentResult Segmenter::SegmentGrey(const ImageView& frame) {
+SegmentResult Segmenter::SegmentGrey(const ImageView& frame, cv::Mat* out) {
   cv::Mat grey = GreyFromImage(frame);
   const int k = OddKernel(params_.blur);
   cv::Mat smooth;
@@ -929,8 +928,9 @@ SegmentResult Segmenter::SegmentGrey(const ImageView& frame) {
   result.threshold = PickThreshold(params_, Histogram(smooth));
   // Foreground is > T (or <= T inverted); grey levels are integers.
   const double level = std::floor(result.threshold);
-  cv::threshold(smooth, result.mask, level, 255,
+  cv::threshold(smooth, *out, level, 255,
                 params_.invert ? cv::THRESH_BINARY_INV : cv::THRESH_BINARY);
+  result.mask = *out;
   // Opening and closing only around the silhouettes: in the bounding box of
   // the thresholded pixels grown by what the four passes can reach, every
   // pass sees exactly the pixels (all belt beyond the box) it sees on the
@@ -949,7 +949,7 @@ SegmentResult Segmenter::SegmentGrey(const ImageView& frame) {
   return result;
 }
 
-SegmentResult Segmenter::SegmentDifference(const ImageView& frame) {
+SegmentResult Segmenter::SegmentDifference(const ImageView& frame, cv::Mat* out) {
   const Planes& bg = BackgroundFor(frame);
   if (bg.y.cols != frame.width || bg.y.rows != frame.height)
     throw std::invalid_argument("segmentation: the background is " + std::to_string(bg.y.cols) +
@@ -963,7 +963,8 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame) {
   const ChangeResult change = FindChange(frame, bg, &gain, &core);
   if (change == ChangeResult::kNone) {
     SegmentResult result;
-    result.mask = cv::Mat::zeros(frame.height, frame.width, CV_8UC1);
+    out->setTo(0);
+    result.mask = *out;
     result.belt_gain = gain;
     return result;
   }
@@ -989,7 +990,7 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame) {
   if (crop == whole) core = cv::Rect();
   else core -= crop.tl();
   return SegmentRegion(frame, bg, static_cast<int>(layout), crop, core,
-                       change == ChangeResult::kWhole ? -1.0f : gain);
+                       change == ChangeResult::kWhole ? -1.0f : gain, out);
 }
 
 // Which part of the frame differs from the reference, on a grid every
@@ -1122,7 +1123,8 @@ Segmenter::ChangeResult Segmenter::FindChange(const ImageView& frame, const Plan
 // gain < 0: measure the belt's gain here too.
 SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes& full_bg,
                                        int chroma_layout, const cv::Rect& crop,
-                                       const cv::Rect& core, float measured_gain) {
+                                       const cv::Rect& core, float measured_gain,
+                                       cv::Mat* out) {
   const ChromaLayout layout = static_cast<ChromaLayout>(chroma_layout);
   const int csx = layout == ChromaLayout::kFull ? 1 : 2;
   const int csy = layout == ChromaLayout::k420 ? 2 : 1;
@@ -1268,16 +1270,21 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
   result.threshold = strong;
   result.weak_threshold = weak;
 
-  cv::Mat mask = Hysteresis(evidence_, static_cast<float>(weak), static_cast<float>(strong),
-                            &stack_);
+  const bool region = crop.size() != full_bg.y.size();
+  // The whole frame is worked on in the output itself; a region in a
+  // buffer of its own (kept), then copied into the output.
+  cv::Mat mask = region ? region_mask_ : *out;
+  Hysteresis(evidence_, static_cast<float>(weak), static_cast<float>(strong), &hysteresis_,
+             &mask);
+  if (region) region_mask_ = mask;
   HalfCoverageEdges(e_luma_, e_chroma_, weak, params_.blur, &mask);
   PostProcess(params_, &mask);
-  const bool region = crop.size() != full_bg.y.size();
   if (region) {
     // keep_largest and fill_holes worked on the region: the belt outside it
     // has no object (nothing changed there) and reaches the image border
     // around it, unless the region touches the border itself.
-    result.mask = cv::Mat::zeros(full_bg.y.size(), CV_8UC1);
+    result.mask = *out;
+    ZeroOutside(crop, &result.mask);
     mask.copyTo(result.mask(crop));
     // Statistics from the region (the rest is empty).
     result.area = cv::countNonZero(mask);

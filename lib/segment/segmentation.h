@@ -4,6 +4,8 @@
 // using chroma where the object is coloured and the belt is neutral.
 #pragma once
 
+#include "segment/hysteresis.h"
+
 #include <opencv2/core.hpp>
 
 #include <array>
@@ -168,6 +170,13 @@ class Segmenter {
   // Throws std::invalid_argument when the frame does not match the
   // background's size.
   SegmentResult Segment(const ImageView& frame);
+  // The same, writing the mask into `mask_out`: a CV_8UC1 image of the
+  // frame's size, typically a header onto an output buffer with its own
+  // stride (rows may be padded). Every pixel of it is written (the same
+  // values Segment(frame) returns) and result.mask is a header onto
+  // *mask_out, so the caller needs no copy. Throws std::invalid_argument
+  // when mask_out is null, not CV_8UC1 or not the frame's size.
+  SegmentResult Segment(const ImageView& frame, cv::Mat* mask_out);
 
   // Normalised planes of a frame: full-range luma (CV_32F, frame size) and
   // centred full-range chroma Cb, Cr (CV_32F, at the format's chroma
@@ -187,10 +196,14 @@ class Segmenter {
   // gain. kNone: nothing changed; kWhole: the grid is too coarse for the frame.
   enum class ChangeResult { kNone, kRegion, kWhole };
   ChangeResult FindChange(const ImageView& frame, const Planes& bg, float* gain, cv::Rect* core);
+  // The paths write the mask into *out (CV_8UC1, frame size; allocated by
+  // Segment(frame), the caller's with Segment(frame, mask_out)).
   SegmentResult SegmentRegion(const ImageView& frame, const Planes& bg, int chroma_layout,
-                              const cv::Rect& crop, const cv::Rect& core, float gain);
-  SegmentResult SegmentGrey(const ImageView& frame);
-  SegmentResult SegmentDifference(const ImageView& frame);
+                              const cv::Rect& crop, const cv::Rect& core, float gain,
+                              cv::Mat* out);
+  SegmentResult SegmentGrey(const ImageView& frame, cv::Mat* out);
+  SegmentResult SegmentDifference(const ImageView& frame, cv::Mat* out);
+  SegmentResult SegmentInto(const ImageView& frame, cv::Mat* out);
   static void PlanesInto(const ImageView& frame, Planes* planes);
 
   SegmentParams params_;
@@ -209,7 +222,8 @@ class Segmenter {
   cv::Mat y_small_, chroma_small_, e_luma_, e_chroma_, evidence_;
   std::vector<float> ratios_;
   cv::Mat grid_, changed_;  // FindChange's samples
-  std::vector<int> stack_;
+  cv::Mat region_mask_;     // the mask inside the crop, before it goes out
+  HysteresisBuffers hysteresis_;
   int learn_remaining_ = 0;
 };
 

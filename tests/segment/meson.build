@@ -26,3 +26,9 @@ soft_edges_dev_test = executable('soft_edges_dev_test',
   dependencies : [mcv_dep, gtest_dep, opencv_dep])
 test('soft-edges-dev-renders', soft_edges_dev_test, env : test_env, suite : 'segment',
   timeout : 300)
+
+segmentation_fast_test = executable('segmentation_fast_test',
+  'segmentation_fast_test.cc',
+  include_directories : test_inc,
+  dependencies : [mcv_dep, gtest_dep, opencv_dep])
+test('segmentation-fast-paths', segmentation_fast_test, env : test_env, suite : 'segment')
