@@ -1,6 +1,7 @@
 #include "segment/hysteresis.h"
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 
 namespace mcv {
@@ -8,7 +9,7 @@ namespace mcv {
 // One pass marks the weak pixels in a byte map with a one-pixel frame of
 // "off" around it, so the flood needs no bounds checks and no division to
 // find a pixel's row; a second pass starts a flood from every strong pixel
-// not yet reached. Each pixel is pushed at most once.
+// not yet reached.
 void Hysteresis(const cv::Mat& evidence, float weak, float strong, HysteresisBuffers* buffers,
                 cv::Mat* out) {
   if (evidence.type() != CV_32F)
@@ -27,25 +28,45 @@ void Hysteresis(const cv::Mat& evidence, float weak, float strong, HysteresisBuf
     s[0] = s[w + 1] = 0;
     for (int c = 0; c < w; ++c) s[c + 1] = !(e[c] <= weak);
   }
-  const int offsets[8] = {-stride - 1, -stride, -stride + 1, -1, 1, stride - 1, stride, stride + 1};
+  // Scanline flood: a popped pixel grows into its whole run of weak pixels
+  // along the row, then the rows above and below are searched, one pixel
+  // beyond each end (8-connectivity), for the runs touching it.
   stack.clear();
+  uint8_t* st = state.data();
+  auto push_runs = [&](int from, int to) {
+    for (int i = from; i <= to; ++i)
+      if (st[i] == 1 && (i == from || st[i - 1] != 1)) stack.push_back(i);
+  };
+  auto flood = [&]() {
+    while (!stack.empty()) {
+      const int at = stack.back();
+      stack.pop_back();
+      if (st[at] != 1) continue;
+      int left = at, right = at;
+      while (st[left - 1] == 1) --left;
+      while (st[right + 1] == 1) ++right;
+      std::memset(st + left, 2, static_cast<size_t>(right - left + 1));
+      push_runs(left - 1 - stride, right + 1 - stride);
+      push_runs(left - 1 + stride, right + 1 + stride);
+    }
+  };
   for (int r = 0; r < h; ++r) {
     const float* e = evidence.ptr<float>(r);
     const int row = (r + 1) * stride + 1;
     for (int c = 0; c < w; ++c) {
-      if (e[c] <= strong || state[row + c] == 2) continue;
-      state[row + c] = 2;
-      stack.push_back(row + c);
-      while (!stack.empty()) {
-        const int at = stack.back();
-        stack.pop_back();
-        for (int k = 0; k < 8; ++k) {
-          const int n = at + offsets[k];
-          if (state[n] != 1) continue;
-          state[n] = 2;
-          stack.push_back(n);
-        }
+      if (e[c] <= strong || st[row + c] == 2) continue;
+      const int at = row + c;
+      if (st[at] == 1) {
+        stack.push_back(at);
+      } else {
+        // A seed that is not itself above the weak level joins, and so do
+        // its weak neighbours.
+        st[at] = 2;
+        push_runs(at - 1 - stride, at + 1 - stride);
+        push_runs(at - 1, at + 1);
+        push_runs(at - 1 + stride, at + 1 + stride);
       }
+      flood();
     }
   }
   if (out->rows != h || out->cols != w || out->type() != CV_8UC1) out->create(h, w, CV_8UC1);

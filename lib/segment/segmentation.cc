@@ -200,6 +200,114 @@ constexpr int kGridStep = 8;
 constexpr float kChangeSigmas = 5.0f;
 constexpr int kRegionPad = 16;
 
+// The per-pixel arithmetic of the background difference, one row at a time,
+// four pixels at a time with SSE2 (part of every x86-64 CPU): the same IEEE
+// operations in the same order as the scalar expressions, with min/max
+// operands ordered so that they select what std::min/std::max/std::clamp
+// select (also for -0 and NaN), so every lane equals the scalar result.
+// Neither side uses a fused multiply-add (the baseline x86-64 target has
+// none). The noise samples recompute the scalar expressions where taken.
+#if defined(__SSE2__)
+#define MCV_SSE2_ROWS 1
+#endif
+
+inline float EvidenceLumaAt(float y, float yb, float gain, float flip) {
+  const float d = y - gain * yb;
+  return std::max(flip * d, 0.0f);
+}
+
+void EvidenceLumaRow(const float* y, const float* yb, float gain, float flip, int n, float* e) {
+  int c = 0;
+#ifdef MCV_SSE2_ROWS
+  const __m128 g = _mm_set1_ps(gain), f = _mm_set1_ps(flip), zero = _mm_setzero_ps();
+  for (; c + 4 <= n; c += 4) {
+    const __m128 d = _mm_sub_ps(_mm_loadu_ps(y + c), _mm_mul_ps(g, _mm_loadu_ps(yb + c)));
+    // std::max(x, 0) = (0 > x) ? 0 : x = _mm_max_ps(0, x).
+    _mm_storeu_ps(e + c, _mm_max_ps(zero, _mm_mul_ps(f, d)));
+  }
+#endif
+  for (; c < n; ++c) e[c] = EvidenceLumaAt(y[c], yb[c], gain, flip);
+}
+
+struct ChromaResidual {
+  float cb, cr;
+};
+
+// The frame's chroma less the belt's chroma scaled by the luma ratio.
+inline ChromaResidual ChromaResidualAt(float y, float yb, float cb, float cr, float bcb,
+                                       float bcr, float gain) {
+  const float belt = gain * yb;
+  const float ratio = std::clamp(y / std::max(belt, 1.0f), 0.0f, 1.0f) * gain;
+  return {cb - ratio * bcb, cr - ratio * bcr};
+}
+
+// The length of the residual at every pixel of a row.
+void ChromaResidualRow(const float* y, const float* yb, const float* cb, const float* cr,
+                       const float* bcb, const float* bcr, float gain, int n, float* out) {
+  int c = 0;
+#ifdef MCV_SSE2_ROWS
+  const __m128 g = _mm_set1_ps(gain), one = _mm_set1_ps(1.0f), zero = _mm_setzero_ps();
+  for (; c + 4 <= n; c += 4) {
+    const __m128 belt = _mm_mul_ps(g, _mm_loadu_ps(yb + c));
+    // std::max(belt, 1) = (1 > belt) ? 1 : belt; std::clamp(q, 0, 1) =
+    // max(0, min(1, q)) with _mm_min_ps(1, q) = (1 < q) ? 1 : q.
+    const __m128 q = _mm_div_ps(_mm_loadu_ps(y + c), _mm_max_ps(one, belt));
+    const __m128 ratio = _mm_mul_ps(_mm_max_ps(zero, _mm_min_ps(one, q)), g);
+    const __m128 rcb = _mm_sub_ps(_mm_loadu_ps(cb + c), _mm_mul_ps(ratio, _mm_loadu_ps(bcb + c)));
+    const __m128 rcr = _mm_sub_ps(_mm_loadu_ps(cr + c), _mm_mul_ps(ratio, _mm_loadu_ps(bcr + c)));
+    _mm_storeu_ps(out + c, _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(rcb, rcb), _mm_mul_ps(rcr, rcr))));
+  }
+#endif
+  for (; c < n; ++c) {
+    const ChromaResidual res = ChromaResidualAt(y[c], yb[c], cb[c], cr[c], bcb[c], bcr[c], gain);
+    out[c] = std::sqrt(res.cb * res.cb + res.cr * res.cr);
+  }
+}
+
+// ev = std::max(el, ec), and the evidence histogram of the row (levels
+// rounded, 255 and above in the last bin).
+void EvidenceMaxRow(const float* el, const float* ec, int n, float* ev,
+                    std::array<uint32_t, 256>* counts) {
+  int c = 0;
+#ifdef MCV_SSE2_ROWS
+  const __m128 top = _mm_set1_ps(255.0f), half = _mm_set1_ps(0.5f);
+  alignas(16) int32_t bins[4];
+  for (; c + 4 <= n; c += 4) {
+    // std::max(el, ec) = (el < ec) ? ec : el = _mm_max_ps(ec, el); ec may be
+    // el itself (no chroma).
+    const __m128 v = _mm_max_ps(_mm_loadu_ps(ec + c), _mm_loadu_ps(el + c));
+    _mm_storeu_ps(ev + c, v);
+    // std::min(v, 255) = (255 < v) ? 255 : v = _mm_min_ps(255, v); the
+    // conversion truncates as static_cast<int> does.
+    _mm_store_si128(reinterpret_cast<__m128i*>(bins),
+                    _mm_cvttps_epi32(_mm_add_ps(_mm_min_ps(top, v), half)));
+    ++(*counts)[bins[0]];
+    ++(*counts)[bins[1]];
+    ++(*counts)[bins[2]];
+    ++(*counts)[bins[3]];
+  }
+#endif
+  for (; c < n; ++c) {
+    ev[c] = std::max(el[c], ec[c]);
+    ++(*counts)[static_cast<int>(std::min(ev[c], 255.0f) + 0.5f)];
+  }
+}
+
+// Calls fn(c) for c = 0, step, 2 step, ... < n whose pixel (c * csx, row)
+// lies outside `core` (empty: everywhere), the belt around the change.
+template <typename Fn>
+void ForBeltSamples(const cv::Rect& core, int row, int csx, int n, int step, Fn fn) {
+  if (core.empty() || row < core.y || row >= core.y + core.height) {
+    for (int c = 0; c < n; c += step) fn(c);
+    return;
+  }
+  // Inside the core's rows: c * csx in [core.x, core.x + core.width) is out.
+  const int lo = (core.x + csx - 1) / csx, hi = (core.x + core.width + csx - 1) / csx;
+  int c = 0;
+  for (; c < n && c < lo; c += step) fn(c);
+  for (c = (hi + step - 1) / step * step; c < n; c += step) fn(c);
+}
+
 // Quantisation alone gives a difference of two 8-bit images a std of about
 // 0.4 levels; below this the measured noise is not trusted.
 constexpr double kMinNoiseSigma = 0.5;
@@ -1160,8 +1268,6 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
   const Planes& p = work_;
   const bool chroma = p.has_chroma();
   const cv::Size size = p.y.size();
-  // Belt pixels for the noise histograms: outside the change.
-  auto on_belt = [&](int r, int c) { return core.empty() || !core.contains(cv::Point(c, r)); };
 
   // Exposure and lighting drift scale the whole belt: measure that gain
   // where the belt is, and compare against the belt as it looks now.
@@ -1179,12 +1285,12 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
     const float* y = p.y.ptr<float>(r);
     const float* yb = bg.y.ptr<float>(r);
     float* e = e_luma_.ptr<float>(r);
-    const bool sample = r % 2 == 0;
-    for (int c = 0; c < size.width; ++c) {
-      const float d = y[c] - gain * yb[c];
-      e[c] = std::max(flip * d, 0.0f);
-      if (sample && c % 2 == 0 && on_belt(r, c)) AddQuarter(d, &luma_hist);
-    }
+    EvidenceLumaRow(y, yb, gain, flip, size.width, e);
+    // The noise samples: every other pixel of every other row, on the belt
+    // (the same difference, recomputed only where sampled).
+    if (r % 2 == 0)
+      ForBeltSamples(core, r, 1, size.width, 2,
+                     [&](int c) { AddQuarter(y[c] - gain * yb[c], &luma_hist); });
   }
   const double sigma_luma =
       std::max(QuarterSigma(luma_hist), kMinNoiseSigma);
@@ -1216,19 +1322,14 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
       const float* cr = p.cr.ptr<float>(r);
       const float* bcb = bg.cb.ptr<float>(r);
       const float* bcr = bg.cr.ptr<float>(r);
-      float* out = distance.ptr<float>(r);
-      const bool sample = r % step == 0;
-      for (int c = 0; c < cs.width; ++c) {
-        const float belt = gain * yb[c];
-        const float ratio = std::clamp(y[c] / std::max(belt, 1.0f), 0.0f, 1.0f) * gain;
-        const float rcb = cb[c] - ratio * bcb[c];
-        const float rcr = cr[c] - ratio * bcr[c];
-        out[c] = std::sqrt(rcb * rcb + rcr * rcr);
-        if (sample && c % step == 0 && on_belt(r * csy, c * csx)) {
-          AddQuarter(rcb, &chroma_hist);
-          AddQuarter(rcr, &chroma_hist);
-        }
-      }
+      ChromaResidualRow(y, yb, cb, cr, bcb, bcr, gain, cs.width, distance.ptr<float>(r));
+      if (r % step == 0)
+        ForBeltSamples(core, r * csy, csx, cs.width, step, [&](int c) {
+          const ChromaResidual res = ChromaResidualAt(y[c], yb[c], cb[c], cr[c], bcb[c], bcr[c],
+                                                      gain);
+          AddQuarter(res.cb, &chroma_hist);
+          AddQuarter(res.cr, &chroma_hist);
+        });
     }
     const double sigma_chroma =
         std::max(QuarterSigma(chroma_hist), kMinNoiseSigma);
@@ -1246,11 +1347,8 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
   for (int r = 0; r < size.height; ++r) {
     const float* el = e_luma_.ptr<float>(r);
     const float* ec = chroma ? e_chroma_.ptr<float>(r) : nullptr;
-    float* ev = evidence_.ptr<float>(r);
-    for (int c = 0; c < size.width; ++c) {
-      ev[c] = ec ? std::max(el[c], ec[c]) : el[c];
-      ++evidence_counts[static_cast<int>(std::min(ev[c], 255.0f) + 0.5f)];
-    }
+    // Without chroma the evidence is the luma's: max(el, el) = el.
+    EvidenceMaxRow(el, ec ? ec : el, size.width, evidence_.ptr<float>(r), &evidence_counts);
   }
   std::array<double, 256> evidence_hist{};
   for (int i = 0; i < 256; ++i) evidence_hist[i] = evidence_counts[i];
