@@ -4,6 +4,10 @@
 #include <cstring>
 #include <stdexcept>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 namespace mcv {
 
 // One pass marks the weak pixels in a byte map with a one-pixel frame of
@@ -26,7 +30,24 @@ void Hysteresis(const cv::Mat& evidence, float weak, float strong, HysteresisBuf
     const float* e = evidence.ptr<float>(r);
     uint8_t* s = state.data() + static_cast<size_t>(r + 1) * stride;
     s[0] = s[w + 1] = 0;
-    for (int c = 0; c < w; ++c) s[c + 1] = !(e[c] <= weak);
+    int c = 0;
+#ifdef __SSE2__
+    // Sixteen pixels at a time: the "at or below" compare, inverted and
+    // narrowed to one byte per pixel.
+    const __m128 level = _mm_set1_ps(weak);
+    const __m128i one = _mm_set1_epi8(1);
+    for (; c + 16 <= w; c += 16) {
+      const __m128i a = _mm_packs_epi32(
+          _mm_castps_si128(_mm_cmple_ps(_mm_loadu_ps(e + c), level)),
+          _mm_castps_si128(_mm_cmple_ps(_mm_loadu_ps(e + c + 4), level)));
+      const __m128i b = _mm_packs_epi32(
+          _mm_castps_si128(_mm_cmple_ps(_mm_loadu_ps(e + c + 8), level)),
+          _mm_castps_si128(_mm_cmple_ps(_mm_loadu_ps(e + c + 12), level)));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(s + 1 + c),
+                       _mm_andnot_si128(_mm_packs_epi16(a, b), one));
+    }
+#endif
+    for (; c < w; ++c) s[c + 1] = !(e[c] <= weak);
   }
   // Scanline flood: a popped pixel grows into its whole run of weak pixels
   // along the row, then the rows above and below are searched, one pixel
@@ -54,6 +75,13 @@ void Hysteresis(const cv::Mat& evidence, float weak, float strong, HysteresisBuf
     const float* e = evidence.ptr<float>(r);
     const int row = (r + 1) * stride + 1;
     for (int c = 0; c < w; ++c) {
+#ifdef __SSE2__
+      // Skip four pixels at a time while none is above the strong level.
+      const __m128 level = _mm_set1_ps(strong);
+      while (c + 4 <= w && _mm_movemask_ps(_mm_cmple_ps(_mm_loadu_ps(e + c), level)) == 0xf)
+        c += 4;
+      if (c >= w) break;
+#endif
       if (e[c] <= strong || st[row + c] == 2) continue;
       const int at = row + c;
       if (st[at] == 1) {
@@ -73,7 +101,14 @@ void Hysteresis(const cv::Mat& evidence, float weak, float strong, HysteresisBuf
   for (int r = 0; r < h; ++r) {
     const uint8_t* s = state.data() + static_cast<size_t>(r + 1) * stride + 1;
     uint8_t* o = out->ptr<uint8_t>(r);
-    for (int c = 0; c < w; ++c) o[c] = s[c] == 2 ? 255 : 0;
+    int c = 0;
+#ifdef __SSE2__
+    const __m128i in = _mm_set1_epi8(2);
+    for (; c + 16 <= w; c += 16)
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(o + c),
+                       _mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s + c)), in));
+#endif
+    for (; c < w; ++c) o[c] = s[c] == 2 ? 255 : 0;
   }
 }
 

@@ -242,8 +242,10 @@ inline ChromaResidual ChromaResidualAt(float y, float yb, float cb, float cr, fl
 }
 
 // The length of the residual at every pixel of a row.
+// The residual components go to rcb_out and rcr_out (for the noise samples).
 void ChromaResidualRow(const float* y, const float* yb, const float* cb, const float* cr,
-                       const float* bcb, const float* bcr, float gain, int n, float* out) {
+                       const float* bcb, const float* bcr, float gain, int n, float* out,
+                       float* rcb_out, float* rcr_out) {
   int c = 0;
 #ifdef MCV_SSE2_ROWS
   const __m128 g = _mm_set1_ps(gain), one = _mm_set1_ps(1.0f), zero = _mm_setzero_ps();
@@ -255,19 +257,26 @@ void ChromaResidualRow(const float* y, const float* yb, const float* cb, const f
     const __m128 ratio = _mm_mul_ps(_mm_max_ps(zero, _mm_min_ps(one, q)), g);
     const __m128 rcb = _mm_sub_ps(_mm_loadu_ps(cb + c), _mm_mul_ps(ratio, _mm_loadu_ps(bcb + c)));
     const __m128 rcr = _mm_sub_ps(_mm_loadu_ps(cr + c), _mm_mul_ps(ratio, _mm_loadu_ps(bcr + c)));
+    _mm_storeu_ps(rcb_out + c, rcb);
+    _mm_storeu_ps(rcr_out + c, rcr);
     _mm_storeu_ps(out + c, _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(rcb, rcb), _mm_mul_ps(rcr, rcr))));
   }
 #endif
   for (; c < n; ++c) {
     const ChromaResidual res = ChromaResidualAt(y[c], yb[c], cb[c], cr[c], bcb[c], bcr[c], gain);
+    rcb_out[c] = res.cb;
+    rcr_out[c] = res.cr;
     out[c] = std::sqrt(res.cb * res.cb + res.cr * res.cr);
   }
 }
 
 // ev = std::max(el, ec), and the evidence histogram of the row (levels
 // rounded, 255 and above in the last bin).
-void EvidenceMaxRow(const float* el, const float* ec, int n, float* ev,
-                    std::array<uint32_t, 256>* counts) {
+// Four interleaved tables: a run of equal levels (the belt) does not wait on
+// one counter's previous increment.
+using EvidenceCounts = std::array<std::array<uint32_t, 256>, 4>;
+
+void EvidenceMaxRow(const float* el, const float* ec, int n, float* ev, EvidenceCounts* counts) {
   int c = 0;
 #ifdef MCV_SSE2_ROWS
   const __m128 top = _mm_set1_ps(255.0f), half = _mm_set1_ps(0.5f);
@@ -281,15 +290,15 @@ void EvidenceMaxRow(const float* el, const float* ec, int n, float* ev,
     // conversion truncates as static_cast<int> does.
     _mm_store_si128(reinterpret_cast<__m128i*>(bins),
                     _mm_cvttps_epi32(_mm_add_ps(_mm_min_ps(top, v), half)));
-    ++(*counts)[bins[0]];
-    ++(*counts)[bins[1]];
-    ++(*counts)[bins[2]];
-    ++(*counts)[bins[3]];
+    ++(*counts)[0][bins[0]];
+    ++(*counts)[1][bins[1]];
+    ++(*counts)[2][bins[2]];
+    ++(*counts)[3][bins[3]];
   }
 #endif
   for (; c < n; ++c) {
     ev[c] = std::max(el[c], ec[c]);
-    ++(*counts)[static_cast<int>(std::min(ev[c], 255.0f) + 0.5f)];
+    ++(*counts)[0][static_cast<int>(std::min(ev[c], 255.0f) + 0.5f)];
   }
 }
 
@@ -958,6 +967,7 @@ const Segmenter::Planes& Segmenter::BackgroundFor(const ImageView& frame) {
   if (p.has_chroma() && p.cb.size() != p.y.size())
     cv::resize(p.y, cached_y_small_, p.cb.size(), 0, 0, cv::INTER_AREA);
   cached_ = p;
+  grid_bg_.release();  // FindChange's samples of it, taken again on first use
   cached_key_ = key;
   cached_blur_ = blur;
   return cached_;
@@ -1125,11 +1135,26 @@ Segmenter::ChangeResult Segmenter::FindChange(const ImageView& frame, const Plan
   const float sb = 1.0f / (2.0f * (1.0f - kb)), sr = 1.0f / (2.0f * (1.0f - kr));
   const int csx = layout == ChromaLayout::kFull ? 1 : 2;
   const int csy = layout == ChromaLayout::k420 ? 2 : 1;
+  // The reference at the samples: taken once per reference (one cache miss
+  // per sample saved on every frame).
+  if (grid_bg_.rows != gh || grid_bg_.cols != 3 * gw) {
+    grid_bg_.create(gh, 3 * gw, CV_32F);
+    for (int j = 0; j < gh; ++j) {
+      const int r = j * kGridStep + kGridStep / 2;
+      float* gb = grid_bg_.ptr<float>(j);
+      for (int i = 0; i < gw; ++i) {
+        const int c = i * kGridStep + kGridStep / 2;
+        gb[3 * i] = bg.y.ptr<float>(r)[c];
+        gb[3 * i + 1] = chroma ? bg.cb.ptr<float>(r / csy)[c / csx] : 0.0f;
+        gb[3 * i + 2] = chroma ? bg.cr.ptr<float>(r / csy)[c / csx] : 0.0f;
+      }
+    }
+  }
   QuarterCounts hist_y{}, hist_c{};
   for (int j = 0; j < gh; ++j) {
     const int r = j * kGridStep + kGridStep / 2;
     float* g = grid_.ptr<float>(j);
-    const float* yb = bg.y.ptr<float>(r);
+    const float* gb = grid_bg_.ptr<float>(j);
     for (int i = 0; i < gw; ++i) {
       const int c = i * kGridStep + kGridStep / 2;
       float Y = 0, Cb = 0, Cr = 0;
@@ -1165,12 +1190,12 @@ Segmenter::ChangeResult Segmenter::FindChange(const ImageView& frame, const Plan
           break;
         }
       }
+      const float yb = gb[3 * i];
       g[3 * i] = Y;
-      g[3 * i + 1] = yb[c];
-      if (yb[c] >= 8.0f && (i + j) % 2 == 0) ratios_.push_back(Y / yb[c]);
+      g[3 * i + 1] = yb;
+      if (yb >= 8.0f && (i + j) % 2 == 0) ratios_.push_back(Y / yb);
       if (chroma) {
-        const int rr = r / csy, cc = c / csx;
-        const float dcb = Cb - bg.cb.ptr<float>(rr)[cc], dcr = Cr - bg.cr.ptr<float>(rr)[cc];
+        const float dcb = Cb - gb[3 * i + 1], dcr = Cr - gb[3 * i + 2];
         g[3 * i + 2] = std::max(std::abs(dcb), std::abs(dcr));
         AddQuarter(dcb, &hist_c);
       } else {
@@ -1322,13 +1347,15 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
       const float* cr = p.cr.ptr<float>(r);
       const float* bcb = bg.cb.ptr<float>(r);
       const float* bcr = bg.cr.ptr<float>(r);
-      ChromaResidualRow(y, yb, cb, cr, bcb, bcr, gain, cs.width, distance.ptr<float>(r));
+      residual_.resize(2 * static_cast<size_t>(cs.width));
+      float* rcb = residual_.data();
+      float* rcr = rcb + cs.width;
+      ChromaResidualRow(y, yb, cb, cr, bcb, bcr, gain, cs.width, distance.ptr<float>(r), rcb,
+                        rcr);
       if (r % step == 0)
         ForBeltSamples(core, r * csy, csx, cs.width, step, [&](int c) {
-          const ChromaResidual res = ChromaResidualAt(y[c], yb[c], cb[c], cr[c], bcb[c], bcr[c],
-                                                      gain);
-          AddQuarter(res.cb, &chroma_hist);
-          AddQuarter(res.cr, &chroma_hist);
+          AddQuarter(rcb[c], &chroma_hist);
+          AddQuarter(rcr[c], &chroma_hist);
         });
     }
     const double sigma_chroma =
@@ -1343,7 +1370,7 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
   evidence_.create(size, CV_32F);
   // Integer counts (exact, as the double ones were), accumulated without a
   // floating-point add per pixel.
-  std::array<uint32_t, 256> evidence_counts{};
+  EvidenceCounts evidence_counts{};
   for (int r = 0; r < size.height; ++r) {
     const float* el = e_luma_.ptr<float>(r);
     const float* ec = chroma ? e_chroma_.ptr<float>(r) : nullptr;
@@ -1351,7 +1378,9 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
     EvidenceMaxRow(el, ec ? ec : el, size.width, evidence_.ptr<float>(r), &evidence_counts);
   }
   std::array<double, 256> evidence_hist{};
-  for (int i = 0; i < 256; ++i) evidence_hist[i] = evidence_counts[i];
+  for (int i = 0; i < 256; ++i)
+    evidence_hist[i] = static_cast<double>(evidence_counts[0][i]) + evidence_counts[1][i] +
+                       evidence_counts[2][i] + evidence_counts[3][i];
 
   SegmentResult result;
   result.noise_sigma = sigma_luma;

@@ -221,7 +221,9 @@ class Segmenter {
   cv::Mat cached_y_small_;  // reference luma at chroma resolution
   cv::Mat y_small_, chroma_small_, e_luma_, e_chroma_, evidence_;
   std::vector<float> ratios_;
+  std::vector<float> residual_;  // one row of the chroma residual (Cb then Cr)
   cv::Mat grid_, changed_;  // FindChange's samples
+  cv::Mat grid_bg_;         // the cached reference at those samples (Y, Cb, Cr)
   cv::Mat region_mask_;     // the mask inside the crop, before it goes out
   HysteresisBuffers hysteresis_;
   int learn_remaining_ = 0;
