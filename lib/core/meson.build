@@ -2,6 +2,7 @@ mcv_lib_sources += files(
   'camera.cc',
   'view.cc',
   'calibration.cc',
+  'mask_extent.cc',
   'bounds.cc',
   'sampler.cc',
   'estimator.cc',
