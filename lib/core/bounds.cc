@@ -8,6 +8,10 @@
 #include <cmath>
 #include <limits>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 namespace mcv {
 
 namespace {
@@ -26,29 +30,50 @@ cv::Rect MaskRect(const View& view, int index) {
   return r;
 }
 
-// Pixel corners of the silhouette's outer boundary, where the mask region
-// (a union of pixel squares centred on integer coordinates) reaches furthest.
-// Under an affine map (a pinhole camera) the convex hull's pixels suffice;
-// under distortion every boundary pixel is kept, since the map bends lines.
-// Throws BoundsError (naming view `index`) when the silhouette is empty.
-std::vector<cv::Point2d> BoundaryCorners(const cv::Mat& mask, bool hull_only, int index) {
+// Pixels of the silhouette's outer boundary, where the mask region (a union
+// of pixel squares centred on integer coordinates) reaches furthest. Under an
+// affine map (a pinhole camera) the convex hull's pixels suffice; under
+// distortion every outer boundary pixel is kept, since the map bends lines.
+// From the mask's extent: the hull of each row's first and last pixel (the
+// hull of all pixels; those two are on the outer boundary), or the outer
+// contours of the bounding rectangle alone. Leaves `pixels` empty when the
+// silhouette is.
+void OutlinePixels(const cv::Mat& mask, const MaskExtent& extent, bool hull_only,
+                   std::vector<cv::Point>* pixels) {
+  pixels->clear();
+  if (extent.Empty()) return;
+  if (hull_only) {
+    thread_local std::vector<cv::Point> ends;
+    ends.clear();
+    for (int i = 0; i < extent.rect.height; ++i) {
+      if (extent.first[i] < 0) continue;
+      const int y = extent.rect.y + i;
+      ends.emplace_back(extent.first[i], y);
+      if (extent.last[i] != extent.first[i]) ends.emplace_back(extent.last[i], y);
+    }
+    cv::convexHull(ends, *pixels);
+    return;
+  }
+  thread_local std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask(extent.rect), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE,
+                   extent.rect.tl());
+  for (const auto& c : contours) pixels->insert(pixels->end(), c.begin(), c.end());
+}
+
+// The same traced over the whole frame (cv::findContours of the whole mask,
+// then the hull of every contour point): the straightforward construction.
+void OutlinePixelsWholeFrame(const cv::Mat& mask, bool hull_only, std::vector<cv::Point>* pixels) {
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(mask, contours, cv::RETR_EXTERNAL,
                    hull_only ? cv::CHAIN_APPROX_SIMPLE : cv::CHAIN_APPROX_NONE);
   std::vector<cv::Point> all;
   for (const auto& c : contours) all.insert(all.end(), c.begin(), c.end());
-  if (all.empty()) throw BoundsError("view " + std::to_string(index) + ": empty silhouette");
-  std::vector<cv::Point> hull;
+  pixels->clear();
+  if (all.empty()) return;
   if (hull_only)
-    cv::convexHull(all, hull);
+    cv::convexHull(all, *pixels);
   else
-    hull = all;
-  std::vector<cv::Point2d> corners;
-  corners.reserve(hull.size() * 4);
-  for (const cv::Point& p : hull)
-    for (double dx : {-0.5, 0.5})
-      for (double dy : {-0.5, 0.5}) corners.emplace_back(p.x + dx, p.y + dy);
-  return corners;
+    *pixels = all;
 }
 
 // Pixel -> undistorted normalized image coordinates.
@@ -87,17 +112,59 @@ std::vector<cv::Point2d> SupportDirections(const std::vector<cv::Point2d>& pts, 
   return dirs;
 }
 
+// max over the n points of a x + b y: the same products, sums and maxima
+// as the plain loop (SSE2 without FMA rounds each exactly as it does), two
+// points per lane pair.
+double Support(const cv::Point2d* pts, size_t n, double a, double b) {
+  double h = -std::numeric_limits<double>::infinity();
+  size_t i = 0;
+#ifdef __SSE2__
+  static_assert(sizeof(cv::Point2d) == 2 * sizeof(double), "Point2d is x, y");
+  const double* p = &pts[0].x;
+  const __m128d va = _mm_set1_pd(a), vb = _mm_set1_pd(b);
+  __m128d h01 = _mm_set1_pd(h), h23 = h01;
+  for (; i + 4 <= n; i += 4) {
+    const __m128d p0 = _mm_loadu_pd(p + 2 * i), p1 = _mm_loadu_pd(p + 2 * i + 2);
+    const __m128d p2 = _mm_loadu_pd(p + 2 * i + 4), p3 = _mm_loadu_pd(p + 2 * i + 6);
+    const __m128d v01 = _mm_add_pd(_mm_mul_pd(va, _mm_unpacklo_pd(p0, p1)),
+                                   _mm_mul_pd(vb, _mm_unpackhi_pd(p0, p1)));
+    const __m128d v23 = _mm_add_pd(_mm_mul_pd(va, _mm_unpacklo_pd(p2, p3)),
+                                   _mm_mul_pd(vb, _mm_unpackhi_pd(p2, p3)));
+    // max(v, h) keeps h where v is NaN, as std::max(h, v) does.
+    h01 = _mm_max_pd(v01, h01);
+    h23 = _mm_max_pd(v23, h23);
+  }
+  alignas(16) double lanes[4];
+  _mm_store_pd(lanes, h01);
+  _mm_store_pd(lanes + 2, h23);
+  for (double l : lanes) h = std::max(h, l);
+#endif
+  for (; i < n; ++i) h = std::max(h, a * pts[i].x + b * pts[i].y);
+  return h;
+}
+
 // Half-spaces whose intersection is a cone containing the silhouette's
 // cone: support lines a x + b y <= h in normalized coordinates (h the exact
 // maximum over the silhouette's pixel corners, computed in double whatever
 // chose the direction) become a X_c + b Y_c - h Z_c <= 0 in the camera frame,
 // plus Z_c >= 0. `octagon_only` keeps the eight octagon directions.
-void AddSilhouetteCone(const View& view, int index, std::vector<HalfSpace>* octagon,
-                       std::vector<HalfSpace>* planes) {
+// `extent` is the mask's (ScanMask), or null to trace the whole frame.
+void AddSilhouetteCone(const View& view, const MaskExtent* extent, int index,
+                       std::vector<HalfSpace>* octagon, std::vector<HalfSpace>* planes) {
   const Camera& cam = view.camera;
-  std::vector<cv::Point2d> pts;
-  for (const cv::Point2d& c : BoundaryCorners(view.mask, !cam.HasDistortion(), index))
-    pts.push_back(Normalized(cam, c));
+  thread_local std::vector<cv::Point> outline;
+  if (extent)
+    OutlinePixels(view.mask, *extent, !cam.HasDistortion(), &outline);
+  else
+    OutlinePixelsWholeFrame(view.mask, !cam.HasDistortion(), &outline);
+  if (outline.empty()) throw BoundsError("view " + std::to_string(index) + ": empty silhouette");
+  // The pixels' square corners, in normalized coordinates.
+  thread_local std::vector<cv::Point2d> pts;
+  pts.clear();
+  pts.reserve(outline.size() * 4);
+  for (const cv::Point& p : outline)
+    for (double dx : {-0.5, 0.5})
+      for (double dy : {-0.5, 0.5}) pts.push_back(Normalized(cam, {p.x + dx, p.y + dy}));
   // Slack for the curvature of a pixel edge under distortion: a pixel's
   // corners bound it exactly only for a pinhole camera.
   const double slack = cam.HasDistortion() ? 0.05 / std::min(cam.K(0, 0), cam.K(1, 1)) : 0.0;
@@ -105,9 +172,7 @@ void AddSilhouetteCone(const View& view, int index, std::vector<HalfSpace>* octa
   const std::vector<cv::Point2d> dirs = SupportDirections(pts, 128);
   for (size_t k = 0; k < dirs.size(); ++k) {
     const double a = dirs[k].x, b = dirs[k].y;
-    double h = -std::numeric_limits<double>::infinity();
-    for (const cv::Point2d& p : pts) h = std::max(h, a * p.x + b * p.y);
-    h += slack;
+    const double h = Support(pts.data(), pts.size(), a, b) + slack;
     const cv::Vec3d n_cam(a, b, -h);
     const HalfSpace plane{Rt * n_cam, -n_cam.dot(cam.t)};
     planes->push_back(plane);
@@ -124,13 +189,14 @@ constexpr double kFar = 1e5;
 
 // The half-spaces of the octagon cones and of the convex-hull cones, each
 // with the belt and the far enclosure.
-void ConePlanes(const std::vector<View>& views, std::vector<HalfSpace>* octagon,
-                std::vector<HalfSpace>* planes) {
+void ConePlanes(const std::vector<View>& views, const std::vector<MaskExtent>* extents,
+                std::vector<HalfSpace>* octagon, std::vector<HalfSpace>* planes) {
   for (std::vector<HalfSpace>* set : {octagon, planes}) set->push_back({{0, 0, -1}, 0});  // z >= 0
   for (size_t i = 0; i < views.size(); ++i) {
     if (views[i].mask.empty() || views[i].mask.type() != CV_8UC1)
       throw BoundsError("view " + std::to_string(i) + ": mask missing or not 8-bit single-channel");
-    AddSilhouetteCone(views[i], static_cast<int>(i), octagon, planes);
+    AddSilhouetteCone(views[i], extents ? &(*extents)[i] : nullptr, static_cast<int>(i), octagon,
+                      planes);
   }
   for (std::vector<HalfSpace>* set : {octagon, planes})
     for (int a = 0; a < 3; ++a)
@@ -207,6 +273,78 @@ bool SolveLP(const std::vector<HalfSpace>& planes, const cv::Vec3d& c, cv::Vec3d
   return true;
 }
 
+// The same linear program by the dual simplex method, three planes at a
+// time (three unknowns): start at the far box's corner that maximizes c,
+// whose three faces carry c with multipliers y >= 0; then, while some plane
+// is violated at the basis' vertex, bring the most violated one in and let
+// out the basis plane whose multiplier reaches zero first (y stays >= 0).
+// No plane violated: the vertex is optimal. A violated plane that no basis
+// plane can make room for: the planes have no common point. Each pivot is a
+// 3x3 solve and one pass over the planes, with no cv::Mat and no threads.
+bool SolveLPDual(const std::vector<HalfSpace>& planes, const cv::Vec3d& c, cv::Vec3d* x_out,
+                 bool* infeasible) {
+  const int m = static_cast<int>(planes.size());
+  // Planes m .. m + 5: the far box, +x, -x, +y, -y, +z, -z.
+  auto plane = [&](int i) {
+    if (i < m) return planes[i];
+    HalfSpace p{{0, 0, 0}, kFar};
+    p.n[(i - m) / 2] = (i - m) % 2 ? -1.0 : 1.0;
+    return p;
+  };
+  int basis[3];
+  for (int a = 0; a < 3; ++a) basis[a] = m + 2 * a + (c[a] < 0 ? 1 : 0);
+  constexpr double kTol = 1e-12;
+  constexpr int kMaxPivots = 400;
+  for (int pivot = 0; pivot < kMaxPivots; ++pivot) {
+    cv::Matx33d A;
+    cv::Vec3d d;
+    for (int r = 0; r < 3; ++r) {
+      const HalfSpace p = plane(basis[r]);
+      for (int q = 0; q < 3; ++q) A(r, q) = p.n[q];
+      d[r] = p.d;
+    }
+    bool ok = false;
+    const cv::Matx33d A_inv = A.inv(cv::DECOMP_LU, &ok);
+    if (!ok) return false;
+    const cv::Vec3d x = A.solve(d, cv::DECOMP_LU);
+    int enter = -1;
+    double worst = kTol;
+    for (int i = 0; i < m + 6; ++i) {
+      if (i == basis[0] || i == basis[1] || i == basis[2]) continue;
+      const HalfSpace p = plane(i);
+      const double v = (p.n.dot(x) - p.d) / (1 + std::abs(p.d) + cv::norm(x));
+      if (v > worst) {
+        worst = v;
+        enter = i;
+      }
+    }
+    if (enter < 0) {
+      *x_out = x;
+      return true;
+    }
+    const cv::Matx33d A_inv_t = A_inv.t();
+    const cv::Vec3d y = A_inv_t * c;                 // c = A^T y
+    const cv::Vec3d w = A_inv_t * plane(enter).n;    // n_enter = A^T w
+    const double w_max = std::max({std::abs(w[0]), std::abs(w[1]), std::abs(w[2])});
+    int leave = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k)
+      if (w[k] > 1e-12 * w_max) {
+        const double ratio = std::max(y[k], 0.0) / w[k];
+        if (ratio < best) {
+          best = ratio;
+          leave = k;
+        }
+      }
+    if (leave < 0) {
+      *infeasible = true;
+      return false;
+    }
+    basis[leave] = enter;
+  }
+  return false;
+}
+
 // An upper bound of c . x over {x : n_i . x <= d_i, |x_j| <= kFar} proved by
 // a dual certificate: y >= 0 on three planes with sum y_i n_i = c + r gives
 // c . x = sum y_i n_i . x - r . x <= sum y_i d_i + |r|_1 kFar for every
@@ -262,8 +400,10 @@ double Violation(const HalfSpace& p, const cv::Vec3d& x) {
 // The bound is certified on the final working set, a subset of the planes,
 // so it holds for all of them whether or not every round converged.
 enum class MaxResult { kBound, kEmpty, kNone };
+// `opencv_lp`: each round by cv::solveLP (the straightforward path) instead
+// of SolveLPDual.
 MaxResult GeneratedMax(const std::vector<HalfSpace>& octagon, const std::vector<HalfSpace>& planes,
-                       const cv::Vec3d& c, cv::Vec3d* octagon_x, double* bound) {
+                       const cv::Vec3d& c, bool opencv_lp, cv::Vec3d* octagon_x, double* bound) {
   std::vector<HalfSpace> work = octagon;
   std::vector<char> in_work(planes.size(), 0);
   cv::Vec3d x;
@@ -271,7 +411,9 @@ MaxResult GeneratedMax(const std::vector<HalfSpace>& octagon, const std::vector<
   constexpr int kRounds = 30, kAddPerRound = 24;
   for (int round = 0; round < kRounds; ++round) {
     bool infeasible = false;
-    if (!SolveLP(work, c, &x, &infeasible)) return infeasible ? MaxResult::kEmpty : MaxResult::kNone;
+    const bool solved = opencv_lp ? SolveLP(work, c, &x, &infeasible)
+                                  : SolveLPDual(work, c, &x, &infeasible);
+    if (!solved) return infeasible ? MaxResult::kEmpty : MaxResult::kNone;
     if (round == 0) *octagon_x = x;
     std::vector<std::pair<double, size_t>> violated;
     for (size_t i = 0; i < planes.size(); ++i) {
@@ -363,14 +505,17 @@ Box PaperBox(const std::vector<View>& views, int top) {
   return box;
 }
 
-Box TightBox(const std::vector<View>& views) {
+namespace {
+
+Box TightBoxOf(const std::vector<View>& views, const std::vector<MaskExtent>* extents,
+               bool opencv_lp) {
   // Per axis and side: the octagon cones' extreme (the first round of the
   // constraint generation), which detects an unbounded or empty
   // intersection; then the convex-hull cones' certified bound. Where a bound
   // cannot be certified, the octagon cones' box by vertex enumeration (a
   // certain, slightly loose bound) is kept.
   std::vector<HalfSpace> octagon, planes;
-  ConePlanes(views, &octagon, &planes);
+  ConePlanes(views, extents, &octagon, &planes);
   cv::Vec3d lo, hi;
   bool have_vertex_box = false;
   auto vertex_box = [&]() {
@@ -392,7 +537,7 @@ Box TightBox(const std::vector<View>& views) {
       c[a] = sign;
       cv::Vec3d octagon_x(0, 0, 0);
       double bound = 0;
-      const MaxResult r = GeneratedMax(octagon, planes, c, &octagon_x, &bound);
+      const MaxResult r = GeneratedMax(octagon, planes, c, opencv_lp, &octagon_x, &bound);
       if (r == MaxResult::kEmpty) return Box();  // the cones do not meet
       certified[a][s] = r == MaxResult::kBound;
       side[a][s] = sign * bound;
@@ -425,6 +570,33 @@ Box TightBox(const std::vector<View>& views) {
   box.z_l = std::max(0.0, lo[2]);
   box.z_u = hi[2];
   return box;
+}
+
+}  // namespace
+
+Box TightBox(const std::vector<View>& views, const std::vector<MaskExtent>& extents) {
+  if (extents.size() != views.size())
+    throw BoundsError("tight box: " + std::to_string(extents.size()) + " mask extents for " +
+                      std::to_string(views.size()) + " views");
+  for (size_t i = 0; i < views.size(); ++i)
+    if (extents[i].size != views[i].mask.size())
+      throw BoundsError("view " + std::to_string(i) + ": mask extent not taken of its mask");
+  return TightBoxOf(views, &extents, false);
+}
+
+Box TightBox(const std::vector<View>& views) {
+  thread_local std::vector<MaskExtent> extents;
+  extents.resize(views.size());
+  for (size_t i = 0; i < views.size(); ++i) {
+    if (views[i].mask.empty() || views[i].mask.type() != CV_8UC1)
+      throw BoundsError("view " + std::to_string(i) + ": mask missing or not 8-bit single-channel");
+    ScanMask(views[i].mask, &extents[i]);
+  }
+  return TightBoxOf(views, &extents, false);
+}
+
+Box TightBoxWholeFrame(const std::vector<View>& views, bool opencv_lp) {
+  return TightBoxOf(views, nullptr, opencv_lp);
 }
 
 }  // namespace mcv

@@ -2,6 +2,7 @@
 // one that provably never cuts the object.
 #pragma once
 
+#include "core/mask_extent.h"
 #include "core/view.h"
 
 #include <stdexcept>
@@ -30,7 +31,22 @@ Box PaperBox(const std::vector<View>& views, int top);
 // view, so it lies in every cone: the box never cuts the object.
 // Returns an empty box when the cones do not meet; throws BoundsError when a
 // silhouette is empty or the cones leave the box unbounded.
+// Each mask is scanned once (ScanMask, core/mask_extent.h) and only its
+// bounding rectangle is looked at after that.
 Box TightBox(const std::vector<View>& views);
+// The same box from the masks' extents (extents[i] = ScanMask(views[i].mask)),
+// for a caller that has them already. Throws BoundsError when they do not
+// match the views.
+Box TightBox(const std::vector<View>& views, const std::vector<MaskExtent>& extents);
+// The same box with every silhouette's outline traced over the whole frame
+// (cv::findContours of each mask, the hull of all its contour points): the
+// straightforward construction the fast path is tested against. With
+// opencv_lp, each linear program is solved by cv::solveLP, as TightBox did
+// before its own dual simplex: the bounds are certified either way (a dual
+// certificate, whatever solved the program), but cv::solveLP's optima do
+// not always lead to a certificate, and a side without one falls back to
+// the octagon cones' looser bound.
+Box TightBoxWholeFrame(const std::vector<View>& views, bool opencv_lp = false);
 
 // Index of the view looking most nearly straight down (the top camera).
 int FindTopView(const std::vector<View>& views);

@@ -290,6 +290,132 @@ TEST(BoundsTest, StridedMasksGiveTheSameBox) {
   EXPECT_EQ(pa.VolumeMm3(), pb.VolumeMm3());
 }
 
+// The fast path (each mask scanned once, outlines from its bounding
+// rectangle, the dual simplex) gives the same box, to the last bit, as the
+// straightforward one (contours of the whole frame, the hull of every
+// contour point, cv::solveLP).
+void ExpectSameBoxBothWays(const std::vector<View>& views, const char* what) {
+  SCOPED_TRACE(what);
+  const Box fast = TightBox(views), whole = TightBoxWholeFrame(views);
+  EXPECT_EQ(fast.x_l, whole.x_l);
+  EXPECT_EQ(fast.x_u, whole.x_u);
+  EXPECT_EQ(fast.y_l, whole.y_l);
+  EXPECT_EQ(fast.y_u, whole.y_u);
+  EXPECT_EQ(fast.z_l, whole.z_l);
+  EXPECT_EQ(fast.z_u, whole.z_u);
+  EXPECT_EQ(Describe(fast), Describe(whole));
+  std::vector<MaskExtent> extents;
+  for (const View& v : views) extents.push_back(ScanMask(v.mask));
+  EXPECT_EQ(Describe(TightBox(views, extents)), Describe(fast));
+  // Against the linear programs solved by cv::solveLP: both boxes are
+  // certified bounds of the same program, so where both sides are
+  // certified they agree to the certificate's outward hair (1e-9 relative,
+  // far above the rounding of its 3x3 solves), and where cv::solveLP's
+  // optimum gave no certificate the old box kept the octagon's looser side:
+  // never is the new box looser.
+  const Box old = TightBoxWholeFrame(views, true);
+  const double lo_new[3] = {fast.x_l, fast.y_l, fast.z_l}, hi_new[3] = {fast.x_u, fast.y_u, fast.z_u};
+  const double lo_old[3] = {old.x_l, old.y_l, old.z_l}, hi_old[3] = {old.x_u, old.y_u, old.z_u};
+  if (old.Empty() || fast.Empty()) {
+    EXPECT_EQ(old.Empty(), fast.Empty()) << Describe(fast) << " / " << Describe(old);
+    return;
+  }
+  // The constraint generation stops when no plane is violated by more than
+  // 1e-10 of (1 + |d| + |x|) (|d|, the planes' offsets, under 1e3 mm for
+  // cameras within a metre; |x| under 300 mm): the two solvers' last working
+  // sets may differ by planes that close, so the bounds may differ by that
+  // much, plus the certificate's outward hair of 1e-9 relative.
+  for (int a = 0; a < 3; ++a) {
+    const double stop_mm = 1e-10 * (1 + 1e3 + 300);
+    const double hair_lo = stop_mm + 1e-9 * (1 + std::abs(lo_old[a])),
+                 hair_hi = stop_mm + 1e-9 * (1 + std::abs(hi_old[a]));
+    EXPECT_GE(lo_new[a], lo_old[a] - hair_lo) << "axis " << a;
+    EXPECT_LE(hi_new[a], hi_old[a] + hair_hi) << "axis " << a;
+    if (lo_new[a] - lo_old[a] > 1e-6 || hi_old[a] - hi_new[a] > 1e-6)
+      std::printf("%s: along %c, %.3f mm tighter than with cv::solveLP (%.3f mm below, %.3f above)\n",
+                  what, "xyz"[a], (lo_new[a] - lo_old[a]) + (hi_old[a] - hi_new[a]),
+                  lo_new[a] - lo_old[a], hi_old[a] - hi_new[a]);
+  }
+}
+
+// `mask` moved by (dx, dy) px, what leaves the frame cut off.
+cv::Mat Shifted(const cv::Mat& mask, int dx, int dy) {
+  cv::Mat out(mask.size(), CV_8UC1, cv::Scalar(0));
+  const cv::Rect frame(0, 0, mask.cols, mask.rows);
+  const cv::Rect src = frame & (frame - cv::Point(dx, dy));
+  mask(src).copyTo(out(src + cv::Point(dx, dy)));
+  return out;
+}
+
+TEST(BoundsTest, FastTightBoxIsTheWholeFrameOne) {
+  ExpectSameBoxBothWays(S().ball_exact, "ball, exact masks");
+  ExpectSameBoxBothWays(S().ball_cover, "ball, covering masks");
+  ExpectSameBoxBothWays(S().ellipsoid_cover, "tilted ellipsoid, covering masks");
+  ExpectSameBoxBothWays(S().distorted_ball_exact, "ball through distortion, exact masks");
+  ExpectSameBoxBothWays(S().distorted_ball_cover, "ball through distortion, covering masks");
+  // Two objects in view: every mask holds both silhouettes (apart or merged).
+  {
+    const Ellipsoid other = Ellipsoid::Sphere({80 - 95, -50 + 40, 25}, 25);
+    std::vector<View> both = test::ExactViews(S().rig, other);
+    for (size_t i = 0; i < both.size(); ++i) cv::bitwise_or(both[i].mask, S().ball_exact[i].mask, both[i].mask);
+    ExpectSameBoxBothWays(both, "two objects");
+    std::vector<View> distorted = test::ExactViews(S().distorted_rig, other);
+    for (size_t i = 0; i < distorted.size(); ++i)
+      cv::bitwise_or(distorted[i].mask, S().distorted_ball_exact[i].mask, distorted[i].mask);
+    ExpectSameBoxBothWays(distorted, "two objects through distortion");
+  }
+  // Silhouettes that touch the border: each view in turn cut by a frame
+  // that ends inside it (right, bottom), or with a line of pixels running
+  // from it to the left or top edge (a streak of the belt).
+  for (int i = 0; i < 5; ++i) {
+    const cv::Mat& whole = S().ball_cover[i].mask;
+    const cv::Rect r = cv::boundingRect(whole);
+    const cv::Point centre = (r.tl() + r.br()) / 2;
+    for (int k = 0; k < 4; ++k) {
+      std::vector<View> cut = S().ball_cover;
+      if (k == 0) cut[i].mask = whole(cv::Rect(0, 0, centre.x, whole.rows));
+      if (k == 1) cut[i].mask = whole(cv::Rect(0, 0, whole.cols, centre.y));
+      if (k >= 2) {
+        cut[i].mask = whole.clone();
+        cv::line(cut[i].mask, centre, k == 2 ? cv::Point(0, centre.y) : cv::Point(centre.x, 0),
+                 cv::Scalar(255), 1, cv::LINE_8);
+      }
+      ASSERT_TRUE(ScanMask(cut[i].mask).TouchesBorder());
+      const std::string what = "view " + std::to_string(i) + " touching the border (" +
+                               std::string(k == 0 ? "right" : k == 1 ? "bottom" : k == 2 ? "left" : "top") + ")";
+      ExpectSameBoxBothWays(cut, what.c_str());
+    }
+  }
+  // Specks of noise around the silhouettes and holes in them (the outline
+  // takes the outer boundary only).
+  std::mt19937 rng(17);
+  for (int trial = 0; trial < 4; ++trial) {
+    std::vector<View> noisy = trial % 2 ? S().distorted_ball_cover : S().ball_cover;
+    for (View& v : noisy) {
+      cv::Mat m = v.mask.clone();
+      const cv::Rect r = cv::boundingRect(m);
+      std::uniform_int_distribution<int> ux(r.x - 80, r.x + r.width + 80),
+          uy(r.y - 80, r.y + r.height + 80);
+      for (int k = 0; k < 40; ++k) {
+        const cv::Point p(ux(rng), uy(rng));
+        if (p.inside(cv::Rect(0, 0, m.cols, m.rows))) m.at<uint8_t>(p) = k % 2 ? 255 : 0;
+      }
+      cv::circle(m, (r.tl() + r.br()) / 2, 9, cv::Scalar(0), cv::FILLED);
+      v.mask = m;
+    }
+    ExpectSameBoxBothWays(noisy, trial % 2 ? "noisy masks through distortion" : "noisy masks");
+  }
+}
+
+TEST(BoundsTest, MaskExtentsThatAreNotTheViewsAreRefused) {
+  std::vector<MaskExtent> extents;
+  for (const View& v : S().ball_exact) extents.push_back(ScanMask(v.mask));
+  extents.pop_back();
+  EXPECT_THROW(TightBox(S().ball_exact, extents), BoundsError);
+  extents.push_back(ScanMask(cv::Mat(10, 10, CV_8UC1, cv::Scalar(1))));
+  EXPECT_THROW(TightBox(S().ball_exact, extents), BoundsError);
+}
+
 TEST(BoundsTest, InconsistentSilhouettesGiveAnEmptyBox) {
   // The top camera sees the ball; the side cameras see it 150 mm further
   // along y: no point of space is inside all five silhouettes.
