@@ -42,13 +42,32 @@ MeasurementRecord MeasureHard(const std::vector<View>& views, const std::vector<
   rec.density_g_cm3 = params.density_g_cm3;
   rec.estimate.adjustment = params.estimator.adjustment;
 
-  bool any_empty = false;
+  // One pass over each mask; the checks and the box look only at what it
+  // found (the bounding rectangle and its rows' ends). Kept between sets.
+  thread_local std::vector<MaskExtent> extents;
+  extents.resize(views.size());
+  bool any_empty = false, any_bad = false;
   for (size_t i = 0; i < views.size(); ++i) {
     const std::string name = i < names.size() ? names[i] : "view " + std::to_string(i);
-    if (views[i].mask.empty() || cv::countNonZero(views[i].mask) == 0) {
+    const cv::Mat& mask = views[i].mask;
+    if (!mask.empty() && mask.type() != CV_8UC1) {
+      // Not a silhouette: checked on the whole mask as it is; TightBox /
+      // PaperBox give the note.
+      any_bad = true;
+      extents[i] = MaskExtent();
+      if (cv::countNonZero(mask) == 0) {
+        any_empty = true;
+        rec.incomplete_views.push_back(name);
+      } else if (TouchesBorder(mask)) {
+        rec.incomplete_views.push_back(name);
+      }
+      continue;
+    }
+    ScanMask(mask, &extents[i]);
+    if (extents[i].Empty()) {
       any_empty = true;
       rec.incomplete_views.push_back(name);
-    } else if (TouchesBorder(views[i].mask)) {
+    } else if (extents[i].TouchesBorder()) {
       rec.incomplete_views.push_back(name);
     }
   }
@@ -67,7 +86,7 @@ MeasurementRecord MeasureHard(const std::vector<View>& views, const std::vector<
       const int top = params.top_view >= 0 ? params.top_view : FindTopView(views);
       box = PaperBox(views, top);
     } else {
-      box = TightBox(views);
+      box = any_bad ? TightBox(views) : TightBox(views, extents);
     }
   } catch (const BoundsError& e) {
     rec.complete = false;
