@@ -6,10 +6,12 @@
 #include "core/bounds.h"
 #include "core/estimator.h"
 #include "core/kernel.h"
+#include "core/mask_extent.h"
 #include "core/measure.h"
 #include "render/renderer.h"
 
 #include <benchmark/benchmark.h>
+#include <opencv2/imgproc.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -333,6 +335,43 @@ void BM_TightBox(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(TightBox(BallViews()));
 }
 
+// The same box the straightforward way (contours of the whole frame,
+// cv::solveLP): what TightBox did before it worked on the masks' extents.
+void BM_TightBoxWholeFrame(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(TightBoxWholeFrame(BallViews()));
+}
+
+// The one pass over a 1280x720 mask that the per-set work starts from.
+void BM_ScanMask(benchmark::State& state) {
+  MaskExtent extent;
+  for (auto _ : state) {
+    ScanMask(BallViews()[0].mask, &extent);
+    benchmark::DoNotOptimize(extent.rect);
+  }
+}
+
+// Objects in the top view (8-connected components of >= 200 px): on the
+// mask's extent, and by cv::connectedComponentsWithStats of the whole mask
+// (what the aggregator did per set).
+void BM_CountObjects(benchmark::State& state) {
+  int n = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(n = CountObjects(BallViews()[0].mask, 200));
+  state.counters["objects"] = n;
+}
+
+void BM_CountObjectsConnectedComponents(benchmark::State& state) {
+  int n = 0;
+  for (auto _ : state) {
+    cv::Mat labels, stats, centroids;
+    const int labels_n = cv::connectedComponentsWithStats(BallViews()[0].mask, labels, stats,
+                                                          centroids, 8, CV_32S);
+    n = 0;
+    for (int i = 1; i < labels_n; ++i) n += stats.at<int>(i, cv::CC_STAT_AREA) >= 200;
+    benchmark::DoNotOptimize(n);
+  }
+  state.counters["objects"] = n;
+}
+
 void BM_PaperBox(benchmark::State& state) {
   const int top = FindTopView(BallViews());
   for (auto _ : state) benchmark::DoNotOptimize(PaperBox(BallViews(), top));
@@ -392,6 +431,10 @@ BENCHMARK(BM_SamplerFill)->ArgNames({"sampler"})->Arg(kRandom)->Arg(kSobol)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Stratified)->ArgNames({"N"})->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TightBox)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TightBoxWholeFrame)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ScanMask)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CountObjects)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CountObjectsConnectedComponents)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PaperBox)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Measure)->ArgNames({"N"})->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RenderMask)->Unit(benchmark::kMillisecond);
