@@ -1,6 +1,7 @@
 #include "segment/segmentation.h"
 
 #include "core/measure.h"
+#include "segment/grey_fast.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -1037,17 +1038,26 @@ SegmentResult Segmenter::SegmentInto(const ImageView& frame, cv::Mat* out) {
 SegmentResult Segmenter::SegmentGrey(const ImageView& frame, cv::Mat* out) {
   cv::Mat grey = GreyFromImage(frame);
   const int k = OddKernel(params_.blur);
+  // The default 5x5 blur on the calling thread with the histogram counted
+  // in its output pass (bit for bit OpenCV's, tests/segment); other sizes
+  // through OpenCV.
+  std::array<double, 256> histogram;
   cv::Mat smooth;
-  if (k > 0)
-    cv::GaussianBlur(grey, smooth, cv::Size(k, k), 0, 0, cv::BORDER_REPLICATE);
-  else
-    smooth = grey;
+  if (k == 5) {
+    GaussianBlur5WithHistogram(grey, &smooth_, &histogram, &blur_rows_);
+    smooth = smooth_;
+  } else {
+    if (k > 0)
+      cv::GaussianBlur(grey, smooth, cv::Size(k, k), 0, 0, cv::BORDER_REPLICATE);
+    else
+      smooth = grey;
+    histogram = Histogram(smooth);
+  }
   SegmentResult result;
-  result.threshold = PickThreshold(params_, Histogram(smooth));
+  result.threshold = PickThreshold(params_, histogram);
   // Foreground is > T (or <= T inverted); grey levels are integers.
   const double level = std::floor(result.threshold);
-  cv::threshold(smooth, *out, level, 255,
-                params_.invert ? cv::THRESH_BINARY_INV : cv::THRESH_BINARY);
+  ThresholdInto(smooth, static_cast<int>(std::clamp(level, -1.0, 255.0)), params_.invert, out);
   result.mask = *out;
   // Opening and closing only around the silhouettes: in the bounding box of
   // the thresholded pixels grown by what the four passes can reach, every

@@ -224,6 +224,8 @@ class Segmenter {
   std::vector<float> residual_;  // one row of the chroma residual (Cb then Cr)
   cv::Mat grid_, changed_;  // FindChange's samples
   cv::Mat grid_bg_;         // the cached reference at those samples (Y, Cb, Cr)
+  cv::Mat smooth_;           // the grey path's blurred frame
+  std::vector<uint16_t> blur_rows_;
   cv::Mat region_mask_;     // the mask inside the crop, before it goes out
   HysteresisBuffers hysteresis_;
   int learn_remaining_ = 0;

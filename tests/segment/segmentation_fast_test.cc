@@ -1,5 +1,6 @@
 // The fast paths of lib/segment against straightforward references over many
 // random inputs, and the segmenter's caller-provided output mask.
+#include "segment/grey_fast.h"
 #include "segment/hysteresis.h"
 #include "segment/segmentation.h"
 
@@ -99,6 +100,76 @@ TEST(Hysteresis, RejectsEvidenceThatIsNotFloat) {
   cv::Mat out;
   EXPECT_THROW(Hysteresis(cv::Mat::zeros(4, 4, CV_8UC1), 1, 2, &buffers, &out),
                std::invalid_argument);
+}
+
+// ---- grey path: blur with histogram, threshold --------------------------
+
+// Random grey images: uniform noise, or smooth shapes with noise (the
+// rounding of the blur then meets every remainder).
+cv::Mat RandomGrey(std::mt19937* rng, cv::Size size, bool smooth) {
+  cv::Mat g(size, CV_8UC1);
+  std::uniform_int_distribution<int> level(0, 255);
+  for (int r = 0; r < size.height; ++r)
+    for (int c = 0; c < size.width; ++c) g.at<uint8_t>(r, c) = static_cast<uint8_t>(level(*rng));
+  if (smooth) {
+    cv::Mat base(size, CV_8UC1, cv::Scalar(level(*rng)));
+    cv::circle(base, {size.width / 2, size.height / 2}, std::max(size.width, size.height) / 3,
+               cv::Scalar(level(*rng)), -1, cv::LINE_AA);
+    cv::addWeighted(base, 0.9, g, 0.1, 0, g);
+  }
+  return g;
+}
+
+TEST(GaussianBlur5, EqualsOpenCVBitForBitWithItsHistogram) {
+  std::mt19937 rng(17);
+  std::vector<uint16_t> rows;
+  cv::Mat smooth;
+  std::vector<cv::Size> sizes = {{1, 1}, {1, 7}, {7, 1}, {2, 2}, {3, 4}, {5, 5}, {16, 3},
+                                 {17, 6}, {31, 33}, {1280, 720}};
+  for (int k = 0; k < 60; ++k) {
+    std::uniform_int_distribution<int> side(1, 120);
+    sizes.push_back({side(rng), side(rng)});
+  }
+  for (size_t i = 0; i < sizes.size(); ++i) {
+    for (bool smooth_input : {false, true}) {
+      const cv::Mat g = RandomGrey(&rng, sizes[i], smooth_input);
+      cv::Mat ref;
+      cv::GaussianBlur(g, ref, cv::Size(5, 5), 0, 0, cv::BORDER_REPLICATE);
+      std::array<double, 256> hist;
+      GaussianBlur5WithHistogram(g, &smooth, &hist, &rows);
+      ASSERT_EQ(smooth.size(), ref.size());
+      ASSERT_EQ(cv::countNonZero(smooth != ref), 0) << sizes[i] << (smooth_input ? " smooth" : "");
+      ASSERT_EQ(hist, Histogram(ref)) << sizes[i];
+    }
+  }
+  // A header onto a padded plane (its own stride), as the segmenter borrows
+  // a frame's luma: no parent image, so OpenCV replicates its edge too
+  // (a submatrix would let OpenCV read the pixels beyond it).
+  cv::Mat big = RandomGrey(&rng, {200, 90}, true);
+  const cv::Mat view(80, 150, CV_8UC1, big.ptr<uint8_t>(2) + 3, big.step[0]);
+  cv::Mat ref;
+  cv::GaussianBlur(view, ref, cv::Size(5, 5), 0, 0, cv::BORDER_REPLICATE);
+  std::array<double, 256> hist;
+  GaussianBlur5WithHistogram(view, &smooth, &hist, &rows);
+  EXPECT_EQ(cv::countNonZero(smooth != ref), 0);
+  EXPECT_THROW(GaussianBlur5WithHistogram(cv::Mat(4, 4, CV_8UC3), &smooth, &hist, &rows),
+               std::invalid_argument);
+}
+
+TEST(ThresholdInto, EqualsOpenCVAtEveryLevelIntoAStridedView) {
+  std::mt19937 rng(23);
+  const cv::Mat g = RandomGrey(&rng, {37, 19}, false);
+  cv::Mat buffer(19, 50, CV_8UC1, cv::Scalar(3));
+  cv::Mat out = buffer.colRange(4, 41);
+  for (int level = -3; level <= 258; ++level)
+    for (bool invert : {false, true}) {
+      cv::Mat ref;
+      cv::threshold(g, ref, level, 255, invert ? cv::THRESH_BINARY_INV : cv::THRESH_BINARY);
+      ThresholdInto(g, level, invert, &out);
+      ASSERT_EQ(cv::countNonZero(out != ref), 0) << "level " << level << " invert " << invert;
+    }
+  EXPECT_EQ(cv::countNonZero(buffer.colRange(0, 4) != 3), 0);
+  EXPECT_EQ(cv::countNonZero(buffer.colRange(41, 50) != 3), 0);
 }
 
 // ---- Segment(frame, mask_out) --------------------------------------------

@@ -1,0 +1,141 @@
+#include "segment/grey_fast.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
+namespace mcv {
+
+namespace {
+
+// (1 4 6 4 1) along a row with the edge pixels replicated: sums up to
+// 16 * 255, in 16 bits.
+void HorizontalRow(const uint8_t* src, int w, uint8_t* padded, uint16_t* out) {
+  padded[0] = padded[1] = src[0];
+  std::copy(src, src + w, padded + 2);
+  padded[w + 2] = padded[w + 3] = src[w - 1];
+  int c = 0;
+#ifdef __SSE2__
+  const __m128i zero = _mm_setzero_si128();
+  for (; c + 8 <= w; c += 8) {
+    auto load = [&](int k) {
+      return _mm_unpacklo_epi8(
+          _mm_loadl_epi64(reinterpret_cast<const __m128i*>(padded + c + k)), zero);
+    };
+    const __m128i p0 = load(0), p1 = load(1), p2 = load(2), p3 = load(3), p4 = load(4);
+    const __m128i outer = _mm_add_epi16(p0, p4);
+    const __m128i inner = _mm_slli_epi16(_mm_add_epi16(p1, p3), 2);
+    const __m128i centre = _mm_add_epi16(_mm_slli_epi16(p2, 2), _mm_slli_epi16(p2, 1));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + c),
+                     _mm_add_epi16(_mm_add_epi16(outer, inner), centre));
+  }
+#endif
+  for (; c < w; ++c)
+    out[c] = static_cast<uint16_t>(padded[c] + 4 * padded[c + 1] + 6 * padded[c + 2] +
+                                   4 * padded[c + 3] + padded[c + 4]);
+}
+
+}  // namespace
+
+void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
+                                std::array<double, 256>* histogram,
+                                std::vector<uint16_t>* rows) {
+  if (grey.type() != CV_8UC1 || grey.empty())
+    throw std::invalid_argument("GaussianBlur5WithHistogram: expected a non-empty CV_8UC1 image");
+  const int w = grey.cols, h = grey.rows;
+  if (smooth->rows != h || smooth->cols != w || smooth->type() != CV_8UC1)
+    smooth->create(h, w, CV_8UC1);
+  // Five horizontal sums in a ring (row r of the image in slot r mod 5),
+  // plus a padded copy of one source row (as bytes, after the ring).
+  const size_t stride = static_cast<size_t>(w + 8) & ~size_t(7);
+  rows->resize(5 * stride + (w + 4 + 1) / 2 + 1);
+  uint16_t* ring = rows->data();
+  uint8_t* padded = reinterpret_cast<uint8_t*>(ring + 5 * stride);
+  auto slot = [&](int r) { return ring + static_cast<size_t>(r % 5) * stride; };
+  // Rows 0 .. 2 first; -2 and -1 replicate row 0 (slots filled on demand).
+  int loaded = -1;
+  auto load_up_to = [&](int r) {
+    for (; loaded < std::min(r, h - 1); ++loaded)
+      HorizontalRow(grey.ptr<uint8_t>(loaded + 1), w, padded, slot(loaded + 1));
+  };
+  std::array<std::array<uint32_t, 256>, 4> counts{};
+  for (int r = 0; r < h; ++r) {
+    load_up_to(r + 2);
+    const uint16_t* a = slot(std::max(r - 2, 0));
+    const uint16_t* b = slot(std::max(r - 1, 0));
+    const uint16_t* m = slot(r);
+    const uint16_t* d = slot(std::min(r + 1, h - 1));
+    const uint16_t* e = slot(std::min(r + 2, h - 1));
+    uint8_t* out = smooth->ptr<uint8_t>(r);
+    int c = 0;
+#ifdef __SSE2__
+    // Up to 16 * 4080 + 128 = 65408: the vertical sum and its rounding fit
+    // 16 unsigned bits.
+    const __m128i round = _mm_set1_epi16(128);
+    alignas(16) uint8_t v8[16];
+    for (; c + 16 <= w; c += 16) {
+      __m128i half[2];
+      for (int k = 0; k < 2; ++k) {
+        auto ld = [&](const uint16_t* p) {
+          return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + c + 8 * k));
+        };
+        const __m128i mid = ld(m);
+        const __m128i sum = _mm_add_epi16(
+            _mm_add_epi16(_mm_add_epi16(ld(a), ld(e)), _mm_slli_epi16(_mm_add_epi16(ld(b), ld(d)), 2)),
+            _mm_add_epi16(_mm_slli_epi16(mid, 2), _mm_slli_epi16(mid, 1)));
+        half[k] = _mm_srli_epi16(_mm_add_epi16(sum, round), 8);
+      }
+      const __m128i v = _mm_packus_epi16(half[0], half[1]);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + c), v);
+      _mm_store_si128(reinterpret_cast<__m128i*>(v8), v);
+      for (int k = 0; k < 16; k += 4) {
+        ++counts[0][v8[k]];
+        ++counts[1][v8[k + 1]];
+        ++counts[2][v8[k + 2]];
+        ++counts[3][v8[k + 3]];
+      }
+    }
+#endif
+    for (; c < w; ++c) {
+      const uint32_t sum = a[c] + e[c] + 4u * (b[c] + d[c]) + 6u * m[c];
+      out[c] = static_cast<uint8_t>((sum + 128) >> 8);
+      ++counts[0][out[c]];
+    }
+  }
+  for (int i = 0; i < 256; ++i)
+    (*histogram)[i] = static_cast<double>(counts[0][i]) + counts[1][i] + counts[2][i] + counts[3][i];
+}
+
+void ThresholdInto(const cv::Mat& src, int level, bool invert, cv::Mat* out) {
+  if (src.type() != CV_8UC1) throw std::invalid_argument("ThresholdInto: expected CV_8UC1");
+  if (out->rows != src.rows || out->cols != src.cols || out->type() != CV_8UC1)
+    out->create(src.rows, src.cols, CV_8UC1);
+  // Levels outside 0..254 put every pixel on one side.
+  const int t = std::clamp(level, -1, 255);
+  const uint8_t above = invert ? 0 : 255, below = invert ? 255 : 0;
+  for (int r = 0; r < src.rows; ++r) {
+    const uint8_t* s = src.ptr<uint8_t>(r);
+    uint8_t* o = out->ptr<uint8_t>(r);
+    int c = 0;
+#ifdef __SSE2__
+    if (t >= 0 && t < 255) {
+      // Unsigned v > t as signed (v ^ 0x80) > (t ^ 0x80).
+      const __m128i flip = _mm_set1_epi8(static_cast<char>(0x80));
+      const __m128i tv = _mm_set1_epi8(static_cast<char>(t ^ 0x80));
+      const __m128i inv = _mm_set1_epi8(invert ? static_cast<char>(0xff) : 0);
+      for (; c + 16 <= src.cols; c += 16) {
+        const __m128i v =
+            _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s + c)), flip);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(o + c),
+                         _mm_xor_si128(_mm_cmpgt_epi8(v, tv), inv));
+      }
+    }
+#endif
+    for (; c < src.cols; ++c) o[c] = s[c] > t ? above : below;
+  }
+}
+
+}  // namespace mcv
