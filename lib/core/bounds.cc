@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #ifdef __SSE2__
@@ -51,7 +52,27 @@ void OutlinePixels(const cv::Mat& mask, const MaskExtent& extent, bool hull_only
       ends.emplace_back(extent.first[i], y);
       if (extent.last[i] != extent.first[i]) ends.emplace_back(extent.last[i], y);
     }
-    cv::convexHull(ends, *pixels);
+    // Sorted by row, then column: Andrew's monotone chain needs no sort.
+    // Exact integer turns; collinear points dropped, as cv::convexHull does.
+    auto turn = [](const cv::Point& o, const cv::Point& a, const cv::Point& b) {
+      return int64_t(a.x - o.x) * (b.y - o.y) - int64_t(a.y - o.y) * (b.x - o.x);
+    };
+    std::vector<cv::Point>& hull = *pixels;
+    if (ends.size() < 3) {
+      hull = ends;
+      return;
+    }
+    hull.resize(2 * ends.size());
+    size_t k = 0;
+    for (size_t i = 0; i < ends.size(); ++i) {
+      while (k >= 2 && turn(hull[k - 2], hull[k - 1], ends[i]) <= 0) --k;
+      hull[k++] = ends[i];
+    }
+    for (size_t i = ends.size() - 1, lower = k + 1; i-- > 0;) {
+      while (k >= lower && turn(hull[k - 2], hull[k - 1], ends[i]) <= 0) --k;
+      hull[k++] = ends[i];
+    }
+    hull.resize(k - 1);  // the last point is the first
     return;
   }
   thread_local std::vector<std::vector<cv::Point>> contours;

@@ -407,6 +407,31 @@ TEST(BoundsTest, FastTightBoxIsTheWholeFrameOne) {
   }
 }
 
+// Outlines with few or collinear hull points: the top view's silhouette
+// replaced by a pixel, lines one pixel wide (vertical, horizontal,
+// diagonal), two pixels, an L, around the ball's centre.
+TEST(BoundsTest, FastTightBoxIsTheWholeFrameOneForThinSilhouettes) {
+  const cv::Mat& whole = S().ball_cover[0].mask;
+  const cv::Rect r = cv::boundingRect(whole);
+  const cv::Point c = (r.tl() + r.br()) / 2;
+  for (int shape = 0; shape < 6; ++shape) {
+    std::vector<View> views = S().ball_cover;
+    cv::Mat m(whole.size(), CV_8UC1, cv::Scalar(0));
+    if (shape == 0) m.at<uint8_t>(c) = 1;
+    if (shape == 1) cv::line(m, c - cv::Point(0, 30), c + cv::Point(0, 30), cv::Scalar(1));
+    if (shape == 2) cv::line(m, c - cv::Point(30, 0), c + cv::Point(30, 0), cv::Scalar(1));
+    if (shape == 3) cv::line(m, c - cv::Point(30, 30), c + cv::Point(30, 30), cv::Scalar(1));
+    if (shape == 4) m.at<uint8_t>(c) = m.at<uint8_t>(c + cv::Point(5, 9)) = 1;
+    if (shape == 5) {
+      cv::line(m, c, c + cv::Point(0, 40), cv::Scalar(1));
+      cv::line(m, c + cv::Point(0, 40), c + cv::Point(25, 40), cv::Scalar(1));
+    }
+    views[0].mask = m;
+    EXPECT_FALSE(TightBox(views).Empty()) << shape;  // its cone runs through the ball
+    ExpectSameBoxBothWays(views, ("thin top silhouette " + std::to_string(shape)).c_str());
+  }
+}
+
 TEST(BoundsTest, MaskExtentsThatAreNotTheViewsAreRefused) {
   std::vector<MaskExtent> extents;
   for (const View& v : S().ball_exact) extents.push_back(ScanMask(v.mask));
