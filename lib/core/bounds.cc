@@ -247,8 +247,9 @@ bool VertexBounds(const std::vector<HalfSpace>& planes, cv::Vec3d* lo_out, cv::V
                              planes[j].d * planes[k].n.cross(planes[i].n) +
                              planes[k].d * nij) / det;
         bool feasible = true;
+        const double x_norm = cv::norm(x);
         for (size_t m = 0; m < n && feasible; ++m) {
-          const double scale = 1e-9 * (1 + std::abs(planes[m].d) + cv::norm(x));
+          const double scale = 1e-9 * (1 + std::abs(planes[m].d) + x_norm);
           feasible = planes[m].n.dot(x) <= planes[m].d + scale;
         }
         if (!feasible) continue;
@@ -330,10 +331,11 @@ bool SolveLPDual(const std::vector<HalfSpace>& planes, const cv::Vec3d& c, cv::V
     const cv::Vec3d x = A.solve(d, cv::DECOMP_LU);
     int enter = -1;
     double worst = kTol;
+    const double x_norm = cv::norm(x);
     for (int i = 0; i < m + 6; ++i) {
       if (i == basis[0] || i == basis[1] || i == basis[2]) continue;
       const HalfSpace p = plane(i);
-      const double v = (p.n.dot(x) - p.d) / (1 + std::abs(p.d) + cv::norm(x));
+      const double v = (p.n.dot(x) - p.d) / (1 + std::abs(p.d) + x_norm);
       if (v > worst) {
         worst = v;
         enter = i;
@@ -379,8 +381,9 @@ bool Certify(const std::vector<HalfSpace>& planes, const cv::Vec3d& c, const cv:
   // The planes nearest to active at x, most active first.
   std::vector<std::pair<double, int>> slack;
   slack.reserve(m);
+  const double x_norm = cv::norm(x);
   for (int i = 0; i < m; ++i) {
-    const double scale = 1 + std::abs(planes[i].d) + cv::norm(x);
+    const double scale = 1 + std::abs(planes[i].d) + x_norm;
     slack.emplace_back(std::abs(planes[i].d - planes[i].n.dot(x)) / scale, i);
   }
   const int keep = std::min(m, 10);
@@ -409,9 +412,9 @@ bool Certify(const std::vector<HalfSpace>& planes, const cv::Vec3d& c, const cv:
 }
 
 // How far x lies outside the plane, relative to the plane's scale (> 0:
-// outside).
-double Violation(const HalfSpace& p, const cv::Vec3d& x) {
-  return (p.n.dot(x) - p.d) / (1 + std::abs(p.d) + cv::norm(x));
+// outside); x_norm is |x|, taken once per point.
+double Violation(const HalfSpace& p, const cv::Vec3d& x, double x_norm) {
+  return (p.n.dot(x) - p.d) / (1 + std::abs(p.d) + x_norm);
 }
 
 // max c . x over all `planes` by constraint generation: the linear program
@@ -437,9 +440,10 @@ MaxResult GeneratedMax(const std::vector<HalfSpace>& octagon, const std::vector<
     if (!solved) return infeasible ? MaxResult::kEmpty : MaxResult::kNone;
     if (round == 0) *octagon_x = x;
     std::vector<std::pair<double, size_t>> violated;
+    const double x_norm = cv::norm(x);
     for (size_t i = 0; i < planes.size(); ++i) {
       if (in_work[i]) continue;
-      const double v = Violation(planes[i], x);
+      const double v = Violation(planes[i], x, x_norm);
       if (v > kTol) violated.emplace_back(-v, i);
     }
     if (violated.empty()) break;
