@@ -107,11 +107,16 @@ cv::Point2d Normalized(const Camera& cam, const cv::Point2d& px) {
 // normals of the convex hull of its corner points (the exact convex cone)
 // when the hull is small, else `fallback` evenly spaced directions; and the
 // eight octagon directions always.
-std::vector<cv::Point2d> SupportDirections(const std::vector<cv::Point2d>& pts, int fallback) {
-  std::vector<cv::Point2d> dirs;
+// Into *dirs (its buffer, and this thread's scratch, kept between sets).
+void SupportDirections(const std::vector<cv::Point2d>& pts, int fallback,
+                       std::vector<cv::Point2d>* dirs_out) {
+  std::vector<cv::Point2d>& dirs = *dirs_out;
+  dirs.clear();
   for (int k = 0; k < 8; ++k) dirs.emplace_back(std::cos(k * CV_PI / 4), std::sin(k * CV_PI / 4));
-  std::vector<cv::Point2f> f(pts.begin(), pts.end());
-  std::vector<int> hull;
+  thread_local std::vector<cv::Point2f> f;
+  thread_local std::vector<int> hull;
+  f.assign(pts.begin(), pts.end());
+  hull.clear();
   if (f.size() >= 3) cv::convexHull(f, hull, false, false);
   if (hull.size() >= 3 && hull.size() <= 256) {
     cv::Point2d centroid(0, 0);
@@ -130,7 +135,6 @@ std::vector<cv::Point2d> SupportDirections(const std::vector<cv::Point2d>& pts, 
     for (int k = 0; k < fallback; ++k)
       dirs.emplace_back(std::cos(2 * k * CV_PI / fallback), std::sin(2 * k * CV_PI / fallback));
   }
-  return dirs;
 }
 
 // max over the n points of a x + b y: the same products, sums and maxima
@@ -190,7 +194,8 @@ void AddSilhouetteCone(const View& view, const MaskExtent* extent, int index,
   // corners bound it exactly only for a pinhole camera.
   const double slack = cam.HasDistortion() ? 0.05 / std::min(cam.K(0, 0), cam.K(1, 1)) : 0.0;
   const cv::Matx33d Rt = cam.R.t();
-  const std::vector<cv::Point2d> dirs = SupportDirections(pts, 128);
+  thread_local std::vector<cv::Point2d> dirs;
+  SupportDirections(pts, 128, &dirs);
   for (size_t k = 0; k < dirs.size(); ++k) {
     const double a = dirs[k].x, b = dirs[k].y;
     const double h = Support(pts.data(), pts.size(), a, b) + slack;
@@ -379,7 +384,8 @@ bool Certify(const std::vector<HalfSpace>& planes, const cv::Vec3d& c, const cv:
              double* bound) {
   const int m = static_cast<int>(planes.size());
   // The planes nearest to active at x, most active first.
-  std::vector<std::pair<double, int>> slack;
+  thread_local std::vector<std::pair<double, int>> slack;
+  slack.clear();
   slack.reserve(m);
   const double x_norm = cv::norm(x);
   for (int i = 0; i < m; ++i) {
@@ -428,8 +434,11 @@ enum class MaxResult { kBound, kEmpty, kNone };
 // of SolveLPDual.
 MaxResult GeneratedMax(const std::vector<HalfSpace>& octagon, const std::vector<HalfSpace>& planes,
                        const cv::Vec3d& c, bool opencv_lp, cv::Vec3d* octagon_x, double* bound) {
-  std::vector<HalfSpace> work = octagon;
-  std::vector<char> in_work(planes.size(), 0);
+  thread_local std::vector<HalfSpace> work;
+  thread_local std::vector<char> in_work;
+  thread_local std::vector<std::pair<double, size_t>> violated;
+  work.assign(octagon.begin(), octagon.end());
+  in_work.assign(planes.size(), 0);
   cv::Vec3d x;
   constexpr double kTol = 1e-10;
   constexpr int kRounds = 30, kAddPerRound = 24;
@@ -439,7 +448,7 @@ MaxResult GeneratedMax(const std::vector<HalfSpace>& octagon, const std::vector<
                                   : SolveLPDual(work, c, &x, &infeasible);
     if (!solved) return infeasible ? MaxResult::kEmpty : MaxResult::kNone;
     if (round == 0) *octagon_x = x;
-    std::vector<std::pair<double, size_t>> violated;
+    violated.clear();
     const double x_norm = cv::norm(x);
     for (size_t i = 0; i < planes.size(); ++i) {
       if (in_work[i]) continue;
@@ -539,7 +548,9 @@ Box TightBoxOf(const std::vector<View>& views, const std::vector<MaskExtent>* ex
   // intersection; then the convex-hull cones' certified bound. Where a bound
   // cannot be certified, the octagon cones' box by vertex enumeration (a
   // certain, slightly loose bound) is kept.
-  std::vector<HalfSpace> octagon, planes;
+  thread_local std::vector<HalfSpace> octagon, planes;  // kept between sets
+  octagon.clear();
+  planes.clear();
   ConePlanes(views, extents, &octagon, &planes);
   cv::Vec3d lo, hi;
   bool have_vertex_box = false;
