@@ -74,6 +74,7 @@
 
 #include "core/annotate.h"
 #include "core/calibration.h"
+#include "core/mask_extent.h"
 #include "core/measure.h"
 #include "core/objects.h"
 #include "core/tracker.h"
@@ -1143,18 +1144,6 @@ measure_params (const Settings & s, guint64 set_index, gint top)
   return mp;
 }
 
-/* Top-view connected components large enough to be objects. */
-static int
-count_top_objects (const cv::Mat & mask, int min_area)
-{
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats (mask, labels, stats, centroids, 8, CV_32S);
-  int objects = 0;
-  for (int i = 1; i < n; i++)
-    objects += stats.at < int >(i, cv::CC_STAT_AREA) >= min_area;
-  return objects;
-}
-
 /* Pushes records in order, and a GAP event for a set without one. */
 static GstFlowReturn
 gst_mcvolume_push_records (GstMcVolume * self,
@@ -1372,7 +1361,7 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
     sp.min_area_px = (int) s.min_object_area;
     sp.margin_px = (int) s.border_margin;
     std::vector<mcv::ObjectViews> objects;
-    if (s.trigger == GST_MCVOLUME_TRIGGER_PER_OBJECT || count_top_objects (views[top_index].mask,
+    if (s.trigger == GST_MCVOLUME_TRIGGER_PER_OBJECT || mcv::CountObjects (views[top_index].mask,
             sp.min_area_px) > 1)
       objects = mcv::SeparateObjects (views, top_index, sp);
 

@@ -534,18 +534,17 @@ gst_silhouettesegment_transform_frame (GstVideoFilter * filter, GstVideoFrame * 
   self->segmenter->set_params (params);
 
   const bool learning = self->segmenter->learning ();
+  /* The mask is written straight into the output buffer. */
+  cv::Mat out (GST_VIDEO_FRAME_HEIGHT (outframe), GST_VIDEO_FRAME_WIDTH (outframe), CV_8UC1,
+      GST_VIDEO_FRAME_PLANE_DATA (outframe, 0), GST_VIDEO_FRAME_PLANE_STRIDE (outframe, 0));
   mcv::SegmentResult result;
   try {
-    result = self->segmenter->Segment (image_view_from_frame (inframe));
+    result = self->segmenter->Segment (image_view_from_frame (inframe), &out);
   }
   catch (const std::exception & e) {
     GST_ELEMENT_ERROR (self, STREAM, FAILED, ("Cannot segment the frame."), ("%s", e.what ()));
     return GST_FLOW_ERROR;
   }
-
-  cv::Mat out (GST_VIDEO_FRAME_HEIGHT (outframe), GST_VIDEO_FRAME_WIDTH (outframe), CV_8UC1,
-      GST_VIDEO_FRAME_PLANE_DATA (outframe, 0), GST_VIDEO_FRAME_PLANE_STRIDE (outframe, 0));
-  result.mask.copyTo (out);
 
   GstVideoRegionOfInterestMeta *roi =
       gst_buffer_add_video_region_of_interest_meta (outframe->buffer, "silhouette",
