@@ -1,5 +1,7 @@
 #include "core/objects.h"
 
+#include "core/mask_extent.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -109,24 +111,34 @@ std::vector<ObjectViews> SeparateObjects(const std::vector<View>& views, int top
   std::vector<ObjectViews> objects;
   if (top < 0 || top >= static_cast<int>(views.size())) return objects;
   const View& top_view = views[top];
+  // The top silhouette is labelled on its bounding rectangle (one ScanMask
+  // pass finds it), not over the whole frame; stats and centroids are
+  // shifted back to frame coordinates below.
+  cv::Rect roi(0, 0, top_view.mask.cols, top_view.mask.rows);
+  if (!top_view.mask.empty() && top_view.mask.type() == CV_8UC1) {
+    roi = ScanMask(top_view.mask).rect;
+    if (roi.area() == 0) return objects;  // nothing in view
+  }
   cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(top_view.mask, labels, stats, centroids, 8,
+  const int n = cv::connectedComponentsWithStats(top_view.mask(roi), labels, stats, centroids, 8,
                                                  CV_32S);
   for (int label = 1; label < n; ++label) {
     if (stats.at<int>(label, cv::CC_STAT_AREA) < params.min_area_px) continue;
     ObjectViews obj;
-    obj.top_rect = cv::Rect(stats.at<int>(label, cv::CC_STAT_LEFT),
-                            stats.at<int>(label, cv::CC_STAT_TOP),
+    obj.top_rect = cv::Rect(stats.at<int>(label, cv::CC_STAT_LEFT) + roi.x,
+                            stats.at<int>(label, cv::CC_STAT_TOP) + roi.y,
                             stats.at<int>(label, cv::CC_STAT_WIDTH),
                             stats.at<int>(label, cv::CC_STAT_HEIGHT));
     cv::Vec3d foot;
-    const cv::Point2d c(centroids.at<double>(label, 0), centroids.at<double>(label, 1));
+    const cv::Point2d c(centroids.at<double>(label, 0) + roi.x,
+                        centroids.at<double>(label, 1) + roi.y);
     if (IntersectPlane(top_view.camera.WorldRayFromImg(c), {0, 0, 1}, 0, &foot))
       obj.footprint_mm = {foot[0], foot[1]};
     obj.views = views;
-    // A new buffer: assigning the expression to the copied header would
-    // write into the caller's mask.
-    const cv::Mat own = (labels == label);
+    // A new buffer (writing through the copied header would write into the
+    // caller's mask): 255 on this component, 0 elsewhere.
+    cv::Mat own(top_view.mask.size(), CV_8UC1, cv::Scalar(0));
+    own(roi).setTo(255, labels == label);
     obj.views[top].mask = own;
     try {
       // First box: this object's top silhouette with the whole side masks;
