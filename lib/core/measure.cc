@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace mcv {
 
@@ -33,8 +34,10 @@ const char* MethodName(MethodKind kind) {
 
 namespace {
 
+// `given`: the masks' extents when the caller has them, else null (each
+// mask is scanned here).
 MeasurementRecord MeasureHard(const std::vector<View>& views, const std::vector<std::string>& names,
-                              const MeasureParams& params) {
+                              const MeasureParams& params, const std::vector<MaskExtent>* given) {
   MeasurementRecord rec;
   rec.views = static_cast<int>(views.size());
   rec.sampler = SamplerName(params.estimator.sampler);
@@ -44,7 +47,8 @@ MeasurementRecord MeasureHard(const std::vector<View>& views, const std::vector<
 
   // One pass over each mask; the checks and the box look only at what it
   // found (the bounding rectangle and its rows' ends). Kept between sets.
-  thread_local std::vector<MaskExtent> extents;
+  thread_local std::vector<MaskExtent> scanned;
+  std::vector<MaskExtent>& extents = scanned;
   extents.resize(views.size());
   bool any_empty = false, any_bad = false;
   for (size_t i = 0; i < views.size(); ++i) {
@@ -63,7 +67,10 @@ MeasurementRecord MeasureHard(const std::vector<View>& views, const std::vector<
       }
       continue;
     }
-    ScanMask(mask, &extents[i]);
+    if (given)
+      extents[i] = (*given)[i];  // a copy into kept buffers: no allocation once warm
+    else
+      ScanMask(mask, &extents[i]);
     if (extents[i].Empty()) {
       any_empty = true;
       rec.incomplete_views.push_back(name);
@@ -120,14 +127,29 @@ MeasurementRecord MeasureHard(const std::vector<View>& views, const std::vector<
 
 MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std::string>& names,
                           const MeasureParams& params) {
-  if (!params.soft_masks) return MeasureHard(views, names, params);
+  if (!params.soft_masks) return MeasureHard(views, names, params, nullptr);
   // Soft masks become hard ones first (on a finer grid when subpixel > 1),
   // so the checks, the box and the count all see the same silhouettes.
   std::vector<View> hard;
   hard.reserve(views.size());
   for (const View& v : views)
     hard.push_back(v.mask.empty() ? v : SubpixelView(v, params.subpixel));
-  return MeasureHard(hard, names, params);
+  return MeasureHard(hard, names, params, nullptr);
+}
+
+MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std::string>& names,
+                          const MeasureParams& params, const std::vector<MaskExtent>& extents) {
+  if (extents.size() != views.size())
+    throw std::invalid_argument("Measure: " + std::to_string(extents.size()) +
+                                " mask extents for " + std::to_string(views.size()) + " views");
+  for (size_t i = 0; i < views.size(); ++i)
+    if (extents[i].size != views[i].mask.size() ||
+        extents[i].first.size() != static_cast<size_t>(extents[i].rect.height))
+      throw std::invalid_argument("Measure: the mask extent of view " + std::to_string(i) +
+                                  " was not taken of its mask");
+  // Soft masks are remade into hard ones, which are scanned anew.
+  if (params.soft_masks) return Measure(views, names, params);
+  return MeasureHard(views, names, params, &extents);
 }
 
 }  // namespace mcv

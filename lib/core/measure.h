@@ -48,6 +48,13 @@ bool TouchesBorder(const cv::Mat& mask);
 // silhouettes that do not bound the object, give volume 0 with a note.
 MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std::string>& names,
                           const MeasureParams& params);
+// The same from the masks' extents (extents[i] = ScanMask(views[i].mask),
+// core/mask_extent.h), for a caller that scanned them already, e.g. to
+// count the top view's objects with CountObjects(mask, extent, min_area):
+// each mask is then read once per set. Throws std::invalid_argument when an
+// extent was not taken of its view's mask (another size, or not a ScanMask).
+MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std::string>& names,
+                          const MeasureParams& params, const std::vector<MaskExtent>& extents);
 
 const char* SamplerName(SamplerKind kind);
 const char* BoundsName(BoundsKind kind);

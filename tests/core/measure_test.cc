@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -295,6 +296,33 @@ TEST(MeasureTest, SilhouetteCutByTheBorderIsMeasuredButIncomplete) {
   EXPECT_FALSE(r.complete);
   EXPECT_EQ(r.incomplete_views, std::vector<std::string>{"e"});
   EXPECT_GT(r.volume_cm3(), 200.0);
+}
+
+// Given the masks' extents, Measure gives the same record, to the last
+// digit of its JSON, as when it scans the masks itself; extents of other
+// masks are refused.
+TEST(MeasureTest, GivenMaskExtentsGiveTheSameRecord) {
+  std::vector<View> cut = B().views, empty = B().views;
+  cut[4].mask = cut[4].mask.clone();
+  cut[4].mask.at<uint8_t>(0, 700) = 255;
+  empty[2].mask = cv::Mat(empty[2].mask.size(), CV_8UC1, cv::Scalar(0));
+  for (const std::vector<View>* views : {&B().views, static_cast<const std::vector<View>*>(&cut),
+                                         static_cast<const std::vector<View>*>(&empty)})
+    for (BoundsKind bounds : {BoundsKind::kTight, BoundsKind::kPaper}) {
+      std::vector<MaskExtent> extents;
+      for (const View& v : *views) extents.push_back(ScanMask(v.mask));
+      const MeasureParams p = Params(bounds);
+      EXPECT_EQ(Measure(*views, B().names, p, extents).ToJson(),
+                Measure(*views, B().names, p).ToJson());
+    }
+  std::vector<MaskExtent> extents;
+  for (const View& v : B().views) extents.push_back(ScanMask(v.mask));
+  extents.pop_back();
+  EXPECT_THROW(Measure(B().views, B().names, Params(BoundsKind::kTight), extents),
+               std::invalid_argument);
+  extents.push_back(ScanMask(cv::Mat(720, 1279, CV_8UC1, cv::Scalar(0))));
+  EXPECT_THROW(Measure(B().views, B().names, Params(BoundsKind::kTight), extents),
+               std::invalid_argument);
 }
 
 TEST(MeasureTest, UnnamedViewsAreNumbered) {
