@@ -335,10 +335,12 @@ void BM_TightBox(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(TightBox(BallViews()));
 }
 
-// The same box the straightforward way (contours of the whole frame,
-// cv::solveLP): what TightBox did before it worked on the masks' extents.
+// The box the straightforward way, contours of the whole frame and
+// solveLP:1 cv::solveLP (what TightBox did before it worked on the masks'
+// extents) or solveLP:0 the dual simplex TightBox uses now.
 void BM_TightBoxWholeFrame(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(TightBoxWholeFrame(BallViews()));
+  const bool opencv_lp = state.range(0) != 0;
+  for (auto _ : state) benchmark::DoNotOptimize(TightBoxWholeFrame(BallViews(), opencv_lp));
 }
 
 // The one pass over a 1280x720 mask that the per-set work starts from.
@@ -431,7 +433,8 @@ BENCHMARK(BM_SamplerFill)->ArgNames({"sampler"})->Arg(kRandom)->Arg(kSobol)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Stratified)->ArgNames({"N"})->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TightBox)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_TightBoxWholeFrame)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TightBoxWholeFrame)->ArgNames({"solveLP"})->Arg(1)->Arg(0)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ScanMask)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CountObjects)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CountObjectsConnectedComponents)->Unit(benchmark::kMicrosecond);
