@@ -394,8 +394,19 @@ struct EdgeLevels {
   }
 };
 
+// A roi-sized image of `type` in the memory of *store (grown to `full`
+// once, then reused: no allocation per frame). A header of its own, not a
+// submatrix, so OpenCV's filters see its edge as the image's edge.
+cv::Mat Scratch(cv::Mat* store, cv::Size full, cv::Size roi, int type) {
+  if (store->type() != type || store->cols < roi.width || store->rows < roi.height)
+    store->create(std::max(full.height, roi.height), std::max(full.width, roi.width), type);
+  return cv::Mat(roi.height, roi.width, type, store->data, store->step[0]);
+}
+
+// `work` holds the images' memory between frames (masked level, the two
+// levels, the interior); null: fresh images.
 bool MakeEdgeLevels(const cv::Mat& e_luma, const cv::Mat& e_chroma, int window, int margin,
-                    cv::Mat* mask, EdgeLevels* out) {
+                    cv::Mat* mask, EdgeLevels* out, std::array<cv::Mat, 4>* work) {
   cv::Rect roi = cv::boundingRect(*mask);
   if (roi.empty()) return false;
   roi -= cv::Point(margin * window, margin * window);
@@ -403,16 +414,19 @@ bool MakeEdgeLevels(const cv::Mat& e_luma, const cv::Mat& e_chroma, int window, 
   roi &= cv::Rect(0, 0, mask->cols, mask->rows);
   out->roi = roi;
   out->m_roi = (*mask)(roi);
+  const cv::Size full = mask->size();
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(window, window));
-  auto local_level = [&](const cv::Mat& e) {
-    cv::Mat masked = cv::Mat::zeros(roi.size(), CV_32F);
+  auto local_level = [&](const cv::Mat& e, cv::Mat* store) {
+    cv::Mat masked = Scratch(&(*work)[0], full, roi.size(), CV_32F);
+    masked.setTo(0);
     e(roi).copyTo(masked, out->m_roi);
-    cv::Mat level;
+    cv::Mat level = Scratch(store, full, roi.size(), CV_32F);
     cv::dilate(masked, level, kernel);
     return level;
   };
-  out->level_luma = local_level(e_luma);
-  out->level_chroma = e_chroma.empty() ? cv::Mat() : local_level(e_chroma);
+  out->level_luma = local_level(e_luma, &(*work)[1]);
+  out->level_chroma = e_chroma.empty() ? cv::Mat() : local_level(e_chroma, &(*work)[2]);
+  out->interior = Scratch(&(*work)[3], full, roi.size(), CV_8UC1);
   cv::erode(out->m_roi, out->interior,
             cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * window + 1, 2 * window + 1)),
             cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
@@ -420,11 +434,11 @@ bool MakeEdgeLevels(const cv::Mat& e_luma, const cv::Mat& e_chroma, int window, 
 }
 
 void HalfCoverageEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double weak, int blur,
-                       cv::Mat* mask) {
+                       cv::Mat* mask, std::array<cv::Mat, 4>* work) {
   const int window = std::max(3, OddKernel(blur));
   // Only the silhouettes' surroundings matter: work in their bounding box.
   EdgeLevels lv;
-  if (!MakeEdgeLevels(e_luma, e_chroma, window, 1, mask, &lv)) return;
+  if (!MakeEdgeLevels(e_luma, e_chroma, window, 1, mask, &lv, work)) return;
   // Partial coverage exists only along the outline: pixels more than a
   // window inside it are kept whatever their level (a dark part next to a
   // bright one is not an edge). The band is a whole window deep because a
@@ -451,10 +465,10 @@ void HalfCoverageEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double we
 // pixels within a window of the silhouette get their fraction too (< 128);
 // the interior (a window inside the outline) stays 255 and the rest 0.
 void SoftEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double weak, int blur,
-               cv::Mat* mask) {
+               cv::Mat* mask, std::array<cv::Mat, 4>* work) {
   const int window = std::max(3, OddKernel(blur));
   EdgeLevels lv;
-  if (!MakeEdgeLevels(e_luma, e_chroma, window, 2, mask, &lv)) return;
+  if (!MakeEdgeLevels(e_luma, e_chroma, window, 2, mask, &lv, work)) return;
   const float w = static_cast<float>(weak);
   for (int r = 0; r < lv.roi.height; ++r) {
     const EdgeRow row = lv.Row(r, e_luma, e_chroma);
@@ -563,6 +577,74 @@ bool FastLuma(const ImageView& frame, const RgbLayout& layout, cv::Mat* grey) {
   (void)frame, (void)layout, (void)grey;
   return false;
 #endif
+}
+
+// PlanesInto's rows four (luma: sixteen) samples at a time with SSE2, the
+// scalar expressions' operations in their order (bytes to float exactly,
+// no fused multiply-add); each returns how many samples it did (0 without
+// SSE2), the caller's scalar loop does the rest.
+int LumaRowSse2(const uint8_t* src, int n, float ys, float yo, float* y) {
+  int c = 0;
+#ifdef MCV_SSE2_ROWS
+  const __m128 s = _mm_set1_ps(ys), o = _mm_set1_ps(yo);
+  const __m128i zero = _mm_setzero_si128();
+  for (; c + 16 <= n; c += 16) {
+    const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + c));
+    const __m128i lo = _mm_unpacklo_epi8(b, zero), hi = _mm_unpackhi_epi8(b, zero);
+    const __m128i q[4] = {_mm_unpacklo_epi16(lo, zero), _mm_unpackhi_epi16(lo, zero),
+                          _mm_unpacklo_epi16(hi, zero), _mm_unpackhi_epi16(hi, zero)};
+    for (int k = 0; k < 4; ++k)
+      _mm_storeu_ps(y + c + 4 * k, _mm_add_ps(_mm_mul_ps(_mm_cvtepi32_ps(q[k]), s), o));
+  }
+#else
+  (void)src, (void)n, (void)ys, (void)yo, (void)y;
+#endif
+  return c;
+}
+
+// (v - 128) * cscale, for the first n samples rounded down to a multiple of 4.
+int ChromaRowSse2(const uint8_t* src, int n, float cscale, float* out) {
+  int c = 0;
+#ifdef MCV_SSE2_ROWS
+  const __m128 s = _mm_set1_ps(cscale), mid = _mm_set1_ps(128.0f);
+  const __m128i zero = _mm_setzero_si128();
+  for (; c + 4 <= n; c += 4) {
+    int32_t word;
+    std::memcpy(&word, src + c, 4);
+    const __m128i v = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(word), zero), zero);
+    _mm_storeu_ps(out + c, _mm_mul_ps(_mm_sub_ps(_mm_cvtepi32_ps(v), mid), s));
+  }
+#else
+  (void)src, (void)n, (void)cscale, (void)out;
+#endif
+  return c;
+}
+
+// Y, Cb, Cr of 4-byte RGB-like pixels: Y = (kr R + kg G) + kb B,
+// Cb = (B - Y) sb, Cr = (R - Y) sr.
+int RgbxRowSse2(const uint8_t* src, int n, const RgbLayout& l, float kr, float kg, float kb,
+                float sb, float sr, float* y, float* u, float* v) {
+  int c = 0;
+#ifdef MCV_SSE2_ROWS
+  const __m128 wr = _mm_set1_ps(kr), wg = _mm_set1_ps(kg), wb = _mm_set1_ps(kb);
+  const __m128 mb = _mm_set1_ps(sb), mr = _mm_set1_ps(sr);
+  const __m128i low = _mm_set1_epi32(0xff);
+  auto channel = [&](__m128i px, int k) {
+    return _mm_cvtepi32_ps(_mm_and_si128(_mm_srl_epi32(px, _mm_cvtsi32_si128(8 * k)), low));
+  };
+  for (; c + 4 <= n; c += 4) {
+    const __m128i px = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 4 * c));
+    const __m128 R = channel(px, l.r), G = channel(px, l.g), B = channel(px, l.b);
+    const __m128 Y = _mm_add_ps(_mm_add_ps(_mm_mul_ps(wr, R), _mm_mul_ps(wg, G)), _mm_mul_ps(wb, B));
+    _mm_storeu_ps(y + c, Y);
+    _mm_storeu_ps(u + c, _mm_mul_ps(_mm_sub_ps(B, Y), mb));
+    _mm_storeu_ps(v + c, _mm_mul_ps(_mm_sub_ps(R, Y), mr));
+  }
+#else
+  (void)src, (void)n, (void)l, (void)kr, (void)kg, (void)kb, (void)sb, (void)sr;
+  (void)y, (void)u, (void)v;
+#endif
+  return c;
 }
 
 }  // namespace
@@ -869,7 +951,9 @@ void Segmenter::PlanesInto(const ImageView& frame, Planes* p) {
       for (int r = 0; r < h; ++r) {
         const uint8_t* src = frame.planes[0] + static_cast<size_t>(r) * frame.strides[0];
         float* y = p->y.ptr<float>(r);
-        for (int c = 0; c < w; ++c) y[c] = luma(src[yuy2 ? 2 * c : c]);
+        int c = 0;
+        if (!yuy2) c = LumaRowSse2(src, w, ys, yo, y);
+        for (; c < w; ++c) y[c] = luma(src[yuy2 ? 2 * c : c]);
       }
       for (int r = 0; r < cs.height; ++r) {
         float* u = p->cb.ptr<float>(r);
@@ -879,7 +963,9 @@ void Segmenter::PlanesInto(const ImageView& frame, Planes* p) {
             throw std::invalid_argument("segmentation: I420 frame without chroma planes");
           const uint8_t* su = frame.planes[1] + static_cast<size_t>(r) * frame.strides[1];
           const uint8_t* sv = frame.planes[2] + static_cast<size_t>(r) * frame.strides[2];
-          for (int c = 0; c < cs.width; ++c) {
+          int c = ChromaRowSse2(su, cs.width, cscale, u);
+          ChromaRowSse2(sv, c, cscale, v);
+          for (; c < cs.width; ++c) {
             u[c] = chroma(su[c]);
             v[c] = chroma(sv[c]);
           }
@@ -913,7 +999,9 @@ void Segmenter::PlanesInto(const ImageView& frame, Planes* p) {
         float* y = p->y.ptr<float>(r);
         float* u = p->cb.ptr<float>(r);
         float* v = p->cr.ptr<float>(r);
-        for (int c = 0; c < w; ++c, src += l.channels) {
+        int c = l.channels == 4 ? RgbxRowSse2(src, w, l, kr, kg, kb, sb, sr, y, u, v) : 0;
+        src += static_cast<size_t>(c) * l.channels;
+        for (; c < w; ++c, src += l.channels) {
           const float R = src[l.r], G = src[l.g], B = src[l.b];
           const float Y = kr * R + kg * G + kb * B;
           y[c] = Y;
@@ -991,7 +1079,11 @@ SegmentResult Segmenter::Segment(const ImageView& frame, cv::Mat* mask_out) {
                                 std::to_string(mask_out->rows) + " but the frame is " +
                                 std::to_string(frame.width) + "x" +
                                 std::to_string(frame.height));
-  return SegmentInto(frame, mask_out);
+  // A header of its own onto the caller's pixels: were mask_out a submatrix,
+  // OpenCV's filters would read the caller's pixels around it at the image
+  // edge instead of treating it as the whole image (as a fresh mask is).
+  cv::Mat out(mask_out->rows, mask_out->cols, CV_8UC1, mask_out->data, mask_out->step[0]);
+  return SegmentInto(frame, &out);
 }
 
 SegmentResult Segmenter::SegmentInto(const ImageView& frame, cv::Mat* out) {
@@ -1414,7 +1506,7 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
   Hysteresis(evidence_, static_cast<float>(weak), static_cast<float>(strong), &hysteresis_,
              &mask);
   if (region) region_mask_ = mask;
-  HalfCoverageEdges(e_luma_, e_chroma_, weak, params_.blur, &mask);
+  HalfCoverageEdges(e_luma_, e_chroma_, weak, params_.blur, &mask, &edge_work_);
   PostProcess(params_, &mask);
   if (region) {
     // keep_largest and fill_holes worked on the region: the belt outside it
@@ -1433,7 +1525,7 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
   }
   if (params_.soft_edges) {
     cv::Mat m = region ? result.mask(crop) : result.mask;
-    SoftEdges(e_luma_, e_chroma_, weak, params_.blur, &m);
+    SoftEdges(e_luma_, e_chroma_, weak, params_.blur, &m, &edge_work_);
   }
   return result;
 }

@@ -173,8 +173,8 @@ class Segmenter {
   // The same, writing the mask into `mask_out`: a CV_8UC1 image of the
   // frame's size, typically a header onto an output buffer with its own
   // stride (rows may be padded). Every pixel of it is written (the same
-  // values Segment(frame) returns) and result.mask is a header onto
-  // *mask_out, so the caller needs no copy. Throws std::invalid_argument
+  // values Segment(frame) returns), nothing around it is read or written,
+  // and result.mask is a header onto its pixels, so the caller needs no copy. Throws std::invalid_argument
   // when mask_out is null, not CV_8UC1 or not the frame's size.
   SegmentResult Segment(const ImageView& frame, cv::Mat* mask_out);
 
@@ -226,7 +226,8 @@ class Segmenter {
   cv::Mat grid_bg_;         // the cached reference at those samples (Y, Cb, Cr)
   cv::Mat smooth_;           // the grey path's blurred frame
   std::vector<uint16_t> blur_rows_;
-  cv::Mat region_mask_;     // the mask inside the crop, before it goes out
+  cv::Mat region_mask_;
+  std::array<cv::Mat, 4> edge_work_;  // the edge rules' levels and interior     // the mask inside the crop, before it goes out
   HysteresisBuffers hysteresis_;
   int learn_remaining_ = 0;
 };

@@ -210,17 +210,20 @@ void ExpectSameThroughBothEntryPoints(const SegmentParams& params, const Pair& p
     a.SetBackground(p.background);
     b.SetBackground(p.background);
   }
-  cv::Mat buffer(image.rows, image.cols + 37, CV_8UC1, cv::Scalar(99));
-  cv::Mat out = buffer(cv::Rect(5, 0, image.cols, image.rows));
+  // Padding all round, set to foreground: a filter that read beyond the
+  // output's edge would see it.
+  cv::Mat buffer(image.rows + 6, image.cols + 37, CV_8UC1, cv::Scalar(255));
+  cv::Mat out = buffer(cv::Rect(5, 3, image.cols, image.rows));
   for (int frame = 0; frame < 2; ++frame) {  // the second reuses the working images
     const SegmentResult ra = a.Segment(view);
-    buffer.setTo(99);
+    buffer.setTo(255);
     const SegmentResult rb = b.Segment(view, &out);
     EXPECT_EQ(rb.mask.data, out.data) << "result.mask is not a header onto mask_out";
     EXPECT_EQ(rb.mask.step[0], buffer.step[0]);
     EXPECT_EQ(cv::countNonZero(ra.mask != out), 0);
-    EXPECT_EQ(cv::countNonZero(buffer.colRange(0, 5) != 99), 0);
-    EXPECT_EQ(cv::countNonZero(buffer.colRange(5 + image.cols, buffer.cols) != 99), 0);
+    cv::Mat outside = buffer.clone();
+    outside(cv::Rect(5, 3, image.cols, image.rows)).setTo(255);
+    EXPECT_EQ(cv::countNonZero(outside != 255), 0) << "pixels around mask_out were written";
     EXPECT_EQ(ra.area, rb.area);
     EXPECT_EQ(ra.bbox, rb.bbox);
     EXPECT_EQ(ra.touches_border, rb.touches_border);
@@ -235,6 +238,9 @@ TEST(SegmentInto, SameMaskAsSegmentWithAStrideWiderThanTheFrame) {
   const Pair small = MakePair({640, 360}, {400, 200}, 40, 1);
   const Pair large = MakePair({201, 151}, {100, 75}, 70, 2);
   const Pair empty{small.background, small.background};
+  // Silhouettes cut by the image edge: the filters meet the edge there.
+  const Pair corner = MakePair({640, 360}, {10, 350}, 60, 4);
+  const Pair cut = MakePair({201, 151}, {0, 75}, 90, 5);
   for (PixelFormat format : {PixelFormat::kBGR, PixelFormat::kBGRx, PixelFormat::kGray8}) {
     SCOPED_TRACE(PixelFormatName(format));
     SegmentParams params;
@@ -242,11 +248,16 @@ TEST(SegmentInto, SameMaskAsSegmentWithAStrideWiderThanTheFrame) {
     ExpectSameThroughBothEntryPoints(params, large, true, format);
     ExpectSameThroughBothEntryPoints(params, empty, true, format);
     ExpectSameThroughBothEntryPoints(params, small, false, format);
+    ExpectSameThroughBothEntryPoints(params, corner, true, format);
+    ExpectSameThroughBothEntryPoints(params, cut, true, format);
+    ExpectSameThroughBothEntryPoints(params, cut, false, format);
     params.soft_edges = true;
     params.keep_largest = params.fill_holes = true;
     ExpectSameThroughBothEntryPoints(params, small, true, format);
     ExpectSameThroughBothEntryPoints(params, large, true, format);
     ExpectSameThroughBothEntryPoints(params, large, false, format);
+    ExpectSameThroughBothEntryPoints(params, cut, true, format);
+    ExpectSameThroughBothEntryPoints(params, cut, false, format);
   }
   // While learning the background: empty masks through both.
   Segmenter learner;
