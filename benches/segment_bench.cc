@@ -110,6 +110,26 @@ void BM_Segment(benchmark::State& state) {
       state.iterations() * 1e-3, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// The same through Segment(frame, mask_out), the mask written into a
+// caller's image with a padded stride (as into a GStreamer output buffer):
+// the element's path, without the copy of the returned mask.
+void BM_SegmentInto(benchmark::State& state) {
+  const PixelFormat format = kFormats[state.range(0)];
+  const bool background = state.range(1) != 0;
+  const Frame frame = MakeFrame(BallFrameBGR(0), format);
+  Segmenter seg;
+  if (background) seg.SetBackground(BeltFrameBGR(0));
+  cv::Mat buffer(frame.view.height, frame.view.width + 64, CV_8UC1);
+  cv::Mat out = buffer.colRange(0, frame.view.width);
+  SegmentResult r = seg.Segment(frame.view, &out);
+  for (auto _ : state) {
+    r = seg.Segment(frame.view, &out);
+    benchmark::DoNotOptimize(r.area);
+  }
+  state.SetLabel(PixelFormatName(format));
+  state.counters["area"] = r.area;
+}
+
 // The parts: grey extraction alone.
 void BM_GreyFromImage(benchmark::State& state) {
   const PixelFormat format = kFormats[state.range(0)];
@@ -166,6 +186,8 @@ BENCHMARK(BM_Segment)->ArgNames({"format", "background", "scale%"})
     ->Args({1, 1, 50})->Args({1, 1, 150})->Args({1, 1, 200})
     ->Args({2, 1, 50})->Args({2, 1, 150})->Args({2, 1, 200})
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SegmentInto)->ArgNames({"format", "background"})
+    ->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GreyFromImage)->ArgNames({"format"})->DenseRange(0, 5)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_OpenClose)->Unit(benchmark::kMicrosecond);
