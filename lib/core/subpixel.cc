@@ -1,5 +1,7 @@
 #include "core/subpixel.h"
 
+#include "core/mask_extent.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -40,16 +42,18 @@ View SubpixelView(const View& soft_view, int factor) {
                                 std::to_string(camera.height));
   View fine;
   fine.camera = FinerGridCamera(camera, factor);
+  // Where the soft mask is zero, so is every interpolation that involves
+  // no other pixel: only the bounding rectangle of its non-zero pixels
+  // (one ScanMask pass), widened by one pixel of zeros, needs interpolating;
+  // and at factor 1, only that rectangle needs thresholding.
+  fine.mask = cv::Mat::zeros(fine.camera.height, fine.camera.width, CV_8UC1);
+  cv::Rect roi = ScanMask(soft).rect;
+  if (roi.empty()) return fine;
   if (factor == 1) {
-    cv::threshold(soft, fine.mask, 127, 255, cv::THRESH_BINARY);
+    cv::Mat inside = fine.mask(roi);
+    cv::threshold(soft(roi), inside, 127, 255, cv::THRESH_BINARY);
     return fine;
   }
-  // Where the soft mask is zero, so is every interpolation that involves
-  // no other pixel: only the bounding rectangle of its non-zero pixels,
-  // widened by one pixel of zeros, needs interpolating.
-  fine.mask = cv::Mat::zeros(fine.camera.height, fine.camera.width, CV_8UC1);
-  cv::Rect roi = cv::boundingRect(soft);
-  if (roi.empty()) return fine;
   roi -= cv::Point(1, 1);
   roi += cv::Size(2, 2);
   roi &= cv::Rect(0, 0, soft.cols, soft.rows);

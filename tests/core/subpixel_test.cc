@@ -124,6 +124,30 @@ bool InsideAll(const std::vector<View>& views, const cv::Vec3d& x) {
   return true;
 }
 
+// At factor 1 the view is the soft mask thresholded at one half (>= 128),
+// whole-frame cv::threshold's answer, though only the rectangle of its
+// non-zero pixels is thresholded: blobs, pixels on the border, all zeros.
+TEST(SubpixelView, FactorOneIsTheThresholdOfTheWholeMask) {
+  Camera cam = test::LookAt(cv::Vec3d(0, 0, 300), cv::Vec3d(0, 0, 0), 300, 64, 48);
+  cv::RNG rng(11);
+  for (int trial = 0; trial < 20; ++trial) {
+    cv::Mat soft = cv::Mat::zeros(48, 64, CV_8UC1);
+    if (trial > 0) {
+      const int x = rng.uniform(0, 50), y = rng.uniform(0, 40);
+      rng.fill(soft(cv::Rect(x, y, rng.uniform(1, 64 - x), rng.uniform(1, 48 - y))),
+               cv::RNG::UNIFORM, 0, 256);
+    }
+    if (trial % 3 == 1) soft.at<uint8_t>(47, rng.uniform(0, 64)) = 128;
+    if (trial % 3 == 2) soft.at<uint8_t>(rng.uniform(0, 48), 0) = 127;
+    cv::Mat expected;
+    cv::threshold(soft, expected, 127, 255, cv::THRESH_BINARY);
+    const View hard = SubpixelView(View{cam, soft}, 1);
+    ASSERT_EQ(hard.mask.size(), soft.size());
+    ASSERT_EQ(hard.mask.type(), CV_8UC1);
+    EXPECT_EQ(cv::countNonZero(hard.mask != expected), 0) << "trial " << trial;
+  }
+}
+
 TEST(SubpixelView, SoftMasksLocateTheSphereHullBetterThanPixelCentres) {
   const std::vector<Camera> rig = test::PaperRig();
   const test::Ellipsoid ball = test::PaperBall();
