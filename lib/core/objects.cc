@@ -26,19 +26,26 @@ bool ClearOfBorder(const cv::Mat& mask, int margin) {
 void MarkSharedViews(const std::vector<View>& views, int top, std::vector<ObjectViews>* objects) {
   for (size_t v = 0; v < views.size(); ++v) {
     if (static_cast<int>(v) == top) continue;  // its components are the objects
+    const cv::Mat& mask = views[v].mask;
+    // Every object's mask of this view is a part of it (clipped to the
+    // object's box image), so all of them lie in its bounding rectangle:
+    // the labels, the overlaps and the counts need only that.
+    cv::Rect roi(0, 0, mask.cols, mask.rows);
+    if (!mask.empty() && mask.type() == CV_8UC1) roi = ScanMask(mask).rect;
+    if (roi.area() == 0) continue;  // no pixels: nothing to share
     cv::Mat labels, stats, centroids;
-    const int n = cv::connectedComponentsWithStats(views[v].mask, labels, stats, centroids, 8,
-                                                   CV_32S);
+    const int n = cv::connectedComponentsWithStats(mask(roi), labels, stats, centroids, 8, CV_32S);
     for (size_t o = 0; o < objects->size(); ++o) {
-      const cv::Mat& own = (*objects)[o].views[v].mask;
-      if (own.empty() || own.size() != labels.size()) continue;
+      const cv::Mat& own_whole = (*objects)[o].views[v].mask;
+      if (own_whole.empty() || own_whole.size() != mask.size()) continue;
+      const cv::Mat own = own_whole(roi);
       bool shared = false;
       for (size_t other = 0; other < objects->size() && !shared; ++other) {
         if (other == o) continue;
         const cv::Mat& theirs = (*objects)[other].views[v].mask;
-        if (theirs.size() != own.size()) continue;
+        if (theirs.size() != own_whole.size()) continue;
         cv::Mat common;
-        cv::bitwise_and(own, theirs, common);
+        cv::bitwise_and(own, theirs(roi), common);
         shared = cv::countNonZero(common) > 0;
       }
       if (!shared) {
