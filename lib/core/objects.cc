@@ -90,13 +90,25 @@ cv::Mat ClipMaskToBox(const cv::Mat& mask, const Camera& camera, const Box& box,
         }
   std::vector<cv::Point> hull;
   cv::convexHull(image, hull);
-  cv::Mat region = cv::Mat::zeros(mask.size(), CV_8UC1);
+  // The filled hull lies in its points' bounding rectangle and the growth
+  // adds grow_px around it: only that rectangle (in the frame) can keep
+  // pixels. Drawn there, shifted by whole pixels, the hull covers the same
+  // pixels as drawn in the whole frame.
+  const int grow = std::max(grow_px, 0);
+  cv::Rect work = cv::boundingRect(hull);
+  work -= cv::Point(grow, grow);
+  work += cv::Size(2 * grow, 2 * grow);
+  work &= cv::Rect(0, 0, mask.cols, mask.rows);
+  cv::Mat clipped = cv::Mat::zeros(mask.size(), CV_8UC1);
+  if (work.area() == 0) return clipped;
+  for (cv::Point& p : hull) p -= work.tl();
+  cv::Mat region = cv::Mat::zeros(work.size(), CV_8UC1);
   cv::fillConvexPoly(region, hull, cv::Scalar(255));
-  if (grow_px > 0)
+  if (grow > 0)
     cv::dilate(region, region,
-               cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * grow_px + 1, 2 * grow_px + 1}));
-  cv::Mat clipped;
-  cv::bitwise_and(mask, region, clipped);
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * grow + 1, 2 * grow + 1}));
+  cv::Mat inside = clipped(work);
+  cv::bitwise_and(mask(work), region, inside);
   return clipped;
 }
 
