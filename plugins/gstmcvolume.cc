@@ -413,6 +413,7 @@ struct State
   GstClockTime last_duration = GST_CLOCK_TIME_NONE;
   bool video_out = false;               /* src negotiated video/x-raw */
   GstVideoInfo out_info;
+  std::vector<mcv::MaskExtent> extents; /* this set's masks, scanned once (buffers kept) */
 };
 
 struct _GstMcVolume
@@ -1360,9 +1361,15 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
     mcv::SeparateParams sp;
     sp.min_area_px = (int) s.min_object_area;
     sp.margin_px = (int) s.border_margin;
+    /* Each mask read once: its extent serves the object count and the
+     * measurement's checks and box (soft masks are made hard inside
+     * Measure, so they take the plain call). */
+    st->extents.resize (views.size ());
+    for (size_t i = 0; i < views.size (); ++i)
+      mcv::ScanMask (views[i].mask, &st->extents[i]);
     std::vector<mcv::ObjectViews> objects;
     if (s.trigger == GST_MCVOLUME_TRIGGER_PER_OBJECT || mcv::CountObjects (views[top_index].mask,
-            sp.min_area_px) > 1)
+            st->extents[top_index], sp.min_area_px) > 1)
       objects = mcv::SeparateObjects (views, top_index, sp);
 
     if (s.trigger == GST_MCVOLUME_TRIGGER_PER_OBJECT) {
@@ -1387,7 +1394,8 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
         records.push_back (std::move (r));
       }
     } else {
-      mcv::MeasurementRecord r = mcv::Measure (views, names, mp);
+      mcv::MeasurementRecord r = mp.soft_masks ? mcv::Measure (views, names, mp) :
+          mcv::Measure (views, names, mp, st->extents);
       stamp (r);
       records.push_back (std::move (r));
     }
