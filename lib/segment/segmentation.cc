@@ -695,8 +695,24 @@ cv::Mat GreyFromImage(const ImageView& frame) {
       return Wrap(frame, 0, h, w, CV_8UC1);
     case PixelFormat::kYUY2: {
       // Y0 U Y1 V: every pixel is a (Y, chroma) byte pair; Y is channel 0.
-      cv::Mat grey;
-      cv::extractChannel(Wrap(frame, 0, h, w, CV_8UC2), grey, 0);
+      if (!frame.planes[0]) throw std::invalid_argument("segmentation: frame plane is missing");
+      cv::Mat grey(h, w, CV_8UC1);
+      for (int r = 0; r < h; ++r) {
+        const uint8_t* src = frame.planes[0] + static_cast<size_t>(r) * frame.strides[0];
+        uint8_t* out = grey.ptr<uint8_t>(r);
+        int c = 0;
+#ifdef MCV_SSE2_ROWS
+        // Sixteen pixels (32 bytes) at a time: the low byte of each pair.
+        const __m128i low = _mm_set1_epi16(0xff);
+        for (; c + 16 <= w; c += 16) {
+          const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 2 * c));
+          const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 2 * c + 16));
+          _mm_storeu_si128(reinterpret_cast<__m128i*>(out + c),
+                           _mm_packus_epi16(_mm_and_si128(a, low), _mm_and_si128(b, low)));
+        }
+#endif
+        for (; c < w; ++c) out[c] = src[2 * c];
+      }
       return grey;
     }
     default: {
