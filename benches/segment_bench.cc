@@ -186,6 +186,12 @@ BENCHMARK(BM_Segment)->ArgNames({"format", "background", "scale%"})
     ->Args({1, 1, 50})->Args({1, 1, 150})->Args({1, 1, 200})
     ->Args({2, 1, 50})->Args({2, 1, 150})->Args({2, 1, 200})
     ->Unit(benchmark::kMillisecond);
+// The same frames with the CPU column counting every thread of the process:
+// work OpenCV hands to its worker threads (and their spinning) shows here,
+// not in BM_Segment's thread time.
+BENCHMARK(BM_Segment)->Name("BM_SegmentProcessCPU")->ArgNames({"format", "background", "scale%"})
+    ->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1}, {100}})
+    ->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SegmentInto)->ArgNames({"format", "background"})
     ->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GreyFromImage)->ArgNames({"format"})->DenseRange(0, 5)
