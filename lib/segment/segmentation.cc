@@ -1030,6 +1030,32 @@ void Segmenter::PlanesInto(const ImageView& frame, Planes* p) {
   }
 }
 
+// The reference's luma and chroma at FindChange's grid samples (cell
+// centres every kGridStep pixels; chroma from its own, possibly subsampled,
+// planes), three floats per sample.
+void Segmenter::SampleReference(const Planes& p, int chroma_layout) {
+  const ChromaLayout layout = static_cast<ChromaLayout>(chroma_layout);
+  const int gw = p.y.cols / kGridStep, gh = p.y.rows / kGridStep;
+  if (gw < 8 || gh < 8) {
+    grid_bg_.release();
+    return;
+  }
+  const bool chroma = layout != ChromaLayout::kNone && p.has_chroma();
+  const int csx = layout == ChromaLayout::kFull ? 1 : 2;
+  const int csy = layout == ChromaLayout::k420 ? 2 : 1;
+  grid_bg_.create(gh, 3 * gw, CV_32F);
+  for (int j = 0; j < gh; ++j) {
+    const int r = j * kGridStep + kGridStep / 2;
+    float* gb = grid_bg_.ptr<float>(j);
+    for (int i = 0; i < gw; ++i) {
+      const int c = i * kGridStep + kGridStep / 2;
+      gb[3 * i] = p.y.ptr<float>(r)[c];
+      gb[3 * i + 1] = chroma ? p.cb.ptr<float>(r / csy)[c / csx] : 0.0f;
+      gb[3 * i + 2] = chroma ? p.cr.ptr<float>(r / csy)[c / csx] : 0.0f;
+    }
+  }
+}
+
 const Segmenter::Planes& Segmenter::BackgroundFor(const ImageView& frame) {
   const int key = SpaceKey(frame);
   const int blur = OddKernel(params_.blur);
@@ -1068,11 +1094,15 @@ const Segmenter::Planes& Segmenter::BackgroundFor(const ImageView& frame) {
       }
     }
   }
+  // FindChange compares raw frame samples with these, so they are taken
+  // before the blur: against the blurred reference every sharp edge of the
+  // empty scene (the belt's sides, a wall) would differ by more than the
+  // noise and stretch the changed region across the frame.
+  SampleReference(p, static_cast<int>(layout));
   BlurPlanes(&p, blur, layout);
   if (p.has_chroma() && p.cb.size() != p.y.size())
     cv::resize(p.y, cached_y_small_, p.cb.size(), 0, 0, cv::INTER_AREA);
   cached_ = p;
-  grid_bg_.release();  // FindChange's samples of it, taken again on first use
   cached_key_ = key;
   cached_blur_ = blur;
   return cached_;
@@ -1196,7 +1226,7 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame, cv::Mat* out)
   const cv::Rect whole(0, 0, frame.width, frame.height);
   cv::Rect core, crop = whole;
   float gain = 1.0f;
-  const ChangeResult change = FindChange(frame, bg, &gain, &core);
+  const ChangeResult change = FindChange(frame, &gain, &core);
   if (change == ChangeResult::kNone) {
     SegmentResult result;
     out->setTo(0);
@@ -1235,8 +1265,8 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame, cv::Mat* out)
 // samples' own robust spread, and counts when another changed sample is
 // among its 8 neighbours (a lone one is noise). Shadows count too: this only
 // bounds the work; the segmentation proper decides what is object.
-Segmenter::ChangeResult Segmenter::FindChange(const ImageView& frame, const Planes& bg,
-                                              float* gain, cv::Rect* core) {
+Segmenter::ChangeResult Segmenter::FindChange(const ImageView& frame, float* gain,
+                                              cv::Rect* core) {
   const int w = frame.width, h = frame.height;
   const int gw = w / kGridStep, gh = h / kGridStep;
   if (gw < 8 || gh < 8) return ChangeResult::kWhole;
@@ -1251,23 +1281,9 @@ Segmenter::ChangeResult Segmenter::FindChange(const ImageView& frame, const Plan
   const LumaWeights wt = WeightsOf(YuvMatrix::kBT601);
   const float kr = static_cast<float>(wt.kr), kb = static_cast<float>(wt.kb), kg = 1 - kr - kb;
   const float sb = 1.0f / (2.0f * (1.0f - kb)), sr = 1.0f / (2.0f * (1.0f - kr));
-  const int csx = layout == ChromaLayout::kFull ? 1 : 2;
-  const int csy = layout == ChromaLayout::k420 ? 2 : 1;
-  // The reference at the samples: taken once per reference (one cache miss
-  // per sample saved on every frame).
-  if (grid_bg_.rows != gh || grid_bg_.cols != 3 * gw) {
-    grid_bg_.create(gh, 3 * gw, CV_32F);
-    for (int j = 0; j < gh; ++j) {
-      const int r = j * kGridStep + kGridStep / 2;
-      float* gb = grid_bg_.ptr<float>(j);
-      for (int i = 0; i < gw; ++i) {
-        const int c = i * kGridStep + kGridStep / 2;
-        gb[3 * i] = bg.y.ptr<float>(r)[c];
-        gb[3 * i + 1] = chroma ? bg.cb.ptr<float>(r / csy)[c / csx] : 0.0f;
-        gb[3 * i + 2] = chroma ? bg.cr.ptr<float>(r / csy)[c / csx] : 0.0f;
-      }
-    }
-  }
+  // The unblurred reference at the samples, taken with the reference
+  // (BackgroundFor); a reference of another size gives none.
+  if (grid_bg_.rows != gh || grid_bg_.cols != 3 * gw) return ChangeResult::kWhole;
   QuarterCounts hist_y{}, hist_c{};
   for (int j = 0; j < gh; ++j) {
     const int r = j * kGridStep + kGridStep / 2;
@@ -1503,6 +1519,7 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
   SegmentResult result;
   result.noise_sigma = sigma_luma;
   result.belt_gain = gain;
+  result.work_region = crop;
   double strong, weak;
   if (params_.method == ThresholdMethod::kFixed) {
     strong = weak = params_.threshold;

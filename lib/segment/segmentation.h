@@ -125,6 +125,10 @@ struct SegmentResult {
   // With a background: the belt's brightness relative to the reference
   // (median ratio; 1 = unchanged), compensated before the difference.
   double belt_gain = 1;
+  // With a background: the part of the frame segmented at full resolution
+  // (where it differs from the reference, padded; the whole frame when most
+  // of it differs); empty when nothing differs. The rest is belt.
+  cv::Rect work_region;
 };
 
 // Segments frames of one camera. Without a background it is the paper's
@@ -195,7 +199,7 @@ class Segmenter {
   // grid (the full-resolution work then runs only there); also the belt's
   // gain. kNone: nothing changed; kWhole: the grid is too coarse for the frame.
   enum class ChangeResult { kNone, kRegion, kWhole };
-  ChangeResult FindChange(const ImageView& frame, const Planes& bg, float* gain, cv::Rect* core);
+  ChangeResult FindChange(const ImageView& frame, float* gain, cv::Rect* core);
   // The paths write the mask into *out (CV_8UC1, frame size; allocated by
   // Segment(frame), the caller's with Segment(frame, mask_out)).
   SegmentResult SegmentRegion(const ImageView& frame, const Planes& bg, int chroma_layout,
@@ -203,6 +207,7 @@ class Segmenter {
                               cv::Mat* out);
   SegmentResult SegmentGrey(const ImageView& frame, cv::Mat* out);
   SegmentResult SegmentDifference(const ImageView& frame, cv::Mat* out);
+  void SampleReference(const Planes& p, int chroma_layout);
   SegmentResult SegmentInto(const ImageView& frame, cv::Mat* out);
   static void PlanesInto(const ImageView& frame, Planes* planes);
 
@@ -223,7 +228,7 @@ class Segmenter {
   std::vector<float> ratios_;
   std::vector<float> residual_;  // one row of the chroma residual (Cb then Cr)
   cv::Mat grid_, changed_;  // FindChange's samples
-  cv::Mat grid_bg_;         // the cached reference at those samples (Y, Cb, Cr)
+  cv::Mat grid_bg_;         // the unblurred reference at those samples (Y, Cb, Cr)
   cv::Mat smooth_;           // the grey path's blurred frame
   std::vector<uint16_t> blur_rows_;
   cv::Mat region_mask_;

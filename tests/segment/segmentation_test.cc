@@ -843,5 +843,31 @@ TEST(Segmenter, ASmallChangeInALargeFrameIsSegmentedInItsRegion) {
   EXPECT_EQ(segmenter.Segment(ImageView::FromMat(paste(s.background, 3))).area, 0);
 }
 
+// Sharp edges of the empty scene (here a bright rail across the frame, its
+// edges on the change grid's sample rows) are no change: the work stays
+// around the object instead of spreading along the rail, and the mask is
+// the object's.
+TEST(Segmenter, SharpEdgesOfTheEmptySceneDoNotWidenTheWorkRegion) {
+  cv::Mat empty(720, 1280, CV_8UC3, cv::Scalar(40, 42, 44));
+  empty.rowRange(100, 300).setTo(cv::Scalar(200, 200, 200));
+  cv::Mat frame = empty.clone();
+  cv::Mat truth = cv::Mat::zeros(720, 1280, CV_8UC1);
+  cv::circle(frame, {640, 500}, 60, cv::Scalar(40, 120, 220), cv::FILLED, cv::LINE_8);
+  cv::circle(truth, {640, 500}, 60, cv::Scalar(255), cv::FILLED, cv::LINE_8);
+  Segmenter segmenter;
+  segmenter.SetBackground(empty);
+  const SegmentResult r = segmenter.Segment(ImageView::FromMat(frame));
+  EXPECT_GT(MaskIoU(r.mask, truth), 0.97);
+  ASSERT_FALSE(r.work_region.empty());
+  EXPECT_TRUE((r.work_region & cv::Rect(580, 440, 121, 121)) == cv::Rect(580, 440, 121, 121))
+      << "the object outside the work region";
+  EXPECT_LT(r.work_region.width, 300) << "work region " << r.work_region;
+  EXPECT_LT(r.work_region.height, 300) << "work region " << r.work_region;
+  // The empty scene itself: nothing, and no work region.
+  const SegmentResult none = segmenter.Segment(ImageView::FromMat(empty));
+  EXPECT_EQ(none.area, 0);
+  EXPECT_TRUE(none.work_region.empty());
+}
+
 }  // namespace
 }  // namespace mcv
