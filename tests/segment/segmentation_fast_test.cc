@@ -142,6 +142,29 @@ TEST(GaussianBlur5, EqualsOpenCVBitForBitWithItsHistogram) {
       ASSERT_EQ(hist, Histogram(ref)) << sizes[i];
     }
   }
+  // Flat stretches (a belt, black beyond it) counted as whole runs of
+  // sixteen, next to runs cut at every offset and isolated levels: the same
+  // histogram as counting pixel by pixel.
+  for (int k = 0; k < 40; ++k) {
+    std::uniform_int_distribution<int> side(1, 200), level(0, 255);
+    const cv::Size size(k == 0 ? 1280 : side(rng), k == 0 ? 720 : side(rng));
+    cv::Mat g(size, CV_8UC1, cv::Scalar(level(rng)));
+    for (int b = 0; b < k % 7; ++b) {
+      const cv::Rect rect(side(rng) % size.width, side(rng) % size.height, side(rng) % 33 + 1,
+                          side(rng) % 9 + 1);
+      g(rect & cv::Rect({0, 0}, size)).setTo(cv::Scalar(level(rng)));
+    }
+    if (k % 3 == 1) {
+      const cv::Mat noise = RandomGrey(&rng, size, false);
+      noise(cv::Rect(0, 0, size.width / 3, size.height)).copyTo(g(cv::Rect(0, 0, size.width / 3, size.height)));
+    }
+    cv::Mat ref;
+    cv::GaussianBlur(g, ref, cv::Size(5, 5), 0, 0, cv::BORDER_REPLICATE);
+    std::array<double, 256> hist;
+    GaussianBlur5WithHistogram(g, &smooth, &hist, &rows);
+    ASSERT_EQ(cv::countNonZero(smooth != ref), 0) << size << " flat " << k;
+    ASSERT_EQ(hist, Histogram(ref)) << size << " flat " << k;
+  }
   // A header onto a padded plane (its own stride), as the segmenter borrows
   // a frame's luma: no parent image, so OpenCV replicates its edge too
   // (a submatrix would let OpenCV read the pixels beyond it).
