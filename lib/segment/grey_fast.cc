@@ -61,12 +61,7 @@ void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
     for (; loaded < std::min(r, h - 1); ++loaded)
       HorizontalRow(grey.ptr<uint8_t>(loaded + 1), w, padded, slot(loaded + 1));
   };
-  // Eight interleaved count tables, so that equal neighbouring levels (a
-  // belt, the black beyond it) do not wait on one counter's previous
-  // increment; a run of sixteen equal levels is one addition, into the next
-  // table in turn. Counts are exact either way.
-  std::array<std::array<uint32_t, 256>, 8> counts{};
-  unsigned run_table = 0;
+  std::array<std::array<uint32_t, 256>, 4> counts{};
   for (int r = 0; r < h; ++r) {
     load_up_to(r + 2);
     const uint16_t* a = slot(std::max(r - 2, 0));
@@ -96,14 +91,12 @@ void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
       const __m128i v = _mm_packus_epi16(half[0], half[1]);
       _mm_storeu_si128(reinterpret_cast<__m128i*>(out + c), v);
       _mm_store_si128(reinterpret_cast<__m128i*>(v8), v);
-      if (_mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_set1_epi8(static_cast<char>(v8[0])))) ==
-          0xFFFF) {
-        counts[run_table][v8[0]] += 16;
-        run_table = (run_table + 1) & 7;
-        continue;
+      for (int k = 0; k < 16; k += 4) {
+        ++counts[0][v8[k]];
+        ++counts[1][v8[k + 1]];
+        ++counts[2][v8[k + 2]];
+        ++counts[3][v8[k + 3]];
       }
-      for (int k = 0; k < 16; k += 8)
-        for (int t = 0; t < 8; ++t) ++counts[t][v8[k + t]];
     }
 #endif
     for (; c < w; ++c) {
@@ -112,11 +105,8 @@ void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
       ++counts[0][out[c]];
     }
   }
-  for (int i = 0; i < 256; ++i) {
-    uint64_t n = 0;
-    for (const auto& table : counts) n += table[i];
-    (*histogram)[i] = static_cast<double>(n);
-  }
+  for (int i = 0; i < 256; ++i)
+    (*histogram)[i] = static_cast<double>(counts[0][i]) + counts[1][i] + counts[2][i] + counts[3][i];
 }
 
 void ThresholdInto(const cv::Mat& src, int level, bool invert, cv::Mat* out) {
