@@ -6,18 +6,88 @@
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 
 namespace mcv {
 
 namespace {
 
+#if defined(__x86_64__) || defined(__i386__)
+#define MCV_GREY_FAST_AVX2 1
+// The same row sums, sixteen at a time (the padded row has the four
+// replicated pixels, so every load stays inside it).
+__attribute__((target("avx2"))) int HorizontalRowAvx2(const uint8_t* padded, int w,
+                                                      uint16_t* out) {
+  int c = 0;
+  for (; c + 16 <= w; c += 16) {
+    const __m256i p0 = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(padded + c)));
+    const __m256i p1 = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(padded + c + 1)));
+    const __m256i p2 = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(padded + c + 2)));
+    const __m256i p3 = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(padded + c + 3)));
+    const __m256i p4 = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(padded + c + 4)));
+    const __m256i outer = _mm256_add_epi16(p0, p4);
+    const __m256i inner = _mm256_slli_epi16(_mm256_add_epi16(p1, p3), 2);
+    const __m256i centre = _mm256_add_epi16(_mm256_slli_epi16(p2, 2), _mm256_slli_epi16(p2, 1));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + c),
+                        _mm256_add_epi16(_mm256_add_epi16(outer, inner), centre));
+  }
+  return c;
+}
+
+// The vertical (1 4 6 4 1) of five rows of sums, rounded, 32 pixels at a
+// time, and their levels counted; returns how many pixels it did.
+__attribute__((target("avx2"))) int VerticalRowAvx2(const uint16_t* a, const uint16_t* b,
+                                                    const uint16_t* m, const uint16_t* d,
+                                                    const uint16_t* e, int w, uint8_t* out,
+                                                    std::array<std::array<uint32_t, 256>, 4>* counts) {
+  const __m256i round = _mm256_set1_epi16(128);
+  alignas(32) uint8_t v8[32];
+  int c = 0;
+  for (; c + 32 <= w; c += 32) {
+    __m256i half[2];
+    for (int k = 0; k < 2; ++k) {
+      const int o = c + 16 * k;
+      const __m256i va = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a + o));
+      const __m256i vb = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(b + o));
+      const __m256i vm = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(m + o));
+      const __m256i vd = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(d + o));
+      const __m256i ve = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(e + o));
+      const __m256i sum = _mm256_add_epi16(
+          _mm256_add_epi16(_mm256_add_epi16(va, ve), _mm256_slli_epi16(_mm256_add_epi16(vb, vd), 2)),
+          _mm256_add_epi16(_mm256_slli_epi16(vm, 2), _mm256_slli_epi16(vm, 1)));
+      half[k] = _mm256_srli_epi16(_mm256_add_epi16(sum, round), 8);
+    }
+    // packus works per 128-bit lane: put the four quarters back in order.
+    const __m256i v = _mm256_permute4x64_epi64(_mm256_packus_epi16(half[0], half[1]), 0xD8);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + c), v);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(v8), v);
+    for (int k = 0; k < 32; k += 4) {
+      ++(*counts)[0][v8[k]];
+      ++(*counts)[1][v8[k + 1]];
+      ++(*counts)[2][v8[k + 2]];
+      ++(*counts)[3][v8[k + 3]];
+    }
+  }
+  return c;
+}
+#endif
+
+bool g_avx2_allowed = true;
+
 // (1 4 6 4 1) along a row with the edge pixels replicated: sums up to
 // 16 * 255, in 16 bits.
-void HorizontalRow(const uint8_t* src, int w, uint8_t* padded, uint16_t* out) {
+void HorizontalRow(const uint8_t* src, int w, uint8_t* padded, uint16_t* out, bool avx2) {
   padded[0] = padded[1] = src[0];
   std::copy(src, src + w, padded + 2);
   padded[w + 2] = padded[w + 3] = src[w - 1];
   int c = 0;
+#ifdef MCV_GREY_FAST_AVX2
+  if (avx2) c = HorizontalRowAvx2(padded, w, out);
+#else
+  (void)avx2;
+#endif
 #ifdef __SSE2__
   const __m128i zero = _mm_setzero_si128();
   for (; c + 8 <= w; c += 8) {
@@ -38,6 +108,7 @@ void HorizontalRow(const uint8_t* src, int w, uint8_t* padded, uint16_t* out) {
                                    4 * padded[c + 3] + padded[c + 4]);
 }
 
+
 }  // namespace
 
 void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
@@ -50,6 +121,12 @@ void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
     smooth->create(h, w, CV_8UC1);
   // Five horizontal sums in a ring (row r of the image in slot r mod 5),
   // plus a padded copy of one source row (as bytes, after the ring).
+#ifdef MCV_GREY_FAST_AVX2
+  static const bool kHasAvx2 = __builtin_cpu_supports("avx2");
+  const bool avx2 = kHasAvx2 && g_avx2_allowed;
+#else
+  const bool avx2 = false;
+#endif
   const size_t stride = static_cast<size_t>(w + 8) & ~size_t(7);
   rows->resize(5 * stride + (w + 4 + 1) / 2 + 1);
   uint16_t* ring = rows->data();
@@ -59,7 +136,7 @@ void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
   int loaded = -1;
   auto load_up_to = [&](int r) {
     for (; loaded < std::min(r, h - 1); ++loaded)
-      HorizontalRow(grey.ptr<uint8_t>(loaded + 1), w, padded, slot(loaded + 1));
+      HorizontalRow(grey.ptr<uint8_t>(loaded + 1), w, padded, slot(loaded + 1), avx2);
   };
   std::array<std::array<uint32_t, 256>, 4> counts{};
   for (int r = 0; r < h; ++r) {
@@ -71,6 +148,9 @@ void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
     const uint16_t* e = slot(std::min(r + 2, h - 1));
     uint8_t* out = smooth->ptr<uint8_t>(r);
     int c = 0;
+#ifdef MCV_GREY_FAST_AVX2
+    if (avx2) c = VerticalRowAvx2(a, b, m, d, e, w, out, &counts);
+#endif
 #ifdef __SSE2__
     // Up to 16 * 4080 + 128 = 65408: the vertical sum and its rounding fit
     // 16 unsigned bits.
@@ -108,6 +188,8 @@ void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
   for (int i = 0; i < 256; ++i)
     (*histogram)[i] = static_cast<double>(counts[0][i]) + counts[1][i] + counts[2][i] + counts[3][i];
 }
+
+void UseGreyFastAvx2(bool enabled) { g_avx2_allowed = enabled; }
 
 void ThresholdInto(const cv::Mat& src, int level, bool invert, cv::Mat* out) {
   if (src.type() != CV_8UC1) throw std::invalid_argument("ThresholdInto: expected CV_8UC1");

@@ -19,6 +19,10 @@ namespace mcv {
 // Also returns the 256-bin histogram of `smooth` (as mcv::Histogram would).
 // `rows` is working memory kept by the caller. `smooth` is reallocated
 // only when its size or type differ.
+// Tests: false keeps GaussianBlur5WithHistogram on its SSE2 path; true (the
+// default) lets it take AVX2 where the CPU has it. Same results either way.
+void UseGreyFastAvx2(bool enabled);
+
 void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
                                 std::array<double, 256>* histogram,
                                 std::vector<uint16_t>* rows);

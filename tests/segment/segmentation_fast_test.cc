@@ -120,12 +120,25 @@ cv::Mat RandomGrey(std::mt19937* rng, cv::Size size, bool smooth) {
   return g;
 }
 
-TEST(GaussianBlur5, EqualsOpenCVBitForBitWithItsHistogram) {
+class GaussianBlur5 : public ::testing::TestWithParam<bool> {
+ protected:
+  void SetUp() override { UseGreyFastAvx2(GetParam()); }
+  void TearDown() override { UseGreyFastAvx2(true); }
+};
+
+// Both instruction paths (AVX2 where the CPU has it, SSE2) against OpenCV.
+INSTANTIATE_TEST_SUITE_P(Paths, GaussianBlur5, ::testing::Values(true, false),
+                         [](const ::testing::TestParamInfo<bool>& i) {
+                           return i.param ? "Avx2WhereAvailable" : "Sse2";
+                         });
+
+TEST_P(GaussianBlur5, EqualsOpenCVBitForBitWithItsHistogram) {
   std::mt19937 rng(17);
   std::vector<uint16_t> rows;
   cv::Mat smooth;
   std::vector<cv::Size> sizes = {{1, 1}, {1, 7}, {7, 1}, {2, 2}, {3, 4}, {5, 5}, {16, 3},
-                                 {17, 6}, {31, 33}, {1280, 720}};
+                                 {17, 6}, {31, 33}, {32, 5}, {33, 5}, {47, 9}, {48, 9},
+                                 {63, 4}, {64, 4}, {1280, 720}};
   for (int k = 0; k < 60; ++k) {
     std::uniform_int_distribution<int> side(1, 120);
     sizes.push_back({side(rng), side(rng)});
