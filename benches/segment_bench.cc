@@ -4,6 +4,7 @@
 // Never a test: run build/benches/mcv-bench-segment (docs/PERFORMANCE.md).
 #include "bench_scene.h"
 #include "core/subpixel.h"
+#include "segment/grey_fast.h"
 #include "segment/segmentation.h"
 
 #include <benchmark/benchmark.h>
@@ -138,6 +139,22 @@ void BM_GreyFromImage(benchmark::State& state) {
   state.SetLabel(PixelFormatName(format));
 }
 
+// The grey path's blur with its histogram on the ball frame's luma (camera
+// noise included); range(0): 1 = AVX2 where the CPU has it, 0 = SSE2.
+void BM_GaussianBlur5(benchmark::State& state) {
+  const Frame frame = MakeFrame(BallFrameBGR(0), PixelFormat::kGray8);
+  const cv::Mat grey = GreyFromImage(frame.view);
+  cv::Mat smooth;
+  std::array<double, 256> hist;
+  std::vector<uint16_t> rows;
+  UseGreyFastAvx2(state.range(0) != 0);
+  for (auto _ : state) {
+    GaussianBlur5WithHistogram(grey, &smooth, &hist, &rows);
+    benchmark::DoNotOptimize(hist.data());
+  }
+  UseGreyFastAvx2(true);
+}
+
 void BM_OpenClose(benchmark::State& state) {
   Segmenter seg;
   const Frame frame = MakeFrame(BallFrameBGR(0), PixelFormat::kGray8);
@@ -195,6 +212,8 @@ BENCHMARK(BM_Segment)->Name("BM_SegmentProcessCPU")->ArgNames({"format", "backgr
 BENCHMARK(BM_SegmentInto)->ArgNames({"format", "background"})
     ->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GreyFromImage)->ArgNames({"format"})->DenseRange(0, 5)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GaussianBlur5)->ArgNames({"avx2"})->DenseRange(0, 1)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_OpenClose)->Unit(benchmark::kMicrosecond);
 
