@@ -41,7 +41,7 @@ __attribute__((target("avx2"))) int HorizontalRowAvx2(const uint8_t* padded, int
 __attribute__((target("avx2"))) int VerticalRowAvx2(const uint16_t* a, const uint16_t* b,
                                                     const uint16_t* m, const uint16_t* d,
                                                     const uint16_t* e, int w, uint8_t* out,
-                                                    std::array<std::array<uint32_t, 256>, 4>* counts) {
+                                                    LevelCounts* counts) {
   const __m256i round = _mm256_set1_epi16(128);
   alignas(32) uint8_t v8[32];
   int c = 0;
@@ -63,12 +63,7 @@ __attribute__((target("avx2"))) int VerticalRowAvx2(const uint16_t* a, const uin
     const __m256i v = _mm256_permute4x64_epi64(_mm256_packus_epi16(half[0], half[1]), 0xD8);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + c), v);
     _mm256_store_si256(reinterpret_cast<__m256i*>(v8), v);
-    for (int k = 0; k < 32; k += 4) {
-      ++(*counts)[0][v8[k]];
-      ++(*counts)[1][v8[k + 1]];
-      ++(*counts)[2][v8[k + 2]];
-      ++(*counts)[3][v8[k + 3]];
-    }
+    counts->Add(v8, 32);
   }
   return c;
 }
@@ -138,7 +133,7 @@ void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
     for (; loaded < std::min(r, h - 1); ++loaded)
       HorizontalRow(grey.ptr<uint8_t>(loaded + 1), w, padded, slot(loaded + 1), avx2);
   };
-  std::array<std::array<uint32_t, 256>, 4> counts{};
+  LevelCounts counts;
   for (int r = 0; r < h; ++r) {
     load_up_to(r + 2);
     const uint16_t* a = slot(std::max(r - 2, 0));
@@ -171,22 +166,17 @@ void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
       const __m128i v = _mm_packus_epi16(half[0], half[1]);
       _mm_storeu_si128(reinterpret_cast<__m128i*>(out + c), v);
       _mm_store_si128(reinterpret_cast<__m128i*>(v8), v);
-      for (int k = 0; k < 16; k += 4) {
-        ++counts[0][v8[k]];
-        ++counts[1][v8[k + 1]];
-        ++counts[2][v8[k + 2]];
-        ++counts[3][v8[k + 3]];
-      }
+      counts.Add(v8, 16);
     }
 #endif
+    const int tail = c;
     for (; c < w; ++c) {
       const uint32_t sum = a[c] + e[c] + 4u * (b[c] + d[c]) + 6u * m[c];
       out[c] = static_cast<uint8_t>((sum + 128) >> 8);
-      ++counts[0][out[c]];
     }
+    counts.Add(out + tail, w - tail);
   }
-  for (int i = 0; i < 256; ++i)
-    (*histogram)[i] = static_cast<double>(counts[0][i]) + counts[1][i] + counts[2][i] + counts[3][i];
+  *histogram = counts.Histogram();
 }
 
 void UseGreyFastAvx2(bool enabled) { g_avx2_allowed = enabled; }

@@ -19,13 +19,39 @@ namespace mcv {
 // Also returns the 256-bin histogram of `smooth` (as mcv::Histogram would).
 // `rows` is working memory kept by the caller. `smooth` is reallocated
 // only when its size or type differ.
+void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
+                                std::array<double, 256>* histogram,
+                                std::vector<uint16_t>* rows);
+
 // Tests: false keeps GaussianBlur5WithHistogram on its SSE2 path; true (the
 // default) lets it take AVX2 where the CPU has it. Same results either way.
 void UseGreyFastAvx2(bool enabled);
 
-void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
-                                std::array<double, 256>* histogram,
-                                std::vector<uint16_t>* rows);
+// 256-bin level counts in four interleaved tables, so that a run of equal
+// levels (the belt) does not wait on one counter's previous increment.
+// Integer counts are exact (up to 2^32 per table, far beyond any frame).
+struct LevelCounts {
+  std::array<std::array<uint32_t, 256>, 4> t{};
+
+  // Counts the n levels v[0 .. n-1].
+  void Add(const uint8_t* v, int n) {
+    int k = 0;
+    for (; k + 4 <= n; k += 4) {
+      ++t[0][v[k]];
+      ++t[1][v[k + 1]];
+      ++t[2][v[k + 2]];
+      ++t[3][v[k + 3]];
+    }
+    for (; k < n; ++k) ++t[0][v[k]];
+  }
+  // The four tables summed, as a histogram.
+  std::array<double, 256> Histogram() const {
+    std::array<double, 256> hist{};
+    for (int i = 0; i < 256; ++i)
+      hist[i] = static_cast<double>(t[0][i]) + t[1][i] + t[2][i] + t[3][i];
+    return hist;
+  }
+};
 
 // cv::threshold(src, out, level, 255, THRESH_BINARY or, with `invert`,
 // THRESH_BINARY_INV) on CV_8UC1, for an integer level: 255 where

@@ -273,11 +273,7 @@ void ChromaResidualRow(const float* y, const float* yb, const float* cb, const f
 
 // ev = std::max(el, ec), and the evidence histogram of the row (levels
 // rounded, 255 and above in the last bin).
-// Four interleaved tables: a run of equal levels (the belt) does not wait on
-// one counter's previous increment.
-using EvidenceCounts = std::array<std::array<uint32_t, 256>, 4>;
-
-void EvidenceMaxRow(const float* el, const float* ec, int n, float* ev, EvidenceCounts* counts) {
+void EvidenceMaxRow(const float* el, const float* ec, int n, float* ev, LevelCounts* counts) {
   int c = 0;
 #ifdef MCV_SSE2_ROWS
   const __m128 top = _mm_set1_ps(255.0f), half = _mm_set1_ps(0.5f);
@@ -291,15 +287,15 @@ void EvidenceMaxRow(const float* el, const float* ec, int n, float* ev, Evidence
     // conversion truncates as static_cast<int> does.
     _mm_store_si128(reinterpret_cast<__m128i*>(bins),
                     _mm_cvttps_epi32(_mm_add_ps(_mm_min_ps(top, v), half)));
-    ++(*counts)[0][bins[0]];
-    ++(*counts)[1][bins[1]];
-    ++(*counts)[2][bins[2]];
-    ++(*counts)[3][bins[3]];
+    ++counts->t[0][bins[0]];
+    ++counts->t[1][bins[1]];
+    ++counts->t[2][bins[2]];
+    ++counts->t[3][bins[3]];
   }
 #endif
   for (; c < n; ++c) {
     ev[c] = std::max(el[c], ec[c]);
-    ++(*counts)[0][static_cast<int>(std::min(ev[c], 255.0f) + 0.5f)];
+    ++counts->t[0][static_cast<int>(std::min(ev[c], 255.0f) + 0.5f)];
   }
 }
 
@@ -733,25 +729,9 @@ cv::Mat GreyFromImage(const ImageView& frame) {
 
 std::array<double, 256> Histogram(const cv::Mat& grey) {
   if (grey.type() != CV_8UC1) throw std::invalid_argument("Histogram: expected CV_8UC1");
-  // Integer counts in four interleaved tables: a run of equal levels (the
-  // belt) then does not wait on one counter's previous increment. Counts are
-  // exact integers either way (up to 2^32 per table, far beyond any frame).
-  std::array<std::array<uint32_t, 256>, 4> counts{};
-  for (int r = 0; r < grey.rows; ++r) {
-    const uint8_t* row = grey.ptr<uint8_t>(r);
-    int c = 0;
-    for (; c + 4 <= grey.cols; c += 4) {
-      ++counts[0][row[c]];
-      ++counts[1][row[c + 1]];
-      ++counts[2][row[c + 2]];
-      ++counts[3][row[c + 3]];
-    }
-    for (; c < grey.cols; ++c) ++counts[0][row[c]];
-  }
-  std::array<double, 256> hist{};
-  for (int i = 0; i < 256; ++i)
-    hist[i] = static_cast<double>(counts[0][i]) + counts[1][i] + counts[2][i] + counts[3][i];
-  return hist;
+  LevelCounts counts;
+  for (int r = 0; r < grey.rows; ++r) counts.Add(grey.ptr<uint8_t>(r), grey.cols);
+  return counts.Histogram();
 }
 
 double IterativeThreshold(const std::array<double, 256>& histogram, double epsilon) {
@@ -1504,17 +1484,14 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
   evidence_.create(size, CV_32F);
   // Integer counts (exact, as the double ones were), accumulated without a
   // floating-point add per pixel.
-  EvidenceCounts evidence_counts{};
+  LevelCounts evidence_counts;
   for (int r = 0; r < size.height; ++r) {
     const float* el = e_luma_.ptr<float>(r);
     const float* ec = chroma ? e_chroma_.ptr<float>(r) : nullptr;
     // Without chroma the evidence is the luma's: max(el, el) = el.
     EvidenceMaxRow(el, ec ? ec : el, size.width, evidence_.ptr<float>(r), &evidence_counts);
   }
-  std::array<double, 256> evidence_hist{};
-  for (int i = 0; i < 256; ++i)
-    evidence_hist[i] = static_cast<double>(evidence_counts[0][i]) + evidence_counts[1][i] +
-                       evidence_counts[2][i] + evidence_counts[3][i];
+  const std::array<double, 256> evidence_hist = evidence_counts.Histogram();
 
   SegmentResult result;
   result.noise_sigma = sigma_luma;
