@@ -1361,13 +1361,13 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
     mcv::SeparateParams sp;
     sp.min_area_px = (int) s.min_object_area;
     sp.margin_px = (int) s.border_margin;
-    /* Each mask read once: its extent serves the object count and the
-     * measurement's checks and box (soft masks are made hard inside
-     * Measure, so they take the plain call). */
+    /* Each mask is read once, and only where its extent is used: the top
+     * view's decides whether several objects are in view, and with one
+     * object all of them serve Measure's checks and box. */
     st->extents.resize (views.size ());
-    for (size_t i = 0; i < views.size (); ++i)
-      mcv::ScanMask (views[i].mask, &st->extents[i]);
     std::vector<mcv::ObjectViews> objects;
+    if (s.trigger != GST_MCVOLUME_TRIGGER_PER_OBJECT)
+      mcv::ScanMask (views[top_index].mask, &st->extents[top_index]);
     if (s.trigger == GST_MCVOLUME_TRIGGER_PER_OBJECT || mcv::CountObjects (views[top_index].mask,
             st->extents[top_index], sp.min_area_px) > 1)
       objects = mcv::SeparateObjects (views, top_index, sp);
@@ -1394,6 +1394,11 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
         records.push_back (std::move (r));
       }
     } else {
+      /* Soft masks are made hard inside Measure, which then scans those. */
+      if (!mp.soft_masks)
+        for (size_t i = 0; i < views.size (); ++i)
+          if ((gint) i != top_index)
+            mcv::ScanMask (views[i].mask, &st->extents[i]);
       mcv::MeasurementRecord r = mp.soft_masks ? mcv::Measure (views, names, mp) :
           mcv::Measure (views, names, mp, st->extents);
       stamp (r);
