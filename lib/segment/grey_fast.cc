@@ -36,6 +36,78 @@ __attribute__((target("avx2"))) int HorizontalRowAvx2(const uint8_t* padded, int
   return c;
 }
 
+// Level counts for a stretch of 32-pixel vectors whose levels all lie in a
+// window of eight, base .. base + 7 (the belt, the smooth inside of a
+// silhouette): byte counters per level in registers, one compare and one
+// subtract per level and vector, in place of 32 table increments. The last
+// level's count is the rest of the window's pixels. Vectors with a wider
+// spread (edges, texture, noise) are counted in the tables.
+struct WindowCountsAvx2 {
+  __m256i acc[7];
+  int base = -1;   // no window yet
+  int vectors = 0;  // counted in the window since the last flush (< 256)
+};
+
+__attribute__((target("avx2"))) inline void FlushWindow(WindowCountsAvx2* w,
+                                                         LevelCounts* counts) {
+  if (w->vectors == 0) return;
+  const __m256i zero = _mm256_setzero_si256();
+  uint64_t rest = 32u * static_cast<uint64_t>(w->vectors);
+  for (int k = 0; k < 7; ++k) {
+    const __m256i s = _mm256_sad_epu8(w->acc[k], zero);  // four 64-bit sums
+    const __m128i h = _mm_add_epi64(_mm256_castsi256_si128(s), _mm256_extracti128_si256(s, 1));
+    const uint64_t n = static_cast<uint64_t>(_mm_cvtsi128_si64(h)) +
+                       static_cast<uint64_t>(_mm_extract_epi64(h, 1));
+    counts->t[k][w->base + k] += static_cast<uint32_t>(n);
+    rest -= n;
+    w->acc[k] = zero;
+  }
+  counts->t[7][w->base + 7] += static_cast<uint32_t>(rest);
+  w->vectors = 0;
+}
+
+// Counts the levels of one vector `v` (also stored at `bytes`).
+__attribute__((target("avx2"))) inline void CountVector(__m256i v, const uint8_t* bytes,
+                                                         WindowCountsAvx2* w,
+                                                         LevelCounts* counts) {
+  const __m256i outside = _mm256_set1_epi8(static_cast<char>(0xf8));
+  if (w->base >= 0) {
+    // v - base wraps below the window, so one test covers both sides.
+    const __m256i d = _mm256_sub_epi8(v, _mm256_set1_epi8(static_cast<char>(w->base)));
+    if (_mm256_testz_si256(d, outside)) {
+      for (int k = 0; k < 7; ++k)
+        w->acc[k] = _mm256_sub_epi8(w->acc[k], _mm256_cmpeq_epi8(d, _mm256_set1_epi8(static_cast<char>(k))));
+      if (++w->vectors == 255) FlushWindow(w, counts);
+      return;
+    }
+  }
+  // Outside the window: move it here if this vector spans at most eight
+  // levels (centred on them), else count the vector in the tables.
+  __m128i lo = _mm_min_epu8(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+  __m128i hi = _mm_max_epu8(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+  lo = _mm_min_epu8(lo, _mm_srli_si128(lo, 8));
+  hi = _mm_max_epu8(hi, _mm_srli_si128(hi, 8));
+  lo = _mm_min_epu8(lo, _mm_srli_si128(lo, 4));
+  hi = _mm_max_epu8(hi, _mm_srli_si128(hi, 4));
+  lo = _mm_min_epu8(lo, _mm_srli_si128(lo, 2));
+  hi = _mm_max_epu8(hi, _mm_srli_si128(hi, 2));
+  lo = _mm_min_epu8(lo, _mm_srli_si128(lo, 1));
+  hi = _mm_max_epu8(hi, _mm_srli_si128(hi, 1));
+  const int vmin = _mm_cvtsi128_si32(lo) & 0xff, vmax = _mm_cvtsi128_si32(hi) & 0xff;
+  if (vmax - vmin > 7) {
+    counts->Add(bytes, 32);
+    return;
+  }
+  FlushWindow(w, counts);
+  if (w->base < 0)
+    for (__m256i& a : w->acc) a = _mm256_setzero_si256();
+  w->base = std::clamp(vmin - (7 - (vmax - vmin)) / 2, 0, 248);
+  const __m256i d = _mm256_sub_epi8(v, _mm256_set1_epi8(static_cast<char>(w->base)));
+  for (int k = 0; k < 7; ++k)
+    w->acc[k] = _mm256_sub_epi8(w->acc[k], _mm256_cmpeq_epi8(d, _mm256_set1_epi8(static_cast<char>(k))));
+  ++w->vectors;
+}
+
 // The vertical (1 4 6 4 1) of five rows of sums, rounded, 32 pixels at a
 // time, and their levels counted; returns how many pixels it did.
 __attribute__((target("avx2"))) int VerticalRowAvx2(const uint16_t* a, const uint16_t* b,
@@ -43,7 +115,7 @@ __attribute__((target("avx2"))) int VerticalRowAvx2(const uint16_t* a, const uin
                                                     const uint16_t* e, int w, uint8_t* out,
                                                     LevelCounts* counts) {
   const __m256i round = _mm256_set1_epi16(128);
-  alignas(32) uint8_t v8[32];
+  WindowCountsAvx2 window;
   int c = 0;
   for (; c + 32 <= w; c += 32) {
     __m256i half[2];
@@ -62,9 +134,9 @@ __attribute__((target("avx2"))) int VerticalRowAvx2(const uint16_t* a, const uin
     // packus works per 128-bit lane: put the four quarters back in order.
     const __m256i v = _mm256_permute4x64_epi64(_mm256_packus_epi16(half[0], half[1]), 0xD8);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + c), v);
-    _mm256_store_si256(reinterpret_cast<__m256i*>(v8), v);
-    counts->Add(v8, 32);
+    CountVector(v, out + c, &window, counts);
   }
+  FlushWindow(&window, counts);
   return c;
 }
 #endif

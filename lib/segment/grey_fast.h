@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace mcv {
@@ -27,28 +28,38 @@ void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
 // default) lets it take AVX2 where the CPU has it. Same results either way.
 void UseGreyFastAvx2(bool enabled);
 
-// 256-bin level counts in four interleaved tables, so that a run of equal
-// levels (the belt) does not wait on one counter's previous increment.
-// Integer counts are exact (up to 2^32 per table, far beyond any frame).
+// 256-bin level counts in eight interleaved tables, so that a run of equal
+// levels (the belt) does not wait on one counter's previous increment, and
+// read eight levels per load. Integer counts are exact (up to 2^32 per
+// table, far beyond any frame).
 struct LevelCounts {
-  std::array<std::array<uint32_t, 256>, 4> t{};
+  std::array<std::array<uint32_t, 256>, 8> t{};
 
   // Counts the n levels v[0 .. n-1].
   void Add(const uint8_t* v, int n) {
     int k = 0;
-    for (; k + 4 <= n; k += 4) {
-      ++t[0][v[k]];
-      ++t[1][v[k + 1]];
-      ++t[2][v[k + 2]];
-      ++t[3][v[k + 3]];
+    for (; k + 8 <= n; k += 8) {
+      uint64_t w;
+      std::memcpy(&w, v + k, 8);
+      ++t[0][w & 0xff];
+      ++t[1][(w >> 8) & 0xff];
+      ++t[2][(w >> 16) & 0xff];
+      ++t[3][(w >> 24) & 0xff];
+      ++t[4][(w >> 32) & 0xff];
+      ++t[5][(w >> 40) & 0xff];
+      ++t[6][(w >> 48) & 0xff];
+      ++t[7][w >> 56];
     }
     for (; k < n; ++k) ++t[0][v[k]];
   }
-  // The four tables summed, as a histogram.
+  // The tables summed, as a histogram.
   std::array<double, 256> Histogram() const {
     std::array<double, 256> hist{};
-    for (int i = 0; i < 256; ++i)
-      hist[i] = static_cast<double>(t[0][i]) + t[1][i] + t[2][i] + t[3][i];
+    for (int i = 0; i < 256; ++i) {
+      uint64_t sum = 0;
+      for (const auto& table : t) sum += table[i];
+      hist[i] = static_cast<double>(sum);
+    }
     return hist;
   }
 };

@@ -7,9 +7,11 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace mcv {
@@ -190,6 +192,62 @@ TEST_P(GaussianBlur5, EqualsOpenCVBitForBitWithItsHistogram) {
   EXPECT_EQ(cv::countNonZero(smooth != ref), 0);
   EXPECT_THROW(GaussianBlur5WithHistogram(cv::Mat(4, 4, CV_8UC3), &smooth, &hist, &rows),
                std::invalid_argument);
+}
+
+// Level counts pixel by pixel: the oracle for the blur's own histogram.
+std::array<double, 256> CountEachPixel(const cv::Mat& grey) {
+  std::array<double, 256> hist{};
+  for (int r = 0; r < grey.rows; ++r)
+    for (int c = 0; c < grey.cols; ++c) hist[grey.at<uint8_t>(r, c)] += 1;
+  return hist;
+}
+
+// The histogram counts runs of pixels whose levels lie within eight of one
+// another in a moving window, and the rest one by one. Images that move the
+// window often, pin it at either end of the level range, keep it for more
+// than 255 vectors in a row, or break it every few pixels: the same counts
+// as pixel by pixel.
+TEST_P(GaussianBlur5, HistogramOfNarrowAndWideSpreadsIsExact) {
+  std::mt19937 rng(23);
+  std::vector<uint16_t> rows;
+  cv::Mat smooth;
+  auto check = [&](const cv::Mat& g, const std::string& what) {
+    cv::Mat ref;
+    cv::GaussianBlur(g, ref, cv::Size(5, 5), 0, 0, cv::BORDER_REPLICATE);
+    std::array<double, 256> hist;
+    GaussianBlur5WithHistogram(g, &smooth, &hist, &rows);
+    ASSERT_EQ(cv::countNonZero(smooth != ref), 0) << what;
+    ASSERT_EQ(hist, CountEachPixel(ref)) << what;
+  };
+  std::normal_distribution<double> unit(0.0, 1.0);
+  for (int level : {0, 1, 3, 4, 100, 251, 252, 254, 255}) {
+    for (double sigma : {0.0, 1.5, 4.0, 12.0}) {
+      for (cv::Size size : {cv::Size(1280, 24), cv::Size(9000, 6), cv::Size(97, 13)}) {
+        cv::Mat g(size, CV_8UC1);
+        for (int r = 0; r < size.height; ++r)
+          for (int c = 0; c < size.width; ++c)
+            g.at<uint8_t>(r, c) = cv::saturate_cast<uint8_t>(level + sigma * unit(rng));
+        check(g, "level " + std::to_string(level) + " sigma " + std::to_string(sigma) + " " +
+                     std::to_string(size.width));
+      }
+    }
+  }
+  // Ramps along the row (the window moves every few vectors, or cannot
+  // hold one), and steps between far levels every 8 .. 40 pixels.
+  for (double slope : {0.01, 0.1, 0.25, 0.5, 1.0, 3.0}) {
+    cv::Mat g(16, 1280, CV_8UC1);
+    for (int r = 0; r < g.rows; ++r)
+      for (int c = 0; c < g.cols; ++c)
+        g.at<uint8_t>(r, c) = cv::saturate_cast<uint8_t>(std::fmod(slope * c + r, 300.0) + 0.7 * unit(rng));
+    check(g, "ramp " + std::to_string(slope));
+  }
+  for (int period : {8, 13, 32, 40}) {
+    cv::Mat g(12, 1280, CV_8UC1);
+    for (int r = 0; r < g.rows; ++r)
+      for (int c = 0; c < g.cols; ++c)
+        g.at<uint8_t>(r, c) = static_cast<uint8_t>((c / period) % 2 ? 40 + (c + r) % 3 : 200 + (c * 7 + r) % 5);
+    check(g, "steps " + std::to_string(period));
+  }
 }
 
 TEST(ThresholdInto, EqualsOpenCVAtEveryLevelIntoAStridedView) {
