@@ -508,6 +508,14 @@ cv::Rect MorphologyRegion(const cv::Rect& box, int open_size, int close_size, cv
 // other CPUs) GreyFromImage keeps calling cv::transform.
 #if defined(__x86_64__) || defined(__i386__)
 #define MCV_FAST_LUMA 1
+// Byte shuffle that puts channel k of four 3-byte pixels (per 128-bit
+// lane) into the low byte of four 32-bit lanes, zeros above.
+__attribute__((target("avx2"))) inline __m256i SpreadChannel(int k) {
+  const char c = static_cast<char>(k);
+  return _mm256_setr_epi8(c, -1, -1, -1, c + 3, -1, -1, -1, c + 6, -1, -1, -1, c + 9, -1, -1, -1,
+                          c, -1, -1, -1, c + 3, -1, -1, -1, c + 6, -1, -1, -1, c + 9, -1, -1, -1);
+}
+
 template <int kChannels>
 __attribute__((target("avx2,fma"))) void FusedLumaRows(const ImageView& frame,
                                                        const RgbLayout& layout, cv::Mat* grey) {
@@ -536,6 +544,28 @@ __attribute__((target("avx2,fma"))) void FusedLumaRows(const ImageView& frame,
         sum = _mm256_fmadd_ps(w1, x1, sum);
         sum = _mm256_fmadd_ps(w2, x2, sum);
         sum = _mm256_fmadd_ps(w3, x3, sum);
+        const __m256i v = _mm256_cvtps_epi32(sum);
+        const __m128i v16 =
+            _mm_packs_epi32(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(out + c), _mm_packus_epi16(v16, v16));
+      }
+    } else {
+      // Eight 3-byte pixels at a time: four from each 128-bit load (the
+      // second 12 bytes on), each channel spread to 32-bit lanes by one
+      // byte shuffle; then fma(m2, x2, fma(m0, x0, m1 x1)) as below. The
+      // second load reads 28 bytes from the row's start, so it stops ten
+      // pixels before the end.
+      const __m256 w0 = _mm256_set1_ps(m[0]), w1 = _mm256_set1_ps(m[1]);
+      const __m256 w2 = _mm256_set1_ps(m[2]);
+      const __m256i s0 = SpreadChannel(0), s1 = SpreadChannel(1), s2 = SpreadChannel(2);
+      for (; c + 10 <= frame.width; c += 8, src += 24) {
+        const __m256i px = _mm256_inserti128_si256(
+            _mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(src))),
+            _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 12)), 1);
+        const __m256 x0 = _mm256_cvtepi32_ps(_mm256_shuffle_epi8(px, s0));
+        const __m256 x1 = _mm256_cvtepi32_ps(_mm256_shuffle_epi8(px, s1));
+        const __m256 x2 = _mm256_cvtepi32_ps(_mm256_shuffle_epi8(px, s2));
+        const __m256 sum = _mm256_fmadd_ps(w2, x2, _mm256_fmadd_ps(w0, x0, _mm256_mul_ps(w1, x1)));
         const __m256i v = _mm256_cvtps_epi32(sum);
         const __m128i v16 =
             _mm_packs_epi32(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));

@@ -323,6 +323,17 @@ TEST(GreyFromImage, RgbLumaIsOpenCVsTransformOnEveryColour) {
     const cv::Mat part = GreyFromImage(view);
     EXPECT_EQ(cv::countNonZero(part != expected(cv::Rect(0, 0, 4093, 64))), 0)
         << PixelFormatName(l.format) << " odd width";
+    // Rows too short for a whole step, or just long enough, each in a
+    // buffer of its own (no bytes to read beyond the last pixel).
+    for (int width = 1; width <= 26; ++width) {
+      const cv::Mat narrow = pixels(cv::Rect(0, 5, width, 3)).clone();
+      view.width = width;
+      view.height = narrow.rows;
+      view.planes[0] = narrow.data;
+      view.strides[0] = static_cast<int>(narrow.step[0]);
+      EXPECT_EQ(cv::countNonZero(GreyFromImage(view) != expected(cv::Rect(0, 5, width, 3))), 0)
+          << PixelFormatName(l.format) << " width " << width;
+    }
   }
 }
 
