@@ -14,6 +14,50 @@ namespace mcv {
 // "off" around it, so the flood needs no bounds checks and no division to
 // find a pixel's row; a second pass starts a flood from every strong pixel
 // not yet reached.
+namespace {
+
+#ifdef __SSE2__
+// Bit i set where p[i] == value, for the sixteen bytes at p.
+inline unsigned BytesEqual(const uint8_t* p, char value) {
+  return static_cast<unsigned>(_mm_movemask_epi8(
+      _mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)), _mm_set1_epi8(value))));
+}
+#endif
+
+// How many bytes from p on (p[0], p[1], ...) equal 1. Both scans stop at a
+// byte that is not 1 (the map's frame at the latest) and read at most 15
+// bytes beyond it, into the frame rows or the slack.
+inline int OnesForward(const uint8_t* p) {
+  int n = 0;
+#ifdef __SSE2__
+  for (;;) {
+    const unsigned m = BytesEqual(p + n, 1);
+    if (m != 0xffff) return n + __builtin_ctz(~m);
+    n += 16;
+  }
+#else
+  while (p[n] == 1) ++n;
+  return n;
+#endif
+}
+
+// How many bytes before p (p[-1], p[-2], ...) equal 1.
+inline int OnesBackward(const uint8_t* p) {
+  int n = 0;
+#ifdef __SSE2__
+  for (;;) {
+    const unsigned m = BytesEqual(p - n - 16, 1);
+    if (m != 0xffff) return n + __builtin_clz(~m & 0xffffu) - 16;
+    n += 16;
+  }
+#else
+  while (p[-1 - n] == 1) ++n;
+  return n;
+#endif
+}
+
+}  // namespace
+
 void Hysteresis(const cv::Mat& evidence, float weak, float strong, HysteresisBuffers* buffers,
                 cv::Mat* out) {
   if (evidence.type() != CV_32F)
@@ -22,13 +66,18 @@ void Hysteresis(const cv::Mat& evidence, float weak, float strong, HysteresisBuf
   const int stride = w + 2;
   std::vector<uint8_t>& state = buffers->state;
   std::vector<int>& stack = buffers->stack;
-  state.resize(static_cast<size_t>(stride) * (h + 2));
-  std::fill(state.begin(), state.begin() + stride, 0);
-  std::fill(state.end() - stride, state.end(), 0);
+  // Sixteen bytes of slack (never 1) before and after the framed map, so
+  // that sixteen-byte reads near its ends stay inside the buffer.
+  constexpr int kSlack = 16;
+  const size_t framed = static_cast<size_t>(stride) * (h + 2);
+  state.resize(framed + 2 * kSlack);
+  uint8_t* st = state.data() + kSlack;
+  std::memset(state.data(), 0, kSlack + stride);
+  std::memset(st + framed - stride, 0, stride + kSlack);
   // "Not at or below": a NaN counts as above both levels, as it always has.
   for (int r = 0; r < h; ++r) {
     const float* e = evidence.ptr<float>(r);
-    uint8_t* s = state.data() + static_cast<size_t>(r + 1) * stride;
+    uint8_t* s = st + static_cast<size_t>(r + 1) * stride;
     s[0] = s[w + 1] = 0;
     int c = 0;
 #ifdef __SSE2__
@@ -51,21 +100,35 @@ void Hysteresis(const cv::Mat& evidence, float weak, float strong, HysteresisBuf
   }
   // Scanline flood: a popped pixel grows into its whole run of weak pixels
   // along the row, then the rows above and below are searched, one pixel
-  // beyond each end (8-connectivity), for the runs touching it.
+  // beyond each end (8-connectivity), for the runs touching it. Runs are
+  // found sixteen bytes at a time; the set reached does not depend on the
+  // order the runs are taken in.
   stack.clear();
-  uint8_t* st = state.data();
   auto push_runs = [&](int from, int to) {
+#ifdef __SSE2__
+    unsigned before = 0;  // st[from - 1] does not count: a run may start at from
+    for (int b = from; b <= to; b += 16) {
+      unsigned m = BytesEqual(st + b, 1);
+      if (to - b < 15) m &= (2u << (to - b)) - 1;
+      unsigned starts = m & ~((m << 1) | before);
+      before = (m >> 15) & 1;
+      while (starts) {
+        stack.push_back(b + __builtin_ctz(starts));
+        starts &= starts - 1;
+      }
+    }
+#else
     for (int i = from; i <= to; ++i)
       if (st[i] == 1 && (i == from || st[i - 1] != 1)) stack.push_back(i);
+#endif
   };
   auto flood = [&]() {
     while (!stack.empty()) {
       const int at = stack.back();
       stack.pop_back();
       if (st[at] != 1) continue;
-      int left = at, right = at;
-      while (st[left - 1] == 1) --left;
-      while (st[right + 1] == 1) ++right;
+      const int left = at - OnesBackward(st + at);
+      const int right = at + OnesForward(st + at + 1);
       std::memset(st + left, 2, static_cast<size_t>(right - left + 1));
       push_runs(left - 1 - stride, right + 1 - stride);
       push_runs(left - 1 + stride, right + 1 + stride);
@@ -76,10 +139,22 @@ void Hysteresis(const cv::Mat& evidence, float weak, float strong, HysteresisBuf
     const int row = (r + 1) * stride + 1;
     for (int c = 0; c < w; ++c) {
 #ifdef __SSE2__
-      // Skip four pixels at a time while none is above the strong level.
+      // Skip sixteen pixels at a time while each is at or below the strong
+      // level or already in the mask; then go to the first that is not.
       const __m128 level = _mm_set1_ps(strong);
-      while (c + 4 <= w && _mm_movemask_ps(_mm_cmple_ps(_mm_loadu_ps(e + c), level)) == 0xf)
-        c += 4;
+      while (c + 16 <= w) {
+        const unsigned le =
+            static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(_mm_loadu_ps(e + c), level))) |
+            static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(_mm_loadu_ps(e + c + 4), level))) << 4 |
+            static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(_mm_loadu_ps(e + c + 8), level))) << 8 |
+            static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(_mm_loadu_ps(e + c + 12), level))) << 12;
+        const unsigned skip = le | BytesEqual(st + row + c, 2);
+        if (skip != 0xffff) {
+          c += __builtin_ctz(~skip);
+          break;
+        }
+        c += 16;
+      }
       if (c >= w) break;
 #endif
       if (e[c] <= strong || st[row + c] == 2) continue;
@@ -99,7 +174,7 @@ void Hysteresis(const cv::Mat& evidence, float weak, float strong, HysteresisBuf
   }
   if (out->rows != h || out->cols != w || out->type() != CV_8UC1) out->create(h, w, CV_8UC1);
   for (int r = 0; r < h; ++r) {
-    const uint8_t* s = state.data() + static_cast<size_t>(r + 1) * stride + 1;
+    const uint8_t* s = st + static_cast<size_t>(r + 1) * stride + 1;
     uint8_t* o = out->ptr<uint8_t>(r);
     int c = 0;
 #ifdef __SSE2__

@@ -46,7 +46,7 @@ cv::Mat ReferenceHysteresis(const cv::Mat& e, float weak, float strong) {
 }
 
 // Evidence with blobs of several levels on noise, touching the borders too.
-cv::Mat RandomEvidence(std::mt19937* rng, cv::Size size) {
+cv::Mat RandomEvidence(std::mt19937* rng, cv::Size size, int max_radius = 12) {
   cv::Mat e(size, CV_32F);
   std::normal_distribution<float> noise(0.0f, 1.5f);
   for (int r = 0; r < size.height; ++r)
@@ -54,7 +54,8 @@ cv::Mat RandomEvidence(std::mt19937* rng, cv::Size size) {
   std::uniform_int_distribution<int> count(0, 6);
   const int blobs = count(*rng);
   for (int k = 0; k < blobs; ++k) {
-    std::uniform_int_distribution<int> x(-5, size.width + 5), y(-5, size.height + 5), rad(1, 12);
+    std::uniform_int_distribution<int> x(-5, size.width + 5), y(-5, size.height + 5),
+        rad(1, max_radius);
     std::uniform_real_distribution<float> level(2.0f, 40.0f);
     cv::circle(e, {x(*rng), y(*rng)}, rad(*rng), cv::Scalar(level(*rng)), -1, cv::LINE_8);
   }
@@ -67,9 +68,12 @@ TEST(Hysteresis, EqualsThePlainFloodOnRandomEvidence) {
   cv::Mat out;
   int nonempty = 0;
   for (int trial = 0; trial < 400; ++trial) {
-    std::uniform_int_distribution<int> side(1, 90);
+    // Every fifth image larger, with blobs wide enough for runs of many
+    // sixteen-byte steps.
+    const bool large = trial % 5 == 0;
+    std::uniform_int_distribution<int> side(1, large ? 330 : 90);
     const cv::Size size(side(rng), side(rng));
-    const cv::Mat e = RandomEvidence(&rng, size);
+    const cv::Mat e = RandomEvidence(&rng, size, large ? 90 : 12);
     std::uniform_real_distribution<float> weak(0.5f, 6.0f), factor(0.5f, 6.0f);
     const float w = weak(rng);
     const float s = trial % 7 == 0 ? w : w * factor(rng);  // strong below weak too
