@@ -66,6 +66,14 @@ __attribute__((target("avx2"))) inline void FlushWindow(WindowCountsAvx2* w,
   w->vectors = 0;
 }
 
+// Counts a vector whose levels less the window's base, `d`, are all 0 .. 7.
+__attribute__((target("avx2"))) inline void AddToWindow(__m256i d, WindowCountsAvx2* w,
+                                                         LevelCounts* counts) {
+  for (int k = 0; k < 7; ++k)
+    w->acc[k] = _mm256_sub_epi8(w->acc[k], _mm256_cmpeq_epi8(d, _mm256_set1_epi8(static_cast<char>(k))));
+  if (++w->vectors == 255) FlushWindow(w, counts);
+}
+
 // Counts the levels of one vector `v` (also stored at `bytes`).
 __attribute__((target("avx2"))) inline void CountVector(__m256i v, const uint8_t* bytes,
                                                          WindowCountsAvx2* w,
@@ -75,9 +83,7 @@ __attribute__((target("avx2"))) inline void CountVector(__m256i v, const uint8_t
     // v - base wraps below the window, so one test covers both sides.
     const __m256i d = _mm256_sub_epi8(v, _mm256_set1_epi8(static_cast<char>(w->base)));
     if (_mm256_testz_si256(d, outside)) {
-      for (int k = 0; k < 7; ++k)
-        w->acc[k] = _mm256_sub_epi8(w->acc[k], _mm256_cmpeq_epi8(d, _mm256_set1_epi8(static_cast<char>(k))));
-      if (++w->vectors == 255) FlushWindow(w, counts);
+      AddToWindow(d, w, counts);
       return;
     }
   }
@@ -102,10 +108,7 @@ __attribute__((target("avx2"))) inline void CountVector(__m256i v, const uint8_t
   if (w->base < 0)
     for (__m256i& a : w->acc) a = _mm256_setzero_si256();
   w->base = std::clamp(vmin - (7 - (vmax - vmin)) / 2, 0, 248);
-  const __m256i d = _mm256_sub_epi8(v, _mm256_set1_epi8(static_cast<char>(w->base)));
-  for (int k = 0; k < 7; ++k)
-    w->acc[k] = _mm256_sub_epi8(w->acc[k], _mm256_cmpeq_epi8(d, _mm256_set1_epi8(static_cast<char>(k))));
-  ++w->vectors;
+  AddToWindow(_mm256_sub_epi8(v, _mm256_set1_epi8(static_cast<char>(w->base))), w, counts);
 }
 
 // The vertical (1 4 6 4 1) of five rows of sums, rounded, 32 pixels at a
