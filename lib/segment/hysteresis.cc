@@ -10,10 +10,6 @@
 
 namespace mcv {
 
-// One pass marks the weak pixels in a byte map with a one-pixel frame of
-// "off" around it, so the flood needs no bounds checks and no division to
-// find a pixel's row; a second pass starts a flood from every strong pixel
-// not yet reached.
 namespace {
 
 #ifdef __SSE2__
@@ -58,6 +54,10 @@ inline int OnesBackward(const uint8_t* p) {
 
 }  // namespace
 
+// One pass marks the weak pixels in a byte map with a one-pixel frame of
+// "off" around it, so the flood needs no bounds checks and no division to
+// find a pixel's row; a second pass starts a flood from every strong pixel
+// not yet reached.
 void Hysteresis(const cv::Mat& evidence, float weak, float strong, HysteresisBuffers* buffers,
                 cv::Mat* out) {
   if (evidence.type() != CV_32F)
