@@ -5,6 +5,7 @@
 #include "bench_scene.h"
 #include "core/subpixel.h"
 #include "segment/grey_fast.h"
+#include "segment/hysteresis.h"
 #include "segment/segmentation.h"
 
 #include <benchmark/benchmark.h>
@@ -166,6 +167,31 @@ void BM_OpenClose(benchmark::State& state) {
   }
 }
 
+// The background difference's hysteresis alone, on evidence like its own:
+// the ball frame's luma brightening over the empty belt's, in the work
+// region and at the two levels the segmenter picks for that frame (BGRx).
+void BM_Hysteresis(benchmark::State& state) {
+  Segmenter seg;
+  seg.SetBackground(BeltFrameBGR(0));
+  const Frame frame = MakeFrame(BallFrameBGR(0), PixelFormat::kBGRx);
+  const SegmentResult r = seg.Segment(frame.view);
+  cv::Mat ball, belt;
+  cv::cvtColor(BallFrameBGR(0), ball, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(BeltFrameBGR(0), belt, cv::COLOR_BGR2GRAY);
+  cv::Mat evidence;
+  cv::subtract(ball(r.work_region), belt(r.work_region), evidence, cv::noArray(), CV_32F);
+  evidence = cv::max(evidence, 0.0);
+  HysteresisBuffers buffers;
+  cv::Mat out;
+  for (auto _ : state) {
+    Hysteresis(evidence, static_cast<float>(r.weak_threshold), static_cast<float>(r.threshold),
+               &buffers, &out);
+    benchmark::DoNotOptimize(out.data);
+  }
+  state.counters["region_px"] = static_cast<double>(r.work_region.area());
+  state.counters["mask_px"] = cv::countNonZero(out);
+}
+
 // Soft edges on top of the background difference (BGRx), and the sub-pixel
 // view mcvolume would build from such a mask: range(0) = factor.
 void BM_SegmentSoftEdges(benchmark::State& state) {
@@ -216,6 +242,7 @@ BENCHMARK(BM_GreyFromImage)->ArgNames({"format"})->DenseRange(0, 5)
 BENCHMARK(BM_GaussianBlur5)->ArgNames({"avx2"})->DenseRange(0, 1)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_OpenClose)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Hysteresis)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace mcv::bench
