@@ -20,6 +20,8 @@
 // error, the prediction error for one new object, and per-object residuals,
 // each also left out of the fit (leave-one-out); --value prints the number
 // alone, for `mcvolume adjustment=$(mcv-fit-adjustment --value ...)`.
+#include "fit_input.h"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -35,46 +37,6 @@ namespace {
 [[noreturn]] void Fail(const std::string& what) {
   std::fprintf(stderr, "mcv-fit-adjustment: %s\n", what.c_str());
   std::exit(2);
-}
-
-// The raw text of a top-level key's value in one JSON object line ("" when
-// absent). Enough for mcvolume's flat records: numbers, null, strings.
-std::string JsonValue(const std::string& line, const std::string& key) {
-  const std::string quoted = "\"" + key + "\"";
-  size_t pos = 0;
-  while ((pos = line.find(quoted, pos)) != std::string::npos) {
-    size_t p = pos + quoted.size();
-    while (p < line.size() && (line[p] == ' ' || line[p] == '\t')) ++p;
-    if (p < line.size() && line[p] == ':') {
-      ++p;
-      while (p < line.size() && (line[p] == ' ' || line[p] == '\t')) ++p;
-      size_t end = p;
-      if (end < line.size() && line[end] == '"') {
-        end = line.find('"', end + 1);
-        return end == std::string::npos ? "" : line.substr(p + 1, end - p - 1);
-      }
-      while (end < line.size() && line[end] != ',' && line[end] != '}' && line[end] != ']') ++end;
-      std::string v = line.substr(p, end - p);
-      while (!v.empty() && (v.back() == ' ' || v.back() == '\t')) v.pop_back();
-      return v;
-    }
-    pos = p;
-  }
-  return "";
-}
-
-bool ParseDouble(const std::string& s, double* v) {
-  if (s.empty() || s == "null") return false;
-  char* end = nullptr;
-  *v = std::strtod(s.c_str(), &end);
-  return end && *end == '\0' && std::isfinite(*v);
-}
-
-std::string Trim(std::string s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
-  size_t i = 0;
-  while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
-  return s.substr(i);
 }
 
 struct Pair {
@@ -129,36 +91,20 @@ int main(int argc, char** argv) {
   if (inputs.empty()) inputs.push_back("-");
 
   // References, in file order.
-  std::vector<std::pair<std::string, double>> refs;
+  std::vector<mcv::FitReference> refs;
   {
     std::ifstream in(reference);
     if (!in) Fail("cannot read " + reference);
-    std::string line;
-    int number = 0;
-    while (std::getline(in, line)) {
-      ++number;
-      line = Trim(line);
-      if (line.empty() || line[0] == '#') continue;
-      const size_t comma = line.find(',');
-      if (comma == std::string::npos) Fail(reference + ":" + std::to_string(number) + ": expected id,true_volume_cm3");
-      const std::string id = Trim(line.substr(0, comma));
-      double v;
-      if (!ParseDouble(Trim(line.substr(comma + 1)), &v)) {
-        if (refs.empty()) continue;  // a header line
-        Fail(reference + ":" + std::to_string(number) + ": not a volume: " + line);
-      }
-      if (v <= 0) Fail(reference + ":" + std::to_string(number) + ": volume must be positive");
-      refs.emplace_back(id, v);
+    try {
+      refs = mcv::ReadReferences(in, reference);
+    } catch (const mcv::FitInputError& e) {
+      Fail(e.what());
     }
   }
   if (refs.empty()) Fail(reference + ": no references");
 
   // Measurements.
-  struct Measured {
-    std::string id;  // "" when the record has none
-    double volume;
-  };
-  std::vector<Measured> measured;
+  std::vector<mcv::FitMeasurement> measured;
   for (const std::string& path : inputs) {
     std::ifstream file;
     std::istream* in = &std::cin;
@@ -167,43 +113,38 @@ int main(int argc, char** argv) {
       if (!file) Fail("cannot read " + path);
       in = &file;
     }
-    std::string line;
-    int number = 0;
-    while (std::getline(*in, line)) {
-      ++number;
-      line = Trim(line);
-      if (line.empty() || line[0] != '{') continue;
-      double v;
-      if (!ParseDouble(JsonValue(line, "raw-volume"), &v) && !ParseDouble(JsonValue(line, "volume"), &v))
-        Fail(path + ":" + std::to_string(number) + ": no volume");
-      if (v <= 0) {
-        std::fprintf(stderr, "mcv-fit-adjustment: %s:%d: volume %g skipped\n", path.c_str(), number, v);
-        continue;
-      }
-      std::string id = JsonValue(line, "object-id");
-      if (id == "null") id.clear();
-      measured.push_back({id, v});
+    std::vector<std::string> skipped;
+    std::vector<mcv::FitMeasurement> more;
+    std::string error;
+    try {
+      more = mcv::ReadMeasurements(*in, path, &skipped);
+    } catch (const mcv::FitInputError& e) {
+      error = e.what();
     }
+    for (const std::string& s : skipped) std::fprintf(stderr, "mcv-fit-adjustment: %s\n", s.c_str());
+    if (!error.empty()) Fail(error);
+    measured.insert(measured.end(), more.begin(), more.end());
   }
   bool by_id = false;
-  for (const Measured& m : measured) by_id = by_id || !m.id.empty();
+  for (const mcv::FitMeasurement& m : measured) by_id = by_id || !m.id.empty();
   std::vector<Pair> pairs;
   if (by_id) {
-    std::map<std::string, double> truth(refs.begin(), refs.end());
-    for (const Measured& m : measured) {
+    std::map<std::string, double> truth;
+    for (const mcv::FitReference& r : refs) truth.emplace(r.id, r.true_volume_cm3);
+    for (const mcv::FitMeasurement& m : measured) {
       const auto it = truth.find(m.id);
       if (m.id.empty() || it == truth.end()) {
         std::fprintf(stderr, "mcv-fit-adjustment: measurement of object %s has no reference, skipped\n",
                      m.id.empty() ? "(no id)" : m.id.c_str());
         continue;
       }
-      pairs.push_back({m.id, it->second, m.volume});
+      pairs.push_back({m.id, it->second, m.volume_cm3});
     }
   } else {
     if (measured.size() != refs.size())
       Fail("no object-id in the measurements and " + std::to_string(measured.size()) +
            " measurements for " + std::to_string(refs.size()) + " references");
-    for (size_t i = 0; i < refs.size(); ++i) pairs.push_back({refs[i].first, refs[i].second, measured[i].volume});
+    for (size_t i = 0; i < refs.size(); ++i) pairs.push_back({refs[i].id, refs[i].true_volume_cm3, measured[i].volume_cm3});
   }
   if (pairs.size() < 2) Fail("need at least two measured references, have " + std::to_string(pairs.size()));
 

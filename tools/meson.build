@@ -1,10 +1,18 @@
 # Command-line tools: fit the adjustment factor of a product class, and the
 # accuracy report's program (scripts/accuracy-report.sh runs it).
+# The fit's input readers, shared with their fuzz target (tests/fuzz).
+mcv_fit_input = static_library('mcv-fit-input', 'fit_input.cc')
+mcv_fit_input_dep = declare_dependency(link_with : mcv_fit_input,
+  include_directories : include_directories('.'))
 mcv_fit_adjustment = executable('mcv-fit-adjustment', 'mcv-fit-adjustment.cc',
-  install : true)
+  dependencies : mcv_fit_input_dep, install : true)
 mcv_accuracy = executable('mcv-accuracy', 'mcv-accuracy.cc',
   dependencies : mcv_dep, install : false)
 # The development-renders report with per-view diagnostics
 # (scripts/dev-report.sh runs it and writes docs/ACCURACY-DEV.md).
 mcv_dev_report = executable('mcv-dev-report', 'mcv-dev-report.cc',
+  dependencies : mcv_dep, install : false)
+# The passage hull against the exact volume on moving-belt sequences: the
+# development sequence and renders of our own (docs/ACCURACY.md, belt).
+mcv_passage_eval = executable('mcv-passage-eval', 'mcv-passage-eval.cc',
   dependencies : mcv_dep, install : false)

@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
+#include "fit_input.h"
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace mcv {
+
+namespace {
+
+std::string Trim(std::string s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
+  size_t i = 0;
+  while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+  return s.substr(i);
+}
+
+std::string Where(const std::string& name, int line) {
+  return name + ":" + std::to_string(line) + ": ";
+}
+
+}  // namespace
+
+std::string JsonValue(const std::string& line, const std::string& key) {
+  const std::string quoted = "\"" + key + "\"";
+  size_t pos = 0;
+  while ((pos = line.find(quoted, pos)) != std::string::npos) {
+    size_t p = pos + quoted.size();
+    while (p < line.size() && (line[p] == ' ' || line[p] == '\t')) ++p;
+    if (p < line.size() && line[p] == ':') {
+      ++p;
+      while (p < line.size() && (line[p] == ' ' || line[p] == '\t')) ++p;
+      size_t end = p;
+      if (end < line.size() && line[end] == '"') {
+        end = line.find('"', end + 1);
+        return end == std::string::npos ? "" : line.substr(p + 1, end - p - 1);
+      }
+      while (end < line.size() && line[end] != ',' && line[end] != '}' && line[end] != ']') ++end;
+      std::string v = line.substr(p, end - p);
+      while (!v.empty() && (v.back() == ' ' || v.back() == '\t')) v.pop_back();
+      return v;
+    }
+    pos = p;
+  }
+  return "";
+}
+
+bool ParseFiniteDouble(const std::string& s, double* v) {
+  if (s.empty() || s == "null") return false;
+  char* end = nullptr;
+  *v = std::strtod(s.c_str(), &end);
+  return end && *end == '\0' && std::isfinite(*v);
+}
+
+std::vector<FitReference> ReadReferences(std::istream& in, const std::string& name) {
+  std::vector<FitReference> refs;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    line = Trim(line);
+    if (line.empty() || line[0] == '#') continue;
+    const size_t comma = line.find(',');
+    if (comma == std::string::npos)
+      throw FitInputError(Where(name, number) + "expected id,true_volume_cm3");
+    const std::string id = Trim(line.substr(0, comma));
+    double v;
+    if (!ParseFiniteDouble(Trim(line.substr(comma + 1)), &v)) {
+      if (refs.empty()) continue;  // a header line
+      throw FitInputError(Where(name, number) + "not a volume: " + line);
+    }
+    if (v <= 0) throw FitInputError(Where(name, number) + "volume must be positive");
+    refs.push_back({id, v});
+  }
+  return refs;
+}
+
+std::vector<FitMeasurement> ReadMeasurements(std::istream& in, const std::string& name,
+                                             std::vector<std::string>* skipped) {
+  std::vector<FitMeasurement> measured;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    line = Trim(line);
+    if (line.empty() || line[0] != '{') continue;
+    double v;
+    if (!ParseFiniteDouble(JsonValue(line, "raw-volume"), &v) &&
+        !ParseFiniteDouble(JsonValue(line, "volume"), &v))
+      throw FitInputError(Where(name, number) + "no volume");
+    if (v <= 0) {
+      if (skipped) {
+        char text[64];
+        std::snprintf(text, sizeof text, "volume %g skipped", v);
+        skipped->push_back(Where(name, number) + text);
+      }
+      continue;
+    }
+    std::string id = JsonValue(line, "object-id");
+    if (id == "null") id.clear();
+    measured.push_back({id, v});
+  }
+  return measured;
+}
+
+}  // namespace mcv

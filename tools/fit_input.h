@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
+//
+// The inputs of mcv-fit-adjustment: the references (CSV lines
+// "id,true_volume_cm3") and mcvolume's JSON measurement lines. One reader
+// for the tool and its tests; every malformed line is a FitInputError
+// naming the file and line.
+#pragma once
+
+#include <istream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mcv {
+
+class FitInputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct FitReference {
+  std::string id;
+  double true_volume_cm3 = 0;
+};
+
+struct FitMeasurement {
+  std::string id;  // "" when the record has none
+  double volume_cm3 = 0;
+};
+
+// The raw text of a top-level key's value in one JSON object line ("" when
+// absent). Enough for mcvolume's flat records: numbers, null, strings.
+std::string JsonValue(const std::string& line, const std::string& key);
+
+// A finite number, the whole of `s` ("" and "null" are not numbers).
+bool ParseFiniteDouble(const std::string& s, double* v);
+
+// The references in file order. A first line that is not a volume is a
+// header; blank lines and # comments are skipped. Throws FitInputError
+// (`name`:line: what) on a line without a comma, a volume that is not a
+// number after the first reference, or a volume that is not positive.
+std::vector<FitReference> ReadReferences(std::istream& in, const std::string& name);
+
+// The measurements of the JSON lines (lines not starting with '{' are
+// skipped): "raw-volume" (before any adjustment), else "volume", and
+// "object-id". Throws FitInputError on a record with neither volume; a
+// record whose volume is not positive is skipped with a line in *skipped.
+std::vector<FitMeasurement> ReadMeasurements(std::istream& in, const std::string& name,
+                                             std::vector<std::string>* skipped);
+
+}  // namespace mcv
