@@ -26,7 +26,7 @@ struct HalfSpace {
 cv::Rect MaskRect(const View& view, int index) {
   if (view.mask.empty() || view.mask.type() != CV_8UC1)
     throw BoundsError("view " + std::to_string(index) + ": mask missing or not 8-bit single-channel");
-  const cv::Rect r = cv::boundingRect(view.mask);
+  const cv::Rect r = MaskBoundingRect(view.mask);
   if (r.area() == 0) throw BoundsError("view " + std::to_string(index) + ": empty silhouette");
   return r;
 }

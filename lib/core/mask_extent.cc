@@ -125,6 +125,26 @@ MaskExtent ScanMask(const cv::Mat& mask) {
   return e;
 }
 
+cv::Rect MaskBoundingRect(const cv::Mat& mask) {
+  CheckMask(mask);
+  int top = -1, bottom = -1, left = mask.cols, right = -1;
+  for (int y = 0; y < mask.rows; ++y) {
+    const uint8_t* row = mask.ptr<uint8_t>(y);
+    // Only columns outside [left, right] can widen the rectangle.
+    const int f = FirstNonZero(row, std::min(left, mask.cols));
+    const int l = right + 1 < mask.cols ? LastNonZero(row + right + 1, mask.cols - right - 1) : -1;
+    bool any = f >= 0 || l >= 0;  // else: is any pixel of [left, right] set?
+    if (f >= 0) left = f;
+    if (l >= 0) right = right + 1 + l;
+    if (!any && left <= right) any = FirstNonZero(row + left, right - left + 1) >= 0;
+    if (!any) continue;
+    if (top < 0) top = y;
+    bottom = y;
+  }
+  if (top < 0) return cv::Rect();
+  return cv::Rect(left, top, right - left + 1, bottom - top + 1);
+}
+
 int CountObjects(const cv::Mat& mask, const MaskExtent& extent, int min_area_px) {
   CheckMask(mask);
   if (extent.size != mask.size() ||

@@ -33,6 +33,16 @@ struct MaskExtent {
 void ScanMask(const cv::Mat& mask, MaskExtent* out);
 MaskExtent ScanMask(const cv::Mat& mask);
 
+// The bounding rectangle of `mask`'s non-zero pixels (CV_8UC1, any stride;
+// empty when there are none), as ScanMask finds it but without the per-row
+// lists. Use it instead of cv::boundingRect on a mask: OpenCV 4.6 scans a
+// row's bytes before its first 4-byte boundary only up to their first
+// non-zero one, so a pixel after it there is lost (e.g. x = 1 of a row
+// whose x = 0 is set too, on an odd-width mask or a view into a padded
+// buffer). Throws std::invalid_argument when the mask is not 8-bit
+// single-channel.
+cv::Rect MaskBoundingRect(const cv::Mat& mask);
+
 // The number of 8-connected components of `mask`'s non-zero pixels that
 // have at least min_area_px pixels: the same count as
 // cv::connectedComponentsWithStats(mask, ..., 8) filtered on CC_STAT_AREA,

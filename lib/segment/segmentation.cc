@@ -1,5 +1,6 @@
 #include "segment/segmentation.h"
 
+#include "core/mask_extent.h"
 #include "core/measure.h"
 #include "segment/grey_fast.h"
 
@@ -335,7 +336,7 @@ void ZeroOutside(const cv::Rect& keep, cv::Mat* mask) {
 
 void FillStats(SegmentResult* result) {
   result->area = cv::countNonZero(result->mask);
-  result->bbox = result->area > 0 ? cv::boundingRect(result->mask) : cv::Rect();
+  result->bbox = result->area > 0 ? MaskBoundingRect(result->mask) : cv::Rect();
   result->touches_border = TouchesBorder(result->mask);
 }
 
@@ -403,7 +404,7 @@ cv::Mat Scratch(cv::Mat* store, cv::Size full, cv::Size roi, int type) {
 // levels, the interior); null: fresh images.
 bool MakeEdgeLevels(const cv::Mat& e_luma, const cv::Mat& e_chroma, int window, int margin,
                     cv::Mat* mask, EdgeLevels* out, std::array<cv::Mat, 4>* work) {
-  cv::Rect roi = cv::boundingRect(*mask);
+  cv::Rect roi = MaskBoundingRect(*mask);
   if (roi.empty()) return false;
   roi -= cv::Point(margin * window, margin * window);
   roi += cv::Size(2 * margin * window, 2 * margin * window);
@@ -1211,7 +1212,7 @@ SegmentResult Segmenter::SegmentGrey(const ImageView& frame, cv::Mat* out) {
   // the thresholded pixels grown by what the four passes can reach, every
   // pass sees exactly the pixels (all belt beyond the box) it sees on the
   // whole frame, so the mask is the same (a unit test compares the two).
-  const cv::Rect box = cv::boundingRect(result.mask);
+  const cv::Rect box = MaskBoundingRect(result.mask);
   if (box.empty()) {
     FillStats(&result);
     return result;
@@ -1557,7 +1558,7 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
     mask.copyTo(result.mask(crop));
     // Statistics from the region (the rest is empty).
     result.area = cv::countNonZero(mask);
-    result.bbox = result.area > 0 ? cv::boundingRect(mask) + crop.tl() : cv::Rect();
+    result.bbox = result.area > 0 ? MaskBoundingRect(mask) + crop.tl() : cv::Rect();
     result.touches_border = TouchesBorder(result.mask);
   } else {
     result.mask = mask;
