@@ -4,6 +4,15 @@ project('gst-mcvolume', 'cpp', 'c',
   meson_version : '>= 1.0.0',
   default_options : ['cpp_std=c++17', 'buildtype=debugoptimized', 'warning_level=2'])
 
+# The fuzz build (scripts/fuzz.sh): every object carries libFuzzer's coverage
+# instrumentation; the targets of tests/fuzz link the fuzzer's main.
+if get_option('fuzzing').enabled()
+  if meson.get_compiler('cpp').get_id() != 'clang'
+    error('-Dfuzzing=enabled needs clang (CC=clang CXX=clang++ meson setup ...)')
+  endif
+  add_project_arguments('-fsanitize=fuzzer-no-link', language : ['c', 'cpp'])
+endif
+
 gst_req = '>= 1.22'
 gst_dep = dependency('gstreamer-1.0', version : gst_req)
 gstbase_dep = dependency('gstreamer-base-1.0', version : gst_req)
@@ -42,4 +51,10 @@ if get_option('benchmarks').allowed()
 endif
 if get_option('tests').allowed()
   subdir('tests')
+endif
+# The libFuzzer targets of a fuzz build without tests (scripts/fuzz.sh);
+# with the tests, tests/meson.build enters tests/fuzz itself, and builds
+# them there (as replay tests when fuzzing is off).
+if get_option('fuzzing').enabled() and not get_option('tests').allowed()
+  subdir('tests/fuzz')
 endif

@@ -1,0 +1,130 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
+//
+// The readers of mcv-fit-adjustment (tools/fit_input.h). The first byte
+// picks what the rest is:
+//   0: a measurements file (JSON lines); 1: a references file (CSV);
+//   2: the fields of a measurement record (core/record.h), which is printed
+//      with MeasurementRecord::ToJson, as the element writes it, and read
+//      back: exactly one measurement, with the record's raw volume and
+//      object id, whatever its note and view names hold.
+// The readers return or throw FitInputError naming the file and line;
+// nothing else.
+#include "core/record.h"
+#include "fit_input.h"
+#include "fuzz_input.h"
+#include "fuzz_target.h"
+
+#include <cmath>
+#include <cstring>
+#include <exception>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using mcv::fuzz::FuzzInput;
+
+std::string Text(FuzzInput* in, int max) {
+  std::string s(in->Int(0, max), '\0');
+  in->Bytes(reinterpret_cast<uint8_t*>(&s[0]), s.size());
+  return s;
+}
+
+double AnyDouble(FuzzInput* in) {
+  const int kind = in->Int(0, 7);
+  if (kind == 0) {  // any bit pattern: NaN, infinities, denormals
+    uint64_t bits = 0;
+    for (int i = 0; i < 8; ++i) bits = bits << 8 | in->Byte();
+    double v;
+    std::memcpy(&v, &bits, sizeof v);
+    return v;
+  }
+  if (kind == 1) return 0;
+  const double mantissa = in->Real(-1, 1);
+  return mantissa * std::pow(10.0, in->Int(-12, 12));
+}
+
+void RoundTrip(FuzzInput* in) {
+  mcv::MeasurementRecord r;
+  r.estimate.raw_volume_mm3 = AnyDouble(in);
+  r.estimate.adjustment = AnyDouble(in);
+  r.estimate.volume_mm3 = r.estimate.raw_volume_mm3 * r.estimate.adjustment;
+  r.estimate.stderr_mm3 = AnyDouble(in);
+  r.estimate.points = in->U32();
+  r.estimate.hits = in->U32();
+  r.views = in->Int(0, 5);
+  r.complete = in->Bool();
+  r.object_id = in->Bool() ? -1 : static_cast<int64_t>(in->U32());
+  r.set_index = in->U32();
+  r.density_g_cm3 = in->Bool() ? AnyDouble(in) : 0;
+  r.sampler = Text(in, 12);
+  r.bounds = Text(in, 12);
+  for (int i = in->Int(0, 3); i > 0; --i) r.missing.push_back(Text(in, 16));
+  for (int i = in->Int(0, 3); i > 0; --i) r.incomplete_views.push_back(Text(in, 16));
+  r.note = Text(in, 200);
+  const std::string line = r.ToJson();
+  MCV_FUZZ_CHECK(line.find('\n') == std::string::npos, "a record of more than one line");
+
+  std::istringstream stream(line + "\n");
+  std::vector<std::string> skipped;
+  std::vector<mcv::FitMeasurement> m;
+  const double raw_cm3 = r.raw_volume_cm3(), volume_cm3 = r.volume_cm3();
+  // The reader falls back to "volume" when "raw-volume" is not a number.
+  const double expected = std::isfinite(raw_cm3) ? raw_cm3 : volume_cm3;
+  try {
+    m = mcv::ReadMeasurements(stream, "record", &skipped);
+  } catch (const mcv::FitInputError& e) {
+    MCV_FUZZ_CHECK(!std::isfinite(expected), "%s for %s", e.what(), line.c_str());
+    return;
+  }
+  MCV_FUZZ_CHECK(std::isfinite(expected), "a measurement without a finite volume: %s",
+                 line.c_str());
+  if (expected <= 0) {
+    MCV_FUZZ_CHECK(m.empty() && skipped.size() == 1, "volume %g not skipped: %s", expected,
+                   line.c_str());
+    return;
+  }
+  MCV_FUZZ_CHECK(m.size() == 1, "%zu measurements from one record: %s", m.size(), line.c_str());
+  MCV_FUZZ_CHECK(m[0].volume_cm3 == expected, "read %.17g, record holds %.17g: %s",
+                 m[0].volume_cm3, expected, line.c_str());
+  const std::string id = r.object_id >= 0 ? std::to_string(r.object_id) : "";
+  MCV_FUZZ_CHECK(m[0].id == id, "read id \"%s\", record holds \"%s\": %s", m[0].id.c_str(),
+                 id.c_str(), line.c_str());
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) { return 0; }
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size == 0) return 0;
+  const int mode = data[0] % 3;
+  if (mode == 2) {
+    FuzzInput in(data + 1, size - 1);
+    RoundTrip(&in);
+    return 0;
+  }
+  const std::string text(reinterpret_cast<const char*>(data + 1), size - 1);
+  std::istringstream stream(text);
+  try {
+    if (mode == 0) {
+      std::vector<std::string> skipped;
+      for (const mcv::FitMeasurement& m : mcv::ReadMeasurements(stream, "input.jsonl", &skipped))
+        MCV_FUZZ_CHECK(std::isfinite(m.volume_cm3) && m.volume_cm3 > 0, "volume %g",
+                       m.volume_cm3);
+    } else {
+      for (const mcv::FitReference& r : mcv::ReadReferences(stream, "refs.csv"))
+        MCV_FUZZ_CHECK(std::isfinite(r.true_volume_cm3) && r.true_volume_cm3 > 0, "volume %g",
+                       r.true_volume_cm3);
+    }
+  } catch (const mcv::FitInputError& e) {
+    const std::string what = e.what();
+    MCV_FUZZ_CHECK(what.rfind(mode == 0 ? "input.jsonl:" : "refs.csv:", 0) == 0,
+                   "the error does not name the file and line: %s", what.c_str());
+  } catch (const std::exception& e) {
+    MCV_FUZZ_CHECK(false, "a reader threw something else: %s", e.what());
+  }
+  return 0;
+}
