@@ -13,6 +13,7 @@ mcv_lib_sources += files(
   'carving.cc',
   'objects.cc',
   'tracker.cc',
+  'passage.cc',
   'annotate.cc',
   'subpixel.cc',
 )

@@ -69,30 +69,79 @@ MeasurementRecord CombineRecords(const std::vector<MeasurementRecord>& sets, Com
 
 ObjectTracker::ObjectTracker(const TrackerParams& params) : params_(params) {}
 
-MeasurementRecord ObjectTracker::Combine(const Track& track) const {
-  MeasurementRecord rec;
+TrackedObject ObjectTracker::Combine(const Track& track) const {
+  TrackedObject out;
+  MeasurementRecord& rec = out.record;
+  const CombineKind per_set =
+      params_.combine == CombineKind::kMean ? CombineKind::kMean : CombineKind::kMedian;
+  if (params_.combine == CombineKind::kPassage && !track.passage.empty()) {
+    out.passage_tried = true;
+    out.passage = MeasurePassage(track.passage, params_.passage);
+    // The sets' median beside the passage: of the sets alone in every view,
+    // else of all that were fully in view (an upper bound then).
+    const std::vector<MeasurementRecord>& sets = track.clear.empty() ? track.shared : track.clear;
+    if (out.passage.ok && !sets.empty()) {
+      rec = CombineRecords(sets, per_set);
+      out.passage.set_volume_mm3 = rec.estimate.volume_mm3;
+      out.passage.set_stderr_mm3 = rec.estimate.stderr_mm3;
+      const double adjustment = rec.estimate.adjustment > 0 ? rec.estimate.adjustment : 1.0;
+      rec.estimate = out.passage.estimate;
+      rec.estimate.adjustment = adjustment;
+      rec.estimate.volume_mm3 = out.passage.estimate.raw_volume_mm3 * adjustment;
+      rec.estimate.stderr_mm3 = out.passage.estimate.raw_stderr_mm3 * adjustment;
+      rec.views = out.passage.views_used;
+      rec.shared_views.clear();  // the passage used no shared view
+      rec.object_id = track.id;
+      return out;
+    }
+  }
   if (!track.clear.empty()) {
-    rec = CombineRecords(track.clear, params_.combine);
+    rec = CombineRecords(track.clear, per_set);
   } else if (!track.shared.empty()) {
     // Fully seen only while a neighbour's silhouette merged with its own in
     // some view: the best there is, an upper bound, and said so.
-    rec = CombineRecords(track.shared, params_.combine);
+    rec = CombineRecords(track.shared, per_set);
     std::string list;
     for (const std::string& v : rec.shared_views) list += (list.empty() ? "" : ", ") + v;
     rec.note = "every set with the object fully in view shares a view with a neighbour (" +
                list + "): the volume is an upper bound";
   } else {
     // Never fully inside every view: what its sets allow, flagged.
-    rec = CombineRecords(track.partial, params_.combine);
+    rec = CombineRecords(track.partial, per_set);
     rec.complete = false;
     rec.note = "never fully inside every view (" + std::to_string(track.partial.size()) +
                " partial sets)";
   }
+  if (out.passage_tried && !out.passage.ok) {
+    out.passage.set_volume_mm3 = rec.estimate.volume_mm3;
+    out.passage.set_stderr_mm3 = rec.estimate.stderr_mm3;
+    rec.note = rec.note.empty() ? out.passage.note : out.passage.note + "; " + rec.note;
+  }
   rec.object_id = track.id;
-  return rec;
+  return out;
 }
 
+namespace {
+
+std::vector<MeasurementRecord> RecordsOf(std::vector<TrackedObject> objects) {
+  std::vector<MeasurementRecord> records;
+  for (TrackedObject& o : objects) records.push_back(std::move(o.record));
+  return records;
+}
+
+bool ById(const TrackedObject& a, const TrackedObject& b) {
+  return a.record.object_id < b.record.object_id;
+}
+
+}  // namespace
+
 std::vector<MeasurementRecord> ObjectTracker::Update(const std::vector<Observation>& observations) {
+  return RecordsOf(UpdateObjects(observations));
+}
+
+std::vector<MeasurementRecord> ObjectTracker::Finish() { return RecordsOf(FinishObjects()); }
+
+std::vector<TrackedObject> ObjectTracker::UpdateObjects(const std::vector<Observation>& observations) {
   // Greedy nearest matching of predicted footprints to observations.
   struct Pair {
     double dist;
@@ -123,7 +172,7 @@ std::vector<MeasurementRecord> ObjectTracker::Update(const std::vector<Observati
     t.last = obs.footprint_mm;
     t.missed = 0;
     t.updates++;
-    t.Add(obs);
+    t.Add(obs, params_.combine == CombineKind::kPassage, params_.max_passage_views);
   }
   // New objects, numbered in belt order: the one furthest along (+x) first.
   std::vector<size_t> fresh;
@@ -138,11 +187,11 @@ std::vector<MeasurementRecord> ObjectTracker::Update(const std::vector<Observati
     t.id = next_id_++;
     t.last = observations[o].footprint_mm;
     t.updates = 1;
-    t.Add(observations[o]);
+    t.Add(observations[o], params_.combine == CombineKind::kPassage, params_.max_passage_views);
     added.push_back(std::move(t));
   }
   // Objects not seen for more than max_missed sets have left.
-  std::vector<MeasurementRecord> done;
+  std::vector<TrackedObject> done;
   std::vector<Track> kept;
   for (size_t t = 0; t < tracks_.size(); ++t) {
     if (!track_used[t] && ++tracks_[t].missed > params_.max_missed)
@@ -152,19 +201,15 @@ std::vector<MeasurementRecord> ObjectTracker::Update(const std::vector<Observati
   }
   for (Track& t : added) kept.push_back(std::move(t));
   tracks_ = std::move(kept);
-  std::sort(done.begin(), done.end(), [](const MeasurementRecord& a, const MeasurementRecord& b) {
-    return a.object_id < b.object_id;
-  });
+  std::sort(done.begin(), done.end(), ById);
   return done;
 }
 
-std::vector<MeasurementRecord> ObjectTracker::Finish() {
-  std::vector<MeasurementRecord> done;
+std::vector<TrackedObject> ObjectTracker::FinishObjects() {
+  std::vector<TrackedObject> done;
   for (const Track& t : tracks_) done.push_back(Combine(t));
   tracks_.clear();
-  std::sort(done.begin(), done.end(), [](const MeasurementRecord& a, const MeasurementRecord& b) {
-    return a.object_id < b.object_id;
-  });
+  std::sort(done.begin(), done.end(), ById);
   return done;
 }
 

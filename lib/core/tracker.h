@@ -3,24 +3,36 @@
 // set where they are fully inside every view, and reported once, when they
 // leave, with the volume combined over those sets. Sets where a view's
 // silhouette of the object merges with a neighbour's (record.shared_views)
-// are combined only when the object had no set without one.
+// are combined only when the object had no set without one. With
+// CombineKind::kPassage every view in which the object was inside, clear of
+// the border and alone, over all the sets where it was fully in view, is
+// fused into one passage measurement (core/passage.h) instead.
 #pragma once
 
+#include "core/passage.h"
 #include "core/record.h"
 
 #include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace mcv {
 
-enum class CombineKind { kMedian, kMean };
+// kPassage: one measurement over every usable view of the sets where the
+// object was clear and alone (MeasurePassage); the median when that is not
+// possible (too few sets, no rigid translation), with the reason as note.
+enum class CombineKind { kMedian, kMean, kPassage };
 
 struct TrackerParams {
   double gate_mm = 30;    // largest footprint move between two sets still the same object
   int max_missed = 2;     // sets an object may go unseen before it is taken as gone
   CombineKind combine = CombineKind::kMedian;
+  // kPassage: the views kept per object at most (sets evenly thinned beyond
+  // it, ThinPassage), and the passage measurement's parameters.
+  int max_passage_views = 240;
+  PassageParams passage;
 };
 
 // An object seen in one set: where it is, whether it was fully in every
@@ -29,6 +41,20 @@ struct Observation {
   cv::Point2d footprint_mm;
   bool clear = false;
   MeasurementRecord record;
+  // kPassage: the object's share of the set (MakePassageSet: its views that
+  // are inside, clear of the border and alone); kept for clear sets. Null:
+  // the set adds no views.
+  std::shared_ptr<const PassageSet> passage;
+};
+
+// An object's record as it leaves, with its passage measurement when the
+// tracker fuses passages (passage.ok false otherwise, or with the reason
+// it fell back to the median in passage.note, which the record's note
+// repeats).
+struct TrackedObject {
+  MeasurementRecord record;
+  PassageResult passage;
+  bool passage_tried = false;  // combine was kPassage and the object had clear sets
 };
 
 class ObjectTracker {
@@ -40,6 +66,9 @@ class ObjectTracker {
   std::vector<MeasurementRecord> Update(const std::vector<Observation>& observations);
   // End of stream: the records of every object still followed, in id order.
   std::vector<MeasurementRecord> Finish();
+  // The same with each object's passage measurement beside its record.
+  std::vector<TrackedObject> UpdateObjects(const std::vector<Observation>& observations);
+  std::vector<TrackedObject> FinishObjects();
   size_t tracked() const { return tracks_.size(); }
 
  private:
@@ -52,14 +81,22 @@ class ObjectTracker {
     std::vector<MeasurementRecord> clear;    // sets with the object fully in view, alone in every view
     std::vector<MeasurementRecord> shared;   // fully in view, some view shared with a neighbour
     std::vector<MeasurementRecord> partial;  // the others
-    void Add(const Observation& obs) {
-      if (!obs.clear)
+    std::vector<PassageSet> passage;         // kPassage: the clear sets' views
+    void Add(const Observation& obs, bool keep_passage, int max_passage_views) {
+      if (!obs.clear) {
         partial.push_back(obs.record);
-      else
+      } else {
         (obs.record.shared_views.empty() ? clear : shared).push_back(obs.record);
+        // A set with shared views still gives its other views (MakePassageSet
+        // leaves the shared ones out).
+        if (keep_passage && obs.passage && !obs.passage->views.empty()) {
+          passage.push_back(*obs.passage);
+          ThinPassage(&passage, max_passage_views);
+        }
+      }
     }
   };
-  MeasurementRecord Combine(const Track& track) const;
+  TrackedObject Combine(const Track& track) const;
 
   TrackerParams params_;
   std::vector<Track> tracks_;

@@ -18,3 +18,8 @@ production_shared_views_test = executable('production_shared_views_test', 'share
   dependencies : [mcv_dep, gtest_dep])
 test('objects sharing a view', production_shared_views_test,
   env : test_env, suite : 'production', timeout : 600)
+
+production_passage_test = executable('production_passage_test', 'passage_test.cc',
+  dependencies : [mcv_dep, gtest_dep])
+test('passage hull', production_passage_test,
+  env : test_env, suite : 'production', timeout : 600)
