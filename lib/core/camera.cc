@@ -99,7 +99,16 @@ Ray Camera::WorldRayFromImg(const cv::Point2d& px) const {
 }
 
 cv::Point Camera::PixelOf(const cv::Point2d& px) {
-  return {static_cast<int>(std::floor(px.x + 0.5)), static_cast<int>(std::floor(px.y + 0.5))};
+  // A point projected next to the camera plane lands arbitrarily far away:
+  // clamped to a pixel far outside any image (and NaN to one before it),
+  // never a conversion out of int's range.
+  constexpr double kFar = 1 << 30;
+  auto index = [](double v) {
+    const double p = std::floor(v + 0.5);
+    if (!(p > -kFar)) return -static_cast<int>(kFar);  // NaN too
+    return p < kFar ? static_cast<int>(p) : static_cast<int>(kFar);
+  };
+  return {index(px.x), index(px.y)};
 }
 
 bool IntersectPlane(const Ray& ray, const cv::Vec3d& n, double d, cv::Vec3d* hit) {

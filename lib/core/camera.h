@@ -52,7 +52,8 @@ struct Camera {
   // Pixel -> world ray from the camera centre.
   Ray WorldRayFromImg(const cv::Point2d& px) const;
 
-  // The pixel a projected point falls in: (floor(u + 0.5), floor(v + 0.5)).
+  // The pixel a projected point falls in: (floor(u + 0.5), floor(v + 0.5)),
+  // each clamped to +-2^30 (NaN to -2^30): outside every image.
   static cv::Point PixelOf(const cv::Point2d& px);
   bool InImage(const cv::Point& pixel) const {
     return pixel.x >= 0 && pixel.y >= 0 && pixel.x < width && pixel.y < height;
