@@ -22,6 +22,7 @@ The plugin is found through GST_PLUGIN_PATH_1_0 (soak.sh sets it).
 import argparse
 import array
 import faulthandler
+import gc
 import json
 import os
 import subprocess
@@ -49,11 +50,16 @@ class SoakFailure(Exception):
 # --- The process, sampled --------------------------------------------------
 
 def vm_rss_kb():
+    """VmRSS and RssAnon (heap and stacks: what a leak grows; the rest is
+    mapped files, which grow as code is first run), kB."""
+    rss = anon = -1
     with open("/proc/self/status", "rb") as f:
         for line in f:
             if line.startswith(b"VmRSS:"):
-                return int(line.split()[1])
-    return -1
+                rss = int(line.split()[1])
+            elif line.startswith(b"RssAnon:"):
+                anon = int(line.split()[1])
+    return rss, anon
 
 
 def open_fds():
@@ -78,6 +84,7 @@ class Monitor:
         self.t = array.array("d", bytes(8 * capacity))
         self.progress = array.array("q", bytes(8 * capacity))
         self.rss = array.array("q", bytes(8 * capacity))
+        self.anon = array.array("q", bytes(8 * capacity))
         self.fds = array.array("q", bytes(8 * capacity))
         self.threads = array.array("q", bytes(8 * capacity))
         self.n = 0
@@ -86,15 +93,18 @@ class Monitor:
     def sample(self, progress):
         if self.n == self.capacity:
             half = self.capacity // 2
-            for a in (self.t, self.progress, self.rss, self.fds, self.threads):
+            for a in (self.t, self.progress, self.rss, self.anon, self.fds, self.threads):
                 for i in range(half):
                     a[i] = a[2 * i]
             self.n = half
             self.interval *= 2
+        # Python's own garbage in reference cycles waits for a collection;
+        # collected here, the driver's heap keeps one size.
+        gc.collect()
         i = self.n
         self.t[i] = time.monotonic() - self.t0
         self.progress[i] = progress
-        self.rss[i] = vm_rss_kb()
+        self.rss[i], self.anon[i] = vm_rss_kb()
         self.fds[i] = open_fds()
         self.threads[i] = threads()
         self.n += 1
@@ -107,10 +117,10 @@ class Monitor:
     def write(self, path):
         """The samples as a table: seconds, progress, RSS kB, fds, threads."""
         with open(path, "w") as f:
-            f.write("# seconds progress rss_kb fds threads\n")
+            f.write("# seconds progress rss_kb rss_anon_kb fds threads\n")
             for i in range(self.n):
-                f.write("%.2f %d %d %d %d\n" % (self.t[i], self.progress[i], self.rss[i],
-                                                 self.fds[i], self.threads[i]))
+                f.write("%.2f %d %d %d %d %d\n" % (self.t[i], self.progress[i], self.rss[i],
+                                                    self.anon[i], self.fds[i], self.threads[i]))
 
     def summary(self, warmup):
         """Growth after the first sample at or past `warmup`: a dict, with
@@ -119,6 +129,7 @@ class Monitor:
         n = self.n
         w = next((i for i in range(n) if self.progress[i] >= warmup), n - 1)
         rss = self.rss[w:n]
+        anon = self.anon[w:n]
         fds = self.fds[w:n]
         thr = self.threads[w:n]
         s = {
@@ -127,6 +138,7 @@ class Monitor:
             "rss_end_kb": rss[-1],
             "rss_peak_kb": max(rss),
             "rss_growth_kb": max(rss) - rss[0],
+            "anon_growth_kb": max(anon) - anon[0],
             # the trend, apart from the warm-up's tail: the second half's growth
             "rss_late_kb": rss[-1] - rss[len(rss) // 2],
             "rate": ((self.progress[n - 1] - self.progress[w]) / (self.t[n - 1] - self.t[w])
@@ -153,10 +165,11 @@ def finish(mon, warmup, args):
 def describe(s):
     f, t = s["fds"], s["threads"]
     return ("RSS %.1f MB after warm-up, peak %.1f, end %.1f (growth %+.2f MB, limit 2; "
-            "%+.2f MB over the second half); fds %d (min %d max %d end %d); threads %d "
-            "(min %d max %d end %d); %d samples" % (
+            "%+.2f MB over the second half; anonymous %+.2f MB); fds %d (min %d max %d "
+            "end %d); threads %d (min %d max %d end %d); %d samples" % (
                 s["rss_warm_kb"] / 1024, s["rss_peak_kb"] / 1024, s["rss_end_kb"] / 1024,
-                s["rss_growth_kb"] / 1024, s["rss_late_kb"] / 1024, f[0], f[1], f[2], f[3],
+                s["rss_growth_kb"] / 1024, s["rss_late_kb"] / 1024,
+                s["anon_growth_kb"] / 1024, f[0], f[1], f[2], f[3],
                 t[0], t[1], t[2], t[3], s["samples"]))
 
 
@@ -437,55 +450,49 @@ def soak_segment(args, wd):
             scene_line(args.rig, c, "style=realistic output=background num-buffers=1"), tmp, c),
             "rendering the empty belt of camera %d" % c)
     ledger = SetLedger(per_cam)
-    boxes = {"first": None, "differ": 0, "incomplete": 0}
+    # Every frame segmented is a view of its set's record: the records'
+    # views add up to the frames (no pad probe: a Python call per buffer
+    # would weigh on the very memory measured).
+    boxes = {"first": None, "differ": 0, "incomplete": 0, "views": 0}
 
     def on_json(rec):
         ledger.from_json(rec)
+        boxes["views"] += rec["views"]
         if boxes["first"] is None:
             boxes["first"] = rec["box"]
         elif rec["box"] != boxes["first"]:
             boxes["differ"] += 1
-        if not rec["complete"]:
+        if not rec["complete"] or rec["missing"]:
             boxes["incomplete"] += 1
 
     line = "mcvolume name=m rig=%s points=%d ! appsink name=out" % (args.rig, args.points)
     for c in range(CAMERAS):
-        line += (" %s ! video/x-raw,format=I420 ! silhouettesegment name=seg%d "
+        line += (" %s ! video/x-raw,format=I420 ! silhouettesegment "
                  "background=%s/empty%d.png ! m.sink_%d") % (
-            scene_line(args.rig, c, "style=realistic num-buffers=%d" % per_cam), c, tmp, c, c)
+            scene_line(args.rig, c, "style=realistic num-buffers=%d" % per_cam), tmp, c, c)
     pipe = Gst.parse_launch(line)
     json_sink(pipe, "out", on_json)
-    segmented = [0] * CAMERAS
-
-    def counter(c):
-        def probe(pad, info):
-            segmented[c] += 1
-            return Gst.PadProbeReturn.OK
-        return probe
-
-    for c in range(CAMERAS):
-        pipe.get_by_name("seg%d" % c).get_static_pad("src").add_probe(
-            Gst.PadProbeType.BUFFER, counter(c))
     mon = Monitor()
     pump = Pump(pipe, mon, ledger.from_bus)
     mon.sample(0)
     t0 = time.monotonic()
     set_state(pipe, Gst.State.PLAYING, wd, "NULL -> PLAYING", limit=120)
-    pump.run("frame %d" % sum(segmented), lambda: sum(segmented))
+    pump.run("frame %d" % boxes["views"], lambda: boxes["views"])
     wall = time.monotonic() - t0
-    mon.sample(sum(segmented))
+    mon.sample(boxes["views"])
     set_state(pipe, Gst.State.NULL, wd, "PLAYING -> NULL at EOS")
     for name in os.listdir(tmp):
         os.unlink(os.path.join(tmp, name))
     os.rmdir(tmp)
     problems = ledger.check()
-    if segmented != [per_cam] * CAMERAS:
-        problems.append("frames segmented per camera %s, %d pushed each" % (segmented, per_cam))
+    if boxes["views"] != CAMERAS * per_cam:
+        problems.append("%d frames segmented and measured, %d pushed" % (boxes["views"],
+                                                                       CAMERAS * per_cam))
     if boxes["differ"]:
         problems.append("%d records with another box than the first: the same frames "
                         "segmented differently" % boxes["differ"])
     if boxes["incomplete"]:
-        problems.append("%d records not complete" % boxes["incomplete"])
+        problems.append("%d records not complete or with a view missing" % boxes["incomplete"])
     warm = max(1, frames // 10)
     s = finish(mon, warm, args)
     if not s["ok"]:
@@ -493,8 +500,8 @@ def soak_segment(args, wd):
     figures = ("%d frames (%d cameras x %d, realistic I420 vs the empty belt), %d records, "
                "every box the same: %s, %.0f frames/s (%.0f after warm-up); warm-up %d "
                "frames; %s; %s") % (
-        sum(segmented), CAMERAS, per_cam, ledger.n_json, "yes" if not boxes["differ"] else "no",
-        sum(segmented) / wall, s["rate"], warm, describe(s), pump.warning_text())
+        boxes["views"], CAMERAS, per_cam, ledger.n_json, "yes" if not boxes["differ"] else "no",
+        boxes["views"] / wall, s["rate"], warm, describe(s), pump.warning_text())
     return verdict("segment", problems, figures)
 
 
