@@ -123,24 +123,29 @@ class Monitor:
                                                     self.anon[i], self.fds[i], self.threads[i]))
 
     def summary(self, warmup):
-        """Growth after the first sample at or past `warmup`: a dict, with
-        `ok` False when RSS grew by RSS_LIMIT_KB or more, or fds or threads
-        went above their level at the end of the warm-up."""
+        """Growth after the first sample at or past `warmup`, as a dict.
+
+        RSS counts the frames in flight at the instant of a sample (a 1280x720
+        mask is 0.9 MB; queues hold a few per camera), so single samples
+        scatter by several MB with nothing leaked. What a leak raises is the
+        floor: growth is the lowest RSS of the last tenth of the samples less
+        the lowest of the first tenth after the warm-up. `ok` is False when
+        that reaches RSS_LIMIT_KB, or when fds or threads rise."""
         n = self.n
         w = next((i for i in range(n) if self.progress[i] >= warmup), n - 1)
         rss = self.rss[w:n]
         anon = self.anon[w:n]
         fds = self.fds[w:n]
         thr = self.threads[w:n]
+        k = max(1, len(rss) // 10)
         s = {
             "samples": n - w,
-            "rss_warm_kb": rss[0],
-            "rss_end_kb": rss[-1],
+            "window": k,
+            "rss_start_kb": min(rss[:k]),
+            "rss_end_kb": min(rss[-k:]),
             "rss_peak_kb": max(rss),
-            "rss_growth_kb": max(rss) - rss[0],
-            "anon_growth_kb": max(anon) - anon[0],
-            # the trend, apart from the warm-up's tail: the second half's growth
-            "rss_late_kb": rss[-1] - rss[len(rss) // 2],
+            "rss_growth_kb": min(rss[-k:]) - min(rss[:k]),
+            "anon_growth_kb": min(anon[-k:]) - min(anon[:k]),
             "rate": ((self.progress[n - 1] - self.progress[w]) / (self.t[n - 1] - self.t[w])
                      if self.t[n - 1] > self.t[w] else 0.0),
             "fds": (fds[0], min(fds), max(fds), fds[-1]),
@@ -164,13 +169,12 @@ def finish(mon, warmup, args):
 
 def describe(s):
     f, t = s["fds"], s["threads"]
-    return ("RSS %.1f MB after warm-up, peak %.1f, end %.1f (growth %+.2f MB, limit 2; "
-            "%+.2f MB over the second half; anonymous %+.2f MB); fds %d (min %d max %d "
-            "end %d); threads %d (min %d max %d end %d); %d samples" % (
-                s["rss_warm_kb"] / 1024, s["rss_peak_kb"] / 1024, s["rss_end_kb"] / 1024,
-                s["rss_growth_kb"] / 1024, s["rss_late_kb"] / 1024,
-                s["anon_growth_kb"] / 1024, f[0], f[1], f[2], f[3],
-                t[0], t[1], t[2], t[3], s["samples"]))
+    return ("RSS floor %.1f MB after warm-up, %.1f at the end: growth %+.2f MB (limit 2; "
+            "anonymous %+.2f MB; lowest of %d samples each), peak %.1f MB; fds %d (min %d "
+            "max %d end %d); threads %d (min %d max %d end %d); %d samples" % (
+                s["rss_start_kb"] / 1024, s["rss_end_kb"] / 1024, s["rss_growth_kb"] / 1024,
+                s["anon_growth_kb"] / 1024, s["window"], s["rss_peak_kb"] / 1024,
+                f[0], f[1], f[2], f[3], t[0], t[1], t[2], t[3], s["samples"]))
 
 
 # --- Bounded waits ---------------------------------------------------------
