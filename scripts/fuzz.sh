@@ -101,13 +101,18 @@ for t in "${TARGETS[@]}"; do
     ${MCV_FUZZ_ARGS:-} "$work" >"$log" 2>&1 || rc=$?
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   speed=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
-  new=$(ls -t "$crashes" | head -n $(( $(ls "$crashes" | wc -l) - before )) | head -1)
-  if [ "$rc" -eq 0 ]; then
+  if [ -z "$runs" ]; then  # -fork: the parent's progress lines "#RUNS: cov: ..."
+    runs=$(sed -n 's/^#\([0-9]*\): cov:.*/\1/p' "$log" | tail -1)
+    [ -n "$runs" ] && speed=$(( runs / SECONDS_EACH ))
+  fi
+  found=$(( $(ls "$crashes" | wc -l) - before ))
+  new=$(ls -t "$crashes" | head -n "$found" | head -1)
+  if [ "$rc" -eq 0 ] && [ "$found" -eq 0 ]; then
     result="clean ${SECONDS_EACH} s"
   else
     failed=1
     kind=$(grep -m1 -oE "ERROR: (AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer|libFuzzer): [a-zA-Z-]+|runtime error|check failed|out-of-memory|timeout" "$log" || echo "exit $rc")
-    result="FAILED ($kind) ${new:+$crashes/$new}; see $log"
+    result="FAILED ($kind; $found new in $crashes) ${new:+$crashes/$new}; see $log"
   fi
   printf '%-14s %12s %10s  %s\n' "$t" "${runs:-?}" "${speed:-?}" "$result"
 done
