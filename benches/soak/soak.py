@@ -151,12 +151,11 @@ class Monitor:
             "fds": (fds[0], min(fds), max(fds), fds[-1]),
             "threads": (thr[0], min(thr), max(thr), thr[-1]),
         }
-        # Flat: the second half never goes above the first. (GLib's thread
-        # pool keeps up to two idle threads a while after a task stops, so
-        # the count moves by those between samples; a leak grows.)
-        h = len(fds) // 2
-        s["fds_flat"] = max(fds[h:]) <= max(fds[:h + 1])
-        s["threads_flat"] = max(thr[h:]) <= max(thr[:h + 1])
+        # Flat, on the floor too: GLib's thread pool keeps idle threads for a
+        # while after a task stops, and a descriptor can be open for an
+        # instant, so single samples move by one or two; a leak stays.
+        s["fds_flat"] = min(fds[-k:]) <= min(fds[:k])
+        s["threads_flat"] = min(thr[-k:]) <= min(thr[:k])
         s["ok"] = s["rss_growth_kb"] < RSS_LIMIT_KB and s["fds_flat"] and s["threads_flat"]
         return s
 
