@@ -11,7 +11,9 @@
 
 namespace mcv {
 
-// Regular grid geometry for about `voxels` near-cubic voxels filling `box`.
+// Regular grid geometry for about `voxels` near-cubic voxels filling `box`
+// (each side's count rounded), also when the box is so flat or so thin that
+// one or two of its sides hold a single voxel.
 struct VoxelGrid {
   int nx = 0, ny = 0, nz = 0;
   double dx = 0, dy = 0, dz = 0;  // voxel edges, mm
@@ -25,7 +27,9 @@ VoxelGrid MakeVoxelGrid(const Box& box, uint64_t voxels);
 // is counted when its centre projects into a non-zero mask pixel in every
 // view (the pixel rule of DESIGN.md), and the volume is the count times the
 // voxel volume. Deterministic: stderr is 0; points is the voxel count, hits
-// the voxels kept; no adjustment (1). Parallel over slices.
-VolumeEstimate CarveVolume(const std::vector<View>& views, const Box& box, uint64_t voxels);
+// the voxels kept; no adjustment (1). Parallel over slices. Throws
+// Cancelled (core/cancel.h) when `cancel` is set while it runs.
+VolumeEstimate CarveVolume(const std::vector<View>& views, const Box& box, uint64_t voxels,
+                           CancelFlag cancel = nullptr);
 
 }  // namespace mcv

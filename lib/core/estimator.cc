@@ -88,6 +88,7 @@ VolumeEstimate Run(const Inside& inside, const Box& box, const EstimatorParams& 
     uint64_t hits = 0;
     double u[3];
     for (uint64_t i = 0; i < per_rep; ++i) {
+      if ((i & 4095) == 0) ThrowIfCancelled(params.cancel);
       sampler->Next(u);
       if (inside(box.At(u[0], u[1], u[2]))) ++hits;
     }
@@ -120,6 +121,7 @@ VolumeEstimate EstimateVolume(const std::vector<View>& views, const Box& box,
   KernelSlot& slot = ThreadKernel();
   KernelOptions options;
   options.threads = static_cast<int>(params.threads);
+  options.cancel = params.cancel;
   slot.kernel.Prepare(views, box, options);
   slot.rep_hits.assign(reps, 0);
   slot.kernel.CountReplicates(params.sampler, params.seed, reps, per_rep, slot.rep_hits.data());
@@ -146,7 +148,7 @@ VolumeEstimate EstimateVolume(const std::function<bool(const cv::Vec3d&)>& insid
 }
 
 std::vector<CellClass> ClassifyCells(const std::vector<View>& views, const Box& box, int nx,
-                                     int ny, int nz) {
+                                     int ny, int nz, CancelFlag cancel) {
   const size_t count = size_t(nx) * size_t(ny) * size_t(nz);
   std::vector<CellClass> cls(count, CellClass::kInside);
   if (views.empty() || count == 0 || box.Empty()) {
@@ -163,6 +165,7 @@ std::vector<CellClass> ClassifyCells(const std::vector<View>& views, const Box& 
   // here), and far below a pixel.
   constexpr double kMargin = 1e-6;
   for (const View& view : views) {
+    ThrowIfCancelled(cancel);
     const Camera& cam = view.camera;
     if (cam.HasDistortion()) {  // decides nothing
       for (CellClass& c : cls)
@@ -172,7 +175,8 @@ std::vector<CellClass> ClassifyCells(const std::vector<View>& views, const Box& 
     const cv::Matx33d KR = cam.K * cam.R;
     const cv::Vec3d Kt = cam.K * cam.t;
     for (int k = 0; k < vz; ++k)
-      for (int j = 0; j < vy; ++j)
+      for (int j = 0; j < vy; ++j) {
+        if ((j & 63) == 0) ThrowIfCancelled(cancel);
         for (int i = 0; i < vx; ++i) {
           const cv::Vec3d X(box.x_l + i * dx, box.y_l + j * dy, box.z_l + k * dz);
           const cv::Vec3d q = KR * X + Kt;
@@ -181,6 +185,7 @@ std::vector<CellClass> ClassifyCells(const std::vector<View>& views, const Box& 
           pu[at] = front[at] ? q[0] / q[2] : 0;
           pv[at] = front[at] ? q[1] / q[2] : 0;
         }
+      }
     // Only the pixels the grid can reach: the rectangle of all its vertices'
     // projections (every cell's lies inside it), clipped to the image.
     const int cols_img = view.mask.cols, rows_img = view.mask.rows;
@@ -253,6 +258,7 @@ std::vector<CellClass> ClassifyCells(const std::vector<View>& views, const Box& 
           for (int i = 0; i < nx; ++i) row[i] = pick(row[i], next[i]);
         }
     }
+    ThrowIfCancelled(cancel);
     for (int k = 0; k < nz; ++k)
       for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
@@ -287,7 +293,7 @@ VolumeEstimate EstimateVolumeStratified(const std::vector<View>& views, const Bo
   if (views.empty()) return Empty(Box(), params);
   if (box.Empty() || params.points == 0 || cells == 0) return Empty(box, params);
   const VoxelGrid g = MakeVoxelGrid(box, cells);
-  const std::vector<CellClass> cls = ClassifyCells(views, box, g.nx, g.ny, g.nz);
+  const std::vector<CellClass> cls = ClassifyCells(views, box, g.nx, g.ny, g.nz, params.cancel);
   std::vector<uint32_t> boundary;
   uint64_t inside = 0;
   for (size_t c = 0; c < cls.size(); ++c) {
@@ -329,6 +335,7 @@ VolumeEstimate EstimateVolumeStratified(const std::vector<View>& views, const Bo
     sampler->Reset(params.seed, r);
     uint64_t hits = 0;
     for (uint64_t done = 0; done < per_rep;) {
+      ThrowIfCancelled(params.cancel);
       const size_t n = static_cast<size_t>(std::min<uint64_t>(kChunk, per_rep - done));
       sampler->Fill(u.data(), n);
       for (size_t i = 0; i < n; ++i) {

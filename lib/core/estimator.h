@@ -3,6 +3,7 @@
 // adjustment; with its standard error.
 #pragma once
 
+#include "core/cancel.h"
 #include "core/sampler.h"
 #include "core/view.h"
 
@@ -26,6 +27,9 @@ struct EstimatorParams {
   // core for measurements of 2^19 points or more, else one). Any count gives
   // the same result.
   uint32_t threads = 0;
+  // Set by another thread to stop the measurement: the estimators then
+  // throw Cancelled (core/cancel.h). Null: never stopped.
+  CancelFlag cancel = nullptr;
 };
 
 struct VolumeEstimate {
@@ -80,8 +84,9 @@ struct StratifiedInfo {
 };
 
 // The classification alone, cell (i, j, k) at index i + nx (j + ny k).
+// Throws Cancelled when `cancel` is set while it runs.
 std::vector<CellClass> ClassifyCells(const std::vector<View>& views, const Box& box, int nx,
-                                     int ny, int nz);
+                                     int ny, int nz, CancelFlag cancel = nullptr);
 
 VolumeEstimate EstimateVolumeStratified(const std::vector<View>& views, const Box& box,
                                         const EstimatorParams& params, uint64_t cells = 32768,

@@ -982,6 +982,7 @@ void HitKernel::RunWorker(int index, SamplerKind kind, uint64_t seed, uint32_t r
     }
     uint64_t h = 0;
     for (uint64_t done = 0; done < per_rep;) {
+      if (IsCancelled(options_.cancel)) return;  // CountReplicates throws
       const size_t m = static_cast<size_t>(std::min<uint64_t>(kBlock, per_rep - done));
       if (fast) {
         w.fast_random->mt.Fill(u, 3 * m);
@@ -1003,6 +1004,7 @@ void HitKernel::CountReplicates(SamplerKind kind, uint64_t seed, uint32_t reps, 
     workers_.push_back(std::make_unique<Worker>());
   if (threads == 1) {
     RunWorker(0, kind, seed, reps, per_rep, 1, hits);
+    ThrowIfCancelled(options_.cancel);
     return;
   }
   std::vector<std::thread> pool;
@@ -1011,6 +1013,7 @@ void HitKernel::CountReplicates(SamplerKind kind, uint64_t seed, uint32_t reps, 
     pool.emplace_back(&HitKernel::RunWorker, this, t, kind, seed, reps, per_rep, threads, hits);
   RunWorker(0, kind, seed, reps, per_rep, threads, hits);
   for (std::thread& t : pool) t.join();
+  ThrowIfCancelled(options_.cancel);
 }
 
 }  // namespace mcv

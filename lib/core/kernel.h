@@ -27,6 +27,7 @@
 // distortion always use the exact projection (the full model per point).
 #pragma once
 
+#include "core/cancel.h"
 #include "core/sampler.h"
 #include "core/view.h"
 
@@ -72,6 +73,9 @@ struct KernelOptions {
   // Pseudo-random points from the kernel's own copy of RandomSampler's
   // stream (std::mt19937_64, checked against the sampler's first point).
   bool fast_random = true;
+  // CountReplicates looks at it between blocks of points and throws
+  // Cancelled once it is set (after every worker has stopped).
+  CancelFlag cancel = nullptr;
 };
 
 // Measurements with at least this many points use several threads by default.
