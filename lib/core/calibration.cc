@@ -2,7 +2,12 @@
 
 #include <opencv2/core/persistence.hpp>
 
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -16,6 +21,18 @@ std::string Message(const std::string& file, const std::string& key, const std::
   out << file;
   if (!key.empty()) out << ": key '" << key << "'";
   out << ": " << what;
+  return out.str();
+}
+
+// Limits of what can be a camera of a belt rig (ValidateCamera).
+constexpr int kMaxImageSide = 32768;           // px
+constexpr double kMinFieldOfView = 0.01;       // rad across the larger image side (0.57 deg)
+constexpr double kMaxCentreDistanceMm = 1e6;   // a camera within 1 km of the world origin
+
+std::string Num(double v) {
+  std::ostringstream out;
+  out.precision(6);
+  out << v;
   return out.str();
 }
 
@@ -67,7 +84,75 @@ int ReadInt(const cv::FileNode& parent, const std::string& key, const std::strin
   if (!node.isInt() && !node.isReal()) throw CalibrationError(file, prefix + key, "is not a number");
   const double v = node.real();
   if (v != std::floor(v)) throw CalibrationError(file, prefix + key, "is not a whole number");
+  if (!(v >= -kMaxImageSide && v <= kMaxImageSide)) {
+    std::ostringstream what;
+    what << "is " << v << ", outside -" << kMaxImageSide << " .. " << kMaxImageSide;
+    throw CalibrationError(file, prefix + key, what.str());
+  }
   return static_cast<int>(v);
+}
+
+// Why the camera's distortion cannot be a lens over its image, or empty.
+// Along rays from the principal point to points of the image's border, the
+// undistorted (ideal) position is found (Camera::Undistort) and the model
+// followed outwards from the centre: distorting it must give back the border
+// point, move outwards all the way, keep the image's orientation, and
+// magnify no more than twenty-fold nor shrink more than twenty-fold.
+std::string DistortionProblem(const Camera& cam) {
+  const cv::Matx33d K_inv = cam.K.inv();
+  auto normalized = [&K_inv](double u, double v) {
+    const cv::Vec3d x = K_inv * cv::Vec3d(u, v, 1);
+    return cv::Point2d(x[0] / x[2], x[1] / x[2]);
+  };
+  const double w = cam.width - 1, h = cam.height - 1;
+  const double fx = cam.K(0, 0);
+  std::vector<cv::Point2d> border;
+  constexpr int kPerSide = 8;
+  for (int i = 0; i <= kPerSide; ++i) {
+    const double a = double(i) / kPerSide;
+    border.push_back({a * w, 0});
+    border.push_back({a * w, h});
+    border.push_back({0, a * h});
+    border.push_back({w, a * h});
+  }
+  for (const cv::Point2d& px : border) {
+    const cv::Point2d target = normalized(px.x, px.y);
+    const cv::Point2d ideal = cam.Undistort(target);
+    const cv::Point2d back = cam.Distort(ideal);
+    if (!std::isfinite(ideal.x) || !std::isfinite(ideal.y) ||
+        !(cv::norm(back - target) * fx < 0.01)) {
+      std::ostringstream what;
+      what << "does not map the image one to one: no ideal point distorts to pixel (" << px.x
+           << ", " << px.y << ")";
+      return what.str();
+    }
+    double prev_r = 0;
+    constexpr int kSteps = 48;
+    for (int k = 1; k <= kSteps; ++k) {
+      const double s = double(k) / kSteps;
+      const cv::Point2d x = s * ideal;
+      const cv::Point2d d = cam.Distort(x);
+      const double r = cv::norm(d - cam.Distort(cv::Point2d(0, 0)));
+      // The Jacobian of the model at x, by central differences.
+      const double e = 1e-6 * std::max(1e-3, cv::norm(ideal));
+      const cv::Point2d dx = (cam.Distort(x + cv::Point2d(e, 0)) - cam.Distort(x - cv::Point2d(e, 0))) / (2 * e);
+      const cv::Point2d dy = (cam.Distort(x + cv::Point2d(0, e)) - cam.Distort(x - cv::Point2d(0, e))) / (2 * e);
+      const double det = dx.x * dy.y - dx.y * dy.x;
+      std::ostringstream where;
+      where << " on the way to pixel (" << px.x << ", " << px.y << ")";
+      if (!(det > 0)) return "folds the image over (the lens model turns back)" + where.str();
+      const double scale = std::sqrt(det);
+      if (scale > 20 || scale < 1.0 / 20) {
+        std::ostringstream what;
+        what << "magnifies the image " << scale << "-fold" << where.str()
+             << " (a lens does not: at most twenty-fold either way)";
+        return what.str();
+      }
+      if (!(r > prev_r)) return "moves points back towards the image centre" + where.str();
+      prev_r = r;
+    }
+  }
+  return "";
 }
 
 // Validation behind ValidateCamera; `name` gives the key as the user wrote
@@ -75,9 +160,56 @@ int ReadInt(const cv::FileNode& parent, const std::string& key, const std::strin
 // or the element's inline property ("rotation").
 using KeyName = std::function<std::string(const std::string& file_key)>;
 
-void ValidateKeys(const Camera& cam, const std::string& source, const KeyName& name) {
-  if (cam.width <= 0) throw CalibrationError(source, name("image_width"), "must be positive");
-  if (cam.height <= 0) throw CalibrationError(source, name("image_height"), "must be positive");
+// Values that are numbers but cannot be a camera: each one refused names
+// its key and value. The distortion model must map the image one to one
+// (no fold, no point where the lens would magnify or shrink the image
+// twenty-fold), or every ray the estimator follows is a guess.
+void ValidatePlausible(const Camera& cam, const std::string& source, const KeyName& name) {
+  if (cam.width > kMaxImageSide || cam.height > kMaxImageSide)
+    throw CalibrationError(source, name(cam.width > kMaxImageSide ? "image_width" : "image_height"),
+                           "is larger than " + std::to_string(kMaxImageSide) + " px");
+  const double side = std::max(cam.width, cam.height);
+  const double fx = cam.K(0, 0), fy = cam.K(1, 1), skew = cam.K(0, 1);
+  const double f_max = side / (2 * std::tan(kMinFieldOfView / 2));
+  for (double f : {fx, fy})
+    if (f > f_max)
+      throw CalibrationError(source, name("camera_matrix"),
+                             "focal length " + Num(f) + " px is not a camera's: a " +
+                                 std::to_string(static_cast<int>(side)) +
+                                 " px image would see less than 0.57 degrees (at most " +
+                                 Num(f_max) + " px)");
+  if (fx / fy > 10 || fy / fx > 10)
+    throw CalibrationError(source, name("camera_matrix"),
+                           "focal lengths fx = " + Num(fx) + " and fy = " + Num(fy) +
+                               " px differ more than ten-fold (pixels are not that oblong)");
+  if (!(std::abs(skew) <= fx))
+    throw CalibrationError(source, name("camera_matrix"),
+                           "skew " + Num(skew) + " is larger than the focal length fx = " + Num(fx) +
+                               " (image axes less than 45 degrees apart)");
+  const double cx = cam.K(0, 2), cy = cam.K(1, 2);
+  if (!(cx >= -cam.width && cx <= 2.0 * cam.width) || !(cy >= -cam.height && cy <= 2.0 * cam.height))
+    throw CalibrationError(source, name("camera_matrix"),
+                           "principal point (" + Num(cx) + ", " + Num(cy) +
+                               ") px lies more than an image away from the " +
+                               std::to_string(cam.width) + "x" + std::to_string(cam.height) +
+                               " image");
+  const cv::Vec3d centre = cam.Centre();
+  if (!(cv::norm(centre) <= kMaxCentreDistanceMm))
+    throw CalibrationError(source, name("translation_vector"),
+                           "puts the camera " + Num(cv::norm(centre)) +
+                               " mm from the world origin (at most 1 km)");
+  if (cam.HasDistortion()) {
+    const std::string bad = DistortionProblem(cam);
+    if (!bad.empty()) throw CalibrationError(source, name("distortion_coefficients"), bad);
+  }
+}
+
+// size_known false: the image size is not known yet (inline calibration
+// before caps); the checks that need it wait for ValidateInlineCamera.
+void ValidateKeys(const Camera& cam, const std::string& source, const KeyName& name,
+                  bool size_known = true) {
+  if (size_known && cam.width <= 0) throw CalibrationError(source, name("image_width"), "must be positive");
+  if (size_known && cam.height <= 0) throw CalibrationError(source, name("image_height"), "must be positive");
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) {
       if (!std::isfinite(cam.K(r, c)))
@@ -113,6 +245,16 @@ void ValidateKeys(const Camera& cam, const std::string& source, const KeyName& n
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(cam.t[i]))
       throw CalibrationError(source, name("translation_vector"), "holds a value that is not finite");
+  if (size_known) ValidatePlausible(cam, source, name);
+}
+
+// The element's inline property names for the file's keys.
+std::string InlineKeyName(const std::string& key) {
+  if (key == "camera_matrix") return "camera-matrix";
+  if (key == "distortion_coefficients") return "distortion";
+  if (key == "rotation_matrix") return "rotation";
+  if (key == "translation_vector") return "translation";
+  return key;
 }
 
 void ValidateKeys(const Camera& cam, const std::string& source, const std::string& prefix) {
@@ -156,29 +298,148 @@ void WriteCamera(cv::FileStorage& fs, const Camera& cam) {
   if (cam.rms_reprojection_error >= 0) fs << "rms_reprojection_error" << cam.rms_reprojection_error;
 }
 
+// The file's text, checked before OpenCV sees it: OpenCV's own messages for
+// an empty or binary file are assertion texts. A UTF-8 byte order mark is
+// dropped and Windows line ends are read as plain ones.
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in.good()) throw CalibrationError(path, "", "cannot be opened (no such file, or not readable)");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (in.bad()) throw CalibrationError(path, "", "cannot be read");
+  std::string text = bytes.str();
+  if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw CalibrationError(path, "", "is empty: a calibration file is OpenCV FileStorage YAML, XML or JSON");
+  for (size_t i = 0; i < text.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c == 0 || (c < 0x20 && c != '\t' && c != '\n' && c != '\r' && c != '\f')) {
+      std::ostringstream what;
+      what << "is not a text file (byte 0x" << std::hex << int(c) << std::dec << " at offset " << i
+           << "): a calibration file is OpenCV FileStorage YAML, XML or JSON";
+      throw CalibrationError(path, "", what.str());
+    }
+  }
+  std::string plain;
+  plain.reserve(text.size());
+  for (size_t i = 0; i < text.size(); ++i)
+    if (!(text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n')) plain += text[i];
+  return plain;
+}
+
+// The format by content, as OpenCV decides it for text in memory.
+const char* FormatName(const std::string& text) {
+  const size_t at = text.find_first_not_of(" \t\r\n");
+  if (text[at] == '<') return "XML";
+  if (text[at] == '{') return "JSON";
+  return "YAML";
+}
+
+// A key written twice in one map: OpenCV keeps the first and the other is
+// silently lost, so a rig edited by hand could measure with a camera nobody
+// meant. Refused, naming the key.
+void RefuseRepeatedKeys(const cv::FileNode& map, const std::string& file, const std::string& prefix) {
+  std::vector<std::string> seen;
+  for (cv::FileNodeIterator it = map.begin(); it != map.end(); ++it) {
+    const cv::FileNode node = *it;
+    const std::string key = node.name();
+    if (std::find(seen.begin(), seen.end(), key) != seen.end())
+      throw CalibrationError(file, prefix + key,
+                             "appears more than once (each key may be given once)");
+    seen.push_back(key);
+    if (node.isMap() && prefix.empty() && key.compare(0, 7, "camera_") == 0)
+      RefuseRepeatedKeys(node, file, key + ".");
+  }
+}
+
+bool IsGzip(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char magic[2] = {0, 0};
+  in.read(reinterpret_cast<char*>(magic), 2);
+  return in.gcount() == 2 && magic[0] == 0x1f && magic[1] == 0x8b;
+}
+
 cv::FileStorage OpenRead(const std::string& path) {
-  if (!std::ifstream(path).good())
-    throw CalibrationError(path, "", "cannot be opened (no such file, or not readable)");
+  if (IsGzip(path)) {  // OpenCV reads compressed storage from the file itself
+    cv::FileStorage fs;
+    try {
+      if (!fs.open(path, cv::FileStorage::READ) || !fs.isOpened())
+        throw CalibrationError(path, "", "is not a readable compressed OpenCV FileStorage file");
+    } catch (const cv::Exception& e) {
+      throw CalibrationError(path, "", "is not a readable compressed OpenCV FileStorage file (" +
+                                           e.err + ")");
+    }
+    if (!fs.root().isMap()) throw CalibrationError(path, "", "holds no map of calibration keys");
+    RefuseRepeatedKeys(fs.root(), path, "");
+    return fs;
+  }
+  const std::string text = ReadText(path);
   cv::FileStorage fs;
   try {
-    if (!fs.open(path, cv::FileStorage::READ) || !fs.isOpened())
-      throw CalibrationError(path, "", "cannot be opened or is not an OpenCV FileStorage file");
+    if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY) || !fs.isOpened())
+      throw CalibrationError(path, "", std::string("is not an OpenCV FileStorage file (read as ") +
+                                           FormatName(text) + ")");
   } catch (const cv::Exception& e) {
-    throw CalibrationError(path, "", "is not a readable calibration file (" + e.msg + ")");
+    throw CalibrationError(path, "", std::string("is not a readable OpenCV FileStorage ") +
+                                         FormatName(text) + " file (" + e.err + ")");
+  } catch (const CalibrationError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // OpenCV's parsers also fail with standard exceptions on some malformed text.
+    throw CalibrationError(path, "", std::string("is not a readable OpenCV FileStorage ") +
+                                         FormatName(text) + " file (" + e.what() + ")");
+  }
+  if (!fs.root().isMap())
+    throw CalibrationError(path, "", "holds no map of calibration keys");
+  RefuseRepeatedKeys(fs.root(), path, "");
+  return fs;
+}
+
+// Every byte reaches the file, or the error says which file could not be
+// written: a calibration tool that reports success over a full disk would
+// leave a line without its rig.
+void WriteText(const std::string& path, const std::string& text) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw CalibrationError(path, "", std::string("cannot be written: ") + std::strerror(errno));
+  const size_t wrote = std::fwrite(text.data(), 1, text.size(), f);
+  int err = wrote == text.size() ? 0 : errno;
+  if (std::fflush(f) != 0 && !err) err = errno;
+  if (std::fclose(f) != 0 && !err) err = errno;
+  if (wrote != text.size() || err)
+    throw CalibrationError(path, "", std::string("cannot be written: ") +
+                                         std::strerror(err ? err : EIO));
+}
+
+bool EndsWith(const std::string& path, const char* suffix) {
+  const size_t n = std::strlen(suffix);
+  if (path.size() < n) return false;
+  std::string tail = path.substr(path.size() - n);
+  for (char& c : tail) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return tail == suffix;
+}
+
+// A storage in memory, in the format the file name asks for (.xml, .json,
+// else YAML), for WriteText; compressed (.gz) storage is written by OpenCV
+// to the file itself, and checked by reading it back (Finish).
+cv::FileStorage OpenWrite(const std::string& path) {
+  const bool gz = EndsWith(path, ".gz");
+  const std::string name = gz ? path.substr(0, path.size() - 3) : path;
+  int format = cv::FileStorage::FORMAT_YAML;
+  if (EndsWith(name, ".xml")) format = cv::FileStorage::FORMAT_XML;
+  if (EndsWith(name, ".json")) format = cv::FileStorage::FORMAT_JSON;
+  cv::FileStorage fs;
+  try {
+    const bool opened = gz ? fs.open(path, cv::FileStorage::WRITE)
+                           : fs.open(path, cv::FileStorage::WRITE | cv::FileStorage::MEMORY | format);
+    if (!opened || !fs.isOpened()) throw CalibrationError(path, "", "cannot be written");
+  } catch (const cv::Exception& e) {
+    throw CalibrationError(path, "", "cannot be written (" + e.err + ")");
   }
   return fs;
 }
 
-cv::FileStorage OpenWrite(const std::string& path) {
-  cv::FileStorage fs;
-  try {
-    if (!fs.open(path, cv::FileStorage::WRITE) || !fs.isOpened())
-      throw CalibrationError(path, "", "cannot be written");
-  } catch (const cv::Exception& e) {
-    throw CalibrationError(path, "", "cannot be written (" + e.msg + ")");
-  }
-  return fs;
-}
+// Ends a write begun by OpenWrite; `cameras` is how many the file must hold.
+void FinishWrite(const std::string& path, cv::FileStorage& fs, size_t cameras, bool rig);
 
 }  // namespace
 
@@ -190,7 +451,40 @@ void ValidateCamera(const Camera& cam, const std::string& source) {
   ValidateKeys(cam, source, "");
 }
 
+static Camera LoadCameraUnguarded(const std::string& path);
+static std::vector<Camera> LoadRigUnguarded(const std::string& path);
+
+namespace {
+
+// Runs a reader, turning what OpenCV may throw while nodes are read into a
+// CalibrationError that names the file.
+template <typename Read>
+auto Guarded(const std::string& path, const Read& read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const CalibrationError&) {
+    throw;
+  } catch (const cv::Exception& e) {
+    throw CalibrationError(path, "", "cannot be read as a calibration file (" + e.err + ")");
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw CalibrationError(path, "", std::string("cannot be read as a calibration file (") +
+                                         e.what() + ")");
+  }
+}
+
+}  // namespace
+
 Camera LoadCamera(const std::string& path) {
+  return Guarded(path, [&path] { return LoadCameraUnguarded(path); });
+}
+
+std::vector<Camera> LoadRig(const std::string& path) {
+  return Guarded(path, [&path] { return LoadRigUnguarded(path); });
+}
+
+static Camera LoadCameraUnguarded(const std::string& path) {
   cv::FileStorage fs = OpenRead(path);
   const cv::FileNode root = fs.root();
   if (root["camera_matrix"].empty() && !root["camera_0"].empty())
@@ -199,7 +493,7 @@ Camera LoadCamera(const std::string& path) {
   return ReadCamera(root, path, "");
 }
 
-std::vector<Camera> LoadRig(const std::string& path) {
+static std::vector<Camera> LoadRigUnguarded(const std::string& path) {
   cv::FileStorage fs = OpenRead(path);
   std::vector<Camera> cams;
   for (int i = 0;; ++i) {
@@ -228,6 +522,7 @@ void SaveCamera(const std::string& path, const Camera& camera) {
   ValidateCamera(camera, path);
   cv::FileStorage fs = OpenWrite(path);
   WriteCamera(fs, camera);
+  FinishWrite(path, fs, 1, false);
 }
 
 void SaveRig(const std::string& path, const std::vector<Camera>& cameras) {
@@ -241,7 +536,29 @@ void SaveRig(const std::string& path, const std::vector<Camera>& cameras) {
     WriteCamera(fs, cameras[i]);
     fs << "}";
   }
+  FinishWrite(path, fs, cameras.size(), true);
 }
+
+namespace {
+
+void FinishWrite(const std::string& path, cv::FileStorage& fs, size_t cameras, bool rig) {
+  if (!EndsWith(path, ".gz")) {
+    WriteText(path, fs.releaseAndGetString());
+    return;
+  }
+  fs.release();
+  size_t back = 0;
+  try {
+    back = rig ? LoadRig(path).size() : (LoadCamera(path), 1);
+  } catch (const CalibrationError& e) {
+    throw CalibrationError(path, "", std::string("was not written whole: ") + e.what());
+  }
+  if (back != cameras)
+    throw CalibrationError(path, "", "was not written whole: " + std::to_string(back) + " of " +
+                                         std::to_string(cameras) + " cameras read back");
+}
+
+}  // namespace
 
 Camera CameraFromArrays(int width, int height, const std::vector<double>& camera_matrix,
                         const std::vector<double>& distortion,
@@ -264,14 +581,12 @@ Camera CameraFromArrays(int width, int height, const std::vector<double>& camera
   cam.R = cv::Matx33d(rotation.data());
   cam.t = cv::Vec3d(translation[0], translation[1], translation[2]);
   // Errors name the property that was set, as the count checks above do.
-  ValidateKeys(cam, source, [](const std::string& key) -> std::string {
-    if (key == "camera_matrix") return "camera-matrix";
-    if (key == "distortion_coefficients") return "distortion";
-    if (key == "rotation_matrix") return "rotation";
-    if (key == "translation_vector") return "translation";
-    return key;
-  });
+  ValidateKeys(cam, source, InlineKeyName, width > 0 && height > 0);
   return cam;
+}
+
+void ValidateInlineCamera(const Camera& camera, const std::string& source) {
+  ValidateKeys(camera, source, InlineKeyName);
 }
 
 }  // namespace mcv

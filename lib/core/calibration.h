@@ -1,6 +1,8 @@
-// Calibration files (DESIGN.md "Calibration file"): one camera per file, or a
-// rig file holding camera_0, camera_1, ... maps of the same keys. Read and
-// written through cv::FileStorage (YAML, or XML/JSON by file name).
+// Calibration files (docs/CALIBRATION.md): one camera per file, or a rig
+// file holding camera_0, camera_1, ... maps of the same keys. Read and
+// written through cv::FileStorage (YAML, or XML/JSON: read by content,
+// written by file name). A file that is empty, binary, or repeats a key is
+// refused, naming the file and key; writes are checked to the last byte.
 #pragma once
 
 #include "core/camera.h"
@@ -25,8 +27,14 @@ class CalibrationError : public std::runtime_error {
 
 // Checks a camera for use: image size positive, focal lengths positive,
 // rotation orthonormal with det +1, distortion of a length OpenCV knows
-// (0, 4, 5, 8, 12 or 14), all values finite. Throws CalibrationError with
-// `source` as the file name.
+// (0, 4, 5, 8, 12 or 14), all values finite; and values that can be a
+// camera: image sides up to 32768 px, a field of view of at least 0.57
+// degrees, fx and fy within ten-fold of each other, |skew| <= fx, the
+// principal point within an image of the image, the camera within 1 km of
+// the world origin, and a distortion that maps the image one to one
+// (never folding over, moving outwards from the centre, magnifying or
+// shrinking at most twenty-fold). Throws CalibrationError with `source` as
+// the file name.
 void ValidateCamera(const Camera& camera, const std::string& source);
 
 Camera LoadCamera(const std::string& path);
@@ -36,10 +44,14 @@ void SaveCamera(const std::string& path, const Camera& camera);
 void SaveRig(const std::string& path, const std::vector<Camera>& cameras);
 
 // A camera from inline values (the element's camera-matrix, distortion,
-// rotation and translation pad properties), validated like a file.
+// rotation and translation pad properties), validated like a file. A width
+// or height of 0 means the image size is not known yet (it comes from the
+// caps): the checks that need it are left to ValidateInlineCamera, called
+// once the size is set.
 Camera CameraFromArrays(int width, int height, const std::vector<double>& camera_matrix,
                         const std::vector<double>& distortion,
                         const std::vector<double>& rotation,
                         const std::vector<double>& translation, const std::string& source);
+void ValidateInlineCamera(const Camera& camera, const std::string& source);
 
 }  // namespace mcv

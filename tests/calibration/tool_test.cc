@@ -133,6 +133,18 @@ TEST_F(Tool, OneCameraWithGlobAndQuiet) {
   test::ExpectWithinTolerance(test::Compare(cam, truth_[2]), "cam2 alone");
 }
 
+// A calibration that cannot be written is a failure naming the file, never
+// "wrote" over a full disk.
+TEST_F(Tool, UnwritableOutputFailsNamingTheFile) {
+  const test::RunResult r = test::RunTool(
+      g_tool, Args({"--intrinsics", captures_ + "/cam2/board_*.png", "--extrinsic",
+                    captures_ + "/cam2/belt.png", "--output", "/dev/full"}));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("/dev/full"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("cannot be written"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("wrote"), std::string::npos) << r.output;
+}
+
 TEST_F(Tool, OutlierIsNamedAndTheRestStillCalibrate) {
   // cam1's captures, plus a frame from another camera that slipped in.
   const fs::path dir = fs::path(out_) / "in";

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <tuple>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -459,6 +460,111 @@ TEST_F(CalibrationFileTest, RigWithAGapIsRejected) {
       "gap.yml", "%YAML:1.0\n---\ncamera_0:\n" + Body(GoodKeys(), "   ") + "camera_1:\n" +
                      Body(GoodKeys(), "   ") + "camera_3:\n" + Body(GoodKeys(), "   "));
   ExpectRejected([&] { LoadRig(path); }, path, "camera_2", "missing");
+}
+
+
+// Files in the forms users give them: Windows line ends, a byte order mark,
+// a path with spaces and non-ASCII letters: all read as the plain file.
+TEST_F(CalibrationFileTest, LineEndsByteOrderMarkAndPathsAreRead) {
+  const std::string text = OneCamera(GoodKeys());
+  std::string crlf;
+  for (char c : text) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  const Camera plain = LoadCamera(Write("plain.yml", text));
+  ExpectSameCamera(LoadCamera(Write("crlf.yml", crlf)), plain);
+  ExpectSameCamera(LoadCamera(Write("bom.yml", "\xEF\xBB\xBF" + text)), plain);
+  ExpectSameCamera(LoadCamera(Write("caméra du tapis 1.yml", text)), plain);
+}
+
+// Empty and binary files are named as such, never with OpenCV's assertion
+// texts.
+TEST_F(CalibrationFileTest, EmptyAndBinaryFilesAreNamed) {
+  for (const auto& [name, bytes, what] :
+       {std::tuple<std::string, std::string, std::string>{"empty.yml", "", "is empty"},
+        {"blank.yml", "  \n\n", "is empty"},
+        {"png.yml", std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16), "is not a text file"},
+        {"zero.xml", std::string(64, '\0'), "is not a text file"}}) {
+    const std::string path = Write(name, bytes);
+    for (int rig = 0; rig < 2; ++rig) {
+      try {
+        rig ? (void)LoadRig(path) : (void)LoadCamera(path);
+        ADD_FAILURE() << name << " accepted";
+      } catch (const CalibrationError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find(path), std::string::npos) << msg;
+        EXPECT_NE(msg.find(what), std::string::npos) << msg;
+        EXPECT_EQ(msg.find("Assertion"), std::string::npos) << msg;
+      }
+    }
+  }
+}
+
+// A key given twice: OpenCV would keep the first silently.
+TEST_F(CalibrationFileTest, RepeatedKeysAreRefused) {
+  std::vector<std::map<std::string, std::string>> cams(3, GoodKeys());
+  const std::string rig = Rig(cams);
+  const std::string twice = Write("twice.yml", rig + "camera_2:\n" + Body(GoodKeys(), "   "));
+  ExpectRejected([&] { LoadRig(twice); }, twice, "camera_2", "more than once");
+  const std::string inner =
+      Write("inner.yml", OneCamera(GoodKeys()) + "image_width: 640\n");
+  ExpectRejected([&] { LoadCamera(inner); }, inner, "image_width", "more than once");
+  const std::string in_map = Write(
+      "in-map.yml", Rig(cams) + "camera_3:\n" + Body(GoodKeys(), "   ") + "   image_height: 480\n");
+  ExpectRejected([&] { LoadRig(in_map); }, in_map, "camera_3.image_height", "more than once");
+}
+
+// Numbers that cannot be a camera, each refused naming its key and value.
+TEST_F(CalibrationFileTest, ValuesNoCameraCanHaveAreRefused) {
+  struct Case {
+    std::string key, value, what;
+  } cases[] = {
+      {"camera_matrix", Matrix(3, 3, "1e300, 0, 639.5, 0, 1e300, 359.5, 0, 0, 1"), "1e+300"},
+      {"camera_matrix", Matrix(3, 3, "1000, 1e300, 639.5, 0, 1000, 359.5, 0, 0, 1"), "skew"},
+      {"camera_matrix", Matrix(3, 3, "1000, 0, 1e5, 0, 1000, 359.5, 0, 0, 1"), "principal point"},
+      {"camera_matrix", Matrix(3, 3, "1000, 0, 639.5, 0, 50, 359.5, 0, 0, 1"), "ten-fold"},
+      {"distortion_coefficients", Matrix(1, 5, "1e6, 0, 0, 0, 0"), "magnifies"},
+      {"distortion_coefficients", Matrix(1, 5, "-0.9, 0, 0, 0, 0"), "folds"},
+      {"translation_vector", Matrix(3, 1, "0, 0, 1e7"), "1 km"},
+      {"image_width", "1e300", "outside"},
+      {"image_width", "100000", "32768"},
+  };
+  int i = 0;
+  for (const Case& c : cases) {
+    auto keys = GoodKeys();
+    keys[c.key] = c.value;
+    const std::string path = Write("implausible" + std::to_string(i++) + ".yml", OneCamera(keys));
+    SCOPED_TRACE(c.value);
+    ExpectRejected([&] { LoadCamera(path); }, path, c.key, c.what);
+  }
+  // A strong but real barrel distortion (a wide-angle lens) is accepted.
+  auto keys = GoodKeys();
+  keys["distortion_coefficients"] = Matrix(1, 5, "-0.35, 0.12, 0.001, -0.001, -0.02");
+  EXPECT_NO_THROW(LoadCamera(Write("wide.yml", OneCamera(keys))));
+}
+
+// A write that cannot complete is an error naming the file, never a
+// success over a full disk.
+TEST_F(CalibrationFileTest, FailedWritesAreErrors) {
+  const std::vector<Camera> rig = test::PaperRig();
+  ExpectRejected([&] { SaveRig("/dev/full", rig); }, "/dev/full", "", "cannot be written");
+  ExpectRejected([&] { SaveCamera("/dev/full", rig[0]); }, "/dev/full", "", "cannot be written");
+  const std::string nowhere = dir_ + "/no-such-folder/rig.yml";
+  ExpectRejected([&] { SaveRig(nowhere, rig); }, nowhere, "", "cannot be written");
+}
+
+// OpenCV's YAML parser throws a std::length_error on this malformed map
+// (found by the calibration fuzz target): a CalibrationError naming the file.
+TEST_F(CalibrationFileTest, ParserFailuresNameTheFile) {
+  auto keys = GoodKeys();
+  keys["camera_matrix"] = "!!opencv-matrix\n   rows: 3\n   :loc3 s\n   dt: d\n"
+                          "   data: [ 1000., 0., 639.5, 0., 1001., 359.5, 0., 0., 1. ]";
+  const std::string path = Write("mangled.yml", OneCamera(keys));
+  try {
+    LoadCamera(path);
+  } catch (const CalibrationError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not a CalibrationError: " << e.what();
+  }
 }
 
 }  // namespace
