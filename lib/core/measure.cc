@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 
 namespace mcv {
@@ -33,6 +34,46 @@ const char* MethodName(MethodKind kind) {
 }
 
 namespace {
+
+std::string ViewName(const std::vector<std::string>& names, size_t i) {
+  return i < names.size() ? names[i] : "view " + std::to_string(i);
+}
+
+// Names the views whose silhouettes disagree with the others' in the
+// record, which is then incomplete. The box the rays are followed through
+// must hold the whole object: the tight box does, the paper's may cut it,
+// so with bounds=paper the tight box is built for the check.
+void CheckConsistency(const std::vector<View>& views, const std::vector<std::string>& names,
+                      const MeasureParams& params, const Box& measured_box,
+                      MeasurementRecord* rec) {
+  Box box = measured_box;
+  if (params.bounds == BoundsKind::kPaper) {
+    try {
+      box = TightBox(views);
+    } catch (const BoundsError&) {
+      return;  // the measurement's own note says what is wrong
+    }
+  }
+  // A view that is not held to the check still helps to check the others.
+  const std::vector<ViewAgreement> agreement =
+      CheckViewAgreement(views, box, params.consistency, params.estimator.cancel);
+  std::string which;
+  for (size_t i = 0; i < agreement.size(); ++i) {
+    if (!Disagrees(agreement[i], params.consistency)) continue;
+    if (std::find(params.unchecked_views.begin(), params.unchecked_views.end(),
+                  static_cast<int>(i)) != params.unchecked_views.end())
+      continue;
+    rec->inconsistent_views.push_back(ViewName(names, i));
+    char share[32];
+    std::snprintf(share, sizeof share, "%.0f %%", 100.0 * agreement[i].missed_fraction());
+    which += (which.empty() ? "" : ", ") + ViewName(names, i) + " (" + share + ")";
+  }
+  if (rec->inconsistent_views.empty()) return;
+  rec->complete = false;
+  const std::string note = "silhouettes disagree with the calibration and the other views: " +
+                           which + " of the tested pixels see nothing the other views allow";
+  rec->note = rec->note.empty() ? note : rec->note + "; " + note;
+}
 
 // `given`: the masks' extents when the caller has them, else null (each
 // mask is scanned here).
@@ -102,7 +143,7 @@ MeasurementRecord MeasureHard(const std::vector<View>& views, const std::vector<
   }
   if (params.method == MethodKind::kCarving) {
     rec.sampler = "grid";  // voxel centres on a regular grid
-    rec.estimate = CarveVolume(views, box, params.voxels);
+    rec.estimate = CarveVolume(views, box, params.voxels, params.estimator.cancel);
     const double adjustment = params.estimator.adjustment;
     rec.estimate.adjustment = adjustment;
     rec.estimate.volume_mm3 = rec.estimate.raw_volume_mm3 * adjustment;
@@ -116,10 +157,13 @@ MeasurementRecord MeasureHard(const std::vector<View>& views, const std::vector<
   } else {
     rec.estimate = EstimateVolume(views, box, params.estimator);
   }
-  if (box.Empty()) {
+  if (box.Empty() || rec.estimate.raw_volume_mm3 <= 0) {
+    // No volume: nothing of the box lies inside every silhouette.
     rec.complete = false;
     rec.note = "the silhouette cones do not meet";
+    return rec;
   }
+  if (params.check_consistency) CheckConsistency(views, names, params, box, &rec);
   return rec;
 }
 
@@ -134,7 +178,10 @@ MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std:
   hard.reserve(views.size());
   for (const View& v : views)
     hard.push_back(v.mask.empty() ? v : SubpixelView(v, params.subpixel));
-  return MeasureHard(hard, names, params, nullptr);
+  // The check's margins are in the cameras' own pixels.
+  MeasureParams fine = params;
+  fine.consistency.margin_px *= std::max(1, params.subpixel);
+  return MeasureHard(hard, names, fine, nullptr);
 }
 
 MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std::string>& names,

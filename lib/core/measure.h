@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/bounds.h"
+#include "core/consistency.h"
 #include "core/estimator.h"
 #include "core/record.h"
 
@@ -37,6 +38,14 @@ struct MeasureParams {
   // non-zero, and subpixel is not used.
   bool soft_masks = false;
   int subpixel = 1;           // 1..16
+  // The check that every view's silhouette agrees with the others' and the
+  // calibration (core/consistency.h); views that disagree are named in the
+  // record's inconsistent_views and make it incomplete.
+  bool check_consistency = true;
+  ConsistencyParams consistency;
+  // Views not held to the check (indices): those whose silhouette is known
+  // to hold more than this object, e.g. a neighbour's (shared views).
+  std::vector<int> unchecked_views;
 };
 
 // True when any non-zero pixel lies on the outermost rows or columns.
@@ -45,7 +54,12 @@ bool TouchesBorder(const cv::Mat& mask);
 // Measures the views (names label them in the record). A view whose
 // silhouette is empty gives volume 0 and complete = false; one cut by the
 // border is measured but flagged complete = false; fewer than two views, or
-// silhouettes that do not bound the object, give volume 0 with a note.
+// silhouettes that do not bound the object, give volume 0 with a note; so
+// does a box in which no point lies inside every silhouette (the cones do
+// not meet), which is never complete. Views whose silhouettes disagree
+// with the others' are measured, named in inconsistent_views, and make the
+// record incomplete with a note. Throws Cancelled (core/cancel.h) when
+// params.estimator.cancel is set while it runs.
 MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std::string>& names,
                           const MeasureParams& params);
 // The same from the masks' extents (extents[i] = ScanMask(views[i].mask),

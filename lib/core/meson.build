@@ -16,4 +16,5 @@ mcv_lib_sources += files(
   'passage.cc',
   'annotate.cc',
   'subpixel.cc',
+  'consistency.cc',
 )

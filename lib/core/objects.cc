@@ -114,7 +114,12 @@ cv::Mat ClipMaskToBox(const cv::Mat& mask, const Camera& camera, const Box& box,
 
 MeasurementRecord MeasureObject(const ObjectViews& object, const std::vector<std::string>& names,
                                 const MeasureParams& params) {
-  MeasurementRecord rec = Measure(object.views, names, params);
+  // A shared view's silhouette holds a neighbour's too: the others cannot
+  // explain it, and it is flagged as shared instead.
+  MeasureParams own = params;
+  own.unchecked_views.insert(own.unchecked_views.end(), object.shared_views.begin(),
+                             object.shared_views.end());
+  MeasurementRecord rec = Measure(object.views, names, own);
   for (int v : object.shared_views)
     rec.shared_views.push_back(v < static_cast<int>(names.size()) ? names[v]
                                                                   : "view " + std::to_string(v));

@@ -82,6 +82,8 @@ std::string MeasurementRecord::ToJson() const {
   List(out, incomplete_views);
   out << ",\"shared-views\":";
   List(out, shared_views);
+  out << ",\"inconsistent-views\":";
+  List(out, inconsistent_views);
   if (!sets.empty()) {
     out << ",\"sets\":[";
     for (size_t i = 0; i < sets.size(); ++i) out << (i ? "," : "") << sets[i];

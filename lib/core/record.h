@@ -24,6 +24,10 @@ struct MeasurementRecord {
   // Several objects: views whose silhouette of this object merges with a
   // neighbour's (the volume is then an upper bound; see SeparateObjects).
   std::vector<std::string> shared_views;
+  // Views whose silhouette the other views' silhouettes and the calibration
+  // cannot explain (core/consistency.h): swapped or moved cameras, frames of
+  // another rig or moment. The record is then not complete.
+  std::vector<std::string> inconsistent_views;
   std::string sampler;         // "random" / "sobol"
   std::string bounds;          // "paper" / "tight"
   std::string note;            // why a measurement could not be made, empty otherwise
