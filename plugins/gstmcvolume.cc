@@ -45,10 +45,22 @@
  * - `shared-views` (string list): with several objects in view, pads where
  *   this object's silhouette merges with a neighbour's (the volume is then
  *   an upper bound)
+ * - `inconsistent-views` (string list): pads whose silhouette the other
+ *   views and the calibration cannot explain (swapped or moved cameras,
+ *   frames of another rig); the record is then not complete
  * - `sampler`, `bounds` (strings; `sampler` ends in `-stratified` with
  *   method=stratified, whose points and hits are the undecided cells');
  *   `note` (string) when no volume could be
  *   computed
+ *
+ * ## Faults
+ *
+ * A GAP event or an empty buffer on a pad is that camera missing from the
+ * set (named in `missing`). A camera whose timestamps fall outside the other
+ * cameras' sets (its clock ahead or behind) is left out of their sets, with
+ * one warning naming the pad and the offset per episode. A flush or going to
+ * READY stops a measurement under way. The `stats` property counts sets
+ * measured and skipped, records, and per pad frames, drops and gaps.
  *
  * ## Example launch line
  * |[
@@ -73,6 +85,7 @@
 #include <gst/video/video.h>
 
 #include "core/annotate.h"
+#include "core/bounds.h"
 #include "core/calibration.h"
 #include "core/mask_extent.h"
 #include "core/measure.h"
@@ -82,7 +95,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <memory>
+#include <new>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -400,14 +415,40 @@ struct Settings
   guint subpixel = 1;
   gdouble target_rel_error = 0.0;
   guint64 max_points = 10000000;
+  gboolean check_views = TRUE;
+};
+
+/* What happened to one pad's frames, for the stats property and for
+ * warnings that come once per episode. */
+struct PadCounters
+{
+  guint64 frames = 0;           /* frames that took part in a set */
+  guint64 dropped = 0;          /* frames dropped as older than their set */
+  guint64 gaps = 0;             /* GAP events or empty buffers: no frame */
+  guint64 missing = 0;          /* sets measured without this pad */
+  guint out_of_step = 0;        /* consecutive sets this pad was out of step */
+  bool warned = false;          /* warned about this out-of-step episode */
+};
+
+/* The stats property: counters copied out under the object lock. */
+struct Stats
+{
+  guint64 sets = 0, skipped = 0, dropped = 0, records = 0, cancelled = 0;
+  GstClockTime last_running_time = GST_CLOCK_TIME_NONE;
+  std::vector<std::string> names;
+  std::vector<PadCounters> pads;
 };
 
 struct State
 {
   std::vector<GstMcVolumePad *> pads;   /* frozen at start(), sink order */
+  std::vector<PadCounters> counters;    /* one per pad, in pads' order */
   guint64 sets = 0;                     /* measured sets */
   guint64 dropped = 0;                  /* frames dropped as unmatched */
   guint64 skipped = 0;                  /* sets with fewer than min-views */
+  guint64 records = 0;                  /* records emitted */
+  guint64 cancelled = 0;                /* measurements stopped by a flush or stop */
+  bool warned_no_top = false;           /* per-object sets without the top view */
   std::vector<GstMcVolumePad *> ended;  /* pads warned about ending early */
   std::unique_ptr<mcv::ObjectTracker> tracker = std::make_unique<mcv::ObjectTracker> ();
   GstClockTime last_duration = GST_CLOCK_TIME_NONE;
@@ -422,6 +463,10 @@ struct _GstMcVolume
 
   Settings *settings;   /* under the object lock */
   State *state;         /* start()/stop() and the streaming thread */
+  Stats *stats;         /* under the object lock: a copy of the state's counters */
+  /* Set on a flush or on going to READY: a measurement under way stops at
+   * its next chunk of points (mcv::Cancelled). */
+  std::atomic<bool> *cancel;
 };
 
 enum
@@ -450,7 +495,15 @@ enum
   PROP_SUBPIXEL,
   PROP_TARGET_REL_ERROR,
   PROP_MAX_POINTS,
+  PROP_STATS,
+  PROP_CHECK_VIEWS,
 };
+
+/* The most cells method=stratified may divide the box into: its
+ * classification keeps about 34 bytes per cell (150 MB here). */
+#define MCV_MAX_CELLS (1u << 22)
+/* The most bytes one view's sub-pixel mask may take (soft-masks, subpixel). */
+#define MCV_MAX_SUBPIXEL_MASK_BYTES (G_GUINT64_CONSTANT (256) << 20)
 
 static void gst_mcvolume_child_proxy_init (gpointer g_iface, gpointer iface_data);
 
@@ -540,11 +593,45 @@ gst_mcvolume_set_property (GObject * object, guint prop_id, const GValue * value
     case PROP_MAX_POINTS:
       s->max_points = g_value_get_uint64 (value);
       break;
+    case PROP_CHECK_VIEWS:
+      s->check_views = g_value_get_boolean (value);
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
       break;
   }
   GST_OBJECT_UNLOCK (self);
+}
+
+/* The stats property's structure (see its documentation). */
+static GstStructure *
+stats_structure (const Stats & st)
+{
+  GstStructure *out = gst_structure_new ("mcvolume-stats",
+      "sets", G_TYPE_UINT64, st.sets,
+      "skipped", G_TYPE_UINT64, st.skipped,
+      "dropped", G_TYPE_UINT64, st.dropped,
+      "records", G_TYPE_UINT64, st.records,
+      "cancelled", G_TYPE_UINT64, st.cancelled,
+      "last-running-time", G_TYPE_UINT64, (guint64) st.last_running_time, NULL);
+  GValue pads = G_VALUE_INIT;
+  g_value_init (&pads, GST_TYPE_ARRAY);
+  for (size_t i = 0; i < st.pads.size (); ++i) {
+    const PadCounters & c = st.pads[i];
+    GstStructure *pad = gst_structure_new ("pad",
+        "name", G_TYPE_STRING, st.names[i].c_str (),
+        "frames", G_TYPE_UINT64, c.frames,
+        "dropped", G_TYPE_UINT64, c.dropped,
+        "gaps", G_TYPE_UINT64, c.gaps,
+        "missing", G_TYPE_UINT64, c.missing,
+        "out-of-step", G_TYPE_BOOLEAN, (gboolean) (c.out_of_step > 0), NULL);
+    GValue v = G_VALUE_INIT;
+    g_value_init (&v, GST_TYPE_STRUCTURE);
+    g_value_take_boxed (&v, pad);
+    gst_value_array_append_and_take_value (&pads, &v);
+  }
+  gst_structure_take_value (out, "pads", &pads);
+  return out;
 }
 
 static void
@@ -625,6 +712,12 @@ gst_mcvolume_get_property (GObject * object, guint prop_id, GValue * value,
     case PROP_MAX_POINTS:
       g_value_set_uint64 (value, s->max_points);
       break;
+    case PROP_STATS:
+      g_value_take_boxed (value, stats_structure (*self->stats));
+      break;
+    case PROP_CHECK_VIEWS:
+      g_value_set_boolean (value, s->check_views);
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
       break;
@@ -639,6 +732,8 @@ gst_mcvolume_finalize (GObject * object)
 
   delete self->settings;
   delete self->state;
+  delete self->stats;
+  delete self->cancel;
   G_OBJECT_CLASS (gst_mcvolume_parent_class)->finalize (object);
 }
 
@@ -690,8 +785,10 @@ gst_mcvolume_request_new_pad (GstElement * element, GstPadTemplate * templ,
   GST_OBJECT_UNLOCK (element);
   /* The pad set is frozen and validated in start(). */
   if (state >= GST_STATE_PAUSED) {
-    GST_WARNING_OBJECT (element, "refusing a new pad while running: "
-        "request the pads before going to PAUSED");
+    GST_ELEMENT_WARNING (element, CORE, PAD,
+        ("Cannot add a camera pad%s%s while running: request every sink_%%u pad before "
+            "the pipeline goes to PAUSED", name ? " " : "", name ? name : ""),
+        ("mcvolume's pad set is frozen and validated when it starts"));
     return NULL;
   }
   GstPad *pad = GST_ELEMENT_CLASS (gst_mcvolume_parent_class)->request_new_pad (element,
@@ -775,10 +872,10 @@ gst_mcvolume_load_cameras (GstMcVolume * self, const Settings & s)
       ps->have_camera = true;
       ps->source = file;
     } else if (!K.empty () || !R.empty () || !t.empty ()) {
-      /* Checked now with a placeholder size, completed from the caps. */
+      /* Checked now without the image size, completed and checked again from the caps. */
       std::string source = std::string ("pad ") + pad_name;
       try {
-        ps->camera = mcv::CameraFromArrays (1, 1, K, dist, R, t, source);
+        ps->camera = mcv::CameraFromArrays (0, 0, K, dist, R, t, source);
       } catch (const mcv::CalibrationError & e) {
         GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS,
             ("Pad %s: invalid inline calibration", pad_name), ("%s", e.what ()));
@@ -818,6 +915,25 @@ compare_pad_index (gconstpointer a, gconstpointer b)
   return pad_index (GST_PAD (a)) - pad_index (GST_PAD (b));
 }
 
+/* Copies the streaming state's counters for the stats property. */
+static void
+publish_stats (GstMcVolume * self)
+{
+  const State *st = self->state;
+  GST_OBJECT_LOCK (self);
+  Stats *out = self->stats;
+  out->sets = st->sets;
+  out->skipped = st->skipped;
+  out->dropped = st->dropped;
+  out->records = st->records;
+  out->cancelled = st->cancelled;
+  out->pads = st->counters;
+  out->names.clear ();
+  for (GstMcVolumePad * p : st->pads)
+    out->names.push_back (GST_OBJECT_NAME (p));
+  GST_OBJECT_UNLOCK (self);
+}
+
 static gboolean
 gst_mcvolume_start (GstAggregator * agg)
 {
@@ -855,6 +971,9 @@ gst_mcvolume_start (GstAggregator * agg)
             s.subpixel), (NULL));
     return FALSE;
   }
+  st->counters.assign (st->pads.size (), PadCounters ());
+  publish_stats (self);
+  self->cancel->store (false);
   mcv::TrackerParams tp;
   tp.gate_mm = s.track_gate;
   tp.combine = s.combine == GST_MCVOLUME_COMBINE_MEAN ?
@@ -872,6 +991,7 @@ gst_mcvolume_stop (GstAggregator * agg)
   GST_INFO_OBJECT (self, "measured %" G_GUINT64_FORMAT " sets, dropped %"
       G_GUINT64_FORMAT " unmatched frames, skipped %" G_GUINT64_FORMAT " sets",
       st->sets, st->dropped, st->skipped);
+  publish_stats (self);         /* the last run's counters stay readable */
   for (GstMcVolumePad * p : st->pads)
     gst_object_unref (p);
   *st = State ();
@@ -885,6 +1005,14 @@ gst_mcvolume_sink_event (GstAggregator * agg, GstAggregatorPad * aggpad, GstEven
 {
   GstMcVolume *self = GST_MCVOLUME (agg);
   GstMcVolumePad *pad = GST_MCVOLUME_PAD (aggpad);
+
+  /* A flush must not wait for a measurement under way: the base class
+   * takes the stream lock that aggregate() holds, so the flag goes up
+   * first, and down again once the flush is over. */
+  if (GST_EVENT_TYPE (event) == GST_EVENT_FLUSH_START)
+    self->cancel->store (true);
+  else if (GST_EVENT_TYPE (event) == GST_EVENT_FLUSH_STOP)
+    self->cancel->store (false);
 
   if (GST_EVENT_TYPE (event) == GST_EVENT_CAPS) {
     GstCaps *caps;
@@ -909,10 +1037,49 @@ gst_mcvolume_sink_event (GstAggregator * agg, GstAggregatorPad * aggpad, GstEven
         gst_event_unref (event);
         return FALSE;
       }
+    } else if (ps->have_info && (ps->info.width != info.width
+            || ps->info.height != info.height)) {
+      /* The inline camera matrix was taken for the first caps' size, as
+       * a file's is for its image_width and image_height. */
+      GST_ELEMENT_ERROR (self, STREAM, FORMAT,
+          ("Pad %s: mask size changed from %dx%d to %dx%d, but its inline calibration "
+              "(%s) is for %dx%d images", GST_OBJECT_NAME (pad), ps->info.width,
+              ps->info.height, info.width, info.height, ps->source.c_str (),
+              ps->info.width, ps->info.height),
+          ("camera-matrix of %s; a new size needs a new calibration", GST_OBJECT_NAME (pad)));
+      gst_event_unref (event);
+      return FALSE;
     } else {
       ps->camera.width = info.width;
       ps->camera.height = info.height;
+      try {
+        mcv::ValidateInlineCamera (ps->camera, ps->source);
+      } catch (const mcv::CalibrationError & e) {
+        GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS,
+            ("Pad %s: inline calibration does not fit %dx%d masks", GST_OBJECT_NAME (pad),
+                info.width, info.height), ("%s", e.what ()));
+        gst_event_unref (event);
+        return FALSE;
+      }
       ps->have_camera = true;
+    }
+    GST_OBJECT_LOCK (self);
+    const gboolean soft = self->settings->soft_masks;
+    const guint64 f = self->settings->subpixel;
+    GST_OBJECT_UNLOCK (self);
+    const guint64 fine_bytes = (guint64) info.width * info.height * f * f;
+    if (soft && fine_bytes > MCV_MAX_SUBPIXEL_MASK_BYTES) {
+      guint64 most = 1;
+      while ((guint64) info.width * info.height * (most + 1) * (most + 1) <=
+          MCV_MAX_SUBPIXEL_MASK_BYTES)
+        most++;
+      GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS,
+          ("subpixel=%u on %dx%d masks (pad %s) needs %" G_GUINT64_FORMAT " MB per view, "
+              "more than the %" G_GUINT64_FORMAT " MB allowed: use subpixel=%" G_GUINT64_FORMAT
+              " or less", (guint) f, info.width, info.height, GST_OBJECT_NAME (pad),
+              fine_bytes >> 20, MCV_MAX_SUBPIXEL_MASK_BYTES >> 20, most), (NULL));
+      gst_event_unref (event);
+      return FALSE;
     }
     ps->info = info;
     ps->have_info = true;
@@ -957,7 +1124,10 @@ record_to_structure (const mcv::MeasurementRecord & r)
           std::pair < const char *,
           const std::vector < std::string > *>("incomplete-views", &r.incomplete_views),
           std::pair < const char *,
-          const std::vector < std::string > *>("shared-views", &r.shared_views)}) {
+          const std::vector < std::string > *>("shared-views", &r.shared_views),
+          std::pair < const char *,
+          const std::vector < std::string > *>("inconsistent-views",
+          &r.inconsistent_views)}) {
     GValue list = G_VALUE_INIT;
     g_value_init (&list, GST_TYPE_LIST);
     for (const std::string & n : *names) {
@@ -1015,6 +1185,8 @@ struct Head
   GstBuffer *buffer;            /* owned */
   GstClockTime running_time;
   GstClockTime pts;
+  size_t slot;                  /* index in State::pads */
+  bool gap;                     /* no frame: a GAP or an empty buffer */
 };
 
 static GstClockTime
@@ -1075,6 +1247,7 @@ gst_mcvolume_push_record (GstMcVolume * self, const mcv::MeasurementRecord & rec
   GST_BUFFER_DURATION (out) = duration;
   record_to_meta (rec, gst_buffer_add_mcvolume_meta (out));
   advance_position (agg, pts, duration);
+  self->state->records++;
   return gst_aggregator_finish_buffer (agg, out);
 }
 
@@ -1109,6 +1282,7 @@ gst_mcvolume_push_annotation (GstMcVolume * self, const std::vector < mcv::View 
   GST_BUFFER_PTS (out) = pts;
   GST_BUFFER_DURATION (out) = duration;
   advance_position (agg, pts, duration);
+  self->state->records += emitted.size ();
   return gst_aggregator_finish_buffer (agg, out);
 }
 
@@ -1142,6 +1316,7 @@ measure_params (const Settings & s, guint64 set_index, gint top)
   mp.subpixel = (int) s.subpixel;
   mp.target_rel_error = s.target_rel_error;
   mp.max_points = std::max (s.max_points, s.points);
+  mp.check_consistency = s.check_views;
   return mp;
 }
 
@@ -1212,6 +1387,240 @@ gst_mcvolume_push_records (GstMcVolume * self,
   return ret;
 }
 
+/* Where each head stands against the set being formed. */
+enum class HeadFate
+{
+  kInSet,                       /* takes part in the set */
+  kStale,                       /* older than the set: dropped */
+  kAhead,                       /* newer than the set: kept for a later one */
+};
+
+/* The set is the largest group of heads within a window of twice the
+ * tolerance (ties: the newest group, so that a camera that lags keeps
+ * being caught up with, as a set anchored at the newest frame would);
+ * heads older than it are stale, heads newer than it wait for their own
+ * set. With the default tolerance (half a frame) free-running cameras of
+ * any phase always fall into one set; a camera whose clock is out of step
+ * with the others is left out of their sets instead of stopping them. */
+static std::vector<HeadFate>
+place_heads (const std::vector<Head> & heads, GstClockTime tolerance, GstClockTime * set_time)
+{
+  std::vector<HeadFate> fate (heads.size (), HeadFate::kInSet);
+  const GstClockTime window = 2 * tolerance;
+  size_t best_count = 0;
+  GstClockTime best_end = GST_CLOCK_TIME_NONE;
+  for (const Head & end : heads) {
+    if (!GST_CLOCK_TIME_IS_VALID (end.running_time))
+      continue;
+    size_t count = 0;
+    for (const Head & h : heads)
+      if (GST_CLOCK_TIME_IS_VALID (h.running_time) && h.running_time <= end.running_time &&
+          h.running_time + window > end.running_time)
+        count++;
+    if (count > best_count || (count == best_count && end.running_time > best_end)) {
+      best_count = count;
+      best_end = end.running_time;
+    }
+  }
+  *set_time = best_end;
+  if (!GST_CLOCK_TIME_IS_VALID (best_end))
+    return fate;
+  for (size_t i = 0; i < heads.size (); ++i) {
+    const GstClockTime rt = heads[i].running_time;
+    if (!GST_CLOCK_TIME_IS_VALID (rt))
+      continue;
+    if (rt + window <= best_end)
+      fate[i] = HeadFate::kStale;
+    else if (rt > best_end)
+      fate[i] = HeadFate::kAhead;
+  }
+  return fate;
+}
+
+/* Signed time of a head against the set, for messages. */
+static gdouble
+offset_seconds (GstClockTime rt, GstClockTime set_time)
+{
+  return ((gdouble) rt - (gdouble) set_time) / GST_SECOND;
+}
+
+/* A pad whose frames fall outside the other cameras' sets set after set
+ * is out of step: said once per episode, with the offset. A camera one
+ * frame off at start-up is not an episode. */
+#define MCV_OUT_OF_STEP_SETS 3
+
+static void
+note_out_of_step (GstMcVolume * self, size_t slot, GstClockTime rt, GstClockTime set_time,
+    bool ahead)
+{
+  State *st = self->state;
+  PadCounters & c = st->counters[slot];
+  c.out_of_step++;
+  if (c.out_of_step < MCV_OUT_OF_STEP_SETS || c.warned)
+    return;
+  c.warned = true;
+  const gchar *name = GST_OBJECT_NAME (st->pads[slot]);
+  const gdouble off = offset_seconds (rt, set_time);
+  if (ahead)
+    GST_ELEMENT_WARNING (self, STREAM, FAILED,
+        ("Pad %s is out of step: its frames are %.3f s ahead of the other cameras'; "
+            "measuring from the cameras that agree", name, off),
+        ("running time %" GST_TIME_FORMAT " on %s, the other cameras' set at %"
+            GST_TIME_FORMAT "; its frames are kept until the others reach them",
+            GST_TIME_ARGS (rt), name, GST_TIME_ARGS (set_time)));
+  else
+    GST_ELEMENT_WARNING (self, STREAM, FAILED,
+        ("Pad %s is out of step: its frames are %.3f s behind the other cameras' and are "
+            "dropped; measuring from the cameras that agree", name, -off),
+        ("running time %" GST_TIME_FORMAT " on %s, the other cameras' set at %"
+            GST_TIME_FORMAT, GST_TIME_ARGS (rt), name, GST_TIME_ARGS (set_time)));
+}
+
+static void
+note_in_step (GstMcVolume * self, size_t slot)
+{
+  PadCounters & c = self->state->counters[slot];
+  if (c.warned)
+    GST_ELEMENT_INFO (self, STREAM, FAILED,
+        ("Pad %s is in step with the other cameras again", GST_OBJECT_NAME (self->state->pads[slot])),
+        (NULL));
+  c.out_of_step = 0;
+  c.warned = false;
+}
+
+/* The slot of the top camera among all pads (role=top, else the one looking
+ * most downwards), or -1 before every camera is known. */
+static gint
+top_slot (const State * st)
+{
+  std::vector<mcv::View> cams;
+  for (size_t i = 0; i < st->pads.size (); ++i) {
+    GstMcVolumePad *pad = st->pads[i];
+    GST_OBJECT_LOCK (pad);
+    const bool top = pad->role == GST_MCVOLUME_ROLE_TOP;
+    GST_OBJECT_UNLOCK (pad);
+    if (top)
+      return (gint) i;
+    if (!pad->state->have_camera && pad->state->source.empty ())
+      return -1;
+    mcv::View v;
+    v.camera = pad->state->camera;
+    cams.push_back (v);
+  }
+  return mcv::FindTopView (cams);
+}
+
+/* The properties that size the work of one measurement, for messages. */
+static std::string
+work_properties (const Settings & s)
+{
+  gchar *text;
+  switch (s.method) {
+    case GST_MCVOLUME_METHOD_CARVING:
+      text = g_strdup_printf ("method=carving voxels=%" G_GUINT64_FORMAT, s.voxels);
+      break;
+    case GST_MCVOLUME_METHOD_STRATIFIED:
+      text = g_strdup_printf ("method=stratified cells=%" G_GUINT64_FORMAT " points=%"
+          G_GUINT64_FORMAT, s.cells, s.points);
+      break;
+    default:
+      text = s.target_rel_error > 0 ?
+          g_strdup_printf ("points=%" G_GUINT64_FORMAT " max-points=%" G_GUINT64_FORMAT,
+          s.points, s.max_points) : g_strdup_printf ("points=%" G_GUINT64_FORMAT, s.points);
+      break;
+  }
+  std::string out = text;
+  g_free (text);
+  if (s.soft_masks)
+    out += " soft-masks=true subpixel=" + std::to_string (s.subpixel);
+  return out;
+}
+
+/* Everything measured of one set: the records to emit and what the
+ * operator's view shows. */
+struct SetResult
+{
+  std::vector<mcv::MeasurementRecord> records;
+  std::vector<mcv::MeasurementRecord> shown;
+};
+
+/* Measures one set of mapped views (lib does the work; this picks the
+ * path for the trigger). May throw: mcv::Cancelled, std::bad_alloc, or
+ * another std::exception, which the caller turns into an element error. */
+static void
+measure_set (GstMcVolume * self, const Settings & s, std::vector<mcv::View> &views,
+    const std::vector<std::string> &names, gint top_index,
+    const std::vector<std::string> &missing, GstClockTime anchor_pts,
+    GstClockTime set_time, SetResult * out)
+{
+  State *st = self->state;
+  const guint64 set_index = st->sets;
+  auto stamp = [&](mcv::MeasurementRecord & r) {
+    r.missing = missing;
+    if (!r.missing.empty ())
+      r.complete = false;
+    r.views = (int) views.size ();
+    r.set_index = set_index;
+    r.pts_ns = GST_CLOCK_TIME_IS_VALID (anchor_pts) ? (gint64) anchor_pts : -1;
+    r.running_time_ns = GST_CLOCK_TIME_IS_VALID (set_time) ? (gint64) set_time : -1;
+  };
+  mcv::MeasureParams mp = measure_params (s, set_index, top_index);
+  mp.estimator.cancel = self->cancel;
+  mcv::SeparateParams sp;
+  sp.min_area_px = (int) s.min_object_area;
+  sp.margin_px = (int) s.border_margin;
+  /* Each mask is read once, and only where its extent is used: the top
+   * view's decides whether several objects are in view, and with one
+   * object all of them serve Measure's checks and box. Without the top
+   * view, objects cannot be told apart: one measurement of the set. */
+  st->extents.resize (views.size ());
+  std::vector<mcv::ObjectViews> objects;
+  if (top_index >= 0) {
+    if (s.trigger != GST_MCVOLUME_TRIGGER_PER_OBJECT)
+      mcv::ScanMask (views[top_index].mask, &st->extents[top_index]);
+    if (s.trigger == GST_MCVOLUME_TRIGGER_PER_OBJECT ||
+        mcv::CountObjects (views[top_index].mask, st->extents[top_index],
+            sp.min_area_px) > 1)
+      objects = mcv::SeparateObjects (views, top_index, sp);
+  }
+
+  if (s.trigger == GST_MCVOLUME_TRIGGER_PER_OBJECT) {
+    std::vector<mcv::Observation> seen;
+    for (mcv::ObjectViews & obj : objects) {
+      mcv::Observation o;
+      o.footprint_mm = obj.footprint_mm;
+      o.record = mcv::MeasureObject (obj, names, mp);
+      stamp (o.record);
+      o.clear = obj.bounded && obj.clear_of_border && o.record.complete;
+      out->shown.push_back (o.record);
+      seen.push_back (std::move (o));
+    }
+    out->records = st->tracker->Update (seen);
+    for (const mcv::MeasurementRecord & r : out->records)
+      out->shown.push_back (r);
+  } else if (objects.size () > 1) {
+    /* Several objects in one set: each measured on its own. */
+    for (mcv::ObjectViews & obj : objects) {
+      mcv::MeasurementRecord r = mcv::MeasureObject (obj, names, mp);
+      stamp (r);
+      out->records.push_back (std::move (r));
+    }
+  } else {
+    /* Soft masks are made hard inside Measure, which then scans those. */
+    if (!mp.soft_masks)
+      for (size_t i = 0; i < views.size (); ++i)
+        if ((gint) i != top_index)
+          mcv::ScanMask (views[i].mask, &st->extents[i]);
+    mcv::MeasurementRecord r = mp.soft_masks || top_index < 0 ?
+        mcv::Measure (views, names, mp) : mcv::Measure (views, names, mp, st->extents);
+    stamp (r);
+    out->records.push_back (std::move (r));
+  }
+  st->sets++;
+  if (s.trigger != GST_MCVOLUME_TRIGGER_PER_OBJECT)
+    out->shown = out->records;
+}
+
 static GstFlowReturn
 gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
 {
@@ -1222,9 +1631,11 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
   const Settings s = *self->settings;
   GST_OBJECT_UNLOCK (self);
 
+  /* 1. The head of every pad that has one. */
   std::vector<Head> heads;
   bool all_eos = true;
-  for (GstMcVolumePad * pad : st->pads) {
+  for (size_t slot = 0; slot < st->pads.size (); ++slot) {
+    GstMcVolumePad *pad = st->pads[slot];
     GstAggregatorPad *ap = GST_AGGREGATOR_PAD (pad);
     GstBuffer *buf = gst_aggregator_pad_peek_buffer (ap);
     if (!buf) {
@@ -1237,7 +1648,11 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
     GST_OBJECT_LOCK (pad);
     GstClockTime rt = gst_segment_to_running_time (&ap->segment, GST_FORMAT_TIME, pts);
     GST_OBJECT_UNLOCK (pad);
-    heads.push_back ({pad, buf, rt, pts});
+    /* A GAP event (queued by the base class as an empty buffer flagged
+     * GAP) or an empty buffer: this camera has no frame for the set. */
+    const bool gap = GST_BUFFER_FLAG_IS_SET (buf, GST_BUFFER_FLAG_GAP) ||
+        gst_buffer_get_size (buf) == 0;
+    heads.push_back ({pad, buf, rt, pts, slot, gap});
   }
   if (heads.empty ()) {
     if (!all_eos)
@@ -1248,61 +1663,85 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
     if (!last.empty ()) {
       GstFlowReturn ret = gst_mcvolume_push_records (self, last, GST_CLOCK_TIME_NONE,
           st->last_duration, s.post_messages, s.gap_buffers);
+      publish_stats (self);
       if (ret != GST_FLOW_OK)
         return ret;
     }
     return GST_FLOW_EOS;
   }
+  auto release = [&heads] () {
+    for (Head & h : heads)
+      gst_buffer_unref (h.buffer);
+  };
 
-  /* The set is anchored at the newest head; older heads further than the
-   * tolerance from it belong to an earlier set that cannot be completed. */
-  GstClockTime newest = 0, min_duration = GST_CLOCK_TIME_NONE;
+  /* 2. Which heads form the set. */
+  GstClockTime min_duration = GST_CLOCK_TIME_NONE;
   for (const Head & h : heads) {
-    if (GST_CLOCK_TIME_IS_VALID (h.running_time))
-      newest = std::max (newest, h.running_time);
     GstClockTime d = frame_duration (h.pad->state, h.buffer);
-    if (GST_CLOCK_TIME_IS_VALID (d))
+    if (GST_CLOCK_TIME_IS_VALID (d) && !h.gap)
       min_duration = GST_CLOCK_TIME_IS_VALID (min_duration) ? std::min (min_duration, d) : d;
   }
   GstClockTime tolerance = s.sync_tolerance;
   if (tolerance == 0)
     tolerance = GST_CLOCK_TIME_IS_VALID (min_duration) ? min_duration / 2 : GST_SECOND / 60;
+  GstClockTime set_time;
+  const std::vector<HeadFate> fate = place_heads (heads, tolerance, &set_time);
 
-  /* A set's frames lie within +-tolerance of its time, so within a window of
-   * twice the tolerance ending at the newest: with the default (half a
-   * frame) free-running cameras of any phase always fall into one set. */
-  bool dropped = false;
-  for (const Head & h : heads) {
-    if (GST_CLOCK_TIME_IS_VALID (h.running_time) && h.running_time + 2 * tolerance <= newest) {
-      GST_LOG_OBJECT (h.pad, "dropping frame at %" GST_TIME_FORMAT
-          ", older than the set at %" GST_TIME_FORMAT, GST_TIME_ARGS (h.running_time),
-          GST_TIME_ARGS (newest));
-      gst_aggregator_pad_drop_buffer (GST_AGGREGATOR_PAD (h.pad));
-      st->dropped++;
-      dropped = true;
-    }
+  /* Older heads belong to a set that cannot be completed: dropped, and the
+   * set waits for those pads' next frames (a camera one frame behind
+   * catches up) unless the pad has been out of step for a while. */
+  bool wait = false;
+  for (size_t i = 0; i < heads.size (); ++i) {
+    if (fate[i] != HeadFate::kStale)
+      continue;
+    const Head & h = heads[i];
+    GST_LOG_OBJECT (h.pad, "dropping frame at %" GST_TIME_FORMAT
+        ", older than the set at %" GST_TIME_FORMAT, GST_TIME_ARGS (h.running_time),
+        GST_TIME_ARGS (set_time));
+    gst_aggregator_pad_drop_buffer (GST_AGGREGATOR_PAD (h.pad));
+    st->dropped++;
+    st->counters[h.slot].dropped++;
+    note_out_of_step (self, h.slot, h.running_time, set_time, false);
+    if (st->counters[h.slot].out_of_step < MCV_OUT_OF_STEP_SETS)
+      wait = true;
   }
-  if (dropped) {
-    for (Head & h : heads)
-      gst_buffer_unref (h.buffer);
+  if (wait) {
+    release ();
+    publish_stats (self);
     return GST_FLOW_OK;         /* called again when the next frames are queued */
   }
 
-  /* Map the masks and measure. */
+  /* 3. The set's views: mapped masks of the heads in it. */
   std::vector<mcv::View> views;
   std::vector<std::string> names;
+  std::vector<std::string> missing;
   std::vector<GstVideoFrame> frames (heads.size ());
   std::vector<bool> mapped (heads.size (), false);
-  mcv::MeasurementRecord rec;
-  for (GstMcVolumePad * pad : st->pads) {
-    bool present = std::any_of (heads.begin (), heads.end (),
-        [pad] (const Head & h) { return h.pad == pad; });
-    if (present)
+  std::vector<size_t> view_slots;
+  GstFlowReturn ret = GST_FLOW_OK;
+  const Head *anchor = NULL;
+  for (size_t slot = 0; slot < st->pads.size (); ++slot) {
+    GstMcVolumePad *pad = st->pads[slot];
+    size_t i = 0;
+    while (i < heads.size () && heads[i].pad != pad)
+      i++;
+    const bool present = i < heads.size ();
+    if (present && fate[i] == HeadFate::kAhead) {
+      note_out_of_step (self, slot, heads[i].running_time, set_time, true);
+    } else if (present && fate[i] == HeadFate::kInSet) {
+      note_in_step (self, slot);
+    }
+    if (present && fate[i] == HeadFate::kInSet && !heads[i].gap) {
+      if (!anchor)
+        anchor = &heads[i];
       continue;
-    rec.missing.push_back (GST_OBJECT_NAME (pad));
+    }
+    missing.push_back (GST_OBJECT_NAME (pad));
+    if (present && fate[i] == HeadFate::kInSet && heads[i].gap)
+      st->counters[slot].gaps++;
     /* A camera that ended (unplugged, or its file done) while others still
      * deliver frames: say so once, and keep measuring from the rest. */
-    if (gst_aggregator_pad_is_eos (GST_AGGREGATOR_PAD (pad)) &&
+    if (!present && gst_aggregator_pad_is_eos (GST_AGGREGATOR_PAD (pad)) &&
         std::find (st->ended.begin (), st->ended.end (), pad) == st->ended.end ()) {
       st->ended.push_back (pad);
       GST_ELEMENT_WARNING (self, STREAM, FAILED,
@@ -1311,27 +1750,36 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
               GST_OBJECT_NAME (pad)));
     }
   }
+  if (!anchor) {
+    /* Only gaps in this set. */
+    for (const Head & h : heads)
+      if (h.gap)
+        anchor = &h;
+  }
 
-  gint top = -1;
-  for (size_t i = 0; i < heads.size (); ++i) {
+  const gint top = top_slot (st);
+  gint top_index = -1;
+  for (size_t i = 0; i < heads.size () && ret == GST_FLOW_OK; ++i) {
+    if (fate[i] != HeadFate::kInSet || heads[i].gap)
+      continue;
     PadState *ps = heads[i].pad->state;
     if (!ps->have_info || !ps->have_camera) {
       GST_ELEMENT_ERROR (self, CORE, NEGOTIATION,
           ("Pad %s: data before caps", GST_OBJECT_NAME (heads[i].pad)), (NULL));
-      for (Head & h : heads)
-        gst_buffer_unref (h.buffer);
-      return GST_FLOW_NOT_NEGOTIATED;
+      ret = GST_FLOW_NOT_NEGOTIATED;
+      break;
     }
     if (!gst_video_frame_map (&frames[i], &ps->info, heads[i].buffer, GST_MAP_READ)) {
       GST_ELEMENT_ERROR (self, STREAM, FAILED,
-          ("Pad %s: cannot map the mask buffer", GST_OBJECT_NAME (heads[i].pad)), (NULL));
+          ("Pad %s: a mask buffer of %" G_GSIZE_FORMAT " bytes is too small for its %dx%d "
+              "caps", GST_OBJECT_NAME (heads[i].pad), gst_buffer_get_size (heads[i].buffer),
+              ps->info.width, ps->info.height), (NULL));
+      ret = GST_FLOW_ERROR;
       break;
     }
     mapped[i] = true;
-    GST_OBJECT_LOCK (heads[i].pad);
-    if (heads[i].pad->role == GST_MCVOLUME_ROLE_TOP)
-      top = (gint) i;
-    GST_OBJECT_UNLOCK (heads[i].pad);
+    if ((gint) heads[i].slot == top)
+      top_index = (gint) views.size ();
     mcv::View view;
     view.camera = ps->camera;
     view.mask = cv::Mat (ps->info.height, ps->info.width, CV_8UC1,
@@ -1339,116 +1787,106 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
         GST_VIDEO_FRAME_PLANE_STRIDE (&frames[i], 0));
     views.push_back (view);
     names.push_back (GST_OBJECT_NAME (heads[i].pad));
+    view_slots.push_back (heads[i].slot);
   }
 
-  GstFlowReturn ret = GST_FLOW_OK;
-  std::vector<mcv::MeasurementRecord> records;
-  std::vector<mcv::MeasurementRecord> shown;   /* this set's measurements, for the picture */
-  if (views.size () == heads.size () && views.size () >= s.min_views) {
-    const Head & anchor = heads.front ();
-    const guint64 set_index = st->sets++;
-    auto stamp = [&](mcv::MeasurementRecord & r) {
-      r.missing = rec.missing;
-      if (!r.missing.empty ())
-        r.complete = false;
-      r.views = (int) views.size ();
-      r.set_index = set_index;
-      r.pts_ns = GST_CLOCK_TIME_IS_VALID (anchor.pts) ? (gint64) anchor.pts : -1;
-      r.running_time_ns = GST_CLOCK_TIME_IS_VALID (newest) ? (gint64) newest : -1;
-    };
-    const mcv::MeasureParams mp = measure_params (s, set_index, top);
-    const gint top_index = top >= 0 ? top : mcv::FindTopView (views);
-    mcv::SeparateParams sp;
-    sp.min_area_px = (int) s.min_object_area;
-    sp.margin_px = (int) s.border_margin;
-    /* Each mask is read once, and only where its extent is used: the top
-     * view's decides whether several objects are in view, and with one
-     * object all of them serve Measure's checks and box. */
-    st->extents.resize (views.size ());
-    std::vector<mcv::ObjectViews> objects;
-    if (s.trigger != GST_MCVOLUME_TRIGGER_PER_OBJECT)
-      mcv::ScanMask (views[top_index].mask, &st->extents[top_index]);
-    if (s.trigger == GST_MCVOLUME_TRIGGER_PER_OBJECT || mcv::CountObjects (views[top_index].mask,
-            st->extents[top_index], sp.min_area_px) > 1)
-      objects = mcv::SeparateObjects (views, top_index, sp);
-
-    if (s.trigger == GST_MCVOLUME_TRIGGER_PER_OBJECT) {
-      std::vector<mcv::Observation> seen;
-      for (mcv::ObjectViews & obj : objects) {
-        mcv::Observation o;
-        o.footprint_mm = obj.footprint_mm;
-        o.record = mcv::MeasureObject (obj, names, mp);
-        stamp (o.record);
-        o.clear = obj.bounded && obj.clear_of_border && o.record.complete;
-        shown.push_back (o.record);
-        seen.push_back (std::move (o));
-      }
-      records = st->tracker->Update (seen);
-      for (const mcv::MeasurementRecord & r : records)
-        shown.push_back (r);
-    } else if (objects.size () > 1) {
-      /* Several objects in one set: each measured on its own. */
-      for (mcv::ObjectViews & obj : objects) {
-        mcv::MeasurementRecord r = mcv::MeasureObject (obj, names, mp);
-        stamp (r);
-        records.push_back (std::move (r));
-      }
-    } else {
-      /* Soft masks are made hard inside Measure, which then scans those. */
-      if (!mp.soft_masks)
-        for (size_t i = 0; i < views.size (); ++i)
-          if ((gint) i != top_index)
-            mcv::ScanMask (views[i].mask, &st->extents[i]);
-      mcv::MeasurementRecord r = mp.soft_masks ? mcv::Measure (views, names, mp) :
-          mcv::Measure (views, names, mp, st->extents);
-      stamp (r);
-      records.push_back (std::move (r));
+  /* 4. Measure (lib), unless too few views or no top view to follow
+   * objects by. */
+  SetResult result;
+  bool measured = false, cancelled = false;
+  if (ret == GST_FLOW_OK && views.size () >= s.min_views &&
+      s.trigger == GST_MCVOLUME_TRIGGER_PER_OBJECT && top_index < 0) {
+    st->skipped++;
+    if (!st->warned_no_top) {
+      st->warned_no_top = true;
+      GST_ELEMENT_WARNING (self, STREAM, FAILED,
+          ("trigger=per-object: a set without the top view (%s) cannot follow objects; "
+              "such sets are not measured", top >= 0 ?
+              GST_OBJECT_NAME (st->pads[top]) : "unknown"),
+          ("objects already followed are reported when they leave or at end of stream"));
     }
-  } else if (views.size () == heads.size ()) {
+  } else if (ret == GST_FLOW_OK && views.size () >= s.min_views) {
+    try {
+      measure_set (self, s, views, names, top_index, missing,
+          anchor ? anchor->pts : GST_CLOCK_TIME_NONE, set_time, &result);
+      measured = true;
+    } catch (const mcv::Cancelled &) {
+      /* A flush or a stop: the set is given up, not measured, and its
+       * frames are left to the flush (a flush of one pad alone leaves the
+       * others' frames for the next set). The base class ends the loop. */
+      st->cancelled++;
+      cancelled = true;
+    } catch (const std::bad_alloc &) {
+      GST_ELEMENT_ERROR (self, RESOURCE, NO_SPACE_LEFT,
+          ("Out of memory measuring set %" G_GUINT64_FORMAT " with %s", st->sets,
+              work_properties (s).c_str ()),
+          ("lower the property named, or give the process more memory"));
+      ret = GST_FLOW_ERROR;
+    } catch (const std::exception & e) {
+      GST_ELEMENT_ERROR (self, STREAM, FAILED,
+          ("Cannot measure set %" G_GUINT64_FORMAT " (%s)", st->sets,
+              work_properties (s).c_str ()), ("%s", e.what ()));
+      ret = GST_FLOW_ERROR;
+    }
+  } else if (ret == GST_FLOW_OK) {
     st->skipped++;
     GST_DEBUG_OBJECT (self, "skipping a set of %u views (min-views %u)",
         (guint) views.size (), s.min_views);
-  } else {
-    ret = GST_FLOW_ERROR;
   }
-  if (s.trigger != GST_MCVOLUME_TRIGGER_PER_OBJECT)
-    shown = records;
+  if (measured) {
+    for (size_t slot : view_slots)
+      st->counters[slot].frames++;
+    for (size_t slot = 0; slot < st->pads.size (); ++slot)
+      if (std::find (view_slots.begin (), view_slots.end (), slot) == view_slots.end ())
+        st->counters[slot].missing++;
+  }
 
-  GstClockTime duration = frame_duration (heads.front ().pad->state, heads.front ().buffer);
+  GstClockTime duration = GST_CLOCK_TIME_NONE;
+  for (const Head & h : heads)
+    if (!GST_CLOCK_TIME_IS_VALID (duration) && fate[&h - heads.data ()] == HeadFate::kInSet)
+      duration = frame_duration (h.pad->state, h.buffer);
   bool pushed = false;
-  if (ret == GST_FLOW_OK && views.size () >= s.min_views) {
+  if (ret == GST_FLOW_OK && measured) {
     if (!gst_mcvolume_ensure_caps (self))
       ret = GST_FLOW_NOT_NEGOTIATED;
     else if (st->video_out) {
       /* The picture needs the masks: drawn before they are unmapped. */
       GstSegment *seg = &GST_AGGREGATOR_PAD (agg->srcpad)->segment;
-      GstClockTime pts = GST_CLOCK_TIME_IS_VALID (newest) ?
-          gst_segment_position_from_running_time (seg, GST_FORMAT_TIME, newest) :
+      GstClockTime pts = GST_CLOCK_TIME_IS_VALID (set_time) ?
+          gst_segment_position_from_running_time (seg, GST_FORMAT_TIME, set_time) :
           GST_CLOCK_TIME_NONE;
-      ret = gst_mcvolume_push_annotation (self, views, names, shown, records, pts, duration,
-          s.post_messages);
+      ret = gst_mcvolume_push_annotation (self, views, names, result.shown, result.records,
+          pts, duration, s.post_messages);
       pushed = true;
     }
   }
 
+  /* 5. The set's frames are done with; heads that wait for a later set
+   * stay queued. */
   for (size_t i = 0; i < heads.size (); ++i)
     if (mapped[i])
       gst_video_frame_unmap (&frames[i]);
-  for (Head & h : heads) {
-    gst_buffer_unref (h.buffer);
-    gst_aggregator_pad_drop_buffer (GST_AGGREGATOR_PAD (h.pad));
+  for (size_t i = 0; i < heads.size (); ++i) {
+    gst_buffer_unref (heads[i].buffer);
+    if (fate[i] == HeadFate::kInSet && !cancelled)
+      gst_aggregator_pad_drop_buffer (GST_AGGREGATOR_PAD (heads[i].pad));
   }
   st->last_duration = duration;
-  if (ret != GST_FLOW_OK)
+  if (ret != GST_FLOW_OK || cancelled) {
+    publish_stats (self);
     return ret;
+  }
 
-  if (timeout && !rec.missing.empty ())
-    GST_DEBUG_OBJECT (self, "measured a set without %u late views",
-        (guint) rec.missing.size ());
-  if (pushed)
-    return GST_FLOW_OK;
-  return gst_mcvolume_push_records (self, records, newest, duration, s.post_messages,
-      s.gap_buffers);
+  if (timeout && !missing.empty ())
+    GST_DEBUG_OBJECT (self, "measured a set without %u late views", (guint) missing.size ());
+  if (!pushed)
+    ret = gst_mcvolume_push_records (self, result.records, set_time, duration,
+        s.post_messages, s.gap_buffers);
+  GST_OBJECT_LOCK (self);
+  self->stats->last_running_time = set_time;
+  GST_OBJECT_UNLOCK (self);
+  publish_stats (self);
+  return ret;
 }
 
 /* ------------------------------------------------------------ negotiation */
@@ -1488,6 +1926,19 @@ gst_mcvolume_negotiated_src_caps (GstAggregator * agg, GstCaps * caps)
   GST_INFO_OBJECT (self, "output: %s", st->video_out ? "annotated video" : "JSON records");
   GstAggregatorClass *parent = GST_AGGREGATOR_CLASS (gst_mcvolume_parent_class);
   return parent->negotiated_src_caps ? parent->negotiated_src_caps (agg, caps) : TRUE;
+}
+
+/* Going to READY stops a measurement under way before the base class waits
+ * for the streaming thread. */
+static GstStateChangeReturn
+gst_mcvolume_change_state (GstElement * element, GstStateChange transition)
+{
+  GstMcVolume *self = GST_MCVOLUME (element);
+  if (transition == GST_STATE_CHANGE_PAUSED_TO_READY)
+    self->cancel->store (true);
+  else if (transition == GST_STATE_CHANGE_READY_TO_PAUSED)
+    self->cancel->store (false);
+  return GST_ELEMENT_CLASS (gst_mcvolume_parent_class)->change_state (element, transition);
 }
 
 /* ------------------------------------------------------------- class init */
@@ -1582,7 +2033,8 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
   g_object_class_install_property (gobject_class, PROP_CELLS,
       g_param_spec_uint64 ("cells", "Cells",
           "method=stratified: cells the box is divided into (each classified inside, outside "
-          "or undecided by the silhouettes)", 8, G_MAXUINT32, 32768, MCV_PARAM_RW_PLAYING));
+          "or undecided by the silhouettes; at most 4194304, whose classification takes "
+          "about 150 MB)", 8, MCV_MAX_CELLS, 32768, MCV_PARAM_RW_PLAYING));
   g_object_class_install_property (gobject_class, PROP_SOFT_MASKS,
       g_param_spec_boolean ("soft-masks", "Soft masks",
           "The masks carry per-pixel object coverage 0..255 (silhouettesegment "
@@ -1604,6 +2056,31 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
       g_param_spec_uint64 ("max-points", "Maximum points",
           "target-rel-error: the most points one measurement may draw", 1, G_MAXUINT32,
           10000000, MCV_PARAM_RW_PLAYING));
+  /**
+   * GstMcVolume:stats:
+   *
+   * What the element has done since it last started (kept after it stops),
+   * as a structure named `mcvolume-stats`: `sets` (guint64, sets measured),
+   * `skipped` (guint64, sets not measured: fewer than min-views, or
+   * per-object sets without the top view), `dropped` (guint64, frames
+   * dropped as older than their set), `records` (guint64, records emitted),
+   * `cancelled` (guint64, measurements stopped by a flush or a stop),
+   * `last-running-time` (guint64, ns, of the last set), and `pads`, an array
+   * of `pad` structures with `name`, `frames` (frames measured), `dropped`,
+   * `gaps` (GAP events or empty buffers), `missing` (sets measured without
+   * this pad) and `out-of-step` (boolean: its frames fall outside the other
+   * cameras' sets now).
+   */
+  g_object_class_install_property (gobject_class, PROP_CHECK_VIEWS,
+      g_param_spec_boolean ("check-views", "Check views",
+          "Check every set's silhouettes against each other and the calibration, and name "
+          "the views that disagree in the record's inconsistent-views (docs/RECORD.md)",
+          TRUE, MCV_PARAM_RW_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_STATS,
+      g_param_spec_boxed ("stats", "Statistics",
+          "Counters of sets measured, skipped and cancelled, records emitted, and per pad "
+          "frames measured, dropped, gaps and sets missed (mcvolume-stats structure)",
+          GST_TYPE_STRUCTURE, MCV_PARAM_RO));
 
   gst_element_class_add_static_pad_template_with_gtype (element_class, &src_template,
       GST_TYPE_AGGREGATOR_PAD);
@@ -1625,14 +2102,17 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
       "hits (guint64), hit-fraction (double), box (array of 6 doubles x_l x_u y_l y_u "
       "z_l z_u, mm), box-volume (double, cm^3), views (guint), complete (boolean), "
       "object-id (gint64, -1 none), set (guint64), pts and running-time (guint64 ns), "
-      "mass (double, g, with density), missing, incomplete-views and shared-views (lists "
-      "of pad names; shared-views: this object's silhouette merges with a neighbour's "
-      "there, so the volume is an upper bound), "
+      "mass (double, g, with density), missing, incomplete-views, shared-views and "
+      "inconsistent-views (lists of pad names; shared-views: this object's silhouette "
+      "merges with a neighbour's there, so the volume is an upper bound; "
+      "inconsistent-views: silhouettes the calibration and the other views cannot "
+      "explain), "
       "sampler and bounds (strings; sampler ends in -stratified with method=stratified, "
       "whose points and hits are the undecided cells'), note (string, when no volume "
       "could be computed); "
       "per-object records also sets (list) and spread (cm^3)", "gst-mcvolume developers");
 
+  element_class->change_state = GST_DEBUG_FUNCPTR (gst_mcvolume_change_state);
   element_class->request_new_pad = GST_DEBUG_FUNCPTR (gst_mcvolume_request_new_pad);
   element_class->release_pad = GST_DEBUG_FUNCPTR (gst_mcvolume_release_pad);
 
@@ -1658,4 +2138,6 @@ gst_mcvolume_init (GstMcVolume * self)
 {
   self->settings = new Settings ();
   self->state = new State ();
+  self->stats = new Stats ();
+  self->cancel = new std::atomic<bool> (false);
 }

@@ -2,3 +2,9 @@ mcvolume_element_test = executable('mcvolume_test', 'mcvolume_test.cc',
   dependencies : [mcv_dep, gtest_dep, gstcheck_dep, gst_dep, gstvideo_dep, mcvmeta_dep])
 test('mcvolume element', mcvolume_element_test,
   env : test_env, suite : 'elements', depends : mcvolume_plugin, timeout : 120)
+
+mcvolume_faults_test = executable('mcvolume_faults_test', 'mcvolume_faults_test.cc',
+  dependencies : [mcv_dep, gtest_dep, gstcheck_dep, gst_dep, gstvideo_dep, gstapp_dep,
+    mcvmeta_dep])
+test('mcvolume faults', mcvolume_faults_test,
+  env : test_env, suite : 'elements', depends : mcvolume_plugin, timeout : 180)
