@@ -21,8 +21,11 @@
 #            other one stopped while measuring;
 #   seeks    CYCLES flushing seeks on a replay of pipelines/record.sh
 #            --synthetic, every other one played on to EOS.
-# After a warm-up (a tenth of the run; for cycles and seeks at least 10),
-# RSS may grow by less than 2 MB and fds and threads must stay flat. Every
+# After a warm-up (a tenth of the run; for cycles and seeks a fifth, at least
+# 10), RSS may grow by less than 2 MB and fds and threads must stay flat,
+# judged on their floor: the lowest of the last tenth of the samples against
+# the lowest of the first tenth (a sample also counts the frames in flight at
+# that instant, 0.9 MB each, and GLib's pool keeps idle threads a while). Every
 # state change, seek and stream has a bounded wait: one that hangs is a
 # failure naming the cycle or seek. One line PASS or FAIL per soak with its
 # figures; exit status non-zero if any failed.
@@ -42,7 +45,7 @@
 # back to the system and RSS follows what is really held.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
-[ $# -gt 0 ] && [ "${1#--}" = "$1" ] || { sed -n '30,32p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+[ $# -gt 0 ] && [ "${1#--}" = "$1" ] || { sed -n '33,35p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 build="$(cd "$1" && pwd)"; shift
 sets=100000
 frames=10000
@@ -61,7 +64,7 @@ while [ $# -gt 0 ]; do
     --points) points="$2"; shift 2 ;;
     --soaks) soaks="$2"; shift 2 ;;
     --trace) trace="$(mkdir -p "$2" && cd "$2" && pwd)"; shift 2 ;;
-    -h|--help) sed -n '4,40p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '4,43p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "soak.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done

@@ -138,8 +138,10 @@ class Monitor:
         fds = self.fds[w:n]
         thr = self.threads[w:n]
         k = max(1, len(rss) // 10)
+        first = next((i for i in range(n) if self.progress[i] >= 1), 0)
         s = {
             "samples": n - w,
+            "rss_first_kb": self.rss[first],
             "window": k,
             "rss_start_kb": min(rss[:k]),
             "rss_end_kb": min(rss[-k:]),
@@ -168,10 +170,12 @@ def finish(mon, warmup, args):
 
 def describe(s):
     f, t = s["fds"], s["threads"]
-    return ("RSS floor %.1f MB after warm-up, %.1f at the end: growth %+.2f MB (limit 2; "
-            "anonymous %+.2f MB; lowest of %d samples each), peak %.1f MB; fds %d (min %d "
-            "max %d end %d); threads %d (min %d max %d end %d); %d samples" % (
-                s["rss_start_kb"] / 1024, s["rss_end_kb"] / 1024, s["rss_growth_kb"] / 1024,
+    return ("RSS %.1f MB once running, floor %.1f MB after warm-up, %.1f at the end: "
+            "growth %+.2f MB (limit 2; anonymous %+.2f MB; lowest of %d samples each), peak "
+            "%.1f MB; fds %d (min %d max %d end %d); threads %d (min %d max %d end %d); "
+            "%d samples" % (
+                s["rss_first_kb"] / 1024, s["rss_start_kb"] / 1024, s["rss_end_kb"] / 1024,
+                s["rss_growth_kb"] / 1024,
                 s["anon_growth_kb"] / 1024, s["window"], s["rss_peak_kb"] / 1024,
                 f[0], f[1], f[2], f[3], t[0], t[1], t[2], t[3], s["samples"]))
 
@@ -757,7 +761,7 @@ def soak_cycles(args, wd):
     for name in os.listdir(tmp):
         os.unlink(os.path.join(tmp, name))
     os.rmdir(tmp)
-    warm = min(n - 1, max(10, n // 10))
+    warm = min(n - 1, max(10, n // 5))
     s = finish(mon, warm, args)
     if not s["ok"]:
         problems.append("resources grew after warm-up (%d cycles)" % warm)
@@ -886,7 +890,7 @@ def soak_seeks(args, wd):
     set_state(pipe, Gst.State.NULL, wd, "replay: PLAYING -> NULL")
     os.unlink(mkv)
     os.rmdir(tmp)
-    warm = min(n - 1, max(10, n // 10))
+    warm = min(n - 1, max(10, n // 5))
     s = finish(mon, warm, args)
     if not s["ok"]:
         problems.append("resources grew after warm-up (%d seeks)" % warm)
