@@ -36,8 +36,8 @@
 #
 # Defaults (issue 12): 100000 sets, 10000 frames, 1000 objects, 100 cycles and
 # seeks. --quick: a small run of each (a minute or two), to check the script.
-# --trace DIR writes each soak's samples (seconds, progress, RSS kB, fds,
-# threads) to DIR/SOAK.txt.
+# --trace DIR writes each soak's samples (seconds, progress, RSS and anonymous
+# RSS in kB, fds, threads) to DIR/SOAK.txt.
 #
 # glibc's malloc keeps freed blocks of frame size in its heaps (its mmap
 # threshold adapts upwards), which makes RSS jump by tens of MB with no leak;
@@ -64,7 +64,7 @@ while [ $# -gt 0 ]; do
     --points) points="$2"; shift 2 ;;
     --soaks) soaks="$2"; shift 2 ;;
     --trace) trace="$(mkdir -p "$2" && cd "$2" && pwd)"; shift 2 ;;
-    -h|--help) sed -n '4,43p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '4,45p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "soak.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
