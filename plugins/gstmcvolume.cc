@@ -457,6 +457,16 @@ struct State
   std::vector<mcv::MaskExtent> extents; /* this set's masks, scanned once (buffers kept) */
 };
 
+/* Drops start()'s references to the pads: in stop(), when start() fails
+ * (the base class then does not call stop()), and at finalize. */
+static void
+release_pads (State * st)
+{
+  for (GstMcVolumePad * p : st->pads)
+    gst_object_unref (p);
+  st->pads.clear ();
+}
+
 struct _GstMcVolume
 {
   GstAggregator parent;
@@ -731,6 +741,7 @@ gst_mcvolume_finalize (GObject * object)
   GstMcVolume *self = GST_MCVOLUME (object);
 
   delete self->settings;
+  release_pads (self->state);
   delete self->state;
   delete self->stats;
   delete self->cancel;
@@ -934,18 +945,28 @@ publish_stats (GstMcVolume * self)
   GST_OBJECT_UNLOCK (self);
 }
 
+static gboolean gst_mcvolume_start_checked (GstMcVolume * self);
+
 static gboolean
 gst_mcvolume_start (GstAggregator * agg)
 {
   GstMcVolume *self = GST_MCVOLUME (agg);
+  if (gst_mcvolume_start_checked (self))
+    return TRUE;
+  release_pads (self->state);
+  return FALSE;
+}
+
+static gboolean
+gst_mcvolume_start_checked (GstMcVolume * self)
+{
   State *st = self->state;
 
   GST_OBJECT_LOCK (self);
   Settings s = *self->settings;
   GList *pads = g_list_sort (g_list_copy (GST_ELEMENT (self)->sinkpads),
       compare_pad_index);
-  for (GstMcVolumePad * p : st->pads)
-    gst_object_unref (p);
+  release_pads (st);
   *st = State ();
   for (GList * l = pads; l; l = l->next)
     st->pads.push_back (GST_MCVOLUME_PAD (gst_object_ref (l->data)));
@@ -992,8 +1013,7 @@ gst_mcvolume_stop (GstAggregator * agg)
       G_GUINT64_FORMAT " unmatched frames, skipped %" G_GUINT64_FORMAT " sets",
       st->sets, st->dropped, st->skipped);
   publish_stats (self);         /* the last run's counters stay readable */
-  for (GstMcVolumePad * p : st->pads)
-    gst_object_unref (p);
+  release_pads (st);
   *st = State ();
   return TRUE;
 }

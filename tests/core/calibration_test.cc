@@ -522,7 +522,7 @@ TEST_F(CalibrationFileTest, ValuesNoCameraCanHaveAreRefused) {
       {"camera_matrix", Matrix(3, 3, "1000, 0, 1e5, 0, 1000, 359.5, 0, 0, 1"), "principal point"},
       {"camera_matrix", Matrix(3, 3, "1000, 0, 639.5, 0, 50, 359.5, 0, 0, 1"), "ten-fold"},
       {"distortion_coefficients", Matrix(1, 5, "1e6, 0, 0, 0, 0"), "magnifies"},
-      {"distortion_coefficients", Matrix(1, 5, "-0.9, 0, 0, 0, 0"), "folds"},
+      {"distortion_coefficients", Matrix(1, 5, "-0.9, 0, 0, 0, 0"), "one to one"},
       {"translation_vector", Matrix(3, 1, "0, 0, 1e7"), "1 km"},
       {"image_width", "1e300", "outside"},
       {"image_width", "100000", "32768"},
