@@ -56,7 +56,7 @@ soaks="sets segment objects cycles seeks"
 trace=""
 while [ $# -gt 0 ]; do
   case "$1" in
-    --quick) sets=2000; frames=500; objects=5; cycles=12; shift ;;
+    --quick) sets=2000; frames=1000; objects=5; cycles=12; shift ;;
     --sets) sets="$2"; shift 2 ;;
     --frames) frames="$2"; shift 2 ;;
     --objects) objects="$2"; shift 2 ;;
