@@ -1426,7 +1426,8 @@ static std::vector<HeadFate>
 place_heads (const std::vector<Head> & heads, GstClockTime tolerance, GstClockTime * set_time)
 {
   std::vector<HeadFate> fate (heads.size (), HeadFate::kInSet);
-  const GstClockTime window = 2 * tolerance;
+  /* Saturated: any sync-tolerance is a valid setting. */
+  const GstClockTime window = tolerance > G_MAXUINT64 / 2 ? G_MAXUINT64 : 2 * tolerance;
   size_t best_count = 0;
   GstClockTime best_end = GST_CLOCK_TIME_NONE;
   for (const Head & end : heads) {
@@ -1435,7 +1436,7 @@ place_heads (const std::vector<Head> & heads, GstClockTime tolerance, GstClockTi
     size_t count = 0;
     for (const Head & h : heads)
       if (GST_CLOCK_TIME_IS_VALID (h.running_time) && h.running_time <= end.running_time &&
-          h.running_time + window > end.running_time)
+          end.running_time - h.running_time < window)
         count++;
     if (count > best_count || (count == best_count && end.running_time > best_end)) {
       best_count = count;
@@ -1449,7 +1450,7 @@ place_heads (const std::vector<Head> & heads, GstClockTime tolerance, GstClockTi
     const GstClockTime rt = heads[i].running_time;
     if (!GST_CLOCK_TIME_IS_VALID (rt))
       continue;
-    if (rt + window <= best_end)
+    if (rt <= best_end && best_end - rt >= window)
       fate[i] = HeadFate::kStale;
     else if (rt > best_end)
       fate[i] = HeadFate::kAhead;

@@ -250,7 +250,7 @@ TEST_F(McVolumeFaults, LongMeasurementStopsOnStateChangeAndFlush) {
     rig.Attach();
     SetCaps(rig, b.masks);
     PushSet(rig, b.masks, 0);
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // measuring now
+    std::this_thread::sleep_for(std::chrono::seconds(1));  // measuring now (it takes tens of s)
     const auto t0 = std::chrono::steady_clock::now();
     // A flushing seek's flush reaches every pad with one sequence number.
     const guint32 seqnum = gst_util_seqnum_next();
