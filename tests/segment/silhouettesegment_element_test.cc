@@ -485,6 +485,9 @@ TEST_F(SilhouetteSegmentTest, BackgroundOfAnotherSizeIsAnError) {
   g_error_free(err);
   gst_message_unref(msg);
   gst_harness_teardown(h);
+  // The bus still queues the element's other messages, each holding a ref of
+  // the element, which holds the bus: unset it, or neither is ever freed.
+  gst_element_set_bus(e, nullptr);
   gst_object_unref(bus);
   gst_object_unref(e);
 }
@@ -597,6 +600,7 @@ TEST_F(SilhouetteSegmentTest, GreyFramesWithAReferenceWarnOnTheBus) {
       gst_message_unref(msg);
     }
     gst_harness_teardown(h);
+    gst_element_set_bus(seg, nullptr);
     gst_object_unref(bus);
     gst_object_unref(seg);
   }
