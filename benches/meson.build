@@ -3,6 +3,7 @@
 #   build/benches/mcv-bench-kernel     the Monte Carlo kernel against the
 #                                      straightforward loop, bounds, renderer
 #   build/benches/mcv-bench-segment    segmentation per frame and format
+#   build/benches/mcv-bench-passage    one object's passage hull (core/passage.h)
 #   benches/pipeline-bench.sh BUILD    the elements in gst-launch pipelines
 # docs/PERFORMANCE.md has the figures and how to rerun them.
 benchmark_dep = dependency('benchmark', required : get_option('benchmarks'))
@@ -13,4 +14,5 @@ if benchmark_dep.found()
     dependencies : [mcv_dep, opencv_dep, benchmark_dep, thread_dep])
   executable('mcv-bench-kernel', 'kernel_bench.cc', dependencies : bench_common_dep)
   executable('mcv-bench-segment', 'segment_bench.cc', dependencies : bench_common_dep)
+  executable('mcv-bench-passage', 'passage_bench.cc', dependencies : bench_common_dep)
 endif

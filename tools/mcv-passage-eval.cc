@@ -117,7 +117,7 @@ struct Runner {
       o.record = MeasureObject(obj, names, mp);
       o.record.set_index = set;
       o.clear = obj.bounded && obj.clear_of_border && o.record.complete;
-      if (o.clear) {
+      {
         // The passage reads the soft masks where there are some: the
         // object's pixels of the soft mask inside its hard region's crop.
         ObjectViews soft = obj;
@@ -155,9 +155,9 @@ double AnalyticPassageHull(const TruthObject& tr, const PassageResult& p) {
   const cv::Matx33d A = tr.rotation * cv::Matx33d::diag(tr.axes);
   const cv::Matx33d Ainv = A.inv();
   std::vector<cv::Vec3d> eyes;  // camera centres in the unit-sphere frame of the object
-  for (uint64_t set : p.sets) {
-    const cv::Vec3d centre = tr.position.at(set) + tr.centre_offset;
-    for (const Camera& c : g_rig) eyes.push_back(Ainv * (c.Centre() - centre));
+  for (size_t k = 0; k < p.sets.size(); ++k) {
+    const cv::Vec3d centre = tr.position.at(p.sets[k]) + tr.centre_offset;
+    for (int v : p.set_views[k]) eyes.push_back(Ainv * (g_rig[v].Centre() - centre));
   }
   const double e = std::max({tr.axes[0], tr.axes[1], tr.axes[2]}) + 1;
   cv::RNG rng(12345);

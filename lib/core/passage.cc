@@ -176,6 +176,10 @@ class Fusion {
  public:
   Fusion(const std::vector<const PassageSet*>& sets, const PassageParams& params)
       : sets_(sets), params_(params) {
+    size_t total = 0;
+    for (const PassageSet* s : sets) total += s->views.size();
+    max_outside_ = std::max(params.max_outside,
+                            static_cast<int>(std::floor(params.outside_share * double(total))));
     for (size_t k = 0; k < sets.size(); ++k) {
       first_.push_back(views_.size());
       for (const PassageView& pv : sets[k]->views) {
@@ -206,6 +210,7 @@ class Fusion {
   }
 
   size_t sets() const { return sets_.size(); }
+  int max_outside() const { return max_outside_; }
   size_t views() const { return views_.size(); }
 
   void Place(const std::vector<cv::Vec3d>& d) {
@@ -218,7 +223,7 @@ class Fusion {
   bool Inside(const cv::Vec3d& x) const {
     int outside = 0;
     for (int v : order_)
-      if (views_[v].At(x) < kHalf && ++outside > params_.max_outside) return false;
+      if (views_[v].At(x) < kHalf && ++outside > max_outside_) return false;
     return true;
   }
 
@@ -285,6 +290,7 @@ class Fusion {
   std::vector<FusedView> views_;
   std::vector<size_t> first_;
   std::vector<int> order_;
+  int max_outside_ = 0;
 };
 
 // The points of the consistency measure, in the box.
@@ -313,6 +319,7 @@ PassageSet MakePassageSet(const std::vector<View>& views, const Box& box, uint64
     PassageView pv;
     if (CropView(views[v], static_cast<int>(v), params, &pv)) set.views.push_back(std::move(pv));
   }
+  set.full = !box.Empty() && set.views.size() == views.size();
   return set;
 }
 
@@ -324,7 +331,7 @@ PassageSet MakePassageSet(const ObjectViews& object, uint64_t set_index, int64_t
   set.time_ns = time_ns;
   set.volume_mm3 = set_record.estimate.volume_mm3;
   set.stderr_mm3 = set_record.estimate.stderr_mm3;
-  if (!object.bounded || object.box.Empty()) return set;
+  set.full = object.bounded && !object.box.Empty() && object.clear_of_border;
   for (size_t v = 0; v < object.views.size(); ++v) {
     if (std::find(object.shared_views.begin(), object.shared_views.end(), static_cast<int>(v)) !=
         object.shared_views.end())
@@ -367,6 +374,7 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
   std::vector<double> set_volumes;
   double sum_sq_se = 0;
   for (const PassageSet& s : all_sets) {
+    if (!s.full) continue;
     set_volumes.push_back(s.volume_mm3);
     sum_sq_se += s.stderr_mm3 * s.stderr_mm3;
   }
@@ -377,7 +385,8 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
   {
     std::vector<size_t> idx;
     for (size_t i = 0; i < all_sets.size(); ++i)
-      if (!all_sets[i].views.empty() && !all_sets[i].box.Empty()) idx.push_back(i);
+      if (!all_sets[i].views.empty() && (!all_sets[i].full || !all_sets[i].box.Empty()))
+        idx.push_back(i);
     const bool timed = std::all_of(idx.begin(), idx.end(), [&](size_t i) { return all_sets[i].time_ns >= 0; });
     auto clock = [&](const PassageSet& s) { return timed ? double(s.time_ns) : double(s.set_index); };
     std::sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return clock(all_sets[a]) < clock(all_sets[b]); });
@@ -392,31 +401,41 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
       for (size_t i : idx) sets.push_back(&all_sets[i]);
     }
   }
-  if (static_cast<int>(sets.size()) < std::max(params.min_sets, 2)) {
-    res.note = "passage of " + std::to_string(sets.size()) + " usable sets: the median of the sets";
+  std::vector<size_t> full;  // indices into sets
+  for (size_t k = 0; k < sets.size(); ++k)
+    if (sets[k]->full) full.push_back(k);
+  if (static_cast<int>(full.size()) < std::max(params.min_sets, 2)) {
+    res.note = "passage of " + std::to_string(full.size()) +
+               " sets with the object in every view: the median of the sets";
     return res;
   }
   const bool timed = std::all_of(sets.begin(), sets.end(), [](const PassageSet* s) { return s->time_ns >= 0; });
   const size_t n = sets.size();
-  const size_t ref = n / 2;
+  const size_t ref = full[full.size() / 2];
   std::vector<double> tau(n);
   for (size_t k = 0; k < n; ++k)
     tau[k] = timed ? 1e-9 * double(sets[k]->time_ns - sets[ref]->time_ns)
                    : double(sets[k]->set_index) - double(sets[ref]->set_index);
 
-  // Start: a uniform translation through the sets' box centres.
-  std::vector<cv::Vec3d> centres(n);
-  for (size_t k = 0; k < n; ++k) centres[k] = BoxCentre(sets[k]->box);
+  // Start: a uniform translation through the full sets' box centres.
   cv::Vec3d a, v;
   std::vector<double> residual;
-  FitUniform(tau, centres, &a, &v, &residual);
+  {
+    std::vector<double> full_tau;
+    std::vector<cv::Vec3d> centres;
+    for (size_t k : full) {
+      full_tau.push_back(tau[k]);
+      centres.push_back(BoxCentre(sets[k]->box));
+    }
+    FitUniform(full_tau, centres, &a, &v, &residual);
+  }
   std::vector<cv::Vec3d> d(n);
   if (params.known_motion) v = params.belt_velocity;
   for (size_t k = 0; k < n; ++k) d[k] = tau[k] * v;
 
   auto fused_box = [&](const std::vector<cv::Vec3d>& disp) {
     Box b{-1e300, 1e300, -1e300, 1e300, -1e300, 1e300};
-    for (size_t k = 0; k < n; ++k) {
+    for (size_t k : full) {
       const Box& s = sets[k]->box;
       b.x_l = std::max(b.x_l, s.x_l - disp[k][0]);
       b.x_u = std::min(b.x_u, s.x_u - disp[k][0]);
@@ -445,7 +464,7 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
   // pattern search down to refine_tolerance_mm). Points deep inside all of
   // the set's silhouettes keep full coverage for any small move and are
   // left out of the sum.
-  auto align = [&](size_t k, const std::vector<cv::Vec3d>& hull_points) {
+  auto align = [&](size_t k, const std::vector<cv::Vec3d>& hull_points, double first_step) {
     std::vector<cv::Vec3d> others;
     for (const cv::Vec3d& x : hull_points)
       if (!fusion.DeepInSet(k, x)) others.push_back(x);
@@ -457,7 +476,7 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
       return s;
     };
     double best = score(shift);
-    for (double step = 1.0; step >= params.refine_tolerance_mm; step *= 0.5) {
+    for (double step = first_step; step >= params.refine_tolerance_mm; step *= 0.5) {
       for (int guard = 0; guard < 64; ++guard) {
         int best_dir = -1;
         double best_score = best;
@@ -477,6 +496,25 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
     }
     return shift;
   };
+  // Sets where the object is not in every view have too few views to fix
+  // a displacement on their own: they follow the uniform motion of the
+  // full sets.
+  auto place_partial = [&]() {
+    std::vector<double> full_tau;
+    std::vector<cv::Vec3d> full_d;
+    for (size_t k : full) {
+      full_tau.push_back(tau[k]);
+      full_d.push_back(d[k]);
+    }
+    cv::Vec3d fa, fv;
+    std::vector<double> fr;
+    FitUniform(full_tau, full_d, &fa, &fv, &fr);
+    for (size_t k = 0; k < n; ++k)
+      if (!sets[k]->full) {
+        d[k] = fa + tau[k] * fv;
+        fusion.PlaceSet(k, d[k]);
+      }
+  };
   const int rounds = params.known_motion ? 0 : params.refine_rounds;
   if (rounds > 0) {
     // First pass, outward from the reference: each set is aligned to the
@@ -492,18 +530,20 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
         if (side == 0 && ref + step >= n) continue;
         if (side == 1 && step > ref) continue;
         const size_t k = side == 0 ? ref + step : ref - step;
+        if (!sets[k]->full) continue;  // placed by the full sets' motion below
         d[k] += carried[side];
         fusion.PlaceSet(k, d[k]);
         std::vector<cv::Vec3d> hull;
         for (size_t i = 0; i < points.size(); ++i)
           if (outside[i] == 0) hull.push_back(points[i]);
-        const cv::Vec3d shift = align(k, hull);
+        const cv::Vec3d shift = align(k, hull, step == 1 ? 1.0 : 0.5);
         d[k] += shift;
         carried[side] += shift;
         fusion.PlaceSet(k, d[k]);
         for (size_t i = 0; i < points.size(); ++i)
           if (outside[i] == 0) outside[i] = fusion.OutsideInSet(k, points[i]);
       }
+    place_partial();
     box = fused_box(d);
   }
   // Then rounds over all sets at once, each against all the others (k-of-n).
@@ -522,13 +562,14 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
     for (size_t k = 0; k < n; ++k) {
       std::vector<cv::Vec3d> others;
       for (size_t i = 0; i < np; ++i)
-        if (total[i] - out[i * n + k] <= params.max_outside) others.push_back(points[i]);
-      next[k] = d[k] + align(k, others);
+        if (total[i] - out[i * n + k] <= fusion.max_outside()) others.push_back(points[i]);
+      if (sets[k]->full) next[k] = d[k] + align(k, others, 0.125);
     }
     // The reference stays at d = 0: the passage is measured in its frame.
     const cv::Vec3d anchor = next[ref];
     for (size_t k = 0; k < n; ++k) d[k] = next[k] - anchor;
     fusion.Place(d);
+    place_partial();
     box = fused_box(d);
   }
   if (box.Empty()) {
@@ -536,10 +577,18 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
     return res;
   }
 
-  FitUniform(tau, d, &a, &v, &residual);
+  {
+    std::vector<double> full_tau;
+    std::vector<cv::Vec3d> full_d;
+    for (size_t k : full) {
+      full_tau.push_back(tau[k]);
+      full_d.push_back(d[k]);
+    }
+    FitUniform(full_tau, full_d, &a, &v, &residual);
+  }
   double sq = 0;
   for (double r : residual) sq += r * r;
-  res.alignment_residual_mm = std::sqrt(sq / n);
+  res.alignment_residual_mm = std::sqrt(sq / residual.size());
   res.velocity_mm_s = v;
 
   // The passage volume.
@@ -558,7 +607,7 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
       const cv::Vec3d x = box.At(u[3 * i], u[3 * i + 1], u[3 * i + 2]);
       if (!fusion.Inside(x)) continue;
       h++;
-      if (r < 2) inside_points.push_back(x);
+      if (r == 0) inside_points.push_back(x);
     }
     fractions[r] = double(h) / double(per_rep);
     hits += h;
@@ -587,7 +636,12 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
     misfits += res.set_misfit[k] > params.max_set_misfit;
   }
   res.sets.clear();
-  for (const PassageSet* s : sets) res.sets.push_back(s->set_index);
+  res.set_views.clear();
+  for (const PassageSet* s : sets) {
+    res.sets.push_back(s->set_index);
+    res.set_views.emplace_back();
+    for (const PassageView& pv : s->views) res.set_views.back().push_back(pv.index);
+  }
   res.displacement_mm = d;
   res.reference_set = sets[ref]->set_index;
   if (misfits > params.max_misfit_share * n) {

@@ -51,6 +51,10 @@ struct PassageView {
 // What one frame set contributes to an object's passage.
 struct PassageSet {
   std::vector<PassageView> views;  // the views where the object is inside, clear and alone
+  // The object was inside every view, clear of the border, so its box
+  // bounds it: such sets place the passage (uniform fit, fused box, the
+  // reference) and give the median; the others add their usable views.
+  bool full = false;
   Box box;                         // the set's tight box of the object (world, at that set)
   uint64_t set_index = 0;
   int64_t time_ns = -1;            // running time of the set; < 0: set_index is the clock
@@ -66,12 +70,14 @@ struct PassageCropParams {
 // The object's share of a set for the passage: every view of `object` whose
 // mask is non-empty, keeps margin_px from the image border and is not one
 // of its shared views (objects.h), cropped and copied (the frames may be
-// released afterwards). The set's volume and standard error are taken from
-// `set_record`.
+// released afterwards); also for a set where the object is not inside every
+// view (full is then false). The set's volume and standard error are taken
+// from `set_record`.
 PassageSet MakePassageSet(const ObjectViews& object, uint64_t set_index, int64_t time_ns,
                           const MeasurementRecord& set_record,
                           const PassageCropParams& params = {});
-// The same from plain views of one object (no separation), with their box.
+// The same from plain views of one object (no separation), with their box
+// (full when every view is usable and the box is not empty).
 PassageSet MakePassageSet(const std::vector<View>& views, const Box& box, uint64_t set_index,
                           int64_t time_ns, double volume_mm3, double stderr_mm3,
                           const PassageCropParams& params = {});
@@ -79,12 +85,16 @@ PassageSet MakePassageSet(const std::vector<View>& views, const Box& box, uint64
 struct PassageParams {
   EstimatorParams estimator;  // points, sampler seed, replicates (the sampler is Sobol')
   int max_views = 240;        // the views fused at most (sets evenly thinned beyond it)
-  int min_sets = 3;           // fewer sets: the median
+  int min_sets = 3;           // fewer full sets: the median
   double blur_sigma_px = 1.0; // Gaussian smoothing of every coverage map (0 = none)
-  int max_outside = 2;        // a point survives when at most this many views see it outside
+  // A point survives when at most max(max_outside, outside_share x views)
+  // views see it outside: the views that graze a surface point, and so
+  // carve it by their silhouettes' errors, grow with the views fused.
+  int max_outside = 2;
+  double outside_share = 0.02;
   int refine_rounds = 3;      // alignment refinement rounds (0 = the uniform fit only)
   uint32_t refine_points = 1u << 14;  // points of the consistency measure
-  double refine_tolerance_mm = 0.005;  // the refinement's final step
+  double refine_tolerance_mm = 0.008;  // the refinement's final step
   // A set whose silhouettes (three pixels in from their outline) the
   // passage hull leaves uncovered by more than this share does not fit a
   // rigid translation.
@@ -108,18 +118,20 @@ struct PassageResult {
   // translation (a constant velocity in time): small when the silhouettes
   // agree with a steady belt.
   double alignment_residual_mm = -1;
-  double set_volume_mm3 = 0;   // median of the sets' own volumes
+  double set_volume_mm3 = 0;   // median of the full sets' own volumes
   double set_stderr_mm3 = 0;   // its standard error (1.2533 sqrt(sum se^2) / n)
   uint64_t reference_set = 0;  // d = 0 at this set
   std::vector<uint64_t> sets;            // set indices fused, in time order
   std::vector<cv::Vec3d> displacement_mm;  // d_k of each fused set
+  std::vector<std::vector<int>> set_views;  // the views fused of each set (PassageView::index)
   std::vector<double> set_misfit;        // share of each set's silhouettes the passage hull misses
   cv::Vec3d velocity_mm_s = {0, 0, 0};   // of the uniform fit (per set when no times)
   std::string note;
 };
 
 // The passage measurement of one object from its sets (any order; sets
-// without views are skipped).
+// without views are skipped). Sets that are not full are placed by the
+// uniform fit of the full ones and then refined like them.
 PassageResult MeasurePassage(const std::vector<PassageSet>& sets, const PassageParams& params);
 
 // Evenly thins the sets until they hold at most max_views views (the first

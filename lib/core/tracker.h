@@ -42,8 +42,8 @@ struct Observation {
   bool clear = false;
   MeasurementRecord record;
   // kPassage: the object's share of the set (MakePassageSet: its views that
-  // are inside, clear of the border and alone); kept for clear sets. Null:
-  // the set adds no views.
+  // are inside, clear of the border and alone), for every set where the
+  // object was seen, whether clear or not. Null: the set adds no views.
   std::shared_ptr<const PassageSet> passage;
 };
 
@@ -83,16 +83,16 @@ class ObjectTracker {
     std::vector<MeasurementRecord> partial;  // the others
     std::vector<PassageSet> passage;         // kPassage: the clear sets' views
     void Add(const Observation& obs, bool keep_passage, int max_passage_views) {
-      if (!obs.clear) {
+      if (!obs.clear)
         partial.push_back(obs.record);
-      } else {
+      else
         (obs.record.shared_views.empty() ? clear : shared).push_back(obs.record);
-        // A set with shared views still gives its other views (MakePassageSet
-        // leaves the shared ones out).
-        if (keep_passage && obs.passage && !obs.passage->views.empty()) {
-          passage.push_back(*obs.passage);
-          ThinPassage(&passage, max_passage_views);
-        }
+      // Every set gives the views where the object is inside, clear and
+      // alone (MakePassageSet leaves the others out), also one with shared
+      // views or where the object is not yet inside every view.
+      if (keep_passage && obs.passage && !obs.passage->views.empty()) {
+        passage.push_back(*obs.passage);
+        ThinPassage(&passage, max_passage_views);
       }
     }
   };

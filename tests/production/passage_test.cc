@@ -47,14 +47,25 @@ using ShapeAt = std::function<std::shared_ptr<const Shape>(const cv::Vec3d& posi
 
 struct Passage {
   std::vector<PassageSet> sets;
+  int views() const {
+    int n = 0;
+    for (const PassageSet& s : sets) n += static_cast<int>(s.views.size());
+    return n;
+  }
+  int full() const {
+    int n = 0;
+    for (const PassageSet& s : sets) n += s.full;
+    return n;
+  }
   std::vector<cv::Vec3d> position;   // per set index: the object's true position
   std::vector<Observation> observations;
   double exact_mm3 = 0;
 };
 
 // The object moved along the belt from -span to +span (mm, about the rig
-// centre) in steps; every set where it is fully in view becomes a passage
-// set (exact masks, SeparateObjects, Measure for the set's own volume).
+// centre) in steps; every set where the top view sees it gives a passage
+// set of its usable views (exact masks, SeparateObjects, Measure for the
+// set's own volume).
 Passage RenderPassage(int width, const ShapeAt& shape_at, double step_mm, double y_mm,
                       double span_mm = 200) {
   const std::vector<Camera> rig = RigAt(width);
@@ -82,10 +93,8 @@ Passage RenderPassage(int width, const ShapeAt& shape_at, double step_mm, double
     o.record = MeasureObject(obj, {"top", "east", "north", "west", "south"}, mp);
     o.record.set_index = set;
     o.clear = obj.bounded && obj.clear_of_border && o.record.complete;
-    if (o.clear) {
-      o.passage = std::make_shared<PassageSet>(MakePassageSet(obj, set, -1, o.record));
-      p.sets.push_back(*o.passage);
-    }
+    o.passage = std::make_shared<PassageSet>(MakePassageSet(obj, set, -1, o.record));
+    if (!o.passage->views.empty()) p.sets.push_back(*o.passage);
     p.observations.push_back(o);
   }
   return p;
@@ -100,9 +109,10 @@ VolumeEstimate ExactPassageHull(const std::vector<Camera>& rig, const Passage& p
   const cv::Matx33d Ainv = A.inv();
   const cv::Vec3d centre = p.position[r.reference_set] + centre_offset;
   std::vector<cv::Vec3d> eyes;  // camera centres in the unit-sphere frame
-  for (uint64_t set : r.sets)
-    for (const Camera& c : rig)
-      eyes.push_back(Ainv * (c.Centre() - (p.position[set] - p.position[r.reference_set]) - centre));
+  for (size_t k = 0; k < r.sets.size(); ++k)
+    for (int v : r.set_views[k])
+      eyes.push_back(Ainv * (rig[v].Centre() - (p.position[r.sets[k]] - p.position[r.reference_set]) -
+                             centre));
   EstimatorParams ep;
   ep.points = 400000;
   return EstimateVolume(
@@ -218,13 +228,14 @@ TEST_P(PassageVolume, WithinHalfAPercentOfTheExactPassageHull) {
   const cv::Vec3d axes = c.ball ? cv::Vec3d(36.8, 36.8, 36.8) : cv::Vec3d(40, 28, 22);
   const double yaw = c.ball ? 0 : 30;
   const Passage p = RenderPassage(c.width, Ellipsoid(axes, yaw), 10, 0);
-  ASSERT_GE(p.sets.size(), 15u);
+  ASSERT_GE(p.full(), 15);
+  ASSERT_GT(p.views(), 5 * p.full());  // sets not fully in view add views too
   PassageParams params;
   params.estimator.points = 100000;
   const PassageResult r = MeasurePassage(p.sets, params);
   ASSERT_TRUE(r.ok) << r.note;
   EXPECT_EQ(r.sets_used, static_cast<int>(p.sets.size()));
-  EXPECT_EQ(r.views_used, static_cast<int>(5 * p.sets.size()));
+  EXPECT_EQ(r.views_used, p.views());
   const double exact = p.exact_mm3, se = r.estimate.stderr_mm3;
   EXPECT_GT(se, 0);
   EXPECT_LT(se, 0.002 * exact);
@@ -270,7 +281,7 @@ TEST(Passage, AnObjectThatRollsFallsBackToTheMedian) {
   // An ellipsoid turning about the belt's cross axis as it moves (1.2
   // degrees per mm: it rolls over a third of a turn through the view).
   const Passage p = RenderPassage(640, Ellipsoid({40, 28, 22}, 0, 1.2), 10, 0);
-  ASSERT_GE(p.sets.size(), 10u);
+  ASSERT_GE(p.full(), 10);
   PassageParams params;
   params.estimator.points = 20000;
   const PassageResult r = MeasurePassage(p.sets, params);
@@ -283,8 +294,10 @@ TEST(Passage, AnObjectThatRollsFallsBackToTheMedian) {
 
 TEST(Passage, TooFewSetsIsTheMedian) {
   const Passage p = RenderPassage(640, Ball(30), 10, 0);
-  ASSERT_GE(p.sets.size(), 3u);
-  std::vector<PassageSet> two(p.sets.begin(), p.sets.begin() + 2);
+  std::vector<PassageSet> two;
+  for (const PassageSet& s : p.sets)
+    if (s.full && two.size() < 2) two.push_back(s);
+  ASSERT_EQ(two.size(), 2u);
   PassageParams params;
   const PassageResult r = MeasurePassage(two, params);
   EXPECT_FALSE(r.ok);
@@ -308,7 +321,7 @@ TEST(Tracker, PassageGivesOneRecordFromEveryView) {
   ASSERT_TRUE(t.passage.ok) << t.passage.note;
   EXPECT_EQ(t.record.object_id, 0);
   EXPECT_EQ(t.record.views, t.passage.views_used);
-  EXPECT_EQ(t.passage.views_used, static_cast<int>(5 * p.sets.size()));
+  EXPECT_EQ(t.passage.views_used, p.views());
   EXPECT_DOUBLE_EQ(t.record.estimate.volume_mm3, t.passage.estimate.volume_mm3);
   EXPECT_TRUE(t.record.note.empty()) << t.record.note;
   // set-volume is the median of the clear sets, as combine=median gives it.
