@@ -1,18 +1,43 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs every test (meson test runs them
-# on a private plugin registry pointed at the build tree). Exits non-zero if
-# any test fails.
+# on a private plugin registry pointed at the build tree), then the whole
+# suite again under AddressSanitizer and UBSan in ./build-asan
+# (scripts/sanitize.sh). Exits non-zero if any test fails in either; the last
+# line counts both.
+#   scripts/test.sh [--no-sanitizers] [meson test arguments]
+# --no-sanitizers (or MCV_SANITIZERS=0) runs the normal suite only.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
+sanitizers=${MCV_SANITIZERS:-1}
+args=()
+for a in "$@"; do
+  if [ "$a" = --no-sanitizers ]; then sanitizers=0; else args+=("$a"); fi
+done
 "$here/scripts/deps.sh"
 "$here/scripts/build.sh"
 cd "$here"
 set +e
-meson test -C build --print-errorlogs --num-processes 2 "$@" 2>&1 \
+meson test -C build --print-errorlogs --num-processes 2 "${args[@]}" 2>&1 \
   | tee build/meson-logs/test-run.txt
 status=${PIPESTATUS[0]}
 set -e
-count() { awk -v k="$1" '$1 == k ":" { print $2 }' build/meson-logs/test-run.txt | tail -n 1; }
-ok=$(count Ok); fail=$(count Fail); timeouts=$(count Timeout)
-echo "${ok:-0} passed, $(( ${fail:-0} + ${timeouts:-0} )) failed"
+count() { awk -v k="$1" '$1 == k ":" { print $2 }' "$2" | tail -n 1; }
+passed() { local n; n=$(count Ok "$1"); echo "${n:-0}"; }
+failed() { local f t; f=$(count Fail "$1"); t=$(count Timeout "$1"); echo $(( ${f:-0} + ${t:-0} )); }
+ok=$(passed build/meson-logs/test-run.txt); fail=$(failed build/meson-logs/test-run.txt)
+echo "normal: $ok passed, $fail failed"
+if [ "$sanitizers" != 0 ]; then
+  san_log=build-asan/meson-logs/test-run.txt
+  rm -f "$san_log"
+  set +e
+  bash "$here/scripts/sanitize.sh" "${args[@]}"
+  san_status=$?
+  set -e
+  san_ok=0; san_fail=1  # a sanitizer build that did not get to its tests
+  if [ -f "$san_log" ]; then san_ok=$(passed "$san_log"); san_fail=$(failed "$san_log"); fi
+  [ "$san_status" -eq 0 ] || [ "$san_fail" -gt 0 ] || san_fail=1
+  ok=$(( ok + san_ok )); fail=$(( fail + san_fail ))
+  [ "$status" -ne 0 ] || status=$san_status
+fi
+echo "$ok passed, $fail failed"
 exit "$status"
