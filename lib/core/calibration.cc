@@ -49,6 +49,27 @@ cv::Mat ReadMatrix(const cv::FileNode& parent, const std::string& key, const std
   if (node.empty() || node.isNone()) {
     throw CalibrationError(file, prefix + key, "missing");
   }
+  // OpenCV sizes the matrix from rows and cols before it reads the data, and
+  // reads a rows or cols that is not a number as INT_MAX (a 16 GB matrix):
+  // both are checked first. No key of a camera holds more than 14 values.
+  constexpr int kMaxSide = 16;
+  if (node.isMap()) {
+    const cv::FileNode r = node["rows"], c = node["cols"], data = node["data"];
+    if (!r.isInt() || !c.isInt())
+      throw CalibrationError(file, prefix + key, "is not a matrix (rows and cols must be whole numbers)");
+    const int nr = static_cast<int>(r), nc = static_cast<int>(c);
+    if (nr < 1 || nc < 1 || nr > kMaxSide || nc > kMaxSide)
+      throw CalibrationError(file, prefix + key,
+                             "is " + std::to_string(nr) + "x" + std::to_string(nc) +
+                                 ": no calibration matrix has sides outside 1 .. 16");
+    if (!data.isSeq() || data.size() != static_cast<size_t>(nr) * static_cast<size_t>(nc))
+      throw CalibrationError(file, prefix + key,
+                             "is not a matrix (its data must hold rows x cols = " +
+                                 std::to_string(nr * nc) + " values)");
+  } else if (node.isSeq() && node.size() > static_cast<size_t>(kMaxSide * kMaxSide)) {
+    throw CalibrationError(file, prefix + key, "holds " + std::to_string(node.size()) +
+                                                   " values: more than any calibration matrix");
+  }
   cv::Mat m;
   try {
     if (node.isSeq()) {

@@ -163,7 +163,11 @@ MeasurementRecord MeasureHard(const std::vector<View>& views, const std::vector<
     rec.note = "the silhouette cones do not meet";
     return rec;
   }
-  if (params.check_consistency) CheckConsistency(views, names, params, box, &rec);
+  // A silhouette cut by its image border is already flagged, and the box
+  // then leaves out what that camera could not see: the check would name
+  // views for it. It holds complete records to the calibration.
+  if (params.check_consistency && rec.incomplete_views.empty())
+    CheckConsistency(views, names, params, box, &rec);
   return rec;
 }
 

@@ -58,7 +58,8 @@ bool TouchesBorder(const cv::Mat& mask);
 // does a box in which no point lies inside every silhouette (the cones do
 // not meet), which is never complete. Views whose silhouettes disagree
 // with the others' are measured, named in inconsistent_views, and make the
-// record incomplete with a note. Throws Cancelled (core/cancel.h) when
+// record incomplete with a note (checked when no silhouette is empty or
+// cut by the border: those records are incomplete already). Throws Cancelled (core/cancel.h) when
 // params.estimator.cancel is set while it runs.
 MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std::string>& names,
                           const MeasureParams& params);

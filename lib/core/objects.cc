@@ -11,7 +11,7 @@ namespace mcv {
 namespace {
 
 bool ClearOfBorder(const cv::Mat& mask, int margin) {
-  const cv::Rect r = cv::boundingRect(mask);
+  const cv::Rect r = MaskBoundingRect(mask);
   if (r.area() == 0) return false;
   return r.x >= margin && r.y >= margin && r.x + r.width <= mask.cols - margin &&
          r.y + r.height <= mask.rows - margin;
