@@ -75,7 +75,7 @@ GstStructure* StatsWhen(GstElement* element, const char* field, guint64 value) {
     GstStructure* stats = Stats(element);
     guint64 v = 0;
     gst_structure_get_uint64(stats, field, &v);
-    if (v >= value || tries == 300) return stats;
+    if (v >= value || tries == 3000) return stats;  // 30 s: sanitized builds are slow
     gst_structure_free(stats);
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -218,7 +218,7 @@ TEST_F(McVolumeFaults, CameraBehindIsDroppedNamedAndNoSetIsLost) {
   // The last set may wait for sink_1's next frame: its end of stream lets
   // the set go.
   gst_harness_push_event(rig.h(1), gst_event_new_eos());
-  for (int tries = 0; tries < 200 && records.size() < static_cast<size_t>(sets); ++tries) {
+  for (int tries = 0; tries < 3000 && records.size() < static_cast<size_t>(sets); ++tries) {
     if (GstBuffer* out = gst_harness_try_pull(rig.h(0))) {
       records.push_back(JsonOf(out));
       gst_buffer_unref(out);
@@ -471,7 +471,8 @@ std::vector<std::string> BeltRecords(int top_frames) {
   gst_element_set_state(pipe, GST_STATE_PLAYING);
   std::vector<std::string> records;
   for (;;) {
-    GstSample* sample = gst_app_sink_try_pull_sample(GST_APP_SINK(sink), 60 * GST_SECOND);
+    // Until end of stream (a hang is the test's timeout).
+    GstSample* sample = gst_app_sink_try_pull_sample(GST_APP_SINK(sink), 600 * GST_SECOND);
     if (!sample) break;
     records.push_back(JsonOf(gst_sample_get_buffer(sample)));
     gst_sample_unref(sample);
