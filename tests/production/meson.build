@@ -21,5 +21,7 @@ test('objects sharing a view', production_shared_views_test,
 
 production_passage_test = executable('production_passage_test', 'passage_test.cc',
   dependencies : [mcv_dep, gtest_dep])
+# Suite 'passage' as well: scripts/sanitize.sh leaves it out until it has
+# been run whole under the sanitizers (docs/RELIABILITY.md).
 test('passage hull', production_passage_test,
-  env : test_env, suite : 'production', timeout : 600)
+  env : test_env, suite : ['production', 'passage'], timeout : 600)
