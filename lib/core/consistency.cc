@@ -22,6 +22,7 @@ struct Grown {
   bool distorted = false;
   double P[3][4] = {};   // K [R | t], for pinhole views
   cv::Mat mask;          // grown silhouette over rect
+  cv::Mat grown_buffer;  // its storage, kept between sets
   cv::Rect rect;         // in image pixels
   cv::Rect silhouette;   // the silhouette's own bounding rectangle
 };
@@ -68,6 +69,27 @@ bool ClipToBox(const Ray& ray, const Box& box, double* s0, double* s1) {
   return true;
 }
 
+// The steps 0 .. n-1 of a ray in bit-reversed order (0.5, 0.25, 0.75, ...
+// of the segment): the same points, but a ray through the object usually
+// meets the others' hull within its first few, since the object fills much
+// of the box. Only the order of the tests changes, not their outcome.
+const std::vector<int>& StepOrder(int n) {
+  thread_local std::vector<int> order;
+  thread_local int for_n = -1;
+  if (for_n == n) return order;
+  int bits = 0;
+  while ((1 << bits) < n) ++bits;
+  order.clear();
+  for (int k = 0; k < (1 << bits); ++k) {
+    int r = 0;
+    for (int b = 0; b < bits; ++b)
+      if (k & (1 << b)) r |= 1 << (bits - 1 - b);
+    if (r < n) order.push_back(r);
+  }
+  for_n = n;
+  return order;
+}
+
 cv::Mat SquareKernel(int margin) {
   return cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * margin + 1, 2 * margin + 1));
 }
@@ -86,7 +108,14 @@ std::vector<ViewAgreement> CheckViewAgreement(const std::vector<View>& views, co
   const int margin = std::max(0, params.margin_px);
   // Each usable view's silhouette rectangle, grown silhouette, and pixels
   // well inside.
-  std::vector<Grown> grown(views.size());
+  // Kept between sets (one per calling thread): no allocation once warm.
+  thread_local std::vector<Grown> grown;
+  thread_local cv::Mat padded, inner_buffer;
+  grown.resize(views.size());
+  for (Grown& g : grown) {
+    g.camera = nullptr;
+    g.rect = g.silhouette = cv::Rect();
+  }
   std::vector<bool> usable(views.size(), false);
   int usable_count = 0;
   for (size_t i = 0; i < views.size(); ++i) {
@@ -110,9 +139,10 @@ std::vector<ViewAgreement> CheckViewAgreement(const std::vector<View>& views, co
                       rect.height + 2 * margin) &
              cv::Rect(0, 0, v.mask.cols, v.mask.rows);
     if (margin > 0)
-      cv::dilate(v.mask(g.rect), g.mask, SquareKernel(margin));
+      cv::dilate(v.mask(g.rect), g.grown_buffer, SquareKernel(margin));
     else
-      g.mask = v.mask(g.rect);
+      v.mask(g.rect).copyTo(g.grown_buffer);
+    g.mask = g.grown_buffer;
     usable[i] = true;
     ++usable_count;
   }
@@ -127,11 +157,10 @@ std::vector<ViewAgreement> CheckViewAgreement(const std::vector<View>& views, co
     // too thin to have any), on a grid of about `samples` of them.
     cv::Mat inner;
     if (margin > 0) {
-      cv::Mat padded;
       cv::copyMakeBorder(v.mask(rect), padded, margin, margin, margin, margin,
                          cv::BORDER_CONSTANT, 0);
-      cv::erode(padded, inner, SquareKernel(margin));
-      inner = inner(cv::Rect(margin, margin, rect.width, rect.height));
+      cv::erode(padded, inner_buffer, SquareKernel(margin));
+      inner = inner_buffer(cv::Rect(margin, margin, rect.width, rect.height));
     } else {
       inner = v.mask(rect);
     }
@@ -152,7 +181,8 @@ std::vector<ViewAgreement> CheckViewAgreement(const std::vector<View>& views, co
         bool met = false;
         if (ClipToBox(ray, box, &s0, &s1)) {
           const double ds = (s1 - s0) / params.steps;
-          for (int k = 0; k < params.steps && !met; ++k) {
+          for (int k : StepOrder(params.steps)) {
+            if (met) break;
             const cv::Vec3d X = ray.At(s0 + (k + 0.5) * ds);
             bool all = true;
             for (size_t j = 0; j < views.size() && all; ++j)
