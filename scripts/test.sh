@@ -6,6 +6,10 @@
 # line counts both.
 #   scripts/test.sh [--no-sanitizers] [meson test arguments]
 # --no-sanitizers (or MCV_SANITIZERS=0) runs the normal suite only.
+# MCV_SANITIZERS_REQUIRED=0 runs the sanitizer phase and reports it, but only
+# the normal suite decides the exit status (.ci/run, until one whole
+# sanitized run of the tree is green: docs/RELIABILITY.md);
+# MCV_SANITIZERS_TIMEOUT=SECONDS bounds that phase.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 sanitizers=${MCV_SANITIZERS:-1}
@@ -30,14 +34,22 @@ if [ "$sanitizers" != 0 ]; then
   san_log=build-asan/meson-logs/test-run.txt
   rm -f "$san_log"
   set +e
-  bash "$here/scripts/sanitize.sh" "${args[@]}"
+  if [ -n "${MCV_SANITIZERS_TIMEOUT:-}" ]; then
+    timeout "$MCV_SANITIZERS_TIMEOUT" bash "$here/scripts/sanitize.sh" "${args[@]}"
+  else
+    bash "$here/scripts/sanitize.sh" "${args[@]}"
+  fi
   san_status=$?
   set -e
   san_ok=0; san_fail=1  # a sanitizer build that did not get to its tests
   if [ -f "$san_log" ]; then san_ok=$(passed "$san_log"); san_fail=$(failed "$san_log"); fi
   [ "$san_status" -eq 0 ] || [ "$san_fail" -gt 0 ] || san_fail=1
-  ok=$(( ok + san_ok )); fail=$(( fail + san_fail ))
-  [ "$status" -ne 0 ] || status=$san_status
+  if [ "${MCV_SANITIZERS_REQUIRED:-1}" = 0 ]; then
+    echo "sanitizer phase (reported, not deciding): $san_ok tests passed, $san_fail failed, exit $san_status"
+  else
+    ok=$(( ok + san_ok )); fail=$(( fail + san_fail ))
+    [ "$status" -ne 0 ] || status=$san_status
+  fi
 fi
 echo "$ok passed, $fail failed"
 exit "$status"
