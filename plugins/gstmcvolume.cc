@@ -448,6 +448,7 @@ struct State
   guint64 skipped = 0;                  /* sets with fewer than min-views */
   guint64 records = 0;                  /* records emitted */
   guint64 cancelled = 0;                /* measurements stopped by a flush or stop */
+  gint top_slot = -1;                   /* the top camera's pad (find_top_slot) */
   bool warned_no_top = false;           /* per-object sets without the top view */
   std::vector<GstMcVolumePad *> ended;  /* pads warned about ending early */
   std::unique_ptr<mcv::ObjectTracker> tracker = std::make_unique<mcv::ObjectTracker> ();
@@ -945,6 +946,25 @@ publish_stats (GstMcVolume * self)
   GST_OBJECT_UNLOCK (self);
 }
 
+/* The slot of the top camera among all pads: role=top, else the one looking
+ * most downwards. The cameras' poses and roles are fixed from start() on
+ * (an inline camera's size comes later, its pose does not). */
+static gint
+find_top_slot (const State * st)
+{
+  std::vector<mcv::View> cams (st->pads.size ());
+  for (size_t i = 0; i < st->pads.size (); ++i) {
+    GstMcVolumePad *pad = st->pads[i];
+    GST_OBJECT_LOCK (pad);
+    const bool top = pad->role == GST_MCVOLUME_ROLE_TOP;
+    GST_OBJECT_UNLOCK (pad);
+    if (top)
+      return (gint) i;
+    cams[i].camera = pad->state->camera;
+  }
+  return mcv::FindTopView (cams);
+}
+
 static gboolean gst_mcvolume_start_checked (GstMcVolume * self);
 
 static gboolean
@@ -1000,7 +1020,10 @@ gst_mcvolume_start_checked (GstMcVolume * self)
   tp.combine = s.combine == GST_MCVOLUME_COMBINE_MEAN ?
       mcv::CombineKind::kMean : mcv::CombineKind::kMedian;
   st->tracker = std::make_unique<mcv::ObjectTracker> (tp);
-  return gst_mcvolume_load_cameras (self, s);
+  if (!gst_mcvolume_load_cameras (self, s))
+    return FALSE;
+  st->top_slot = find_top_slot (st);
+  return TRUE;
 }
 
 static gboolean
@@ -1509,28 +1532,6 @@ note_in_step (GstMcVolume * self, size_t slot)
   c.warned = false;
 }
 
-/* The slot of the top camera among all pads (role=top, else the one looking
- * most downwards), or -1 before every camera is known. */
-static gint
-top_slot (const State * st)
-{
-  std::vector<mcv::View> cams;
-  for (size_t i = 0; i < st->pads.size (); ++i) {
-    GstMcVolumePad *pad = st->pads[i];
-    GST_OBJECT_LOCK (pad);
-    const bool top = pad->role == GST_MCVOLUME_ROLE_TOP;
-    GST_OBJECT_UNLOCK (pad);
-    if (top)
-      return (gint) i;
-    if (!pad->state->have_camera && pad->state->source.empty ())
-      return -1;
-    mcv::View v;
-    v.camera = pad->state->camera;
-    cams.push_back (v);
-  }
-  return mcv::FindTopView (cams);
-}
-
 /* The properties that size the work of one measurement, for messages. */
 static std::string
 work_properties (const Settings & s)
@@ -1778,7 +1779,7 @@ gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
         anchor = &h;
   }
 
-  const gint top = top_slot (st);
+  const gint top = st->top_slot;
   gint top_index = -1;
   for (size_t i = 0; i < heads.size () && ret == GST_FLOW_OK; ++i) {
     if (fate[i] != HeadFate::kInSet || heads[i].gap)
