@@ -4,6 +4,8 @@
 #                                      straightforward loop, bounds, renderer
 #   build/benches/mcv-bench-segment    segmentation per frame and format
 #   build/benches/mcv-bench-passage    one object's passage hull (core/passage.h)
+#   build/benches/mcv-bench-stop       how long mcvolume takes to stop a
+#                                      measurement under way
 #   benches/pipeline-bench.sh BUILD    the elements in gst-launch pipelines
 # docs/PERFORMANCE.md has the figures and how to rerun them.
 benchmark_dep = dependency('benchmark', required : get_option('benchmarks'))
@@ -15,4 +17,12 @@ if benchmark_dep.found()
   executable('mcv-bench-kernel', 'kernel_bench.cc', dependencies : bench_common_dep)
   executable('mcv-bench-segment', 'segment_bench.cc', dependencies : bench_common_dep)
   executable('mcv-bench-passage', 'passage_bench.cc', dependencies : bench_common_dep)
+endif
+
+# Needs no Google Benchmark: a GStreamer program timing one stop at a time.
+if get_option('benchmarks').allowed()
+  executable('mcv-bench-stop', 'stop_bench.cc',
+    cpp_args : ['-DMCV_SOURCE_DIR="@0@"'.format(meson.project_source_root()),
+                '-DMCV_BUILD_DIR="@0@"'.format(meson.project_build_root())],
+    dependencies : [gst_dep])
 endif

@@ -1950,6 +1950,29 @@ gst_mcvolume_negotiated_src_caps (GstAggregator * agg, GstCaps * caps)
   return parent->negotiated_src_caps ? parent->negotiated_src_caps (agg, caps) : TRUE;
 }
 
+/* A flushing seek from downstream: the base class stops the streaming
+ * thread before it forwards the seek upstream, so the measurement under way
+ * is stopped first. The flag comes down again once the seek is done, also
+ * when no source could seek (no flush then reaches the sink pads). */
+static gboolean
+gst_mcvolume_src_event (GstAggregator * agg, GstEvent * event)
+{
+  GstMcVolume *self = GST_MCVOLUME (agg);
+  bool flushing_seek = false;
+  if (GST_EVENT_TYPE (event) == GST_EVENT_SEEK) {
+    GstSeekFlags flags;
+    gst_event_parse_seek (event, NULL, NULL, &flags, NULL, NULL, NULL, NULL);
+    flushing_seek = (flags & GST_SEEK_FLAG_FLUSH) != 0;
+  }
+  if (flushing_seek)
+    self->cancel->store (true);
+  const gboolean ret =
+      GST_AGGREGATOR_CLASS (gst_mcvolume_parent_class)->src_event (agg, event);
+  if (flushing_seek)
+    self->cancel->store (false);
+  return ret;
+}
+
 /* Going to READY stops a measurement under way before the base class waits
  * for the streaming thread. */
 static GstStateChangeReturn
@@ -2141,6 +2164,7 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
   agg_class->start = GST_DEBUG_FUNCPTR (gst_mcvolume_start);
   agg_class->stop = GST_DEBUG_FUNCPTR (gst_mcvolume_stop);
   agg_class->sink_event = GST_DEBUG_FUNCPTR (gst_mcvolume_sink_event);
+  agg_class->src_event = GST_DEBUG_FUNCPTR (gst_mcvolume_src_event);
   agg_class->aggregate = GST_DEBUG_FUNCPTR (gst_mcvolume_aggregate);
   agg_class->get_next_time = gst_aggregator_simple_get_next_time;
   agg_class->fixate_src_caps = GST_DEBUG_FUNCPTR (gst_mcvolume_fixate_src_caps);

@@ -164,10 +164,12 @@ TEST_F(McVolumeFaults, CameraAheadIsNamedOnceAndTheOthersKeepMeasuring) {
             GST_FLOW_OK);
   const int sets = 8;
   for (int k = 0; k < sets; ++k) {
-    for (int i = 0; i < 5; ++i)
-      if (i != 3)
+    for (int i = 0; i < 5; ++i) {
+      if (i != 3) {
         ASSERT_EQ(gst_harness_push(rig.h(i), MaskBuffer(b.masks[i], k * kFrame, kFrame)),
                   GST_FLOW_OK);
+      }
+    }
     GstBuffer* out = gst_harness_pull(rig.h(0));
     ASSERT_NE(out, nullptr) << "set " << k;
     const std::string json = JsonOf(out);
@@ -206,10 +208,12 @@ TEST_F(McVolumeFaults, CameraBehindIsDroppedNamedAndNoSetIsLost) {
   for (int k = 0; k < sets; ++k) {
     ASSERT_EQ(gst_harness_push(rig.h(1), MaskBuffer(b.masks[1], k * kFrame, kFrame)),
               GST_FLOW_OK);
-    for (int i = 0; i < 5; ++i)
-      if (i != 1)
+    for (int i = 0; i < 5; ++i) {
+      if (i != 1) {
         ASSERT_EQ(gst_harness_push(rig.h(i), MaskBuffer(b.masks[i], start + k * kFrame, kFrame)),
                   GST_FLOW_OK);
+      }
+    }
     while (GstBuffer* out = gst_harness_try_pull(rig.h(0))) {
       records.push_back(JsonOf(out));
       gst_buffer_unref(out);
@@ -245,7 +249,7 @@ TEST_F(McVolumeFaults, CameraBehindIsDroppedNamedAndNoSetIsLost) {
 // element goes to NULL, and when a flush comes.
 TEST_F(McVolumeFaults, LongMeasurementStopsOnStateChangeAndFlush) {
   const Masks& b = BallMasks();
-  for (const char* how : {"state", "flush"}) {
+  for (const char* how : {"state", "flush", "seek"}) {
     Rig rig(5, "rig=" + b.rig_file + " points=4294967295");
     rig.Attach();
     SetCaps(rig, b.masks);
@@ -261,10 +265,17 @@ TEST_F(McVolumeFaults, LongMeasurementStopsOnStateChangeAndFlush) {
         EXPECT_TRUE(gst_harness_push_event(rig.h(i), ev));
       }
     };
-    if (std::string(how) == "state")
+    if (std::string(how) == "state") {
       EXPECT_EQ(gst_element_set_state(rig.element(), GST_STATE_NULL), GST_STATE_CHANGE_SUCCESS);
-    else
+    } else if (std::string(how) == "seek") {
+      // A flushing seek from downstream: the base class joins the streaming
+      // thread before it forwards the seek (which the harness cannot do).
+      gst_harness_push_upstream_event(
+          rig.h(0), gst_event_new_seek(1.0, GST_FORMAT_TIME, GST_SEEK_FLAG_FLUSH,
+                                       GST_SEEK_TYPE_SET, 0, GST_SEEK_TYPE_NONE, -1));
+    } else {
       flush(true);
+    }
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // The figure is in docs/RELIABILITY.md; here only that it did not run
@@ -455,7 +466,10 @@ TEST_F(McVolumeFaults, PadRequestWhileRunningWarns) {
 
 // The README's belt, three balls, with the top camera ending at frame 20
 // and the others at 40: never more records than balls, never one twice.
-std::vector<std::string> BeltRecords(int top_frames) {
+// The records of a three-ball belt whose top camera sends `top_frames`
+// frames and the others 40. `seen` gets what explains a count: the bus
+// warnings and the element's counters.
+std::vector<std::string> BeltRecords(int top_frames, std::string* seen) {
   std::string desc = "mcvolume name=m rig=" + std::string(g_getenv("MCV_SOURCE_ROOT")) +
                      "/calibration/rig/default-rig.yml trigger=per-object points=5000 ! "
                      "appsink name=out sync=false";
@@ -481,7 +495,23 @@ std::vector<std::string> BeltRecords(int top_frames) {
   GstMessage* msg = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR);
   EXPECT_EQ(msg, nullptr) << (msg ? ErrorText(msg) : "");
   if (msg) gst_message_unref(msg);
+  seen->clear();
+  while ((msg = gst_bus_pop_filtered(bus, GST_MESSAGE_WARNING))) {
+    GError* warning = nullptr;
+    gst_message_parse_warning(msg, &warning, nullptr);
+    *seen += std::string("warning: ") + warning->message + "\n";
+    g_error_free(warning);
+    gst_message_unref(msg);
+  }
   gst_object_unref(bus);
+  GstElement* m = gst_bin_get_by_name(GST_BIN(pipe), "m");
+  GstStructure* stats = nullptr;
+  g_object_get(m, "stats", &stats, nullptr);
+  gchar* text = stats ? gst_structure_to_string(stats) : nullptr;
+  *seen += std::string("stats: ") + (text ? text : "none") + "\n";
+  g_free(text);
+  if (stats) gst_structure_free(stats);
+  gst_object_unref(m);
   gst_element_set_state(pipe, GST_STATE_NULL);
   gst_object_unref(sink);
   gst_object_unref(pipe);
@@ -490,7 +520,8 @@ std::vector<std::string> BeltRecords(int top_frames) {
 
 TEST_F(McVolumeFaults, TopCameraEndingEarlyInventsNoObjects) {
   for (int top_frames : {40, 20}) {
-    const std::vector<std::string> records = BeltRecords(top_frames);
+    std::string seen;
+    const std::vector<std::string> records = BeltRecords(top_frames, &seen);
     std::set<long> ids;
     for (const std::string& r : records) {
       const double id = JsonNumber(r, "object-id");
@@ -498,9 +529,9 @@ TEST_F(McVolumeFaults, TopCameraEndingEarlyInventsNoObjects) {
       EXPECT_TRUE(ids.insert(static_cast<long>(id)).second) << "object twice: " << r;
     }
     if (top_frames == 40)
-      EXPECT_EQ(records.size(), 3u);
+      EXPECT_EQ(records.size(), 3u) << seen;
     else
-      EXPECT_LE(records.size(), 3u);
+      EXPECT_LE(records.size(), 3u) << seen;
   }
 }
 
