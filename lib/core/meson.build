@@ -17,4 +17,5 @@ mcv_lib_sources += files(
   'annotate.cc',
   'subpixel.cc',
   'consistency.cc',
+  'frame_set.cc',
 )

@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
+#include "core/frame_set.h"
+
+#include "core/sampler.h"
+
+#include <utility>
+
+namespace mcv {
+
+std::vector<FrameFate> MatchFrames(const std::vector<uint64_t>& running_times_ns,
+                                   uint64_t tolerance_ns, uint64_t* set_time_ns) {
+  const std::vector<uint64_t>& rt = running_times_ns;
+  std::vector<FrameFate> fate(rt.size(), FrameFate::kInSet);
+  const uint64_t window = tolerance_ns > kNoTimeNs / 2 ? kNoTimeNs : 2 * tolerance_ns;
+  size_t best_count = 0;
+  uint64_t best_end = kNoTimeNs;
+  for (uint64_t end : rt) {
+    if (end == kNoTimeNs) continue;
+    size_t count = 0;
+    for (uint64_t t : rt)
+      if (t != kNoTimeNs && t <= end && end - t < window) count++;
+    if (count > best_count || (count == best_count && end > best_end)) {
+      best_count = count;
+      best_end = end;
+    }
+  }
+  *set_time_ns = best_end;
+  if (best_end == kNoTimeNs) return fate;
+  for (size_t i = 0; i < rt.size(); ++i) {
+    if (rt[i] == kNoTimeNs) continue;
+    if (rt[i] <= best_end && best_end - rt[i] >= window)
+      fate[i] = FrameFate::kStale;
+    else if (rt[i] > best_end)
+      fate[i] = FrameFate::kAhead;
+  }
+  return fate;
+}
+
+FrameSetMeasurer::FrameSetMeasurer(const TrackerParams& tracker) : tracker_(tracker) {}
+
+FrameSetResult FrameSetMeasurer::Measure(std::vector<View>& views,
+                                         const std::vector<std::string>& names, int top,
+                                         const SetStamp& stamp, const FrameSetParams& params) {
+  FrameSetResult out;
+  if (views.size() < params.min_views) {
+    out.skipped = SetSkip::kTooFewViews;
+    return out;
+  }
+  const bool per_object = params.trigger == TriggerKind::kPerObject;
+  if (per_object && top < 0) {
+    out.skipped = SetSkip::kNoTopView;
+    return out;
+  }
+
+  const uint64_t set_index = sets_;
+  auto stamp_record = [&](MeasurementRecord& r) {
+    r.missing = stamp.missing;
+    if (!r.missing.empty()) r.complete = false;
+    r.views = static_cast<int>(views.size());
+    r.set_index = set_index;
+    r.pts_ns = stamp.pts_ns;
+    r.running_time_ns = stamp.running_time_ns;
+  };
+  MeasureParams mp = params.measure;
+  mp.estimator.seed = MixSeed(params.seed + set_index);
+  mp.top_view = top;
+  const SeparateParams& sp = params.separate;
+
+  // Each mask is read once, and only where its extent is used: the top
+  // view's decides whether several objects are in view, and with one object
+  // all of them serve Measure's checks and box. Without the top view,
+  // objects cannot be told apart: one measurement of the set.
+  extents_.resize(views.size());
+  std::vector<ObjectViews> objects;
+  if (top >= 0) {
+    if (!per_object) ScanMask(views[top].mask, &extents_[top]);
+    if (per_object || CountObjects(views[top].mask, extents_[top], sp.min_area_px) > 1)
+      objects = SeparateObjects(views, top, sp);
+  }
+
+  if (per_object) {
+    std::vector<Observation> seen;
+    for (ObjectViews& obj : objects) {
+      Observation o;
+      o.footprint_mm = obj.footprint_mm;
+      o.record = MeasureObject(obj, names, mp);
+      stamp_record(o.record);
+      o.clear = obj.bounded && obj.clear_of_border && o.record.complete;
+      out.shown.push_back(o.record);
+      seen.push_back(std::move(o));
+    }
+    out.records = tracker_.Update(seen);
+    for (const MeasurementRecord& r : out.records) out.shown.push_back(r);
+  } else if (objects.size() > 1) {
+    // Several objects in one set: each measured on its own.
+    for (ObjectViews& obj : objects) {
+      MeasurementRecord r = MeasureObject(obj, names, mp);
+      stamp_record(r);
+      out.records.push_back(std::move(r));
+    }
+  } else {
+    // Soft masks are made hard inside Measure, which then scans those.
+    if (!mp.soft_masks)
+      for (size_t i = 0; i < views.size(); ++i)
+        if (static_cast<int>(i) != top) ScanMask(views[i].mask, &extents_[i]);
+    MeasurementRecord r = mp.soft_masks || top < 0 ? mcv::Measure(views, names, mp)
+                                                   : mcv::Measure(views, names, mp, extents_);
+    stamp_record(r);
+    out.records.push_back(std::move(r));
+  }
+  sets_++;
+  if (!per_object) out.shown = out.records;
+  return out;
+}
+
+std::vector<MeasurementRecord> FrameSetMeasurer::Finish() { return tracker_.Finish(); }
+
+}  // namespace mcv
