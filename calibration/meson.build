@@ -5,8 +5,10 @@ mcv_calibrate = executable('mcv-calibrate', 'mcv-calibrate.cc',
   install : true)
 
 # The sample rig's calibration files (the synthetic demo's rig, and examples
-# of the format).
+# of the format). The pipeline scripts find it at ../rig from their own
+# folder (pipelines/common.sh).
 install_data(
   'rig' / 'default-rig.yml',
   'rig' / 'cam0.yml', 'rig' / 'cam1.yml', 'rig' / 'cam2.yml', 'rig' / 'cam3.yml', 'rig' / 'cam4.yml',
-  install_dir : get_option('datadir') / 'gst-mcvolume' / 'rig')
+  install_dir : get_option('datadir') / 'gst-mcvolume' / 'rig',
+  install_tag : 'runtime')

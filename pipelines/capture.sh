@@ -1,4 +1,7 @@
-#!/bin/sh
+#!/usr/bin/env bash
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
+#
 # Collect chessboard images for mcv-calibrate from a live camera: shows the
 # camera and saves a frame every N seconds (default), or on every Enter key
 # press with --key. Prints its gst-launch line before running it.
@@ -11,57 +14,40 @@
 # the prefix; use --name belt --key and keep one frame for the belt view,
 # renamed belt.png). Move the board between saves: tilt it up to about 45
 # degrees, near the corners of the view, the whole board in view each time.
+# Options:
+#   --device DEV     v4l2 device (default /dev/video0)
+#   --out DIR        folder for the frames (default captures/cam0)
+#   --every SECONDS  save one frame every SECONDS (default 2)
+#   --key            save a frame each time Enter is pressed instead (q + Enter quits)
+#   --name PREFIX    file name prefix (default board)
+#   --size WxH       capture size (default 1280x720)
+#   --no-display     do not show the camera (headless machines)
+#   --source ELEMS   a gst-launch source instead of v4l2src (e.g. for testing:
+#                    'videotestsrc pattern=checkers-8 num-buffers=90')
 set -eu
+source "$(dirname -- "$(readlink -f -- "${BASH_SOURCE[0]}")")/common.sh"
 
-device=/dev/video0
-out=captures/cam0
-every=2
-mode=interval
-name=board
-width=1280
-height=720
-source=""
-sink=autovideosink
-
-usage() {
-  sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
-  cat <<USAGE
-options:
-  --device DEV     v4l2 device (default /dev/video0)
-  --out DIR        folder for the frames (default captures/cam0)
-  --every SECONDS  save one frame every SECONDS (default 2)
-  --key            save a frame each time Enter is pressed instead (q + Enter quits)
-  --name PREFIX    file name prefix (default board)
-  --size WxH       capture size (default 1280x720)
-  --no-display     do not show the camera (headless machines)
-  --source ELEMS   a gst-launch source instead of v4l2src (e.g. for testing:
-                   'videotestsrc pattern=checkers-8 num-buffers=90')
-USAGE
-}
-
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --device) device=$2; shift 2 ;;
-    --out) out=$2; shift 2 ;;
-    --every) every=$2; shift 2 ;;
-    --key) mode=key; shift ;;
-    --name) name=$2; shift 2 ;;
-    --size) width=${2%x*}; height=${2#*x}; shift 2 ;;
-    --source) source=$2; shift 2 ;;
-    --no-display) sink=fakesink; shift ;;
-    -h|--help) usage; exit 0 ;;
-    *) echo "capture.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
-  esac
-done
+mcv_option --device device /dev/video0
+mcv_option --out out captures/cam0
+mcv_option --every every 2
+mcv_flag --key mode key interval
+mcv_option --name name board
+mcv_option --size size 1280x720
+mcv_flag --no-display sink fakesink autovideosink
+mcv_option --source source
+mcv_usage_on_error=1
+mcv_parse_options --no-operands "$@"
+width=${size%x*}
+height=${size#*x}
 
 case "$every" in
-  ''|*[!0-9.]*|0|0.0) echo "capture.sh: --every needs a positive number of seconds" >&2; exit 2 ;;
+  ''|*[!0-9.]*|0|0.0) mcv_die 2 "--every needs a positive number of seconds" ;;
 esac
-command -v gst-launch-1.0 >/dev/null || { echo "capture.sh: gst-launch-1.0 not found (install gstreamer1.0-tools)" >&2; exit 1; }
+mcv_need_gst_launch
 mkdir -p "$out"
 
 if [ -z "$source" ]; then
-  if [ ! -e "$device" ]; then echo "capture.sh: no camera at $device" >&2; exit 1; fi
+  [ -e "$device" ] || mcv_die 1 "no camera at $device"
   source="v4l2src device=$device"
 fi
 caps="video/x-raw,width=$width,height=$height"
@@ -97,6 +83,7 @@ while [ -e "$out/${name}_$(printf %05d $n).png" ]; do n=$((n + 1)); done
 echo "Enter saves a frame to $out, q + Enter quits"
 while read -r key; do
   [ "$key" = q ] && break
+  # shellcheck disable=SC2012  # the names are gst-launch's latest_NNNNN.png
   latest=$(ls "$tmp"/latest_*.png 2>/dev/null | sort | tail -n 2 | head -n 1)
   if [ -z "$latest" ]; then echo "no frame yet"; continue; fi
   file="$out/${name}_$(printf %05d $n).png"

@@ -1,4 +1,7 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
+#
 # The live rig: one v4l2src per camera, each segmented and matched in
 # mcvolume; one JSON record per frame set on stdout (or --output FILE).
 #
@@ -15,46 +18,30 @@
 #   --points N          points per measurement (default 100000)
 #   --output FILE       write the JSON lines to FILE instead of stdout
 set -euo pipefail
+source "$(dirname -- "$(readlink -f -- "${BASH_SOURCE[0]}")")/common.sh"
 
-caps="image/jpeg,width=1280,height=720,framerate=30/1"
-backgrounds=""
-learn=0
-latency=33000000
-points=100000
-output=""
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --caps) caps="$2"; shift 2 ;;
-    --backgrounds) backgrounds="$2"; shift 2 ;;
-    --learn-background) learn="$2"; shift 2 ;;
-    --latency) latency="$2"; shift 2 ;;
-    --points) points="$2"; shift 2 ;;
-    --output) output="$2"; shift 2 ;;
-    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
-    -*) echo "live.sh: unknown option '$1'" >&2; exit 2 ;;
-    *) break ;;
-  esac
-done
+mcv_shared_options --caps --backgrounds
+mcv_option --learn-background learn 0
+mcv_option --latency latency 33000000
+mcv_shared_options --points --output
+mcv_parse_options "$@"
+set -- "${mcv_operands[@]}"
 if [ $# -lt 3 ]; then
   echo "usage: live.sh [options] RIG DEVICE_0 DEVICE_1 [DEVICE_2 ...]" >&2
   exit 2
 fi
 rig="$1"; shift
-[ -f "$rig" ] || { echo "live.sh: rig file '$rig' not found" >&2; exit 1; }
-IFS=',' read -r -a bg <<< "$backgrounds"
+mcv_need_file "rig file" "$rig"
+mcv_need_gst_launch
 
-if [ -n "$output" ]; then sink="filesink location=$output"; else sink="fdsink fd=1"; fi
-launch="mcvolume name=mcv rig=$rig points=$points latency=$latency ! $sink"
+launch="mcvolume name=mcv rig=$rig points=$points latency=$latency ! $(mcv_records_sink)"
 n=0
 for dev in "$@"; do
-  decode="videoconvert"
-  case "$caps" in image/jpeg*) decode="jpegdec ! videoconvert" ;; esac
-  seg="silhouettesegment"
-  if [ -n "${bg[$n]:-}" ]; then seg+=" background=${bg[$n]}"; fi
-  if [ "$learn" -gt 0 ]; then seg+=" learn-background=$learn"; fi
-  launch+=" v4l2src device=$dev do-timestamp=true ! $caps ! $decode ! $seg ! queue max-size-buffers=2 leaky=downstream ! mcv.sink_$n"
+  mcv_camera_branch "$n" "v4l2src device=$dev do-timestamp=true ! $caps ! $(mcv_decoder "$caps")" \
+    "queue max-size-buffers=2 leaky=downstream"
   n=$((n + 1))
 done
 
 echo "gst-launch-1.0 -e $launch" >&2
+# shellcheck disable=SC2086
 exec gst-launch-1.0 -q -e $launch

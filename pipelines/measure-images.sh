@@ -1,4 +1,7 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
+#
 # Measures one object from one image per camera.
 #
 #   pipelines/measure-images.sh [options] RIG IMAGE_0 IMAGE_1 [IMAGE_2 ...]
@@ -12,48 +15,27 @@
 #   --segment "PROPS"   extra silhouettesegment properties, e.g. "open=7 close=7"
 #   --measure "PROPS"   extra mcvolume properties, e.g. "bounds=paper seed=3"
 set -euo pipefail
+source "$(dirname -- "$(readlink -f -- "${BASH_SOURCE[0]}")")/common.sh"
 
-masks=0
-backgrounds=""
-points=100000
-segment_props=""
-measure_props=""
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --masks) masks=1; shift ;;
-    --backgrounds) backgrounds="$2"; shift 2 ;;
-    --points) points="$2"; shift 2 ;;
-    --segment) segment_props="$2"; shift 2 ;;
-    --measure) measure_props="$2"; shift 2 ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
-    --) shift; break ;;
-    -*) echo "measure-images.sh: unknown option '$1'" >&2; exit 2 ;;
-    *) break ;;
-  esac
-done
+mcv_shared_options --masks --backgrounds --points --segment --measure
+mcv_parse_options "$@"
+set -- "${mcv_operands[@]}"
 if [ $# -lt 3 ]; then
   echo "usage: measure-images.sh [options] RIG IMAGE_0 IMAGE_1 [IMAGE_2 ...]" >&2
   exit 2
 fi
 rig="$1"; shift
-[ -f "$rig" ] || { echo "measure-images.sh: rig file '$rig' not found" >&2; exit 1; }
-IFS=',' read -r -a bg <<< "$backgrounds"
+mcv_need_file "rig file" "$rig"
+mcv_need_gst_launch
 
 launch="mcvolume name=mcv rig=$rig points=$points $measure_props ! fdsink fd=1"
 n=0
 for img in "$@"; do
-  [ -f "$img" ] || { echo "measure-images.sh: image '$img' not found" >&2; exit 1; }
-  branch="filesrc location=$img ! decodebin ! videoconvert"
-  if [ "$masks" -eq 1 ]; then
-    branch+=" ! video/x-raw,format=GRAY8"
-  else
-    seg="silhouettesegment $segment_props"
-    if [ -n "${bg[$n]:-}" ]; then seg+=" background=${bg[$n]}"; fi
-    branch+=" ! $seg"
-  fi
-  launch+=" $branch ! imagefreeze num-buffers=1 ! mcv.sink_$n"
+  mcv_need_file "image" "$img"
+  mcv_camera_branch "$n" "filesrc location=$img ! decodebin ! videoconvert" "imagefreeze num-buffers=1"
   n=$((n + 1))
 done
 
 echo "gst-launch-1.0 -q $launch" >&2
+# shellcheck disable=SC2086
 exec gst-launch-1.0 -q $launch

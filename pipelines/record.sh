@@ -1,4 +1,7 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
+#
 # Records what the cameras saw next to what was measured: every camera is
 # teed BEFORE segmentation into one Matroska file that holds the camera
 # streams as delivered (MJPEG as it comes from the camera, raw frames
@@ -14,7 +17,9 @@
 # gst-launch runs with -e, so the interrupt sends end-of-stream and the file
 # is finalized (index, durations) before the script exits.
 # Options:
-#   --rig FILE          rig calibration (default: calibration/rig/default-rig.yml)
+#   --rig FILE          rig calibration (default: the sample rig beside the script,
+#                       calibration/rig/default-rig.yml in the source tree,
+#                       share/gst-mcvolume/rig/default-rig.yml when installed)
 #   --caps CAPS         camera caps (default image/jpeg,width=1280,height=720,framerate=30/1;
 #                       raw cameras: video/x-raw,format=YUY2,width=1280,height=720,framerate=30/1)
 #   --frames N          stop after N frames per camera (default: until Ctrl-C)
@@ -34,73 +39,40 @@
 #   --segment "PROPS"   extra silhouettesegment properties
 #   --output FILE       write the JSON lines to FILE instead of stdout
 set -euo pipefail
-here="$(cd "$(dirname "$0")/.." && pwd)"
+source "$(dirname -- "$(readlink -f -- "${BASH_SOURCE[0]}")")/common.sh"
 
-synthetic=0
-rig=""
-caps="image/jpeg,width=1280,height=720,framerate=30/1"
-frames=-1
-fps=10
-format=BGR
-seed=0
-points=100000
-latency=500000000
-measure_props=""
-segment_props=""
-scene_props=""
-output=""
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --synthetic) synthetic=1; shift ;;
-    --rig) rig="$2"; shift 2 ;;
-    --caps) caps="$2"; shift 2 ;;
-    --frames) frames="$2"; shift 2 ;;
-    --fps) fps="$2"; shift 2 ;;
-    --format) format="$2"; shift 2 ;;
-    --seed) seed="$2"; shift 2 ;;
-    --points) points="$2"; shift 2 ;;
-    --latency) latency="$2"; shift 2 ;;
-    --measure) measure_props="$2"; shift 2 ;;
-    --segment) segment_props="$2"; shift 2 ;;
-    --scene) scene_props="$2"; shift 2 ;;
-    --output) output="$2"; shift 2 ;;
-    -h|--help) sed -n '2,35p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    --) shift; break ;;
-    -*) echo "record.sh: unknown option '$1'" >&2; exit 2 ;;
-    *) break ;;
-  esac
-done
+mcv_flag --synthetic synthetic 1 0
+mcv_option --rig rig
+mcv_shared_options --caps
+mcv_option --frames frames -1
+mcv_option --fps fps 10
+mcv_option --format format BGR
+mcv_option --scene scene_props
+mcv_shared_options --seed --points
+mcv_option --latency latency 500000000
+mcv_shared_options --measure --segment --output
+mcv_parse_options "$@"
+set -- "${mcv_operands[@]}"
 if [ $# -lt 1 ]; then
   echo "usage: record.sh [options] OUT.mkv DEVICE_0 DEVICE_1 [...]  |  record.sh [options] --synthetic OUT.mkv" >&2
   exit 2
 fi
 out="$1"; shift
 if [ "$synthetic" -eq 1 ]; then
-  [ $# -eq 0 ] || { echo "record.sh: --synthetic takes no devices" >&2; exit 2; }
+  [ $# -eq 0 ] || mcv_die 2 "--synthetic takes no devices"
   set -- 0 1 2 3 4
 elif [ $# -lt 2 ]; then
-  echo "record.sh: give at least two camera devices (or --synthetic)" >&2
-  exit 2
+  mcv_die 2 "give at least two camera devices (or --synthetic)"
 fi
-if [ -z "$rig" ]; then
-  for candidate in "$here/calibration/rig/default-rig.yml" \
-                   "$here/share/gst-mcvolume/rig/default-rig.yml" \
-                   /usr/local/share/gst-mcvolume/rig/default-rig.yml \
-                   /usr/share/gst-mcvolume/rig/default-rig.yml; do
-    if [ -f "$candidate" ]; then rig="$candidate"; break; fi
-  done
-fi
-[ -f "$rig" ] || { echo "record.sh: rig file '$rig' not found (give --rig FILE)" >&2; exit 1; }
-command -v gst-launch-1.0 >/dev/null || { echo "record.sh: gst-launch-1.0 not found (install gstreamer1.0-tools)" >&2; exit 1; }
+mcv_rig_or_sample
+mcv_need_gst_launch
 
-if [ -n "$output" ]; then sink="filesink location=$output"; else sink="fdsink fd=1"; fi
 # The queues into the muxer hold whole frames for as long as the measurement
 # of their set takes: the muxer interleaves by time and waits for the record
 # track, and a full queue there would stall the tee and with it the
 # segmentation branch that the record track waits for.
 mux_queue="queue max-size-buffers=0 max-size-bytes=0 max-size-time=5000000000"
-num_buffers=""
-if [ "$frames" -ge 0 ]; then num_buffers="num-buffers=$frames"; fi
+num_buffers="$(mcv_num_buffers "$frames")"
 
 # Records go to the muxer's text track and to stdout. timecodescale=1 keeps
 # every timestamp to the nanosecond (Matroska's default is 1 ms), so a replay
@@ -111,7 +83,7 @@ launch="matroskamux name=mux timecodescale=1 ! filesink location=$out"
 # for, so the records of objects still in view at the end are written before
 # the file is closed (a GAP event would make the track sparse).
 launch+=" mcvolume name=mcv rig=$rig seed=$seed points=$points latency=$latency gap-buffers=true $measure_props"
-launch+=" ! tee name=records records. ! $mux_queue ! mux.subtitle_0 records. ! queue ! $sink"
+launch+=" ! tee name=records records. ! $mux_queue ! mux.subtitle_0 records. ! queue ! $(mcv_records_sink)"
 n=0
 for dev in "$@"; do
   if [ "$synthetic" -eq 1 ]; then
@@ -120,12 +92,12 @@ for dev in "$@"; do
     decode="videoconvert"
   else
     src="v4l2src device=$dev do-timestamp=true $num_buffers ! $caps"
-    decode="videoconvert"
-    case "$caps" in image/jpeg*) decode="jpegdec ! videoconvert" ;; esac
+    decode="$(mcv_decoder "$caps")"
   fi
-  launch+=" $src ! tee name=cam$n"
-  launch+=" cam$n. ! $mux_queue ! taginject tags=title=camera_$n ! mux.video_$n"
-  launch+=" cam$n. ! queue ! $decode ! silhouettesegment $segment_props ! queue ! mcv.sink_$n"
+  # The camera as delivered into the file, and decoded into the measurement.
+  mcv_camera_branch "$n" \
+    "$src ! tee name=cam$n cam$n. ! $mux_queue ! taginject tags=title=camera_$n ! mux.video_$n cam$n. ! queue ! $decode" \
+    "queue"
   n=$((n + 1))
 done
 

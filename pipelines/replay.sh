@@ -1,4 +1,7 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
+#
 # Measures again from a recording made by record.sh: the file's video tracks,
 # in order, are camera_0, camera_1, ... of the rig; each is decoded, segmented
 # and matched in mcvolume exactly as it was live. One JSON record per frame
@@ -20,35 +23,19 @@
 #   --segment "PROPS"   extra silhouettesegment properties
 #   --output FILE       write the JSON lines to FILE instead of stdout
 set -euo pipefail
+source "$(dirname -- "$(readlink -f -- "${BASH_SOURCE[0]}")")/common.sh"
 
-recorded=0
-cameras=5
-seed=0
-points=100000
-measure_props=""
-segment_props=""
-output=""
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --recorded) recorded=1; shift ;;
-    --cameras) cameras="$2"; shift 2 ;;
-    --seed) seed="$2"; shift 2 ;;
-    --points) points="$2"; shift 2 ;;
-    --measure) measure_props="$2"; shift 2 ;;
-    --segment) segment_props="$2"; shift 2 ;;
-    --output) output="$2"; shift 2 ;;
-    -h|--help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    --) shift; break ;;
-    -*) echo "replay.sh: unknown option '$1'" >&2; exit 2 ;;
-    *) break ;;
-  esac
-done
-command -v gst-launch-1.0 >/dev/null || { echo "replay.sh: gst-launch-1.0 not found (install gstreamer1.0-tools)" >&2; exit 1; }
+mcv_flag --recorded recorded 1 0
+mcv_option --cameras cameras 5
+mcv_shared_options --seed --points --measure --segment --output
+mcv_parse_options "$@"
+set -- "${mcv_operands[@]}"
+mcv_need_gst_launch
 
 if [ "$recorded" -eq 1 ]; then
   [ $# -eq 1 ] || { echo "usage: replay.sh --recorded FILE.mkv" >&2; exit 2; }
   file="$1"
-  [ -f "$file" ] || { echo "replay.sh: recording '$file' not found" >&2; exit 1; }
+  mcv_need_file "recording" "$file"
   launch="filesrc location=$file ! matroskademux name=d d.subtitle_0 ! queue ! fdsink fd=1"
   echo "gst-launch-1.0 -q $launch" >&2
   # matroskademux hands a UTF-8 text track out as Pango markup, with the
@@ -66,16 +53,15 @@ if [ $# -ne 2 ]; then
   exit 2
 fi
 file="$1"; rig="$2"
-[ -f "$file" ] || { echo "replay.sh: recording '$file' not found" >&2; exit 1; }
-[ -f "$rig" ] || { echo "replay.sh: rig file '$rig' not found" >&2; exit 1; }
+mcv_need_file "recording" "$file"
+mcv_need_file "rig file" "$rig"
 
-if [ -n "$output" ]; then sink="filesink location=$output"; else sink="fdsink fd=1"; fi
 launch="filesrc location=$file ! matroskademux name=d"
-launch+=" mcvolume name=mcv rig=$rig seed=$seed points=$points $measure_props ! $sink"
+launch+=" mcvolume name=mcv rig=$rig seed=$seed points=$points $measure_props ! $(mcv_records_sink)"
 for ((n = 0; n < cameras; n++)); do
   # decodebin passes raw tracks through and decodes MJPEG (jpegdec, as live).
-  launch+=" d.video_$n ! queue max-size-buffers=16 max-size-bytes=0 max-size-time=0"
-  launch+=" ! decodebin ! videoconvert ! silhouettesegment $segment_props ! mcv.sink_$n"
+  mcv_camera_branch "$n" \
+    "d.video_$n ! queue max-size-buffers=16 max-size-bytes=0 max-size-time=0 ! decodebin ! videoconvert"
 done
 
 echo "gst-launch-1.0 -q $launch" >&2

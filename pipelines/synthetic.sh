@@ -1,4 +1,7 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
+#
 # The synthetic five-camera demo: mcvscenesrc renders the paper's ball
 # (r = 36.8 mm, 208.75 cm^3) from each camera of the default rig, each view
 # goes through silhouettesegment, and mcvolume measures it.
@@ -6,46 +9,30 @@
 #   pipelines/synthetic.sh [--points N] [--frames N] [--sampler sobol|random]
 #                          [--bounds tight|paper] [--rig FILE] [--radius MM]
 #
-# Prints the gst-launch line, then one line per measurement and the true
-# volume beside it. Needs the plugin on GST_PLUGIN_PATH_1_0 (or installed).
+# --rig defaults to the sample rig beside the script (calibration/rig in the
+# source tree, share/gst-mcvolume/rig when installed). Prints the gst-launch
+# line, then one line per measurement and the true volume beside it. Needs
+# the plugin on GST_PLUGIN_PATH_1_0 (or installed).
 set -euo pipefail
-here="$(cd "$(dirname "$0")/.." && pwd)"
+source "$(dirname -- "$(readlink -f -- "${BASH_SOURCE[0]}")")/common.sh"
 
-points=100000
-frames=1
-sampler=sobol
-bounds=tight
-radius=36.8
-rig=""
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --points) points="$2"; shift 2 ;;
-    --frames) frames="$2"; shift 2 ;;
-    --sampler) sampler="$2"; shift 2 ;;
-    --bounds) bounds="$2"; shift 2 ;;
-    --rig) rig="$2"; shift 2 ;;
-    --radius) radius="$2"; shift 2 ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
-    *) echo "synthetic.sh: unknown argument '$1'" >&2; exit 2 ;;
-  esac
-done
-
-if [ -z "$rig" ]; then
-  for candidate in "$here/calibration/rig/default-rig.yml" \
-                   "$here/share/gst-mcvolume/rig/default-rig.yml" \
-                   /usr/local/share/gst-mcvolume/rig/default-rig.yml \
-                   /usr/share/gst-mcvolume/rig/default-rig.yml; do
-    if [ -f "$candidate" ]; then rig="$candidate"; break; fi
-  done
-fi
-[ -f "$rig" ] || { echo "synthetic.sh: rig file not found (give --rig FILE)" >&2; exit 1; }
+mcv_shared_options --points
+mcv_option --frames frames 1
+mcv_option --sampler sampler sobol
+mcv_option --bounds bounds tight
+mcv_option --rig rig
+mcv_option --radius radius 36.8
+mcv_parse_options --no-operands "$@"
+mcv_rig_or_sample
+mcv_need_gst_launch
 
 launch="mcvolume name=mcv rig=$rig points=$points sampler=$sampler bounds=$bounds ! fdsink fd=1"
 for cam in 0 1 2 3 4; do
-  launch+=" mcvscenesrc camera=$cam radius=$radius num-buffers=$frames ! silhouettesegment ! mcv.sink_$cam"
+  mcv_camera_branch "$cam" "mcvscenesrc camera=$cam radius=$radius num-buffers=$frames"
 done
 
 echo "gst-launch-1.0 -q $launch" >&2
+# shellcheck disable=SC2086
 out="$(gst-launch-1.0 -q $launch)"
 echo "$out"
 
