@@ -18,3 +18,10 @@ e2e_realistic_segmentation_test = executable('e2e_realistic_segmentation_test',
 # silhouettes. Part of the normal run; `--suite realistic` runs it alone.
 test('segmentation of realistic renders', e2e_realistic_segmentation_test,
   env : test_env, suite : ['e2e', 'realistic'], depends : mcvolume_plugin, timeout : 600)
+
+# Every pipeline script sources pipelines/common.sh and its --help prints
+# its header comment only; `meson install` into a staging folder, moved to
+# another prefix, still finds its rig and measures the README's demo.
+test('pipeline scripts, their help and a moved install', find_program('bash'),
+  args : [files('pipeline_scripts_help_install_test.sh')],
+  env : test_env, suite : 'e2e', depends : mcvolume_plugin, timeout : 300)
