@@ -41,6 +41,18 @@ mcv_usage() {
        { licence = 0; sub(/^# ?/, ""); print }' "$mcv_script"
 }
 
+# mcv_usage_error: "usage:" and the script's command lines from its header
+# (the lines from the first "  pipelines/NAME" to the next empty one) on
+# stderr, then where to read more; exits 2.
+mcv_usage_error() {
+  {
+    echo "usage:"
+    mcv_usage | awk -v cmd="  pipelines/$mcv_name" 'index($0, cmd) == 1 { on = 1 } on && $0 == "" { exit } on'
+    echo "($mcv_name --help tells more)"
+  } >&2
+  exit 2
+}
+
 # mcv_die STATUS MESSAGE: prints "NAME: MESSAGE" on stderr and exits with
 # STATUS (2: the command line is wrong, 1: anything else).
 mcv_die() {
@@ -101,16 +113,20 @@ mcv_shared_options() {
   done
 }
 
-# mcv_parse_options [--no-operands] ARG...: sets the variables of the
-# options among ARG. Options come first; the first argument that is not one
-# (or what follows "--") starts the operands, left in the array
-# mcv_operands. -h or --help prints the usage and exits 0; an unknown option,
-# an option without its value, or (with --no-operands) any operand exits 2.
+# mcv_parse_options [--no-operands | --operands MIN] ARG...: sets the
+# variables of the options among ARG. Options come first; the first argument
+# that is not one (or what follows "--") starts the operands, left in the
+# array mcv_operands. -h or --help prints the usage and exits 0; an unknown
+# option, an option without its value, fewer than MIN operands
+# (mcv_usage_error) or, with --no-operands, any operand exits 2.
 mcv_parse_options() {
-  local mcv__operands=1
+  local mcv__operands=1 mcv__min=0
   if [ "${1-}" = --no-operands ]; then
     mcv__operands=0
     shift
+  elif [ "${1-}" = --operands ]; then
+    mcv__min="$2"
+    shift 2
   fi
   while [ $# -gt 0 ]; do
     case "$1" in
@@ -139,6 +155,7 @@ mcv_parse_options() {
         break ;;
     esac
   done
+  [ $# -ge "$mcv__min" ] || mcv_usage_error
   # shellcheck disable=SC2034  # the scripts read it
   mcv_operands=("$@")
 }

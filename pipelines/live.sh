@@ -24,12 +24,8 @@ mcv_shared_options --caps --backgrounds
 mcv_option --learn-background learn 0
 mcv_option --latency latency 33000000
 mcv_shared_options --points --output
-mcv_parse_options "$@"
+mcv_parse_options --operands 3 "$@"
 set -- "${mcv_operands[@]}"
-if [ $# -lt 3 ]; then
-  echo "usage: live.sh [options] RIG DEVICE_0 DEVICE_1 [DEVICE_2 ...]" >&2
-  exit 2
-fi
 rig="$1"; shift
 mcv_need_file "rig file" "$rig"
 mcv_need_gst_launch

@@ -18,12 +18,8 @@ set -euo pipefail
 source "$(dirname -- "$(readlink -f -- "${BASH_SOURCE[0]}")")/common.sh"
 
 mcv_shared_options --masks --backgrounds --points --segment --measure
-mcv_parse_options "$@"
+mcv_parse_options --operands 3 "$@"
 set -- "${mcv_operands[@]}"
-if [ $# -lt 3 ]; then
-  echo "usage: measure-images.sh [options] RIG IMAGE_0 IMAGE_1 [IMAGE_2 ...]" >&2
-  exit 2
-fi
 rig="$1"; shift
 mcv_need_file "rig file" "$rig"
 mcv_need_gst_launch

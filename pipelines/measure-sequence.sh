@@ -30,12 +30,8 @@ mcv_option --start start 0
 mcv_option --frames frames -1
 mcv_option --trigger trigger per-object
 mcv_shared_options --backgrounds --masks --points --segment --measure
-mcv_parse_options "$@"
+mcv_parse_options --operands 3 "$@"
 set -- "${mcv_operands[@]}"
-if [ $# -lt 3 ]; then
-  echo "usage: measure-sequence.sh [options] RIG PATTERN_0 PATTERN_1 [PATTERN_2 ...]" >&2
-  exit 2
-fi
 case "$framerate" in
   */*) ;;
   *) framerate="$framerate/1" ;;

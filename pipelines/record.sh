@@ -51,12 +51,8 @@ mcv_option --scene scene_props
 mcv_shared_options --seed --points
 mcv_option --latency latency 500000000
 mcv_shared_options --measure --segment --output
-mcv_parse_options "$@"
+mcv_parse_options --operands 1 "$@"
 set -- "${mcv_operands[@]}"
-if [ $# -lt 1 ]; then
-  echo "usage: record.sh [options] OUT.mkv DEVICE_0 DEVICE_1 [...]  |  record.sh [options] --synthetic OUT.mkv" >&2
-  exit 2
-fi
 out="$1"; shift
 if [ "$synthetic" -eq 1 ]; then
   [ $# -eq 0 ] || mcv_die 2 "--synthetic takes no devices"

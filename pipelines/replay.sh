@@ -33,7 +33,7 @@ set -- "${mcv_operands[@]}"
 mcv_need_gst_launch
 
 if [ "$recorded" -eq 1 ]; then
-  [ $# -eq 1 ] || { echo "usage: replay.sh --recorded FILE.mkv" >&2; exit 2; }
+  [ $# -eq 1 ] || mcv_usage_error
   file="$1"
   mcv_need_file "recording" "$file"
   launch="filesrc location=$file ! matroskademux name=d d.subtitle_0 ! queue ! fdsink fd=1"
@@ -48,10 +48,7 @@ if [ "$recorded" -eq 1 ]; then
   exit "${PIPESTATUS[0]}"
 fi
 
-if [ $# -ne 2 ]; then
-  echo "usage: replay.sh [options] FILE.mkv RIG  |  replay.sh --recorded FILE.mkv" >&2
-  exit 2
-fi
+[ $# -eq 2 ] || mcv_usage_error
 file="$1"; rig="$2"
 mcv_need_file "recording" "$file"
 mcv_need_file "rig file" "$rig"

@@ -5,7 +5,8 @@
 # The pipeline scripts as shipped:
 # - every script in pipelines/ sources common.sh, and its --help prints its
 #   header comment and nothing else: exit 0, no line that is code, every
-#   option the script declares named, every option named accepted;
+#   option the script declares named, every option named accepted; without
+#   its operands a script shows the command lines of its header;
 # - `meson install` into a staging folder (DESTDIR), the prefix then moved
 #   to a folder of another name and depth: the staged scripts are the
 #   source tree's, their --help is the same, and synthetic.sh run there (and
@@ -90,6 +91,15 @@ for s in "${scripts[@]}"; do
     accepts "$s" "$o" || fail "$name: --help names $o, which it does not take"
   done
   if bash "$s" --no-such-option >/dev/null 2>&1; then fail "$name takes --no-such-option"; fi
+  # Without its operands a script that takes some shows its command lines.
+  if grep -qE 'mcv_parse_options --operands|mcv_usage_error' "$s"; then
+    status=0
+    err="$(bash "$s" 2>&1 >/dev/null)" || status=$?
+    [ "$status" -eq 2 ] || fail "$name without operands exits $status, not 2"
+    while IFS= read -r line; do
+      grep -qxF -- "$line" <<< "$err" || fail "$name without operands does not show '$line': $err"
+    done < <(printf '%s\n' "$help" | grep "^  pipelines/$name ")
+  fi
 done
 
 # --- A staged install, moved ------------------------------------------------
