@@ -68,6 +68,8 @@ mcv_need_file() {
   [ -f "$2" ] || mcv_die 1 "$1 '$2' not found"
 }
 
+# mcv_need_gst_launch: exits, naming the package, unless gst-launch-1.0 is
+# on PATH.
 mcv_need_gst_launch() {
   command -v gst-launch-1.0 >/dev/null || mcv_die 1 "gst-launch-1.0 not found (install gstreamer1.0-tools)"
 }
