@@ -78,31 +78,17 @@
 #include "config.h"
 #endif
 
-#include "gstmcvolume.h"
-#include "gstmcvolumemeta.h"
+#include "gstmcvolumeprivate.h"
 #include "gstmcvutil.h"
 
-#include <gst/video/video.h>
-
-#include "core/annotate.h"
 #include "core/bounds.h"
 #include "core/calibration.h"
-#include "core/mask_extent.h"
-#include "core/measure.h"
-#include "core/objects.h"
-#include "core/tracker.h"
-
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
-#include <atomic>
-#include <memory>
-#include <new>
-#include <mutex>
 #include <string>
 #include <vector>
 
-GST_DEBUG_CATEGORY_STATIC (gst_mcvolume_debug);
+GST_DEBUG_CATEGORY (gst_mcvolume_debug);
 #define GST_CAT_DEFAULT gst_mcvolume_debug
 
 #define MCV_MASK_CAPS "video/x-raw, format = (string) GRAY8, " \
@@ -119,19 +105,6 @@ static GstStaticPadTemplate src_template = GST_STATIC_PAD_TEMPLATE ("src",
     GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS (MCV_RECORD_CAPS "; " MCV_ANNOTATION_CAPS));
 
 /* ------------------------------------------------------------------ enums */
-
-static GType
-gst_mcvolume_role_get_type (void)
-{
-  static GType type = 0;
-  static const GEnumValue values[] = {
-    {GST_MCVOLUME_ROLE_AUTO, "Top or side from the camera's viewing direction", "auto"},
-    {GST_MCVOLUME_ROLE_TOP, "The camera above the belt", "top"},
-    {GST_MCVOLUME_ROLE_SIDE, "A camera beside the belt", "side"},
-    {0, NULL, NULL},
-  };
-  return mcv_enum_type_once (&type, "GstMcVolumeRole", values);
-}
 
 static GType
 gst_mcvolume_sampler_get_type (void)
@@ -207,256 +180,7 @@ gst_mcvolume_method_get_type (void)
   return mcv_enum_type_once (&type, "GstMcVolumeMethod", values);
 }
 
-/* -------------------------------------------------------------------- pad */
-
-/* The pad's calibration as resolved at start() and completed at caps. */
-struct PadState
-{
-  mcv::Camera camera;
-  bool camera_from_file = false;  /* the image size is fixed by the file */
-  bool have_camera = false;
-  std::string source;             /* where the camera came from, for messages */
-  GstVideoInfo info;
-  bool have_info = false;
-};
-
-struct _GstMcVolumePad
-{
-  GstAggregatorPad parent;
-
-  /* settings, under the object lock */
-  gchar *calibration;
-  GValue camera_matrix;
-  GValue distortion;
-  GValue rotation;
-  GValue translation;
-  GstMcVolumeRole role;
-
-  /* streaming state, touched by start() and the streaming thread */
-  PadState *state;
-};
-
-enum
-{
-  PROP_PAD_0,
-  PROP_PAD_CALIBRATION,
-  PROP_PAD_CAMERA_MATRIX,
-  PROP_PAD_DISTORTION,
-  PROP_PAD_ROTATION,
-  PROP_PAD_TRANSLATION,
-  PROP_PAD_ROLE,
-};
-
-G_DEFINE_TYPE (GstMcVolumePad, gst_mcvolume_pad, GST_TYPE_AGGREGATOR_PAD);
-
-static GValue *
-pad_array_for_prop (GstMcVolumePad * pad, guint prop_id)
-{
-  switch (prop_id) {
-    case PROP_PAD_CAMERA_MATRIX:
-      return &pad->camera_matrix;
-    case PROP_PAD_DISTORTION:
-      return &pad->distortion;
-    case PROP_PAD_ROTATION:
-      return &pad->rotation;
-    case PROP_PAD_TRANSLATION:
-      return &pad->translation;
-    default:
-      return NULL;
-  }
-}
-
-static void
-gst_mcvolume_pad_set_property (GObject * object, guint prop_id,
-    const GValue * value, GParamSpec * pspec)
-{
-  GstMcVolumePad *pad = GST_MCVOLUME_PAD (object);
-
-  GST_OBJECT_LOCK (pad);
-  switch (prop_id) {
-    case PROP_PAD_CALIBRATION:
-      g_free (pad->calibration);
-      pad->calibration = g_value_dup_string (value);
-      break;
-    case PROP_PAD_CAMERA_MATRIX:
-    case PROP_PAD_DISTORTION:
-    case PROP_PAD_ROTATION:
-    case PROP_PAD_TRANSLATION:
-      g_value_copy (value, g_value_reset (pad_array_for_prop (pad, prop_id)));
-      break;
-    case PROP_PAD_ROLE:
-      pad->role = (GstMcVolumeRole) g_value_get_enum (value);
-      break;
-    default:
-      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
-      break;
-  }
-  GST_OBJECT_UNLOCK (pad);
-}
-
-static void
-gst_mcvolume_pad_get_property (GObject * object, guint prop_id, GValue * value,
-    GParamSpec * pspec)
-{
-  GstMcVolumePad *pad = GST_MCVOLUME_PAD (object);
-
-  GST_OBJECT_LOCK (pad);
-  switch (prop_id) {
-    case PROP_PAD_CALIBRATION:
-      g_value_set_string (value, pad->calibration);
-      break;
-    case PROP_PAD_CAMERA_MATRIX:
-    case PROP_PAD_DISTORTION:
-    case PROP_PAD_ROTATION:
-    case PROP_PAD_TRANSLATION:
-      g_value_copy (pad_array_for_prop (pad, prop_id), value);
-      break;
-    case PROP_PAD_ROLE:
-      g_value_set_enum (value, pad->role);
-      break;
-    default:
-      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
-      break;
-  }
-  GST_OBJECT_UNLOCK (pad);
-}
-
-static void
-gst_mcvolume_pad_finalize (GObject * object)
-{
-  GstMcVolumePad *pad = GST_MCVOLUME_PAD (object);
-
-  g_free (pad->calibration);
-  g_value_unset (&pad->camera_matrix);
-  g_value_unset (&pad->distortion);
-  g_value_unset (&pad->rotation);
-  g_value_unset (&pad->translation);
-  delete pad->state;
-  G_OBJECT_CLASS (gst_mcvolume_pad_parent_class)->finalize (object);
-}
-
-static GParamSpec *
-array_param (const gchar * name, const gchar * nick, const gchar * blurb)
-{
-  return gst_param_spec_array (name, nick, blurb,
-      g_param_spec_double ("value", "Value", "One value", -G_MAXDOUBLE,
-          G_MAXDOUBLE, 0, MCV_PARAM_RW), MCV_PARAM_RW_READY);
-}
-
-static void
-gst_mcvolume_pad_class_init (GstMcVolumePadClass * klass)
-{
-  GObjectClass *gobject_class = G_OBJECT_CLASS (klass);
-
-  gobject_class->set_property = gst_mcvolume_pad_set_property;
-  gobject_class->get_property = gst_mcvolume_pad_get_property;
-  gobject_class->finalize = gst_mcvolume_pad_finalize;
-
-  g_object_class_install_property (gobject_class, PROP_PAD_CALIBRATION,
-      g_param_spec_string ("calibration", "Calibration",
-          "Path of this camera's calibration file (OpenCV FileStorage, "
-          "DESIGN.md keys); overrides the element's rig for this pad", NULL,
-          MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_PAD_CAMERA_MATRIX,
-      array_param ("camera-matrix", "Camera matrix",
-          "Inline camera matrix K: 9 doubles, row-major (used when no "
-          "calibration file is given; the image size comes from the caps)"));
-  g_object_class_install_property (gobject_class, PROP_PAD_DISTORTION,
-      array_param ("distortion", "Distortion",
-          "Inline distortion coefficients, OpenCV's model: 0, 4, 5, 8, 12 or 14 doubles"));
-  g_object_class_install_property (gobject_class, PROP_PAD_ROTATION,
-      array_param ("rotation", "Rotation",
-          "Inline rotation world to camera: 9 doubles, row-major"));
-  g_object_class_install_property (gobject_class, PROP_PAD_TRANSLATION,
-      array_param ("translation", "Translation",
-          "Inline translation world to camera: 3 doubles, mm"));
-  g_object_class_install_property (gobject_class, PROP_PAD_ROLE,
-      g_param_spec_enum ("role", "Role",
-          "Whether this camera is the top view (used by bounds=paper)",
-          gst_mcvolume_role_get_type (), GST_MCVOLUME_ROLE_AUTO, MCV_PARAM_RW_READY));
-}
-
-static void
-gst_mcvolume_pad_init (GstMcVolumePad * pad)
-{
-  pad->calibration = NULL;
-  g_value_init (&pad->camera_matrix, GST_TYPE_ARRAY);
-  g_value_init (&pad->distortion, GST_TYPE_ARRAY);
-  g_value_init (&pad->rotation, GST_TYPE_ARRAY);
-  g_value_init (&pad->translation, GST_TYPE_ARRAY);
-  pad->role = GST_MCVOLUME_ROLE_AUTO;
-  pad->state = new PadState ();
-}
-
 /* ---------------------------------------------------------------- element */
-
-struct Settings
-{
-  std::string rig;
-  guint64 points = 100000;
-  GstMcVolumeSampler sampler = GST_MCVOLUME_SAMPLER_SOBOL;
-  guint64 seed = 0;
-  gdouble adjustment = 1.0;
-  GstMcVolumeBounds bounds = GST_MCVOLUME_BOUNDS_TIGHT;
-  gboolean post_messages = TRUE;
-  gboolean gap_buffers = FALSE;
-  GstClockTime sync_tolerance = 0;      /* 0: half a frame */
-  guint min_views = 2;
-  gdouble density = 0.0;
-  GstMcVolumeTrigger trigger = GST_MCVOLUME_TRIGGER_EVERY_SET;
-  GstMcVolumeCombine combine = GST_MCVOLUME_COMBINE_MEDIAN;
-  guint border_margin = 4;
-  guint min_object_area = 200;
-  gdouble track_gate = 30.0;
-  GstMcVolumeMethod method = GST_MCVOLUME_METHOD_MONTE_CARLO;
-  guint64 voxels = 100000;
-  guint64 cells = 32768;
-  gboolean soft_masks = FALSE;
-  guint subpixel = 1;
-  gdouble target_rel_error = 0.0;
-  guint64 max_points = 10000000;
-  gboolean check_views = TRUE;
-};
-
-/* What happened to one pad's frames, for the stats property and for
- * warnings that come once per episode. */
-struct PadCounters
-{
-  guint64 frames = 0;           /* frames that took part in a set */
-  guint64 dropped = 0;          /* frames dropped as older than their set */
-  guint64 gaps = 0;             /* GAP events or empty buffers: no frame */
-  guint64 missing = 0;          /* sets measured without this pad */
-  guint out_of_step = 0;        /* consecutive sets this pad was out of step */
-  bool warned = false;          /* warned about this out-of-step episode */
-};
-
-/* The stats property: counters copied out under the object lock. */
-struct Stats
-{
-  guint64 sets = 0, skipped = 0, dropped = 0, records = 0, cancelled = 0;
-  GstClockTime last_running_time = GST_CLOCK_TIME_NONE;
-  std::vector<std::string> names;
-  std::vector<PadCounters> pads;
-};
-
-struct State
-{
-  std::vector<GstMcVolumePad *> pads;   /* frozen at start(), sink order */
-  std::vector<PadCounters> counters;    /* one per pad, in pads' order */
-  guint64 sets = 0;                     /* measured sets */
-  guint64 dropped = 0;                  /* frames dropped as unmatched */
-  guint64 skipped = 0;                  /* sets with fewer than min-views */
-  guint64 records = 0;                  /* records emitted */
-  guint64 cancelled = 0;                /* measurements stopped by a flush or stop */
-  gint top_slot = -1;                   /* the top camera's pad (find_top_slot) */
-  bool warned_no_top = false;           /* per-object sets without the top view */
-  std::vector<GstMcVolumePad *> ended;  /* pads warned about ending early */
-  std::unique_ptr<mcv::ObjectTracker> tracker = std::make_unique<mcv::ObjectTracker> ();
-  GstClockTime last_duration = GST_CLOCK_TIME_NONE;
-  bool video_out = false;               /* src negotiated video/x-raw */
-  GstVideoInfo out_info;
-  std::vector<mcv::MaskExtent> extents; /* this set's masks, scanned once (buffers kept) */
-};
 
 /* Drops start()'s references to the pads: in stop(), when start() fails
  * (the base class then does not call stop()), and at finalize. */
@@ -468,17 +192,6 @@ release_pads (State * st)
   st->pads.clear ();
 }
 
-struct _GstMcVolume
-{
-  GstAggregator parent;
-
-  Settings *settings;   /* under the object lock */
-  State *state;         /* start()/stop() and the streaming thread */
-  Stats *stats;         /* under the object lock: a copy of the state's counters */
-  /* Set on a flush or on going to READY: a measurement under way stops at
-   * its next chunk of points (mcv::Cancelled). */
-  std::atomic<bool> *cancel;
-};
 
 enum
 {
@@ -513,8 +226,6 @@ enum
 /* The most cells method=stratified may divide the box into: its
  * classification keeps about 34 bytes per cell (150 MB here). */
 #define MCV_MAX_CELLS (1u << 22)
-/* The most bytes one view's sub-pixel mask may take (soft-masks, subpixel). */
-#define MCV_MAX_SUBPIXEL_MASK_BYTES (G_GUINT64_CONSTANT (256) << 20)
 
 static void gst_mcvolume_child_proxy_init (gpointer g_iface, gpointer iface_data);
 
@@ -821,28 +532,6 @@ gst_mcvolume_release_pad (GstElement * element, GstPad * pad)
 
 /* ------------------------------------------------------------ calibration */
 
-static std::vector<double>
-array_values (const GValue * array)
-{
-  std::vector<double> out (gst_value_array_get_size (array));
-  if (!out.empty () &&
-      mcv_value_array_to_doubles (array, out.data (), (gint) out.size ()) < 0)
-    out.clear ();
-  return out;
-}
-
-/* Index N of a pad named sink_N, or -1. */
-static gint
-pad_index (GstPad * pad)
-{
-  const gchar *name = GST_OBJECT_NAME (pad);
-  guint64 n;
-  if (!g_str_has_prefix (name, "sink_") ||
-      !g_ascii_string_to_unsigned (name + 5, 10, 0, G_MAXINT, &n, NULL))
-    return -1;
-  return (gint) n;
-}
-
 /* Resolves every pad's camera: its own file, its inline matrices (completed
  * by the image size from caps), or the rig's camera_N. */
 static gboolean
@@ -858,64 +547,9 @@ gst_mcvolume_load_cameras (GstMcVolume * self, const Settings & s)
       return FALSE;
     }
   }
-  for (GstMcVolumePad * pad : self->state->pads) {
-    const gchar *pad_name = GST_OBJECT_NAME (pad);
-    PadState *ps = pad->state;
-    *ps = PadState ();
-
-    GST_OBJECT_LOCK (pad);
-    std::string file = pad->calibration ? pad->calibration : "";
-    std::vector<double> K = array_values (&pad->camera_matrix);
-    std::vector<double> dist = array_values (&pad->distortion);
-    std::vector<double> R = array_values (&pad->rotation);
-    std::vector<double> t = array_values (&pad->translation);
-    GST_OBJECT_UNLOCK (pad);
-
-    if (!file.empty ()) {
-      try {
-        ps->camera = mcv::LoadCamera (file);
-      } catch (const mcv::CalibrationError & e) {
-        GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS,
-            ("Pad %s: cannot use calibration file '%s'", pad_name, file.c_str ()),
-            ("%s", e.what ()));
-        return FALSE;
-      }
-      ps->camera_from_file = true;
-      ps->have_camera = true;
-      ps->source = file;
-    } else if (!K.empty () || !R.empty () || !t.empty ()) {
-      /* Checked now without the image size, completed and checked again from the caps. */
-      std::string source = std::string ("pad ") + pad_name;
-      try {
-        ps->camera = mcv::CameraFromArrays (0, 0, K, dist, R, t, source);
-      } catch (const mcv::CalibrationError & e) {
-        GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS,
-            ("Pad %s: invalid inline calibration", pad_name), ("%s", e.what ()));
-        return FALSE;
-      }
-      ps->source = source + " (inline)";
-    } else {
-      const gint n = pad_index (GST_PAD (pad));
-      if (!rig.empty () && n >= 0 && n < (gint) rig.size ()) {
-        ps->camera = rig[n];
-        ps->camera_from_file = true;
-        ps->have_camera = true;
-        ps->source = s.rig + ": camera_" + std::to_string (n);
-      } else if (!rig.empty ()) {
-        GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS,
-            ("Pad %s has no calibration: rig file '%s' holds %u cameras (camera_0 .. "
-                "camera_%u)", pad_name, s.rig.c_str (), (guint) rig.size (),
-                (guint) rig.size () - 1), (NULL));
-        return FALSE;
-      } else {
-        GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS,
-            ("Pad %s has no calibration", pad_name),
-            ("Set %s::calibration=FILE, the inline camera-matrix/rotation/translation, "
-                "or the element's rig=FILE", pad_name));
-        return FALSE;
-      }
-    }
-  }
+  for (GstMcVolumePad * pad : self->state->pads)
+    if (!gst_mcvolume_pad_resolve_camera (pad, GST_ELEMENT (self), rig, s.rig))
+      return FALSE;
   return TRUE;
 }
 
@@ -924,17 +558,17 @@ gst_mcvolume_load_cameras (GstMcVolume * self, const Settings & s)
 static gint
 compare_pad_index (gconstpointer a, gconstpointer b)
 {
-  return pad_index (GST_PAD (a)) - pad_index (GST_PAD (b));
+  return gst_mcvolume_pad_index (GST_PAD (a)) - gst_mcvolume_pad_index (GST_PAD (b));
 }
 
 /* Copies the streaming state's counters for the stats property. */
-static void
-publish_stats (GstMcVolume * self)
+void
+gst_mcvolume_publish_stats (GstMcVolume * self)
 {
   const State *st = self->state;
   GST_OBJECT_LOCK (self);
   Stats *out = self->stats;
-  out->sets = st->sets;
+  out->sets = st->measurer->sets ();
   out->skipped = st->skipped;
   out->dropped = st->dropped;
   out->records = st->records;
@@ -955,10 +589,7 @@ find_top_slot (const State * st)
   std::vector<mcv::View> cams (st->pads.size ());
   for (size_t i = 0; i < st->pads.size (); ++i) {
     GstMcVolumePad *pad = st->pads[i];
-    GST_OBJECT_LOCK (pad);
-    const bool top = pad->role == GST_MCVOLUME_ROLE_TOP;
-    GST_OBJECT_UNLOCK (pad);
-    if (top)
+    if (gst_mcvolume_pad_is_top (pad))
       return (gint) i;
     cams[i].camera = pad->state->camera;
   }
@@ -1013,13 +644,13 @@ gst_mcvolume_start_checked (GstMcVolume * self)
     return FALSE;
   }
   st->counters.assign (st->pads.size (), PadCounters ());
-  publish_stats (self);
+  gst_mcvolume_publish_stats (self);
   self->cancel->store (false);
   mcv::TrackerParams tp;
   tp.gate_mm = s.track_gate;
   tp.combine = s.combine == GST_MCVOLUME_COMBINE_MEAN ?
       mcv::CombineKind::kMean : mcv::CombineKind::kMedian;
-  st->tracker = std::make_unique<mcv::ObjectTracker> (tp);
+  st->measurer = std::make_unique<mcv::FrameSetMeasurer> (tp);
   if (!gst_mcvolume_load_cameras (self, s))
     return FALSE;
   st->top_slot = find_top_slot (st);
@@ -1034,8 +665,8 @@ gst_mcvolume_stop (GstAggregator * agg)
 
   GST_INFO_OBJECT (self, "measured %" G_GUINT64_FORMAT " sets, dropped %"
       G_GUINT64_FORMAT " unmatched frames, skipped %" G_GUINT64_FORMAT " sets",
-      st->sets, st->dropped, st->skipped);
-  publish_stats (self);         /* the last run's counters stay readable */
+      st->measurer->sets (), st->dropped, st->skipped);
+  gst_mcvolume_publish_stats (self);         /* the last run's counters stay readable */
   release_pads (st);
   *st = State ();
   return TRUE;
@@ -1059,856 +690,17 @@ gst_mcvolume_sink_event (GstAggregator * agg, GstAggregatorPad * aggpad, GstEven
 
   if (GST_EVENT_TYPE (event) == GST_EVENT_CAPS) {
     GstCaps *caps;
-    GstVideoInfo info;
     gst_event_parse_caps (event, &caps);
-    if (!gst_video_info_from_caps (&info, caps)
-        || GST_VIDEO_INFO_FORMAT (&info) != GST_VIDEO_FORMAT_GRAY8) {
-      GST_ELEMENT_ERROR (self, STREAM, FORMAT,
-          ("Pad %s: expects GRAY8 silhouette masks", GST_OBJECT_NAME (pad)),
-          ("caps %" GST_PTR_FORMAT, caps));
-      gst_event_unref (event);
-      return FALSE;
-    }
-    PadState *ps = pad->state;
-    if (ps->camera_from_file) {
-      if (ps->camera.width != info.width || ps->camera.height != info.height) {
-        GST_ELEMENT_ERROR (self, STREAM, FORMAT,
-            ("Pad %s: mask is %dx%d but its calibration (%s) is for %dx%d images",
-                GST_OBJECT_NAME (pad), info.width, info.height, ps->source.c_str (),
-                ps->camera.width, ps->camera.height),
-            ("keys image_width, image_height of %s", ps->source.c_str ()));
-        gst_event_unref (event);
-        return FALSE;
-      }
-    } else if (ps->have_info && (ps->info.width != info.width
-            || ps->info.height != info.height)) {
-      /* The inline camera matrix was taken for the first caps' size, as
-       * a file's is for its image_width and image_height. */
-      GST_ELEMENT_ERROR (self, STREAM, FORMAT,
-          ("Pad %s: mask size changed from %dx%d to %dx%d, but its inline calibration "
-              "(%s) is for %dx%d images", GST_OBJECT_NAME (pad), ps->info.width,
-              ps->info.height, info.width, info.height, ps->source.c_str (),
-              ps->info.width, ps->info.height),
-          ("camera-matrix of %s; a new size needs a new calibration", GST_OBJECT_NAME (pad)));
-      gst_event_unref (event);
-      return FALSE;
-    } else {
-      ps->camera.width = info.width;
-      ps->camera.height = info.height;
-      try {
-        mcv::ValidateInlineCamera (ps->camera, ps->source);
-      } catch (const mcv::CalibrationError & e) {
-        GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS,
-            ("Pad %s: inline calibration does not fit %dx%d masks", GST_OBJECT_NAME (pad),
-                info.width, info.height), ("%s", e.what ()));
-        gst_event_unref (event);
-        return FALSE;
-      }
-      ps->have_camera = true;
-    }
     GST_OBJECT_LOCK (self);
     const gboolean soft = self->settings->soft_masks;
-    const guint64 f = self->settings->subpixel;
+    const guint subpixel = self->settings->subpixel;
     GST_OBJECT_UNLOCK (self);
-    const guint64 fine_bytes = (guint64) info.width * info.height * f * f;
-    if (soft && fine_bytes > MCV_MAX_SUBPIXEL_MASK_BYTES) {
-      guint64 most = 1;
-      while ((guint64) info.width * info.height * (most + 1) * (most + 1) <=
-          MCV_MAX_SUBPIXEL_MASK_BYTES)
-        most++;
-      GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS,
-          ("subpixel=%u on %dx%d masks (pad %s) needs %" G_GUINT64_FORMAT " MB per view, "
-              "more than the %" G_GUINT64_FORMAT " MB allowed: use subpixel=%" G_GUINT64_FORMAT
-              " or less", (guint) f, info.width, info.height, GST_OBJECT_NAME (pad),
-              fine_bytes >> 20, MCV_MAX_SUBPIXEL_MASK_BYTES >> 20, most), (NULL));
+    if (!gst_mcvolume_pad_take_caps (pad, GST_ELEMENT (self), caps, soft, subpixel)) {
       gst_event_unref (event);
       return FALSE;
     }
-    ps->info = info;
-    ps->have_info = true;
   }
   return GST_AGGREGATOR_CLASS (gst_mcvolume_parent_class)->sink_event (agg, aggpad, event);
-}
-
-/* ------------------------------------------------------------- measuring */
-
-static GstStructure *
-record_to_structure (const mcv::MeasurementRecord & r)
-{
-  const mcv::Box & b = r.estimate.box;
-  GValue box = G_VALUE_INIT;
-  const gdouble bounds[6] = { b.x_l, b.x_u, b.y_l, b.y_u, b.z_l, b.z_u };
-  g_value_init (&box, GST_TYPE_ARRAY);
-  mcv_value_array_from_doubles (&box, bounds, 6);
-
-  GstStructure *st = gst_structure_new ("mcvolume",
-      "volume", G_TYPE_DOUBLE, r.volume_cm3 (),
-      "stderr", G_TYPE_DOUBLE, r.stderr_cm3 (),
-      "raw-volume", G_TYPE_DOUBLE, r.raw_volume_cm3 (),
-      "adjustment", G_TYPE_DOUBLE, r.estimate.adjustment,
-      "points", G_TYPE_UINT64, (guint64) r.estimate.points,
-      "hits", G_TYPE_UINT64, (guint64) r.estimate.hits,
-      "hit-fraction", G_TYPE_DOUBLE, r.estimate.hit_fraction (),
-      "box-volume", G_TYPE_DOUBLE, r.box_volume_cm3 (),
-      "views", G_TYPE_UINT, (guint) r.views,
-      "complete", G_TYPE_BOOLEAN, (gboolean) r.complete,
-      "object-id", G_TYPE_INT64, (gint64) r.object_id,
-      "set", G_TYPE_UINT64, (guint64) r.set_index,
-      "pts", G_TYPE_UINT64, (guint64) (r.pts_ns >= 0 ? r.pts_ns : GST_CLOCK_TIME_NONE),
-      "running-time", G_TYPE_UINT64,
-      (guint64) (r.running_time_ns >= 0 ? r.running_time_ns : GST_CLOCK_TIME_NONE),
-      "sampler", G_TYPE_STRING, r.sampler.c_str (),
-      "bounds", G_TYPE_STRING, r.bounds.c_str (), NULL);
-  gst_structure_take_value (st, "box", &box);
-  if (r.has_mass ())
-    gst_structure_set (st, "mass", G_TYPE_DOUBLE, r.mass_g (), NULL);
-  for (const auto & [field, names] : {std::pair < const char *,
-          const std::vector < std::string > *>("missing", &r.missing),
-          std::pair < const char *,
-          const std::vector < std::string > *>("incomplete-views", &r.incomplete_views),
-          std::pair < const char *,
-          const std::vector < std::string > *>("shared-views", &r.shared_views),
-          std::pair < const char *,
-          const std::vector < std::string > *>("inconsistent-views",
-          &r.inconsistent_views)}) {
-    GValue list = G_VALUE_INIT;
-    g_value_init (&list, GST_TYPE_LIST);
-    for (const std::string & n : *names) {
-      GValue v = G_VALUE_INIT;
-      g_value_init (&v, G_TYPE_STRING);
-      g_value_set_string (&v, n.c_str ());
-      gst_value_list_append_and_take_value (&list, &v);
-    }
-    gst_structure_take_value (st, field, &list);
-  }
-  if (!r.sets.empty ()) {
-    GValue sets = G_VALUE_INIT;
-    g_value_init (&sets, GST_TYPE_ARRAY);
-    for (guint64 index : r.sets) {
-      GValue v = G_VALUE_INIT;
-      g_value_init (&v, G_TYPE_UINT64);
-      g_value_set_uint64 (&v, index);
-      gst_value_array_append_and_take_value (&sets, &v);
-    }
-    gst_structure_take_value (st, "sets", &sets);
-  }
-  if (r.spread_mm3 >= 0)
-    gst_structure_set (st, "spread", G_TYPE_DOUBLE, r.spread_mm3 / 1000.0, NULL);
-  if (!r.note.empty ())
-    gst_structure_set (st, "note", G_TYPE_STRING, r.note.c_str (), NULL);
-  return st;
-}
-
-static void
-record_to_meta (const mcv::MeasurementRecord & r, GstMcVolumeMeta * m)
-{
-  const mcv::Box & b = r.estimate.box;
-  m->volume = r.volume_cm3 ();
-  m->stderr_ = r.stderr_cm3 ();
-  m->raw_volume = r.raw_volume_cm3 ();
-  m->adjustment = r.estimate.adjustment;
-  m->points = r.estimate.points;
-  m->hits = r.estimate.hits;
-  const gdouble bounds[6] = { b.x_l, b.x_u, b.y_l, b.y_u, b.z_l, b.z_u };
-  std::copy (bounds, bounds + 6, m->box);
-  m->box_volume = r.box_volume_cm3 ();
-  m->views = (guint) r.views;
-  m->complete = r.complete;
-  m->object_id = r.object_id;
-  m->pts = r.pts_ns >= 0 ? (GstClockTime) r.pts_ns : GST_CLOCK_TIME_NONE;
-  m->running_time = r.running_time_ns >= 0 ? (GstClockTime) r.running_time_ns :
-      GST_CLOCK_TIME_NONE;
-  m->mass = r.has_mass ()? r.mass_g () : -1.0;
-  m->shared_views = (guint) r.shared_views.size ();
-}
-
-struct Head
-{
-  GstMcVolumePad *pad;
-  GstBuffer *buffer;            /* owned */
-  GstClockTime running_time;
-  GstClockTime pts;
-  size_t slot;                  /* index in State::pads */
-  bool gap;                     /* no frame: a GAP or an empty buffer */
-};
-
-static GstClockTime
-frame_duration (const PadState * ps, GstBuffer * buf)
-{
-  if (GST_BUFFER_DURATION_IS_VALID (buf))
-    return GST_BUFFER_DURATION (buf);
-  if (ps->have_info && ps->info.fps_n > 0)
-    return gst_util_uint64_scale_int (GST_SECOND, ps->info.fps_d, ps->info.fps_n);
-  return GST_CLOCK_TIME_NONE;
-}
-
-/* Negotiates the src caps once: JSON text unless downstream asks for video. */
-static gboolean
-gst_mcvolume_ensure_caps (GstMcVolume * self)
-{
-  GstAggregator *agg = GST_AGGREGATOR (self);
-  if (gst_pad_has_current_caps (GST_AGGREGATOR_SRC_PAD (agg)))
-    return TRUE;
-  if (!gst_aggregator_negotiate (agg)) {
-    GST_ELEMENT_ERROR (self, CORE, NEGOTIATION,
-        ("Downstream accepts neither JSON records (text/x-raw, format=utf8) nor "
-            "the annotated view (video/x-raw, format=BGRx)"), (NULL));
-    return FALSE;
-  }
-  return TRUE;
-}
-
-static void
-gst_mcvolume_post_record (GstMcVolume * self, const mcv::MeasurementRecord & rec)
-{
-  gst_element_post_message (GST_ELEMENT (self),
-      gst_message_new_element (GST_OBJECT (self), record_to_structure (rec)));
-}
-
-static void
-advance_position (GstAggregator * agg, GstClockTime pts, GstClockTime duration)
-{
-  GstSegment *seg = &GST_AGGREGATOR_PAD (agg->srcpad)->segment;
-  if (!GST_CLOCK_TIME_IS_VALID (pts))
-    return;
-  GstClockTime end = pts + (GST_CLOCK_TIME_IS_VALID (duration) ? duration : 0);
-  if (!GST_CLOCK_TIME_IS_VALID (seg->position) || end > seg->position)
-    seg->position = end;
-}
-
-static GstFlowReturn
-gst_mcvolume_push_record (GstMcVolume * self, const mcv::MeasurementRecord & rec,
-    GstClockTime pts, GstClockTime duration, gboolean post)
-{
-  GstAggregator *agg = GST_AGGREGATOR (self);
-
-  if (post)
-    gst_mcvolume_post_record (self, rec);
-  const std::string line = rec.ToJson () + "\n";
-  GstBuffer *out = gst_buffer_new_memdup (line.data (), line.size ());
-  GST_BUFFER_PTS (out) = pts;
-  GST_BUFFER_DURATION (out) = duration;
-  record_to_meta (rec, gst_buffer_add_mcvolume_meta (out));
-  advance_position (agg, pts, duration);
-  self->state->records++;
-  return gst_aggregator_finish_buffer (agg, out);
-}
-
-/* One annotated frame: the views' masks with the shown records drawn in,
- * carrying a meta for each emitted record. */
-static GstFlowReturn
-gst_mcvolume_push_annotation (GstMcVolume * self, const std::vector < mcv::View > &views,
-    const std::vector < std::string > &names,
-    const std::vector < mcv::MeasurementRecord > &shown,
-    const std::vector < mcv::MeasurementRecord > &emitted, GstClockTime pts,
-    GstClockTime duration, gboolean post)
-{
-  GstAggregator *agg = GST_AGGREGATOR (self);
-  const GstVideoInfo *info = &self->state->out_info;
-
-  for (const mcv::MeasurementRecord & r : emitted)
-    if (post)
-      gst_mcvolume_post_record (self, r);
-  GstBuffer *out = gst_buffer_new_allocate (NULL, info->size, NULL);
-  GstVideoFrame frame;
-  if (!gst_video_frame_map (&frame, info, out, GST_MAP_WRITE)) {
-    gst_buffer_unref (out);
-    GST_ELEMENT_ERROR (self, STREAM, FAILED, ("Cannot map the annotation frame"), (NULL));
-    return GST_FLOW_ERROR;
-  }
-  cv::Mat canvas (info->height, info->width, CV_8UC4, GST_VIDEO_FRAME_PLANE_DATA (&frame, 0),
-      GST_VIDEO_FRAME_PLANE_STRIDE (&frame, 0));
-  mcv::RenderAnnotation (views, names, shown, canvas);
-  gst_video_frame_unmap (&frame);
-  for (const mcv::MeasurementRecord & r : emitted)
-    record_to_meta (r, gst_buffer_add_mcvolume_meta (out));
-  GST_BUFFER_PTS (out) = pts;
-  GST_BUFFER_DURATION (out) = duration;
-  advance_position (agg, pts, duration);
-  self->state->records += emitted.size ();
-  return gst_aggregator_finish_buffer (agg, out);
-}
-
-static mcv::MeasureParams
-measure_params (const Settings & s, guint64 set_index, gint top)
-{
-  mcv::MeasureParams mp;
-  mp.estimator.points = s.points;
-  mp.estimator.sampler = s.sampler == GST_MCVOLUME_SAMPLER_RANDOM ?
-      mcv::SamplerKind::kRandom : mcv::SamplerKind::kSobol;
-  mp.estimator.seed = mcv::MixSeed (s.seed + set_index);
-  mp.estimator.adjustment = s.adjustment;
-  mp.bounds = s.bounds == GST_MCVOLUME_BOUNDS_PAPER ?
-      mcv::BoundsKind::kPaper : mcv::BoundsKind::kTight;
-  mp.top_view = top;
-  mp.density_g_cm3 = s.density;
-  switch (s.method) {
-    case GST_MCVOLUME_METHOD_CARVING:
-      mp.method = mcv::MethodKind::kCarving;
-      break;
-    case GST_MCVOLUME_METHOD_STRATIFIED:
-      mp.method = mcv::MethodKind::kStratified;
-      break;
-    default:
-      mp.method = mcv::MethodKind::kMonteCarlo;
-      break;
-  }
-  mp.voxels = s.voxels;
-  mp.cells = s.cells;
-  mp.soft_masks = s.soft_masks;
-  mp.subpixel = (int) s.subpixel;
-  mp.target_rel_error = s.target_rel_error;
-  mp.max_points = std::max (s.max_points, s.points);
-  mp.check_consistency = s.check_views;
-  return mp;
-}
-
-/* Pushes records in order, and a GAP event for a set without one. */
-static GstFlowReturn
-gst_mcvolume_push_records (GstMcVolume * self,
-    const std::vector < mcv::MeasurementRecord > &records, GstClockTime set_rt,
-    GstClockTime duration, gboolean post, gboolean gap_buffers)
-{
-  GstAggregator *agg = GST_AGGREGATOR (self);
-  GstSegment *seg = &GST_AGGREGATOR_PAD (agg->srcpad)->segment;
-  GstFlowReturn ret = GST_FLOW_OK;
-
-  if (!gst_mcvolume_ensure_caps (self))
-    return GST_FLOW_NOT_NEGOTIATED;
-  if (self->state->video_out) {
-    /* Only at end of stream: the last objects' records on a frame of their own. */
-    if (records.empty ())
-      return GST_FLOW_OK;
-    GstClockTime pts = GST_CLOCK_TIME_IS_VALID (seg->position) ? seg->position : 0;
-    return gst_mcvolume_push_annotation (self, {}, {}, records, records, pts, duration, post);
-  }
-  for (const mcv::MeasurementRecord & r : records) {
-    /* A buffer is stamped with the set it is emitted at (a per-object
-     * record: the set where its object was found gone; at end of stream,
-     * the end of the last set), so the text stream's times never go back;
-     * the record's own pts and running-time fields name its set. */
-    GstClockTime pts = GST_CLOCK_TIME_IS_VALID (set_rt) ?
-        gst_segment_position_from_running_time (seg, GST_FORMAT_TIME, set_rt) :
-        GST_CLOCK_TIME_NONE;
-    if (!GST_CLOCK_TIME_IS_VALID (set_rt) && GST_CLOCK_TIME_IS_VALID (seg->position))
-      pts = seg->position;
-    else if (!GST_CLOCK_TIME_IS_VALID (pts) && r.running_time_ns >= 0)
-      pts = gst_segment_position_from_running_time (seg, GST_FORMAT_TIME,
-          (GstClockTime) r.running_time_ns);
-    ret = gst_mcvolume_push_record (self, r, pts, duration, post);
-    if (ret != GST_FLOW_OK)
-      break;
-  }
-  /* Keep the output position moving with the sets even when a set gave no
-   * record (per-object trigger, empty belt), so live timeouts advance; and
-   * say so downstream with a GAP event, so that a muxer interleaving the
-   * record stream with the cameras' (matroskamux) need not wait for it. */
-  if (GST_CLOCK_TIME_IS_VALID (set_rt)) {
-    GstClockTime start = gst_segment_position_from_running_time (seg, GST_FORMAT_TIME, set_rt);
-    if (GST_CLOCK_TIME_IS_VALID (start)) {
-      GstClockTime pos = start + (GST_CLOCK_TIME_IS_VALID (duration) ? duration : 0);
-      const bool forward = !GST_CLOCK_TIME_IS_VALID (seg->position) || start >= seg->position;
-      if (records.empty () && ret == GST_FLOW_OK && forward && gap_buffers) {
-        GstBuffer *gap = gst_buffer_new ();
-        GST_BUFFER_PTS (gap) = start;
-        GST_BUFFER_DURATION (gap) = duration;
-        GST_BUFFER_FLAG_SET (gap, GST_BUFFER_FLAG_GAP);
-        GST_BUFFER_FLAG_SET (gap, GST_BUFFER_FLAG_DROPPABLE);
-        ret = gst_aggregator_finish_buffer (agg, gap);
-      } else if (records.empty () && ret == GST_FLOW_OK && forward) {
-        /* The stream-start, caps and segment events go first: an empty
-         * buffer list makes the base class send whichever are pending. */
-        ret = gst_aggregator_finish_buffer_list (agg, gst_buffer_list_new ());
-        if (ret == GST_FLOW_OK)
-          gst_pad_push_event (GST_AGGREGATOR_SRC_PAD (agg), gst_event_new_gap (start,
-                  GST_CLOCK_TIME_IS_VALID (duration) ? duration : GST_CLOCK_TIME_NONE));
-      }
-      if (!GST_CLOCK_TIME_IS_VALID (seg->position) || pos > seg->position)
-        seg->position = pos;
-    }
-  }
-  return ret;
-}
-
-/* Where each head stands against the set being formed. */
-enum class HeadFate
-{
-  kInSet,                       /* takes part in the set */
-  kStale,                       /* older than the set: dropped */
-  kAhead,                       /* newer than the set: kept for a later one */
-};
-
-/* The set is the largest group of heads within a window of twice the
- * tolerance (ties: the newest group, so that a camera that lags keeps
- * being caught up with, as a set anchored at the newest frame would);
- * heads older than it are stale, heads newer than it wait for their own
- * set. With the default tolerance (half a frame) free-running cameras of
- * any phase always fall into one set; a camera whose clock is out of step
- * with the others is left out of their sets instead of stopping them. */
-static std::vector<HeadFate>
-place_heads (const std::vector<Head> & heads, GstClockTime tolerance, GstClockTime * set_time)
-{
-  std::vector<HeadFate> fate (heads.size (), HeadFate::kInSet);
-  /* Saturated: any sync-tolerance is a valid setting. */
-  const GstClockTime window = tolerance > G_MAXUINT64 / 2 ? G_MAXUINT64 : 2 * tolerance;
-  size_t best_count = 0;
-  GstClockTime best_end = GST_CLOCK_TIME_NONE;
-  for (const Head & end : heads) {
-    if (!GST_CLOCK_TIME_IS_VALID (end.running_time))
-      continue;
-    size_t count = 0;
-    for (const Head & h : heads)
-      if (GST_CLOCK_TIME_IS_VALID (h.running_time) && h.running_time <= end.running_time &&
-          end.running_time - h.running_time < window)
-        count++;
-    if (count > best_count || (count == best_count && end.running_time > best_end)) {
-      best_count = count;
-      best_end = end.running_time;
-    }
-  }
-  *set_time = best_end;
-  if (!GST_CLOCK_TIME_IS_VALID (best_end))
-    return fate;
-  for (size_t i = 0; i < heads.size (); ++i) {
-    const GstClockTime rt = heads[i].running_time;
-    if (!GST_CLOCK_TIME_IS_VALID (rt))
-      continue;
-    if (rt <= best_end && best_end - rt >= window)
-      fate[i] = HeadFate::kStale;
-    else if (rt > best_end)
-      fate[i] = HeadFate::kAhead;
-  }
-  return fate;
-}
-
-/* Signed time of a head against the set, for messages. */
-static gdouble
-offset_seconds (GstClockTime rt, GstClockTime set_time)
-{
-  return ((gdouble) rt - (gdouble) set_time) / GST_SECOND;
-}
-
-/* A pad whose frames fall outside the other cameras' sets set after set
- * is out of step: said once per episode, with the offset. A camera one
- * frame off at start-up is not an episode. */
-#define MCV_OUT_OF_STEP_SETS 3
-
-static void
-note_out_of_step (GstMcVolume * self, size_t slot, GstClockTime rt, GstClockTime set_time,
-    bool ahead)
-{
-  State *st = self->state;
-  PadCounters & c = st->counters[slot];
-  c.out_of_step++;
-  if (c.out_of_step < MCV_OUT_OF_STEP_SETS || c.warned)
-    return;
-  c.warned = true;
-  const gchar *name = GST_OBJECT_NAME (st->pads[slot]);
-  const gdouble off = offset_seconds (rt, set_time);
-  if (ahead)
-    GST_ELEMENT_WARNING (self, STREAM, FAILED,
-        ("Pad %s is out of step: its frames are %.3f s ahead of the other cameras'; "
-            "measuring from the cameras that agree", name, off),
-        ("running time %" GST_TIME_FORMAT " on %s, the other cameras' set at %"
-            GST_TIME_FORMAT "; its frames are kept until the others reach them",
-            GST_TIME_ARGS (rt), name, GST_TIME_ARGS (set_time)));
-  else
-    GST_ELEMENT_WARNING (self, STREAM, FAILED,
-        ("Pad %s is out of step: its frames are %.3f s behind the other cameras' and are "
-            "dropped; measuring from the cameras that agree", name, -off),
-        ("running time %" GST_TIME_FORMAT " on %s, the other cameras' set at %"
-            GST_TIME_FORMAT, GST_TIME_ARGS (rt), name, GST_TIME_ARGS (set_time)));
-}
-
-static void
-note_in_step (GstMcVolume * self, size_t slot)
-{
-  PadCounters & c = self->state->counters[slot];
-  if (c.warned)
-    GST_ELEMENT_INFO (self, STREAM, FAILED,
-        ("Pad %s is in step with the other cameras again", GST_OBJECT_NAME (self->state->pads[slot])),
-        (NULL));
-  c.out_of_step = 0;
-  c.warned = false;
-}
-
-/* The properties that size the work of one measurement, for messages. */
-static std::string
-work_properties (const Settings & s)
-{
-  gchar *text;
-  switch (s.method) {
-    case GST_MCVOLUME_METHOD_CARVING:
-      text = g_strdup_printf ("method=carving voxels=%" G_GUINT64_FORMAT, s.voxels);
-      break;
-    case GST_MCVOLUME_METHOD_STRATIFIED:
-      text = g_strdup_printf ("method=stratified cells=%" G_GUINT64_FORMAT " points=%"
-          G_GUINT64_FORMAT, s.cells, s.points);
-      break;
-    default:
-      text = s.target_rel_error > 0 ?
-          g_strdup_printf ("points=%" G_GUINT64_FORMAT " max-points=%" G_GUINT64_FORMAT,
-          s.points, s.max_points) : g_strdup_printf ("points=%" G_GUINT64_FORMAT, s.points);
-      break;
-  }
-  std::string out = text;
-  g_free (text);
-  if (s.soft_masks)
-    out += " soft-masks=true subpixel=" + std::to_string (s.subpixel);
-  return out;
-}
-
-/* Everything measured of one set: the records to emit and what the
- * operator's view shows. */
-struct SetResult
-{
-  std::vector<mcv::MeasurementRecord> records;
-  std::vector<mcv::MeasurementRecord> shown;
-};
-
-/* Measures one set of mapped views (lib does the work; this picks the
- * path for the trigger). May throw: mcv::Cancelled, std::bad_alloc, or
- * another std::exception, which the caller turns into an element error. */
-static void
-measure_set (GstMcVolume * self, const Settings & s, std::vector<mcv::View> &views,
-    const std::vector<std::string> &names, gint top_index,
-    const std::vector<std::string> &missing, GstClockTime anchor_pts,
-    GstClockTime set_time, SetResult * out)
-{
-  State *st = self->state;
-  const guint64 set_index = st->sets;
-  auto stamp = [&](mcv::MeasurementRecord & r) {
-    r.missing = missing;
-    if (!r.missing.empty ())
-      r.complete = false;
-    r.views = (int) views.size ();
-    r.set_index = set_index;
-    r.pts_ns = GST_CLOCK_TIME_IS_VALID (anchor_pts) ? (gint64) anchor_pts : -1;
-    r.running_time_ns = GST_CLOCK_TIME_IS_VALID (set_time) ? (gint64) set_time : -1;
-  };
-  mcv::MeasureParams mp = measure_params (s, set_index, top_index);
-  mp.estimator.cancel = self->cancel;
-  mcv::SeparateParams sp;
-  sp.min_area_px = (int) s.min_object_area;
-  sp.margin_px = (int) s.border_margin;
-  /* Each mask is read once, and only where its extent is used: the top
-   * view's decides whether several objects are in view, and with one
-   * object all of them serve Measure's checks and box. Without the top
-   * view, objects cannot be told apart: one measurement of the set. */
-  st->extents.resize (views.size ());
-  std::vector<mcv::ObjectViews> objects;
-  if (top_index >= 0) {
-    if (s.trigger != GST_MCVOLUME_TRIGGER_PER_OBJECT)
-      mcv::ScanMask (views[top_index].mask, &st->extents[top_index]);
-    if (s.trigger == GST_MCVOLUME_TRIGGER_PER_OBJECT ||
-        mcv::CountObjects (views[top_index].mask, st->extents[top_index],
-            sp.min_area_px) > 1)
-      objects = mcv::SeparateObjects (views, top_index, sp);
-  }
-
-  if (s.trigger == GST_MCVOLUME_TRIGGER_PER_OBJECT) {
-    std::vector<mcv::Observation> seen;
-    for (mcv::ObjectViews & obj : objects) {
-      mcv::Observation o;
-      o.footprint_mm = obj.footprint_mm;
-      o.record = mcv::MeasureObject (obj, names, mp);
-      stamp (o.record);
-      o.clear = obj.bounded && obj.clear_of_border && o.record.complete;
-      out->shown.push_back (o.record);
-      seen.push_back (std::move (o));
-    }
-    out->records = st->tracker->Update (seen);
-    for (const mcv::MeasurementRecord & r : out->records)
-      out->shown.push_back (r);
-  } else if (objects.size () > 1) {
-    /* Several objects in one set: each measured on its own. */
-    for (mcv::ObjectViews & obj : objects) {
-      mcv::MeasurementRecord r = mcv::MeasureObject (obj, names, mp);
-      stamp (r);
-      out->records.push_back (std::move (r));
-    }
-  } else {
-    /* Soft masks are made hard inside Measure, which then scans those. */
-    if (!mp.soft_masks)
-      for (size_t i = 0; i < views.size (); ++i)
-        if ((gint) i != top_index)
-          mcv::ScanMask (views[i].mask, &st->extents[i]);
-    mcv::MeasurementRecord r = mp.soft_masks || top_index < 0 ?
-        mcv::Measure (views, names, mp) : mcv::Measure (views, names, mp, st->extents);
-    stamp (r);
-    out->records.push_back (std::move (r));
-  }
-  st->sets++;
-  if (s.trigger != GST_MCVOLUME_TRIGGER_PER_OBJECT)
-    out->shown = out->records;
-}
-
-static GstFlowReturn
-gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout)
-{
-  GstMcVolume *self = GST_MCVOLUME (agg);
-  State *st = self->state;
-
-  GST_OBJECT_LOCK (self);
-  const Settings s = *self->settings;
-  GST_OBJECT_UNLOCK (self);
-
-  /* 1. The head of every pad that has one. */
-  std::vector<Head> heads;
-  bool all_eos = true;
-  for (size_t slot = 0; slot < st->pads.size (); ++slot) {
-    GstMcVolumePad *pad = st->pads[slot];
-    GstAggregatorPad *ap = GST_AGGREGATOR_PAD (pad);
-    GstBuffer *buf = gst_aggregator_pad_peek_buffer (ap);
-    if (!buf) {
-      if (!gst_aggregator_pad_is_eos (ap))
-        all_eos = false;
-      continue;
-    }
-    all_eos = false;
-    GstClockTime pts = GST_BUFFER_PTS (buf);
-    GST_OBJECT_LOCK (pad);
-    GstClockTime rt = gst_segment_to_running_time (&ap->segment, GST_FORMAT_TIME, pts);
-    GST_OBJECT_UNLOCK (pad);
-    /* A GAP event (queued by the base class as an empty buffer flagged
-     * GAP) or an empty buffer: this camera has no frame for the set. */
-    const bool gap = GST_BUFFER_FLAG_IS_SET (buf, GST_BUFFER_FLAG_GAP) ||
-        gst_buffer_get_size (buf) == 0;
-    heads.push_back ({pad, buf, rt, pts, slot, gap});
-  }
-  if (heads.empty ()) {
-    if (!all_eos)
-      return GST_FLOW_OK;
-    /* End of stream: objects still in view are measured from the sets they
-     * had, and reported now. */
-    const std::vector<mcv::MeasurementRecord> last = st->tracker->Finish ();
-    if (!last.empty ()) {
-      GstFlowReturn ret = gst_mcvolume_push_records (self, last, GST_CLOCK_TIME_NONE,
-          st->last_duration, s.post_messages, s.gap_buffers);
-      publish_stats (self);
-      if (ret != GST_FLOW_OK)
-        return ret;
-    }
-    return GST_FLOW_EOS;
-  }
-  auto release = [&heads] () {
-    for (Head & h : heads)
-      gst_buffer_unref (h.buffer);
-  };
-
-  /* 2. Which heads form the set. */
-  GstClockTime min_duration = GST_CLOCK_TIME_NONE;
-  for (const Head & h : heads) {
-    GstClockTime d = frame_duration (h.pad->state, h.buffer);
-    if (GST_CLOCK_TIME_IS_VALID (d) && !h.gap)
-      min_duration = GST_CLOCK_TIME_IS_VALID (min_duration) ? std::min (min_duration, d) : d;
-  }
-  GstClockTime tolerance = s.sync_tolerance;
-  if (tolerance == 0)
-    tolerance = GST_CLOCK_TIME_IS_VALID (min_duration) ? min_duration / 2 : GST_SECOND / 60;
-  GstClockTime set_time;
-  const std::vector<HeadFate> fate = place_heads (heads, tolerance, &set_time);
-
-  /* Older heads belong to a set that cannot be completed: dropped, and the
-   * set waits for those pads' next frames (a camera one frame behind
-   * catches up) unless the pad has been out of step for a while. */
-  bool wait = false;
-  for (size_t i = 0; i < heads.size (); ++i) {
-    if (fate[i] != HeadFate::kStale)
-      continue;
-    const Head & h = heads[i];
-    GST_LOG_OBJECT (h.pad, "dropping frame at %" GST_TIME_FORMAT
-        ", older than the set at %" GST_TIME_FORMAT, GST_TIME_ARGS (h.running_time),
-        GST_TIME_ARGS (set_time));
-    gst_aggregator_pad_drop_buffer (GST_AGGREGATOR_PAD (h.pad));
-    st->dropped++;
-    st->counters[h.slot].dropped++;
-    note_out_of_step (self, h.slot, h.running_time, set_time, false);
-    if (st->counters[h.slot].out_of_step < MCV_OUT_OF_STEP_SETS)
-      wait = true;
-  }
-  if (wait) {
-    release ();
-    publish_stats (self);
-    return GST_FLOW_OK;         /* called again when the next frames are queued */
-  }
-
-  /* 3. The set's views: mapped masks of the heads in it. */
-  std::vector<mcv::View> views;
-  std::vector<std::string> names;
-  std::vector<std::string> missing;
-  std::vector<GstVideoFrame> frames (heads.size ());
-  std::vector<bool> mapped (heads.size (), false);
-  std::vector<size_t> view_slots;
-  GstFlowReturn ret = GST_FLOW_OK;
-  const Head *anchor = NULL;
-  for (size_t slot = 0; slot < st->pads.size (); ++slot) {
-    GstMcVolumePad *pad = st->pads[slot];
-    size_t i = 0;
-    while (i < heads.size () && heads[i].pad != pad)
-      i++;
-    const bool present = i < heads.size ();
-    if (present && fate[i] == HeadFate::kAhead) {
-      note_out_of_step (self, slot, heads[i].running_time, set_time, true);
-    } else if (present && fate[i] == HeadFate::kInSet) {
-      note_in_step (self, slot);
-    }
-    if (present && fate[i] == HeadFate::kInSet && !heads[i].gap) {
-      if (!anchor)
-        anchor = &heads[i];
-      continue;
-    }
-    missing.push_back (GST_OBJECT_NAME (pad));
-    if (present && fate[i] == HeadFate::kInSet && heads[i].gap)
-      st->counters[slot].gaps++;
-    /* A camera that ended (unplugged, or its file done) while others still
-     * deliver frames: say so once, and keep measuring from the rest. */
-    if (!present && gst_aggregator_pad_is_eos (GST_AGGREGATOR_PAD (pad)) &&
-        std::find (st->ended.begin (), st->ended.end (), pad) == st->ended.end ()) {
-      st->ended.push_back (pad);
-      GST_ELEMENT_WARNING (self, STREAM, FAILED,
-          ("Pad %s ended; measuring from the other views", GST_OBJECT_NAME (pad)),
-          ("end of stream on %s while other pads still deliver frames",
-              GST_OBJECT_NAME (pad)));
-    }
-  }
-  if (!anchor) {
-    /* Only gaps in this set. */
-    for (const Head & h : heads)
-      if (h.gap)
-        anchor = &h;
-  }
-
-  const gint top = st->top_slot;
-  gint top_index = -1;
-  for (size_t i = 0; i < heads.size () && ret == GST_FLOW_OK; ++i) {
-    if (fate[i] != HeadFate::kInSet || heads[i].gap)
-      continue;
-    PadState *ps = heads[i].pad->state;
-    if (!ps->have_info || !ps->have_camera) {
-      GST_ELEMENT_ERROR (self, CORE, NEGOTIATION,
-          ("Pad %s: data before caps", GST_OBJECT_NAME (heads[i].pad)), (NULL));
-      ret = GST_FLOW_NOT_NEGOTIATED;
-      break;
-    }
-    if (!gst_video_frame_map (&frames[i], &ps->info, heads[i].buffer, GST_MAP_READ)) {
-      GST_ELEMENT_ERROR (self, STREAM, FAILED,
-          ("Pad %s: a mask buffer of %" G_GSIZE_FORMAT " bytes is too small for its %dx%d "
-              "caps", GST_OBJECT_NAME (heads[i].pad), gst_buffer_get_size (heads[i].buffer),
-              ps->info.width, ps->info.height), (NULL));
-      ret = GST_FLOW_ERROR;
-      break;
-    }
-    mapped[i] = true;
-    if ((gint) heads[i].slot == top)
-      top_index = (gint) views.size ();
-    mcv::View view;
-    view.camera = ps->camera;
-    view.mask = cv::Mat (ps->info.height, ps->info.width, CV_8UC1,
-        GST_VIDEO_FRAME_PLANE_DATA (&frames[i], 0),
-        GST_VIDEO_FRAME_PLANE_STRIDE (&frames[i], 0));
-    views.push_back (view);
-    names.push_back (GST_OBJECT_NAME (heads[i].pad));
-    view_slots.push_back (heads[i].slot);
-  }
-
-  /* 4. Measure (lib), unless too few views or no top view to follow
-   * objects by. */
-  SetResult result;
-  bool measured = false, cancelled = false;
-  if (ret == GST_FLOW_OK && views.size () >= s.min_views &&
-      s.trigger == GST_MCVOLUME_TRIGGER_PER_OBJECT && top_index < 0) {
-    st->skipped++;
-    if (!st->warned_no_top) {
-      st->warned_no_top = true;
-      GST_ELEMENT_WARNING (self, STREAM, FAILED,
-          ("trigger=per-object: a set without the top view (%s) cannot follow objects; "
-              "such sets are not measured", top >= 0 ?
-              GST_OBJECT_NAME (st->pads[top]) : "unknown"),
-          ("objects already followed are reported when they leave or at end of stream"));
-    }
-  } else if (ret == GST_FLOW_OK && views.size () >= s.min_views) {
-    try {
-      measure_set (self, s, views, names, top_index, missing,
-          anchor ? anchor->pts : GST_CLOCK_TIME_NONE, set_time, &result);
-      measured = true;
-    } catch (const mcv::Cancelled &) {
-      /* A flush or a stop: the set is given up, not measured, and its
-       * frames are left to the flush (a flush of one pad alone leaves the
-       * others' frames for the next set). The base class ends the loop. */
-      st->cancelled++;
-      cancelled = true;
-    } catch (const std::bad_alloc &) {
-      GST_ELEMENT_ERROR (self, RESOURCE, NO_SPACE_LEFT,
-          ("Out of memory measuring set %" G_GUINT64_FORMAT " with %s", st->sets,
-              work_properties (s).c_str ()),
-          ("lower the property named, or give the process more memory"));
-      ret = GST_FLOW_ERROR;
-    } catch (const std::exception & e) {
-      GST_ELEMENT_ERROR (self, STREAM, FAILED,
-          ("Cannot measure set %" G_GUINT64_FORMAT " (%s)", st->sets,
-              work_properties (s).c_str ()), ("%s", e.what ()));
-      ret = GST_FLOW_ERROR;
-    }
-  } else if (ret == GST_FLOW_OK) {
-    st->skipped++;
-    GST_DEBUG_OBJECT (self, "skipping a set of %u views (min-views %u)",
-        (guint) views.size (), s.min_views);
-  }
-  if (measured) {
-    for (size_t slot : view_slots)
-      st->counters[slot].frames++;
-    for (size_t slot = 0; slot < st->pads.size (); ++slot)
-      if (std::find (view_slots.begin (), view_slots.end (), slot) == view_slots.end ())
-        st->counters[slot].missing++;
-  }
-
-  GstClockTime duration = GST_CLOCK_TIME_NONE;
-  for (const Head & h : heads)
-    if (!GST_CLOCK_TIME_IS_VALID (duration) && fate[&h - heads.data ()] == HeadFate::kInSet)
-      duration = frame_duration (h.pad->state, h.buffer);
-  bool pushed = false;
-  if (ret == GST_FLOW_OK && measured) {
-    if (!gst_mcvolume_ensure_caps (self))
-      ret = GST_FLOW_NOT_NEGOTIATED;
-    else if (st->video_out) {
-      /* The picture needs the masks: drawn before they are unmapped. */
-      GstSegment *seg = &GST_AGGREGATOR_PAD (agg->srcpad)->segment;
-      GstClockTime pts = GST_CLOCK_TIME_IS_VALID (set_time) ?
-          gst_segment_position_from_running_time (seg, GST_FORMAT_TIME, set_time) :
-          GST_CLOCK_TIME_NONE;
-      ret = gst_mcvolume_push_annotation (self, views, names, result.shown, result.records,
-          pts, duration, s.post_messages);
-      pushed = true;
-    }
-  }
-
-  /* 5. The set's frames are done with; heads that wait for a later set
-   * stay queued. */
-  for (size_t i = 0; i < heads.size (); ++i)
-    if (mapped[i])
-      gst_video_frame_unmap (&frames[i]);
-  for (size_t i = 0; i < heads.size (); ++i) {
-    gst_buffer_unref (heads[i].buffer);
-    if (fate[i] == HeadFate::kInSet && !cancelled)
-      gst_aggregator_pad_drop_buffer (GST_AGGREGATOR_PAD (heads[i].pad));
-  }
-  st->last_duration = duration;
-  if (ret != GST_FLOW_OK || cancelled) {
-    publish_stats (self);
-    return ret;
-  }
-
-  if (timeout && !missing.empty ())
-    GST_DEBUG_OBJECT (self, "measured a set without %u late views", (guint) missing.size ());
-  if (!pushed)
-    ret = gst_mcvolume_push_records (self, result.records, set_time, duration,
-        s.post_messages, s.gap_buffers);
-  GST_OBJECT_LOCK (self);
-  self->stats->last_running_time = set_time;
-  GST_OBJECT_UNLOCK (self);
-  publish_stats (self);
-  return ret;
 }
 
 /* ------------------------------------------------------------ negotiation */
@@ -2138,24 +930,9 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
   }
   gst_element_class_set_static_metadata (element_class, "Monte Carlo volume",
       "Filter/Analyzer/Video",
-      "Measures an object's volume from the silhouettes of calibrated cameras "
-      "(Monte Carlo method). Every measurement is posted as an element message "
-      "'mcvolume', attached as GstMcVolumeMeta and sent as one JSON line "
-      "(text/x-raw, format=utf8; or an annotated video/x-raw view when downstream asks "
-      "for it), with the fields: volume (double, cm^3, adjustment applied), stderr "
-      "(double, cm^3), raw-volume (double, cm^3), adjustment (double), points (guint64), "
-      "hits (guint64), hit-fraction (double), box (array of 6 doubles x_l x_u y_l y_u "
-      "z_l z_u, mm), box-volume (double, cm^3), views (guint), complete (boolean), "
-      "object-id (gint64, -1 none), set (guint64), pts and running-time (guint64 ns), "
-      "mass (double, g, with density), missing, incomplete-views, shared-views and "
-      "inconsistent-views (lists of pad names; shared-views: this object's silhouette "
-      "merges with a neighbour's there, so the volume is an upper bound; "
-      "inconsistent-views: silhouettes the calibration and the other views cannot "
-      "explain), "
-      "sampler and bounds (strings; sampler ends in -stratified with method=stratified, "
-      "whose points and hits are the undecided cells'), note (string, when no volume "
-      "could be computed); "
-      "per-object records also sets (list) and spread (cm^3)", "gst-mcvolume developers");
+      "Measures an object's volume from the silhouettes of calibrated cameras by the "
+      "Monte Carlo method, as a bus message, a meta and a JSON line per record",
+      "gst-mcvolume developers");
 
   element_class->change_state = GST_DEBUG_FUNCPTR (gst_mcvolume_change_state);
   element_class->request_new_pad = GST_DEBUG_FUNCPTR (gst_mcvolume_request_new_pad);

@@ -1,0 +1,19 @@
+/* gst-mcvolume
+ *
+ * The measurement record (lib's mcv::MeasurementRecord) as mcvolume posts
+ * it: the `mcvolume` element message's structure and the GstMcVolumeMeta.
+ * The fields are those of docs/RECORD.md.
+ */
+#pragma once
+
+#include <gst/gst.h>
+
+#include "gstmcvolumemeta.h"
+
+#include "core/record.h"
+
+/* The record as the structure of the `mcvolume` element message. */
+GstStructure *mcv_record_to_structure (const mcv::MeasurementRecord & r);
+
+/* The record's numeric fields into a meta. */
+void mcv_record_to_meta (const mcv::MeasurementRecord & r, GstMcVolumeMeta * m);
