@@ -1,6 +1,7 @@
 /* gst-mcvolume
  *
- * The measurement record as mcvolume's message and meta (gstmcvrecord.h).
+ * The measurement record as mcvolume's message and meta (gstmcvrecord.h):
+ * two visitors of lib's one list of fields (mcv::VisitFields).
  */
 
 #ifdef HAVE_CONFIG_H
@@ -10,97 +11,252 @@
 #include "gstmcvrecord.h"
 #include "gstmcvutil.h"
 
-#include <algorithm>
+#include <cstddef>
+#include <cstring>
 #include <string>
 #include <utility>
 #include <vector>
 
-GstStructure *
-mcv_record_to_structure (const mcv::MeasurementRecord & r)
-{
-  const mcv::Box & b = r.estimate.box;
-  GValue box = G_VALUE_INIT;
-  const gdouble bounds[6] = { b.x_l, b.x_u, b.y_l, b.y_u, b.z_l, b.z_u };
-  g_value_init (&box, GST_TYPE_ARRAY);
-  mcv_value_array_from_doubles (&box, bounds, 6);
+namespace {
 
-  GstStructure *st = gst_structure_new ("mcvolume",
-      "volume", G_TYPE_DOUBLE, r.volume_cm3 (),
-      "stderr", G_TYPE_DOUBLE, r.stderr_cm3 (),
-      "raw-volume", G_TYPE_DOUBLE, r.raw_volume_cm3 (),
-      "adjustment", G_TYPE_DOUBLE, r.estimate.adjustment,
-      "points", G_TYPE_UINT64, (guint64) r.estimate.points,
-      "hits", G_TYPE_UINT64, (guint64) r.estimate.hits,
-      "hit-fraction", G_TYPE_DOUBLE, r.estimate.hit_fraction (),
-      "box-volume", G_TYPE_DOUBLE, r.box_volume_cm3 (),
-      "views", G_TYPE_UINT, (guint) r.views,
-      "complete", G_TYPE_BOOLEAN, (gboolean) r.complete,
-      "object-id", G_TYPE_INT64, (gint64) r.object_id,
-      "set", G_TYPE_UINT64, (guint64) r.set_index,
-      "pts", G_TYPE_UINT64, (guint64) (r.pts_ns >= 0 ? r.pts_ns : GST_CLOCK_TIME_NONE),
-      "running-time", G_TYPE_UINT64,
-      (guint64) (r.running_time_ns >= 0 ? r.running_time_ns : GST_CLOCK_TIME_NONE),
-      "sampler", G_TYPE_STRING, r.sampler.c_str (),
-      "bounds", G_TYPE_STRING, r.bounds.c_str (), NULL);
-  gst_structure_take_value (st, "box", &box);
-  if (r.has_mass ())
-    gst_structure_set (st, "mass", G_TYPE_DOUBLE, r.mass_g (), NULL);
-  for (const auto & [field, names] : {std::pair < const char *,
-          const std::vector < std::string > *>("missing", &r.missing),
-          std::pair < const char *,
-          const std::vector < std::string > *>("incomplete-views", &r.incomplete_views),
-          std::pair < const char *,
-          const std::vector < std::string > *>("shared-views", &r.shared_views),
-          std::pair < const char *,
-          const std::vector < std::string > *>("inconsistent-views",
-          &r.inconsistent_views)}) {
+/* Each field into the structure, with the message's types. */
+class StructureWriter : public mcv::RecordFieldVisitor
+{
+public:
+  explicit StructureWriter (GstStructure * st) : st_ (st) {}
+
+  void Number (const char *name, double &value, bool *present) override
+  {
+    GValue v = G_VALUE_INIT;
+    g_value_init (&v, G_TYPE_DOUBLE);
+    g_value_set_double (&v, value);
+    /* An optional number after the box (the mass) waits with it. */
+    Put (name, &v, present && holding_ ());
+  }
+  void Count (const char *name, uint64_t & value) override
+  {
+    Uint64 (name, value);
+  }
+  void SmallCount (const char *name, int &value) override
+  {
+    GValue v = G_VALUE_INIT;
+    g_value_init (&v, G_TYPE_UINT);
+    g_value_set_uint (&v, (guint) value);
+    Put (name, &v, false);
+  }
+  void IntegerOrNull (const char *name, int64_t & value) override
+  {
+    GValue v = G_VALUE_INIT;
+    g_value_init (&v, G_TYPE_INT64);
+    g_value_set_int64 (&v, value >= 0 ? value : -1);
+    Put (name, &v, false);
+  }
+  void TimeOrNull (const char *name, int64_t & ns) override
+  {
+    Uint64 (name, ns >= 0 ? (guint64) ns : GST_CLOCK_TIME_NONE);
+  }
+  void Flag (const char *name, bool &value) override
+  {
+    GValue v = G_VALUE_INIT;
+    g_value_init (&v, G_TYPE_BOOLEAN);
+    g_value_set_boolean (&v, value);
+    Put (name, &v, false);
+  }
+  void Text (const char *name, std::string & value, bool *) override
+  {
+    GValue v = G_VALUE_INIT;
+    g_value_init (&v, G_TYPE_STRING);
+    g_value_set_string (&v, value.c_str ());
+    Put (name, &v, false);
+  }
+  void Names (const char *name, std::vector < std::string > &value) override
+  {
+    /* The message has always carried the box and the mass after the
+     * sampler and bounds, just before the first list of view names. */
+    Release ();
     GValue list = G_VALUE_INIT;
     g_value_init (&list, GST_TYPE_LIST);
-    for (const std::string & n : *names) {
+    for (const std::string & n : value) {
       GValue v = G_VALUE_INIT;
       g_value_init (&v, G_TYPE_STRING);
       g_value_set_string (&v, n.c_str ());
       gst_value_list_append_and_take_value (&list, &v);
     }
-    gst_structure_take_value (st, field, &list);
+    Put (name, &list, false);
   }
-  if (!r.sets.empty ()) {
+  void BoxField (const char *name, mcv::Box & b) override
+  {
+    GValue box = G_VALUE_INIT;
+    const gdouble bounds[6] = { b.x_l, b.x_u, b.y_l, b.y_u, b.z_l, b.z_u };
+    g_value_init (&box, GST_TYPE_ARRAY);
+    mcv_value_array_from_doubles (&box, bounds, 6);
+    Put (name, &box, !released_);
+  }
+  void SetList (const char *name, std::vector < uint64_t > &value, bool *) override
+  {
     GValue sets = G_VALUE_INIT;
     g_value_init (&sets, GST_TYPE_ARRAY);
-    for (guint64 index : r.sets) {
+    for (guint64 index : value) {
       GValue v = G_VALUE_INIT;
       g_value_init (&v, G_TYPE_UINT64);
       g_value_set_uint64 (&v, index);
       gst_value_array_append_and_take_value (&sets, &v);
     }
-    gst_structure_take_value (st, "sets", &sets);
+    Put (name, &sets, false);
   }
-  if (r.spread_mm3 >= 0)
-    gst_structure_set (st, "spread", G_TYPE_DOUBLE, r.spread_mm3 / 1000.0, NULL);
-  if (!r.note.empty ())
-    gst_structure_set (st, "note", G_TYPE_STRING, r.note.c_str (), NULL);
+
+  /* Whatever still waits (a record without view-name lists). */
+  void Release ()
+  {
+    for (auto & [name, value] : held_)
+      gst_structure_take_value (st_, name, &value);
+    held_.clear ();
+    released_ = true;
+  }
+
+private:
+  bool holding_ () const
+  {
+    return !held_.empty ();
+  }
+  void Uint64 (const char *name, guint64 value)
+  {
+    GValue v = G_VALUE_INIT;
+    g_value_init (&v, G_TYPE_UINT64);
+    g_value_set_uint64 (&v, value);
+    Put (name, &v, false);
+  }
+  void Put (const char *name, GValue * value, bool hold)
+  {
+    if (hold)
+      held_.emplace_back (name, *value);
+    else
+      gst_structure_take_value (st_, name, value);
+  }
+
+  GstStructure *st_;
+  std::vector < std::pair < const char *, GValue >> held_;
+  bool released_ = false;
+};
+
+/* The meta's members, named as in its C struct (gstmcvolumemeta.h). A
+ * record field fills the member of its name with '-' as '_' (and C's
+ * `stderr` macro's trailing '_' dropped); fields the meta does not carry
+ * are skipped. Its ABI is fixed: a new record field does not come here. */
+struct MetaMember
+{
+  const char *name;
+  size_t offset;
+  size_t size;
+};
+
+#define MCV_META_MEMBER(m) \
+  { #m, offsetof (GstMcVolumeMeta, m), sizeof (((GstMcVolumeMeta *) nullptr)->m) }
+
+const MetaMember kMetaMembers[] = {
+  MCV_META_MEMBER (volume), MCV_META_MEMBER (stderr_), MCV_META_MEMBER (raw_volume),
+  MCV_META_MEMBER (adjustment), MCV_META_MEMBER (points), MCV_META_MEMBER (hits),
+  MCV_META_MEMBER (box), MCV_META_MEMBER (box_volume), MCV_META_MEMBER (views),
+  MCV_META_MEMBER (complete), MCV_META_MEMBER (object_id), MCV_META_MEMBER (pts),
+  MCV_META_MEMBER (running_time), MCV_META_MEMBER (mass),
+  MCV_META_MEMBER (shared_views),
+};
+
+#undef MCV_META_MEMBER
+
+class MetaWriter : public mcv::RecordFieldVisitor
+{
+public:
+  explicit MetaWriter (GstMcVolumeMeta * m) : m_ (m) {}
+
+  void Number (const char *name, double &value, bool *) override
+  {
+    Set < gdouble > (name, value);
+  }
+  void Count (const char *name, uint64_t & value) override
+  {
+    Set < guint64 > (name, value);
+  }
+  void SmallCount (const char *name, int &value) override
+  {
+    Set < guint > (name, (guint) value);
+  }
+  void IntegerOrNull (const char *name, int64_t & value) override
+  {
+    Set < gint64 > (name, value);
+  }
+  void TimeOrNull (const char *name, int64_t & ns) override
+  {
+    Set < GstClockTime > (name, ns >= 0 ? (GstClockTime) ns : GST_CLOCK_TIME_NONE);
+  }
+  void Flag (const char *name, bool &value) override
+  {
+    Set < gboolean > (name, value);
+  }
+  void Text (const char *, std::string &, bool *) override
+  {
+  }
+  /* A list of view names as how many. */
+  void Names (const char *name, std::vector < std::string > &value) override
+  {
+    Set < guint > (name, (guint) value.size ());
+  }
+  void BoxField (const char *name, mcv::Box & b) override
+  {
+    if (gdouble * box = static_cast < gdouble * >(Member (name, 6 * sizeof (gdouble)))) {
+      const gdouble bounds[6] = { b.x_l, b.x_u, b.y_l, b.y_u, b.z_l, b.z_u };
+      std::memcpy (box, bounds, sizeof bounds);
+    }
+  }
+  void SetList (const char *, std::vector < uint64_t > &, bool *) override
+  {
+  }
+
+private:
+  void *Member (const char *field, size_t size)
+  {
+    std::string name = field;
+    for (char &c : name)
+      if (c == '-')
+        c = '_';
+    for (const MetaMember & member : kMetaMembers) {
+      std::string member_name = member.name;
+      if (member_name.back () == '_')
+        member_name.pop_back ();
+      if (member_name != name)
+        continue;
+      g_assert (member.size == size);
+      return reinterpret_cast < char *>(m_) + member.offset;
+    }
+    return nullptr;
+  }
+  template < class T > void Set (const char *name, T value)
+  {
+    if (void *p = Member (name, sizeof (T)))
+      std::memcpy (p, &value, sizeof (T));
+  }
+
+  GstMcVolumeMeta *m_;
+};
+
+}  // namespace
+
+GstStructure *
+mcv_record_to_structure (const mcv::MeasurementRecord & r)
+{
+  GstStructure *st = gst_structure_new_empty ("mcvolume");
+  StructureWriter writer (st);
+  mcv::VisitFields (r, writer);
+  writer.Release ();
   return st;
 }
 
 void
 mcv_record_to_meta (const mcv::MeasurementRecord & r, GstMcVolumeMeta * m)
 {
-  const mcv::Box & b = r.estimate.box;
-  m->volume = r.volume_cm3 ();
-  m->stderr_ = r.stderr_cm3 ();
-  m->raw_volume = r.raw_volume_cm3 ();
-  m->adjustment = r.estimate.adjustment;
-  m->points = r.estimate.points;
-  m->hits = r.estimate.hits;
-  const gdouble bounds[6] = { b.x_l, b.x_u, b.y_l, b.y_u, b.z_l, b.z_u };
-  std::copy (bounds, bounds + 6, m->box);
-  m->box_volume = r.box_volume_cm3 ();
-  m->views = (guint) r.views;
-  m->complete = r.complete;
-  m->object_id = r.object_id;
-  m->pts = r.pts_ns >= 0 ? (GstClockTime) r.pts_ns : GST_CLOCK_TIME_NONE;
-  m->running_time = r.running_time_ns >= 0 ? (GstClockTime) r.running_time_ns :
-      GST_CLOCK_TIME_NONE;
-  m->mass = r.has_mass ()? r.mass_g () : -1.0;
-  m->shared_views = (guint) r.shared_views.size ();
+  /* Optional fields are visited only when present: a record without a mass
+   * leaves the meta's mark of none (gstmcvolumemeta.h). */
+  m->mass = -1.0;
+  MetaWriter writer (m);
+  mcv::VisitFields (r, writer);
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/estimator.h"
+#include "core/view.h"
 
 #include <cstdint>
 #include <string>
@@ -41,9 +42,65 @@ struct MeasurementRecord {
   bool has_mass() const { return density_g_cm3 > 0; }
   double mass_g() const { return volume_cm3() * density_g_cm3; }
 
-  // One line of JSON (no trailing newline), keys as in DESIGN.md.
+  // One line of JSON (no trailing newline), the fields of docs/RECORD.md in
+  // the order VisitFields gives them.
   std::string ToJson() const;
 };
+
+// The one list of the record's fields: VisitFields shows a visitor each field
+// by its name in docs/RECORD.md and its value as the record reports it (cm^3,
+// g, ns), in the order of the JSON line. The JSON line, the bus message and
+// the meta are written by visitors; RecordFromJson reads by one. Optional
+// fields (mass, sets, spread, note) are shown only when the record holds
+// them, and then with a non-null `present`.
+//
+// A visitor that fills a record (Fills() true) is shown every field, the
+// optional ones with *present false; it sets the values (and *present) it
+// read, and VisitFields stores them back into the record.
+class RecordFieldVisitor {
+ public:
+  virtual ~RecordFieldVisitor() = default;
+  virtual bool Fills() const { return false; }
+  // Called by VisitFields when a filled value cannot be held by the record
+  // (a volume beyond what mm^3 hold, a mass no density gives, a hit fraction
+  // that is not hits / points).
+  virtual void Refuse(const char* name, const std::string& why) { (void)name, (void)why; }
+
+  // A double; not finite is null in JSON.
+  virtual void Number(const char* name, double& value, bool* present) = 0;
+  // A count of 64 bits (the message's guint64).
+  virtual void Count(const char* name, uint64_t& value) = 0;
+  // A count of a few (the message's guint).
+  virtual void SmallCount(const char* name, int& value) = 0;
+  // An id, < 0 for none (null in JSON, -1 in the message).
+  virtual void IntegerOrNull(const char* name, int64_t& value) = 0;
+  // A time in ns, < 0 for none (null in JSON, GST_CLOCK_TIME_NONE in the message).
+  virtual void TimeOrNull(const char* name, int64_t& ns) = 0;
+  virtual void Flag(const char* name, bool& value) = 0;
+  virtual void Text(const char* name, std::string& value, bool* present) = 0;
+  // View names.
+  virtual void Names(const char* name, std::vector<std::string>& value) = 0;
+  // x_l, x_u, y_l, y_u, z_l, z_u in mm.
+  virtual void BoxField(const char* name, Box& value) = 0;
+  // Indices of frame sets.
+  virtual void SetList(const char* name, std::vector<uint64_t>& value, bool* present) = 0;
+};
+
+void VisitFields(const MeasurementRecord& r, RecordFieldVisitor& v);
+
+// How RecordFromJson reads a line.
+enum class RecordJson {
+  kExact,    // every field of the record and no other: ToJson's lines
+  kPartial,  // fields may be absent (numbers are then NaN, ids and times none)
+             // and keys that are no field are skipped: lines of other writers
+};
+
+// The record of one JSON line as ToJson writes it (its numbers, strings with
+// JsonString's escapes, true/false/null, arrays of numbers or strings); with
+// kExact, ToJson of the result is the line again. False with *error naming
+// what is wrong (the field, the offset in the line) on anything else.
+bool RecordFromJson(const std::string& line, MeasurementRecord* out, std::string* error,
+                    RecordJson mode = RecordJson::kExact);
 
 // Quotes a string for JSON.
 std::string JsonString(const std::string& s);
