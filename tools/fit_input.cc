@@ -2,6 +2,8 @@
 // Copyright (C) 2026 gst-mcvolume developers
 #include "fit_input.h"
 
+#include "core/record.h"
+
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -23,30 +25,6 @@ std::string Where(const std::string& name, int line) {
 }
 
 }  // namespace
-
-std::string JsonValue(const std::string& line, const std::string& key) {
-  const std::string quoted = "\"" + key + "\"";
-  size_t pos = 0;
-  while ((pos = line.find(quoted, pos)) != std::string::npos) {
-    size_t p = pos + quoted.size();
-    while (p < line.size() && (line[p] == ' ' || line[p] == '\t')) ++p;
-    if (p < line.size() && line[p] == ':') {
-      ++p;
-      while (p < line.size() && (line[p] == ' ' || line[p] == '\t')) ++p;
-      size_t end = p;
-      if (end < line.size() && line[end] == '"') {
-        end = line.find('"', end + 1);
-        return end == std::string::npos ? "" : line.substr(p + 1, end - p - 1);
-      }
-      while (end < line.size() && line[end] != ',' && line[end] != '}' && line[end] != ']') ++end;
-      std::string v = line.substr(p, end - p);
-      while (!v.empty() && (v.back() == ' ' || v.back() == '\t')) v.pop_back();
-      return v;
-    }
-    pos = p;
-  }
-  return "";
-}
 
 bool ParseFiniteDouble(const std::string& s, double* v) {
   if (s.empty() || s == "null") return false;
@@ -87,10 +65,13 @@ std::vector<FitMeasurement> ReadMeasurements(std::istream& in, const std::string
     ++number;
     line = Trim(line);
     if (line.empty() || line[0] != '{') continue;
-    double v;
-    if (!ParseFiniteDouble(JsonValue(line, "raw-volume"), &v) &&
-        !ParseFiniteDouble(JsonValue(line, "volume"), &v))
-      throw FitInputError(Where(name, number) + "no volume");
+    MeasurementRecord r;
+    std::string error;
+    if (!RecordFromJson(line, &r, &error, RecordJson::kPartial))
+      throw FitInputError(Where(name, number) + error);
+    double v = r.raw_volume_cm3();
+    if (!std::isfinite(v)) v = r.volume_cm3();
+    if (!std::isfinite(v)) throw FitInputError(Where(name, number) + "no volume");
     if (v <= 0) {
       if (skipped) {
         char text[64];
@@ -99,9 +80,7 @@ std::vector<FitMeasurement> ReadMeasurements(std::istream& in, const std::string
       }
       continue;
     }
-    std::string id = JsonValue(line, "object-id");
-    if (id == "null") id.clear();
-    measured.push_back({id, v});
+    measured.push_back({r.object_id >= 0 ? std::to_string(r.object_id) : "", v});
   }
   return measured;
 }

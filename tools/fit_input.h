@@ -29,10 +29,6 @@ struct FitMeasurement {
   double volume_cm3 = 0;
 };
 
-// The raw text of a top-level key's value in one JSON object line ("" when
-// absent). Enough for mcvolume's flat records: numbers, null, strings.
-std::string JsonValue(const std::string& line, const std::string& key);
-
 // A finite number, the whole of `s` ("" and "null" are not numbers).
 bool ParseFiniteDouble(const std::string& s, double* v);
 
@@ -43,9 +39,11 @@ bool ParseFiniteDouble(const std::string& s, double* v);
 std::vector<FitReference> ReadReferences(std::istream& in, const std::string& name);
 
 // The measurements of the JSON lines (lines not starting with '{' are
-// skipped): "raw-volume" (before any adjustment), else "volume", and
-// "object-id". Throws FitInputError on a record with neither volume; a
-// record whose volume is not positive is skipped with a line in *skipped.
+// skipped), each read as a record (core/record.h, RecordFromJson, partial:
+// other fields may be absent): "raw-volume" (before any adjustment), else
+// "volume", and "object-id". Throws FitInputError on a line that is no
+// record (saying why) or a record with neither volume; a record whose volume
+// is not positive is skipped with a line in *skipped.
 std::vector<FitMeasurement> ReadMeasurements(std::istream& in, const std::string& name,
                                              std::vector<std::string>* skipped);
 

@@ -1,9 +1,9 @@
 # Command-line tools: fit the adjustment factor of a product class, and the
 # accuracy report's program (scripts/accuracy-report.sh runs it).
 # The fit's input readers, shared with their fuzz target (tests/fuzz).
-mcv_fit_input = static_library('mcv-fit-input', 'fit_input.cc')
+mcv_fit_input = static_library('mcv-fit-input', 'fit_input.cc', dependencies : mcv_dep)
 mcv_fit_input_dep = declare_dependency(link_with : mcv_fit_input,
-  include_directories : include_directories('.'))
+  include_directories : include_directories('.'), dependencies : mcv_dep)
 mcv_fit_adjustment = executable('mcv-fit-adjustment', 'mcv-fit-adjustment.cc',
   dependencies : mcv_fit_input_dep, install : true)
 mcv_accuracy = executable('mcv-accuracy', 'mcv-accuracy.cc',

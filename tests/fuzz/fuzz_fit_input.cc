@@ -7,9 +7,12 @@
 //   2: the fields of a measurement record (core/record.h), which is printed
 //      with MeasurementRecord::ToJson, as the element writes it, and read
 //      back: exactly one measurement, with the record's raw volume and
-//      object id, whatever its note and view names hold.
+//      object id, whatever its note and view names hold; and RecordFromJson
+//      gives a record that prints as the same line.
 // The readers return or throw FitInputError naming the file and line;
-// nothing else.
+// nothing else. Each line of a measurements file also goes through
+// RecordFromJson (exact): refused with a reason, or read to a record whose
+// line reads back to itself.
 #include "core/record.h"
 #include "fit_input.h"
 #include "fuzz_input.h"
@@ -64,8 +67,26 @@ void RoundTrip(FuzzInput* in) {
   for (int i = in->Int(0, 3); i > 0; --i) r.missing.push_back(Text(in, 16));
   for (int i = in->Int(0, 3); i > 0; --i) r.incomplete_views.push_back(Text(in, 16));
   r.note = Text(in, 200);
+  // Drawn after the fields above, so that older seeds keep their meaning.
+  r.pts_ns = in->Bool() ? -1 : static_cast<int64_t>(in->U32()) * 1000;
+  r.running_time_ns = in->Bool() ? -1 : static_cast<int64_t>(in->U32()) * 1000;
+  for (int i = in->Int(0, 2); i > 0; --i) r.shared_views.push_back(Text(in, 16));
+  for (int i = in->Int(0, 2); i > 0; --i) r.inconsistent_views.push_back(Text(in, 16));
+  for (int i = in->Int(0, 3); i > 0; --i) r.sets.push_back(in->U32());
+  r.spread_mm3 = in->Bool() ? AnyDouble(in) : -1;
+  r.estimate.box = {AnyDouble(in), AnyDouble(in), AnyDouble(in),
+                    AnyDouble(in), AnyDouble(in), AnyDouble(in)};
+  r.estimate.box_volume_mm3 = AnyDouble(in);
   const std::string line = r.ToJson();
   MCV_FUZZ_CHECK(line.find('\n') == std::string::npos, "a record of more than one line");
+  {
+    mcv::MeasurementRecord back;
+    std::string error;
+    MCV_FUZZ_CHECK(mcv::RecordFromJson(line, &back, &error), "%s: %s", error.c_str(),
+                   line.c_str());
+    MCV_FUZZ_CHECK(back.ToJson() == line, "read back as %s: %s", back.ToJson().c_str(),
+                   line.c_str());
+  }
 
   std::istringstream stream(line + "\n");
   std::vector<std::string> skipped;
@@ -94,6 +115,27 @@ void RoundTrip(FuzzInput* in) {
                  id.c_str(), line.c_str());
 }
 
+// Every line RecordFromJson takes as a record is one ToJson reads back to
+// itself; every other line is refused with a reason.
+void ExactLines(const std::string& text) {
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    mcv::MeasurementRecord r;
+    std::string error;
+    if (!mcv::RecordFromJson(line, &r, &error)) {
+      MCV_FUZZ_CHECK(!error.empty(), "refused without a reason: %s", line.c_str());
+      continue;
+    }
+    const std::string again = r.ToJson();
+    mcv::MeasurementRecord back;
+    MCV_FUZZ_CHECK(mcv::RecordFromJson(again, &back, &error), "%s: %s", error.c_str(),
+                   again.c_str());
+    MCV_FUZZ_CHECK(back.ToJson() == again, "read back as %s: %s", back.ToJson().c_str(),
+                   again.c_str());
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) { return 0; }
@@ -107,6 +149,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   const std::string text(reinterpret_cast<const char*>(data + 1), size - 1);
+  if (mode == 0) ExactLines(text);
   std::istringstream stream(text);
   try {
     if (mode == 0) {

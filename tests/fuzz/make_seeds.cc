@@ -415,7 +415,7 @@ void MeasureSeeds() {
 }
 
 // ------------------------------------------------------------------ fit_input
-void FitInputSeeds() {
+void FitInputSeeds(const std::string& source_root) {
   // Records of the paper's ball measured from silhouettes rendered at a
   // small size, as mcvolume prints them (every-set and per-object).
   std::vector<mcv::View> views;
@@ -467,6 +467,15 @@ void FitInputSeeds() {
   std::string fields = "\x02";
   for (int i = 0; i < 96; ++i) fields += static_cast<char>((i * 37 + 11) & 0xff);
   Write("fit_input", "round-trip", std::vector<uint8_t>(fields.begin(), fields.end()));
+  // Golden records of the element (tests/golden): a mass (stratified), sets
+  // and spread (per-object belt), a note (dev sequence).
+  for (const char* golden : {"stratified", "per-object-belt", "dev-sequence"}) {
+    std::ifstream in(source_root + "/tests/golden/records/" + golden + ".jsonl");
+    if (!in) throw std::runtime_error(std::string("cannot read the golden ") + golden);
+    std::ostringstream text;
+    text << in.rdbuf();
+    Write("fit_input", std::string("golden-") + golden + ".jsonl", seed(0, text.str()));
+  }
 }
 
 }  // namespace
@@ -485,7 +494,7 @@ int main(int argc, char** argv) {
     ChessboardSeeds();
     SegmentationSeeds();
     MeasureSeeds();
-    FitInputSeeds();
+    FitInputSeeds(argv[1]);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fuzz-make-seeds: %s\n", e.what());
     return 1;
