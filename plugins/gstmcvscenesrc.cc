@@ -40,9 +40,13 @@
  * (255 where the ray through the pixel centre hits the object, GRAY8
  * preferred), `output=background` the empty belt.
  *
- * The scene is static: it is rendered once, when the element starts, and
- * the same image is pushed for every buffer with timestamps from the
- * negotiated framerate (default 30/1). With `is-live` the element is a live
+ * `count` objects stand one behind the other along the belt (-x),
+ * `spacing` apart. The scene is static: it is rendered once, when the
+ * element starts, and the same image is pushed for every buffer with
+ * timestamps from the negotiated framerate (default 30/1); with
+ * `belt-speed` the objects move along +x and every frame is rendered anew,
+ * the objects built once at start (a mesh file is read once) and only moved
+ * from frame to frame. With `is-live` the element is a live
  * source that produces frames in real time against the clock, timestamped
  * like a camera by the clock: its first frame is at the next multiple of
  * the frame duration in running time after it starts, so several live
@@ -169,6 +173,10 @@ struct State
   bool flushing = false;         /* unlock(): no waiting until unlock_stop() */
   bool moving = false;          /* belt-speed set: every frame is rendered anew */
   Settings scene;               /* what is rendered, as of start() */
+  /* The object, built once in start() and moved to each frame's places;
+   * its lowest point's height below its origin. */
+  std::shared_ptr < const mcv::Shape > shape;
+  double lowest = 0;
 };
 
 }  // namespace
@@ -432,58 +440,64 @@ resolve_camera (const Settings & s)
   return rig[s.camera];
 }
 
-/* The shape at the pose of the settings (resting on the belt under the
- * default rig centre when no position is set). */
+/* The object of the settings, turned by 'orientation', with its origin at
+ * the world origin. Built once when the element starts (a mesh file read,
+ * its bounding volume hierarchy built) and moved to every place it is
+ * rendered at. */
 static std::shared_ptr < const mcv::Shape >
-make_shape (const Settings & s, double dx = 0.0)
+build_shape (const Settings & s)
 {
-  auto build = [&](const mcv::Pose & pose) -> std::shared_ptr < const mcv::Shape > {
-    const cv::Vec3d axes (s.semi_axes[0], s.semi_axes[1], s.semi_axes[2]);
-    switch (s.shape) {
-      case GST_MCVSCENESRC_SHAPE_SPHERE:
-        if (!(s.radius > 0))
-          throw std::invalid_argument ("property 'radius' must be positive");
-        return mcv::MakeSphere (pose.t, s.radius);
-      case GST_MCVSCENESRC_SHAPE_ELLIPSOID:
-        return mcv::MakeEllipsoid (pose, axes);
-      case GST_MCVSCENESRC_SHAPE_SUPERQUADRIC:
-        return mcv::MakeSuperquadric (pose, axes, s.exponents[0], s.exponents[1]);
-      case GST_MCVSCENESRC_SHAPE_MESH:
-      default:{
-        if (s.mesh.empty ())
-          throw std::invalid_argument ("shape=mesh needs the 'mesh' property (an OBJ or STL file)");
-        mcv::TriangleMesh mesh = mcv::LoadMesh (s.mesh);  /* names the file */
-        try {
-          return mcv::MakeMesh (pose, std::move (mesh));
-        } catch (const std::invalid_argument & e) {
-          throw std::runtime_error (s.mesh + ": " + e.what ());
-        }
+  const mcv::Pose pose = mcv::Pose::FromYawRollPitch (s.orientation[0], s.orientation[1],
+      s.orientation[2], cv::Vec3d (0, 0, 0));
+  const cv::Vec3d axes (s.semi_axes[0], s.semi_axes[1], s.semi_axes[2]);
+  switch (s.shape) {
+    case GST_MCVSCENESRC_SHAPE_SPHERE:
+      if (!(s.radius > 0))
+        throw std::invalid_argument ("property 'radius' must be positive");
+      return mcv::MakeSphere (pose.t, s.radius);
+    case GST_MCVSCENESRC_SHAPE_ELLIPSOID:
+      return mcv::MakeEllipsoid (pose, axes);
+    case GST_MCVSCENESRC_SHAPE_SUPERQUADRIC:
+      return mcv::MakeSuperquadric (pose, axes, s.exponents[0], s.exponents[1]);
+    case GST_MCVSCENESRC_SHAPE_MESH:
+    default:{
+      if (s.mesh.empty ())
+        throw std::invalid_argument ("shape=mesh needs the 'mesh' property (an OBJ or STL file)");
+      mcv::TriangleMesh mesh = mcv::LoadMesh (s.mesh);  /* names the file */
+      try {
+        return mcv::MakeMesh (pose, std::move (mesh));
+      } catch (const std::invalid_argument & e) {
+        throw std::runtime_error (s.mesh + ": " + e.what ());
       }
     }
-  };
-  mcv::Pose pose = mcv::Pose::FromYawRollPitch (s.orientation[0], s.orientation[1],
-      s.orientation[2], cv::Vec3d (0, 0, 0));
-  if (s.position_set) {
-    pose.t = cv::Vec3d (s.position[0] + dx, s.position[1], s.position[2]);
-    return build (pose);
   }
-  const double lowest = build (pose)->Bounds ().lo[2];
-  const cv::Vec3d centre = mcv::DefaultRigCentre ();
-  pose.t = cv::Vec3d (centre[0] + dx, centre[1], -lowest);
-  return build (pose);
 }
 
-/* The scene at `seconds` into the stream: `count` objects, spaced along the
- * belt behind the first, all moved by belt-speed * seconds along +x. */
+/* Where the object's origin goes, `dx` along the belt: 'position', or, when
+ * no position is set, resting on the belt (its lowest point, `lowest` below
+ * its origin, at z = 0) under the default rig centre. */
+static cv::Vec3d
+object_origin (const Settings & s, double lowest, double dx)
+{
+  if (s.position_set)
+    return cv::Vec3d (s.position[0] + dx, s.position[1], s.position[2]);
+  const cv::Vec3d centre = mcv::DefaultRigCentre ();
+  return cv::Vec3d (centre[0] + dx, centre[1], -lowest);
+}
+
+/* The scene at `seconds` into the stream: `count` copies of `shape` (built
+ * by build_shape, whose lowest point is `lowest`), spaced along the belt
+ * behind the first, all moved by belt-speed * seconds along +x. */
 static cv::Mat
-render_scene (const Settings & s, const mcv::Camera & camera, double seconds)
+render_scene (const Settings & s, const mcv::Shape & shape, double lowest,
+    const mcv::Camera & camera, double seconds)
 {
   mcv::Scene scene;
   scene.style = s.style == GST_MCVSCENESRC_STYLE_SIMPLE ?
       mcv::SceneStyle::kSimple : mcv::SceneStyle::kRealistic;
   const double travel = s.belt_speed * seconds;
   for (int k = 0; k < s.count; k++)
-    scene.Add (make_shape (s, travel - k * s.spacing));
+    scene.Add (shape.MovedTo (object_origin (s, lowest, travel - k * s.spacing)));
   mcv::RenderOptions options;
   options.noise_sigma = s.noise;
   options.blur_sigma = s.blur;
@@ -525,11 +539,15 @@ gst_mcvscenesrc_start (GstBaseSrc * src)
   }
 
   cv::Mat rendered;
+  std::shared_ptr < const mcv::Shape > shape;
+  double lowest = 0;
   try {
-    const auto shape = make_shape (s);
+    shape = build_shape (s);
+    lowest = shape->Bounds ().lo[2];
     GST_INFO_OBJECT (self, "rendering %d x %s, %.3f cm^3 each, %dx%d", s.count,
-        shape->Describe ().c_str (), shape->VolumeMm3 () / 1000, camera.width, camera.height);
-    rendered = render_scene (s, camera, 0.0);
+        shape->MovedTo (object_origin (s, lowest, 0.0))->Describe ().c_str (),
+        shape->VolumeMm3 () / 1000, camera.width, camera.height);
+    rendered = render_scene (s, *shape, lowest, camera, 0.0);
   } catch (const std::invalid_argument & e) {
     GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS, ("%s", e.what ()), (NULL));
     return FALSE;
@@ -548,6 +566,8 @@ gst_mcvscenesrc_start (GstBaseSrc * src)
   st.first_index = 0;
   st.moving = s.belt_speed != 0;
   st.scene = s;
+  st.shape = shape;
+  st.lowest = lowest;
   GST_OBJECT_UNLOCK (self);
   return TRUE;
 }
@@ -560,6 +580,7 @@ gst_mcvscenesrc_stop (GstBaseSrc * src)
   State & st = *self->state;
   st.started = false;
   st.rendered.release ();
+  st.shape.reset ();
   gst_clear_buffer (&st.frame);
   GST_OBJECT_UNLOCK (self);
   return TRUE;
@@ -767,13 +788,15 @@ gst_mcvscenesrc_create (GstPushSrc * psrc, GstBuffer ** outbuf)
   if (st.moving && index > 0) {
     /* The belt moves: this frame's scene, rendered without the lock held. */
     const Settings scene = st.scene;
+    const std::shared_ptr < const mcv::Shape > shape = st.shape;
+    const double lowest = st.lowest;
     const mcv::Camera camera = st.camera;
     const GstVideoInfo info = st.info;
     const double seconds = (double) frame_time (&info, index) / GST_SECOND;
     GST_OBJECT_UNLOCK (self);
     cv::Mat img;
     try {
-      img = render_scene (scene, camera, seconds);
+      img = render_scene (scene, *shape, lowest, camera, seconds);
     } catch (const std::exception & e) {
       GST_ELEMENT_ERROR (self, STREAM, FAILED, ("%s", e.what ()), (NULL));
       if (clock)

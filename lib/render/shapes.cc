@@ -145,6 +145,11 @@ class EllipsoidShape : public Shape {
       return "sphere centre " + Vec3String(pose_.t) + " radius " + std::to_string(abc_[0]);
     return "ellipsoid centre " + Vec3String(pose_.t) + " semi-axes " + Vec3String(abc_);
   }
+  std::unique_ptr<Shape> MovedTo(const cv::Vec3d& origin) const override {
+    Pose pose = pose_;
+    pose.t = origin;
+    return std::make_unique<EllipsoidShape>(pose, abc_, is_sphere_);
+  }
 
  private:
   Pose pose_;
@@ -318,6 +323,11 @@ class SuperquadricShape : public Shape {
     return "superquadric centre " + Vec3String(pose_.t) + " semi-axes " + Vec3String(abc_) +
            " exponents (" + std::to_string(e1_) + ", " + std::to_string(e2_) + ")";
   }
+  std::unique_ptr<Shape> MovedTo(const cv::Vec3d& origin) const override {
+    Pose pose = pose_;
+    pose.t = origin;
+    return std::make_unique<SuperquadricShape>(pose, abc_, e1_, e2_);
+  }
 
  private:
   // World-frame outward normal at an object-frame surface point: the
@@ -356,9 +366,13 @@ struct TriangleHit {
   bool degenerate;  // near an edge or vertex, or nearly parallel
 };
 
-class MeshShape : public Shape {
+// A closed mesh in its object frame, ready for ray queries: each
+// triangle's vertex and edges, the vertex normals, and a bounding volume
+// hierarchy over the triangles. Built once per mesh; MeshShape places it by
+// a pose, and the shapes moved from it share it.
+class MeshBvh {
  public:
-  MeshShape(const Pose& pose, TriangleMesh mesh) : pose_(pose), mesh_(std::move(mesh)) {
+  explicit MeshBvh(TriangleMesh mesh) : mesh_(std::move(mesh)) {
     if (mesh_.triangles.empty()) throw std::invalid_argument("mesh has no triangles");
     const int nv = static_cast<int>(mesh_.vertices.size());
     for (const auto& tri : mesh_.triangles)
@@ -375,12 +389,6 @@ class MeshShape : public Shape {
     }
     PrepareTriangles();
     BuildBvh();
-    cv::Vec3d lo(kInf, kInf, kInf), hi(-kInf, -kInf, -kInf);
-    for (const auto& v : mesh_.vertices) {
-      const cv::Vec3d w = pose_.WorldFromObject(v);
-      for (int i = 0; i < 3; ++i) lo[i] = std::min(lo[i], w[i]), hi[i] = std::max(hi[i], w[i]);
-    }
-    bounds_ = Aabb{lo, hi};
     const cv::Vec3d ext = nodes_[0].box.hi - nodes_[0].box.lo;
     scale_ = std::max({ext[0], ext[1], ext[2], 1e-9});
     sphere_centre_ = 0.5 * (nodes_[0].box.lo + nodes_[0].box.hi);
@@ -389,74 +397,64 @@ class MeshShape : public Shape {
       sphere_radius_ = std::max(sphere_radius_, cv::norm(v - sphere_centre_));
   }
 
-  bool Inside(const cv::Vec3d& x_world) const override {
-    const cv::Vec3d p = pose_.ObjectFromWorld(x_world);
-    if (!nodes_[0].box.Contains(p)) return false;
-    // Ray parity along a few fixed, "irrational" directions; a direction
-    // whose ray passes near an edge or vertex (where a crossing could be
-    // counted twice or missed) is rejected and the next one tried.
-    static const cv::Vec3d kDirections[] = {
-        Normalized(cv::Vec3d(0.5377, 0.8136, 0.2214)),
-        Normalized(cv::Vec3d(-0.3187, 0.1553, 0.9350)),
-        Normalized(cv::Vec3d(0.7123, -0.6011, -0.3623)),
-        Normalized(cv::Vec3d(-0.8821, -0.2918, 0.3697)),
-        Normalized(cv::Vec3d(0.1027, -0.9466, 0.3055)),
-        Normalized(cv::Vec3d(-0.4401, 0.6633, -0.6053)),
-        Normalized(cv::Vec3d(0.9132, 0.2741, -0.3014)),
+  const std::vector<cv::Vec3d>& vertices() const { return mesh_.vertices; }
+  size_t triangle_count() const { return mesh_.triangles.size(); }
+  double volume() const { return volume_; }
+  const Aabb& box() const { return nodes_[0].box; }  // object frame
+  const cv::Vec3d& sphere_centre() const { return sphere_centre_; }  // object frame
+  double sphere_radius() const { return sphere_radius_; }
+
+  // Smooth normal by barycentric interpolation, or the face normal where
+  // the surface has a crease (vertex normals far from the face normal).
+  cv::Vec3d ShadingNormal(int tri, double u, double v) const {
+    const auto& t = mesh_.triangles[tri];
+    const cv::Vec3d& fn = tris_[tri].n;
+    const cv::Vec3d &n0 = vertex_normals_[t[0]], &n1 = vertex_normals_[t[1]],
+                    &n2 = vertex_normals_[t[2]];
+    const double crease = 0.7;  // cos 45 degrees
+    if (n0.dot(fn) < crease || n1.dot(fn) < crease || n2.dot(fn) < crease) return fn;
+    return Normalized((1 - u - v) * n0 + u * n1 + v * n2);
+  }
+
+  // Calls fn(triangle, hit) for every hit with s_min < t < *s_max; fn
+  // returns false to stop. When s_max_live is given, it is re-read during
+  // the traversal so a nearest-hit search prunes as it improves.
+  template <typename Fn>
+  void ForEachHit(const Ray& r, double s_min, double s_max, const Fn& fn,
+                  const double* s_max_live = nullptr) const {
+    const cv::Vec3d inv(1.0 / r.direction[0], 1.0 / r.direction[1], 1.0 / r.direction[2]);
+    auto overlaps = [&](const Aabb& box, double lo, double hi) {
+      for (int k = 0; k < 3; ++k) {
+        double t0 = (box.lo[k] - r.origin[k]) * inv[k], t1 = (box.hi[k] - r.origin[k]) * inv[k];
+        if (t0 > t1) std::swap(t0, t1);
+        // NaN (0 * inf: origin on a slab plane, ray parallel) keeps the
+        // node, which is conservative.
+        if (t0 > lo) lo = t0;
+        if (t1 < hi) hi = t1;
+        if (lo > hi) return false;
+      }
+      return true;
     };
-    int votes_inside = 0, votes = 0;
-    for (const auto& d : kDirections) {
-      int crossings = 0;
-      bool degenerate = false;
-      ForEachHit(Ray{p, d}, 0.0, kInf, [&](int, const TriangleHit& h) {
-        if (h.degenerate) degenerate = true;
-        ++crossings;
-        return true;
-      });
-      const bool inside = crossings % 2 == 1;
-      if (!degenerate) return inside;
-      votes_inside += inside;
-      ++votes;
+    int stack[64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const BvhNode& node = nodes_[stack[--top]];
+      if (!overlaps(node.box, s_min, s_max_live ? *s_max_live : s_max)) continue;
+      if (node.count > 0) {
+        for (int i = node.first; i < node.first + node.count; ++i) {
+          TriangleHit h;
+          if (!HitTriangle(tris_[i], r, &h)) continue;
+          const double limit = s_max_live ? *s_max_live : s_max;
+          if (h.t <= s_min || h.t >= limit) continue;
+          if (!fn(i, h)) return;
+        }
+      } else {
+        if (top + 2 > 64) continue;  // cannot happen for a median-split tree
+        stack[top++] = node.right;
+        stack[top++] = node.left;
+      }
     }
-    return 2 * votes_inside > votes;
-  }
-
-  bool Intersect(const Ray& ray, double s_min, double* s, cv::Vec3d* normal) const override {
-    const Ray r = pose_.ObjectFromWorld(ray);
-    double best = kInf;
-    int best_tri = -1;
-    double bu = 0, bv = 0;
-    ForEachHit(r, s_min, kInf,
-               [&](int tri, const TriangleHit& h) {
-                 if (h.t < best) best = h.t, best_tri = tri, bu = h.u, bv = h.v;
-                 return true;
-               },
-               &best);
-    if (best_tri < 0) return false;
-    *s = best;
-    if (normal) *normal = pose_.R * ShadingNormal(best_tri, bu, bv);
-    return true;
-  }
-
-  bool HitsSegment(const Ray& ray, double s_min, double s_max) const override {
-    const Ray r = pose_.ObjectFromWorld(ray);
-    bool hit = false;
-    ForEachHit(r, s_min, s_max, [&](int, const TriangleHit&) {
-      hit = true;
-      return false;  // any hit will do
-    });
-    return hit;
-  }
-
-  Aabb Bounds() const override { return bounds_; }
-  double VolumeMm3() const override { return volume_; }
-  void BoundingSphere(cv::Vec3d* centre, double* radius) const override {
-    *centre = pose_.WorldFromObject(sphere_centre_);
-    *radius = sphere_radius_;
-  }
-  std::string Describe() const override {
-    return "mesh of " + std::to_string(mesh_.triangles.size()) + " triangles at " +
-           Vec3String(pose_.t);
   }
 
  private:
@@ -479,18 +477,6 @@ class MeshShape : public Shape {
       for (int k = 0; k < 3; ++k) vertex_normals_[t[k]] += area_n;
     }
     for (auto& n : vertex_normals_) n = Normalized(n);
-  }
-
-  // Smooth normal by barycentric interpolation, or the face normal where
-  // the surface has a crease (vertex normals far from the face normal).
-  cv::Vec3d ShadingNormal(int tri, double u, double v) const {
-    const auto& t = mesh_.triangles[tri];
-    const cv::Vec3d& fn = tris_[tri].n;
-    const cv::Vec3d &n0 = vertex_normals_[t[0]], &n1 = vertex_normals_[t[1]],
-                    &n2 = vertex_normals_[t[2]];
-    const double crease = 0.7;  // cos 45 degrees
-    if (n0.dot(fn) < crease || n1.dot(fn) < crease || n2.dot(fn) < crease) return fn;
-    return Normalized((1 - u - v) * n0 + u * n1 + v * n2);
   }
 
   void BuildBvh() {
@@ -576,49 +562,7 @@ class MeshShape : public Shape {
     return true;
   }
 
-  // Calls fn(triangle, hit) for every hit with s_min < t < *s_max; fn
-  // returns false to stop. When s_max_live is given, it is re-read during
-  // the traversal so a nearest-hit search prunes as it improves.
-  template <typename Fn>
-  void ForEachHit(const Ray& r, double s_min, double s_max, const Fn& fn,
-                  const double* s_max_live = nullptr) const {
-    const cv::Vec3d inv(1.0 / r.direction[0], 1.0 / r.direction[1], 1.0 / r.direction[2]);
-    auto overlaps = [&](const Aabb& box, double lo, double hi) {
-      for (int k = 0; k < 3; ++k) {
-        double t0 = (box.lo[k] - r.origin[k]) * inv[k], t1 = (box.hi[k] - r.origin[k]) * inv[k];
-        if (t0 > t1) std::swap(t0, t1);
-        // NaN (0 * inf: origin on a slab plane, ray parallel) keeps the
-        // node, which is conservative.
-        if (t0 > lo) lo = t0;
-        if (t1 < hi) hi = t1;
-        if (lo > hi) return false;
-      }
-      return true;
-    };
-    int stack[64];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-      const BvhNode& node = nodes_[stack[--top]];
-      if (!overlaps(node.box, s_min, s_max_live ? *s_max_live : s_max)) continue;
-      if (node.count > 0) {
-        for (int i = node.first; i < node.first + node.count; ++i) {
-          TriangleHit h;
-          if (!HitTriangle(tris_[i], r, &h)) continue;
-          const double limit = s_max_live ? *s_max_live : s_max;
-          if (h.t <= s_min || h.t >= limit) continue;
-          if (!fn(i, h)) return;
-        }
-      } else {
-        if (top + 2 > 64) continue;  // cannot happen for a median-split tree
-        stack[top++] = node.right;
-        stack[top++] = node.left;
-      }
-    }
-  }
-
   static constexpr int kLeafSize = 4;
-  Pose pose_;
   TriangleMesh mesh_;
   std::vector<Tri> tris_;
   std::vector<cv::Vec3d> vertex_normals_;
@@ -626,11 +570,103 @@ class MeshShape : public Shape {
   std::vector<int> order_;
   std::vector<cv::Vec3d> centroids_;
   std::vector<Aabb> tri_boxes_;
-  Aabb bounds_;
   double volume_ = 0;
   double scale_ = 1;
   cv::Vec3d sphere_centre_;  // object frame
   double sphere_radius_ = 0;
+};
+
+class MeshShape : public Shape {
+ public:
+  MeshShape(const Pose& pose, std::shared_ptr<const MeshBvh> bvh)
+      : pose_(pose), bvh_(std::move(bvh)) {
+    cv::Vec3d lo(kInf, kInf, kInf), hi(-kInf, -kInf, -kInf);
+    for (const auto& v : bvh_->vertices()) {
+      const cv::Vec3d w = pose_.WorldFromObject(v);
+      for (int i = 0; i < 3; ++i) lo[i] = std::min(lo[i], w[i]), hi[i] = std::max(hi[i], w[i]);
+    }
+    bounds_ = Aabb{lo, hi};
+  }
+
+  bool Inside(const cv::Vec3d& x_world) const override {
+    const cv::Vec3d p = pose_.ObjectFromWorld(x_world);
+    if (!bvh_->box().Contains(p)) return false;
+    // Ray parity along a few fixed, "irrational" directions; a direction
+    // whose ray passes near an edge or vertex (where a crossing could be
+    // counted twice or missed) is rejected and the next one tried.
+    static const cv::Vec3d kDirections[] = {
+        Normalized(cv::Vec3d(0.5377, 0.8136, 0.2214)),
+        Normalized(cv::Vec3d(-0.3187, 0.1553, 0.9350)),
+        Normalized(cv::Vec3d(0.7123, -0.6011, -0.3623)),
+        Normalized(cv::Vec3d(-0.8821, -0.2918, 0.3697)),
+        Normalized(cv::Vec3d(0.1027, -0.9466, 0.3055)),
+        Normalized(cv::Vec3d(-0.4401, 0.6633, -0.6053)),
+        Normalized(cv::Vec3d(0.9132, 0.2741, -0.3014)),
+    };
+    int votes_inside = 0, votes = 0;
+    for (const auto& d : kDirections) {
+      int crossings = 0;
+      bool degenerate = false;
+      bvh_->ForEachHit(Ray{p, d}, 0.0, kInf, [&](int, const TriangleHit& h) {
+        if (h.degenerate) degenerate = true;
+        ++crossings;
+        return true;
+      });
+      const bool inside = crossings % 2 == 1;
+      if (!degenerate) return inside;
+      votes_inside += inside;
+      ++votes;
+    }
+    return 2 * votes_inside > votes;
+  }
+
+  bool Intersect(const Ray& ray, double s_min, double* s, cv::Vec3d* normal) const override {
+    const Ray r = pose_.ObjectFromWorld(ray);
+    double best = kInf;
+    int best_tri = -1;
+    double bu = 0, bv = 0;
+    bvh_->ForEachHit(r, s_min, kInf,
+                     [&](int tri, const TriangleHit& h) {
+                       if (h.t < best) best = h.t, best_tri = tri, bu = h.u, bv = h.v;
+                       return true;
+                     },
+                     &best);
+    if (best_tri < 0) return false;
+    *s = best;
+    if (normal) *normal = pose_.R * bvh_->ShadingNormal(best_tri, bu, bv);
+    return true;
+  }
+
+  bool HitsSegment(const Ray& ray, double s_min, double s_max) const override {
+    const Ray r = pose_.ObjectFromWorld(ray);
+    bool hit = false;
+    bvh_->ForEachHit(r, s_min, s_max, [&](int, const TriangleHit&) {
+      hit = true;
+      return false;  // any hit will do
+    });
+    return hit;
+  }
+
+  Aabb Bounds() const override { return bounds_; }
+  double VolumeMm3() const override { return bvh_->volume(); }
+  void BoundingSphere(cv::Vec3d* centre, double* radius) const override {
+    *centre = pose_.WorldFromObject(bvh_->sphere_centre());
+    *radius = bvh_->sphere_radius();
+  }
+  std::string Describe() const override {
+    return "mesh of " + std::to_string(bvh_->triangle_count()) + " triangles at " +
+           Vec3String(pose_.t);
+  }
+  std::unique_ptr<Shape> MovedTo(const cv::Vec3d& origin) const override {
+    Pose pose = pose_;
+    pose.t = origin;
+    return std::make_unique<MeshShape>(pose, bvh_);
+  }
+
+ private:
+  Pose pose_;
+  std::shared_ptr<const MeshBvh> bvh_;
+  Aabb bounds_;
 };
 
 // ------------------------------------------------------------- mesh files
@@ -951,7 +987,7 @@ void SaveMeshStl(const std::string& path, const TriangleMesh& mesh, bool binary)
 }
 
 std::unique_ptr<Shape> MakeMesh(const Pose& pose, TriangleMesh mesh) {
-  return std::make_unique<MeshShape>(pose, std::move(mesh));
+  return std::make_unique<MeshShape>(pose, std::make_shared<const MeshBvh>(std::move(mesh)));
 }
 
 TriangleMesh MakeIcosphere(double radius, int subdivisions) {

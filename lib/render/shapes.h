@@ -61,6 +61,12 @@ class Shape {
   // Any intersection with s_min < s < s_max (shadow rays); by default
   // through Intersect, meshes stop at the first triangle found.
   virtual bool HitsSegment(const Ray& ray, double s_min, double s_max) const;
+  // The same solid, turned the same way, with its object origin moved to
+  // `origin` (world, mm; for a sphere, its centre): bit for bit the shape
+  // that Make*() builds with that translation, without rebuilding what
+  // does not depend on it (a mesh's triangles and bounding volume
+  // hierarchy are shared, not copied). For scenes that move every frame.
+  virtual std::unique_ptr<Shape> MovedTo(const cv::Vec3d& origin) const = 0;
 };
 
 std::unique_ptr<Shape> MakeSphere(const cv::Vec3d& centre, double radius);

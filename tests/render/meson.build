@@ -11,10 +11,11 @@ foreach name, src : render_unit_tests
   test('render_' + name, exe, env : test_env, suite : 'render', timeout : 300)
 endforeach
 
-# Not tests: a visual check with timings, and the writer of the shipped
-# calibration/rig files.
+# Not tests: a visual check with timings, the writer of the shipped
+# calibration/rig files, and a writer of large test meshes (benchmarks).
 executable('render_preview', 'render_preview.cc', dependencies : [mcv_dep, opencv_dep])
 executable('write_default_rig', 'write_default_rig.cc', dependencies : [mcv_dep])
+executable('write_test_mesh', 'write_test_mesh.cc', dependencies : [mcv_dep])
 
 # The element, with GstHarness, against the build tree's plugin.
 scenesrc_test = executable('render_scenesrc_test', 'scenesrc_test.cc',

@@ -366,6 +366,49 @@ TEST(RendererTest, MultipleObjectsAndOcclusion) {
   EXPECT_EQ(cv::norm(either, RenderMask(cam, scene), cv::NORM_INF), 0);
 }
 
+// A scene of shapes moved by MovedTo renders exactly as the scene built at
+// the new places (mcvscenesrc builds its objects once and moves them every
+// frame): every pixel of the realistic image (shadows, shading normals,
+// supersampling, noise) and of the mask, in a distorted quarter-size view.
+TEST(RendererTest, MovedScenesRenderAsScenesBuiltThere) {
+  Camera cam = DefaultRig()[1];
+  cam.width /= 4;
+  cam.height /= 4;
+  cam.K = cv::Matx33d(cam.K(0, 0) / 4, 0, (cam.K(0, 2) + 0.5) / 4 - 0.5, 0, cam.K(1, 1) / 4,
+                      (cam.K(1, 2) + 0.5) / 4 - 0.5, 0, 0, 1);
+  cam.distortion = {-0.05, 0.01, 0.001, -0.0005, 0};
+  const Pose turn = Pose::FromYawRollPitch(35, 0, 10, cv::Vec3d(0, 0, 0));
+  const TriangleMesh potato = MakeBumpyMesh(25, 0.25, 4, 3);
+  const cv::Vec3d axes(30, 20, 16);
+  auto posed = [&](double dx, double y, double z) {
+    Pose p = turn;
+    p.t = cv::Vec3d(20 + dx, y, z);
+    return p;
+  };
+  const std::shared_ptr<const Shape> mesh = MakeMesh(posed(0, -30, 20), potato);
+  const std::shared_ptr<const Shape> quadric = MakeSuperquadric(posed(0, -70, 16), axes, 0.5, 0.8);
+  const std::shared_ptr<const Shape> ball = MakeSphere(cv::Vec3d(20, -50, 25), 25);
+  RenderOptions options;
+  options.supersample = 2;
+  options.noise_sigma = 1.5;
+  for (double travel : {0.0, 12.0, 12.0 * 7 + 1.0 / 3.0}) {
+    Scene moved, built;
+    moved.style = built.style = SceneStyle::kRealistic;
+    moved.Add(mesh->MovedTo(posed(travel, -30, 20).t));
+    built.Add(MakeMesh(posed(travel, -30, 20), potato));
+    moved.Add(quadric->MovedTo(posed(travel - 110, -70, 16).t));
+    built.Add(MakeSuperquadric(posed(travel - 110, -70, 16), axes, 0.5, 0.8));
+    moved.Add(ball->MovedTo(cv::Vec3d(20 + travel + 90, -50, 25)));
+    built.Add(MakeSphere(cv::Vec3d(20 + travel + 90, -50, 25), 25));
+    const cv::Mat a = RenderBGR(cam, moved, options), b = RenderBGR(cam, built, options);
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0) << "travel " << travel;
+    const cv::Mat ma = RenderMask(cam, moved), mb = RenderMask(cam, built);
+    EXPECT_EQ(cv::norm(ma, mb, cv::NORM_INF), 0) << "travel " << travel;
+    EXPECT_GT(cv::countNonZero(mb), 2000) << "travel " << travel << ": the objects are in view";
+  }
+}
+
 TEST(RendererTest, Timings) {
   // Not a benchmark: prints the times and guards against gross regressions
   // (a broken BVH makes the mesh render take minutes).

@@ -279,6 +279,66 @@ TEST(SceneSrcTest, PosedShapesMatchTheRenderer) {
   }
 }
 
+// belt-speed: the element builds its objects once and moves them; every
+// frame must be, pixel for pixel, the scene built from scratch at that
+// frame's positions (the mesh read from its file again, as the element did
+// before): frame n is at n / 30 s, object k `spacing` behind the first.
+double FrameSeconds(int n) {
+  return static_cast<double>(gst_util_uint64_scale(n, GST_SECOND, 30)) / GST_SECOND;
+}
+
+TEST(SceneSrcTest, BeltFramesAreTheScenesBuiltAtTheMovedPositions) {
+  {
+    // Two meshes from a file resting on the belt (no position), turned.
+    const std::string path = TempPath("belt.obj");
+    SaveMeshObj(path, MakeBumpyMesh(22, 0.25, 3, 5));
+    const Pose turn = Pose::FromYawRollPitch(30, 0, 10, cv::Vec3d(0, 0, 0));
+    const double lowest = MakeMesh(turn, LoadMesh(path))->Bounds().lo[2];
+    const double speed = 450, spacing = 90;
+    GstHarness* h = StartHarness("mcvscenesrc camera=0 shape=mesh mesh=" + path +
+                                     " orientation=<30,0,10> belt-speed=450 count=2 spacing=90 "
+                                     "output=mask num-buffers=4",
+                                 "video/x-raw, format=GRAY8");
+    for (int n = 0; n < 4; ++n) {
+      GstBuffer* buf = gst_harness_pull(h);
+      ASSERT_NE(buf, nullptr) << "frame " << n;
+      Scene scene;
+      for (int k = 0; k < 2; ++k) {
+        Pose pose = turn;
+        pose.t = cv::Vec3d(80 + (speed * FrameSeconds(n) - k * spacing), -50, -lowest);
+        scene.Add(MakeMesh(pose, LoadMesh(path)));
+      }
+      const cv::Mat expected = RenderMask(DefaultRig()[0], scene);
+      EXPECT_GT(cv::countNonZero(expected), 5000) << "frame " << n;
+      EXPECT_EQ(MaxAbsDiff(BufferToMat(h, buf), expected), 0) << "frame " << n;
+      gst_buffer_unref(buf);
+    }
+    gst_harness_teardown(h);
+    std::remove(path.c_str());
+  }
+  {
+    // Three balls at a position, the realistic image with its shadows.
+    RenderOptions opt;
+    opt.supersample = 1;
+    GstHarness* h = StartHarness("mcvscenesrc camera=2 style=realistic supersample=1 radius=25 "
+                                 "position=<40.0,-45.0,25.0> belt-speed=-300 count=3 "
+                                 "spacing=70 num-buffers=3",
+                                 "video/x-raw, format=BGR");
+    for (int n = 0; n < 3; ++n) {
+      GstBuffer* buf = gst_harness_pull(h);
+      ASSERT_NE(buf, nullptr) << "frame " << n;
+      Scene scene;
+      scene.style = SceneStyle::kRealistic;
+      for (int k = 0; k < 3; ++k)
+        scene.Add(MakeSphere(cv::Vec3d(40.0 + (-300 * FrameSeconds(n) - k * 70.0), -45, 25), 25));
+      EXPECT_EQ(MaxAbsDiff(BufferToMat(h, buf), RenderBGR(DefaultRig()[2], scene, opt)), 0)
+          << "frame " << n;
+      gst_buffer_unref(buf);
+    }
+    gst_harness_teardown(h);
+  }
+}
+
 TEST(SceneSrcTest, PropertiesRoundTrip) {
   GstElement* src = gst_element_factory_make("mcvscenesrc", nullptr);
   ASSERT_NE(src, nullptr);

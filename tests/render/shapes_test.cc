@@ -1,11 +1,13 @@
 // Shapes: exact volumes against closed forms and independent integrals,
-// the inside test against the ray intersection, mesh files round trips.
+// the inside test against the ray intersection, mesh files round trips, and
+// shapes moved by MovedTo bit for bit the shapes built at the new place.
 #include "render/shapes.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <random>
 #include <string>
@@ -454,6 +456,76 @@ TEST(ShapesTest, MalformedMeshFilesNameFileAndLine) {
   std::remove(stl.c_str());
   EXPECT_THROW(LoadMesh("/nonexistent/dir/x.obj"), std::runtime_error);
   EXPECT_THROW(LoadMesh(TempPath("x.ply")), std::runtime_error);
+}
+
+// Bit for bit, -0.0 and NaN payloads included.
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool SameBits(const cv::Vec3d& a, const cv::Vec3d& b) {
+  return SameBits(a[0], b[0]) && SameBits(a[1], b[1]) && SameBits(a[2], b[2]);
+}
+
+// `moved` answers every query with exactly the bits of `built`: bounds,
+// bounding sphere, volume, description, and rays (hit, distance, normal,
+// shadow segments) and inside tests around the object.
+void ExpectSameShape(const Shape& moved, const Shape& built, uint32_t seed) {
+  const std::string what = built.Describe();
+  EXPECT_EQ(moved.Describe(), what);
+  EXPECT_TRUE(SameBits(moved.Bounds().lo, built.Bounds().lo)) << what;
+  EXPECT_TRUE(SameBits(moved.Bounds().hi, built.Bounds().hi)) << what;
+  EXPECT_TRUE(SameBits(moved.VolumeMm3(), built.VolumeMm3())) << what;
+  cv::Vec3d c1, c2;
+  double r1 = 0, r2 = 0;
+  moved.BoundingSphere(&c1, &r1);
+  built.BoundingSphere(&c2, &r2);
+  EXPECT_TRUE(SameBits(c1, c2) && SameBits(r1, r2)) << what;
+  const Aabb b = built.Bounds();
+  const cv::Vec3d centre = 0.5 * (b.lo + b.hi), half = 0.5 * (b.hi - b.lo);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int hits = 0, inside = 0, differ = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const cv::Vec3d o = centre + 250 * cv::normalize(cv::Vec3d(u(rng), u(rng), u(rng)));
+    const cv::Vec3d target = centre + 1.2 * cv::Vec3d(half[0] * u(rng), half[1] * u(rng),
+                                                      half[2] * u(rng));
+    const Ray ray{o, cv::normalize(target - o)};
+    double s1 = NAN, s2 = NAN;
+    cv::Vec3d n1(NAN, NAN, NAN), n2(NAN, NAN, NAN);
+    const bool h1 = moved.Intersect(ray, 0, &s1, &n1), h2 = built.Intersect(ray, 0, &s2, &n2);
+    if (h1 != h2 || (h2 && !(SameBits(s1, s2) && SameBits(n1, n2)))) ++differ;
+    if (moved.HitsSegment(ray, 1, 250) != built.HitsSegment(ray, 1, 250)) ++differ;
+    if (moved.Inside(target) != built.Inside(target)) ++differ;
+    hits += h2;
+    inside += built.Inside(target);
+  }
+  EXPECT_EQ(differ, 0) << what;
+  EXPECT_GT(hits, 300) << what << ": the rays should hit the object";
+  EXPECT_GT(inside, 30) << what << ": some points should be inside";
+}
+
+TEST(ShapesTest, MovedShapesAreTheShapesBuiltThere) {
+  const cv::Vec3d from(80, -50, 30), to(80 + 0.1 + 1.0 / 3.0, -50.25, 31.5);
+  const Pose turn = Pose::FromYawRollPitch(25, 10, -15, cv::Vec3d(0, 0, 0));
+  Pose at_from = turn, at_to = turn;
+  at_from.t = from;
+  at_to.t = to;
+  const cv::Vec3d axes(35, 25, 18);
+  ExpectSameShape(*MakeSphere(from, 30)->MovedTo(to), *MakeSphere(to, 30), 1);
+  ExpectSameShape(*MakeEllipsoid(at_from, axes)->MovedTo(to), *MakeEllipsoid(at_to, axes), 2);
+  ExpectSameShape(*MakeSuperquadric(at_from, axes, 0.4, 0.7)->MovedTo(to),
+                  *MakeSuperquadric(at_to, axes, 0.4, 0.7), 3);
+  ExpectSameShape(*MakeSuperquadric(at_from, axes, 2.8, 2.5)->MovedTo(to),
+                  *MakeSuperquadric(at_to, axes, 2.8, 2.5), 4);
+  const TriangleMesh potato = MakeBumpyMesh(30, 0.3, 4, 11);
+  const std::shared_ptr<const Shape> mesh = MakeMesh(at_from, potato);
+  ExpectSameShape(*mesh->MovedTo(to), *MakeMesh(at_to, potato), 5);
+  // Moved twice, and back: still the shape built there.
+  ExpectSameShape(*mesh->MovedTo(to)->MovedTo(from), *MakeMesh(at_from, potato), 6);
+  // From a mesh file, as mcvscenesrc reads it.
+  const std::string path = TempPath("moved.obj");
+  SaveMeshObj(path, MakeDumbbellMesh(40, 20, 10, 48, 48));
+  ExpectSameShape(*MakeMesh(at_from, LoadMesh(path))->MovedTo(to), *MakeMesh(at_to, LoadMesh(path)),
+                  7);
+  std::remove(path.c_str());
 }
 
 }  // namespace
