@@ -1,5 +1,6 @@
 mcv_lib_sources += files(
   'shapes.cc',
+  'mesh.cc',
   'renderer.cc',
   'default_rig.cc',
 )
