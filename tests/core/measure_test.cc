@@ -18,140 +18,19 @@
 namespace mcv {
 namespace {
 
-// A small strict JSON reader: parses one value, keeps an object's members
-// as raw text by key. Enough to check that ToJson writes valid JSON.
-class Json {
- public:
-  explicit Json(const std::string& text) : s_(text) {}
-
-  // Parses the whole text as one object; false on any syntax error.
-  bool ParseObject(std::map<std::string, std::string>* members) {
-    pos_ = 0;
-    Space();
-    if (!Object(members)) return false;
-    Space();
-    return pos_ == s_.size();
-  }
-
- private:
-  void Space() {
-    while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
-  }
-  bool Eat(char c) {
-    Space();
-    if (pos_ < s_.size() && s_[pos_] == c) {
-      ++pos_;
-      return true;
-    }
-    return false;
-  }
-  bool String(std::string* out) {
-    Space();
-    if (pos_ >= s_.size() || s_[pos_] != '"') return false;
-    ++pos_;
-    std::string v;
-    while (pos_ < s_.size() && s_[pos_] != '"') {
-      const unsigned char c = s_[pos_];
-      if (c < 0x20) return false;
-      if (c == '\\') {
-        if (++pos_ >= s_.size()) return false;
-        const char e = s_[pos_];
-        if (e == 'u') {
-          if (pos_ + 4 >= s_.size()) return false;
-          for (int i = 1; i <= 4; ++i)
-            if (!std::isxdigit(static_cast<unsigned char>(s_[pos_ + i]))) return false;
-          v += static_cast<char>(std::strtol(s_.substr(pos_ + 1, 4).c_str(), nullptr, 16));
-          pos_ += 4;
-        } else {
-          const std::string from = "\"\\/bfnrt", to = "\"\\/\b\f\n\r\t";
-          const size_t k = from.find(e);
-          if (k == std::string::npos) return false;
-          v += to[k];
-        }
-      } else {
-        v += static_cast<char>(c);
-      }
-      ++pos_;
-    }
-    if (pos_ >= s_.size()) return false;
-    ++pos_;
-    if (out) *out = v;
-    return true;
-  }
-  bool Number() {
-    Space();
-    const size_t start = pos_;
-    if (pos_ < s_.size() && s_[pos_] == '-') ++pos_;
-    if (pos_ >= s_.size() || !std::isdigit(static_cast<unsigned char>(s_[pos_]))) return false;
-    if (s_[pos_] == '0' && pos_ + 1 < s_.size() && std::isdigit(static_cast<unsigned char>(s_[pos_ + 1])))
-      return false;  // no leading zeros
-    while (pos_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[pos_]))) ++pos_;
-    if (pos_ < s_.size() && s_[pos_] == '.') {
-      ++pos_;
-      if (pos_ >= s_.size() || !std::isdigit(static_cast<unsigned char>(s_[pos_]))) return false;
-      while (pos_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[pos_]))) ++pos_;
-    }
-    if (pos_ < s_.size() && (s_[pos_] == 'e' || s_[pos_] == 'E')) {
-      ++pos_;
-      if (pos_ < s_.size() && (s_[pos_] == '+' || s_[pos_] == '-')) ++pos_;
-      if (pos_ >= s_.size() || !std::isdigit(static_cast<unsigned char>(s_[pos_]))) return false;
-      while (pos_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[pos_]))) ++pos_;
-    }
-    return pos_ > start;
-  }
-  bool Word(const char* w) {
-    Space();
-    const std::string word(w);
-    if (s_.compare(pos_, word.size(), word) != 0) return false;
-    pos_ += word.size();
-    return true;
-  }
-  bool Array() {
-    if (!Eat('[')) return false;
-    if (Eat(']')) return true;
-    do {
-      if (!Value()) return false;
-    } while (Eat(','));
-    return Eat(']');
-  }
-  bool Object(std::map<std::string, std::string>* members) {
-    if (!Eat('{')) return false;
-    if (Eat('}')) return true;
-    do {
-      std::string key;
-      if (!String(&key) || !Eat(':')) return false;
-      Space();
-      const size_t start = pos_;
-      if (!Value()) return false;
-      if (members) {
-        if (members->count(key)) return false;  // duplicate key
-        (*members)[key] = s_.substr(start, pos_ - start);
-      }
-    } while (Eat(','));
-    return Eat('}');
-  }
-  bool Value() {
-    Space();
-    if (pos_ >= s_.size()) return false;
-    const char c = s_[pos_];
-    if (c == '{') return Object(nullptr);
-    if (c == '[') return Array();
-    if (c == '"') return String(nullptr);
-    if (c == 't') return Word("true");
-    if (c == 'f') return Word("false");
-    if (c == 'n') return Word("null");
-    return Number();
-  }
-
-  std::string s_;
-  size_t pos_ = 0;
-};
-
-std::map<std::string, std::string> ParseRecord(const std::string& json) {
-  std::map<std::string, std::string> members;
-  EXPECT_TRUE(Json(json).ParseObject(&members)) << json;
+// The record ToJson's line reads back to by lib's reader (RecordFromJson,
+// which holds to JSON's grammar), and that the line is one line.
+MeasurementRecord ReadBack(const std::string& json) {
+  MeasurementRecord r;
+  std::string error;
+  EXPECT_TRUE(RecordFromJson(json, &r, &error)) << error << ": " << json;
   EXPECT_EQ(json.find('\n'), std::string::npos) << "one line";
-  return members;
+  EXPECT_EQ(r.ToJson(), json);
+  return r;
+}
+
+bool Has(const std::string& json, const std::string& text) {
+  return json.find(text) != std::string::npos;
 }
 
 struct BallViews {
@@ -285,7 +164,7 @@ TEST(MeasureTest, EmptySilhouetteGivesZeroAndNamesTheView) {
   EXPECT_EQ(r.estimate.points, 0u);
   EXPECT_EQ(r.incomplete_views, std::vector<std::string>{"sink_2"});
   EXPECT_FALSE(r.note.empty());
-  ParseRecord(r.ToJson());
+  ReadBack(r.ToJson());
 }
 
 TEST(MeasureTest, SilhouetteCutByTheBorderIsMeasuredButIncomplete) {
@@ -370,43 +249,45 @@ TEST(RecordTest, JsonHasTheDesignKeysAndReadsBack) {
   r.set_index = 40;
   r.pts_ns = 1333333333;
   r.running_time_ns = 1000000000;
-  const auto m = ParseRecord(r.ToJson());
+  const std::string json = r.ToJson();
+  const MeasurementRecord m = ReadBack(json);
   for (const char* key : {"volume", "stderr", "raw-volume", "points", "hits", "box", "box-volume",
                           "views", "complete", "object-id", "pts", "running-time", "mass"})
-    EXPECT_EQ(m.count(key), 1u) << key;
+    EXPECT_TRUE(Has(json, "\"" + std::string(key) + "\":")) << key;
   // Numbers read back to the same doubles.
-  EXPECT_EQ(std::strtod(m.at("volume").c_str(), nullptr), r.volume_cm3());
-  EXPECT_EQ(std::strtod(m.at("stderr").c_str(), nullptr), r.stderr_cm3());
-  EXPECT_EQ(std::strtod(m.at("box-volume").c_str(), nullptr), r.box_volume_cm3());
-  EXPECT_EQ(std::strtod(m.at("mass").c_str(), nullptr), r.mass_g());
-  EXPECT_EQ(m.at("points"), std::to_string(r.estimate.points));
-  EXPECT_EQ(m.at("hits"), std::to_string(r.estimate.hits));
-  EXPECT_EQ(m.at("views"), "5");
-  EXPECT_EQ(m.at("complete"), "true");
-  EXPECT_EQ(m.at("object-id"), "12");
-  EXPECT_EQ(m.at("pts"), "1333333333");
-  EXPECT_EQ(m.at("running-time"), "1000000000");
+  EXPECT_EQ(m.volume_cm3(), r.volume_cm3());
+  EXPECT_EQ(m.stderr_cm3(), r.stderr_cm3());
+  EXPECT_EQ(m.box_volume_cm3(), r.box_volume_cm3());
+  EXPECT_EQ(m.mass_g(), r.mass_g());
+  EXPECT_EQ(m.estimate.points, r.estimate.points);
+  EXPECT_EQ(m.estimate.hits, r.estimate.hits);
+  EXPECT_TRUE(Has(json, "\"points\":" + std::to_string(r.estimate.points) + ","));
+  EXPECT_TRUE(Has(json, "\"views\":5,"));
+  EXPECT_TRUE(Has(json, "\"complete\":true,"));
+  EXPECT_TRUE(Has(json, "\"object-id\":12,"));
+  EXPECT_TRUE(Has(json, "\"pts\":1333333333,"));
+  EXPECT_TRUE(Has(json, "\"running-time\":1000000000,"));
+  EXPECT_EQ(m.object_id, 12);
+  EXPECT_EQ(m.pts_ns, 1333333333);
+  EXPECT_EQ(m.running_time_ns, 1000000000);
   // The box in mm, in the order x_l, x_u, y_l, y_u, z_l, z_u.
   const Box& b = r.estimate.box;
-  std::string box = m.at("box");
-  ASSERT_EQ(box.front(), '[');
-  const char* c = box.c_str() + 1;
-  for (double expected : {b.x_l, b.x_u, b.y_l, b.y_u, b.z_l, b.z_u}) {
-    char* end = nullptr;
-    EXPECT_EQ(std::strtod(c, &end), expected);
-    c = end + 1;
-  }
+  EXPECT_EQ(std::vector<double>({m.estimate.box.x_l, m.estimate.box.x_u, m.estimate.box.y_l,
+                                 m.estimate.box.y_u, m.estimate.box.z_l, m.estimate.box.z_u}),
+            std::vector<double>({b.x_l, b.x_u, b.y_l, b.y_u, b.z_l, b.z_u}));
 }
 
 TEST(RecordTest, UnsetFieldsAreNullAndNoMassWithoutDensity) {
   MeasurementRecord r;
-  const auto m = ParseRecord(r.ToJson());
-  EXPECT_EQ(m.at("object-id"), "null");
-  EXPECT_EQ(m.at("pts"), "null");
-  EXPECT_EQ(m.at("running-time"), "null");
-  EXPECT_EQ(m.at("complete"), "false");
-  EXPECT_EQ(m.count("mass"), 0u);
-  EXPECT_EQ(std::strtod(m.at("volume").c_str(), nullptr), 0.0);
+  const std::string json = r.ToJson();
+  const MeasurementRecord m = ReadBack(json);
+  EXPECT_TRUE(Has(json, "\"object-id\":null,"));
+  EXPECT_TRUE(Has(json, "\"pts\":null,"));
+  EXPECT_TRUE(Has(json, "\"running-time\":null,"));
+  EXPECT_TRUE(Has(json, "\"complete\":false,"));
+  EXPECT_FALSE(Has(json, "\"mass\":"));
+  EXPECT_FALSE(m.has_mass());
+  EXPECT_EQ(m.volume_cm3(), 0.0);
 }
 
 TEST(RecordTest, StringsAreEscaped) {
@@ -414,8 +295,10 @@ TEST(RecordTest, StringsAreEscaped) {
   r.note = "bad \"file\"\\ name\n\twith\x01 control";
   r.missing = {"sink_\"1\"", "caf\xc3\xa9"};
   r.incomplete_views = {"a\\b"};
-  const auto m = ParseRecord(r.ToJson());
-  EXPECT_EQ(m.count("note"), 1u);
+  const MeasurementRecord m = ReadBack(r.ToJson());
+  EXPECT_EQ(m.note, r.note);
+  EXPECT_EQ(m.missing, r.missing);
+  EXPECT_EQ(m.incomplete_views, r.incomplete_views);
   EXPECT_EQ(JsonString("a\"b\\c\n"), "\"a\\\"b\\\\c\\n\"");
   EXPECT_EQ(JsonString(std::string("\x1f", 1)), "\"\\u001f\"");
 }
@@ -424,9 +307,10 @@ TEST(RecordTest, NonFiniteNumbersBecomeNull) {
   MeasurementRecord r;
   r.estimate.volume_mm3 = std::nan("");
   r.estimate.stderr_mm3 = INFINITY;
-  const auto m = ParseRecord(r.ToJson());
-  EXPECT_EQ(m.at("volume"), "null");
-  EXPECT_EQ(m.at("stderr"), "null");
+  const std::string json = r.ToJson();
+  ReadBack(json);
+  EXPECT_TRUE(Has(json, "\"volume\":null,"));
+  EXPECT_TRUE(Has(json, "\"stderr\":null,"));
 }
 
 TEST(RecordTest, NumbersAreShortestRoundTrip) {
@@ -434,10 +318,11 @@ TEST(RecordTest, NumbersAreShortestRoundTrip) {
   r.estimate.volume_mm3 = 208750.0;  // 208.75 cm^3
   r.estimate.stderr_mm3 = 1000.0 / 3.0;
   r.estimate.box = {0.1, 0.2, -1e-7, 3e10, 0, 1};
-  const auto m = ParseRecord(r.ToJson());
-  EXPECT_EQ(m.at("volume"), "208.75");
-  EXPECT_EQ(std::strtod(m.at("stderr").c_str(), nullptr), r.stderr_cm3());
-  EXPECT_EQ(m.at("box"), "[0.1,0.2,-1e-07,3e+10,0,1]");
+  const std::string json = r.ToJson();
+  const MeasurementRecord m = ReadBack(json);
+  EXPECT_TRUE(Has(json, "\"volume\":208.75,"));
+  EXPECT_EQ(m.stderr_cm3(), r.stderr_cm3());
+  EXPECT_TRUE(Has(json, "\"box\":[0.1,0.2,-1e-07,3e+10,0,1],"));
 }
 
 }  // namespace

@@ -102,7 +102,7 @@ TEST_F(McVolumeFaults, GapEventIsAMissingCamera) {
   EXPECT_NE(json.find("\"missing\":[\"sink_0\"]"), std::string::npos) << json;
   EXPECT_NE(json.find("\"views\":4"), std::string::npos) << json;
   EXPECT_NE(json.find("\"complete\":false"), std::string::npos) << json;
-  EXPECT_GT(JsonNumber(json, "volume"), 208.75);
+  EXPECT_GT(RecordOf(json).volume_cm3(), 208.75);
   gst_buffer_unref(out);
   // The next set is whole again, and nothing was an error.
   PushSet(rig, b.masks, kFrame);
@@ -421,7 +421,7 @@ TEST_F(McVolumeFaults, ConesThatDoNotMeetAreNeverComplete) {
   GstBuffer* out = gst_harness_pull(rig.h(0));
   ASSERT_NE(out, nullptr);
   const std::string json = JsonOf(out);
-  EXPECT_EQ(JsonNumber(json, "volume"), 0.0) << json;
+  EXPECT_EQ(RecordOf(json).volume_cm3(), 0.0) << json;
   EXPECT_NE(json.find("\"complete\":false"), std::string::npos) << json;
   EXPECT_NE(json.find("\"note\":"), std::string::npos) << json;
   gst_buffer_unref(out);
@@ -524,8 +524,8 @@ TEST_F(McVolumeFaults, TopCameraEndingEarlyInventsNoObjects) {
     const std::vector<std::string> records = BeltRecords(top_frames, &seen);
     std::set<long> ids;
     for (const std::string& r : records) {
-      const double id = JsonNumber(r, "object-id");
-      EXPECT_TRUE(std::isfinite(id)) << r;
+      const int64_t id = RecordOf(r).object_id;
+      EXPECT_GE(id, 0) << r;
       EXPECT_TRUE(ids.insert(static_cast<long>(id)).second) << "object twice: " << r;
     }
     if (top_frames == 40)

@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/calibration.h"
+#include "core/record.h"
 #include "render/renderer.h"
 
 #include <cmath>
@@ -158,11 +159,13 @@ inline std::string JsonOf(GstBuffer* buf) {
   return s;
 }
 
-inline double JsonNumber(const std::string& json, const std::string& key) {
-  const std::string k = "\"" + key + "\":";
-  const size_t at = json.find(k);
-  if (at == std::string::npos) return NAN;
-  return std::strtod(json.c_str() + at + k.size(), nullptr);
+// The record of a JSON line of the src pad, read by lib's reader (exactly:
+// a line that is not a whole record fails the test).
+inline mcv::MeasurementRecord RecordOf(const std::string& json) {
+  mcv::MeasurementRecord r;
+  std::string error;
+  EXPECT_TRUE(mcv::RecordFromJson(json, &r, &error)) << error << ": " << json;
+  return r;
 }
 
 inline void PushSet(Rig& rig, const std::vector<cv::Mat>& masks, GstClockTime pts) {

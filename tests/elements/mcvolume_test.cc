@@ -112,9 +112,10 @@ TEST_F(McVolume, MessageMetaAndJsonAgree) {
   EXPECT_EQ(meta->points, points);
   EXPECT_EQ(meta->hits, hits);
   EXPECT_TRUE(meta->complete);
-  EXPECT_DOUBLE_EQ(JsonNumber(json, "volume"), volume);
-  EXPECT_DOUBLE_EQ(JsonNumber(json, "stderr"), se);
-  EXPECT_EQ(JsonNumber(json, "hits"), (double)hits);
+  const mcv::MeasurementRecord record = RecordOf(json);
+  EXPECT_EQ(record.volume_cm3(), volume);
+  EXPECT_EQ(record.stderr_cm3(), se);
+  EXPECT_EQ(record.estimate.hits, hits);
   const GValue* box = gst_structure_get_value(s, "box");
   ASSERT_TRUE(box && GST_VALUE_HOLDS_ARRAY(box));
   ASSERT_EQ(gst_value_array_get_size(box), 6u);

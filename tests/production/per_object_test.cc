@@ -13,6 +13,7 @@
 
 #include "core/calibration.h"
 #include "core/measure.h"
+#include "core/record.h"
 #include "gstmcvolumemeta.h"
 #include "render/renderer.h"
 #include "render/shapes.h"
@@ -65,17 +66,12 @@ GstBuffer* MaskBuffer(const cv::Mat& mask, GstClockTime pts) {
   return buf;
 }
 
+// The sets a per-object record combines, read by lib's record reader.
 std::vector<uint64_t> SetsOf(const std::string& json) {
-  std::vector<uint64_t> sets;
-  const size_t at = json.find("\"sets\":[");
-  if (at == std::string::npos) return sets;
-  const char* p = json.c_str() + at + 8;
-  while (*p && *p != ']') {
-    char* end = nullptr;
-    sets.push_back(std::strtoull(p, &end, 10));
-    p = *end == ',' ? end + 1 : end;
-  }
-  return sets;
+  mcv::MeasurementRecord r;
+  std::string error;
+  EXPECT_TRUE(mcv::RecordFromJson(json, &r, &error)) << error << ": " << json;
+  return r.sets;
 }
 
 TEST(PerObject, ThreeBallsOnABeltGiveThreeRecords) {
