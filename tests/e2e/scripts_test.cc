@@ -9,6 +9,7 @@
 
 #include "core/calibration.h"
 #include "core/measure.h"
+#include "core/record.h"
 #include "render/renderer.h"
 #include "render/shapes.h"
 #include "run_command.h"
@@ -27,11 +28,30 @@ namespace {
 using mcv::test::Env;
 using mcv::test::RunCommand;
 
+// A number of ground_truth.json (not a record): the first value of `key`.
 double JsonNumber(const std::string& json, const std::string& key) {
   const std::string k = "\"" + key + "\":";
   const size_t at = json.find(k);
   if (at == std::string::npos) return NAN;
   return std::strtod(json.c_str() + at + k.size(), nullptr);
+}
+
+// The record of one JSON line, read by lib's reader (a line that is not a
+// whole record fails the test).
+mcv::MeasurementRecord RecordOf(const std::string& line) {
+  mcv::MeasurementRecord r;
+  std::string error;
+  EXPECT_TRUE(mcv::RecordFromJson(line, &r, &error)) << error << ": " << line;
+  return r;
+}
+
+// The first record among a script's output lines (those starting with '{').
+mcv::MeasurementRecord FirstRecord(const std::string& out) {
+  std::istringstream lines(out);
+  for (std::string line; std::getline(lines, line);)
+    if (!line.empty() && line[0] == '{') return RecordOf(line);
+  ADD_FAILURE() << "no record: " << out;
+  return {};
 }
 
 TEST(Scripts, SyntheticDemoPrintsMeasuredAndTrueVolume) {
@@ -42,7 +62,8 @@ TEST(Scripts, SyntheticDemoPrintsMeasuredAndTrueVolume) {
   ASSERT_EQ(status, 0) << err << out;
   EXPECT_NE(err.find("gst-launch-1.0"), std::string::npos) << "the script prints its launch line";
   EXPECT_NE(out.find("true volume: 208.75 cm^3"), std::string::npos) << out;
-  const double volume = JsonNumber(out, "volume"), se = JsonNumber(out, "stderr");
+  const mcv::MeasurementRecord record = FirstRecord(out);
+  const double volume = record.volume_cm3(), se = record.stderr_cm3();
   // The ball's five-view visual hull is larger than the ball, and the
   // estimate is far more precise than that difference.
   EXPECT_GT(volume - 3 * se, 208.75) << out;
@@ -114,7 +135,8 @@ TEST(Scripts, MeasureImagesOnDevMasksMatchesTheirVisualHull) {
     std::string err;
     const std::string out = RunCommand(argv, &status, &err);
     ASSERT_EQ(status, 0) << err;
-    const double volume = JsonNumber(out, "volume"), se = JsonNumber(out, "stderr");
+    const mcv::MeasurementRecord record = FirstRecord(out);
+    const double volume = record.volume_cm3(), se = record.stderr_cm3();
     const double tolerance = 3 * std::sqrt(se * se + scene.hull_error_cm3 * scene.hull_error_cm3);
     EXPECT_NEAR(volume, scene.visual_hull_cm3, tolerance) << scene.id << ": " << out;
     EXPECT_NE(out.find("\"complete\":true"), std::string::npos) << out;
@@ -182,14 +204,11 @@ TEST(Scripts, MeasureSequenceGivesOneRecordPerObjectOfABelt) {
   const cv::Vec3d c = mcv::DefaultRigCentre();
   for (int k = 0; k < kBalls; ++k) {
     const std::string& r = records[k];
-    EXPECT_EQ(JsonNumber(r, "object-id"), k) << r;  // belt order: the leading ball first
-    EXPECT_NE(r.find("\"complete\":true"), std::string::npos) << r;
+    const mcv::MeasurementRecord record = RecordOf(r);
+    EXPECT_EQ(record.object_id, k) << r;  // belt order: the leading ball first
+    EXPECT_TRUE(record.complete) << r;
     // The sets it combined (frame indices: every frame gives one set).
-    const size_t at = r.find("\"sets\":[");
-    ASSERT_NE(at, std::string::npos) << r;
-    std::vector<int> sets;
-    std::istringstream list(r.substr(at + 8, r.find(']', at) - at - 8));
-    for (std::string n; std::getline(list, n, ',');) sets.push_back(std::stoi(n));
+    const std::vector<int> sets(record.sets.begin(), record.sets.end());
     ASSERT_FALSE(sets.empty()) << r;
     double truth = 0, truth_var = 0;
     for (int f : sets) {
@@ -205,7 +224,7 @@ TEST(Scripts, MeasureSequenceGivesOneRecordPerObjectOfABelt) {
       truth += hull.volume_cm3() / sets.size();
       truth_var += hull.stderr_cm3() * hull.stderr_cm3() / (sets.size() * sets.size());
     }
-    const double v = JsonNumber(r, "volume"), se = JsonNumber(r, "stderr");
+    const double v = record.volume_cm3(), se = record.stderr_cm3();
     const double tolerance = 0.005 * truth + 3 * std::sqrt(se * se + truth_var);
     EXPECT_NEAR(v, truth, tolerance) << "ball " << k << ": " << r;
     std::printf("ball %d: %.3f cm^3 from sets", k, v);
