@@ -67,9 +67,6 @@ else
   fi
 fi
 export MCV_SANITIZER_PRELOAD
-# The passage hull's test (suite passage) is not yet in the sanitized run:
-# it has not been through it whole (docs/RELIABILITY.md, "Sanitizers").
-if [ "$mode" = address ] && [ $# -eq 0 ]; then set -- --no-suite passage; fi
 
 if [ ! -f "$dir/build.ninja" ]; then
   CC=gcc CXX=g++ meson setup "$dir" \

@@ -21,7 +21,6 @@ test('objects sharing a view', production_shared_views_test,
 
 production_passage_test = executable('production_passage_test', 'passage_test.cc',
   dependencies : [mcv_dep, gtest_dep])
-# Suite 'passage' as well: scripts/sanitize.sh leaves it out until it has
-# been run whole under the sanitizers (docs/RELIABILITY.md).
+# Suite 'passage' as well: the heaviest test, to be run or left out by name.
 test('passage hull', production_passage_test,
   env : test_env, suite : ['production', 'passage'], timeout : 600)
