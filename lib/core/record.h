@@ -1,5 +1,5 @@
-// The measurement record (DESIGN.md "Measurement record"): the same fields on
-// the bus, in the meta and as one JSON object per line of the text output.
+// The measurement record (docs/RECORD.md): the same fields on the bus, in
+// the meta and as one JSON object per line of the text output.
 #pragma once
 
 #include "core/estimator.h"
