@@ -206,7 +206,8 @@ void Visit(R& r, RecordFieldVisitor& v) {
     double x = present ? r.spread_mm3 : 0.0;
     if (present || fills) cm3("spread", x, &present);
     if constexpr (kFill) {
-      if (present && !(x >= 0)) v.Refuse("spread", "negative or null");
+      if (present && std::isnan(x)) x = HUGE_VAL;  // null: a spread too large to print
+      if (present && !(x >= 0)) v.Refuse("spread", "negative");
       r.spread_mm3 = present ? x : -1.0;
     }
   }

@@ -147,6 +147,14 @@ TEST(RecordFromJson, RoundTripsRecordsOfEveryShape) {
   odd.pts_ns = -1;
   odd.spread_mm3 = 0;
   shapes.push_back(odd);
+  MeasurementRecord huge = Full();
+  huge.spread_mm3 = HUGE_VAL;  // prints null
+  huge.estimate.adjustment = -HUGE_VAL;
+  huge.sets = {0, UINT64_MAX};
+  huge.pts_ns = INT64_MAX;
+  huge.object_id = INT64_MAX;
+  huge.estimate.points = UINT64_MAX;
+  shapes.push_back(huge);
   MeasurementRecord tiny = Full();
   tiny.estimate.volume_mm3 = 3e-3;
   tiny.density_g_cm3 = 5e-324;  // a mass of 0 from a density that is not
