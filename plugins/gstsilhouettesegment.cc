@@ -294,9 +294,12 @@ gst_silhouettesegment_start (GstBaseTransform * trans)
           self->segmenter->background_size ().height);
     }
     catch (const std::exception & e) {
-      GST_ELEMENT_ERROR (self, RESOURCE, OPEN_READ,
-          ("Cannot read the background image \"%s\".", path.c_str ()),
-          ("%s (set background= to an image of the empty belt from this camera)", e.what ()));
+      /* lib's reason names the file and what is wrong with it. */
+      std::string why = e.what ();
+      if (!why.empty ())
+        why[0] = g_ascii_toupper (why[0]);
+      GST_ELEMENT_ERROR (self, RESOURCE, OPEN_READ, ("%s", why.c_str ()),
+          ("set background= to an image of the empty belt from this camera"));
       return FALSE;
     }
   }

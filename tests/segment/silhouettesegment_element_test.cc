@@ -11,10 +11,14 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <random>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -371,29 +375,44 @@ TEST_F(SilhouetteSegmentTest, PropertiesRoundTrip) {
   gst_object_unref(e);
 }
 
+// The error's message itself names the file and what is wrong with it.
 TEST_F(SilhouetteSegmentTest, MissingBackgroundFileFailsTheStateChangeNamingTheFile) {
-  GstElement* e = gst_element_factory_make("silhouettesegment", nullptr);
-  ASSERT_NE(e, nullptr);
-  GstBus* bus = gst_bus_new();
-  gst_element_set_bus(e, bus);
-  const std::string missing = "/nonexistent/belt/empty_cam3.png";
-  g_object_set(e, "background", missing.c_str(), NULL);
-  EXPECT_EQ(gst_element_set_state(e, GST_STATE_PAUSED), GST_STATE_CHANGE_FAILURE);
-  GstMessage* msg = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR);
-  ASSERT_NE(msg, nullptr);
-  GError* err = nullptr;
-  gchar* debug = nullptr;
-  gst_message_parse_error(msg, &err, &debug);
-  EXPECT_TRUE(g_error_matches(err, GST_RESOURCE_ERROR, GST_RESOURCE_ERROR_OPEN_READ));
-  EXPECT_NE(std::string(err->message).find(missing), std::string::npos) << err->message;
-  EXPECT_NE(std::string(debug).find("No such file"), std::string::npos) << debug;
-  g_error_free(err);
-  g_free(debug);
-  gst_message_unref(msg);
-  gst_element_set_state(e, GST_STATE_NULL);
-  gst_element_set_bus(e, nullptr);
-  gst_object_unref(bus);
-  gst_object_unref(e);
+  const std::string not_image =
+      std::string(g_get_tmp_dir()) + "/silhouettesegment-test-" + std::to_string(getpid()) + ".png";
+  {
+    FILE* f = fopen(not_image.c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    fputs("not a picture of the belt\n", f);
+    fclose(f);
+  }
+  const std::pair<std::string, std::string> cases[] = {
+      {"/nonexistent/belt/empty_cam3.png", "No such file"},
+      {not_image, "not an image"},
+  };
+  for (const auto& [path, why] : cases) {
+    GstElement* e = gst_element_factory_make("silhouettesegment", nullptr);
+    ASSERT_NE(e, nullptr);
+    GstBus* bus = gst_bus_new();
+    gst_element_set_bus(e, bus);
+    g_object_set(e, "background", path.c_str(), NULL);
+    EXPECT_EQ(gst_element_set_state(e, GST_STATE_PAUSED), GST_STATE_CHANGE_FAILURE);
+    GstMessage* msg = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR);
+    ASSERT_NE(msg, nullptr);
+    GError* err = nullptr;
+    gchar* debug = nullptr;
+    gst_message_parse_error(msg, &err, &debug);
+    EXPECT_TRUE(g_error_matches(err, GST_RESOURCE_ERROR, GST_RESOURCE_ERROR_OPEN_READ));
+    EXPECT_NE(std::string(err->message).find(path), std::string::npos) << err->message;
+    EXPECT_NE(std::string(err->message).find(why), std::string::npos) << err->message;
+    g_error_free(err);
+    g_free(debug);
+    gst_message_unref(msg);
+    gst_element_set_state(e, GST_STATE_NULL);
+    gst_element_set_bus(e, nullptr);
+    gst_object_unref(bus);
+    gst_object_unref(e);
+  }
+  remove(not_image.c_str());
 }
 
 // Belt (neutral, noisy), an orange disc with a dark underside, and a dark
