@@ -24,12 +24,23 @@
 // Cases on the development images (MCV_DEV_DATA, set by tests/meson.build)
 // are skipped when the data is not there.
 //
-// CPU dispatch: the measurement kernel, the samplers and the grey-threshold
-// path choose AVX-512, AVX2 or scalar code at run time, and OpenCV, glibc's
-// libm and GStreamer's orc choose their own; the records are compared as
-// they come on any CPU, with no tolerance. Nor may they depend on the number
-// of threads (the kernel splits replicates between threads, never their
-// points): `taskset -c 0` must give the same files.
+// CPU dispatch: the measurement kernel (AVX-512, AVX2 or scalar; popcnt),
+// the Sobol' sampler (AVX-512 with GFNI, AVX2, scalar), the pseudo-random
+// generator's twist (AVX-512DQ, AVX2, scalar) and the grey-threshold blur
+// (AVX2 or SSE2) choose their code at run time, as do OpenCV, glibc's libm
+// (FMA variants) and GStreamer's orc. The records are the same bits on
+// every path, so they are compared as they come on any CPU, with no
+// tolerance. Checked on 12-18 with the records of this commit: natively
+// (AVX-512), and under Debian's qemu-user, whose CPU models change what
+// every one of those dispatchers sees:
+//   qemu-x86_64 -cpu max      AVX2 and FMA, no AVX-512    every case
+//   qemu-x86_64 -cpu Nehalem  SSE4.2 and popcnt, no AVX   every case
+//   qemu-x86_64 -cpu qemu64   SSE2 only, no popcnt        every case
+// (`meson test -C build --suite golden --wrapper 'qemu-x86_64 -cpu Nehalem'
+// -t 20` repeats it: 5 to 30 minutes a model). Nor do the records depend on
+// the thread count (the kernel splits replicates between threads, never
+// their points): the same files under `taskset -c 0`, and with
+// std::thread::hardware_concurrency() made 7 by an LD_PRELOAD of get_nprocs.
 #include <gst/app/gstappsink.h>
 #include <gst/gst.h>
 #include <gst/video/video.h>
