@@ -79,6 +79,7 @@ struct State
   guint64 cancelled = 0;                /* measurements stopped by a flush or stop */
   gint top_slot = -1;                   /* the top camera's pad (find_top_slot) */
   bool warned_no_top = false;           /* per-object sets without the top view */
+  bool warned_gate = false;             /* per-object: objects moving beyond track-gate */
   std::vector<GstMcVolumePad *> ended;  /* pads warned about ending early */
   /* Measures the sets (lib): counts them, follows objects. */
   std::unique_ptr<mcv::FrameSetMeasurer> measurer = std::make_unique<mcv::FrameSetMeasurer> ();

@@ -19,6 +19,7 @@
 #include <opencv2/core.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <new>
 #include <string>
 #include <vector>
@@ -508,6 +509,15 @@ measure_views (GstMcVolume * self, const Settings & s, SetViews & sv,
   }
   if (result->skipped == mcv::SetSkip::kNone) {
     *measured = true;
+    if (result->track_jump_mm > 0 && !st->warned_gate) {
+      st->warned_gate = true;
+      GST_ELEMENT_WARNING (self, STREAM, FAILED,
+          ("trigger=per-object: objects moved about %.0f mm between two sets, more than "
+              "track-gate (%.0f mm), so they are reported more than once; set track-gate "
+              "to at least %.0f", result->track_jump_mm, s.track_gate,
+              std::ceil (1.5 * result->track_jump_mm)),
+          ("the belt moves further per frame set than the tracker's gate allows"));
+    }
     for (size_t slot : sv.slots)
       st->counters[slot].frames++;
     for (size_t slot = 0; slot < st->pads.size (); ++slot)

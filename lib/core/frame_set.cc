@@ -90,7 +90,9 @@ FrameSetResult FrameSetMeasurer::Measure(std::vector<View>& views,
       out.shown.push_back(o.record);
       seen.push_back(std::move(o));
     }
+    const uint64_t jumps = tracker_.jumps();
     out.records = tracker_.Update(seen);
+    if (tracker_.jumps() > jumps) out.track_jump_mm = tracker_.largest_jump_mm();
     for (const MeasurementRecord& r : out.records) out.shown.push_back(r);
   } else if (objects.size() > 1) {
     // Several objects in one set: each measured on its own.

@@ -78,6 +78,10 @@ struct FrameSetResult {
   SetSkip skipped = SetSkip::kNone;
   std::vector<MeasurementRecord> records;  // to emit, in order
   std::vector<MeasurementRecord> shown;    // what the operator's picture shows
+  // Per-object: > 0 when in this set an object seems to have moved further
+  // than the tracker's gate since the last (ObjectTracker::jumps): the
+  // largest such move so far, mm. Such objects are reported more than once.
+  double track_jump_mm = 0;
 };
 
 // Measures sets one after another, keeping what spans sets: the count of

@@ -181,6 +181,23 @@ std::vector<TrackedObject> ObjectTracker::UpdateObjects(const std::vector<Observ
   std::sort(fresh.begin(), fresh.end(), [&](size_t a, size_t b) {
     return observations[a].footprint_mm.x > observations[b].footprint_mm.x;
   });
+  // A new object just downstream of one that was not found again, beyond
+  // the gate but within four: most likely the same object, moved too far.
+  for (size_t o : fresh) {
+    for (size_t t = 0; t < tracks_.size(); ++t) {
+      if (track_used[t]) continue;
+      const cv::Point2d predicted = tracks_[t].last + tracks_[t].velocity * (1 + tracks_[t].missed);
+      const cv::Point2d off = observations[o].footprint_mm - predicted;
+      if (off.x > 0 && std::abs(off.y) <= params_.gate_mm && cv::norm(off) <= 4 * params_.gate_mm) {
+        jumps_++;
+        // Per set: a track missed for a while last stood several sets ago.
+        const double per_set =
+            cv::norm(observations[o].footprint_mm - tracks_[t].last) / (1 + tracks_[t].missed);
+        largest_jump_mm_ = std::max(largest_jump_mm_, per_set);
+        break;
+      }
+    }
+  }
   std::vector<Track> added;
   for (size_t o : fresh) {
     Track t;

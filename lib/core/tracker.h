@@ -70,6 +70,13 @@ class ObjectTracker {
   std::vector<TrackedObject> UpdateObjects(const std::vector<Observation>& observations);
   std::vector<TrackedObject> FinishObjects();
   size_t tracked() const { return tracks_.size(); }
+  // Objects that seem to have moved further than gate_mm between two sets:
+  // a new object found downstream (+x, the belt's direction) of an object
+  // that was not found again, within four gates of where it was expected.
+  // Each such object is then reported more than once; the fix is a larger
+  // gate. The count so far, and the largest such move in mm per set.
+  uint64_t jumps() const { return jumps_; }
+  double largest_jump_mm() const { return largest_jump_mm_; }
 
  private:
   struct Track {
@@ -101,6 +108,8 @@ class ObjectTracker {
   TrackerParams params_;
   std::vector<Track> tracks_;
   int64_t next_id_ = 0;
+  uint64_t jumps_ = 0;
+  double largest_jump_mm_ = 0;
 };
 
 // Combines one object's per-set measurements: median (or mean) of the

@@ -16,6 +16,7 @@
 #include <gst/app/gstappsink.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <set>
 #include <thread>
 
@@ -469,15 +470,19 @@ TEST_F(McVolumeFaults, PadRequestWhileRunningWarns) {
 // The records of a three-ball belt whose top camera sends `top_frames`
 // frames and the others 40. `seen` gets what explains a count: the bus
 // warnings and the element's counters.
-std::vector<std::string> BeltRecords(int top_frames, std::string* seen) {
+std::vector<std::string> BeltRecords(int top_frames, std::string* seen,
+                                     const std::string& belt = "belt-speed=360 count=3 spacing=200",
+                                     const std::string& props = "", int other_frames = 40) {
   std::string desc = "mcvolume name=m rig=" + std::string(g_getenv("MCV_SOURCE_ROOT")) +
-                     "/calibration/rig/default-rig.yml trigger=per-object points=5000 ! "
+                     "/calibration/rig/default-rig.yml trigger=per-object points=5000 " +
+                     props + " ! "
                      "appsink name=out sync=false";
   for (int cam = 0; cam < 5; ++cam)
     desc += " mcvscenesrc camera=" + std::to_string(cam) +
-            " output=mask belt-speed=360 count=3 spacing=200 radius=30 "
+            " output=mask " + belt + " radius=30 "
             "position=\"<-70.0,-50.0,30.0>\" num-buffers=" +
-            std::to_string(cam == 0 ? top_frames : 40) + " ! m.sink_" + std::to_string(cam);
+            std::to_string(cam == 0 ? top_frames : other_frames) + " ! m.sink_" +
+            std::to_string(cam);
   GError* err = nullptr;
   GstElement* pipe = gst_parse_launch(desc.c_str(), &err);
   EXPECT_EQ(err, nullptr) << (err ? err->message : "");
@@ -491,16 +496,19 @@ std::vector<std::string> BeltRecords(int top_frames, std::string* seen) {
     records.push_back(JsonOf(gst_sample_get_buffer(sample)));
     gst_sample_unref(sample);
   }
+  // Errors and warnings in one pass (popping one type discards the other).
   GstBus* bus = gst_element_get_bus(pipe);
-  GstMessage* msg = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR);
-  EXPECT_EQ(msg, nullptr) << (msg ? ErrorText(msg) : "");
-  if (msg) gst_message_unref(msg);
   seen->clear();
-  while ((msg = gst_bus_pop_filtered(bus, GST_MESSAGE_WARNING))) {
-    GError* warning = nullptr;
-    gst_message_parse_warning(msg, &warning, nullptr);
-    *seen += std::string("warning: ") + warning->message + "\n";
-    g_error_free(warning);
+  while (GstMessage* msg = gst_bus_pop_filtered(
+             bus, static_cast<GstMessageType>(GST_MESSAGE_ERROR | GST_MESSAGE_WARNING))) {
+    if (GST_MESSAGE_TYPE(msg) == GST_MESSAGE_ERROR) {
+      ADD_FAILURE() << ErrorText(msg);
+    } else {
+      GError* warning = nullptr;
+      gst_message_parse_warning(msg, &warning, nullptr);
+      *seen += std::string("warning: ") + warning->message + "\n";
+      g_error_free(warning);
+    }
     gst_message_unref(msg);
   }
   gst_object_unref(bus);
@@ -532,6 +540,34 @@ TEST_F(McVolumeFaults, TopCameraEndingEarlyInventsNoObjects) {
       EXPECT_EQ(records.size(), 3u) << seen;
     else
       EXPECT_LE(records.size(), 3u) << seen;
+  }
+}
+
+// A belt that moves further between sets than track-gate: every object is
+// taken for a new one each set, and the element says so once, naming the
+// move and the property; with a gate that covers the move, one record per
+// ball and no warning.
+TEST_F(McVolumeFaults, BeltFasterThanTheTrackGateIsNamed) {
+  // 1500 mm/s at 30 frames/s: 50 mm a set, against a 30 mm gate.
+  const std::string fast = "belt-speed=1500 count=2 spacing=200";
+  for (const std::string props : {"", "track-gate=80"}) {
+    std::string seen;
+    const std::vector<std::string> records = BeltRecords(16, &seen, fast, props, 16);
+    const bool warned = seen.find("track-gate") != std::string::npos;
+    if (props.empty()) {
+      EXPECT_TRUE(warned) << seen;
+      // The move named is at least the belt's 50 mm (a footprint entering
+      // the view moves further), within the four gates looked at.
+      const size_t at = seen.find("moved about ");
+      ASSERT_NE(at, std::string::npos) << seen;
+      const double moved = std::atof(seen.c_str() + at + 12);
+      EXPECT_GE(moved, 50.0) << seen;
+      EXPECT_LE(moved, 120.0) << seen;
+      EXPECT_GT(records.size(), 2u) << seen;
+    } else {
+      EXPECT_FALSE(warned) << seen;
+      EXPECT_LE(records.size(), 2u) << seen;
+    }
   }
 }
 

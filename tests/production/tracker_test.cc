@@ -83,6 +83,34 @@ TEST(Tracker, ObjectNeverFullyInViewIsFlaggedNotDropped) {
   EXPECT_EQ(records[0].sets.size(), 4u);
 }
 
+// A belt faster than the gate: each object is taken for a new one every
+// set. The tracker cannot tell, but says so (jumps), with the move; at a
+// belt speed within the gate, objects entering and leaving say nothing.
+TEST(Tracker, ObjectsMovingBeyondTheGateAreNoticed) {
+  for (double step : {10.0, 40.0}) {
+    ObjectTracker tracker;  // gate 30 mm
+    size_t records = 0;
+    for (uint64_t set = 0; set < 30; ++set) {
+      std::vector<Observation> obs;
+      for (double start : {-150.0, -330.0}) {
+        const double x = start + step * set;
+        if (x >= -150 && x <= 150) obs.push_back(Seen(x, 0, std::abs(x) <= 60, 6e4, 20, set));
+      }
+      records += tracker.Update(obs).size();
+    }
+    records += tracker.Finish().size();
+    if (step == 10.0) {
+      EXPECT_EQ(records, 2u);
+      EXPECT_EQ(tracker.jumps(), 0u);
+      EXPECT_EQ(tracker.largest_jump_mm(), 0.0);
+    } else {
+      EXPECT_GT(records, 2u);
+      EXPECT_GT(tracker.jumps(), 0u);
+      EXPECT_DOUBLE_EQ(tracker.largest_jump_mm(), 40.0);
+    }
+  }
+}
+
 TEST(Tracker, EmptyBeltGivesNoRecords) {
   ObjectTracker tracker;
   for (int set = 0; set < 10; ++set) EXPECT_TRUE(tracker.Update({}).empty());
