@@ -142,6 +142,10 @@ std::vector<MeasurementRecord> ObjectTracker::Update(const std::vector<Observati
 std::vector<MeasurementRecord> ObjectTracker::Finish() { return RecordsOf(FinishObjects()); }
 
 std::vector<TrackedObject> ObjectTracker::UpdateObjects(const std::vector<Observation>& observations) {
+  // Where each track's object should be now.
+  std::vector<cv::Point2d> predicted(tracks_.size());
+  for (size_t t = 0; t < tracks_.size(); ++t)
+    predicted[t] = tracks_[t].last + tracks_[t].velocity * (1 + tracks_[t].missed);
   // Greedy nearest matching of predicted footprints to observations.
   struct Pair {
     double dist;
@@ -149,9 +153,8 @@ std::vector<TrackedObject> ObjectTracker::UpdateObjects(const std::vector<Observ
   };
   std::vector<Pair> pairs;
   for (size_t t = 0; t < tracks_.size(); ++t) {
-    const cv::Point2d predicted = tracks_[t].last + tracks_[t].velocity * (1 + tracks_[t].missed);
     for (size_t o = 0; o < observations.size(); ++o) {
-      const double d = cv::norm(observations[o].footprint_mm - predicted);
+      const double d = cv::norm(observations[o].footprint_mm - predicted[t]);
       if (d <= params_.gate_mm) pairs.push_back({d, t, o});
     }
   }
@@ -186,8 +189,7 @@ std::vector<TrackedObject> ObjectTracker::UpdateObjects(const std::vector<Observ
   for (size_t o : fresh) {
     for (size_t t = 0; t < tracks_.size(); ++t) {
       if (track_used[t]) continue;
-      const cv::Point2d predicted = tracks_[t].last + tracks_[t].velocity * (1 + tracks_[t].missed);
-      const cv::Point2d off = observations[o].footprint_mm - predicted;
+      const cv::Point2d off = observations[o].footprint_mm - predicted[t];
       if (off.x > 0 && std::abs(off.y) <= params_.gate_mm && cv::norm(off) <= 4 * params_.gate_mm) {
         jumps_++;
         // Per set: a track missed for a while last stood several sets ago.
