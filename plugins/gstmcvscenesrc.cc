@@ -916,7 +916,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
 
   g_object_class_install_property (gobject_class, PROP_CALIBRATION,
       g_param_spec_string ("calibration", "Calibration",
-          "One-camera calibration file (DESIGN.md format); overrides the default rig",
+          "One-camera calibration file (the format of docs/CALIBRATION.md); overrides the default rig",
           NULL, MCV_PARAM_RW_READY));
   g_object_class_install_property (gobject_class, PROP_RIG,
       g_param_spec_string ("rig", "Rig",
