@@ -4,6 +4,7 @@
 // Never a test: run build/benches/mcv-bench-kernel (docs/PERFORMANCE.md).
 #include "bench_scene.h"
 #include "core/bounds.h"
+#include "core/cpu.h"
 #include "core/estimator.h"
 #include "core/kernel.h"
 #include "core/mask_extent.h"
@@ -122,32 +123,35 @@ EstimatorParams Params(SamplerKind kind, uint64_t n, int threads) {
   return p;
 }
 
-// The straightforward estimator (double projection, virtual sampler per
-// point): what EstimateVolume did before the kernel.
-void BM_Reference(benchmark::State& state) {
+// One estimator on the ball scene: range(0) the sampler kind, range(1) the
+// points, `threads` the threads; its hits and the time per point.
+template <class Estimator>
+void EstimateBall(benchmark::State& state, int threads, Estimator estimate) {
   const SamplerKind kind = static_cast<SamplerKind>(state.range(0));
-  const EstimatorParams p = Params(kind, state.range(1), 1);
+  const EstimatorParams p = Params(kind, state.range(1), threads);
   VolumeEstimate e;
   for (auto _ : state) {
-    e = EstimateVolumeReference(BallViews(), BallBox(), p);
+    e = estimate(BallViews(), BallBox(), p);
     benchmark::DoNotOptimize(e);
   }
   state.counters["hits"] = double(e.hits);
   PerPoint(state, double(e.points));
 }
 
+// The straightforward estimator (double projection, virtual sampler per
+// point): what EstimateVolume did before the kernel.
+void BM_Reference(benchmark::State& state) {
+  EstimateBall(state, 1, [](const std::vector<View>& views, const Box& box,
+                            const EstimatorParams& p) { return EstimateVolumeReference(views, box, p); });
+}
+
 // EstimateVolume through the kernel: Prepare (bit masks, projections) and
 // the count, as every frame set does.
 void BM_Kernel(benchmark::State& state) {
-  const SamplerKind kind = static_cast<SamplerKind>(state.range(0));
-  const EstimatorParams p = Params(kind, state.range(1), static_cast<int>(state.range(2)));
-  VolumeEstimate e;
-  for (auto _ : state) {
-    e = EstimateVolume(BallViews(), BallBox(), p);
-    benchmark::DoNotOptimize(e);
-  }
-  state.counters["hits"] = double(e.hits);
-  PerPoint(state, double(e.points));
+  EstimateBall(state, static_cast<int>(state.range(2)),
+               [](const std::vector<View>& views, const Box& box, const EstimatorParams& p) {
+                 return EstimateVolume(views, box, p);
+               });
 }
 
 // One core against two on the same measurement, as a ratio in one run:
@@ -210,9 +214,12 @@ void BM_KernelIsa(benchmark::State& state) {
   }
   HitKernel kernel;
   KernelOptions opt;
-  opt.isa = isa;
   opt.threads = 1;
-  kernel.Prepare(BallViews(), BallBox(), opt);
+  {
+    // The kernel keeps the path it takes at Prepare; the sampler takes its own.
+    const ScopedCpuPathLimit limit(isa);
+    kernel.Prepare(BallViews(), BallBox(), opt);
+  }
   const uint64_t per_rep = 8192;
   const uint32_t reps = 13;  // N = 1e5 as the estimator draws it
   std::vector<uint64_t> hits(reps);
@@ -281,9 +288,10 @@ void BM_Sampler(benchmark::State& state) {
 // SobolSampler::FillPlanar, 1024 points a call, the path the kernel draws
 // through; path: 0 scalar, 1 AVX2, 2 AVX-512 (where the CPU has them).
 void BM_SamplerFillPlanar(benchmark::State& state) {
+  const ScopedCpuPathLimit limit(state.range(0) == 2   ? CpuPath::kAvx512
+                                 : state.range(0) == 1 ? CpuPath::kAvx2
+                                                       : CpuPath::kScalar);
   SobolSampler s;
-  s.set_simd(state.range(0) > 0);
-  s.set_avx512(state.range(0) == 2);
   if ((state.range(0) == 2 && !s.FillUsesAvx512()) || (state.range(0) == 1 && !s.FillUsesAvx2())) {
     state.SkipWithError("this CPU lacks the instruction set");
     return;

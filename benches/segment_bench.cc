@@ -3,6 +3,7 @@
 // each raw layout a camera or decoder delivers, through mcv::Segmenter.
 // Never a test: run build/benches/mcv-bench-segment (docs/PERFORMANCE.md).
 #include "bench_scene.h"
+#include "core/cpu.h"
 #include "core/subpixel.h"
 #include "segment/grey_fast.h"
 #include "segment/hysteresis.h"
@@ -148,12 +149,11 @@ void BM_GaussianBlur5(benchmark::State& state) {
   cv::Mat smooth;
   std::array<double, 256> hist;
   std::vector<uint16_t> rows;
-  UseGreyFastAvx2(state.range(0) != 0);
+  const ScopedCpuPathLimit limit(state.range(0) != 0 ? CpuPathLimit() : CpuPath::kScalar);
   for (auto _ : state) {
     GaussianBlur5WithHistogram(grey, &smooth, &hist, &rows);
     benchmark::DoNotOptimize(hist.data());
   }
-  UseGreyFastAvx2(true);
 }
 
 void BM_OpenClose(benchmark::State& state) {

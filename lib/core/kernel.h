@@ -3,31 +3,38 @@
 // straightforward per-point projection (estimator.cc's reference).
 //
 // How it is fast (docs/PERFORMANCE.md has the figures):
-//   - each silhouette is bit-packed (1 bit per pixel) over the window the box
-//     projects into, so all five fit in L1/L2 cache;
-//   - each pinhole view's projection is folded into one single-precision 3x4
+//   - Each silhouette is bit-packed (1 bit per pixel) over the window the box
+//     projects into, so all five fit in L1/L2 cache.
+//   - Each pinhole view's projection is folded into one single-precision 3x4
 //     matrix acting on the point's unit-box coordinates and giving window
-//     pixel coordinates directly; sixteen points go through it at once
-//     (AVX-512) or eight (AVX2), chosen at run time; a scalar path elsewhere;
-//   - views are tried in order of how much of their window they reject, and
-//     after each view the surviving points are compacted (an AVX2 permute
-//     per eight points), so later views only see the points still inside;
-//   - points come from the sampler in blocks into buffers kept between
-//     measurements (no allocation per frame set once warm): Sobol' points
-//     from SobolSampler::FillPlanar (eight per Gray-code step, the Owen hash
-//     in AVX2), pseudo-random ones from the kernel's own copy of the same
-//     std::mt19937_64 stream, a state (312 values) at a time;
-//   - replicates (independent randomizations) run on several threads, each
+//     pixel coordinates directly. Sixteen points go through it at once
+//     (AVX-512) or eight (AVX2), as core/cpu.h allows on the running CPU;
+//     one at a time elsewhere (the scalar path).
+//   - Views are tried in order of how much of their window they reject.
+//     After each view the surviving points are compacted (an AVX2 permute
+//     per eight points), so later views only see the points still inside.
+//   - Points come from the sampler in blocks, into buffers kept between
+//     measurements (no allocation per frame set once warm). Sobol' points
+//     come from SobolSampler::FillPlanar (eight per Gray-code step, the Owen
+//     hash in AVX2); pseudo-random ones from the kernel's own copy of the
+//     same std::mt19937_64 stream, a state (312 values) at a time.
+//   - Replicates (independent randomizations) run on several threads, each
 //     into its own slot, so the result does not depend on the thread count.
+//
 // How it stays exact: the float projection's rounding error (one reciprocal
-// and two products for the quotients) is bounded per view at Prepare(); any
+// and two products for the quotients) is bounded per view at Prepare(). Any
 // point whose float pixel coordinate lies within that bound (times a safety
 // factor) of a pixel edge or of the window's border is re-tested with the
-// exact double-precision projection (its pixel looked up in the same bits). Views with lens
-// distortion always use the exact projection (the full model per point).
+// exact double-precision projection, its pixel looked up in the same bits.
+// Views with lens distortion always use the exact projection (the full
+// model per point).
+//
+// Every path gives the same verdict for every point; tests hold one to a
+// path with core/cpu.h's SetCpuPathLimit.
 #pragma once
 
 #include "core/cancel.h"
+#include "core/cpu.h"
 #include "core/sampler.h"
 #include "core/view.h"
 
@@ -59,15 +66,14 @@ class ExactProjector {
   int cols_ = 0, rows_ = 0;
 };
 
-// kAuto: AVX-512 if the CPU has it, else AVX2, else scalar. A path the CPU
-// lacks falls back the same way.
-enum class KernelIsa { kAuto, kScalar, kAvx2, kAvx512 };
+// The kernel's instruction set, chosen at Prepare(): AVX-512 where the CPU
+// has it and core/cpu.h's limit allows it, else AVX2, else scalar.
+using KernelIsa = CpuPath;
 
 struct KernelOptions {
   // Threads for the replicates: 0 = automatic (every core, up to 2 per
   // replicate pair, for measurements of at least kParallelPoints points).
   int threads = 0;
-  KernelIsa isa = KernelIsa::kAuto;
   // Pixel-edge guard of the float path, in multiples of its error bound.
   double guard_factor = 2.0;
   // Pseudo-random points from the kernel's own copy of RandomSampler's
@@ -138,10 +144,11 @@ class HitKernel {
   size_t view_count_ = 0;
 };
 
-// True when this CPU can run the AVX2 path.
+// True when Prepare() may take the AVX2 path now: the CPU has AVX2 and FMA,
+// and core/cpu.h's limit allows them.
 bool KernelHasAvx2();
-// True when this CPU can run the AVX-512 path (AVX-512F, and AVX2 for the
-// helpers it shares with the AVX2 path).
+// True when Prepare() may take the AVX-512 path now (AVX-512F, and AVX2 for
+// the helpers it shares with the AVX2 path).
 bool KernelHasAvx512();
 
 }  // namespace mcv

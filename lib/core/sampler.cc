@@ -1,9 +1,6 @@
 #include "core/sampler.h"
 
-#if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
-#define MCV_SAMPLER_X86 1
-#endif
+#include "core/cpu.h"
 
 namespace mcv {
 
@@ -174,7 +171,7 @@ namespace {
 
 constexpr double kCellScale = 1.0 / 4294967296.0;
 
-#if MCV_SAMPLER_X86 && defined(__GNUC__)
+#if MCV_CPU_X86
 // Bit reversal of each 32-bit lane: bytes reversed by a shuffle, the bits of
 // each byte by two nibble lookups.
 __attribute__((target("avx2"))) inline __m256i ReverseBits8(__m256i x) {
@@ -233,7 +230,6 @@ __attribute__((target("avx2"))) void Block8Avx2(const uint32_t state[3], const u
     _mm256_storeu_pd(out[d] + 4, CellCentre4(_mm256_extracti128_si256(x, 1)));
   }
 }
-#endif
 
 // Many blocks at once into planar arrays, the constants held in registers.
 // The Owen hash starts by reversing the bits of state XOR table, which is
@@ -285,16 +281,6 @@ __attribute__((target("avx2"))) void BlocksPlanarAvx2(uint32_t state[3], uint32_
   }
 }
 
-bool HasAvx2() {
-#if MCV_SAMPLER_X86 && defined(__GNUC__)
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-#else
-  return false;
-#endif
-}
-
-#if MCV_SAMPLER_X86 && defined(__GNUC__)
 // Two blocks (sixteen points) per step with AVX-512: lanes 0..7 are block b,
 // lanes 8..15 block b + 1 (its state one Gray-code step on). The same Owen
 // hash; the bit reversal of each 32-bit lane by one GFNI affine transform
@@ -366,28 +352,24 @@ __attribute__((target("avx512f,avx512bw,gfni,avx2"))) void BlocksPlanarAvx512(
 #pragma GCC diagnostic pop
 #endif
 
-bool HasAvx512Gfni() {
-#if MCV_SAMPLER_X86 && defined(__GNUC__)
-  static const bool has = HasAvx2() && __builtin_cpu_supports("avx512f") &&
-                          __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("gfni");
-  return has;
-#else
-  return false;
-#endif
-}
-
 }  // namespace
 
-bool SobolSampler::FillUsesAvx2() const { return simd_ && HasAvx2(); }
-bool SobolSampler::FillUsesAvx512() const { return simd_ && avx512_ && HasAvx512Gfni(); }
+bool SobolSampler::FillUsesAvx2() const { return CpuUsable().avx2; }
 
-void SobolSampler::Block8(double* x, double* y, double* z) {
+bool SobolSampler::FillUsesAvx512() const {
+  const CpuFeatures cpu = CpuUsable();
+  return cpu.avx2 && cpu.avx512f && cpu.avx512bw && cpu.gfni;
+}
+
+void SobolSampler::Block8(double* x, double* y, double* z, bool avx2) {
   const bool owen = scramble_ == Scramble::kOwen;
   double* out[3] = {x, y, z};
-#if MCV_SAMPLER_X86 && defined(__GNUC__)
-  if (FillUsesAvx2()) {
+#if MCV_CPU_X86
+  if (avx2) {
     Block8Avx2(state_, block_, owen_seed_, owen, out);
   } else
+#else
+  (void)avx2;
 #endif
   {
     for (int d = 0; d < 3; ++d) {
@@ -412,8 +394,9 @@ void SobolSampler::Fill(double* out, size_t n) {
     --n;
   }
   alignas(32) double c[3][8];
+  const bool avx2 = FillUsesAvx2();
   for (; n >= 8; n -= 8, out += 24) {
-    Block8(c[0], c[1], c[2]);
+    Block8(c[0], c[1], c[2], avx2);
     for (int j = 0; j < 8; ++j) {
       out[3 * j] = c[0][j];
       out[3 * j + 1] = c[1][j];
@@ -432,7 +415,8 @@ void SobolSampler::FillPlanar(double* x, double* y, double* z, size_t n) {
     y[i] = u[1];
     z[i] = u[2];
   }
-#if MCV_SAMPLER_X86 && defined(__GNUC__)
+  const bool avx2 = FillUsesAvx2();
+#if MCV_CPU_X86
   if (FillUsesAvx512() && i + 16 <= n) {
     const size_t pairs = (n - i) / 16;
     double* out[3] = {x + i, y + i, z + i};
@@ -440,7 +424,7 @@ void SobolSampler::FillPlanar(double* x, double* y, double* z, size_t n) {
                        scramble_ == Scramble::kOwen, pairs, out);
     i += 16 * pairs;
   }
-  if (FillUsesAvx2() && i + 8 <= n) {
+  if (avx2 && i + 8 <= n) {
     const size_t blocks = (n - i) / 8;
     double* out[3] = {x + i, y + i, z + i};
     BlocksPlanarAvx2(state_, &index_, block_, rev_block_, direction_, rev_direction_, owen_seed_,
@@ -448,7 +432,7 @@ void SobolSampler::FillPlanar(double* x, double* y, double* z, size_t n) {
     i += 8 * blocks;
   }
 #endif
-  for (; i + 8 <= n; i += 8) Block8(x + i, y + i, z + i);
+  for (; i + 8 <= n; i += 8) Block8(x + i, y + i, z + i, avx2);
   for (; i < n; ++i) {
     Next(u);
     x[i] = u[0];

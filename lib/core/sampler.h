@@ -66,22 +66,19 @@ class SobolSampler : public Sampler {
   // Batch generation, bit-identical to Next: eight points at a time from one
   // Gray-code state (point 8 m + j is the state of 8 m XOR a fixed
   // combination of the three lowest direction numbers), the scramble and
-  // the conversion vectorized with AVX2 when the CPU has it (chosen at run
-  // time), else the same steps in scalar code.
+  // the conversion vectorized with AVX2 where core/cpu.h allows it (chosen
+  // at each call), else the same steps in scalar code.
   void Fill(double* out, size_t n) override;
   void FillPlanar(double* x, double* y, double* z, size_t n) override;
   Scramble scramble() const { return scramble_; }
 
   static constexpr int kBits = 32;
-  // Whether Fill uses the AVX2 path on this CPU (and not turned off by
-  // set_simd(false), which tests use to check the scalar path).
+  // Whether Fill and FillPlanar use the AVX2 path now: the CPU has AVX2 and
+  // core/cpu.h's limit allows it (tests hold it to the scalar path there).
   bool FillUsesAvx2() const;
-  // Whether FillPlanar also uses the AVX-512 path (AVX-512F/BW and GFNI,
-  // sixteen points a step; not turned off by set_avx512(false) or
-  // set_simd(false), which tests use to check the other paths).
+  // Whether FillPlanar also uses the AVX-512 path now (AVX-512F/BW and GFNI,
+  // sixteen points a step), the same way.
   bool FillUsesAvx512() const;
-  void set_simd(bool on) { simd_ = on; }
-  void set_avx512(bool on) { avx512_ = on; }
 
  private:
   Scramble scramble_;
@@ -92,11 +89,10 @@ class SobolSampler : public Sampler {
   uint32_t rev_block_[3][8];      // the same, bit-reversed (for the Owen hash)
   uint32_t rev_direction_[3][kBits];
   uint32_t index_ = 0;
-  bool simd_ = true;
-  bool avx512_ = true;
 
-  // Eight points from the aligned index_ into x[0..8), y[0..8), z[0..8).
-  void Block8(double* x, double* y, double* z);
+  // Eight points from the aligned index_ into x[0..8), y[0..8), z[0..8), by
+  // AVX2 (FillUsesAvx2()) or scalar code.
+  void Block8(double* x, double* y, double* z, bool avx2);
   void ReverseTables();
 };
 

@@ -1,21 +1,19 @@
 #include "segment/grey_fast.h"
 
+#include "core/cpu.h"
+
 #include <algorithm>
 #include <stdexcept>
 
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
-#if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
-#endif
 
 namespace mcv {
 
 namespace {
 
-#if defined(__x86_64__) || defined(__i386__)
-#define MCV_GREY_FAST_AVX2 1
+#if MCV_CPU_X86
 // The same row sums, sixteen at a time (the padded row has the four
 // replicated pixels, so every load stays inside it).
 __attribute__((target("avx2"))) int HorizontalRowAvx2(const uint8_t* padded, int w,
@@ -144,8 +142,6 @@ __attribute__((target("avx2"))) int VerticalRowAvx2(const uint16_t* a, const uin
 }
 #endif
 
-bool g_avx2_allowed = true;
-
 // (1 4 6 4 1) along a row with the edge pixels replicated: sums up to
 // 16 * 255, in 16 bits.
 void HorizontalRow(const uint8_t* src, int w, uint8_t* padded, uint16_t* out, bool avx2) {
@@ -153,7 +149,7 @@ void HorizontalRow(const uint8_t* src, int w, uint8_t* padded, uint16_t* out, bo
   std::copy(src, src + w, padded + 2);
   padded[w + 2] = padded[w + 3] = src[w - 1];
   int c = 0;
-#ifdef MCV_GREY_FAST_AVX2
+#if MCV_CPU_X86
   if (avx2) c = HorizontalRowAvx2(padded, w, out);
 #else
   (void)avx2;
@@ -191,12 +187,7 @@ void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
     smooth->create(h, w, CV_8UC1);
   // Five horizontal sums in a ring (row r of the image in slot r mod 5),
   // plus a padded copy of one source row (as bytes, after the ring).
-#ifdef MCV_GREY_FAST_AVX2
-  static const bool kHasAvx2 = __builtin_cpu_supports("avx2");
-  const bool avx2 = kHasAvx2 && g_avx2_allowed;
-#else
-  const bool avx2 = false;
-#endif
+  const bool avx2 = CpuUsable().avx2;
   const size_t stride = static_cast<size_t>(w + 8) & ~size_t(7);
   rows->resize(5 * stride + (w + 4 + 1) / 2 + 1);
   uint16_t* ring = rows->data();
@@ -218,7 +209,7 @@ void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
     const uint16_t* e = slot(std::min(r + 2, h - 1));
     uint8_t* out = smooth->ptr<uint8_t>(r);
     int c = 0;
-#ifdef MCV_GREY_FAST_AVX2
+#if MCV_CPU_X86
     if (avx2) c = VerticalRowAvx2(a, b, m, d, e, w, out, &counts);
 #endif
 #ifdef __SSE2__
@@ -253,8 +244,6 @@ void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
   }
   *histogram = counts.Histogram();
 }
-
-void UseGreyFastAvx2(bool enabled) { g_avx2_allowed = enabled; }
 
 void ThresholdInto(const cv::Mat& src, int level, bool invert, cv::Mat* out) {
   if (src.type() != CV_8UC1) throw std::invalid_argument("ThresholdInto: expected CV_8UC1");

@@ -19,14 +19,11 @@ namespace mcv {
 // result is (sum of w_ij p_ij + 128) >> 8 with the outer-product weights.
 // Also returns the 256-bin histogram of `smooth` (as mcv::Histogram would).
 // `rows` is working memory kept by the caller. `smooth` is reallocated
-// only when its size or type differ.
+// only when its size or type differ. AVX2 where core/cpu.h allows it, else
+// SSE2: the same results either way.
 void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
                                 std::array<double, 256>* histogram,
                                 std::vector<uint16_t>* rows);
-
-// Tests: false keeps GaussianBlur5WithHistogram on its SSE2 path; true (the
-// default) lets it take AVX2 where the CPU has it. Same results either way.
-void UseGreyFastAvx2(bool enabled);
 
 // 256-bin level counts in eight interleaved tables, so that a run of equal
 // levels (the belt) does not wait on one counter's previous increment, and

@@ -3,8 +3,9 @@
 // for points within 1e-3 px of a pixel edge (checked by computing those
 // points' exact projections), for pinhole and distorted cameras, every
 // sampler, every instruction-set path (scalar, AVX2, AVX-512 where the CPU
-// has them), and any number of threads.
+// has them, each forced by core/cpu.h's limit), and any number of threads.
 #include "core/bounds.h"
+#include "core/cpu.h"
 #include "core/estimator.h"
 #include "core/kernel.h"
 #include "test_rig.h"
@@ -61,14 +62,15 @@ bool ExactInsideAll(const std::vector<View>& views, const cv::Vec3d& x) {
   return true;
 }
 
-// Every point on which the kernel and the exact test disagree lies within
-// 1e-3 px of a pixel edge in some view. Returns the number of disagreements.
+// Every point on which the kernel (held to path `isa`) and the exact test
+// disagree lies within 1e-3 px of a pixel edge in some view. Returns the
+// number of disagreements.
 int CheckAgreement(const std::vector<View>& views, const Box& box, const std::vector<double>& u,
                    KernelIsa isa, const std::string& what) {
+  const ScopedCpuPathLimit limit(isa);
   HitKernel kernel;
-  KernelOptions opt;
-  opt.isa = isa;
-  kernel.Prepare(views, box, opt);
+  kernel.Prepare(views, box);
+  EXPECT_EQ(kernel.isa(), isa) << what;
   const size_t n = u.size() / 3;
   std::vector<uint8_t> inside(n);
   const uint64_t hits = kernel.CountPoints(u.data(), n, inside.data());
@@ -105,6 +107,7 @@ std::vector<double> SamplerPoints(SamplerKind kind, uint64_t seed, uint32_t rep,
   return u;
 }
 
+// The kernel's paths this CPU has (under the limit the test started with).
 std::vector<KernelIsa> Isas() {
   std::vector<KernelIsa> isas = {KernelIsa::kScalar};
   if (KernelHasAvx2()) isas.push_back(KernelIsa::kAvx2);
@@ -112,9 +115,7 @@ std::vector<KernelIsa> Isas() {
   return isas;
 }
 
-const char* IsaName(KernelIsa isa) {
-  return isa == KernelIsa::kAvx512 ? "avx512" : isa == KernelIsa::kAvx2 ? "avx2" : "scalar";
-}
+const char* IsaName(KernelIsa isa) { return CpuPathName(isa); }
 
 TEST(KernelTest, SameHitsAsTheExactProjectionForEverySamplerAndCamera) {
   const struct {
@@ -150,16 +151,17 @@ TEST(KernelTest, SimdPathsGiveTheScalarPathsVerdicts) {
     const std::vector<double> u = SamplerPoints(kind, 5, 1, n);
     std::vector<uint8_t> want(n), got(n);
     HitKernel scalar;
-    KernelOptions opt;
-    opt.isa = KernelIsa::kScalar;
-    scalar.Prepare(views, box, opt);
+    {
+      const ScopedCpuPathLimit limit(KernelIsa::kScalar);
+      scalar.Prepare(views, box);
+    }
     ASSERT_EQ(scalar.isa(), KernelIsa::kScalar);
     const uint64_t want_hits = scalar.CountPoints(u.data(), n, want.data());
     ASSERT_GT(want_hits, n / 10);
     for (KernelIsa isa : Isas()) {
+      const ScopedCpuPathLimit limit(isa);
       HitKernel k;
-      opt.isa = isa;
-      k.Prepare(views, box, opt);
+      k.Prepare(views, box);
       EXPECT_EQ(k.isa(), isa) << IsaName(isa);
       // Several block lengths: whole blocks and the tails.
       uint64_t hits = 0;
@@ -297,11 +299,12 @@ TEST(KernelTest, FastRandomStreamIsTheSamplers) {
   // Every path's copy of the stream (its twist follows the kernel's path).
   for (KernelIsa isa : Isas())
   for (uint64_t seed : {0u, 1u, 77u}) {
+    const ScopedCpuPathLimit limit(isa);
     uint64_t with[1], without[1];
     HitKernel kernel;
     KernelOptions opt;
-    opt.isa = isa;
     kernel.Prepare(R().pinhole, box, opt);
+    ASSERT_EQ(kernel.isa(), isa);
     kernel.CountReplicates(SamplerKind::kRandom, seed, 1, 200003, with);
     opt.fast_random = false;
     kernel.Prepare(R().pinhole, box, opt);

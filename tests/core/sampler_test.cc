@@ -4,6 +4,8 @@
 // every elementary interval onto one of the same shape).
 #include "core/sampler.h"
 
+#include "core/cpu.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -226,16 +228,20 @@ TEST(SobolSamplerTest, PointsAreCellCentres) {
 
 // Fill is a batch form of Next: the same bits, whatever the mix of Fill and
 // Next calls, the batch sizes (aligned to eight or not), the scramble, the
-// replicate and the instruction set (AVX2 where the CPU has it, scalar).
+// replicate and the instruction set (AVX2 where the CPU has it, scalar:
+// core/cpu.h's limit).
 TEST(SobolSamplerTest, FillGivesExactlyTheNextSequence) {
   const size_t batches[] = {1, 7, 8, 9, 64, 1000, 3, 4096, 13, 0, 8191, 5};
   size_t total = 0;
   for (size_t b : batches) total += b;
   for (Scramble scramble : {Scramble::kOwen, Scramble::kLinear}) {
     for (bool simd : {true, false}) {
+      const ScopedCpuPathLimit limit(simd ? CpuPath::kAvx2 : CpuPath::kScalar);
+      if (!simd) {
+        ASSERT_FALSE(SobolSampler().FillUsesAvx2());
+      }
       for (uint32_t replicate : {0u, 1u, 12u}) {
         SobolSampler ref(scramble), batch(scramble);
-        batch.set_simd(simd);
         const uint64_t seed = 0x1234567ull + replicate;
         const auto expect = Draw(ref, seed, replicate, total + 100);
         batch.Reset(seed, replicate);
@@ -264,13 +270,17 @@ TEST(SobolSamplerTest, FillGivesExactlyTheNextSequence) {
 TEST(SobolSamplerTest, FillPlanarGivesExactlyTheNextSequence) {
   const size_t batches[] = {3, 8, 1024, 5, 1000, 16, 1};
   for (Scramble scramble : {Scramble::kOwen, Scramble::kLinear}) {
-    // simd 2: AVX-512 where the CPU has it; 1: AVX2 only; 0: scalar.
+    // simd 2: AVX-512 where the CPU has it; 1: AVX2 at most; 0: scalar.
     for (int simd : {2, 1, 0}) {
+      const ScopedCpuPathLimit limit(simd == 2   ? CpuPath::kAvx512
+                                     : simd == 1 ? CpuPath::kAvx2
+                                                 : CpuPath::kScalar);
       SobolSampler ref(scramble), batch(scramble);
-      batch.set_simd(simd > 0);
-      batch.set_avx512(simd == 2);
-      if (simd == 1) {
+      if (simd < 2) {
         ASSERT_FALSE(batch.FillUsesAvx512());
+      }
+      if (simd == 0) {
+        ASSERT_FALSE(batch.FillUsesAvx2());
       }
       size_t total = 0;
       for (size_t b : batches) total += b;

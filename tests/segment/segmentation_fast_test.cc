@@ -1,5 +1,6 @@
 // The fast paths of lib/segment against straightforward references over many
 // random inputs, and the segmenter's caller-provided output mask.
+#include "core/cpu.h"
 #include "segment/grey_fast.h"
 #include "segment/hysteresis.h"
 #include "segment/segmentation.h"
@@ -128,8 +129,12 @@ cv::Mat RandomGrey(std::mt19937* rng, cv::Size size, bool smooth) {
 
 class GaussianBlur5 : public ::testing::TestWithParam<bool> {
  protected:
-  void SetUp() override { UseGreyFastAvx2(GetParam()); }
-  void TearDown() override { UseGreyFastAvx2(true); }
+  // false: held to the SSE2 path (core/cpu.h's scalar limit).
+  void SetUp() override {
+    previous_ = SetCpuPathLimit(GetParam() ? CpuPathLimit() : CpuPath::kScalar);
+  }
+  void TearDown() override { SetCpuPathLimit(previous_); }
+  CpuPath previous_ = CpuPath::kAvx512;
 };
 
 // Both instruction paths (AVX2 where the CPU has it, SSE2) against OpenCV.
