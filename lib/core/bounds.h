@@ -40,12 +40,12 @@ Box TightBox(const std::vector<View>& views);
 Box TightBox(const std::vector<View>& views, const std::vector<MaskExtent>& extents);
 // The same box with every silhouette's outline traced over the whole frame
 // (cv::findContours of each mask, the hull of all its contour points): the
-// straightforward construction the fast path is tested against. With
-// opencv_lp, each linear program is solved by cv::solveLP, as TightBox did
-// before its own dual simplex: the bounds are certified either way (a dual
-// certificate, whatever solved the program), but cv::solveLP's optima do
-// not always lead to a certificate, and a side without one falls back to
-// the octagon cones' looser bound.
+// straightforward construction the fast path is tested against. Each linear
+// program is solved by the dual simplex (core/lp.h), or with opencv_lp by
+// cv::solveLP. Every side's bound is certified either way (a dual
+// certificate, whatever solved the program); a side whose optimum leads to
+// no certificate, which happens with cv::solveLP's, keeps the octagon
+// cones' looser bound.
 Box TightBoxWholeFrame(const std::vector<View>& views, bool opencv_lp = false);
 
 // Index of the view looking most nearly straight down (the top camera).

@@ -4,6 +4,7 @@ mcv_lib_sources += files(
   'calibration.cc',
   'mask_extent.cc',
   'bounds.cc',
+  'lp.cc',
   'sampler.cc',
   'estimator.cc',
   'record.cc',
