@@ -20,8 +20,9 @@ struct EstimatorParams {
   double adjustment = 1.0;
   // Fewest independent randomizations for quasi-Monte Carlo; their spread
   // is the standard error. Each has a power of two of points, so the points
-  // drawn are between N and N (1 + 1 / replicates), and reported. (Pseudo-random points use the
-  // binomial formula.)
+  // drawn are between N and N (1 + 1 / replicates), and reported.
+  // Pseudo-random points take their standard error from the binomial
+  // formula instead.
   uint32_t replicates = 8;
   // Threads for the replicates of one measurement: 0 = automatic (every
   // core for measurements of 2^19 points or more, else one). Any count gives
@@ -58,21 +59,24 @@ VolumeEstimate EstimateVolume(const std::vector<View>& views, const Box& box,
 VolumeEstimate EstimateVolumeReference(const std::vector<View>& views, const Box& box,
                                        const EstimatorParams& params);
 
-// Opt-in variance reduction by stratification on a coarse grid (not the
-// default: its volume is not box volume x hits / points).
+// Opt-in variance reduction by stratification on a coarse grid. It is not
+// the default: its volume is not box volume x hits / points.
+//
 // The box is divided into about `cells` near-cubic cells (MakeVoxelGrid of
 // core/carving.h). Each cell is classified by conservative tests on the
-// masks: for a pinhole view the cell's projection lies inside the bounding
-// rectangle of its eight corners' projections, so when every pixel that
-// rectangle can reach is set in every view the whole cell is inside the
-// hull, and when none is set in some view (or the cell is behind it) the
-// whole cell is outside; views with distortion decide nothing. Only the
-// boundary cells are sampled: the sampler's point u is mapped onto their
-// union (u0 picks the cell and, scaled, the position along x inside it), a
-// measure-preserving map, so each randomization's hit fraction f is an
-// unbiased estimate of the hull's share of the boundary cells, and
+// masks:
+//   - For a pinhole view, the cell's projection lies inside the bounding
+//     rectangle of its eight corners' projections. When every pixel that
+//     rectangle can reach is set in every view, the whole cell is inside
+//     the hull; when none is set in some view (or the cell is behind it),
+//     the whole cell is outside.
+//   - Views with distortion decide nothing.
+// Only the boundary cells are sampled. The sampler's point u is mapped onto
+// their union (u0 picks the cell and, scaled, the position along x inside
+// it), a measure-preserving map, so each randomization's hit fraction f is
+// an unbiased estimate of the hull's share of the boundary cells, and
 //   volume = (V_inside + V_boundary x f) x adjustment,
-// with the standard error V_boundary x (that of f: spread of the
+// with the standard error V_boundary x (that of f: the spread of the
 // randomizations, or binomial). points and hits are those of the boundary
 // cells; hit_fraction() is f, not volume / box volume.
 enum class CellClass : uint8_t { kOutside = 0, kBoundary = 1, kInside = 2 };
