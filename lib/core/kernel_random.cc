@@ -11,13 +11,32 @@ namespace kernel_internal {
 
 namespace {
 
+constexpr int kN = FastMt64::kN, kM = FastMt64::kM;
+// std::mt19937_64's twist: the masks of a word's upper bit and lower bits,
+// and the matrix.
+constexpr uint64_t kUpper = 0xFFFFFFFF80000000ull, kLower = 0x7FFFFFFFull;
+constexpr uint64_t kMatrix = 0xB5026F5AA96619E9ull;
+
+// One word of the twist: mt[i] from its upper bit, mt[next]'s lower bits and
+// mt[j].
+inline void TwistWord(uint64_t* mt, int i, int next, int j) {
+  const uint64_t y = (mt[i] & kUpper) | (mt[next] & kLower);
+  mt[i] = mt[j] ^ (y >> 1) ^ ((y & 1) ? kMatrix : 0);
+}
+
+// The twist's words from `from` (at least kN - kM) to the end, one at a
+// time: those of the second part, then the last, which wraps to mt[0].
+inline void TwistTail(uint64_t* mt, int from) {
+  for (int i = from; i < kN - 1; ++i) TwistWord(mt, i, i + 1, i + kM - kN);
+  TwistWord(mt, kN - 1, 0, kM - 1);
+}
+
 #if MCV_CPU_X86
 // The same twist, tempering and conversion, four 64-bit lanes at a time.
 // The conversion splits z into 32-bit halves, each exact as a double
 // (2^52 + half, minus 2^52), and adds hi * 2^32 + lo with one rounding: the
 // correctly rounded double(z) that the scalar conversion gives.
 __attribute__((target("avx2"))) void TwistAvx2(uint64_t* mt, double* ready) {
-  constexpr int kN = FastMt64::kN, kM = FastMt64::kM;
   const __m256i upper = _mm256_set1_epi64x(static_cast<long long>(0xFFFFFFFF80000000ull));
   const __m256i lower = _mm256_set1_epi64x(0x7FFFFFFFll);
   const __m256i matrix = _mm256_set1_epi64x(static_cast<long long>(0xB5026F5AA96619E9ull));
@@ -39,14 +58,7 @@ __attribute__((target("avx2"))) void TwistAvx2(uint64_t* mt, double* ready) {
   for (; i < kN - kM; i += 4) MCV_TWIST_STEP(i, i + kM);           // 156 = 39 x 4
   for (; i + 4 <= kN - 1; i += 4) MCV_TWIST_STEP(i, i + kM - kN);  // 156 .. 307
 #undef MCV_TWIST_STEP
-  constexpr uint64_t kUpper = 0xFFFFFFFF80000000ull, kLower = 0x7FFFFFFFull;
-  constexpr uint64_t kMatrix = 0xB5026F5AA96619E9ull;
-  for (; i < kN - 1; ++i) {
-    const uint64_t y = (mt[i] & kUpper) | (mt[i + 1] & kLower);
-    mt[i] = mt[i + kM - kN] ^ (y >> 1) ^ ((y & 1) ? kMatrix : 0);
-  }
-  const uint64_t y = (mt[kN - 1] & kUpper) | (mt[0] & kLower);
-  mt[kN - 1] = mt[kM - 1] ^ (y >> 1) ^ ((y & 1) ? kMatrix : 0);
+  TwistTail(mt, i);
 
   const __m256i t1 = _mm256_set1_epi64x(0x5555555555555555ll);
   const __m256i t2 = _mm256_set1_epi64x(0x71D67FFFEDA60000ll);
@@ -78,7 +90,6 @@ __attribute__((target("avx2"))) void TwistAvx2(uint64_t* mt, double* ready) {
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
 __attribute__((target("avx512f,avx512dq,avx2"))) void TwistAvx512(uint64_t* mt, double* ready) {
-  constexpr int kN = FastMt64::kN, kM = FastMt64::kM;
   const __m512i upper = _mm512_set1_epi64(static_cast<long long>(0xFFFFFFFF80000000ull));
   const __m512i lower = _mm512_set1_epi64(0x7FFFFFFFll);
   const __m512i matrix = _mm512_set1_epi64(static_cast<long long>(0xB5026F5AA96619E9ull));
@@ -94,23 +105,13 @@ __attribute__((target("avx512f,avx512dq,avx2"))) void TwistAvx512(uint64_t* mt, 
     const __m512i r0 = _mm512_xor_si512(c, _mm512_srli_epi64(y, 1));                            \
     _mm512_storeu_si512(mt + (i), _mm512_mask_xor_epi64(r0, odd, r0, matrix));                  \
   } while (0)
-  constexpr uint64_t kUpper = 0xFFFFFFFF80000000ull, kLower = 0x7FFFFFFFull;
-  constexpr uint64_t kMatrix = 0xB5026F5AA96619E9ull;
   int i = 0;
-  for (; i + 8 <= kN - kM; i += 8) MCV_TWIST_STEP8(i, i + kM);  // 0 .. 151
-  for (; i < kN - kM; ++i) {                                       // 152 .. 155
-    const uint64_t y = (mt[i] & kUpper) | (mt[i + 1] & kLower);
-    mt[i] = mt[i + kM] ^ (y >> 1) ^ ((y & 1) ? kMatrix : 0);
-  }
+  for (; i + 8 <= kN - kM; i += 8) MCV_TWIST_STEP8(i, i + kM);     // 0 .. 151
+  for (; i < kN - kM; ++i) TwistWord(mt, i, i + 1, i + kM);        // 152 .. 155
   // From 156 on, mt[i - 156 ..] is already new: eight lanes read only those.
   for (; i + 8 <= kN - 1; i += 8) MCV_TWIST_STEP8(i, i + kM - kN);  // 156 .. 307
 #undef MCV_TWIST_STEP8
-  for (; i < kN - 1; ++i) {
-    const uint64_t y = (mt[i] & kUpper) | (mt[i + 1] & kLower);
-    mt[i] = mt[i + kM - kN] ^ (y >> 1) ^ ((y & 1) ? kMatrix : 0);
-  }
-  const uint64_t y = (mt[kN - 1] & kUpper) | (mt[0] & kLower);
-  mt[kN - 1] = mt[kM - 1] ^ (y >> 1) ^ ((y & 1) ? kMatrix : 0);
+  TwistTail(mt, i);
 
   const __m512i t1 = _mm512_set1_epi64(0x5555555555555555ll);
   const __m512i t2 = _mm512_set1_epi64(0x71D67FFFEDA60000ll);
@@ -144,19 +145,8 @@ void FastMt64::Twist() {
     return;
   }
 #endif
-  constexpr uint64_t kUpper = 0xFFFFFFFF80000000ull, kLower = 0x7FFFFFFFull;
-  constexpr uint64_t kMatrix = 0xB5026F5AA96619E9ull;
-  int i = 0;
-  for (; i < kN - kM; ++i) {
-    const uint64_t y = (mt_[i] & kUpper) | (mt_[i + 1] & kLower);
-    mt_[i] = mt_[i + kM] ^ (y >> 1) ^ ((y & 1) ? kMatrix : 0);
-  }
-  for (; i < kN - 1; ++i) {
-    const uint64_t y = (mt_[i] & kUpper) | (mt_[i + 1] & kLower);
-    mt_[i] = mt_[i + kM - kN] ^ (y >> 1) ^ ((y & 1) ? kMatrix : 0);
-  }
-  const uint64_t y = (mt_[kN - 1] & kUpper) | (mt_[0] & kLower);
-  mt_[kN - 1] = mt_[kM - 1] ^ (y >> 1) ^ ((y & 1) ? kMatrix : 0);
+  for (int i = 0; i < kN - kM; ++i) TwistWord(mt_, i, i + 1, i + kM);
+  TwistTail(mt_, kN - kM);
   // Tempering and the conversion to [0, 1).
   constexpr double kBelowOne = 0x1.fffffffffffffp-1;
   for (int k = 0; k < kN; ++k) {

@@ -172,6 +172,18 @@ namespace {
 constexpr double kCellScale = 1.0 / 4294967296.0;
 
 #if MCV_CPU_X86
+// OwenScramble's keys of one coordinate, as lane values: from its seed the
+// addend, the odd multiplier and the digital shift; and the hash's three
+// multipliers.
+struct OwenKeys {
+  int add, mul, shift;
+  explicit OwenKeys(uint64_t seed)
+      : add(static_cast<int>(static_cast<uint32_t>(seed))),
+        mul(static_cast<int>((static_cast<uint32_t>(seed) >> 16) | 1u)),
+        shift(static_cast<int>(static_cast<uint32_t>(seed >> 32))) {}
+};
+constexpr int kOwenMix[3] = {0x3d20adea, 0x05526c56, 0x53a22864};
+
 // Bit reversal of each 32-bit lane: bytes reversed by a shuffle, the bits of
 // each byte by two nibble lookups.
 __attribute__((target("avx2"))) inline __m256i ReverseBits8(__m256i x) {
@@ -193,17 +205,14 @@ __attribute__((target("avx2"))) inline __m256i ReverseBits8(__m256i x) {
 
 // OwenScramble on eight lanes, step for step.
 __attribute__((target("avx2"))) inline __m256i OwenScramble8(__m256i x, uint64_t seed) {
-  const uint32_t s = static_cast<uint32_t>(seed);
-  const __m256i vs = _mm256_set1_epi32(static_cast<int>(s));
-  const __m256i vm = _mm256_set1_epi32(static_cast<int>((s >> 16) | 1u));
-  const __m256i shift = _mm256_set1_epi32(static_cast<int>(static_cast<uint32_t>(seed >> 32)));
+  const OwenKeys key(seed);
   x = ReverseBits8(x);
-  x = _mm256_xor_si256(x, _mm256_mullo_epi32(x, _mm256_set1_epi32(0x3d20adea)));
-  x = _mm256_add_epi32(x, vs);
-  x = _mm256_mullo_epi32(x, vm);
-  x = _mm256_xor_si256(x, _mm256_mullo_epi32(x, _mm256_set1_epi32(0x05526c56)));
-  x = _mm256_xor_si256(x, _mm256_mullo_epi32(x, _mm256_set1_epi32(0x53a22864)));
-  x = _mm256_xor_si256(x, shift);
+  x = _mm256_xor_si256(x, _mm256_mullo_epi32(x, _mm256_set1_epi32(kOwenMix[0])));
+  x = _mm256_add_epi32(x, _mm256_set1_epi32(key.add));
+  x = _mm256_mullo_epi32(x, _mm256_set1_epi32(key.mul));
+  x = _mm256_xor_si256(x, _mm256_mullo_epi32(x, _mm256_set1_epi32(kOwenMix[1])));
+  x = _mm256_xor_si256(x, _mm256_mullo_epi32(x, _mm256_set1_epi32(kOwenMix[2])));
+  x = _mm256_xor_si256(x, _mm256_set1_epi32(key.shift));
   return ReverseBits8(x);
 }
 
@@ -247,24 +256,24 @@ __attribute__((target("avx2"))) void BlocksPlanarAvx2(uint32_t state[3], uint32_
   for (int d = 0; d < 3; ++d) {
     table[d] = _mm256_loadu_si256(
         reinterpret_cast<const __m256i*>(owen ? rev_block[d] : block[d]));
-    const uint32_t s = static_cast<uint32_t>(owen_seed[d]);
-    vs[d] = _mm256_set1_epi32(static_cast<int>(s));
-    vm[d] = _mm256_set1_epi32(static_cast<int>((s >> 16) | 1u));
-    shift[d] = _mm256_set1_epi32(static_cast<int>(static_cast<uint32_t>(owen_seed[d] >> 32)));
+    const OwenKeys key(owen_seed[d]);
+    vs[d] = _mm256_set1_epi32(key.add);
+    vm[d] = _mm256_set1_epi32(key.mul);
+    shift[d] = _mm256_set1_epi32(key.shift);
     rs[d] = ReverseBits(state[d]);
   }
-  const __m256i k1 = _mm256_set1_epi32(0x3d20adea), k2 = _mm256_set1_epi32(0x05526c56),
-                k3 = _mm256_set1_epi32(0x53a22864);
+  __m256i mix[3];
+  for (int j = 0; j < 3; ++j) mix[j] = _mm256_set1_epi32(kOwenMix[j]);
   for (size_t b = 0; b < blocks; ++b) {
     for (int d = 0; d < 3; ++d) {
       __m256i x;
       if (owen) {
         x = _mm256_xor_si256(_mm256_set1_epi32(static_cast<int>(rs[d])), table[d]);
-        x = _mm256_xor_si256(x, _mm256_mullo_epi32(x, k1));
+        x = _mm256_xor_si256(x, _mm256_mullo_epi32(x, mix[0]));
         x = _mm256_add_epi32(x, vs[d]);
         x = _mm256_mullo_epi32(x, vm[d]);
-        x = _mm256_xor_si256(x, _mm256_mullo_epi32(x, k2));
-        x = _mm256_xor_si256(x, _mm256_mullo_epi32(x, k3));
+        x = _mm256_xor_si256(x, _mm256_mullo_epi32(x, mix[1]));
+        x = _mm256_xor_si256(x, _mm256_mullo_epi32(x, mix[2]));
         x = ReverseBits8(_mm256_xor_si256(x, shift[d]));
       } else {
         x = _mm256_xor_si256(_mm256_set1_epi32(static_cast<int>(state[d])), table[d]);
@@ -302,14 +311,14 @@ __attribute__((target("avx512f,avx512bw,gfni,avx2"))) void BlocksPlanarAvx512(
     const __m256i t = _mm256_loadu_si256(
         reinterpret_cast<const __m256i*>(owen ? rev_block[d] : block[d]));
     table[d] = _mm512_inserti64x4(_mm512_castsi256_si512(t), t, 1);
-    const uint32_t s = static_cast<uint32_t>(owen_seed[d]);
-    vs[d] = _mm512_set1_epi32(static_cast<int>(s));
-    vm[d] = _mm512_set1_epi32(static_cast<int>((s >> 16) | 1u));
-    shift[d] = _mm512_set1_epi32(static_cast<int>(static_cast<uint32_t>(owen_seed[d] >> 32)));
+    const OwenKeys key(owen_seed[d]);
+    vs[d] = _mm512_set1_epi32(key.add);
+    vm[d] = _mm512_set1_epi32(key.mul);
+    shift[d] = _mm512_set1_epi32(key.shift);
     rs[d] = ReverseBits(state[d]);
   }
-  const __m512i k1 = _mm512_set1_epi32(0x3d20adea), k2 = _mm512_set1_epi32(0x05526c56),
-                k3 = _mm512_set1_epi32(0x53a22864);
+  __m512i mix[3];
+  for (int j = 0; j < 3; ++j) mix[j] = _mm512_set1_epi32(kOwenMix[j]);
   const __m512i rev_byte_bits = _mm512_set1_epi64(0x8040201008040201ll);
   const __m512i rev_bytes = _mm512_set_epi8(
       12, 13, 14, 15, 8, 9, 10, 11, 4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11, 4, 5, 6,
@@ -329,11 +338,11 @@ __attribute__((target("avx512f,avx512bw,gfni,avx2"))) void BlocksPlanarAvx512(
                                  static_cast<int>(s1)),
           table[d]);
       if (owen) {
-        x = _mm512_xor_si512(x, _mm512_mullo_epi32(x, k1));
+        x = _mm512_xor_si512(x, _mm512_mullo_epi32(x, mix[0]));
         x = _mm512_add_epi32(x, vs[d]);
         x = _mm512_mullo_epi32(x, vm[d]);
-        x = _mm512_xor_si512(x, _mm512_mullo_epi32(x, k2));
-        x = _mm512_xor_si512(x, _mm512_mullo_epi32(x, k3));
+        x = _mm512_xor_si512(x, _mm512_mullo_epi32(x, mix[1]));
+        x = _mm512_xor_si512(x, _mm512_mullo_epi32(x, mix[2]));
         x = _mm512_xor_si512(x, shift[d]);
         x = _mm512_shuffle_epi8(_mm512_gf2p8affine_epi64_epi8(x, rev_byte_bits, 0), rev_bytes);
       }
