@@ -37,10 +37,14 @@
 //   qemu-x86_64 -cpu Nehalem  SSE4.2 and popcnt, no AVX   every case
 //   qemu-x86_64 -cpu qemu64   SSE2 only, no popcnt        every case
 // (`meson test -C build --suite golden --wrapper 'qemu-x86_64 -cpu Nehalem'
-// -t 20` repeats it: 5 to 30 minutes a model). Nor do the records depend on
-// the thread count (the kernel splits replicates between threads, never
-// their points): the same files under `taskset -c 0`, and with
-// std::thread::hardware_concurrency() made 7 by an LD_PRELOAD of get_nprocs.
+// -t 20` repeats it: 5 to 30 minutes a model). Without qemu, and in
+// minutes, `MCV_CPU_PATH=scalar` (or `avx2`) before `meson test` holds
+// mcvolume's own dispatchers (lib/core/cpu.h: kernel, sampler, twist, blur)
+// to that path; OpenCV, libm and orc still follow the CPU.
+// Nor do the records depend on the thread count (the kernel splits
+// replicates between threads, never their points): the same files under
+// `taskset -c 0`, and with std::thread::hardware_concurrency() made 7 by an
+// LD_PRELOAD of get_nprocs.
 #include <gst/app/gstappsink.h>
 #include <gst/gst.h>
 #include <gst/video/video.h>
