@@ -63,17 +63,21 @@ struct CompactTable {
 constexpr CompactTable kCompact;
 
 #if MCV_CPU_X86
+// One row of the projection, a . (x, y, z, 1), on eight points: three FMAs,
+// innermost the z term.
+__attribute__((target("avx2,fma"))) inline __m256 Row8(const __m256 a[4], __m256 x, __m256 y,
+                                                      __m256 z) {
+  return _mm256_fmadd_ps(a[0], x, _mm256_fmadd_ps(a[1], y, _mm256_fmadd_ps(a[2], z, a[3])));
+}
+
 template <bool kWindowTest>
 __attribute__((target("avx2,fma,popcnt"))) size_t PassAvx2(const HitKernel::ViewState& s, int k,
                                                          float* X, float* Y, float* Z,
                                                          uint32_t* id, uint32_t* flags, size_t n) {
   const __m256i last_word = _mm256_set1_epi32(static_cast<int>(s.bits.size() - 1));
-  const __m256 a00 = _mm256_set1_ps(s.a[0][0]), a01 = _mm256_set1_ps(s.a[0][1]),
-               a02 = _mm256_set1_ps(s.a[0][2]), a03 = _mm256_set1_ps(s.a[0][3]);
-  const __m256 a10 = _mm256_set1_ps(s.a[1][0]), a11 = _mm256_set1_ps(s.a[1][1]),
-               a12 = _mm256_set1_ps(s.a[1][2]), a13 = _mm256_set1_ps(s.a[1][3]);
-  const __m256 a20 = _mm256_set1_ps(s.a[2][0]), a21 = _mm256_set1_ps(s.a[2][1]),
-               a22 = _mm256_set1_ps(s.a[2][2]), a23 = _mm256_set1_ps(s.a[2][3]);
+  __m256 a[3][4];  // the view's projection, a coefficient in every lane
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) a[r][c] = _mm256_set1_ps(s.a[r][c]);
   const __m256 ww = _mm256_set1_ps(static_cast<float>(s.ww));
   const __m256 wh = _mm256_set1_ps(static_cast<float>(s.wh));
   const __m256 g = _mm256_set1_ps(s.guard), g1 = _mm256_set1_ps(1.0f - s.guard);
@@ -90,9 +94,7 @@ __attribute__((target("avx2,fma,popcnt"))) size_t PassAvx2(const HitKernel::View
     // Lanes past n hold stale values: never kept.
     const __m256i valid = _mm256_cmpgt_epi32(_mm256_set1_epi32(static_cast<int>(n - i)), lanes);
     const __m256 x = _mm256_loadu_ps(X + i), y = _mm256_loadu_ps(Y + i), z = _mm256_loadu_ps(Z + i);
-    const __m256 den = _mm256_fmadd_ps(a20, x, _mm256_fmadd_ps(a21, y, _mm256_fmadd_ps(a22, z, a23)));
-    const __m256 nu = _mm256_fmadd_ps(a00, x, _mm256_fmadd_ps(a01, y, _mm256_fmadd_ps(a02, z, a03)));
-    const __m256 nv = _mm256_fmadd_ps(a10, x, _mm256_fmadd_ps(a11, y, _mm256_fmadd_ps(a12, z, a13)));
+    const __m256 den = Row8(a[2], x, y, z), nu = Row8(a[0], x, y, z), nv = Row8(a[1], x, y, z);
     const __m256 r = _mm256_div_ps(one_f, den);
     const __m256 qu = _mm256_mul_ps(nu, r), qv = _mm256_mul_ps(nv, r);
     const __m256 fu = _mm256_floor_ps(qu), fv = _mm256_floor_ps(qv);
@@ -147,6 +149,12 @@ __attribute__((target("avx2,fma,popcnt"))) size_t PassAvx2(const HitKernel::View
 #endif
 
 #if MCV_CPU_X86
+// One row of the projection on sixteen points, as Row8.
+__attribute__((target("avx512f"))) inline __m512 Row16(const __m512 a[4], __m512 x, __m512 y,
+                                                      __m512 z) {
+  return _mm512_fmadd_ps(a[0], x, _mm512_fmadd_ps(a[1], y, _mm512_fmadd_ps(a[2], z, a[3])));
+}
+
 // The same pass, sixteen points at a time with AVX-512 (chosen at run time
 // when the CPU has it): the same operations in the same order, so the same
 // verdicts, with the lane masks in mask registers and the survivors moved to
@@ -163,12 +171,9 @@ __attribute__((target("avx512f,avx2,fma,popcnt"))) size_t PassAvx512(
     const HitKernel::ViewState& s, int k, float* X, float* Y, float* Z, uint32_t* id,
     uint32_t* flags, size_t n) {
   const __m512i last_word = _mm512_set1_epi32(static_cast<int>(s.bits.size() - 1));
-  const __m512 a00 = _mm512_set1_ps(s.a[0][0]), a01 = _mm512_set1_ps(s.a[0][1]),
-               a02 = _mm512_set1_ps(s.a[0][2]), a03 = _mm512_set1_ps(s.a[0][3]);
-  const __m512 a10 = _mm512_set1_ps(s.a[1][0]), a11 = _mm512_set1_ps(s.a[1][1]),
-               a12 = _mm512_set1_ps(s.a[1][2]), a13 = _mm512_set1_ps(s.a[1][3]);
-  const __m512 a20 = _mm512_set1_ps(s.a[2][0]), a21 = _mm512_set1_ps(s.a[2][1]),
-               a22 = _mm512_set1_ps(s.a[2][2]), a23 = _mm512_set1_ps(s.a[2][3]);
+  __m512 a[3][4];  // the view's projection, a coefficient in every lane
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) a[r][c] = _mm512_set1_ps(s.a[r][c]);
   const __m512 ww = _mm512_set1_ps(static_cast<float>(s.ww));
   const __m512 wh = _mm512_set1_ps(static_cast<float>(s.wh));
   const __m512 g = _mm512_set1_ps(s.guard), g1 = _mm512_set1_ps(1.0f - s.guard);
@@ -184,9 +189,7 @@ __attribute__((target("avx512f,avx2,fma,popcnt"))) size_t PassAvx512(
         n - i >= 16 ? static_cast<__mmask16>(0xFFFF)
                     : static_cast<__mmask16>((1u << (n - i)) - 1u);
     const __m512 x = _mm512_loadu_ps(X + i), y = _mm512_loadu_ps(Y + i), z = _mm512_loadu_ps(Z + i);
-    const __m512 den = _mm512_fmadd_ps(a20, x, _mm512_fmadd_ps(a21, y, _mm512_fmadd_ps(a22, z, a23)));
-    const __m512 nu = _mm512_fmadd_ps(a00, x, _mm512_fmadd_ps(a01, y, _mm512_fmadd_ps(a02, z, a03)));
-    const __m512 nv = _mm512_fmadd_ps(a10, x, _mm512_fmadd_ps(a11, y, _mm512_fmadd_ps(a12, z, a13)));
+    const __m512 den = Row16(a[2], x, y, z), nu = Row16(a[0], x, y, z), nv = Row16(a[1], x, y, z);
     const __m512 r = _mm512_div_ps(one_f, den);
     const __m512 qu = _mm512_mul_ps(nu, r), qv = _mm512_mul_ps(nv, r);
     const __m512 fu = _mm512_roundscale_ps(qu, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
