@@ -282,7 +282,46 @@ void ValidateKeys(const Camera& cam, const std::string& source, const std::strin
   ValidateKeys(cam, source, [&prefix](const std::string& key) { return prefix + key; });
 }
 
+// The two spellings of a camera's pose keys (calibration.h): this project's,
+// and the development data's gt_cameras*.yml.
+struct PoseKeys {
+  const char* rotation;     // 3x3, world to camera
+  const char* translation;  // 3x1, mm
+};
+constexpr PoseKeys kOurPoseKeys = {"rotation_matrix", "translation_vector"};
+constexpr PoseKeys kDevPoseKeys = {"R", "t"};
+
+bool Has(const cv::FileNode& map, const char* key) {
+  const cv::FileNode node = map[key];
+  return !node.empty() && !node.isNone();
+}
+
+// The spelling a camera map uses. A map that gives one key both ways, or
+// mixes the spellings, is refused naming the key: which of two rotations
+// was meant cannot be guessed.
+const PoseKeys& PoseSpelling(const cv::FileNode& node, const std::string& file,
+                             const std::string& prefix) {
+  const bool our_r = Has(node, kOurPoseKeys.rotation), our_t = Has(node, kOurPoseKeys.translation);
+  const bool dev_r = Has(node, kDevPoseKeys.rotation), dev_t = Has(node, kDevPoseKeys.translation);
+  const std::string one_way =
+      ": a camera's pose is spelled rotation_matrix and translation_vector, or R and t";
+  const struct {
+    bool refused;
+    const char* key;
+    const char* what;
+  } clashes[] = {
+      {our_r && dev_r, kDevPoseKeys.rotation, "is given besides rotation_matrix"},
+      {our_t && dev_t, kDevPoseKeys.translation, "is given besides translation_vector"},
+      {dev_r && our_t, kDevPoseKeys.rotation, "comes with translation_vector, not t"},
+      {our_r && dev_t, kDevPoseKeys.translation, "comes with rotation_matrix, not R"},
+  };
+  for (const auto& clash : clashes)
+    if (clash.refused) throw CalibrationError(file, prefix + clash.key, clash.what + one_way);
+  return dev_r || dev_t ? kDevPoseKeys : kOurPoseKeys;
+}
+
 Camera ReadCamera(const cv::FileNode& node, const std::string& file, const std::string& prefix) {
+  const PoseKeys& pose = PoseSpelling(node, file, prefix);
   Camera cam;
   cam.width = ReadInt(node, "image_width", file, prefix);
   cam.height = ReadInt(node, "image_height", file, prefix);
@@ -293,9 +332,9 @@ Camera ReadCamera(const cv::FileNode& node, const std::string& file, const std::
     throw CalibrationError(file, prefix + "distortion_coefficients",
                            "must be a 1xN row of coefficients");
   cam.distortion.assign(d.begin<double>(), d.end<double>());
-  const cv::Mat R = ReadMatrix(node, "rotation_matrix", file, prefix, 3, 3);
+  const cv::Mat R = ReadMatrix(node, pose.rotation, file, prefix, 3, 3);
   cam.R = cv::Matx33d(R.ptr<double>());
-  const cv::Mat t = ReadMatrix(node, "translation_vector", file, prefix, 3, 1);
+  const cv::Mat t = ReadMatrix(node, pose.translation, file, prefix, 3, 1);
   cam.t = cv::Vec3d(t.ptr<double>());
   const cv::FileNode rms = node["rms_reprojection_error"];
   if (!rms.empty() && !rms.isNone()) {
@@ -303,7 +342,12 @@ Camera ReadCamera(const cv::FileNode& node, const std::string& file, const std::
       throw CalibrationError(file, prefix + "rms_reprojection_error", "is not a number");
     cam.rms_reprojection_error = rms.real();
   }
-  ValidateKeys(cam, file, prefix);
+  // Errors name the keys as the file spells them.
+  ValidateKeys(cam, file, [&prefix, &pose](const std::string& key) {
+    if (key == kOurPoseKeys.rotation) return prefix + pose.rotation;
+    if (key == kOurPoseKeys.translation) return prefix + pose.translation;
+    return prefix + key;
+  });
   return cam;
 }
 
@@ -358,8 +402,10 @@ const char* FormatName(const std::string& text) {
 
 // A key written twice in one map: OpenCV keeps the first and the other is
 // silently lost, so a rig edited by hand could measure with a camera nobody
-// meant. Refused, naming the key.
-void RefuseRepeatedKeys(const cv::FileNode& map, const std::string& file, const std::string& prefix) {
+// meant. Refused, naming the key, in the file and in its camera maps (named
+// <map_prefix>N).
+void RefuseRepeatedKeys(const cv::FileNode& map, const std::string& file, const std::string& prefix,
+                        const std::string& map_prefix) {
   std::vector<std::string> seen;
   for (cv::FileNodeIterator it = map.begin(); it != map.end(); ++it) {
     const cv::FileNode node = *it;
@@ -368,8 +414,8 @@ void RefuseRepeatedKeys(const cv::FileNode& map, const std::string& file, const 
       throw CalibrationError(file, prefix + key,
                              "appears more than once (each key may be given once)");
     seen.push_back(key);
-    if (node.isMap() && prefix.empty() && key.compare(0, 7, "camera_") == 0)
-      RefuseRepeatedKeys(node, file, key + ".");
+    if (node.isMap() && prefix.empty() && key.compare(0, map_prefix.size(), map_prefix) == 0)
+      RefuseRepeatedKeys(node, file, key + ".", map_prefix);
   }
 }
 
@@ -380,7 +426,7 @@ bool IsGzip(const std::string& path) {
   return in.gcount() == 2 && magic[0] == 0x1f && magic[1] == 0x8b;
 }
 
-cv::FileStorage OpenRead(const std::string& path) {
+cv::FileStorage OpenRead(const std::string& path, const std::string& map_prefix = "camera_") {
   if (IsGzip(path)) {  // OpenCV reads compressed storage from the file itself
     cv::FileStorage fs;
     try {
@@ -391,7 +437,7 @@ cv::FileStorage OpenRead(const std::string& path) {
                                            e.err + ")");
     }
     if (!fs.root().isMap()) throw CalibrationError(path, "", "holds no map of calibration keys");
-    RefuseRepeatedKeys(fs.root(), path, "");
+    RefuseRepeatedKeys(fs.root(), path, "", map_prefix);
     return fs;
   }
   const std::string text = ReadText(path);
@@ -412,7 +458,7 @@ cv::FileStorage OpenRead(const std::string& path) {
   }
   if (!fs.root().isMap())
     throw CalibrationError(path, "", "holds no map of calibration keys");
-  RefuseRepeatedKeys(fs.root(), path, "");
+  RefuseRepeatedKeys(fs.root(), path, "", map_prefix);
   return fs;
 }
 
@@ -473,7 +519,7 @@ void ValidateCamera(const Camera& cam, const std::string& source) {
 }
 
 static Camera LoadCameraUnguarded(const std::string& path);
-static std::vector<Camera> LoadRigUnguarded(const std::string& path);
+static std::vector<Camera> LoadRigUnguarded(const std::string& path, const std::string& map_prefix);
 
 namespace {
 
@@ -501,8 +547,10 @@ Camera LoadCamera(const std::string& path) {
   return Guarded(path, [&path] { return LoadCameraUnguarded(path); });
 }
 
-std::vector<Camera> LoadRig(const std::string& path) {
-  return Guarded(path, [&path] { return LoadRigUnguarded(path); });
+std::vector<Camera> LoadRig(const std::string& path) { return LoadRig(path, "camera_"); }
+
+std::vector<Camera> LoadRig(const std::string& path, const std::string& map_prefix) {
+  return Guarded(path, [&path, &map_prefix] { return LoadRigUnguarded(path, map_prefix); });
 }
 
 static Camera LoadCameraUnguarded(const std::string& path) {
@@ -514,27 +562,29 @@ static Camera LoadCameraUnguarded(const std::string& path) {
   return ReadCamera(root, path, "");
 }
 
-static std::vector<Camera> LoadRigUnguarded(const std::string& path) {
-  cv::FileStorage fs = OpenRead(path);
+static std::vector<Camera> LoadRigUnguarded(const std::string& path, const std::string& map_prefix) {
+  cv::FileStorage fs = OpenRead(path, map_prefix);
+  const std::string& m = map_prefix;
   std::vector<Camera> cams;
   for (int i = 0;; ++i) {
-    const std::string key = "camera_" + std::to_string(i);
+    const std::string key = m + std::to_string(i);
     const cv::FileNode node = fs[key];
     if (node.empty() || node.isNone()) break;
     if (!node.isMap()) throw CalibrationError(path, key, "is not a map of calibration keys");
     cams.push_back(ReadCamera(node, path, key + "."));
   }
-  if (cams.empty()) throw CalibrationError(path, "camera_0", "missing: a rig file holds camera_0, camera_1, ...");
+  if (cams.empty())
+    throw CalibrationError(path, m + "0", "missing: a rig file holds " + m + "0, " + m + "1, ...");
   // A camera past a gap in the numbering would otherwise be dropped silently.
-  const std::string missing = "camera_" + std::to_string(cams.size());
+  const std::string missing = m + std::to_string(cams.size());
   for (const std::string& key : fs.root().keys()) {
-    if (key.size() <= 7 || key.compare(0, 7, "camera_") != 0 ||
-        key.find_first_not_of("0123456789", 7) != std::string::npos ||
-        std::stoull(key.substr(7, 18)) < cams.size())
+    if (key.size() <= m.size() || key.compare(0, m.size(), m) != 0 ||
+        key.find_first_not_of("0123456789", m.size()) != std::string::npos ||
+        std::stoull(key.substr(m.size(), 18)) < cams.size())
       continue;
     throw CalibrationError(path, missing,
-                           "missing, but the file holds " + key +
-                               ": camera maps must be numbered camera_0, camera_1, ... without gaps");
+                           "missing, but the file holds " + key + ": camera maps must be numbered " +
+                               m + "0, " + m + "1, ... without gaps");
   }
   return cams;
 }

@@ -1,5 +1,8 @@
 // Calibration files (docs/CALIBRATION.md): one camera per file, or a rig
-// file holding camera_0, camera_1, ... maps of the same keys. Read and
+// file holding camera_0, camera_1, ... maps of the same keys. A camera's pose
+// is spelled rotation_matrix and translation_vector (world to camera, mm),
+// or R and t as the development data's gt_cameras*.yml spell it; one camera
+// spells both keys the same way. Read and
 // written through cv::FileStorage (YAML, or XML/JSON: read by content,
 // written by file name). A file that is empty, binary, or repeats a key is
 // refused, naming the file and key; writes are checked to the last byte.
@@ -39,6 +42,11 @@ void ValidateCamera(const Camera& camera, const std::string& source);
 
 Camera LoadCamera(const std::string& path);
 std::vector<Camera> LoadRig(const std::string& path);
+// The cameras of a file whose camera maps are named <map_prefix>0,
+// <map_prefix>1, ... without gaps: LoadRig(path) is LoadRig(path, "camera_");
+// the development data's gt_cameras.yml holds cam0, cam1, ... Keys that are
+// no camera's (a map's name, camera_centre; the file's units) are ignored.
+std::vector<Camera> LoadRig(const std::string& path, const std::string& map_prefix);
 
 void SaveCamera(const std::string& path, const Camera& camera);
 void SaveRig(const std::string& path, const std::vector<Camera>& cameras);

@@ -454,6 +454,71 @@ TEST_F(CalibrationFileTest, XmlAndJsonRoundTrip) {
   }
 }
 
+// The keys as the development data's gt_cameras*.yml spell the pose.
+std::map<std::string, std::string> DevSpelling(std::map<std::string, std::string> keys) {
+  keys["R"] = keys.at("rotation_matrix");
+  keys["t"] = keys.at("translation_vector");
+  keys.erase("rotation_matrix");
+  keys.erase("translation_vector");
+  return keys;
+}
+
+// R and t read as rotation_matrix and translation_vector: the same camera,
+// in a one-camera file, a rig file, and a file of cam0, cam1, ... maps with
+// keys no camera has (name, camera_centre, units).
+TEST_F(CalibrationFileTest, BothPoseSpellingsGiveTheSameCamera) {
+  const Camera ours = LoadCamera(Write("ours.yml", OneCamera(GoodKeys())));
+  ExpectSameCamera(LoadCamera(Write("dev.yml", OneCamera(DevSpelling(GoodKeys())))), ours);
+  const std::vector<Camera> rig =
+      LoadRig(Write("dev-rig.yml", Rig({GoodKeys(), DevSpelling(GoodKeys())})));
+  ASSERT_EQ(rig.size(), 2u);
+  ExpectSameCamera(rig[0], ours);
+  ExpectSameCamera(rig[1], ours);
+  auto dev = DevSpelling(GoodKeys());
+  dev["name"] = "top";
+  dev["camera_centre"] = Matrix(3, 1, "0., 0., 0.");
+  const std::string path =
+      Write("gt.yml", "%YAML:1.0\n---\nunits: mm\ncam0:\n" + Body(dev, "   ") + "cam1:\n" +
+                          Body(dev, "   "));
+  const std::vector<Camera> cams = LoadRig(path, "cam");
+  ASSERT_EQ(cams.size(), 2u);
+  ExpectSameCamera(cams[1], ours);
+  ExpectRejected([&] { LoadRig(path); }, path, "camera_0", "missing");
+}
+
+// A map that mixes the spellings, gives one key both ways, or misses one of
+// a spelling's keys: refused, naming the key.
+TEST_F(CalibrationFileTest, MixedOrMissingPoseKeysAreNamed) {
+  const auto dev = DevSpelling(GoodKeys());
+  auto mixed_r = dev;
+  mixed_r.erase("t");
+  mixed_r["translation_vector"] = GoodKeys().at("translation_vector");
+  const std::string a = Write("mixed-r.yml", OneCamera(mixed_r));
+  ExpectRejected([&] { LoadCamera(a); }, a, "R", "translation_vector");
+  auto mixed_t = dev;
+  mixed_t.erase("R");
+  mixed_t["rotation_matrix"] = GoodKeys().at("rotation_matrix");
+  const std::string b = Write("mixed-t.yml", Rig({GoodKeys(), mixed_t}));
+  ExpectRejected([&] { LoadRig(b); }, b, "camera_1.t", "rotation_matrix");
+  auto both = GoodKeys();
+  both["R"] = both.at("rotation_matrix");
+  const std::string c = Write("both.yml", OneCamera(both));
+  ExpectRejected([&] { LoadCamera(c); }, c, "R", "besides rotation_matrix");
+  auto no_t = dev;
+  no_t.erase("t");
+  const std::string d = Write("no-t.yml", "%YAML:1.0\n---\ncam0:\n" + Body(no_t, "   "));
+  ExpectRejected([&] { LoadRig(d, "cam"); }, d, "cam0.t", "missing");
+  auto no_r = dev;
+  no_r.erase("R");
+  const std::string e = Write("no-r.yml", OneCamera(no_r));
+  ExpectRejected([&] { LoadCamera(e); }, e, "R", "missing");
+  // Validation names the key as the file spells it.
+  auto bent = dev;
+  bent["R"] = Matrix(3, 3, "1., 0.2, 0., 0., 1., 0., 0., 0., 1.");
+  const std::string f = Write("bent.yml", "%YAML:1.0\n---\ncam0:\n" + Body(bent, "   "));
+  ExpectRejected([&] { LoadRig(f, "cam"); }, f, "cam0.R", "orthonormal");
+}
+
 TEST_F(CalibrationFileTest, RigWithAGapIsRejected) {
   // camera_0, camera_1, camera_3: camera_3 would be silently dropped.
   const std::string path = Write(
