@@ -16,6 +16,8 @@
 #include "render/renderer.h"
 #include "render/shapes.h"
 #include "segment/segmentation.h"
+#include "devdata.h"
+#include "tool.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -23,13 +25,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -41,14 +44,10 @@ double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-std::string F(const char* fmt, ...) {
-  char buf[512];
-  va_list ap;
-  va_start(ap, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, ap);
-  va_end(ap);
-  return buf;
-}
+// Cuts at 511 characters: two lines of docs/ACCURACY.md are cut there
+// (the setting and the visual hull paragraphs); kept so that the report
+// stays the same until it is regenerated on purpose.
+constexpr auto F = tool::Format<511>;
 
 std::vector<View> Render(const std::vector<Camera>& rig, const Shape& shape) {
   Scene scene;
@@ -199,51 +198,31 @@ struct DevScene {
   std::vector<double> iou;
 };
 
+// The static scenes of the development data, with the true cameras; none
+// when DIR holds no gt_cameras.yml or ground_truth.json.
 std::vector<DevScene> LoadDev(const std::string& dir) {
   std::vector<DevScene> out;
-  cv::FileStorage cams(dir + "/gt_cameras.yml", cv::FileStorage::READ);
-  cv::FileStorage gt(dir + "/ground_truth.json", cv::FileStorage::READ);
-  if (!cams.isOpened() || !gt.isOpened()) return out;
-  std::vector<Camera> rig;
-  for (int i = 0; i < 5; ++i) {
-    cv::FileNode n = cams["cam" + std::to_string(i)];
-    if (n.empty()) break;
-    Camera c;
-    c.width = static_cast<int>(n["image_width"]);
-    c.height = static_cast<int>(n["image_height"]);
-    cv::Mat K, D, R, t;
-    n["camera_matrix"] >> K;
-    n["distortion_coefficients"] >> D;
-    n["R"] >> R;
-    n["t"] >> t;
-    c.K = cv::Matx33d(K);
-    for (int j = 0; j < static_cast<int>(D.total()); ++j) c.distortion.push_back(D.at<double>(j));
-    c.R = cv::Matx33d(R);
-    c.t = cv::Vec3d(t.at<double>(0), t.at<double>(1), t.at<double>(2));
-    rig.push_back(c);
-  }
-  cv::FileNode scenes = gt["static_scenes"];
-  for (cv::FileNodeIterator it = scenes.begin(); it != scenes.end(); ++it) {
+  const std::string cam_file = dir + "/gt_cameras.yml";
+  if (!std::filesystem::is_regular_file(cam_file) ||
+      !std::filesystem::is_regular_file(dir + "/ground_truth.json"))
+    return out;
+  const std::vector<Camera> rig = devdata::LoadCameras(cam_file);
+  for (const devdata::DevScene& scene : devdata::LoadScenes(dir)) {
+    if (scene.list != "static_scenes") continue;
     DevScene s;
-    s.id = static_cast<std::string>((*it)["id"]);
-    s.exact = static_cast<double>((*it)["volume_mm3"]);
-    s.hull_ref = static_cast<double>((*it)["visual_hull"]["volume_mm3"]);
-    cv::FileNode masks = (*it)["masks"];
-    int i = 0;
-    for (cv::FileNodeIterator m = masks.begin(); m != masks.end() && i < static_cast<int>(rig.size()); ++m, ++i) {
-      cv::Mat mask = cv::imread(dir + "/" + static_cast<std::string>(*m), cv::IMREAD_GRAYSCALE);
+    s.id = scene.id;
+    s.exact = scene.exact_mm3;
+    s.hull_ref = scene.hull_mm3;
+    for (size_t i = 0; i < scene.masks.size() && i < rig.size(); ++i) {
+      cv::Mat mask = cv::imread(dir + "/" + scene.masks[i], cv::IMREAD_GRAYSCALE);
       if (mask.empty()) break;
       s.views.push_back({rig[i], mask});
     }
     // The real segmentation of the rendered frames, against the empty belt.
-    cv::FileNode images = (*it)["images"];
-    i = 0;
-    for (cv::FileNodeIterator m = images.begin(); m != images.end() && i < static_cast<int>(s.views.size()); ++m, ++i) {
-      const std::string path = static_cast<std::string>(*m);
-      std::string base = path.substr(path.find_last_of('/') + 1);
-      if (base.rfind("rgb_", 0) == 0) base = base.substr(4);
-      const cv::Mat rgb = cv::imread(dir + "/" + path, cv::IMREAD_COLOR);
-      const cv::Mat background = cv::imread(dir + "/background/" + base, cv::IMREAD_COLOR);
+    for (size_t i = 0; i < scene.images.size() && i < s.views.size(); ++i) {
+      const cv::Mat rgb = cv::imread(dir + "/" + scene.images[i], cv::IMREAD_COLOR);
+      const cv::Mat background =
+          cv::imread(dir + "/" + devdata::BackgroundOf(scene, i), cv::IMREAD_COLOR);
       if (rgb.empty() || background.empty()) break;
       Segmenter segmenter;
       segmenter.SetBackground(background);
@@ -266,23 +245,31 @@ const double kPaperTable[11][5] = {
     {80000, 209.43, 0.41, 0.37, 0.75}, {90000, 209.49, 0.40, 0.34, 0.70},
     {100000, 209.40, 0.36, 0.32, 0.73}};
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   std::string out_dir = ".", dev_dir;
   int runs = 100;
   bool quick = false;
+};
+
+using tool::UsageError;
+
+constexpr char kUsage[] = "usage: mcv-accuracy --out DIR [--dev DATA_DIR] [--runs N] [--quick]\n";
+
+Options ParseArgs(int argc, char** argv) {
+  Options opt;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc) out_dir = argv[++i];
-    else if (a == "--dev" && i + 1 < argc) dev_dir = argv[++i];
-    else if (a == "--runs" && i + 1 < argc) runs = std::atoi(argv[++i]);
-    else if (a == "--quick") quick = true;
-    else {
-      std::fprintf(stderr, "usage: mcv-accuracy --out DIR [--dev DATA_DIR] [--runs N] [--quick]\n");
-      return 2;
-    }
+    if (a == "--out" && i + 1 < argc) opt.out_dir = argv[++i];
+    else if (a == "--dev" && i + 1 < argc) opt.dev_dir = argv[++i];
+    else if (a == "--runs" && i + 1 < argc) opt.runs = std::atoi(argv[++i]);
+    else if (a == "--quick") opt.quick = true;
+    else throw UsageError("");
   }
+  return opt;
+}
+
+// Computes every figure and writes OUT/ACCURACY.md and OUT/*.dat.
+int Run(const Options& opt) {
   std::ostringstream md;
   auto P = [&md](const std::string& s) { md << s << "\n"; };
   auto log = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
@@ -320,10 +307,10 @@ int main(int argc, char** argv) {
   for (size_t m = 0; m < methods.size(); ++m) {
     log("ball: " + methods[m].name);
     const Box& box = methods[m].bounds == BoundsKind::kPaper ? paper_box : tight_box;
-    for (uint64_t n : ns) table[m].push_back(Repeat(views, box, methods[m], n, runs, exact, hull));
+    for (uint64_t n : ns) table[m].push_back(Repeat(views, box, methods[m], n, opt.runs, exact, hull));
   }
   {
-    std::ofstream dat(out_dir + "/ball.dat");
+    std::ofstream dat(opt.out_dir + "/ball.dat");
     dat << "# N paper_err paper_cv";
     for (size_t m = 0; m < methods.size(); ++m) dat << " m" << m << "_points m" << m << "_err_exact m" << m << "_err_hull m" << m << "_cv";
     dat << "\n";
@@ -367,7 +354,7 @@ int main(int argc, char** argv) {
   struct ScrambleRow { uint64_t per_rep; uint32_t reps; double lin, owen; };
   std::vector<ScrambleRow> scramble_rows;
   for (auto [per_rep, reps] : std::vector<std::pair<uint64_t, uint32_t>>{{4096, 25}, {8192, 13}, {16384, 7}, {1024, 10}}) {
-    const int m = quick ? 20 : 100;
+    const int m = opt.quick ? 20 : 100;
     scramble_rows.push_back({per_rep, reps, scramble_cv(Scramble::kLinear, per_rep, reps, m),
                              scramble_cv(Scramble::kOwen, per_rep, reps, m)});
   }
@@ -377,7 +364,7 @@ int main(int argc, char** argv) {
   struct CarveRow { uint64_t voxels; double paper_v, paper_ms, tight_v, tight_ms; };
   std::vector<CarveRow> carve;
   for (uint64_t vox : std::vector<uint64_t>{1000, 10000, 100000, 1000000, 10000000}) {
-    if (quick && vox > 1000000) break;
+    if (opt.quick && vox > 1000000) break;
     CarveRow r{vox, 0, 0, 0, 0};
     t0 = Now();
     r.paper_v = CarveVolume(views, paper_box, vox).volume_mm3;
@@ -388,7 +375,7 @@ int main(int argc, char** argv) {
     carve.push_back(r);
   }
   {
-    std::ofstream dat(out_dir + "/carving.dat");
+    std::ofstream dat(opt.out_dir + "/carving.dat");
     dat << "# voxels paper_err_hull tight_err_hull paper_err_exact tight_err_exact\n";
     for (const CarveRow& r : carve)
       dat << r.voxels << " " << 100 * std::abs(r.paper_v / hull - 1) << " " << 100 * std::abs(r.tight_v / hull - 1)
@@ -400,7 +387,7 @@ int main(int argc, char** argv) {
   const double n_plain_paper = (1 - p_paper) / (p_paper * 1e-6);
   const double n_plain_tight = (1 - p_tight) / (p_tight * 1e-6);
   double qmc_points_01 = 0, qmc_reached_01 = 0;
-  const int adapt_runs = quick ? 20 : 50;
+  const int adapt_runs = opt.quick ? 20 : 50;
   for (int r = 0; r < adapt_runs; ++r) {
     EstimatorParams p;
     p.points = 2048;
@@ -448,7 +435,7 @@ int main(int argc, char** argv) {
   log("shapes");
   struct ShapeRow { std::string name, cls; double exact, hull, hull_se, measured, se, hit_tight, box_ratio; };
   std::vector<ShapeRow> shape_rows;
-  for (const Item& it : Shapes(quick)) {
+  for (const Item& it : Shapes(opt.quick)) {
     log("  " + it.name);
     const std::vector<View> v = Render(rig, *it.shape);
     const VolumeEstimate h = DenseHull(v);
@@ -465,7 +452,7 @@ int main(int argc, char** argv) {
 
   // ===== Dev scenes =====
   std::vector<DevScene> dev;
-  if (!dev_dir.empty()) dev = LoadDev(dev_dir);
+  if (!opt.dev_dir.empty()) dev = LoadDev(opt.dev_dir);
   struct DevRow { std::string id; double exact, hull_ref, hull, hull_se; Stats qmc, paper; double hit_tight, hit_paper;
                   bool seg = false; Stats seg_qmc; double seg_hull = 0, min_iou = 1; };
   std::vector<DevRow> dev_rows;
@@ -475,14 +462,14 @@ int main(int argc, char** argv) {
     const Box tb = TightBox(s.views), pb = PaperBox(s.views, FindTopView(s.views));
     DevRow row{s.id, s.exact, s.hull_ref, h.volume_mm3, h.stderr_mm3, {}, {}, h.volume_mm3 / tb.VolumeMm3(),
                h.volume_mm3 / pb.VolumeMm3()};
-    row.qmc = Repeat(s.views, tb, methods[2], 100000, runs, s.exact, s.hull_ref);
-    row.paper = Repeat(s.views, pb, methods[0], 100000, runs, s.exact, s.hull_ref);
+    row.qmc = Repeat(s.views, tb, methods[2], 100000, opt.runs, s.exact, s.hull_ref);
+    row.paper = Repeat(s.views, pb, methods[0], 100000, opt.runs, s.exact, s.hull_ref);
     if (!s.segmented.empty()) {
       try {
         const Box sb = TightBox(s.segmented);
         row.seg = true;
         row.seg_hull = DenseHull(s.segmented).volume_mm3;
-        row.seg_qmc = Repeat(s.segmented, sb, methods[2], 100000, runs, s.exact, s.hull_ref);
+        row.seg_qmc = Repeat(s.segmented, sb, methods[2], 100000, opt.runs, s.exact, s.hull_ref);
         for (double x : s.iou) row.min_iou = std::min(row.min_iou, x);
       } catch (const BoundsError& e) {
         log(std::string("  segmented masks give no box: ") + e.what());
@@ -502,7 +489,7 @@ int main(int argc, char** argv) {
       "exact silhouettes from `RenderMask` (a pixel is inside when the ray through its centre hits the ball). "
       "Protocol of the paper's Table 3: %d repetitions per N with independent seeds; mean measured volume, "
       "mean absolute relative error, coefficient of variation (CV = sd / mean), mean time per estimate "
-      "(box given; this machine, %d threads available).", exact / 1000, runs, cv::getNumberOfCPUs()));
+      "(box given; this machine, %d threads available).", exact / 1000, opt.runs, cv::getNumberOfCPUs()));
   P("");
   P("## Two references: the exact volume and the visual hull");
   P("");
@@ -641,8 +628,8 @@ int main(int argc, char** argv) {
     ": fewer randomizations are better per point too, at the price of a noisier reported SE.");
   P("");
   P(F("Scrambles compared (ball, tight box, the same points through the exact projection; CV over %d independent "
-      "seeds, so each CV is itself uncertain by about 1 / sqrt(2 (%d - 1)) = %.0f %%):", quick ? 20 : 100, quick ? 20 : 100,
-      100 / std::sqrt(2.0 * ((quick ? 20 : 100) - 1))));
+      "seeds, so each CV is itself uncertain by about 1 / sqrt(2 (%d - 1)) = %.0f %%):", opt.quick ? 20 : 100, opt.quick ? 20 : 100,
+      100 / std::sqrt(2.0 * ((opt.quick ? 20 : 100) - 1))));
   P("");
   P("| randomizations x points | linear scramble + digital shift (Matousek) CV (%) | nested uniform (Owen, hash-based) CV (%) |");
   P("| --- | --- | --- |");
@@ -761,7 +748,7 @@ int main(int argc, char** argv) {
   } else {
     P("Blender Cycles renders with true masks and true cameras (`gt_cameras.yml`); the dense visual hull figure of "
       "`ground_truth.json` (adaptive voxel carving by the data's authors) is the hull reference here, and ours is shown beside it. "
-      "N = 100,000, " + std::to_string(runs) + " repetitions.");
+      "N = 100,000, " + std::to_string(opt.runs) + " repetitions.");
     P("");
     P("| scene | exact (cm^3) | hull, ground_truth.json (cm^3) | hull, ours (cm^3) +- SE | method | mean V (cm^3) | vs exact (%) | mean abs. error vs hull (%) | CV (%) | hit fraction |");
     P("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
@@ -830,7 +817,13 @@ int main(int argc, char** argv) {
         "randomizations, %.3f %%), whose volume is box volume x hits / points as in the paper; `method=stratified` "
         "reaches %.4f %% at the same N by sampling only the cells the silhouettes leave undecided (its record's "
         "points and hits are then those cells', docs/RECORD.md).", 100 * q.cv, 100 * qs.cv));
-  std::ofstream(out_dir + "/ACCURACY.md") << md.str();
-  log("written " + out_dir + "/ACCURACY.md");
+  std::ofstream(opt.out_dir + "/ACCURACY.md") << md.str();
+  log("written " + opt.out_dir + "/ACCURACY.md");
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return tool::Main("mcv-accuracy", kUsage, argc, argv, ParseArgs, Run);
 }

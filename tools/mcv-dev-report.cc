@@ -27,6 +27,8 @@
 #include "core/measure.h"
 #include "core/subpixel.h"
 #include "segment/segmentation.h"
+#include "devdata.h"
+#include "tool.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -34,12 +36,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -50,154 +50,60 @@ using namespace mcv;
 
 namespace {
 
-std::string F(const char* fmt, ...) {
-  char buf[1024];
-  va_list ap;
-  va_start(ap, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, ap);
-  va_end(ap);
-  return buf;
-}
+constexpr auto F = tool::Format<1023>;
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using tool::NotFoundError;
+using tool::UsageError;
 
 // ---- input ----
 
-struct DevCamera {
-  std::string key;   // "cam0" (gt_cameras.yml's map name)
-  std::string name;  // "top"
-  int index = -1;    // N of camN: the calibration tool's camera_N
-  Camera camera;
-};
-
 struct DevView {
-  DevCamera cam;
+  devdata::DevCamera cam;
   std::string image, mask, background;  // paths
 };
 
-struct DevScene {
-  std::string id, object, list;
-  double exact_mm3 = 0;
-  double hull_mm3 = 0, hull_err_mm3 = 0;  // 0 when the file has no dense hull
+// A scene of ground_truth.json with a single exact volume, and its views.
+struct DevScene : devdata::DevScene {
   std::vector<DevView> views;
 };
-
-cv::Mat ReadMat(const cv::FileNode& n, const std::string& file, const std::string& key) {
-  cv::Mat m;
-  if (n.empty()) throw std::runtime_error(file + ": missing key '" + key + "'");
-  n >> m;
-  if (m.empty()) throw std::runtime_error(file + ": key '" + key + "' is not a matrix");
-  m.convertTo(m, CV_64F);
-  return m;
-}
-
-// gt_cameras.yml: camN maps with image_width, image_height, camera_matrix,
-// distortion_coefficients, R (world to camera), t (mm), name.
-DevCamera LoadDevCamera(const cv::FileStorage& fs, const std::string& file, const std::string& key) {
-  const cv::FileNode n = fs[key];
-  if (n.empty() || !n.isMap()) throw std::runtime_error(file + ": no camera '" + key + "'");
-  DevCamera d;
-  d.key = key;
-  d.index = std::stoi(key.substr(3));
-  d.name = n["name"].empty() ? key : static_cast<std::string>(n["name"]);
-  Camera& c = d.camera;
-  c.width = static_cast<int>(n["image_width"]);
-  c.height = static_cast<int>(n["image_height"]);
-  const cv::Mat K = ReadMat(n["camera_matrix"], file, key + ".camera_matrix");
-  const cv::Mat D = ReadMat(n["distortion_coefficients"], file, key + ".distortion_coefficients");
-  const cv::Mat R = ReadMat(n["R"], file, key + ".R");
-  const cv::Mat t = ReadMat(n["t"], file, key + ".t");
-  if (K.total() != 9 || R.total() != 9 || t.total() != 3)
-    throw std::runtime_error(file + ": camera '" + key + "' has a matrix of the wrong shape");
-  c.K = cv::Matx33d(K.ptr<double>());
-  c.R = cv::Matx33d(R.ptr<double>());
-  c.t = cv::Vec3d(t.ptr<double>());
-  for (size_t j = 0; j < D.total(); ++j) c.distortion.push_back(D.ptr<double>()[j]);
-  ValidateCamera(c, file + " (" + key + ")");
-  return d;
-}
-
-// "static/s01_ball_a/rgb_cam2_north.png" -> "cam2" (or "" when it names no camera).
-std::string CameraKeyOf(const std::string& path) {
-  static const std::regex re("(^|[_/])(cam[0-9]+)(_|\\.|$)");
-  std::smatch m;
-  const std::string base = fs::path(path).filename().string();
-  return std::regex_search(base, m, re) ? m[2].str() : "";
-}
-
-std::vector<std::string> Strings(const cv::FileNode& n) {
-  std::vector<std::string> out;
-  for (auto it = n.begin(); it != n.end(); ++it) out.push_back(static_cast<std::string>(*it));
-  return out;
-}
 
 // Scenes the report cannot evaluate (no single exact volume, e.g. a
 // multi-object sequence) are named in *skipped with the reason.
 std::vector<DevScene> LoadScenes(const std::string& dir, const std::vector<std::string>& only,
                                  std::vector<std::string>* skipped) {
   const std::string gt_file = dir + "/ground_truth.json", cam_file = dir + "/gt_cameras.yml";
-  cv::FileStorage gt(gt_file, cv::FileStorage::READ);
-  if (!gt.isOpened()) throw std::runtime_error(gt_file + ": cannot be read");
-  cv::FileStorage cams(cam_file, cv::FileStorage::READ);
-  if (!cams.isOpened()) throw std::runtime_error(cam_file + ": cannot be read");
+  const std::vector<devdata::DevScene> truth = devdata::LoadScenes(dir);
+  const std::vector<devdata::DevCamera> cams = devdata::LoadNamedCameras(cam_file);
   std::vector<DevScene> out;
-  const cv::FileNode root = gt.root();
-  for (auto top = root.begin(); top != root.end(); ++top) {
-    const cv::FileNode list = *top;
-    if (!list.isSeq()) continue;
-    for (auto it = list.begin(); it != list.end(); ++it) {
-      const cv::FileNode s = *it;
-      if (!s.isMap() || !s["images"].isSeq() || !s["masks"].isSeq()) continue;
-      DevScene scene;
-      scene.list = list.name();
-      scene.id = static_cast<std::string>(s["id"]);
-      if (!only.empty() && std::find(only.begin(), only.end(), scene.id) == only.end()) continue;
-      scene.object = s["object"].empty() ? "" : static_cast<std::string>(s["object"]);
-      if (s["volume_mm3"].empty() || !s["volume_mm3"].isReal()) {
-        skipped->push_back(scene.id + " (" + scene.list + "): no single exact volume_mm3");
-        continue;
-      }
-      scene.exact_mm3 = static_cast<double>(s["volume_mm3"]);
-      if (!s["visual_hull"].empty()) {
-        scene.hull_mm3 = static_cast<double>(s["visual_hull"]["volume_mm3"]);
-        if (!s["visual_hull"]["numerical_error_mm3"].empty())
-          scene.hull_err_mm3 = static_cast<double>(s["visual_hull"]["numerical_error_mm3"]);
-      }
-      const std::vector<std::string> images = Strings(s["images"]), masks = Strings(s["masks"]);
-      if (images.size() != masks.size())
-        throw std::runtime_error(gt_file + ": scene '" + scene.id + "' lists " +
-                                 std::to_string(images.size()) + " images but " +
-                                 std::to_string(masks.size()) + " masks");
-      const std::vector<std::string> backgrounds =
-          s["backgrounds"].isSeq() ? Strings(s["backgrounds"]) : std::vector<std::string>();
-      for (size_t i = 0; i < images.size(); ++i) {
-        DevView v;
-        std::string key = CameraKeyOf(images[i]);
-        if (key.empty()) key = "cam" + std::to_string(i);
-        v.cam = LoadDevCamera(cams, cam_file, key);
-        v.image = dir + "/" + images[i];
-        v.mask = dir + "/" + masks[i];
-        if (i < backgrounds.size()) {
-          v.background = dir + "/" + backgrounds[i];
-        } else {
-          // The empty belt of the same camera: background/<image name without "rgb_">.
-          std::string base = fs::path(images[i]).filename().string();
-          if (base.rfind("rgb_", 0) == 0) base = base.substr(4);
-          v.background = dir + "/background/" + base;
-        }
-        scene.views.push_back(v);
-      }
-      if (scene.views.size() < 2)
-        throw std::runtime_error(gt_file + ": scene '" + scene.id + "' has fewer than two views");
-      out.push_back(scene);
+  for (const devdata::DevScene& s : truth) {
+    if (!only.empty() && std::find(only.begin(), only.end(), s.id) == only.end()) continue;
+    if (!s.has_volume) {
+      skipped->push_back(s.id + " (" + s.list + "): no single exact volume_mm3");
+      continue;
     }
+    DevScene scene;
+    static_cast<devdata::DevScene&>(scene) = s;
+    for (size_t i = 0; i < s.images.size(); ++i) {
+      DevView v;
+      std::string key = devdata::CameraKeyOf(s.images[i]);
+      if (key.empty()) key = "cam" + std::to_string(i);
+      const auto cam = std::find_if(cams.begin(), cams.end(),
+                                    [&key](const devdata::DevCamera& c) { return c.key == key; });
+      if (cam == cams.end()) throw std::runtime_error(cam_file + ": no camera '" + key + "'");
+      v.cam = *cam;
+      v.image = dir + "/" + s.images[i];
+      v.mask = dir + "/" + s.masks[i];
+      v.background = dir + "/" + devdata::BackgroundOf(s, i);
+      scene.views.push_back(v);
+    }
+    if (scene.views.size() < 2)
+      throw std::runtime_error(gt_file + ": scene '" + scene.id + "' has fewer than two views");
+    out.push_back(scene);
   }
   for (const std::string& id : only)
     if (std::none_of(out.begin(), out.end(), [&](const DevScene& s) { return s.id == id; }) &&
         std::none_of(skipped->begin(), skipped->end(), [&](const std::string& s) { return s.rfind(id + " (", 0) == 0; }))
-      throw UsageError("--scene " + id + ": no such scene in " + gt_file);
+      throw NotFoundError("--scene " + id + ": no such scene in " + gt_file);
   if (out.empty())
     throw std::runtime_error(gt_file + ": no scenes with images, masks and an exact volume_mm3");
   return out;
@@ -527,412 +433,410 @@ std::string Rel(const Volume& v, double ref) {
 
 std::string ViewLabel(const DevView& v) { return v.cam.key + " " + v.cam.name; }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   std::string dev, calib, md_path, json_path, seg_dir, save_dir, image_dir;
-  std::vector<std::string> only;
+  std::vector<std::string> only;  // --scene
   uint64_t points = 1u << 22;
   uint64_t seed = 20261214;
   bool board_spec = false;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw UsageError(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--dev") dev = value();
-      else if (a == "--calib") calib = value();
-      else if (a == "--md") md_path = value();
-      else if (a == "--json") json_path = value();
-      else if (a == "--scene") only.push_back(value());
-      else if (a == "--segmented-masks") seg_dir = value();
-      else if (a == "--save-masks") save_dir = value();
-      else if (a == "--images") image_dir = value();
-      else if (a == "--board-spec") board_spec = true;
-      else if (a == "--points" || a == "--seed") {
-        const std::string s = value();
-        size_t used = 0;
-        unsigned long long x = 0;
-        try {
-          x = std::stoull(s, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != s.size() || s.empty() || s[0] == '-') throw UsageError(a + " " + s + ": not a whole number");
-        (a == "--points" ? points : seed) = x;
-      } else {
-        throw UsageError("unknown argument '" + a + "'");
+};
+
+constexpr char kUsage[] =
+    "usage: mcv-dev-report --dev DATA_DIR [--calib RIG.yml] [--points N] [--seed S] [--scene ID]...\n"
+    "                      [--md FILE] [--json FILE] [--segmented-masks DIR] [--save-masks DIR]\n"
+    "                      [--images DIR]\n"
+    "       mcv-dev-report --dev DATA_DIR --board-spec\n";
+
+Options ParseArgs(int argc, char** argv) {
+  Options opt;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw UsageError(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--dev") opt.dev = value();
+    else if (a == "--calib") opt.calib = value();
+    else if (a == "--md") opt.md_path = value();
+    else if (a == "--json") opt.json_path = value();
+    else if (a == "--scene") opt.only.push_back(value());
+    else if (a == "--segmented-masks") opt.seg_dir = value();
+    else if (a == "--save-masks") opt.save_dir = value();
+    else if (a == "--images") opt.image_dir = value();
+    else if (a == "--board-spec") opt.board_spec = true;
+    else if (a == "--points" || a == "--seed") {
+      const std::string s = value();
+      size_t used = 0;
+      unsigned long long x = 0;
+      try {
+        x = std::stoull(s, &used);
+      } catch (const std::exception&) {
+        used = 0;
       }
+      if (used != s.size() || s.empty() || s[0] == '-') throw UsageError(a + " " + s + ": not a whole number");
+      (a == "--points" ? opt.points : opt.seed) = x;
+    } else {
+      throw UsageError("unknown argument '" + a + "'");
     }
-    if (dev.empty()) throw UsageError("--dev DATA_DIR is required");
-    if (points < 1024) throw UsageError("--points must be at least 1024");
-  } catch (const UsageError& e) {
-    std::fprintf(stderr,
-                 "mcv-dev-report: %s\n"
-                 "usage: mcv-dev-report --dev DATA_DIR [--calib RIG.yml] [--points N] [--seed S] [--scene ID]...\n"
-                 "                      [--md FILE] [--json FILE] [--segmented-masks DIR] [--save-masks DIR]\n"
-                 "                      [--images DIR]\n"
-                 "       mcv-dev-report --dev DATA_DIR --board-spec\n",
-                 e.what());
-    return 2;
+  }
+  if (opt.dev.empty()) throw UsageError("--dev DATA_DIR is required");
+  if (opt.points < 1024) throw UsageError("--points must be at least 1024");
+  return opt;
+}
+
+int Run(const Options& opt) {
+  if (opt.board_spec) {
+    const std::string gt_file = opt.dev + "/ground_truth.json";
+    cv::FileStorage gt(gt_file, cv::FileStorage::READ);
+    if (!gt.isOpened()) throw std::runtime_error(gt_file + ": cannot be read");
+    const cv::FileNode b = gt["board"];
+    if (b.empty() || b["inner_corners"].size() != 2 || b["square_mm"].empty())
+      throw std::runtime_error(gt_file + ": no board.inner_corners / board.square_mm");
+    std::printf("%dx%d %g\n", static_cast<int>(b["inner_corners"][0]), static_cast<int>(b["inner_corners"][1]),
+                static_cast<double>(b["square_mm"]));
+    return 0;
   }
 
-  try {
-    if (board_spec) {
-      const std::string gt_file = dev + "/ground_truth.json";
-      cv::FileStorage gt(gt_file, cv::FileStorage::READ);
-      if (!gt.isOpened()) throw std::runtime_error(gt_file + ": cannot be read");
-      const cv::FileNode b = gt["board"];
-      if (b.empty() || b["inner_corners"].size() != 2 || b["square_mm"].empty())
-        throw std::runtime_error(gt_file + ": no board.inner_corners / board.square_mm");
-      std::printf("%dx%d %g\n", static_cast<int>(b["inner_corners"][0]), static_cast<int>(b["inner_corners"][1]),
-                  static_cast<double>(b["square_mm"]));
-      return 0;
-    }
+  std::vector<std::string> skipped;
+  const std::vector<DevScene> scenes = LoadScenes(opt.dev, opt.only, &skipped);
+  for (const std::string& s : skipped) std::fprintf(stderr, "mcv-dev-report: skipped %s\n", s.c_str());
+  std::vector<Camera> own;
+  if (!opt.calib.empty()) own = LoadRig(opt.calib);
 
-    std::vector<std::string> skipped;
-    const std::vector<DevScene> scenes = LoadScenes(dev, only, &skipped);
-    for (const std::string& s : skipped) std::fprintf(stderr, "mcv-dev-report: skipped %s\n", s.c_str());
-    std::vector<Camera> own;
-    if (!calib.empty()) own = LoadRig(calib);
+  // silhouettesegment's defaults are SegmentParams' defaults (the element
+  // copies every property into SegmentParams; tests/report checks the two
+  // agree). With a reference: the element's background= property.
+  const SegmentParams element_params;
+  EstimatorParams est;  // Sobol' (Owen-scrambled), 8 randomizations: the element's default sampler
+  est.points = opt.points;
+  est.seed = opt.seed;
 
-    // silhouettesegment's defaults are SegmentParams' defaults (the element
-    // copies every property into SegmentParams; tests/report checks the two
-    // agree). With a reference: the element's background= property.
-    const SegmentParams element_params;
-    EstimatorParams est;  // Sobol' (Owen-scrambled), 8 randomizations: the element's default sampler
-    est.points = points;
-    est.seed = seed;
-
-    std::vector<SceneResult> results;
-    for (const DevScene& scene : scenes) {
-      std::fprintf(stderr, "mcv-dev-report: %s (%zu views)\n", scene.id.c_str(), scene.views.size());
-      SceneResult r;
-      r.scene = scene;
-      std::vector<cv::Mat> truth, seg, paper, soft;
-      std::vector<Camera> true_cams, own_cams;
-      std::vector<cv::Mat> panels;
-      for (const DevView& v : scene.views) {
-        true_cams.push_back(v.cam.camera);
-        truth.push_back(ReadMask(v.mask, v.cam.camera));
-        const cv::Mat rgb = ReadImage(v.image, cv::IMREAD_COLOR);
-        if (rgb.cols != v.cam.camera.width || rgb.rows != v.cam.camera.height)
-          throw std::runtime_error(v.image + F(": image is %dx%d, the camera's are %dx%d", rgb.cols, rgb.rows,
-                                               v.cam.camera.width, v.cam.camera.height));
-        if (!seg_dir.empty()) {
-          seg.push_back(ReadMask(seg_dir + "/" + scene.id + "/" + fs::path(v.mask).filename().string(),
-                                 v.cam.camera));
-          r.seg_thresholds.push_back(-1);
-          r.noise_sigma.push_back(-1);
-        } else {
-          Segmenter segmenter(element_params);
-          segmenter.SetBackground(ReadImage(v.background, cv::IMREAD_COLOR));
-          const SegmentResult s = segmenter.Segment(ImageView::FromMat(rgb));
-          seg.push_back(s.mask >= 128);
-          SegmentParams soft_params = element_params;  // silhouettesegment soft-edges=true
-          soft_params.soft_edges = true;
-          segmenter.set_params(soft_params);
-          soft.push_back(segmenter.Segment(ImageView::FromMat(rgb)).mask);  // the hard mask (0/255; of a soft mask, its pixels >= 128)
-          r.seg_thresholds.push_back(s.threshold);
-          r.noise_sigma.push_back(s.noise_sigma);
-        }
-        Segmenter paper_segmenter(element_params);  // no reference: the paper's grey pipeline
-        const SegmentResult ps = paper_segmenter.Segment(ImageView::FromMat(rgb));
-        paper.push_back(ps.mask >= 128);
-        r.paper_thresholds.push_back(ps.threshold);
-        r.seg_stats.push_back(CompareMasks(seg.back(), truth.back()));
-        r.paper_stats.push_back(CompareMasks(paper.back(), truth.back()));
-        if (!own.empty()) {
-          if (v.cam.index < 0 || v.cam.index >= static_cast<int>(own.size()))
-            throw std::runtime_error(calib + ": no camera_" + std::to_string(v.cam.index) + " for " + v.image);
-          own_cams.push_back(own[v.cam.index]);
-        }
-        if (!image_dir.empty())
-          panels.push_back(ViewPanel(rgb, seg.back(), truth.back(),
-                                     F("%s %s IoU %.4f", v.cam.key.c_str(), v.cam.name.c_str(), r.seg_stats.back().iou)));
-        if (!save_dir.empty()) {
-          const fs::path d = fs::path(save_dir) / scene.id;
-          fs::create_directories(d);
-          const std::string out = (d / fs::path(v.mask).filename()).string();
-          if (!cv::imwrite(out, seg.back())) throw std::runtime_error(out + ": cannot be written");
-        }
+  std::vector<SceneResult> results;
+  for (const DevScene& scene : scenes) {
+    std::fprintf(stderr, "mcv-dev-report: %s (%zu views)\n", scene.id.c_str(), scene.views.size());
+    SceneResult r;
+    r.scene = scene;
+    std::vector<cv::Mat> truth, seg, paper, soft;
+    std::vector<Camera> true_cams, own_cams;
+    std::vector<cv::Mat> panels;
+    for (const DevView& v : scene.views) {
+      true_cams.push_back(v.cam.camera);
+      truth.push_back(ReadMask(v.mask, v.cam.camera));
+      const cv::Mat rgb = ReadImage(v.image, cv::IMREAD_COLOR);
+      if (rgb.cols != v.cam.camera.width || rgb.rows != v.cam.camera.height)
+        throw std::runtime_error(v.image + F(": image is %dx%d, the camera's are %dx%d", rgb.cols, rgb.rows,
+                                             v.cam.camera.width, v.cam.camera.height));
+      if (!opt.seg_dir.empty()) {
+        seg.push_back(ReadMask(opt.seg_dir + "/" + scene.id + "/" + fs::path(v.mask).filename().string(),
+                               v.cam.camera));
+        r.seg_thresholds.push_back(-1);
+        r.noise_sigma.push_back(-1);
+      } else {
+        Segmenter segmenter(element_params);
+        segmenter.SetBackground(ReadImage(v.background, cv::IMREAD_COLOR));
+        const SegmentResult s = segmenter.Segment(ImageView::FromMat(rgb));
+        seg.push_back(s.mask >= 128);
+        SegmentParams soft_params = element_params;  // silhouettesegment soft-edges=true
+        soft_params.soft_edges = true;
+        segmenter.set_params(soft_params);
+        soft.push_back(segmenter.Segment(ImageView::FromMat(rgb)).mask);  // the hard mask (0/255; of a soft mask, its pixels >= 128)
+        r.seg_thresholds.push_back(s.threshold);
+        r.noise_sigma.push_back(s.noise_sigma);
       }
-      if (!image_dir.empty()) {
-        fs::create_directories(image_dir);
-        cv::Mat tiled;
-        cv::hconcat(panels, tiled);
-        const std::string out = (fs::path(image_dir) / ("dev-" + scene.id + ".png")).string();
-        if (!cv::imwrite(out, tiled)) throw std::runtime_error(out + ": cannot be written");
-        r.image = "dev-" + scene.id + ".png";
+      Segmenter paper_segmenter(element_params);  // no reference: the paper's grey pipeline
+      const SegmentResult ps = paper_segmenter.Segment(ImageView::FromMat(rgb));
+      paper.push_back(ps.mask >= 128);
+      r.paper_thresholds.push_back(ps.threshold);
+      r.seg_stats.push_back(CompareMasks(seg.back(), truth.back()));
+      r.paper_stats.push_back(CompareMasks(paper.back(), truth.back()));
+      if (!own.empty()) {
+        if (v.cam.index < 0 || v.cam.index >= static_cast<int>(own.size()))
+          throw std::runtime_error(opt.calib + ": no camera_" + std::to_string(v.cam.index) + " for " + v.image);
+        own_cams.push_back(own[v.cam.index]);
       }
-      r.runs.push_back(RunCameras("true cameras", true_cams, truth, seg, paper, soft, est));
-      if (!own_cams.empty())
-        r.runs.push_back(RunCameras("own calibration", own_cams, truth, seg, paper, soft, est));
-      results.push_back(std::move(r));
+      if (!opt.image_dir.empty())
+        panels.push_back(ViewPanel(rgb, seg.back(), truth.back(),
+                                   F("%s %s IoU %.4f", v.cam.key.c_str(), v.cam.name.c_str(), r.seg_stats.back().iou)));
+      if (!opt.save_dir.empty()) {
+        const fs::path d = fs::path(opt.save_dir) / scene.id;
+        fs::create_directories(d);
+        const std::string out = (d / fs::path(v.mask).filename()).string();
+        if (!cv::imwrite(out, seg.back())) throw std::runtime_error(out + ": cannot be written");
+      }
     }
+    if (!opt.image_dir.empty()) {
+      fs::create_directories(opt.image_dir);
+      cv::Mat tiled;
+      cv::hconcat(panels, tiled);
+      const std::string out = (fs::path(opt.image_dir) / ("dev-" + scene.id + ".png")).string();
+      if (!cv::imwrite(out, tiled)) throw std::runtime_error(out + ": cannot be written");
+      r.image = "dev-" + scene.id + ".png";
+    }
+    r.runs.push_back(RunCameras("true cameras", true_cams, truth, seg, paper, soft, est));
+    if (!own_cams.empty())
+      r.runs.push_back(RunCameras("own calibration", own_cams, truth, seg, paper, soft, est));
+    results.push_back(std::move(r));
+  }
 
-    // ---- JSON (for tests and scripts) ----
-    if (!json_path.empty()) {
-      cv::FileStorage js(json_path, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
-      if (!js.isOpened()) throw std::runtime_error(json_path + ": cannot be written");
-      js << "points" << static_cast<double>(points) << "seed" << static_cast<double>(seed);
-      js << "scenes" << "[";
-      for (const SceneResult& r : results) {
-        js << "{" << "id" << r.scene.id << "exact_mm3" << r.scene.exact_mm3 << "hull_mm3" << r.scene.hull_mm3;
-        js << "views" << "[";
-        for (size_t i = 0; i < r.scene.views.size(); ++i) {
-          const MaskStats& s = r.seg_stats[i];
-          const MaskStats& p = r.paper_stats[i];
-          js << "{" << "camera" << r.scene.views[i].cam.key << "name" << r.scene.views[i].cam.name
-             << "area_true" << s.area_true << "area_seg" << s.area_seg << "iou" << s.iou << "area_error"
-             << s.area_error << "edge_offset_px" << s.edge_offset << "edge_error_px" << s.edge_error << "boundary_mean_px" << s.boundary_mean << "boundary_p95_px" << s.boundary_p95
-             << "boundary_max_px" << s.boundary_max << "paper_area" << p.area_seg << "paper_iou" << p.iou
-             << "}";
-        }
-        js << "]";
-        js << "cameras" << "[";
-        for (const CameraRun& run : r.runs) {
-          auto put = [&](const char* key, const Volume& v) {
-            js << key << "{" << "ok" << static_cast<int>(v.ok) << "volume_mm3" << v.v << "stderr_mm3" << v.se
-               << "points" << static_cast<double>(v.points) << "hit_fraction" << v.hit_fraction << "note"
-               << v.note << "}";
-          };
-          js << "{" << "label" << run.label;
-          put("true_masks", run.truth);
-          put("segmented", run.seg);
-          put("paper", run.paper);
-          put("element", run.element);
-          put("soft", run.soft);
-          js << "swap" << "[";
-          for (size_t i = 0; i < run.swap.size(); ++i)
-            js << "{" << "ok" << static_cast<int>(run.swap[i].ok) << "volume_mm3" << run.swap[i].v << "stderr_mm3"
-               << run.swap[i].se << "delta_mm3" << run.swap_delta[i].v << "delta_stderr_mm3" << run.swap_delta[i].se
-               << "}";
-          js << "]";
-          js << "grow" << "[";
-          for (const Volume& v : run.grow)
-            js << "{" << "ok" << static_cast<int>(v.ok) << "volume_mm3" << v.v << "stderr_mm3" << v.se << "}";
-          js << "]" << "}";
-        }
-        js << "]" << "}";
+  // ---- JSON (for tests and scripts) ----
+  if (!opt.json_path.empty()) {
+    cv::FileStorage js(opt.json_path, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
+    if (!js.isOpened()) throw std::runtime_error(opt.json_path + ": cannot be written");
+    js << "points" << static_cast<double>(opt.points) << "seed" << static_cast<double>(opt.seed);
+    js << "scenes" << "[";
+    for (const SceneResult& r : results) {
+      js << "{" << "id" << r.scene.id << "exact_mm3" << r.scene.exact_mm3 << "hull_mm3" << r.scene.hull_mm3;
+      js << "views" << "[";
+      for (size_t i = 0; i < r.scene.views.size(); ++i) {
+        const MaskStats& s = r.seg_stats[i];
+        const MaskStats& p = r.paper_stats[i];
+        js << "{" << "camera" << r.scene.views[i].cam.key << "name" << r.scene.views[i].cam.name
+           << "area_true" << s.area_true << "area_seg" << s.area_seg << "iou" << s.iou << "area_error"
+           << s.area_error << "edge_offset_px" << s.edge_offset << "edge_error_px" << s.edge_error << "boundary_mean_px" << s.boundary_mean << "boundary_p95_px" << s.boundary_p95
+           << "boundary_max_px" << s.boundary_max << "paper_area" << p.area_seg << "paper_iou" << p.iou
+           << "}";
       }
       js << "]";
-    }
-
-    // ---- Markdown ----
-    std::ostringstream md;
-    auto P = [&](const std::string& s) { md << s << "\n"; };
-    const double rel_se_hint = [&] {
-      double worst = 0;
-      for (const SceneResult& r : results)
-        for (const CameraRun& run : r.runs)
-          for (const Volume* v : {&run.truth, &run.seg})
-            if (v->ok && v->v > 0) worst = std::max(worst, v->se / v->v);
-      return worst;
-    }();
-    P("## Setting");
-    P("");
-    P(F("- Scenes: every entry of `ground_truth.json` with images and masks (%zu here); cameras matched to "
-        "images by the `camN` in the image name.",
-        results.size()));
-    if (!skipped.empty()) {
-      std::string list;
-      for (const std::string& s : skipped) list += (list.empty() ? "" : "; ") + s;
-      P("- Not evaluated: " + list + ".");
-    }
-    P(seg_dir.empty()
-          ? F("- Segmentation: lib's `Segmenter` on the BGR frames with the scene camera's empty-belt image as "
-              "reference, at silhouettesegment's defaults (method iterative, blur %d, open %d, close %d, "
-              "noise-factor %g, keep-largest %s, fill-holes %s): what `silhouettesegment background=...` does.",
-              element_params.blur, element_params.open, element_params.close, element_params.noise_factor,
-              element_params.keep_largest ? "true" : "false", element_params.fill_holes ? "true" : "false")
-          : "- Segmentation: masks read from `" + seg_dir + "` (`--segmented-masks`).");
-    P(F("- Soft edges (comparison): the same segmentation with `soft-edges=true`, each mask read through "
-        "`SubpixelView` (bilinear coverage at the projected point, inside from one half) on a %dx finer grid, in "
-        "its own tight box. The dense hull of ground_truth.json is carved from pixel-centre masks, so it is the "
-        "reference of the hard masks; a sub-pixel outline aims at the object's own cones instead.",
-        kSubpixelFactor));
-    P("- Paper's pipeline (comparison): the same `Segmenter` without a reference: grey, Gaussian, isodata "
-      "threshold, opening then closing.");
-    P("- Per view: IoU with the true mask; boundary distance = distance (px, Euclidean) from each boundary "
-      "pixel (a mask pixel with a 4-neighbour outside) of one mask to the nearest boundary pixel of the other, "
-      "both ways, pooled: mean and 95th percentile; signed area error (segmented - true) / true, and the same as a mean edge offset: the area difference "
-      "divided by the true outline's length (px, + = outwards); edge error: the pixels where the masks differ divided "
-      "by that length (px), the mean absolute displacement of the outline below the pixel grid's 1 px steps.");
-    P(F("- Volumes: `EstimateVolume`, Sobol' points with Owen scrambling, 8 randomizations, %llu points, seed "
-        "%llu. The true, segmented and swapped sets of one scene and one camera set share one box (the union of "
-        "their tight boxes) and the same points, so their differences come only from the pixels where the masks "
-        "differ. Largest relative standard error of any volume below: %.4f %%; a difference between two volumes "
-        "has at most the sum of their SEs.",
-        static_cast<unsigned long long>(points), static_cast<unsigned long long>(seed), 100 * rel_se_hint));
-    P("- \"swap\": the true set with that one view's segmented mask: the volume error that view's "
-      "segmentation causes on its own, estimated directly as the volume it gains minus the volume it loses "
-      "(each region counted on its own in the same box, +- the sum of their SEs). \"1 px growth\": the true set with that view's true mask grown by one "
-      "pixel (4-neighbour dilation, an edge offset of about 0.9 px): the volume's sensitivity to that view's "
-      "boundary, to read an edge offset as a volume error.");
-    P("- References: `visual_hull.volume_mm3` of ground_truth.json (dense carving of the true masks with the "
-      "true cameras) and the exact volume of the object.");
-    P(own.empty() ? "- Own calibration: not run (no `--calib`)."
-                  : "- Own calibration: `" + fs::path(calib).filename().string() +
-                        "` from `mcv-calibrate --rig` on the data's `calib/` folder.");
-    P("");
-
-    // Summary.
-    P("## Summary");
-    P("");
-    P("Volume error of the segmented masks (the product's measurement before adjustment), and of the true masks "
-      "(the floor of five-view silhouettes):");
-    P("");
-    P("| scene | exact (cm^3) | hull (cm^3) | cameras | true masks vs hull (%) | segmented (cm^3) | vs hull (%) | "
-      "vs exact (%) | paper's pipeline vs hull (%) |");
-    P("| --- | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: |");
-    std::vector<double> sum_abs(2, 0), sum_abs_exact(2, 0);
-    std::vector<int> count(2, 0);
-    for (const SceneResult& r : results) {
-      for (size_t k = 0; k < r.runs.size(); ++k) {
-        const CameraRun& run = r.runs[k];
-        const double hull = r.scene.hull_mm3;
-        P("| " + r.scene.id + " | " + F("%.3f", r.scene.exact_mm3 / 1000) + " | " +
-          (hull > 0 ? F("%.3f", hull / 1000) : "n/a") + " | " + run.label + " | " + Rel(run.truth, hull) + " | " +
-          (run.seg.ok ? F("%.3f", run.seg.v / 1000) : "n/a") + " | " + Rel(run.seg, hull) + " | " +
-          Rel(run.seg, r.scene.exact_mm3) + " | " + Rel(run.paper, hull) + " |");
-        if (run.seg.ok && hull > 0) {
-          sum_abs[k] += std::fabs(run.seg.v / hull - 1);
-          sum_abs_exact[k] += std::fabs(run.seg.v / r.scene.exact_mm3 - 1);
-          ++count[k];
-        }
-      }
-    }
-    P("");
-    for (size_t k = 0; k < 2; ++k) {
-      if (count[k] == 0) continue;
-      P(F("- Mean absolute error of the segmented masks against the dense hull, %s: **%.2f %%** over %d scenes "
-          "(issue #4: at most 2 %%, goal 0.5 %%); against the exact volume %.2f %%.",
-          k == 0 ? "true cameras" : "own calibration", 100 * sum_abs[k] / count[k], count[k],
-          100 * sum_abs_exact[k] / count[k]));
-    }
-    P("");
-
-    for (const SceneResult& r : results) {
-      const DevScene& s = r.scene;
-      P("## " + s.id + (s.object.empty() ? "" : " (" + s.object + ")"));
-      P("");
-      P(F("Exact volume %.3f cm^3; dense hull %s.", s.exact_mm3 / 1000,
-          s.hull_mm3 > 0 ? F("%.3f cm^3 (%s %% over exact)", s.hull_mm3 / 1000, Pct(s.hull_mm3 / s.exact_mm3 - 1).c_str()).c_str()
-                         : "not given"));
-      P("");
-      if (!r.image.empty()) {
-        P("![" + s.id + ": segmented-only pixels red, true-only blue](images/" + r.image + ")");
-        P("");
-        P("Segmented-only pixels red, true-only pixels blue; below each view, a 4x zoom of the 60 x 60 px window "
-          "where the two masks differ most.");
-        P("");
-      }
-      P("Per view (segmented masks; the volume columns: swap that view's segmented mask alone into the true "
-        "set, change against the true set):");
-      P("");
-      std::string head = "| view | true px | segmented px | area error (%) | edge offset (px) | edge error (px) | IoU | "
-                         "boundary mean (px) | boundary p95 (px) | threshold |";
-      std::string rule = "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |";
+      js << "cameras" << "[";
       for (const CameraRun& run : r.runs) {
-        head += " swap, " + run.label + " (%) |";
-        rule += " ---: |";
+        auto put = [&](const char* key, const Volume& v) {
+          js << key << "{" << "ok" << static_cast<int>(v.ok) << "volume_mm3" << v.v << "stderr_mm3" << v.se
+             << "points" << static_cast<double>(v.points) << "hit_fraction" << v.hit_fraction << "note"
+             << v.note << "}";
+        };
+        js << "{" << "label" << run.label;
+        put("true_masks", run.truth);
+        put("segmented", run.seg);
+        put("paper", run.paper);
+        put("element", run.element);
+        put("soft", run.soft);
+        js << "swap" << "[";
+        for (size_t i = 0; i < run.swap.size(); ++i)
+          js << "{" << "ok" << static_cast<int>(run.swap[i].ok) << "volume_mm3" << run.swap[i].v << "stderr_mm3"
+             << run.swap[i].se << "delta_mm3" << run.swap_delta[i].v << "delta_stderr_mm3" << run.swap_delta[i].se
+             << "}";
+        js << "]";
+        js << "grow" << "[";
+        for (const Volume& v : run.grow)
+          js << "{" << "ok" << static_cast<int>(v.ok) << "volume_mm3" << v.v << "stderr_mm3" << v.se << "}";
+        js << "]" << "}";
       }
-      head += " 1 px growth, " + r.runs.front().label + " (%) |";
-      rule += " ---: |";
-      P(head);
-      P(rule);
-      for (size_t i = 0; i < s.views.size(); ++i) {
-        const MaskStats& m = r.seg_stats[i];
-        std::string row = "| " + ViewLabel(s.views[i]) + F(" | %d | %d | ", m.area_true, m.area_seg) +
-                          Pct(m.area_error) + F(" | %+.3f | %.3f | %.4f | ", m.edge_offset, m.edge_error, m.iou) +
-                          (m.boundary_mean >= 0 ? F("%.3f | %.2f", m.boundary_mean, m.boundary_p95) : "n/a | n/a") +
-                          " | " + (r.seg_thresholds[i] >= 0 ? F("%.1f", r.seg_thresholds[i]) : "-") + " |";
-        for (const CameraRun& run : r.runs)
-          row += " " + (run.swap_delta[i].ok && run.truth.ok
-                            ? Pct(run.swap_delta[i].v / run.truth.v, 3) + " +- " + F("%.3f", 100 * run.swap_delta[i].se / run.truth.v)
-                            : "n/a") +
-                 " |";
-        const CameraRun& first = r.runs.front();
-        row += " " + (first.grow[i].ok && first.truth.ok ? Pct(first.grow[i].v / first.truth.v - 1, 3) : "n/a") + " |";
-        P(row);
-      }
-      // Sum of the swaps against the whole effect.
-      for (const CameraRun& run : r.runs) {
-        if (!run.truth.ok || !run.seg.ok) continue;
-        double sum = 0;
-        bool all = true;
-        for (const Volume& v : run.swap_delta) {
-          all = all && v.ok;
-          sum += v.v / run.truth.v;
-        }
-        if (all)
-          P(F("\n%s: the single-view effects add up to %s %%; all segmented masks together give %s %% "
-              "against the true masks.",
-              run.label.c_str(), Pct(sum, 3).c_str(), Pct(run.seg.v / run.truth.v - 1, 3).c_str()));
-      }
-      P("");
-      P("Volumes:");
-      P("");
-      P("| masks | cameras | volume (cm^3) +- SE | vs hull (%) | vs exact (%) | hit fraction |");
-      P("| --- | --- | ---: | ---: | ---: | ---: |");
-      for (const CameraRun& run : r.runs) {
-        const std::pair<const char*, const Volume*> rows[] = {
-            {"true", &run.truth},
-            {"segmented", &run.seg},
-            {"segmented, `Measure` at mcvolume's defaults (100,000 points)", &run.element},
-            {"segmented with soft-edges=true, sub-pixel test (`SubpixelView` x4)", &run.soft},
-            {"paper's pipeline", &run.paper}};
-        for (const auto& [name, v] : rows)
-          P(std::string("| ") + name + " | " + run.label + " | " + VolCell(*v) + " | " + Rel(*v, s.hull_mm3) +
-            " | " + Rel(*v, s.exact_mm3) + " | " + (v->ok ? F("%.3f", v->hit_fraction) : "n/a") + " |");
-      }
-      P("");
-      P("Paper's pipeline per view:");
-      P("");
-      P("| view | threshold (grey) | pixels | area error (%) | IoU | boundary mean (px) | boundary p95 (px) |");
-      P("| --- | ---: | ---: | ---: | ---: | ---: | ---: |");
-      for (size_t i = 0; i < s.views.size(); ++i) {
-        const MaskStats& m = r.paper_stats[i];
-        P("| " + ViewLabel(s.views[i]) + F(" | %.1f | %d | ", r.paper_thresholds[i], m.area_seg) + Pct(m.area_error) +
-          F(" | %.4f | ", m.iou) +
-          (m.boundary_mean >= 0 ? F("%.2f | %.2f", m.boundary_mean, m.boundary_p95) : "n/a | n/a") + " |");
-      }
-      P("");
+      js << "]" << "}";
     }
-
-    if (!own.empty() && !results.empty()) {
-      P("## Own calibration against the true cameras");
-      P("");
-      P("| camera | focal length (%) | principal point (px) | centre (mm) | rotation (deg) | RMS (px) |");
-      P("| --- | ---: | ---: | ---: | ---: | ---: |");
-      for (const DevView& v : results.front().scene.views) {
-        const Camera& t = v.cam.camera;
-        const Camera& o = own[v.cam.index];
-        const double df = std::max(std::fabs(o.K(0, 0) / t.K(0, 0) - 1), std::fabs(o.K(1, 1) / t.K(1, 1) - 1));
-        const double dc = std::hypot(o.K(0, 2) - t.K(0, 2), o.K(1, 2) - t.K(1, 2));
-        P("| " + v.cam.key + " " + v.cam.name +
-          F(" | %.3f | %.2f | %.2f | %.3f | %.3f |", 100 * df, dc, cv::norm(o.Centre() - t.Centre()),
-            RotationAngleDeg(o.R, t.R), o.rms_reprojection_error));
-      }
-      P("");
-    }
-
-    if (md_path.empty()) {
-      std::cout << md.str();
-    } else {
-      std::ofstream out(md_path);
-      out << md.str();
-      if (!out) throw std::runtime_error(md_path + ": cannot be written");
-    }
-    return 0;
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "mcv-dev-report: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "mcv-dev-report: %s\n", e.what());
-    return 1;
+    js << "]";
   }
+
+  // ---- Markdown ----
+  std::ostringstream md;
+  auto P = [&](const std::string& s) { md << s << "\n"; };
+  const double rel_se_hint = [&] {
+    double worst = 0;
+    for (const SceneResult& r : results)
+      for (const CameraRun& run : r.runs)
+        for (const Volume* v : {&run.truth, &run.seg})
+          if (v->ok && v->v > 0) worst = std::max(worst, v->se / v->v);
+    return worst;
+  }();
+  P("## Setting");
+  P("");
+  P(F("- Scenes: every entry of `ground_truth.json` with images and masks (%zu here); cameras matched to "
+      "images by the `camN` in the image name.",
+      results.size()));
+  if (!skipped.empty()) {
+    std::string list;
+    for (const std::string& s : skipped) list += (list.empty() ? "" : "; ") + s;
+    P("- Not evaluated: " + list + ".");
+  }
+  P(opt.seg_dir.empty()
+        ? F("- Segmentation: lib's `Segmenter` on the BGR frames with the scene camera's empty-belt image as "
+            "reference, at silhouettesegment's defaults (method iterative, blur %d, open %d, close %d, "
+            "noise-factor %g, keep-largest %s, fill-holes %s): what `silhouettesegment background=...` does.",
+            element_params.blur, element_params.open, element_params.close, element_params.noise_factor,
+            element_params.keep_largest ? "true" : "false", element_params.fill_holes ? "true" : "false")
+        : "- Segmentation: masks read from `" + opt.seg_dir + "` (`--segmented-masks`).");
+  P(F("- Soft edges (comparison): the same segmentation with `soft-edges=true`, each mask read through "
+      "`SubpixelView` (bilinear coverage at the projected point, inside from one half) on a %dx finer grid, in "
+      "its own tight box. The dense hull of ground_truth.json is carved from pixel-centre masks, so it is the "
+      "reference of the hard masks; a sub-pixel outline aims at the object's own cones instead.",
+      kSubpixelFactor));
+  P("- Paper's pipeline (comparison): the same `Segmenter` without a reference: grey, Gaussian, isodata "
+    "threshold, opening then closing.");
+  P("- Per view: IoU with the true mask; boundary distance = distance (px, Euclidean) from each boundary "
+    "pixel (a mask pixel with a 4-neighbour outside) of one mask to the nearest boundary pixel of the other, "
+    "both ways, pooled: mean and 95th percentile; signed area error (segmented - true) / true, and the same as a mean edge offset: the area difference "
+    "divided by the true outline's length (px, + = outwards); edge error: the pixels where the masks differ divided "
+    "by that length (px), the mean absolute displacement of the outline below the pixel grid's 1 px steps.");
+  P(F("- Volumes: `EstimateVolume`, Sobol' points with Owen scrambling, 8 randomizations, %llu points, seed "
+      "%llu. The true, segmented and swapped sets of one scene and one camera set share one box (the union of "
+      "their tight boxes) and the same points, so their differences come only from the pixels where the masks "
+      "differ. Largest relative standard error of any volume below: %.4f %%; a difference between two volumes "
+      "has at most the sum of their SEs.",
+      static_cast<unsigned long long>(opt.points), static_cast<unsigned long long>(opt.seed), 100 * rel_se_hint));
+  P("- \"swap\": the true set with that one view's segmented mask: the volume error that view's "
+    "segmentation causes on its own, estimated directly as the volume it gains minus the volume it loses "
+    "(each region counted on its own in the same box, +- the sum of their SEs). \"1 px growth\": the true set with that view's true mask grown by one "
+    "pixel (4-neighbour dilation, an edge offset of about 0.9 px): the volume's sensitivity to that view's "
+    "boundary, to read an edge offset as a volume error.");
+  P("- References: `visual_hull.volume_mm3` of ground_truth.json (dense carving of the true masks with the "
+    "true cameras) and the exact volume of the object.");
+  P(own.empty() ? "- Own calibration: not run (no `--calib`)."
+                : "- Own calibration: `" + fs::path(opt.calib).filename().string() +
+                      "` from `mcv-calibrate --rig` on the data's `calib/` folder.");
+  P("");
+
+  // Summary.
+  P("## Summary");
+  P("");
+  P("Volume error of the segmented masks (the product's measurement before adjustment), and of the true masks "
+    "(the floor of five-view silhouettes):");
+  P("");
+  P("| scene | exact (cm^3) | hull (cm^3) | cameras | true masks vs hull (%) | segmented (cm^3) | vs hull (%) | "
+    "vs exact (%) | paper's pipeline vs hull (%) |");
+  P("| --- | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: |");
+  std::vector<double> sum_abs(2, 0), sum_abs_exact(2, 0);
+  std::vector<int> count(2, 0);
+  for (const SceneResult& r : results) {
+    for (size_t k = 0; k < r.runs.size(); ++k) {
+      const CameraRun& run = r.runs[k];
+      const double hull = r.scene.hull_mm3;
+      P("| " + r.scene.id + " | " + F("%.3f", r.scene.exact_mm3 / 1000) + " | " +
+        (hull > 0 ? F("%.3f", hull / 1000) : "n/a") + " | " + run.label + " | " + Rel(run.truth, hull) + " | " +
+        (run.seg.ok ? F("%.3f", run.seg.v / 1000) : "n/a") + " | " + Rel(run.seg, hull) + " | " +
+        Rel(run.seg, r.scene.exact_mm3) + " | " + Rel(run.paper, hull) + " |");
+      if (run.seg.ok && hull > 0) {
+        sum_abs[k] += std::fabs(run.seg.v / hull - 1);
+        sum_abs_exact[k] += std::fabs(run.seg.v / r.scene.exact_mm3 - 1);
+        ++count[k];
+      }
+    }
+  }
+  P("");
+  for (size_t k = 0; k < 2; ++k) {
+    if (count[k] == 0) continue;
+    P(F("- Mean absolute error of the segmented masks against the dense hull, %s: **%.2f %%** over %d scenes "
+        "(issue #4: at most 2 %%, goal 0.5 %%); against the exact volume %.2f %%.",
+        k == 0 ? "true cameras" : "own calibration", 100 * sum_abs[k] / count[k], count[k],
+        100 * sum_abs_exact[k] / count[k]));
+  }
+  P("");
+
+  for (const SceneResult& r : results) {
+    const DevScene& s = r.scene;
+    P("## " + s.id + (s.object.empty() ? "" : " (" + s.object + ")"));
+    P("");
+    P(F("Exact volume %.3f cm^3; dense hull %s.", s.exact_mm3 / 1000,
+        s.hull_mm3 > 0 ? F("%.3f cm^3 (%s %% over exact)", s.hull_mm3 / 1000, Pct(s.hull_mm3 / s.exact_mm3 - 1).c_str()).c_str()
+                       : "not given"));
+    P("");
+    if (!r.image.empty()) {
+      P("![" + s.id + ": segmented-only pixels red, true-only blue](images/" + r.image + ")");
+      P("");
+      P("Segmented-only pixels red, true-only pixels blue; below each view, a 4x zoom of the 60 x 60 px window "
+        "where the two masks differ most.");
+      P("");
+    }
+    P("Per view (segmented masks; the volume columns: swap that view's segmented mask alone into the true "
+      "set, change against the true set):");
+    P("");
+    std::string head = "| view | true px | segmented px | area error (%) | edge offset (px) | edge error (px) | IoU | "
+                       "boundary mean (px) | boundary p95 (px) | threshold |";
+    std::string rule = "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |";
+    for (const CameraRun& run : r.runs) {
+      head += " swap, " + run.label + " (%) |";
+      rule += " ---: |";
+    }
+    head += " 1 px growth, " + r.runs.front().label + " (%) |";
+    rule += " ---: |";
+    P(head);
+    P(rule);
+    for (size_t i = 0; i < s.views.size(); ++i) {
+      const MaskStats& m = r.seg_stats[i];
+      std::string row = "| " + ViewLabel(s.views[i]) + F(" | %d | %d | ", m.area_true, m.area_seg) +
+                        Pct(m.area_error) + F(" | %+.3f | %.3f | %.4f | ", m.edge_offset, m.edge_error, m.iou) +
+                        (m.boundary_mean >= 0 ? F("%.3f | %.2f", m.boundary_mean, m.boundary_p95) : "n/a | n/a") +
+                        " | " + (r.seg_thresholds[i] >= 0 ? F("%.1f", r.seg_thresholds[i]) : "-") + " |";
+      for (const CameraRun& run : r.runs)
+        row += " " + (run.swap_delta[i].ok && run.truth.ok
+                          ? Pct(run.swap_delta[i].v / run.truth.v, 3) + " +- " + F("%.3f", 100 * run.swap_delta[i].se / run.truth.v)
+                          : "n/a") +
+               " |";
+      const CameraRun& first = r.runs.front();
+      row += " " + (first.grow[i].ok && first.truth.ok ? Pct(first.grow[i].v / first.truth.v - 1, 3) : "n/a") + " |";
+      P(row);
+    }
+    // Sum of the swaps against the whole effect.
+    for (const CameraRun& run : r.runs) {
+      if (!run.truth.ok || !run.seg.ok) continue;
+      double sum = 0;
+      bool all = true;
+      for (const Volume& v : run.swap_delta) {
+        all = all && v.ok;
+        sum += v.v / run.truth.v;
+      }
+      if (all)
+        P(F("\n%s: the single-view effects add up to %s %%; all segmented masks together give %s %% "
+            "against the true masks.",
+            run.label.c_str(), Pct(sum, 3).c_str(), Pct(run.seg.v / run.truth.v - 1, 3).c_str()));
+    }
+    P("");
+    P("Volumes:");
+    P("");
+    P("| masks | cameras | volume (cm^3) +- SE | vs hull (%) | vs exact (%) | hit fraction |");
+    P("| --- | --- | ---: | ---: | ---: | ---: |");
+    for (const CameraRun& run : r.runs) {
+      const std::pair<const char*, const Volume*> rows[] = {
+          {"true", &run.truth},
+          {"segmented", &run.seg},
+          {"segmented, `Measure` at mcvolume's defaults (100,000 points)", &run.element},
+          {"segmented with soft-edges=true, sub-pixel test (`SubpixelView` x4)", &run.soft},
+          {"paper's pipeline", &run.paper}};
+      for (const auto& [name, v] : rows)
+        P(std::string("| ") + name + " | " + run.label + " | " + VolCell(*v) + " | " + Rel(*v, s.hull_mm3) +
+          " | " + Rel(*v, s.exact_mm3) + " | " + (v->ok ? F("%.3f", v->hit_fraction) : "n/a") + " |");
+    }
+    P("");
+    P("Paper's pipeline per view:");
+    P("");
+    P("| view | threshold (grey) | pixels | area error (%) | IoU | boundary mean (px) | boundary p95 (px) |");
+    P("| --- | ---: | ---: | ---: | ---: | ---: | ---: |");
+    for (size_t i = 0; i < s.views.size(); ++i) {
+      const MaskStats& m = r.paper_stats[i];
+      P("| " + ViewLabel(s.views[i]) + F(" | %.1f | %d | ", r.paper_thresholds[i], m.area_seg) + Pct(m.area_error) +
+        F(" | %.4f | ", m.iou) +
+        (m.boundary_mean >= 0 ? F("%.2f | %.2f", m.boundary_mean, m.boundary_p95) : "n/a | n/a") + " |");
+    }
+    P("");
+  }
+
+  if (!own.empty() && !results.empty()) {
+    P("## Own calibration against the true cameras");
+    P("");
+    P("| camera | focal length (%) | principal point (px) | centre (mm) | rotation (deg) | RMS (px) |");
+    P("| --- | ---: | ---: | ---: | ---: | ---: |");
+    for (const DevView& v : results.front().scene.views) {
+      const Camera& t = v.cam.camera;
+      const Camera& o = own[v.cam.index];
+      const double df = std::max(std::fabs(o.K(0, 0) / t.K(0, 0) - 1), std::fabs(o.K(1, 1) / t.K(1, 1) - 1));
+      const double dc = std::hypot(o.K(0, 2) - t.K(0, 2), o.K(1, 2) - t.K(1, 2));
+      P("| " + v.cam.key + " " + v.cam.name +
+        F(" | %.3f | %.2f | %.2f | %.3f | %.3f |", 100 * df, dc, cv::norm(o.Centre() - t.Centre()),
+          RotationAngleDeg(o.R, t.R), o.rms_reprojection_error));
+    }
+    P("");
+  }
+
+  if (opt.md_path.empty()) {
+    std::cout << md.str();
+  } else {
+    std::ofstream out(opt.md_path);
+    out << md.str();
+    if (!out) throw std::runtime_error(opt.md_path + ": cannot be written");
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return tool::Main("mcv-dev-report", kUsage, argc, argv, ParseArgs, Run);
 }

@@ -24,6 +24,9 @@
 #include "render/renderer.h"
 #include "render/shapes.h"
 #include "segment/segmentation.h"
+#include "devdata.h"
+#include "tool.h"
+#include "scaled_rig.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -56,6 +59,7 @@ struct Options {
   uint64_t points = 100000;
   bool per_set = false;      // print each set's displacement error
   bool diag = false;         // dev: the segmentation's mean boundary offset per camera and object
+  std::string widths = "both";  // render: --width 640|1280|both
 };
 
 // One sequence's truth: the object's position at each set (index = set),
@@ -238,29 +242,6 @@ void Report(const std::string& sequence, const std::vector<TrackedObject>& done,
 
 // ---- the development sequence ----
 
-cv::Mat ReadMat(const cv::FileNode& n, const std::string& what) {
-  cv::Mat m;
-  if (n.empty()) throw std::runtime_error("missing " + what);
-  n >> m;
-  m.convertTo(m, CV_64F);
-  return m;
-}
-
-Camera DevCamera(const cv::FileStorage& fs, const std::string& key) {
-  const cv::FileNode n = fs[key];
-  if (n.empty()) throw std::runtime_error("gt_cameras_seq.yml: no camera " + key);
-  Camera c;
-  c.width = static_cast<int>(n["image_width"]);
-  c.height = static_cast<int>(n["image_height"]);
-  const cv::Mat K = ReadMat(n["camera_matrix"], key + ".camera_matrix");
-  const cv::Mat R = ReadMat(n["R"], key + ".R");
-  const cv::Mat t = ReadMat(n["t"], key + ".t");
-  c.K = cv::Matx33d(K.ptr<double>());
-  c.R = cv::Matx33d(R.ptr<double>());
-  c.t = cv::Vec3d(t.ptr<double>());
-  return c;
-}
-
 cv::Mat Read(const std::string& path, int flags) {
   cv::Mat m = cv::imread(path, flags);
   if (m.empty()) throw std::runtime_error(path + ": cannot be read");
@@ -269,42 +250,32 @@ cv::Mat Read(const std::string& path, int flags) {
 
 void RunDev(const Options& opt) {
   const std::string dir = opt.dev;
-  cv::FileStorage cams(dir + "/gt_cameras_seq.yml", cv::FileStorage::READ);
-  if (!cams.isOpened()) throw std::runtime_error(dir + "/gt_cameras_seq.yml: cannot be read");
-  const char* names[5] = {"cam0_top", "cam1_east", "cam2_north", "cam3_west", "cam4_south"};
+  const std::vector<devdata::DevCamera> cams =
+      devdata::LoadNamedCameras(dir + "/gt_cameras_seq.yml");
+  if (cams.size() < 5) throw std::runtime_error(dir + "/gt_cameras_seq.yml: no camera cam" +
+                                                std::to_string(cams.size()));
+  std::vector<std::string> names;  // "cam0_top": how the frames are filed
   std::vector<Camera> rig;
   std::vector<Segmenter> seg;
   for (int i = 0; i < 5; ++i) {
-    rig.push_back(DevCamera(cams, "cam" + std::to_string(i)));
+    names.push_back(cams[i].FileName());
+    rig.push_back(cams[i].camera);
     SegmentParams sp;
     sp.soft_edges = opt.soft_edges;
     seg.emplace_back(sp);
-    seg.back().SetBackground(Read(dir + "/background_seq/" + names[i] + ".jpg", cv::IMREAD_COLOR));
+    seg.back().SetBackground(Read(devdata::SequenceBackground(dir, names[i]), cv::IMREAD_COLOR));
   }
-  // Truth: seq_ground_truth.json read by cv::FileStorage (JSON).
-  cv::FileStorage gt(dir + "/seq_ground_truth.json", cv::FileStorage::READ);
-  if (!gt.isOpened()) throw std::runtime_error(dir + "/seq_ground_truth.json: cannot be read");
-  const cv::FileNode seq = gt["sequences"][0];
-  const std::string id = seq["id"];
-  const int frames = static_cast<int>(seq["n_frames"]);
-  const double fps = static_cast<double>(seq["fps"]);
+  const devdata::DevSequence seq = devdata::LoadSequence(dir);
+  const std::string id = seq.id;
+  const int frames = seq.frames;
+  const double fps = seq.fps;
   std::vector<TruthObject> truth;
-  for (auto it = seq["objects"].begin(); it != seq["objects"].end(); ++it) {
+  for (size_t j = 0; j < seq.objects.size(); ++j) {
     TruthObject t;
-    t.name = static_cast<std::string>((*it)["object"]) + " " + std::to_string(static_cast<int>((*it)["index"]));
-    t.volume_mm3 = static_cast<double>((*it)["volume_mm3"]);
+    t.name = seq.objects[j].object + " " + std::to_string(seq.objects[j].index);
+    t.volume_mm3 = seq.objects[j].volume_mm3;
+    for (const auto& [frame, position] : seq.position[j]) t.position[frame] = position;
     truth.push_back(t);
-  }
-  const cv::FileNode fr = seq["frames"];
-  for (auto it = fr.begin(); it != fr.end(); ++it) {
-    const int f = static_cast<int>((*it)["index"]);
-    const cv::FileNode objs = (*it)["objects"];
-    for (auto o = objs.begin(); o != objs.end(); ++o) {
-      const int j = static_cast<int>((*o)["index"]);
-      std::vector<double> t;
-      (*o)["t"] >> t;
-      truth[j].position[f] = cv::Vec3d(t[0], t[1], t[2]);
-    }
   }
   Runner run(opt);
   // --diag: (segmented area - exact area) / exact outline length, px, per object and camera.
@@ -312,14 +283,11 @@ void RunDev(const Options& opt) {
   std::vector<std::vector<int>> offset_n(truth.size(), std::vector<int>(5, 0));
   for (int f = 0; f < frames; ++f) {
     std::vector<View> views(5);
-    char file[64];
-    std::snprintf(file, sizeof file, "frame_%03d", f);
     for (int i = 0; i < 5; ++i) {
       views[i].camera = rig[i];
       if (opt.diag) {
-        const cv::Mat label = Read(dir + "/seq/" + id + "/mask_" + names[i] + "/" + file + ".png",
-                                   cv::IMREAD_UNCHANGED);
-        const cv::Mat rgb = Read(dir + "/seq/" + id + "/" + names[i] + "/" + file + ".jpg", cv::IMREAD_COLOR);
+        const cv::Mat label = Read(devdata::SequenceMask(dir, id, names[i], f), cv::IMREAD_UNCHANGED);
+        const cv::Mat rgb = Read(devdata::SequenceFrame(dir, id, names[i], f), cv::IMREAD_COLOR);
         const cv::Mat s = seg[i].Segment(ImageView::FromMat(rgb)).mask >= 128;
         for (size_t j = 0; j < truth.size(); ++j) {
           const cv::Mat own = (label & (1 << j)) != 0;
@@ -342,11 +310,10 @@ void RunDev(const Options& opt) {
         continue;
       }
       if (opt.exact_masks) {
-        const cv::Mat label = Read(dir + "/seq/" + id + "/mask_" + names[i] + "/" + file + ".png",
-                                   cv::IMREAD_UNCHANGED);
+        const cv::Mat label = Read(devdata::SequenceMask(dir, id, names[i], f), cv::IMREAD_UNCHANGED);
         views[i].mask = label != 0;
       } else {
-        const cv::Mat rgb = Read(dir + "/seq/" + id + "/" + names[i] + "/" + file + ".jpg", cv::IMREAD_COLOR);
+        const cv::Mat rgb = Read(devdata::SequenceFrame(dir, id, names[i], f), cv::IMREAD_COLOR);
         views[i].mask = seg[i].Segment(ImageView::FromMat(rgb)).mask.clone();
       }
     }
@@ -357,7 +324,7 @@ void RunDev(const Options& opt) {
     for (size_t j = 0; j < truth.size(); ++j) {
       std::printf("%s: missed exact pixels / outline length, px, per camera:", truth[j].name.c_str());
       for (int i = 0; i < 5; ++i)
-        std::printf(" %s %+.3f (%d)", names[i], offset_n[j][i] ? offset_sum[j][i] / offset_n[j][i] : 0.0,
+        std::printf(" %s %+.3f (%d)", names[i].c_str(), offset_n[j][i] ? offset_sum[j][i] / offset_n[j][i] : 0.0,
                     offset_n[j][i]);
       std::printf("\n");
     }
@@ -369,22 +336,6 @@ void RunDev(const Options& opt) {
 }
 
 // ---- renders of our own ----
-
-std::vector<Camera> RigAt(int width) {
-  std::vector<Camera> rig = DefaultRig();
-  if (width == 1280) return rig;
-  const double s = width / 1280.0;
-  const int height = width * 3 / 4;  // 640x480: the webcam's 4:3 frame, same focal length ratio
-  for (Camera& c : rig) {
-    c.width = width;
-    c.height = height;
-    c.K(0, 0) *= s;
-    c.K(1, 1) *= s;
-    c.K(0, 2) = (width - 1) / 2.0;
-    c.K(1, 2) = (height - 1) / 2.0;
-  }
-  return rig;
-}
 
 struct RenderCase {
   std::string name;
@@ -402,7 +353,7 @@ struct RenderCase {
 };
 
 void RunRender(const Options& opt, const RenderCase& rc, int width) {
-  const std::vector<Camera> rig = RigAt(width);
+  const std::vector<Camera> rig = devdata::DefaultRigAt(width);
   const cv::Vec3d centre = DefaultRigCentre();
   TruthObject truth;
   truth.name = rc.name;
@@ -496,64 +447,67 @@ std::vector<RenderCase> RenderCases() {
   return cases;
 }
 
-void Usage() {
-  std::fprintf(stderr,
-               "usage: mcv-passage-eval (--dev DIR | --render) [--masks exact|segmented] [--hard]\n"
-               "         [--only NAME] [--points N] [--max-outside M] [--blur SIGMA] [--rounds R]\n"
-               "         [--width 640|1280|both] [--per-set]\n");
+constexpr char kUsage[] =
+    "usage: mcv-passage-eval (--dev DIR | --render) [--masks exact|segmented] [--hard]\n"
+    "         [--only NAME] [--points N] [--max-outside M] [--blur SIGMA] [--rounds R]\n"
+    "         [--width 640|1280|both] [--per-set]\n";
+
+using tool::UsageError;
+
+Options ParseArgs(int argc, char** argv) {
+  Options opt;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::runtime_error(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--dev") opt.dev = next();
+    else if (a == "--render") opt.render = true;
+    else if (a == "--masks") opt.exact_masks = next() == "exact";
+    else if (a == "--hard") opt.soft_edges = false;
+    else if (a == "--only") opt.only = next();
+    else if (a == "--points") opt.points = std::stoull(next());
+    else if (a == "--max-outside") opt.passage.max_outside = std::stoi(next());
+    else if (a == "--blur") opt.passage.blur_sigma_px = std::stod(next());
+    else if (a == "--rounds") opt.passage.refine_rounds = std::stoi(next());
+    else if (a == "--width") opt.widths = next();
+    else if (a == "--per-set") opt.per_set = true;
+    else if (a == "--diag") opt.diag = true;
+    else if (a == "--known-motion") {  // mm per set (renders) along the belt
+      opt.passage.known_motion = true;
+      opt.passage.belt_velocity = cv::Vec3d(std::stod(next()), 0, 0);
+    }
+    else throw UsageError("");
+  }
+  if (opt.dev.empty() && !opt.render) throw UsageError("");
+  return opt;
+}
+
+// The table on stdout: the development sequence, then the renders.
+int Run(const Options& opt) {
+  std::printf("| sequence | object | exact cm³ | set median cm³ | median error %% | exact passage hull %% | passage cm³ | passage error %% | sets | views | alignment residual mm | true alignment error rms / max mm | CPU ms | note\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  if (!opt.dev.empty()) RunDev(opt);
+  if (opt.render)
+    for (const RenderCase& rc : RenderCases()) {
+      if (!opt.only.empty() && rc.name.find(opt.only) == std::string::npos) continue;
+      if (opt.widths == "both" || opt.widths == "640") RunRender(opt, rc, 640);
+      if (opt.widths == "both" || opt.widths == "1280") RunRender(opt, rc, 1280);
+    }
+  double sum_abs = 0;
+  int n = 0;
+  for (const Row& r : g_rows)
+    if (r.exact > 0 && r.sets > 0) {
+      sum_abs += std::abs(100 * (r.passage / r.exact - 1));
+      n++;
+    }
+  if (n) std::printf("\nmean absolute passage error: %.2f %% over %d objects\n", sum_abs / n, n);
+  return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  Options opt;
-  std::string widths = "both";
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::runtime_error(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--dev") opt.dev = next();
-      else if (a == "--render") opt.render = true;
-      else if (a == "--masks") opt.exact_masks = next() == "exact";
-      else if (a == "--hard") opt.soft_edges = false;
-      else if (a == "--only") opt.only = next();
-      else if (a == "--points") opt.points = std::stoull(next());
-      else if (a == "--max-outside") opt.passage.max_outside = std::stoi(next());
-      else if (a == "--blur") opt.passage.blur_sigma_px = std::stod(next());
-      else if (a == "--rounds") opt.passage.refine_rounds = std::stoi(next());
-      else if (a == "--width") widths = next();
-      else if (a == "--per-set") opt.per_set = true;
-      else if (a == "--diag") opt.diag = true;
-      else if (a == "--known-motion") {  // mm per set (renders) along the belt
-        opt.passage.known_motion = true;
-        opt.passage.belt_velocity = cv::Vec3d(std::stod(next()), 0, 0);
-      }
-      else { Usage(); return 2; }
-    }
-    if (opt.dev.empty() && !opt.render) { Usage(); return 2; }
-    std::printf("| sequence | object | exact cm³ | set median cm³ | median error %% | exact passage hull %% | passage cm³ | passage error %% | sets | views | alignment residual mm | true alignment error rms / max mm | CPU ms | note\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-    if (!opt.dev.empty()) RunDev(opt);
-    if (opt.render)
-      for (const RenderCase& rc : RenderCases()) {
-        if (!opt.only.empty() && rc.name.find(opt.only) == std::string::npos) continue;
-        if (widths == "both" || widths == "640") RunRender(opt, rc, 640);
-        if (widths == "both" || widths == "1280") RunRender(opt, rc, 1280);
-      }
-    double sum_abs = 0;
-    int n = 0;
-    for (const Row& r : g_rows)
-      if (r.exact > 0 && r.sets > 0) {
-        sum_abs += std::abs(100 * (r.passage / r.exact - 1));
-        n++;
-      }
-    if (n) std::printf("\nmean absolute passage error: %.2f %% over %d objects\n", sum_abs / n, n);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "mcv-passage-eval: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+  return tool::Main("mcv-passage-eval", kUsage, argc, argv, ParseArgs, Run);
 }

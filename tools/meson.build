@@ -4,15 +4,21 @@
 mcv_fit_input = static_library('mcv-fit-input', 'fit_input.cc', dependencies : mcv_dep)
 mcv_fit_input_dep = declare_dependency(link_with : mcv_fit_input,
   include_directories : include_directories('.'), dependencies : mcv_dep)
+# The development data's reader (tools/devdata), shared by the tools and
+# tests that use data/dev.
+mcv_devdata = static_library('mcv-devdata', 'devdata/devdata.cc', 'devdata/scaled_rig.cc',
+  dependencies : mcv_dep)
+mcv_devdata_dep = declare_dependency(link_with : mcv_devdata,
+  include_directories : include_directories('devdata'), dependencies : mcv_dep)
 mcv_fit_adjustment = executable('mcv-fit-adjustment', 'mcv-fit-adjustment.cc',
   dependencies : mcv_fit_input_dep, install : true)
 mcv_accuracy = executable('mcv-accuracy', 'mcv-accuracy.cc',
-  dependencies : mcv_dep, install : false)
+  dependencies : mcv_devdata_dep, install : false)
 # The development-renders report with per-view diagnostics
 # (scripts/dev-report.sh runs it and writes docs/ACCURACY-DEV.md).
 mcv_dev_report = executable('mcv-dev-report', 'mcv-dev-report.cc',
-  dependencies : mcv_dep, install : false)
+  dependencies : mcv_devdata_dep, install : false)
 # The passage hull against the exact volume on moving-belt sequences: the
 # development sequence and renders of our own (docs/ACCURACY.md, belt).
 mcv_passage_eval = executable('mcv-passage-eval', 'mcv-passage-eval.cc',
-  dependencies : mcv_dep, install : false)
+  dependencies : mcv_devdata_dep, install : false)

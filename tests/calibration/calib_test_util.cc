@@ -1,7 +1,6 @@
 #include "calib_test_util.h"
 
 #include <gtest/gtest.h>
-#include <opencv2/core/persistence.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -72,28 +71,16 @@ std::string MakeTempDir(const std::string& prefix) {
   return tmpl;
 }
 
-std::vector<Camera> LoadDevTruth(const std::string& path) {
-  cv::FileStorage fs(path, cv::FileStorage::READ);
-  if (!fs.isOpened()) throw std::runtime_error(path + ": cannot open");
-  std::vector<Camera> cams;
-  for (int i = 0;; ++i) {
-    const cv::FileNode n = fs["cam" + std::to_string(i)];
-    if (n.empty()) break;
-    Camera c;
-    c.width = static_cast<int>(n["image_width"]);
-    c.height = static_cast<int>(n["image_height"]);
-    cv::Mat K, dist, R, t;
-    n["camera_matrix"] >> K;
-    n["distortion_coefficients"] >> dist;
-    n["R"] >> R;
-    n["t"] >> t;
-    c.K = cv::Matx33d(K);
-    c.distortion.assign(dist.begin<double>(), dist.end<double>());
-    c.R = cv::Matx33d(R);
-    c.t = cv::Vec3d(t.reshape(1, 3));
-    cams.push_back(c);
+std::string g_tool;
+
+int ToolTestMain(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s PATH_TO_MCV_CALIBRATE [gtest options]\n", argv[0]);
+    return 2;
   }
-  return cams;
+  g_tool = argv[1];
+  return RUN_ALL_TESTS();
 }
 
 }  // namespace mcv::test

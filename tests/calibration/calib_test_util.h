@@ -34,7 +34,11 @@ void ExpectWithinTolerance(const CameraErrors& e, const std::string& what);
 // A fresh empty folder under the system temp dir.
 std::string MakeTempDir(const std::string& prefix);
 
-// Cameras of the dev data's gt_cameras.yml (cam0..cam4 maps with R and t).
-std::vector<Camera> LoadDevTruth(const std::string& path);
+// The mcv-calibrate binary the tests below run (the first argument).
+extern std::string g_tool;
+
+// main() of a test that runs the binary: takes its path from argv[1] into
+// g_tool, then runs every test.
+int ToolTestMain(int argc, char** argv);
 
 }  // namespace mcv::test

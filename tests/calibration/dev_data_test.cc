@@ -3,11 +3,11 @@
 // per camera): all five cameras against gt_cameras.yml.
 #include "calib_test_util.h"
 #include "core/calibration.h"
+#include "devdata.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 
 namespace fs = std::filesystem;
@@ -15,15 +15,15 @@ namespace fs = std::filesystem;
 namespace mcv {
 namespace {
 
-std::string g_tool;
+using test::g_tool;
 
 TEST(DevData, FiveCamerasMatchTheTruth) {
-  const char* env = std::getenv("MCV_DEV_DATA");
-  if (!env || !fs::is_directory(fs::path(env) / "calib"))
-    GTEST_SKIP() << "MCV_DEV_DATA (" << (env ? env : "unset")
+  const std::string env = devdata::DirFromEnv();
+  if (env.empty() || !fs::is_directory(fs::path(env) / "calib"))
+    GTEST_SKIP() << "MCV_DEV_DATA (" << (env.empty() ? "unset" : env)
                  << ") has no calib/ folder: dev data not present, test skipped";
   const fs::path dev(env);
-  const std::vector<Camera> truth = test::LoadDevTruth((dev / "gt_cameras.yml").string());
+  const std::vector<Camera> truth = devdata::LoadCameras((dev / "gt_cameras.yml").string());
   ASSERT_EQ(truth.size(), 5u);
   const std::string out = test::MakeTempDir("mcv-calib-dev");
   const test::RunResult r = test::RunTool(
@@ -49,12 +49,4 @@ TEST(DevData, FiveCamerasMatchTheTruth) {
 }  // namespace
 }  // namespace mcv
 
-int main(int argc, char** argv) {
-  ::testing::InitGoogleTest(&argc, argv);
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: %s PATH_TO_MCV_CALIBRATE [gtest options]\n", argv[0]);
-    return 2;
-  }
-  mcv::g_tool = argv[1];
-  return RUN_ALL_TESTS();
-}
+int main(int argc, char** argv) { return mcv::test::ToolTestMain(argc, argv); }

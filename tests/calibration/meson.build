@@ -17,6 +17,6 @@ test('calib-tool', calib_tool_test, args : [mcv_calibrate],
 
 calib_dev_test = executable('calib-dev-data-test',
   'dev_data_test.cc', calib_test_support,
-  dependencies : [mcv_dep, gtest_dep])
+  dependencies : [mcv_devdata_dep, gtest_dep])
 test('calib-dev-data', calib_dev_test, args : [mcv_calibrate],
   env : test_env, suite : 'calibration', timeout : 300)

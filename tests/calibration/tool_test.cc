@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 namespace mcv {
 namespace {
 
-std::string g_tool;
+using test::g_tool;
 
 class Tool : public ::testing::Test {
  protected:
@@ -273,12 +273,4 @@ TEST_F(Tool, RigCameraWhoseBeltImageShowsNoBoard) {
 }  // namespace
 }  // namespace mcv
 
-int main(int argc, char** argv) {
-  ::testing::InitGoogleTest(&argc, argv);
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: %s PATH_TO_MCV_CALIBRATE [gtest options]\n", argv[0]);
-    return 2;
-  }
-  mcv::g_tool = argv[1];
-  return RUN_ALL_TESTS();
-}
+int main(int argc, char** argv) { return mcv::test::ToolTestMain(argc, argv); }

@@ -4,7 +4,7 @@ test('end-to-end pipelines', e2e_pipeline_test,
   env : test_env, suite : 'e2e', depends : mcvolume_plugin, timeout : 300)
 
 e2e_scripts_test = executable('e2e_scripts_test', 'scripts_test.cc',
-  include_directories : test_inc, dependencies : [mcv_dep, gtest_dep, gst_dep])
+  include_directories : test_inc, dependencies : [mcv_devdata_dep, gtest_dep, gst_dep])
 test('pipeline scripts', e2e_scripts_test,
   env : test_env, suite : 'e2e', depends : mcvolume_plugin, timeout : 300)
 

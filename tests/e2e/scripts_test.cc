@@ -10,6 +10,7 @@
 #include "core/calibration.h"
 #include "core/measure.h"
 #include "core/record.h"
+#include "devdata.h"
 #include "render/renderer.h"
 #include "render/shapes.h"
 #include "run_command.h"
@@ -73,25 +74,7 @@ TEST(Scripts, SyntheticDemoPrintsMeasuredAndTrueVolume) {
 
 // The development rig's true cameras, as a rig file of ours.
 std::string TrueRigFile(const std::string& dev) {
-  cv::FileStorage fs(dev + "/gt_cameras.yml", cv::FileStorage::READ);
-  std::vector<mcv::Camera> cams;
-  for (int i = 0;; ++i) {
-    const cv::FileNode n = fs["cam" + std::to_string(i)];
-    if (n.empty()) break;
-    mcv::Camera c;
-    c.width = static_cast<int>(n["image_width"]);
-    c.height = static_cast<int>(n["image_height"]);
-    cv::Mat K, d, R, t;
-    n["camera_matrix"] >> K;
-    n["distortion_coefficients"] >> d;
-    n["R"] >> R;
-    n["t"] >> t;
-    c.K = cv::Matx33d(K.ptr<double>());
-    c.distortion.assign(d.begin<double>(), d.end<double>());
-    c.R = cv::Matx33d(R.ptr<double>());
-    c.t = cv::Vec3d(t.ptr<double>());
-    cams.push_back(c);
-  }
+  const std::vector<mcv::Camera> cams = mcv::devdata::LoadCameras(dev + "/gt_cameras.yml");
   const std::string path =
       std::string(g_get_tmp_dir()) + "/mcv-dev-true-rig-" + std::to_string(getpid()) + ".yml";
   mcv::SaveRig(path, cams);

@@ -20,7 +20,7 @@ test('objects sharing a view', production_shared_views_test,
   env : test_env, suite : 'production', timeout : 600)
 
 production_passage_test = executable('production_passage_test', 'passage_test.cc',
-  dependencies : [mcv_dep, gtest_dep])
+  dependencies : [mcv_devdata_dep, gtest_dep])
 # Suite 'passage' as well: the heaviest test, to be run or left out by name.
 test('passage hull', production_passage_test,
   env : test_env, suite : ['production', 'passage'], timeout : 600)

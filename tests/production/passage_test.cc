@@ -16,6 +16,7 @@
 #include "core/objects.h"
 #include "core/passage.h"
 #include "core/tracker.h"
+#include "scaled_rig.h"
 #include "render/renderer.h"
 #include "render/shapes.h"
 
@@ -27,21 +28,7 @@
 namespace mcv {
 namespace {
 
-std::vector<Camera> RigAt(int width) {
-  std::vector<Camera> rig = DefaultRig();
-  if (width == 1280) return rig;
-  const double s = width / 1280.0;
-  const int height = width * 3 / 4;
-  for (Camera& c : rig) {
-    c.width = width;
-    c.height = height;
-    c.K(0, 0) *= s;
-    c.K(1, 1) *= s;
-    c.K(0, 2) = (width - 1) / 2.0;
-    c.K(1, 2) = (height - 1) / 2.0;
-  }
-  return rig;
-}
+using devdata::DefaultRigAt;
 
 using ShapeAt = std::function<std::shared_ptr<const Shape>(const cv::Vec3d& position, double x)>;
 
@@ -68,7 +55,7 @@ struct Passage {
 // set's own volume).
 Passage RenderPassage(int width, const ShapeAt& shape_at, double step_mm, double y_mm,
                       double span_mm = 200) {
-  const std::vector<Camera> rig = RigAt(width);
+  const std::vector<Camera> rig = DefaultRigAt(width);
   Passage p;
   MeasureParams mp;
   mp.estimator.points = 20000;
@@ -142,7 +129,7 @@ ShapeAt Ellipsoid(const cv::Vec3d& axes, double yaw_deg, double roll_deg_per_mm 
 }
 
 TEST(PassageSet, CropsAreViewsOfTheSamePixels) {
-  const std::vector<Camera> rig = RigAt(640);
+  const std::vector<Camera> rig = DefaultRigAt(640);
   Scene scene;
   scene.Add(MakeSphere(DefaultRigCentre() + cv::Vec3d(10, 5, 30), 30));
   std::vector<View> views(rig.size());
@@ -171,7 +158,7 @@ TEST(PassageSet, CropsAreViewsOfTheSamePixels) {
 }
 
 TEST(PassageSet, ViewsAtTheBorderAreLeftOut) {
-  const std::vector<Camera> rig = RigAt(640);
+  const std::vector<Camera> rig = DefaultRigAt(640);
   Scene scene;
   // Far east: the ball leaves some views.
   scene.Add(MakeSphere(DefaultRigCentre() + cv::Vec3d(230, 0, 30), 30));
@@ -240,7 +227,7 @@ TEST_P(PassageVolume, WithinHalfAPercentOfTheExactPassageHull) {
   EXPECT_GT(se, 0);
   EXPECT_LT(se, 0.002 * exact);
   const VolumeEstimate hull =
-      ExactPassageHull(RigAt(c.width), p, r,
+      ExactPassageHull(DefaultRigAt(c.width), p, r,
                        Pose::FromYawRollPitch(yaw, 0, 0, {0, 0, 0}).R * cv::Matx33d::diag(axes),
                        cv::Vec3d(0, 0, axes[2]));
   EXPECT_GE(hull.volume_mm3, exact);
@@ -305,16 +292,22 @@ TEST(Passage, TooFewSetsIsTheMedian) {
   EXPECT_DOUBLE_EQ(r.set_volume_mm3, 0.5 * (two[0].volume_mm3 + two[1].volume_mm3));
 }
 
-TEST(Tracker, PassageGivesOneRecordFromEveryView) {
-  const Passage p = RenderPassage(640, Ball(30), 12, 10);
-  TrackerParams tp;
-  tp.combine = CombineKind::kPassage;
-  tp.passage.estimator.points = 50000;
+// The passage's observations through a tracker, one set at a time.
+std::vector<TrackedObject> Track(const Passage& p, const TrackerParams& tp) {
   ObjectTracker tracker(tp);
   std::vector<TrackedObject> out;
   for (const Observation& o : p.observations)
     for (TrackedObject& t : tracker.UpdateObjects({o})) out.push_back(std::move(t));
   for (TrackedObject& t : tracker.FinishObjects()) out.push_back(std::move(t));
+  return out;
+}
+
+TEST(Tracker, PassageGivesOneRecordFromEveryView) {
+  const Passage p = RenderPassage(640, Ball(30), 12, 10);
+  TrackerParams tp;
+  tp.combine = CombineKind::kPassage;
+  tp.passage.estimator.points = 50000;
+  const std::vector<TrackedObject> out = Track(p, tp);
   ASSERT_EQ(out.size(), 1u);
   const TrackedObject& t = out[0];
   ASSERT_TRUE(t.passage_tried);
@@ -350,11 +343,7 @@ TEST(Tracker, PassageViewsAreBounded) {
   tp.combine = CombineKind::kPassage;
   tp.max_passage_views = 40;
   tp.passage.estimator.points = 20000;
-  ObjectTracker tracker(tp);
-  std::vector<TrackedObject> out;
-  for (const Observation& o : p.observations)
-    for (TrackedObject& t : tracker.UpdateObjects({o})) out.push_back(std::move(t));
-  for (TrackedObject& t : tracker.FinishObjects()) out.push_back(std::move(t));
+  const std::vector<TrackedObject> out = Track(p, tp);
   ASSERT_EQ(out.size(), 1u);
   ASSERT_TRUE(out[0].passage.ok) << out[0].passage.note;
   EXPECT_LE(out[0].passage.views_used, 40);

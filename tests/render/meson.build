@@ -6,7 +6,7 @@ render_unit_tests = {
 }
 foreach name, src : render_unit_tests
   exe = executable('render_' + name + '_test', src,
-    dependencies : [mcv_dep, gtest_dep, opencv_dep],
+    dependencies : [mcv_devdata_dep, gtest_dep, opencv_dep],
     include_directories : [test_inc])
   test('render_' + name, exe, env : test_env, suite : 'render', timeout : 300)
 endforeach

@@ -3,6 +3,7 @@
 // the realistic look; determinism; timings.
 #include "core/calibration.h"
 #include "render/renderer.h"
+#include "devdata.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -12,6 +13,7 @@
 #include <ctime>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <cstdlib>
 #include <set>
 #include <string>
@@ -89,40 +91,35 @@ TEST(RendererTest, SphereMaskIsTheAnalyticConic) {
   ExpectMaskEqualsConic(distorted, cv::Vec3d(60, -90, 25), 25, "distorted camera");
 }
 
-// A camera of the dev data's gt_cameras.yml (its own key names).
-Camera DevCamera(const cv::FileNode& node) {
-  Camera cam;
-  cam.width = static_cast<int>(node["image_width"]);
-  cam.height = static_cast<int>(node["image_height"]);
-  cv::Mat K, d, R, t;
-  node["camera_matrix"] >> K;
-  node["distortion_coefficients"] >> d;
-  node["R"] >> R;
-  node["t"] >> t;
-  cam.K = cv::Matx33d(K.ptr<double>());
-  cam.distortion.assign(d.begin<double>(), d.end<double>());
-  cam.R = cv::Matx33d(R.ptr<double>());
-  cam.t = cv::Vec3d(t.ptr<double>());
-  return cam;
+// The dev data's true cameras (gt_cameras.yml), none when MCV_DEV_DATA is
+// not set or holds no cameras.
+std::vector<Camera> DevCameras() {
+  const std::string dir = devdata::DirFromEnv();
+  if (dir.empty() || !std::filesystem::is_regular_file(dir + "/gt_cameras.yml")) return {};
+  return devdata::LoadCameras(dir + "/gt_cameras.yml");
+}
+
+// s01_ball_a: the ball mesh (an icosphere of 81920 triangles with the
+// sphere's volume, radius 36.80166 at the vertices) resting at (80, -50);
+// its image `kind` ("mask_" or "rgb_") from camera i, as Cycles rendered it.
+constexpr double kDevBallRadius = 36.80166244506836;
+std::string DevBallImage(const char* kind, int i) {
+  const char* names[] = {"top", "east", "north", "west", "south"};
+  return devdata::DirFromEnv() + "/static/s01_ball_a/" + kind + "cam" + std::to_string(i) + "_" +
+         names[i] + ".png";
 }
 
 TEST(RendererTest, MasksAgreeWithTheIndependentRenderer) {
-  const char* dev = std::getenv("MCV_DEV_DATA");
-  const std::string dir = dev ? dev : "";
-  cv::FileStorage fs;
-  if (dir.empty() || !fs.open(dir + "/gt_cameras.yml", cv::FileStorage::READ))
-    GTEST_SKIP() << "dev data not found (MCV_DEV_DATA)";
-  // s01_ball_a: the ball mesh (an icosphere of 81920 triangles with the
-  // sphere's volume, radius 36.80166 at the vertices) resting at (80, -50).
-  const double r = 36.80166244506836;
-  const char* names[] = {"top", "east", "north", "west", "south"};
+  const std::vector<Camera> cams = DevCameras();
+  if (cams.empty()) GTEST_SKIP() << "dev data not found (MCV_DEV_DATA)";
+  ASSERT_EQ(cams.size(), 5u);
+  const double r = kDevBallRadius;
   for (int i = 0; i < 5; ++i) {
-    const Camera cam = DevCamera(fs["cam" + std::to_string(i)]);
+    const Camera& cam = cams[i];
     Scene scene;
     scene.Add(MakeSphere(cv::Vec3d(80, -50, r), r));
     const cv::Mat mask = RenderMask(cam, scene);
-    const std::string path = dir + "/static/s01_ball_a/mask_cam" + std::to_string(i) + "_" +
-                             names[i] + ".png";
+    const std::string path = DevBallImage("mask_", i);
     const cv::Mat theirs = cv::imread(path, cv::IMREAD_GRAYSCALE);
     ASSERT_FALSE(theirs.empty()) << path;
     cv::Mat both, either;
@@ -147,24 +144,18 @@ TEST(RendererTest, RealisticLooksLikeTheIndependentRenderer) {
   // The realistic style against Blender Cycles' renders of the same ball
   // from the same cameras: belt, floor, shading and shadow agree to a few
   // grey levels on average (their render noise is 0.5-2.5 levels).
-  const char* dev = std::getenv("MCV_DEV_DATA");
-  const std::string dir = dev ? dev : "";
-  cv::FileStorage fs;
-  if (dir.empty() || !fs.open(dir + "/gt_cameras.yml", cv::FileStorage::READ))
-    GTEST_SKIP() << "dev data not found (MCV_DEV_DATA)";
-  const double r = 36.80166244506836;
-  const char* names[] = {"top", "east", "north", "west", "south"};
+  const std::vector<Camera> cams = DevCameras();
+  if (cams.empty()) GTEST_SKIP() << "dev data not found (MCV_DEV_DATA)";
+  ASSERT_EQ(cams.size(), 5u);
   for (int i = 0; i < 5; ++i) {
-    const Camera cam = DevCamera(fs["cam" + std::to_string(i)]);
     Scene scene;
     scene.style = SceneStyle::kRealistic;
-    scene.Add(MakeSphere(cv::Vec3d(80, -50, r), r));
-    const std::string path = dir + "/static/s01_ball_a/rgb_cam" + std::to_string(i) + "_" +
-                             names[i] + ".png";
+    scene.Add(MakeSphere(cv::Vec3d(80, -50, kDevBallRadius), kDevBallRadius));
+    const std::string path = DevBallImage("rgb_", i);
     const cv::Mat theirs = cv::imread(path, cv::IMREAD_GRAYSCALE);
     ASSERT_FALSE(theirs.empty()) << path;
     cv::Mat mine, diff;
-    cv::cvtColor(RenderBGR(cam, scene), mine, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(RenderBGR(cams[i], scene), mine, cv::COLOR_BGR2GRAY);
     cv::absdiff(mine, theirs, diff);
     const double mean_diff = cv::mean(diff)[0];
     std::printf("dev camera %d: mean |grey difference| to Cycles %.2f\n", i, mean_diff);

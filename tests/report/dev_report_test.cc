@@ -6,6 +6,7 @@
 //
 //   report-dev-test PATH/TO/mcv-dev-report
 #include "segment/segmentation.h"
+#include "devdata.h"
 
 #include <gst/gst.h>
 #include <gtest/gtest.h>
@@ -42,24 +43,15 @@ struct GtScene {
 
 GtScene FirstScene() {
   GtScene s;
-  cv::FileStorage gt(g_dev + "/ground_truth.json", cv::FileStorage::READ);
-  const cv::FileNode root = gt.root();
-  for (auto top = root.begin(); top != root.end(); ++top) {
-    if (!(*top).isSeq()) continue;
-    for (auto it = (*top).begin(); it != (*top).end(); ++it) {
-      const cv::FileNode n = *it;
-      if (!n.isMap() || !n["images"].isSeq() || !n["masks"].isSeq()) continue;
-      s.id = static_cast<std::string>(n["id"]);
-      s.exact = static_cast<double>(n["volume_mm3"]);
-      s.hull = static_cast<double>(n["visual_hull"]["volume_mm3"]);
-      s.hull_err = static_cast<double>(n["visual_hull"]["numerical_error_mm3"]);
-      for (auto m = n["masks"].begin(); m != n["masks"].end(); ++m)
-        s.masks.push_back(g_dev + "/" + static_cast<std::string>(*m));
-      for (auto m = n["mask_pixels"].begin(); m != n["mask_pixels"].end(); ++m)
-        s.mask_pixels.push_back(static_cast<int>(*m));
-      return s;
-    }
-  }
+  const std::vector<mcv::devdata::DevScene> scenes = mcv::devdata::LoadScenes(g_dev);
+  if (scenes.empty()) return s;
+  const mcv::devdata::DevScene& first = scenes.front();
+  s.id = first.id;
+  s.exact = first.exact_mm3;
+  s.hull = first.hull_mm3;
+  s.hull_err = first.hull_err_mm3;
+  for (const std::string& m : first.masks) s.masks.push_back(g_dev + "/" + m);
+  s.mask_pixels = first.mask_pixels;
   return s;
 }
 
@@ -345,10 +337,9 @@ int main(int argc, char** argv) {
     return 1;
   }
   g_tool = argv[1];
-  const char* env = std::getenv("MCV_DEV_DATA");
-  g_dev = env ? env : "";
+  g_dev = mcv::devdata::DirFromEnv();
   if (g_dev.empty() || !fs::exists(g_dev + "/ground_truth.json")) {
-    std::printf("SKIP: no development data (MCV_DEV_DATA=%s)\n", env ? env : "unset");
+    std::printf("SKIP: no development data (MCV_DEV_DATA=%s)\n", g_dev.empty() ? "unset" : g_dev.c_str());
     return 77;
   }
   return RUN_ALL_TESTS();

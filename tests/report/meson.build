@@ -3,6 +3,6 @@
 # (exit 77) without MCV_DEV_DATA.
 report_dev_test = executable('report-dev-test', 'dev_report_test.cc',
   include_directories : test_inc,
-  dependencies : [mcv_dep, dependency('gtest', main : false), gst_dep, opencv_dep])
+  dependencies : [mcv_devdata_dep, dependency('gtest', main : false), gst_dep, opencv_dep])
 test('report-dev', report_dev_test, args : [mcv_dev_report],
   env : test_env, suite : 'report', depends : mcvolume_plugin, timeout : 300)

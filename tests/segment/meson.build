@@ -9,7 +9,7 @@ test('segmentation', segmentation_test, env : test_env, suite : 'segment')
 segmentation_dev_test = executable('segmentation_dev_test',
   'segmentation_dev_test.cc',
   include_directories : test_inc,
-  dependencies : [mcv_dep, gtest_dep, opencv_dep])
+  dependencies : [mcv_devdata_dep, gtest_dep, opencv_dep])
 test('segmentation-dev-renders', segmentation_dev_test, env : test_env, suite : 'segment',
   timeout : 120)
 
@@ -23,7 +23,7 @@ test('silhouettesegment-element', silhouettesegment_element_test, env : test_env
 soft_edges_dev_test = executable('soft_edges_dev_test',
   'soft_edges_dev_test.cc',
   include_directories : test_inc,
-  dependencies : [mcv_dep, gtest_dep, opencv_dep])
+  dependencies : [mcv_devdata_dep, gtest_dep, opencv_dep])
 test('soft-edges-dev-renders', soft_edges_dev_test, env : test_env, suite : 'segment',
   timeout : 300)
 

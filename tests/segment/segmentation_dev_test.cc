@@ -3,6 +3,7 @@
 // from BGR frames and from I420 frames (chroma from the U/V planes).
 // Prints one line per view; skipped when MCV_DEV_DATA is not set.
 #include "segment/segmentation.h"
+#include "devdata.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -10,7 +11,6 @@
 
 #include <cstdio>
 #include <algorithm>
-#include <cstdlib>
 #include <string>
 
 namespace mcv {
@@ -21,18 +21,13 @@ constexpr const char* kCameras[] = {"cam0_top", "cam1_east", "cam2_north", "cam3
                                     "cam4_south"};
 constexpr double kMinIoU = 0.97;
 
-std::string DevData() {
-  const char* dir = std::getenv("MCV_DEV_DATA");
-  return dir ? dir : "";
-}
-
 struct View {
   cv::Mat rgb, truth;
   std::string background;
 };
 
 bool LoadView(const std::string& scene, const std::string& camera, View* view) {
-  const std::string root = DevData();
+  const std::string root = devdata::DirFromEnv();
   view->rgb = cv::imread(root + "/static/" + scene + "/rgb_" + camera + ".png", cv::IMREAD_COLOR);
   view->truth = cv::imread(root + "/static/" + scene + "/mask_" + camera + ".png",
                            cv::IMREAD_GRAYSCALE);
@@ -43,10 +38,10 @@ bool LoadView(const std::string& scene, const std::string& camera, View* view) {
 class DevRenders : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (DevData().empty()) GTEST_SKIP() << "MCV_DEV_DATA is not set: no dev renders to check";
+    if (devdata::DirFromEnv().empty()) GTEST_SKIP() << "MCV_DEV_DATA is not set: no dev renders to check";
     View probe;
     if (!LoadView(kScenes[0], kCameras[0], &probe))
-      GTEST_SKIP() << "dev renders not found under MCV_DEV_DATA=" << DevData();
+      GTEST_SKIP() << "dev renders not found under MCV_DEV_DATA=" << devdata::DirFromEnv();
   }
 };
 
