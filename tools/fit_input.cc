@@ -24,6 +24,14 @@ std::string Where(const std::string& name, int line) {
   return name + ":" + std::to_string(line) + ": ";
 }
 
+// Calls each(line, number) with every line of `in`, trimmed, numbered from 1.
+template <typename Each>
+void ForEachLine(std::istream& in, const Each& each) {
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) each(Trim(line), ++number);
+}
+
 }  // namespace
 
 bool ParseFiniteDouble(const std::string& s, double* v) {
@@ -35,36 +43,28 @@ bool ParseFiniteDouble(const std::string& s, double* v) {
 
 std::vector<FitReference> ReadReferences(std::istream& in, const std::string& name) {
   std::vector<FitReference> refs;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    line = Trim(line);
-    if (line.empty() || line[0] == '#') continue;
+  ForEachLine(in, [&](const std::string& line, int number) {
+    if (line.empty() || line[0] == '#') return;
     const size_t comma = line.find(',');
     if (comma == std::string::npos)
       throw FitInputError(Where(name, number) + "expected id,true_volume_cm3");
     const std::string id = Trim(line.substr(0, comma));
     double v;
     if (!ParseFiniteDouble(Trim(line.substr(comma + 1)), &v)) {
-      if (refs.empty()) continue;  // a header line
+      if (refs.empty()) return;  // a header line
       throw FitInputError(Where(name, number) + "not a volume: " + line);
     }
     if (v <= 0) throw FitInputError(Where(name, number) + "volume must be positive");
     refs.push_back({id, v});
-  }
+  });
   return refs;
 }
 
 std::vector<FitMeasurement> ReadMeasurements(std::istream& in, const std::string& name,
                                              std::vector<std::string>* skipped) {
   std::vector<FitMeasurement> measured;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    line = Trim(line);
-    if (line.empty() || line[0] != '{') continue;
+  ForEachLine(in, [&](const std::string& line, int number) {
+    if (line.empty() || line[0] != '{') return;
     MeasurementRecord r;
     std::string error;
     if (!RecordFromJson(line, &r, &error, RecordJson::kPartial))
@@ -78,10 +78,10 @@ std::vector<FitMeasurement> ReadMeasurements(std::istream& in, const std::string
         std::snprintf(text, sizeof text, "volume %g skipped", v);
         skipped->push_back(Where(name, number) + text);
       }
-      continue;
+      return;
     }
     measured.push_back({r.object_id >= 0 ? std::to_string(r.object_id) : "", v});
-  }
+  });
   return measured;
 }
 

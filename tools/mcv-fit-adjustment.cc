@@ -62,50 +62,61 @@ double Fit(const std::vector<Pair>& pairs, bool ls, size_t skip = SIZE_MAX) {
   return n ? a / b : NAN;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   std::string reference, method = "ratio";
   bool value_only = false;
-  std::vector<std::string> inputs;
+  bool help = false;
+  std::vector<std::string> inputs;  // "-": standard input
+};
+
+constexpr char kUsage[] =
+    "usage: mcv-fit-adjustment --reference refs.csv [--method ratio|ls] [--value] "
+    "measurements.jsonl...\n";
+
+Options ParseArgs(int argc, char** argv) {
+  Options opt;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--reference" && i + 1 < argc) {
-      reference = argv[++i];
+      opt.reference = argv[++i];
     } else if (a == "--method" && i + 1 < argc) {
-      method = argv[++i];
+      opt.method = argv[++i];
     } else if (a == "--value") {
-      value_only = true;
+      opt.value_only = true;
     } else if (a == "-h" || a == "--help") {
-      std::printf("usage: mcv-fit-adjustment --reference refs.csv [--method ratio|ls] [--value] "
-                  "measurements.jsonl...\n");
-      return 0;
+      opt.help = true;
+      return opt;
     } else if (!a.empty() && a[0] == '-' && a != "-") {
       Fail("unknown option " + a);
     } else {
-      inputs.push_back(a);
+      opt.inputs.push_back(a);
     }
   }
-  if (reference.empty()) Fail("--reference refs.csv is required");
-  if (method != "ratio" && method != "ls") Fail("--method must be ratio or ls");
-  if (inputs.empty()) inputs.push_back("-");
+  if (opt.reference.empty()) Fail("--reference refs.csv is required");
+  if (opt.method != "ratio" && opt.method != "ls") Fail("--method must be ratio or ls");
+  if (opt.inputs.empty()) opt.inputs.push_back("-");
+  return opt;
+}
 
+// The references paired with their measurements: by object-id when any
+// measurement has one, else in order.
+std::vector<Pair> ReadPairs(const Options& opt) {
   // References, in file order.
   std::vector<mcv::FitReference> refs;
   {
-    std::ifstream in(reference);
-    if (!in) Fail("cannot read " + reference);
+    std::ifstream in(opt.reference);
+    if (!in) Fail("cannot read " + opt.reference);
     try {
-      refs = mcv::ReadReferences(in, reference);
+      refs = mcv::ReadReferences(in, opt.reference);
     } catch (const mcv::FitInputError& e) {
       Fail(e.what());
     }
   }
-  if (refs.empty()) Fail(reference + ": no references");
+  if (refs.empty()) Fail(opt.reference + ": no references");
 
   // Measurements.
   std::vector<mcv::FitMeasurement> measured;
-  for (const std::string& path : inputs) {
+  for (const std::string& path : opt.inputs) {
     std::ifstream file;
     std::istream* in = &std::cin;
     if (path != "-") {
@@ -147,7 +158,12 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < refs.size(); ++i) pairs.push_back({refs[i].id, refs[i].true_volume_cm3, measured[i].volume_cm3});
   }
   if (pairs.size() < 2) Fail("need at least two measured references, have " + std::to_string(pairs.size()));
+  return pairs;
+}
 
+// Fits the factor and prints it (--value) or the JSON object.
+int Run(const Options& opt) {
+  const std::vector<Pair> pairs = ReadPairs(opt);
   const size_t n = pairs.size();
   const double a_ratio = Fit(pairs, false), a_ls = Fit(pairs, true);
   double ss = 0;
@@ -161,15 +177,15 @@ int main(int argc, char** argv) {
     smm += p.measured * p.measured;
   }
   const double se_ls = std::sqrt(rss / (n - 1) / smm);
-  const bool ls = method == "ls";
+  const bool ls = opt.method == "ls";
   const double a = ls ? a_ls : a_ratio, se = ls ? se_ls : se_ratio;
-  if (value_only) {
+  if (opt.value_only) {
     std::printf("%.6g\n", a);
     return 0;
   }
   std::ostringstream out;
   out.precision(6);
-  out << "{\"adjustment\":" << a << ",\"stderr\":" << se << ",\"method\":\"" << method << "\""
+  out << "{\"adjustment\":" << a << ",\"stderr\":" << se << ",\"method\":\"" << opt.method << "\""
       << ",\"objects\":" << n << ",\"mean-ratio\":" << a_ratio << ",\"mean-ratio-stderr\":" << se_ratio
       << ",\"least-squares\":" << a_ls << ",\"least-squares-stderr\":" << se_ls
       // One new object of the class: its ratio scatters by sd, plus the fit's own error.
@@ -186,4 +202,15 @@ int main(int argc, char** argv) {
   out << "],\"loo-mean-abs-rel-error\":" << loo_sum / n << "}";
   std::printf("%s\n", out.str().c_str());
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options opt = ParseArgs(argc, argv);
+  if (opt.help) {
+    std::printf("%s", kUsage);
+    return 0;
+  }
+  return Run(opt);
 }
