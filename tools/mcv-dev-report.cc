@@ -484,149 +484,140 @@ Options ParseArgs(int argc, char** argv) {
   return opt;
 }
 
-int Run(const Options& opt) {
-  if (opt.board_spec) {
-    const std::string gt_file = opt.dev + "/ground_truth.json";
-    cv::FileStorage gt(gt_file, cv::FileStorage::READ);
-    if (!gt.isOpened()) throw std::runtime_error(gt_file + ": cannot be read");
-    const cv::FileNode b = gt["board"];
-    if (b.empty() || b["inner_corners"].size() != 2 || b["square_mm"].empty())
-      throw std::runtime_error(gt_file + ": no board.inner_corners / board.square_mm");
-    std::printf("%dx%d %g\n", static_cast<int>(b["inner_corners"][0]), static_cast<int>(b["inner_corners"][1]),
-                static_cast<double>(b["square_mm"]));
-    return 0;
-  }
+// --board-spec: the chessboard of the data's calibration images, "COLSxROWS SQUARE_MM".
+int PrintBoardSpec(const Options& opt) {
+  const std::string gt_file = opt.dev + "/ground_truth.json";
+  cv::FileStorage gt(gt_file, cv::FileStorage::READ);
+  if (!gt.isOpened()) throw std::runtime_error(gt_file + ": cannot be read");
+  const cv::FileNode b = gt["board"];
+  if (b.empty() || b["inner_corners"].size() != 2 || b["square_mm"].empty())
+    throw std::runtime_error(gt_file + ": no board.inner_corners / board.square_mm");
+  std::printf("%dx%d %g\n", static_cast<int>(b["inner_corners"][0]), static_cast<int>(b["inner_corners"][1]),
+              static_cast<double>(b["square_mm"]));
+  return 0;
+}
 
-  std::vector<std::string> skipped;
-  const std::vector<DevScene> scenes = LoadScenes(opt.dev, opt.only, &skipped);
-  for (const std::string& s : skipped) std::fprintf(stderr, "mcv-dev-report: skipped %s\n", s.c_str());
-  std::vector<Camera> own;
-  if (!opt.calib.empty()) own = LoadRig(opt.calib);
-
-  // silhouettesegment's defaults are SegmentParams' defaults (the element
-  // copies every property into SegmentParams; tests/report checks the two
-  // agree). With a reference: the element's background= property.
-  const SegmentParams element_params;
-  EstimatorParams est;  // Sobol' (Owen-scrambled), 8 randomizations: the element's default sampler
-  est.points = opt.points;
-  est.seed = opt.seed;
-
-  std::vector<SceneResult> results;
-  for (const DevScene& scene : scenes) {
-    std::fprintf(stderr, "mcv-dev-report: %s (%zu views)\n", scene.id.c_str(), scene.views.size());
-    SceneResult r;
-    r.scene = scene;
-    std::vector<cv::Mat> truth, seg, paper, soft;
-    std::vector<Camera> true_cams, own_cams;
-    std::vector<cv::Mat> panels;
-    for (const DevView& v : scene.views) {
-      true_cams.push_back(v.cam.camera);
-      truth.push_back(ReadMask(v.mask, v.cam.camera));
-      const cv::Mat rgb = ReadImage(v.image, cv::IMREAD_COLOR);
-      if (rgb.cols != v.cam.camera.width || rgb.rows != v.cam.camera.height)
-        throw std::runtime_error(v.image + F(": image is %dx%d, the camera's are %dx%d", rgb.cols, rgb.rows,
-                                             v.cam.camera.width, v.cam.camera.height));
-      if (!opt.seg_dir.empty()) {
-        seg.push_back(ReadMask(opt.seg_dir + "/" + scene.id + "/" + fs::path(v.mask).filename().string(),
-                               v.cam.camera));
-        r.seg_thresholds.push_back(-1);
-        r.noise_sigma.push_back(-1);
-      } else {
-        Segmenter segmenter(element_params);
-        segmenter.SetBackground(ReadImage(v.background, cv::IMREAD_COLOR));
-        const SegmentResult s = segmenter.Segment(ImageView::FromMat(rgb));
-        seg.push_back(s.mask >= 128);
-        SegmentParams soft_params = element_params;  // silhouettesegment soft-edges=true
-        soft_params.soft_edges = true;
-        segmenter.set_params(soft_params);
-        soft.push_back(segmenter.Segment(ImageView::FromMat(rgb)).mask);  // the hard mask (0/255; of a soft mask, its pixels >= 128)
-        r.seg_thresholds.push_back(s.threshold);
-        r.noise_sigma.push_back(s.noise_sigma);
-      }
-      Segmenter paper_segmenter(element_params);  // no reference: the paper's grey pipeline
-      const SegmentResult ps = paper_segmenter.Segment(ImageView::FromMat(rgb));
-      paper.push_back(ps.mask >= 128);
-      r.paper_thresholds.push_back(ps.threshold);
-      r.seg_stats.push_back(CompareMasks(seg.back(), truth.back()));
-      r.paper_stats.push_back(CompareMasks(paper.back(), truth.back()));
-      if (!own.empty()) {
-        if (v.cam.index < 0 || v.cam.index >= static_cast<int>(own.size()))
-          throw std::runtime_error(opt.calib + ": no camera_" + std::to_string(v.cam.index) + " for " + v.image);
-        own_cams.push_back(own[v.cam.index]);
-      }
-      if (!opt.image_dir.empty())
-        panels.push_back(ViewPanel(rgb, seg.back(), truth.back(),
-                                   F("%s %s IoU %.4f", v.cam.key.c_str(), v.cam.name.c_str(), r.seg_stats.back().iou)));
-      if (!opt.save_dir.empty()) {
-        const fs::path d = fs::path(opt.save_dir) / scene.id;
-        fs::create_directories(d);
-        const std::string out = (d / fs::path(v.mask).filename()).string();
-        if (!cv::imwrite(out, seg.back())) throw std::runtime_error(out + ": cannot be written");
-      }
+// One scene: its views segmented (or read from --segmented-masks), compared
+// with the true masks, and measured with the true cameras and with `own`.
+SceneResult EvaluateScene(const DevScene& scene, const Options& opt, const std::vector<Camera>& own,
+                          const SegmentParams& element_params, const EstimatorParams& est) {
+  std::fprintf(stderr, "mcv-dev-report: %s (%zu views)\n", scene.id.c_str(), scene.views.size());
+  SceneResult r;
+  r.scene = scene;
+  std::vector<cv::Mat> truth, seg, paper, soft;
+  std::vector<Camera> true_cams, own_cams;
+  std::vector<cv::Mat> panels;
+  for (const DevView& v : scene.views) {
+    true_cams.push_back(v.cam.camera);
+    truth.push_back(ReadMask(v.mask, v.cam.camera));
+    const cv::Mat rgb = ReadImage(v.image, cv::IMREAD_COLOR);
+    if (rgb.cols != v.cam.camera.width || rgb.rows != v.cam.camera.height)
+      throw std::runtime_error(v.image + F(": image is %dx%d, the camera's are %dx%d", rgb.cols, rgb.rows,
+                                           v.cam.camera.width, v.cam.camera.height));
+    if (!opt.seg_dir.empty()) {
+      seg.push_back(ReadMask(opt.seg_dir + "/" + scene.id + "/" + fs::path(v.mask).filename().string(),
+                             v.cam.camera));
+      r.seg_thresholds.push_back(-1);
+      r.noise_sigma.push_back(-1);
+    } else {
+      Segmenter segmenter(element_params);
+      segmenter.SetBackground(ReadImage(v.background, cv::IMREAD_COLOR));
+      const SegmentResult s = segmenter.Segment(ImageView::FromMat(rgb));
+      seg.push_back(s.mask >= 128);
+      SegmentParams soft_params = element_params;  // silhouettesegment soft-edges=true
+      soft_params.soft_edges = true;
+      segmenter.set_params(soft_params);
+      soft.push_back(segmenter.Segment(ImageView::FromMat(rgb)).mask);  // the hard mask (0/255; of a soft mask, its pixels >= 128)
+      r.seg_thresholds.push_back(s.threshold);
+      r.noise_sigma.push_back(s.noise_sigma);
     }
-    if (!opt.image_dir.empty()) {
-      fs::create_directories(opt.image_dir);
-      cv::Mat tiled;
-      cv::hconcat(panels, tiled);
-      const std::string out = (fs::path(opt.image_dir) / ("dev-" + scene.id + ".png")).string();
-      if (!cv::imwrite(out, tiled)) throw std::runtime_error(out + ": cannot be written");
-      r.image = "dev-" + scene.id + ".png";
+    Segmenter paper_segmenter(element_params);  // no reference: the paper's grey pipeline
+    const SegmentResult ps = paper_segmenter.Segment(ImageView::FromMat(rgb));
+    paper.push_back(ps.mask >= 128);
+    r.paper_thresholds.push_back(ps.threshold);
+    r.seg_stats.push_back(CompareMasks(seg.back(), truth.back()));
+    r.paper_stats.push_back(CompareMasks(paper.back(), truth.back()));
+    if (!own.empty()) {
+      if (v.cam.index < 0 || v.cam.index >= static_cast<int>(own.size()))
+        throw std::runtime_error(opt.calib + ": no camera_" + std::to_string(v.cam.index) + " for " + v.image);
+      own_cams.push_back(own[v.cam.index]);
     }
-    r.runs.push_back(RunCameras("true cameras", true_cams, truth, seg, paper, soft, est));
-    if (!own_cams.empty())
-      r.runs.push_back(RunCameras("own calibration", own_cams, truth, seg, paper, soft, est));
-    results.push_back(std::move(r));
+    if (!opt.image_dir.empty())
+      panels.push_back(ViewPanel(rgb, seg.back(), truth.back(),
+                                 F("%s %s IoU %.4f", v.cam.key.c_str(), v.cam.name.c_str(), r.seg_stats.back().iou)));
+    if (!opt.save_dir.empty()) {
+      const fs::path d = fs::path(opt.save_dir) / scene.id;
+      fs::create_directories(d);
+      const std::string out = (d / fs::path(v.mask).filename()).string();
+      if (!cv::imwrite(out, seg.back())) throw std::runtime_error(out + ": cannot be written");
+    }
   }
+  if (!opt.image_dir.empty()) {
+    fs::create_directories(opt.image_dir);
+    cv::Mat tiled;
+    cv::hconcat(panels, tiled);
+    const std::string out = (fs::path(opt.image_dir) / ("dev-" + scene.id + ".png")).string();
+    if (!cv::imwrite(out, tiled)) throw std::runtime_error(out + ": cannot be written");
+    r.image = "dev-" + scene.id + ".png";
+  }
+  r.runs.push_back(RunCameras("true cameras", true_cams, truth, seg, paper, soft, est));
+  if (!own_cams.empty())
+    r.runs.push_back(RunCameras("own calibration", own_cams, truth, seg, paper, soft, est));
+  return r;
+}
 
-  // ---- JSON (for tests and scripts) ----
-  if (!opt.json_path.empty()) {
-    cv::FileStorage js(opt.json_path, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
-    if (!js.isOpened()) throw std::runtime_error(opt.json_path + ": cannot be written");
-    js << "points" << static_cast<double>(opt.points) << "seed" << static_cast<double>(opt.seed);
-    js << "scenes" << "[";
-    for (const SceneResult& r : results) {
-      js << "{" << "id" << r.scene.id << "exact_mm3" << r.scene.exact_mm3 << "hull_mm3" << r.scene.hull_mm3;
-      js << "views" << "[";
-      for (size_t i = 0; i < r.scene.views.size(); ++i) {
-        const MaskStats& s = r.seg_stats[i];
-        const MaskStats& p = r.paper_stats[i];
-        js << "{" << "camera" << r.scene.views[i].cam.key << "name" << r.scene.views[i].cam.name
-           << "area_true" << s.area_true << "area_seg" << s.area_seg << "iou" << s.iou << "area_error"
-           << s.area_error << "edge_offset_px" << s.edge_offset << "edge_error_px" << s.edge_error << "boundary_mean_px" << s.boundary_mean << "boundary_p95_px" << s.boundary_p95
-           << "boundary_max_px" << s.boundary_max << "paper_area" << p.area_seg << "paper_iou" << p.iou
-           << "}";
-      }
-      js << "]";
-      js << "cameras" << "[";
-      for (const CameraRun& run : r.runs) {
-        auto put = [&](const char* key, const Volume& v) {
-          js << key << "{" << "ok" << static_cast<int>(v.ok) << "volume_mm3" << v.v << "stderr_mm3" << v.se
-             << "points" << static_cast<double>(v.points) << "hit_fraction" << v.hit_fraction << "note"
-             << v.note << "}";
-        };
-        js << "{" << "label" << run.label;
-        put("true_masks", run.truth);
-        put("segmented", run.seg);
-        put("paper", run.paper);
-        put("element", run.element);
-        put("soft", run.soft);
-        js << "swap" << "[";
-        for (size_t i = 0; i < run.swap.size(); ++i)
-          js << "{" << "ok" << static_cast<int>(run.swap[i].ok) << "volume_mm3" << run.swap[i].v << "stderr_mm3"
-             << run.swap[i].se << "delta_mm3" << run.swap_delta[i].v << "delta_stderr_mm3" << run.swap_delta[i].se
-             << "}";
-        js << "]";
-        js << "grow" << "[";
-        for (const Volume& v : run.grow)
-          js << "{" << "ok" << static_cast<int>(v.ok) << "volume_mm3" << v.v << "stderr_mm3" << v.se << "}";
-        js << "]" << "}";
-      }
-      js << "]" << "}";
+// --json: the numbers, for tests and scripts.
+void WriteJson(const Options& opt, const std::vector<SceneResult>& results) {
+  cv::FileStorage js(opt.json_path, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
+  if (!js.isOpened()) throw std::runtime_error(opt.json_path + ": cannot be written");
+  js << "points" << static_cast<double>(opt.points) << "seed" << static_cast<double>(opt.seed);
+  js << "scenes" << "[";
+  for (const SceneResult& r : results) {
+    js << "{" << "id" << r.scene.id << "exact_mm3" << r.scene.exact_mm3 << "hull_mm3" << r.scene.hull_mm3;
+    js << "views" << "[";
+    for (size_t i = 0; i < r.scene.views.size(); ++i) {
+      const MaskStats& s = r.seg_stats[i];
+      const MaskStats& p = r.paper_stats[i];
+      js << "{" << "camera" << r.scene.views[i].cam.key << "name" << r.scene.views[i].cam.name
+         << "area_true" << s.area_true << "area_seg" << s.area_seg << "iou" << s.iou << "area_error"
+         << s.area_error << "edge_offset_px" << s.edge_offset << "edge_error_px" << s.edge_error << "boundary_mean_px" << s.boundary_mean << "boundary_p95_px" << s.boundary_p95
+         << "boundary_max_px" << s.boundary_max << "paper_area" << p.area_seg << "paper_iou" << p.iou
+         << "}";
     }
     js << "]";
+    js << "cameras" << "[";
+    for (const CameraRun& run : r.runs) {
+      auto put = [&](const char* key, const Volume& v) {
+        js << key << "{" << "ok" << static_cast<int>(v.ok) << "volume_mm3" << v.v << "stderr_mm3" << v.se
+           << "points" << static_cast<double>(v.points) << "hit_fraction" << v.hit_fraction << "note"
+           << v.note << "}";
+      };
+      js << "{" << "label" << run.label;
+      put("true_masks", run.truth);
+      put("segmented", run.seg);
+      put("paper", run.paper);
+      put("element", run.element);
+      put("soft", run.soft);
+      js << "swap" << "[";
+      for (size_t i = 0; i < run.swap.size(); ++i)
+        js << "{" << "ok" << static_cast<int>(run.swap[i].ok) << "volume_mm3" << run.swap[i].v << "stderr_mm3"
+           << run.swap[i].se << "delta_mm3" << run.swap_delta[i].v << "delta_stderr_mm3" << run.swap_delta[i].se
+           << "}";
+      js << "]";
+      js << "grow" << "[";
+      for (const Volume& v : run.grow)
+        js << "{" << "ok" << static_cast<int>(v.ok) << "volume_mm3" << v.v << "stderr_mm3" << v.se << "}";
+      js << "]" << "}";
+    }
+    js << "]" << "}";
   }
+  js << "]";
+}
 
-  // ---- Markdown ----
+// The report's Markdown (docs/ACCURACY-DEV.md).
+std::string Markdown(const Options& opt, const std::vector<SceneResult>& results,
+                     const std::vector<std::string>& skipped, const std::vector<Camera>& own,
+                     const SegmentParams& element_params) {
   std::ostringstream md;
   auto P = [&](const std::string& s) { md << s << "\n"; };
   const double rel_se_hint = [&] {
@@ -824,12 +815,36 @@ int Run(const Options& opt) {
     }
     P("");
   }
+  return md.str();
+}
 
+int Run(const Options& opt) {
+  if (opt.board_spec) return PrintBoardSpec(opt);
+
+  std::vector<std::string> skipped;
+  const std::vector<DevScene> scenes = LoadScenes(opt.dev, opt.only, &skipped);
+  for (const std::string& s : skipped) std::fprintf(stderr, "mcv-dev-report: skipped %s\n", s.c_str());
+  std::vector<Camera> own;
+  if (!opt.calib.empty()) own = LoadRig(opt.calib);
+
+  // silhouettesegment's defaults are SegmentParams' defaults (the element
+  // copies every property into SegmentParams; tests/report checks the two
+  // agree). With a reference: the element's background= property.
+  const SegmentParams element_params;
+  EstimatorParams est;  // Sobol' (Owen-scrambled), 8 randomizations: the element's default sampler
+  est.points = opt.points;
+  est.seed = opt.seed;
+
+  std::vector<SceneResult> results;
+  for (const DevScene& scene : scenes)
+    results.push_back(EvaluateScene(scene, opt, own, element_params, est));
+  if (!opt.json_path.empty()) WriteJson(opt, results);
+  const std::string md = Markdown(opt, results, skipped, own, element_params);
   if (opt.md_path.empty()) {
-    std::cout << md.str();
+    std::cout << md;
   } else {
     std::ofstream out(opt.md_path);
-    out << md.str();
+    out << md;
     if (!out) throw std::runtime_error(opt.md_path + ": cannot be written");
   }
   return 0;
