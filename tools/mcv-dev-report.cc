@@ -486,14 +486,8 @@ Options ParseArgs(int argc, char** argv) {
 
 // --board-spec: the chessboard of the data's calibration images, "COLSxROWS SQUARE_MM".
 int PrintBoardSpec(const Options& opt) {
-  const std::string gt_file = opt.dev + "/ground_truth.json";
-  cv::FileStorage gt(gt_file, cv::FileStorage::READ);
-  if (!gt.isOpened()) throw std::runtime_error(gt_file + ": cannot be read");
-  const cv::FileNode b = gt["board"];
-  if (b.empty() || b["inner_corners"].size() != 2 || b["square_mm"].empty())
-    throw std::runtime_error(gt_file + ": no board.inner_corners / board.square_mm");
-  std::printf("%dx%d %g\n", static_cast<int>(b["inner_corners"][0]), static_cast<int>(b["inner_corners"][1]),
-              static_cast<double>(b["square_mm"]));
+  const devdata::DevBoard board = devdata::LoadBoard(opt.dev);
+  std::printf("%dx%d %g\n", board.cols, board.rows, board.square_mm);
   return 0;
 }
 

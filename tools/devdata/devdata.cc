@@ -127,6 +127,19 @@ std::string BackgroundOf(const DevScene& scene, size_t i) {
   return "background/" + base;
 }
 
+DevBoard LoadBoard(const std::string& dir) {
+  const std::string file = dir + "/ground_truth.json";
+  const cv::FileStorage gt = Open(file);
+  const cv::FileNode b = gt["board"];
+  if (b.empty() || b["inner_corners"].size() != 2 || b["square_mm"].empty())
+    throw DevDataError(file, "", "no board.inner_corners / board.square_mm");
+  DevBoard board;
+  board.cols = static_cast<int>(b["inner_corners"][0]);
+  board.rows = static_cast<int>(b["inner_corners"][1]);
+  board.square_mm = static_cast<double>(b["square_mm"]);
+  return board;
+}
+
 DevSequence LoadSequence(const std::string& dir) {
   const std::string file = dir + "/seq_ground_truth.json";
   const cv::FileStorage gt = Open(file);

@@ -65,6 +65,13 @@ DevScene FindScene(const std::string& dir, const std::string& id);
 // background/<the image's file name without "rgb_">. Relative to the folder.
 std::string BackgroundOf(const DevScene& scene, size_t i);
 
+// The chessboard of the calibration images (board of DIR/ground_truth.json).
+struct DevBoard {
+  int cols = 0, rows = 0;  // inner corners
+  double square_mm = 0;
+};
+DevBoard LoadBoard(const std::string& dir);
+
 // The first sequence of DIR/seq_ground_truth.json.
 struct DevSequence {
   struct Object {
