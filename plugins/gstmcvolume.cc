@@ -2,6 +2,13 @@
  *
  * mcvolume: matches one silhouette per camera by running time and measures
  * the object's volume by the Monte Carlo method.
+ *
+ * This file is the element's GObject side: its documentation, its
+ * properties (25, each with its documentation block, which is most of the
+ * length), its request pads frozen at start, the calibration loaded, and
+ * negotiation. The streaming side is gstmcvolumeset.cc, the sink pad
+ * gstmcvolumepad.cc, the record's conversions gstmcvrecord.cc, the enum
+ * types gstmcvolumeenums.cc.
  */
 
 /**
@@ -79,6 +86,7 @@
 #endif
 
 #include "gstmcvolumeprivate.h"
+#include "gstmcvprops.h"
 #include "gstmcvutil.h"
 
 #include "core/bounds.h"
@@ -104,82 +112,6 @@ GST_DEBUG_CATEGORY (gst_mcvolume_debug);
 static GstStaticPadTemplate src_template = GST_STATIC_PAD_TEMPLATE ("src",
     GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS (MCV_RECORD_CAPS "; " MCV_ANNOTATION_CAPS));
 
-/* ------------------------------------------------------------------ enums */
-
-static GType
-gst_mcvolume_sampler_get_type (void)
-{
-  static GType type = 0;
-  static const GEnumValue values[] = {
-    {GST_MCVOLUME_SAMPLER_RANDOM, "Uniform pseudo-random points (the paper's)", "random"},
-    {GST_MCVOLUME_SAMPLER_SOBOL,
-        "Randomized quasi-Monte Carlo: scrambled Sobol' points", "sobol"},
-    {0, NULL, NULL},
-  };
-  return mcv_enum_type_once (&type, "GstMcVolumeSampler", values);
-}
-
-static GType
-gst_mcvolume_bounds_get_type (void)
-{
-  static GType type = 0;
-  static const GEnumValue values[] = {
-    {GST_MCVOLUME_BOUNDS_PAPER,
-        "The paper's box: top rectangle on the belt, side top point on the nearest face",
-        "paper"},
-    {GST_MCVOLUME_BOUNDS_TIGHT,
-        "Bounds of the intersection of the silhouette cones (never cuts the object)",
-        "tight"},
-    {0, NULL, NULL},
-  };
-  return mcv_enum_type_once (&type, "GstMcVolumeBounds", values);
-}
-
-static GType
-gst_mcvolume_trigger_get_type (void)
-{
-  static GType type = 0;
-  static const GEnumValue values[] = {
-    {GST_MCVOLUME_TRIGGER_EVERY_SET, "One record per frame set (per object when the top "
-          "view shows several)", "every-set"},
-    {GST_MCVOLUME_TRIGGER_PER_OBJECT, "One record per object, when it leaves the view: "
-          "followed across sets on a moving belt, combined over the sets where it is "
-          "fully inside every view", "per-object"},
-    {0, NULL, NULL},
-  };
-  return mcv_enum_type_once (&type, "GstMcVolumeTrigger", values);
-}
-
-static GType
-gst_mcvolume_combine_get_type (void)
-{
-  static GType type = 0;
-  static const GEnumValue values[] = {
-    {GST_MCVOLUME_COMBINE_MEDIAN, "Median of the per-set volumes", "median"},
-    {GST_MCVOLUME_COMBINE_MEAN, "Mean of the per-set volumes", "mean"},
-    {0, NULL, NULL},
-  };
-  return mcv_enum_type_once (&type, "GstMcVolumeCombine", values);
-}
-
-static GType
-gst_mcvolume_method_get_type (void)
-{
-  static GType type = 0;
-  static const GEnumValue values[] = {
-    {GST_MCVOLUME_METHOD_MONTE_CARLO, "Monte Carlo points in the box (the paper's method)",
-        "monte-carlo"},
-    {GST_MCVOLUME_METHOD_CARVING, "Space carving: voxels of a regular grid in the box whose "
-          "centres project inside every silhouette (the paper's comparison)", "carving"},
-    {GST_MCVOLUME_METHOD_STRATIFIED, "Monte Carlo points only in the box's cells that the "
-          "silhouettes do not decide: cells surely inside count whole, cells surely outside "
-          "not at all ('cells' of them; volume is not box-volume x hits / points)",
-        "stratified"},
-    {0, NULL, NULL},
-  };
-  return mcv_enum_type_once (&type, "GstMcVolumeMethod", values);
-}
-
 /* ---------------------------------------------------------------- element */
 
 /* Drops start()'s references to the pads: in stop(), when start() fails
@@ -193,41 +125,23 @@ release_pads (State * st)
 }
 
 
-enum
-{
-  PROP_0,
-  PROP_RIG,
-  PROP_POINTS,
-  PROP_SAMPLER,
-  PROP_SEED,
-  PROP_ADJUSTMENT,
-  PROP_BOUNDS,
-  PROP_POST_MESSAGES,
-  PROP_GAP_BUFFERS,
-  PROP_SYNC_TOLERANCE,
-  PROP_MIN_VIEWS,
-  PROP_DENSITY,
-  PROP_TRIGGER,
-  PROP_COMBINE,
-  PROP_BORDER_MARGIN,
-  PROP_MIN_OBJECT_AREA,
-  PROP_TRACK_GATE,
-  PROP_METHOD,
-  PROP_VOXELS,
-  PROP_CELLS,
-  PROP_SOFT_MASKS,
-  PROP_SUBPIXEL,
-  PROP_TARGET_REL_ERROR,
-  PROP_MAX_POINTS,
-  PROP_STATS,
-  PROP_CHECK_VIEWS,
-};
 
 /* The most cells method=stratified may divide the box into: its
  * classification keeps about 34 bytes per cell (150 MB here). */
 #define MCV_MAX_CELLS (1u << 22)
 
 static void gst_mcvolume_child_proxy_init (gpointer g_iface, gpointer iface_data);
+
+/* The properties stored in Settings (gstmcvprops.h); stats is read from
+ * the counters instead. */
+static McvPropertyTable<Settings> &
+props (void)
+{
+  static McvPropertyTable<Settings> table;
+  return table;
+}
+
+static guint prop_stats;
 
 G_DEFINE_TYPE_WITH_CODE (GstMcVolume, gst_mcvolume, GST_TYPE_AGGREGATOR,
     G_IMPLEMENT_INTERFACE (GST_TYPE_CHILD_PROXY, gst_mcvolume_child_proxy_init);
@@ -239,90 +153,7 @@ static void
 gst_mcvolume_set_property (GObject * object, guint prop_id, const GValue * value,
     GParamSpec * pspec)
 {
-  GstMcVolume *self = GST_MCVOLUME (object);
-  Settings *s = self->settings;
-
-  GST_OBJECT_LOCK (self);
-  switch (prop_id) {
-    case PROP_RIG:{
-      const gchar *rig = g_value_get_string (value);
-      s->rig = rig ? rig : "";
-      break;
-    }
-    case PROP_POINTS:
-      s->points = g_value_get_uint64 (value);
-      break;
-    case PROP_SAMPLER:
-      s->sampler = (GstMcVolumeSampler) g_value_get_enum (value);
-      break;
-    case PROP_SEED:
-      s->seed = g_value_get_uint64 (value);
-      break;
-    case PROP_ADJUSTMENT:
-      s->adjustment = g_value_get_double (value);
-      break;
-    case PROP_BOUNDS:
-      s->bounds = (GstMcVolumeBounds) g_value_get_enum (value);
-      break;
-    case PROP_POST_MESSAGES:
-      s->post_messages = g_value_get_boolean (value);
-      break;
-    case PROP_GAP_BUFFERS:
-      s->gap_buffers = g_value_get_boolean (value);
-      break;
-    case PROP_SYNC_TOLERANCE:
-      s->sync_tolerance = g_value_get_uint64 (value);
-      break;
-    case PROP_MIN_VIEWS:
-      s->min_views = g_value_get_uint (value);
-      break;
-    case PROP_DENSITY:
-      s->density = g_value_get_double (value);
-      break;
-    case PROP_TRIGGER:
-      s->trigger = (GstMcVolumeTrigger) g_value_get_enum (value);
-      break;
-    case PROP_COMBINE:
-      s->combine = (GstMcVolumeCombine) g_value_get_enum (value);
-      break;
-    case PROP_BORDER_MARGIN:
-      s->border_margin = g_value_get_uint (value);
-      break;
-    case PROP_MIN_OBJECT_AREA:
-      s->min_object_area = g_value_get_uint (value);
-      break;
-    case PROP_TRACK_GATE:
-      s->track_gate = g_value_get_double (value);
-      break;
-    case PROP_METHOD:
-      s->method = (GstMcVolumeMethod) g_value_get_enum (value);
-      break;
-    case PROP_VOXELS:
-      s->voxels = g_value_get_uint64 (value);
-      break;
-    case PROP_CELLS:
-      s->cells = g_value_get_uint64 (value);
-      break;
-    case PROP_SOFT_MASKS:
-      s->soft_masks = g_value_get_boolean (value);
-      break;
-    case PROP_SUBPIXEL:
-      s->subpixel = g_value_get_uint (value);
-      break;
-    case PROP_TARGET_REL_ERROR:
-      s->target_rel_error = g_value_get_double (value);
-      break;
-    case PROP_MAX_POINTS:
-      s->max_points = g_value_get_uint64 (value);
-      break;
-    case PROP_CHECK_VIEWS:
-      s->check_views = g_value_get_boolean (value);
-      break;
-    default:
-      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
-      break;
-  }
-  GST_OBJECT_UNLOCK (self);
+  props ().SetProperty (object, *GST_MCVOLUME (object)->settings, prop_id, value, pspec);
 }
 
 /* The stats property's structure (see its documentation). */
@@ -361,89 +192,12 @@ gst_mcvolume_get_property (GObject * object, guint prop_id, GValue * value,
     GParamSpec * pspec)
 {
   GstMcVolume *self = GST_MCVOLUME (object);
-  const Settings *s = self->settings;
 
   GST_OBJECT_LOCK (self);
-  switch (prop_id) {
-    case PROP_RIG:
-      g_value_set_string (value, s->rig.empty ()? NULL : s->rig.c_str ());
-      break;
-    case PROP_POINTS:
-      g_value_set_uint64 (value, s->points);
-      break;
-    case PROP_SAMPLER:
-      g_value_set_enum (value, s->sampler);
-      break;
-    case PROP_SEED:
-      g_value_set_uint64 (value, s->seed);
-      break;
-    case PROP_ADJUSTMENT:
-      g_value_set_double (value, s->adjustment);
-      break;
-    case PROP_BOUNDS:
-      g_value_set_enum (value, s->bounds);
-      break;
-    case PROP_POST_MESSAGES:
-      g_value_set_boolean (value, s->post_messages);
-      break;
-    case PROP_GAP_BUFFERS:
-      g_value_set_boolean (value, s->gap_buffers);
-      break;
-    case PROP_SYNC_TOLERANCE:
-      g_value_set_uint64 (value, s->sync_tolerance);
-      break;
-    case PROP_MIN_VIEWS:
-      g_value_set_uint (value, s->min_views);
-      break;
-    case PROP_DENSITY:
-      g_value_set_double (value, s->density);
-      break;
-    case PROP_TRIGGER:
-      g_value_set_enum (value, s->trigger);
-      break;
-    case PROP_COMBINE:
-      g_value_set_enum (value, s->combine);
-      break;
-    case PROP_BORDER_MARGIN:
-      g_value_set_uint (value, s->border_margin);
-      break;
-    case PROP_MIN_OBJECT_AREA:
-      g_value_set_uint (value, s->min_object_area);
-      break;
-    case PROP_TRACK_GATE:
-      g_value_set_double (value, s->track_gate);
-      break;
-    case PROP_METHOD:
-      g_value_set_enum (value, s->method);
-      break;
-    case PROP_VOXELS:
-      g_value_set_uint64 (value, s->voxels);
-      break;
-    case PROP_CELLS:
-      g_value_set_uint64 (value, s->cells);
-      break;
-    case PROP_SOFT_MASKS:
-      g_value_set_boolean (value, s->soft_masks);
-      break;
-    case PROP_SUBPIXEL:
-      g_value_set_uint (value, s->subpixel);
-      break;
-    case PROP_TARGET_REL_ERROR:
-      g_value_set_double (value, s->target_rel_error);
-      break;
-    case PROP_MAX_POINTS:
-      g_value_set_uint64 (value, s->max_points);
-      break;
-    case PROP_STATS:
-      g_value_take_boxed (value, stats_structure (*self->stats));
-      break;
-    case PROP_CHECK_VIEWS:
-      g_value_set_boolean (value, s->check_views);
-      break;
-    default:
-      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
-      break;
-  }
+  if (prop_id == prop_stats)
+    g_value_take_boxed (value, stats_structure (*self->stats));
+  else if (!props ().Get (*self->settings, prop_id, value))
+    G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
   GST_OBJECT_UNLOCK (self);
 }
 
@@ -791,108 +545,307 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
   gobject_class->get_property = gst_mcvolume_get_property;
   gobject_class->finalize = gst_mcvolume_finalize;
 
-  g_object_class_install_property (gobject_class, PROP_RIG,
+  /**
+   * GstMcVolume:rig:
+   *
+   * A rig calibration file (YAML, XML or JSON; the keys of
+   * docs/CALIBRATION.md) whose `camera_N` calibrates pad `sink_N`. A pad's
+   * own `calibration` or inline matrices take precedence. Read when the element
+   * starts: an unreadable file, a missing key or a bad matrix fails the state
+   * change with an error naming the file and the key.
+   */
+  props ().Add (gobject_class,
       g_param_spec_string ("rig", "Rig",
           "Path of a rig calibration file: camera_N calibrates sink_N (a pad's own "
-          "calibration overrides it)", NULL, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_POINTS,
+          "calibration overrides it)", NULL, MCV_PARAM_RW_READY),
+      &Settings::rig);
+  /**
+   * GstMcVolume:points:
+   *
+   * Points drawn in the bounding box for one measurement (one object in
+   * one set). The standard error falls as 1/sqrt(points) for sampler=random and
+   * faster for sampler=sobol. With target-rel-error set it is the first batch.
+   */
+  props ().Add (gobject_class,
       g_param_spec_uint64 ("points", "Points",
           "Points drawn in the bounding box per measurement", 1, G_MAXUINT32, 100000,
-          MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_SAMPLER,
+          MCV_PARAM_RW_PLAYING),
+      &Settings::points);
+  /**
+   * GstMcVolume:sampler:
+   *
+   * How the points are drawn: `random` (uniform pseudo-random points,
+   * the paper's) or `sobol` (scrambled Sobol' points, a randomized quasi-Monte
+   * Carlo rule with a smaller error for the same points, its standard error
+   * estimated from independent scramblings).
+   */
+  props ().Add (gobject_class,
       g_param_spec_enum ("sampler", "Sampler", "How the points are drawn",
           gst_mcvolume_sampler_get_type (), GST_MCVOLUME_SAMPLER_SOBOL,
-          MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_SEED,
+          MCV_PARAM_RW_PLAYING),
+      &Settings::sampler);
+  /**
+   * GstMcVolume:seed:
+   *
+   * Seed of the point sequence. Set N draws from a seed derived from
+   * `seed` and N, so a run with the same input and the same seed gives the
+   * same records on any CPU.
+   */
+  props ().Add (gobject_class,
       g_param_spec_uint64 ("seed", "Seed",
           "Seed of the point sequence (set N uses a seed derived from seed + N), "
-          "so a run is reproducible", 0, G_MAXUINT64, 0, MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_ADJUSTMENT,
+          "so a run is reproducible", 0, G_MAXUINT64, 0, MCV_PARAM_RW_PLAYING),
+      &Settings::seed);
+  /**
+   * GstMcVolume:adjustment:
+   *
+   * The product-dependent factor the volume is multiplied by (the
+   * paper's measurement adjustment); `raw-volume` in the record is the volume
+   * before it. 1 reports the volume inside the silhouettes as measured.
+   */
+  props ().Add (gobject_class,
       g_param_spec_double ("adjustment", "Adjustment",
           "Factor applied to the measured volume (the paper's product-dependent "
-          "measurement adjustment)", 1e-6, 1e6, 1.0, MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_BOUNDS,
+          "measurement adjustment)", 1e-6, 1e6, 1.0, MCV_PARAM_RW_PLAYING),
+      &Settings::adjustment);
+  /**
+   * GstMcVolume:bounds:
+   *
+   * How the box the points are drawn in is built: `paper` (the top
+   * silhouette's rectangle on the belt, the side views' highest point on the
+   * nearest face) or `tight` (the bounds of the intersection of the silhouette
+   * cones, which never cut the object and give fewer wasted points).
+   */
+  props ().Add (gobject_class,
       g_param_spec_enum ("bounds", "Bounds", "How the bounding box is built",
           gst_mcvolume_bounds_get_type (), GST_MCVOLUME_BOUNDS_TIGHT,
-          MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_POST_MESSAGES,
+          MCV_PARAM_RW_PLAYING),
+      &Settings::bounds);
+  /**
+   * GstMcVolume:post-messages:
+   *
+   * Post an element message named `mcvolume` on the bus for every
+   * record, with the fields of docs/RECORD.md.
+   */
+  props ().Add (gobject_class,
       g_param_spec_boolean ("post-messages", "Post messages",
           "Post an element message named mcvolume on the bus for every measurement",
-          TRUE, MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_GAP_BUFFERS,
+          TRUE, MCV_PARAM_RW_PLAYING),
+      &Settings::post_messages);
+  /**
+   * GstMcVolume:gap-buffers:
+   *
+   * For the JSON output: a set that gives no record (trigger=per-object
+   * while no object leaves the view) is marked by an empty buffer flagged GAP
+   * instead of a GAP event, for muxers that wait for every track.
+   */
+  props ().Add (gobject_class,
       g_param_spec_boolean ("gap-buffers", "Gap buffers",
           "JSON output: a set that gives no record (trigger=per-object) is marked by an "
           "empty buffer flagged GAP instead of a GAP event, so that a muxer that waits "
           "for every track (matroskamux, see pipelines/record.sh) keeps waiting for the "
-          "records up to the end of stream", FALSE, MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_SYNC_TOLERANCE,
+          "records up to the end of stream", FALSE, MCV_PARAM_RW_PLAYING),
+      &Settings::gap_buffers);
+  /**
+   * GstMcVolume:sync-tolerance:
+   *
+   * Frames of one set lie within +- this many nanoseconds of the set's
+   * running time; a frame older than twice it belongs to an earlier set and is
+   * dropped. 0 means half a frame, taken from the caps.
+   */
+  props ().Add (gobject_class,
       g_param_spec_uint64 ("sync-tolerance", "Sync tolerance",
           "Frames of one set lie within +- this (ns) of the set's running time "
-          "(a window of twice it); 0 = half a frame", 0, G_MAXUINT64, 0, MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_MIN_VIEWS,
+          "(a window of twice it); 0 = half a frame", 0, G_MAXUINT64, 0, MCV_PARAM_RW_PLAYING),
+      &Settings::sync_tolerance);
+  /**
+   * GstMcVolume:min-views:
+   *
+   * Sets with fewer views than this (cameras late, missing or ended) are
+   * skipped and counted in `stats`, not measured.
+   */
+  props ().Add (gobject_class,
       g_param_spec_uint ("min-views", "Minimum views",
           "Sets with fewer views (late or ended cameras) are skipped", 2, 64, 2,
-          MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_DENSITY,
+          MCV_PARAM_RW_READY),
+      &Settings::min_views);
+  /**
+   * GstMcVolume:density:
+   *
+   * Density in g/cm^3: when above 0 each record also carries `mass`
+   * (g), volume times density.
+   */
+  props ().Add (gobject_class,
       g_param_spec_double ("density", "Density",
           "Density in g/cm^3 to report the mass; 0 = no mass", 0, 100, 0,
-          MCV_PARAM_RW_PLAYING));
+          MCV_PARAM_RW_PLAYING),
+      &Settings::density);
 
-  g_object_class_install_property (gobject_class, PROP_TRIGGER,
+  /**
+   * GstMcVolume:trigger:
+   *
+   * When a record is emitted: `every-set` (one record per frame set, or
+   * one per object when the top view shows several) or `per-object` (objects
+   * followed across sets on a moving belt, one record each when it leaves the
+   * view).
+   */
+  props ().Add (gobject_class,
       g_param_spec_enum ("trigger", "Trigger", "When a record is emitted",
           gst_mcvolume_trigger_get_type (), GST_MCVOLUME_TRIGGER_EVERY_SET,
-          MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_COMBINE,
+          MCV_PARAM_RW_READY),
+      &Settings::trigger);
+  /**
+   * GstMcVolume:combine:
+   *
+   * With trigger=per-object: how the volumes of the sets where an
+   * object is fully in view are combined into its record, `median` or `mean`.
+   */
+  props ().Add (gobject_class,
       g_param_spec_enum ("combine", "Combine",
           "trigger=per-object: how an object's per-set volumes are combined",
-          gst_mcvolume_combine_get_type (), GST_MCVOLUME_COMBINE_MEDIAN, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_BORDER_MARGIN,
+          gst_mcvolume_combine_get_type (), GST_MCVOLUME_COMBINE_MEDIAN, MCV_PARAM_RW_READY),
+      &Settings::combine);
+  /**
+   * GstMcVolume:border-margin:
+   *
+   * With trigger=per-object: an object is measured only in the sets
+   * where its silhouette keeps at least this many pixels from every image
+   * border in every view.
+   */
+  props ().Add (gobject_class,
       g_param_spec_uint ("border-margin", "Border margin",
           "trigger=per-object: an object is measured only in sets where its silhouette "
-          "keeps this many pixels from every image border", 0, 1000, 4, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_MIN_OBJECT_AREA,
+          "keeps this many pixels from every image border", 0, 1000, 4, MCV_PARAM_RW_READY),
+      &Settings::border_margin);
+  /**
+   * GstMcVolume:min-object-area:
+   *
+   * Connected regions of the top view smaller than this many pixels
+   * are not taken as objects (specks, crumbs).
+   */
+  props ().Add (gobject_class,
       g_param_spec_uint ("min-object-area", "Minimum object area",
           "Top-view silhouettes smaller than this (px) are not objects", 1, G_MAXINT, 200,
-          MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_TRACK_GATE,
+          MCV_PARAM_RW_READY),
+      &Settings::min_object_area);
+  /**
+   * GstMcVolume:track-gate:
+   *
+   * With trigger=per-object: the largest move in millimetres of an
+   * object's footprint on the belt between two sets, beyond its predicted
+   * motion, still taken as the same object. Until an object has been seen
+   * twice its whole move counts, so the gate must cover the belt's travel
+   * between two sets (belt speed / frame rate); the element warns when
+   * objects move further.
+   */
+  props ().Add (gobject_class,
       g_param_spec_double ("track-gate", "Track gate",
           "trigger=per-object: largest move (mm) of an object's footprint between sets, "
           "beyond its predicted motion, still taken as the same object", 1, 1000, 30,
-          MCV_PARAM_RW_READY));
+          MCV_PARAM_RW_READY),
+      &Settings::track_gate);
 
-  g_object_class_install_property (gobject_class, PROP_METHOD,
+  /**
+   * GstMcVolume:method:
+   *
+   * How the volume inside the box is counted: `monte-carlo` (the
+   * paper's method), `carving` (a regular voxel grid, the paper's comparison)
+   * or `stratified` (points drawn only in the cells the silhouettes leave
+   * undecided).
+   */
+  props ().Add (gobject_class,
       g_param_spec_enum ("method", "Method", "How the volume inside the box is counted",
           gst_mcvolume_method_get_type (), GST_MCVOLUME_METHOD_MONTE_CARLO,
-          MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_VOXELS,
+          MCV_PARAM_RW_PLAYING),
+      &Settings::method);
+  /**
+   * GstMcVolume:voxels:
+   *
+   * With method=carving: voxels of the regular grid in the box (the
+   * grid is as close to cubic cells as the box allows).
+   */
+  props ().Add (gobject_class,
       g_param_spec_uint64 ("voxels", "Voxels", "method=carving: voxels in the box",
-          8, G_MAXUINT32, 100000, MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_CELLS,
+          8, G_MAXUINT32, 100000, MCV_PARAM_RW_PLAYING),
+      &Settings::voxels);
+  /**
+   * GstMcVolume:cells:
+   *
+   * With method=stratified: cells the box is divided into before any
+   * point is drawn. At most 4194304, whose classification takes about 150 MB.
+   */
+  props ().Add (gobject_class,
       g_param_spec_uint64 ("cells", "Cells",
           "method=stratified: cells the box is divided into (each classified inside, outside "
           "or undecided by the silhouettes; at most 4194304, whose classification takes "
-          "about 150 MB)", 8, MCV_MAX_CELLS, 32768, MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_SOFT_MASKS,
+          "about 150 MB)", 8, MCV_MAX_CELLS, 32768, MCV_PARAM_RW_PLAYING),
+      &Settings::cells);
+  /**
+   * GstMcVolume:soft-masks:
+   *
+   * The masks carry per-pixel coverage 0..255 (silhouettesegment
+   * soft-edges=true) instead of 0/255: a point is inside a view where the
+   * coverage is at least 128. False: inside wherever the mask is non-zero.
+   */
+  props ().Add (gobject_class,
       g_param_spec_boolean ("soft-masks", "Soft masks",
           "The masks carry per-pixel object coverage 0..255 (silhouettesegment "
           "soft-edges=true): inside where at least 128; false: inside where non-zero",
-          FALSE, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_SUBPIXEL,
+          FALSE, MCV_PARAM_RW_READY),
+      &Settings::soft_masks);
+  /**
+   * GstMcVolume:subpixel:
+   *
+   * With soft-masks=true: locate each silhouette's outline to 1/N of a
+   * pixel by interpolating the coverage bilinearly at the projected point. 1
+   * tests the pixel the point falls in.
+   */
+  props ().Add (gobject_class,
       g_param_spec_uint ("subpixel", "Sub-pixel factor",
           "soft-masks=true: locate each silhouette's outline to 1/N px (the coverage "
           "interpolated bilinearly at the projected point, inside from one half; tested on "
           "an N-times finer grid); 1 = the pixel the point falls in", 1, 16, 1,
-          MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_TARGET_REL_ERROR,
+          MCV_PARAM_RW_READY),
+      &Settings::subpixel);
+  /**
+   * GstMcVolume:target-rel-error:
+   *
+   * With method=monte-carlo: keep drawing points, in batches of
+   * `points`, until the relative standard error is below this or
+   * `max-points` are drawn; the record's `points` says how many were used. 0
+   * turns it off.
+   */
+  props ().Add (gobject_class,
       g_param_spec_double ("target-rel-error", "Target relative error",
           "method=monte-carlo: draw more points, from 'points' on, until the relative "
           "standard error is "
           "below this (the record says how many were used); 0 = off", 0, 1, 0,
-          MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_MAX_POINTS,
+          MCV_PARAM_RW_PLAYING),
+      &Settings::target_rel_error);
+  /**
+   * GstMcVolume:max-points:
+   *
+   * With target-rel-error: the most points one measurement may draw.
+   */
+  props ().Add (gobject_class,
       g_param_spec_uint64 ("max-points", "Maximum points",
           "target-rel-error: the most points one measurement may draw", 1, G_MAXUINT32,
-          10000000, MCV_PARAM_RW_PLAYING));
+          10000000, MCV_PARAM_RW_PLAYING),
+      &Settings::max_points);
+  /**
+   * GstMcVolume:check-views:
+   *
+   * Check every set's silhouettes against each other and the
+   * calibration: a view whose silhouette the other views cannot explain (a
+   * swapped or moved camera, frames of another rig) is named in the record's
+   * `inconsistent-views` and the record is not complete.
+   */
+  props ().Add (gobject_class,
+      g_param_spec_boolean ("check-views", "Check views",
+          "Check every set's silhouettes against each other and the calibration, and name "
+          "the views that disagree in the record's inconsistent-views (docs/RECORD.md)",
+          TRUE, MCV_PARAM_RW_PLAYING),
+      &Settings::check_views);
   /**
    * GstMcVolume:stats:
    *
@@ -908,12 +861,7 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
    * this pad) and `out-of-step` (boolean: its frames fall outside the other
    * cameras' sets now).
    */
-  g_object_class_install_property (gobject_class, PROP_CHECK_VIEWS,
-      g_param_spec_boolean ("check-views", "Check views",
-          "Check every set's silhouettes against each other and the calibration, and name "
-          "the views that disagree in the record's inconsistent-views (docs/RECORD.md)",
-          TRUE, MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_STATS,
+  prop_stats = props ().AddCustom (gobject_class,
       g_param_spec_boxed ("stats", "Statistics",
           "Counters of sets measured, skipped and cancelled, records emitted, and per pad "
           "frames measured, dropped, gaps and sets missed (mcvolume-stats structure)",

@@ -9,6 +9,7 @@
 #endif
 
 #include "gstmcvolumepad.h"
+#include "gstmcvprops.h"
 #include "gstmcvutil.h"
 
 #include "core/calibration.h"
@@ -37,89 +38,29 @@ gst_mcvolume_role_get_type (void)
 
 /* -------------------------------------------------------------------- pad */
 
-enum
-{
-  PROP_PAD_0,
-  PROP_PAD_CALIBRATION,
-  PROP_PAD_CAMERA_MATRIX,
-  PROP_PAD_DISTORTION,
-  PROP_PAD_ROTATION,
-  PROP_PAD_TRANSLATION,
-  PROP_PAD_ROLE,
-};
-
 G_DEFINE_TYPE (GstMcVolumePad, gst_mcvolume_pad, GST_TYPE_AGGREGATOR_PAD);
 
-static GValue *
-pad_array_for_prop (GstMcVolumePad * pad, guint prop_id)
+/* The pad's properties, each stored in its member of the pad
+ * (gstmcvprops.h). */
+static McvPropertyTable<GstMcVolumePad> &
+props (void)
 {
-  switch (prop_id) {
-    case PROP_PAD_CAMERA_MATRIX:
-      return &pad->camera_matrix;
-    case PROP_PAD_DISTORTION:
-      return &pad->distortion;
-    case PROP_PAD_ROTATION:
-      return &pad->rotation;
-    case PROP_PAD_TRANSLATION:
-      return &pad->translation;
-    default:
-      return NULL;
-  }
+  static McvPropertyTable<GstMcVolumePad> table;
+  return table;
 }
 
 static void
 gst_mcvolume_pad_set_property (GObject * object, guint prop_id,
     const GValue * value, GParamSpec * pspec)
 {
-  GstMcVolumePad *pad = GST_MCVOLUME_PAD (object);
-
-  GST_OBJECT_LOCK (pad);
-  switch (prop_id) {
-    case PROP_PAD_CALIBRATION:
-      g_free (pad->calibration);
-      pad->calibration = g_value_dup_string (value);
-      break;
-    case PROP_PAD_CAMERA_MATRIX:
-    case PROP_PAD_DISTORTION:
-    case PROP_PAD_ROTATION:
-    case PROP_PAD_TRANSLATION:
-      g_value_copy (value, g_value_reset (pad_array_for_prop (pad, prop_id)));
-      break;
-    case PROP_PAD_ROLE:
-      pad->role = (GstMcVolumeRole) g_value_get_enum (value);
-      break;
-    default:
-      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
-      break;
-  }
-  GST_OBJECT_UNLOCK (pad);
+  props ().SetProperty (object, *GST_MCVOLUME_PAD (object), prop_id, value, pspec);
 }
 
 static void
 gst_mcvolume_pad_get_property (GObject * object, guint prop_id, GValue * value,
     GParamSpec * pspec)
 {
-  GstMcVolumePad *pad = GST_MCVOLUME_PAD (object);
-
-  GST_OBJECT_LOCK (pad);
-  switch (prop_id) {
-    case PROP_PAD_CALIBRATION:
-      g_value_set_string (value, pad->calibration);
-      break;
-    case PROP_PAD_CAMERA_MATRIX:
-    case PROP_PAD_DISTORTION:
-    case PROP_PAD_ROTATION:
-    case PROP_PAD_TRANSLATION:
-      g_value_copy (pad_array_for_prop (pad, prop_id), value);
-      break;
-    case PROP_PAD_ROLE:
-      g_value_set_enum (value, pad->role);
-      break;
-    default:
-      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
-      break;
-  }
-  GST_OBJECT_UNLOCK (pad);
+  props ().GetProperty (object, *GST_MCVOLUME_PAD (object), prop_id, value, pspec);
 }
 
 static void
@@ -153,28 +94,76 @@ gst_mcvolume_pad_class_init (GstMcVolumePadClass * klass)
   gobject_class->get_property = gst_mcvolume_pad_get_property;
   gobject_class->finalize = gst_mcvolume_pad_finalize;
 
-  g_object_class_install_property (gobject_class, PROP_PAD_CALIBRATION,
+  /**
+   * GstMcVolumePad:calibration:
+   *
+   * This camera's calibration file (YAML, XML or JSON; the keys of
+   * docs/CALIBRATION.md). It takes precedence over the element's `rig` for
+   * this pad. Read when the element starts: an unreadable file, a
+   * missing key or a bad matrix fails the state change with an error naming
+   * the pad, the file and the key.
+   */
+  props ().Add (gobject_class,
       g_param_spec_string ("calibration", "Calibration",
           "Path of this camera's calibration file (OpenCV FileStorage YAML or XML, "
           "the keys of docs/CALIBRATION.md); overrides the element's rig for this pad", NULL,
-          MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_PAD_CAMERA_MATRIX,
+          MCV_PARAM_RW_READY),
+      &GstMcVolumePad::calibration);
+  /**
+   * GstMcVolumePad:camera-matrix:
+   *
+   * Inline intrinsics, used when the pad has no calibration file (they then
+   * take precedence over the element's rig): the 3x3 camera matrix K
+   * (pixels), row-major. The image size is taken from the caps.
+   */
+  props ().Add (gobject_class,
       array_param ("camera-matrix", "Camera matrix",
           "Inline camera matrix K: 9 doubles, row-major (used when no "
-          "calibration file is given; the image size comes from the caps)"));
-  g_object_class_install_property (gobject_class, PROP_PAD_DISTORTION,
+          "calibration file is given; the image size comes from the caps)"),
+      &GstMcVolumePad::camera_matrix);
+  /**
+   * GstMcVolumePad:distortion:
+   *
+   * Inline lens distortion coefficients in OpenCV's model (k1 k2 p1 p2
+   * [k3 [k4 k5 k6 [s1 s2 s3 s4 [tx ty]]]]): 0, 4, 5, 8, 12 or 14 values.
+   */
+  props ().Add (gobject_class,
       array_param ("distortion", "Distortion",
-          "Inline distortion coefficients, OpenCV's model: 0, 4, 5, 8, 12 or 14 doubles"));
-  g_object_class_install_property (gobject_class, PROP_PAD_ROTATION,
+          "Inline distortion coefficients, OpenCV's model: 0, 4, 5, 8, 12 or 14 doubles"),
+      &GstMcVolumePad::distortion);
+  /**
+   * GstMcVolumePad:rotation:
+   *
+   * Inline extrinsics: the 3x3 rotation from the world frame (on the
+   * belt, z up) to this camera's frame, row-major.
+   */
+  props ().Add (gobject_class,
       array_param ("rotation", "Rotation",
-          "Inline rotation world to camera: 9 doubles, row-major"));
-  g_object_class_install_property (gobject_class, PROP_PAD_TRANSLATION,
+          "Inline rotation world to camera: 9 doubles, row-major"),
+      &GstMcVolumePad::rotation);
+  /**
+   * GstMcVolumePad:translation:
+   *
+   * Inline extrinsics: the translation from the world frame to this
+   * camera's frame, in millimetres (x_cam = R x_world + t).
+   */
+  props ().Add (gobject_class,
       array_param ("translation", "Translation",
-          "Inline translation world to camera: 3 doubles, mm"));
-  g_object_class_install_property (gobject_class, PROP_PAD_ROLE,
+          "Inline translation world to camera: 3 doubles, mm"),
+      &GstMcVolumePad::translation);
+  /**
+   * GstMcVolumePad:role:
+   *
+   * Whether this camera is the one above the belt (`top`), one beside it
+   * (`side`), or decided from its viewing direction (`auto`). bounds=paper
+   * takes the belt rectangle from the top view; trigger=per-object finds the
+   * objects in it.
+   */
+  props ().Add (gobject_class,
       g_param_spec_enum ("role", "Role",
           "Whether this camera is the top view (used by bounds=paper)",
-          gst_mcvolume_role_get_type (), GST_MCVOLUME_ROLE_AUTO, MCV_PARAM_RW_READY));
+          gst_mcvolume_role_get_type (), GST_MCVOLUME_ROLE_AUTO, MCV_PARAM_RW_READY),
+      &GstMcVolumePad::role);
 }
 
 static void

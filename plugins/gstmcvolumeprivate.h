@@ -115,6 +115,13 @@ struct Head
  * frame off at start-up is not an episode. */
 #define MCV_OUT_OF_STEP_SETS 3
 
+/* The element's enum types (gstmcvolumeenums.cc), equal to lib's. */
+GType gst_mcvolume_sampler_get_type (void);
+GType gst_mcvolume_bounds_get_type (void);
+GType gst_mcvolume_trigger_get_type (void);
+GType gst_mcvolume_combine_get_type (void);
+GType gst_mcvolume_method_get_type (void);
+
 /* Copies the streaming state's counters for the stats property. */
 void gst_mcvolume_publish_stats (GstMcVolume * self);
 

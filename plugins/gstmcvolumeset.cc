@@ -268,20 +268,6 @@ work_properties (const Settings & s)
 
 /* --------------------------------------------------------------- the set */
 
-/* Where the set's policy is lib's (core/frame_set.h): the element's
- * enums are lib's, value for value, so a setting maps by a cast. */
-static_assert ((int) mcv::TriggerKind::kEverySet == GST_MCVOLUME_TRIGGER_EVERY_SET &&
-    (int) mcv::TriggerKind::kPerObject == GST_MCVOLUME_TRIGGER_PER_OBJECT, "trigger");
-static_assert ((int) mcv::SamplerKind::kRandom == GST_MCVOLUME_SAMPLER_RANDOM &&
-    (int) mcv::SamplerKind::kSobol == GST_MCVOLUME_SAMPLER_SOBOL, "sampler");
-static_assert ((int) mcv::BoundsKind::kPaper == GST_MCVOLUME_BOUNDS_PAPER &&
-    (int) mcv::BoundsKind::kTight == GST_MCVOLUME_BOUNDS_TIGHT, "bounds");
-static_assert ((int) mcv::MethodKind::kMonteCarlo == GST_MCVOLUME_METHOD_MONTE_CARLO &&
-    (int) mcv::MethodKind::kCarving == GST_MCVOLUME_METHOD_CARVING &&
-    (int) mcv::MethodKind::kStratified == GST_MCVOLUME_METHOD_STRATIFIED, "method");
-static_assert ((int) mcv::CombineKind::kMedian == GST_MCVOLUME_COMBINE_MEDIAN &&
-    (int) mcv::CombineKind::kMean == GST_MCVOLUME_COMBINE_MEAN, "combine");
-
 static mcv::FrameSetParams
 frame_set_params (const Settings & s)
 {

@@ -2,6 +2,10 @@
  *
  * mcvscenesrc: renders one calibrated camera's view of a synthetic object of
  * known volume on the belt (the paper's "simulation").
+ *
+ * The scene itself is lib's (render/belt_scene.h); this file is the source
+ * element around it: 20 documented properties (most of its length), its caps
+ * (the frames are written by gstmcvframe.cc) and the timing of a live source.
  */
 
 /**
@@ -76,7 +80,6 @@
 
 #include <gst/video/video.h>
 
-#include <opencv2/imgproc.hpp>
 
 #include <exception>
 #include <memory>
@@ -84,38 +87,16 @@
 #include <string>
 
 #include "core/calibration.h"
+#include "gstmcvframe.h"
+#include "gstmcvprops.h"
 #include "gstmcvutil.h"
-#include "render/renderer.h"
+#include "render/belt_scene.h"
 
 GST_DEBUG_CATEGORY_STATIC (gst_mcvscenesrc_debug);
 #define GST_CAT_DEFAULT gst_mcvscenesrc_debug
 
 #define SRC_FORMATS "{ BGRx, BGR, RGB, GRAY8, I420 }"
 
-enum
-{
-  PROP_0,
-  PROP_CALIBRATION,
-  PROP_RIG,
-  PROP_CAMERA,
-  PROP_SHAPE,
-  PROP_RADIUS,
-  PROP_SEMI_AXES,
-  PROP_EXPONENTS,
-  PROP_MESH,
-  PROP_POSITION,
-  PROP_ORIENTATION,
-  PROP_STYLE,
-  PROP_NOISE,
-  PROP_BLUR,
-  PROP_SUPERSAMPLE,
-  PROP_SEED,
-  PROP_OUTPUT,
-  PROP_IS_LIVE,
-  PROP_BELT_SPEED,
-  PROP_COUNT,
-  PROP_SPACING,
-};
 
 #define DEFAULT_CAMERA 0
 #define DEFAULT_SHAPE GST_MCVSCENESRC_SHAPE_SPHERE
@@ -172,11 +153,9 @@ struct State
   GstClockID clock_id = nullptr; /* live: the wait for the current frame's time */
   bool flushing = false;         /* unlock(): no waiting until unlock_stop() */
   bool moving = false;          /* belt-speed set: every frame is rendered anew */
-  Settings scene;               /* what is rendered, as of start() */
-  /* The object, built once in start() and moved to each frame's places;
-   * its lowest point's height below its origin. */
-  std::shared_ptr < const mcv::Shape > shape;
-  double lowest = 0;
+  /* What is rendered, as of start(): its objects built once and moved to
+   * each frame's places. */
+  std::shared_ptr < const mcv::BeltScene > scene;
 };
 
 }  // namespace
@@ -240,6 +219,17 @@ gst_mcvscenesrc_output_get_type (void)
 
 /* ------------------------------------------------------------ properties */
 
+/* The properties stored in Settings (gstmcvprops.h); the arrays, checked
+ * when set, and is-live, which is the base class's, are handled here. */
+static McvPropertyTable<Settings> &
+props (void)
+{
+  static McvPropertyTable<Settings> table;
+  return table;
+}
+
+static guint prop_semi_axes, prop_exponents, prop_position, prop_orientation, prop_is_live;
+
 static void
 set_doubles (const GValue * value, double *out, gint n, GstMcvSceneSrc * self,
     const char *name, bool * set = nullptr)
@@ -271,74 +261,24 @@ gst_mcvscenesrc_set_property (GObject * object, guint prop_id, const GValue * va
     GParamSpec * pspec)
 {
   GstMcvSceneSrc *self = GST_MCVSCENESRC (object);
+  if (prop_id == prop_is_live) {
+    gst_base_src_set_live (GST_BASE_SRC (self), g_value_get_boolean (value));
+    return;
+  }
   GST_OBJECT_LOCK (self);
   Settings & s = *self->settings;
-  switch (prop_id) {
-    case PROP_CALIBRATION:
-      s.calibration = g_value_get_string (value) ? g_value_get_string (value) : "";
-      break;
-    case PROP_RIG:
-      s.rig = g_value_get_string (value) ? g_value_get_string (value) : "";
-      break;
-    case PROP_CAMERA:
-      s.camera = g_value_get_int (value);
-      break;
-    case PROP_SHAPE:
-      s.shape = (GstMcvSceneSrcShape) g_value_get_enum (value);
-      break;
-    case PROP_RADIUS:
-      s.radius = g_value_get_double (value);
-      break;
-    case PROP_SEMI_AXES:
-      set_doubles (value, s.semi_axes, 3, self, "semi-axes");
-      break;
-    case PROP_EXPONENTS:
-      set_doubles (value, s.exponents, 2, self, "exponents");
-      break;
-    case PROP_MESH:
-      s.mesh = g_value_get_string (value) ? g_value_get_string (value) : "";
-      break;
-    case PROP_POSITION:
-      set_doubles (value, s.position, 3, self, "position", &s.position_set);
-      break;
-    case PROP_ORIENTATION:
-      set_doubles (value, s.orientation, 3, self, "orientation");
-      break;
-    case PROP_STYLE:
-      s.style = (GstMcvSceneSrcStyle) g_value_get_enum (value);
-      break;
-    case PROP_NOISE:
-      s.noise = g_value_get_double (value);
-      break;
-    case PROP_BLUR:
-      s.blur = g_value_get_double (value);
-      break;
-    case PROP_SUPERSAMPLE:
-      s.supersample = g_value_get_int (value);
-      break;
-    case PROP_SEED:
-      s.seed = g_value_get_uint64 (value);
-      break;
-    case PROP_OUTPUT:
-      s.output = (GstMcvSceneSrcOutput) g_value_get_enum (value);
-      break;
-    case PROP_BELT_SPEED:
-      s.belt_speed = g_value_get_double (value);
-      break;
-    case PROP_COUNT:
-      s.count = g_value_get_int (value);
-      break;
-    case PROP_SPACING:
-      s.spacing = g_value_get_double (value);
-      break;
-    case PROP_IS_LIVE:
-      GST_OBJECT_UNLOCK (self);
-      gst_base_src_set_live (GST_BASE_SRC (self), g_value_get_boolean (value));
-      return;
-    default:
-      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
-      break;
-  }
+  if (props ().Set (s, prop_id, value)) {
+    /* stored */
+  } else if (prop_id == prop_semi_axes)
+    set_doubles (value, s.semi_axes, 3, self, "semi-axes");
+  else if (prop_id == prop_exponents)
+    set_doubles (value, s.exponents, 2, self, "exponents");
+  else if (prop_id == prop_position)
+    set_doubles (value, s.position, 3, self, "position", &s.position_set);
+  else if (prop_id == prop_orientation)
+    set_doubles (value, s.orientation, 3, self, "orientation");
+  else
+    G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
   GST_OBJECT_UNLOCK (self);
 }
 
@@ -347,171 +287,67 @@ gst_mcvscenesrc_get_property (GObject * object, guint prop_id, GValue * value,
     GParamSpec * pspec)
 {
   GstMcvSceneSrc *self = GST_MCVSCENESRC (object);
-  if (prop_id == PROP_IS_LIVE) {
+  if (prop_id == prop_is_live) {
     g_value_set_boolean (value, gst_base_src_is_live (GST_BASE_SRC (self)));
     return;
   }
   GST_OBJECT_LOCK (self);
   const Settings & s = *self->settings;
-  switch (prop_id) {
-    case PROP_CALIBRATION:
-      g_value_set_string (value, s.calibration.empty ()? NULL : s.calibration.c_str ());
-      break;
-    case PROP_RIG:
-      g_value_set_string (value, s.rig.empty ()? NULL : s.rig.c_str ());
-      break;
-    case PROP_CAMERA:
-      g_value_set_int (value, s.camera);
-      break;
-    case PROP_SHAPE:
-      g_value_set_enum (value, s.shape);
-      break;
-    case PROP_RADIUS:
-      g_value_set_double (value, s.radius);
-      break;
-    case PROP_SEMI_AXES:
-      mcv_value_array_from_doubles (value, s.semi_axes, 3);
-      break;
-    case PROP_EXPONENTS:
-      mcv_value_array_from_doubles (value, s.exponents, 2);
-      break;
-    case PROP_MESH:
-      g_value_set_string (value, s.mesh.empty ()? NULL : s.mesh.c_str ());
-      break;
-    case PROP_POSITION:
-      if (s.position_set)
-        mcv_value_array_from_doubles (value, s.position, 3);
-      break;
-    case PROP_ORIENTATION:
-      mcv_value_array_from_doubles (value, s.orientation, 3);
-      break;
-    case PROP_STYLE:
-      g_value_set_enum (value, s.style);
-      break;
-    case PROP_NOISE:
-      g_value_set_double (value, s.noise);
-      break;
-    case PROP_BLUR:
-      g_value_set_double (value, s.blur);
-      break;
-    case PROP_SUPERSAMPLE:
-      g_value_set_int (value, s.supersample);
-      break;
-    case PROP_SEED:
-      g_value_set_uint64 (value, s.seed);
-      break;
-    case PROP_OUTPUT:
-      g_value_set_enum (value, s.output);
-      break;
-    case PROP_BELT_SPEED:
-      g_value_set_double (value, s.belt_speed);
-      break;
-    case PROP_COUNT:
-      g_value_set_int (value, s.count);
-      break;
-    case PROP_SPACING:
-      g_value_set_double (value, s.spacing);
-      break;
-    default:
-      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
-      break;
-  }
+  if (props ().Get (s, prop_id, value)) {
+    /* read */
+  } else if (prop_id == prop_semi_axes)
+    mcv_value_array_from_doubles (value, s.semi_axes, 3);
+  else if (prop_id == prop_exponents)
+    mcv_value_array_from_doubles (value, s.exponents, 2);
+  else if (prop_id == prop_position) {
+    if (s.position_set)
+      mcv_value_array_from_doubles (value, s.position, 3);
+  } else if (prop_id == prop_orientation)
+    mcv_value_array_from_doubles (value, s.orientation, 3);
+  else
+    G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
   GST_OBJECT_UNLOCK (self);
 }
 
 /* ----------------------------------------------------------------- start */
 
-/* The camera the settings name; throws CalibrationError or
- * std::out_of_range with a message naming the file and property. */
-static mcv::Camera
-resolve_camera (const Settings & s)
-{
-  if (!s.calibration.empty () && !s.rig.empty ())
-    throw std::invalid_argument ("set either 'calibration' (" + s.calibration +
-        ") or 'rig' (" + s.rig + ") + 'camera', not both");
-  if (!s.calibration.empty ())
-    return mcv::LoadCamera (s.calibration);
-  const std::vector < mcv::Camera > rig =
-      s.rig.empty ()? mcv::DefaultRig () : mcv::LoadRig (s.rig);
-  const std::string source = s.rig.empty ()? "the default rig" : "rig file " + s.rig;
-  if (s.camera < 0 || s.camera >= (int) rig.size ())
-    throw std::out_of_range ("property 'camera' = " + std::to_string (s.camera) +
-        " is out of range: " + source + " has cameras 0.." + std::to_string (rig.size () - 1));
-  return rig[s.camera];
-}
+/* The scene the settings describe (lib/render/belt_scene.h); the element's
+ * enums are lib's, value for value. */
+static_assert ((int) GST_MCVSCENESRC_SHAPE_SPHERE == (int) mcv::SolidKind::kSphere &&
+    (int) GST_MCVSCENESRC_SHAPE_ELLIPSOID == (int) mcv::SolidKind::kEllipsoid &&
+    (int) GST_MCVSCENESRC_SHAPE_SUPERQUADRIC == (int) mcv::SolidKind::kSuperquadric &&
+    (int) GST_MCVSCENESRC_SHAPE_MESH == (int) mcv::SolidKind::kMesh, "shape enums differ");
+static_assert ((int) GST_MCVSCENESRC_STYLE_SIMPLE == (int) mcv::SceneStyle::kSimple &&
+    (int) GST_MCVSCENESRC_STYLE_REALISTIC == (int) mcv::SceneStyle::kRealistic,
+    "style enums differ");
+static_assert ((int) GST_MCVSCENESRC_OUTPUT_IMAGE == (int) mcv::SceneOutput::kImage &&
+    (int) GST_MCVSCENESRC_OUTPUT_MASK == (int) mcv::SceneOutput::kMask &&
+    (int) GST_MCVSCENESRC_OUTPUT_BACKGROUND == (int) mcv::SceneOutput::kBackground,
+    "output enums differ");
 
-/* The object of the settings, turned by 'orientation', with its origin at
- * the world origin. Built once when the element starts (a mesh file read,
- * its bounding volume hierarchy built) and moved to every place it is
- * rendered at. */
-static std::shared_ptr < const mcv::Shape >
-build_shape (const Settings & s)
+static mcv::BeltSceneSpec
+scene_spec (const Settings & s)
 {
-  const mcv::Pose pose = mcv::Pose::FromYawRollPitch (s.orientation[0], s.orientation[1],
-      s.orientation[2], cv::Vec3d (0, 0, 0));
-  const cv::Vec3d axes (s.semi_axes[0], s.semi_axes[1], s.semi_axes[2]);
-  switch (s.shape) {
-    case GST_MCVSCENESRC_SHAPE_SPHERE:
-      if (!(s.radius > 0))
-        throw std::invalid_argument ("property 'radius' must be positive");
-      return mcv::MakeSphere (pose.t, s.radius);
-    case GST_MCVSCENESRC_SHAPE_ELLIPSOID:
-      return mcv::MakeEllipsoid (pose, axes);
-    case GST_MCVSCENESRC_SHAPE_SUPERQUADRIC:
-      return mcv::MakeSuperquadric (pose, axes, s.exponents[0], s.exponents[1]);
-    case GST_MCVSCENESRC_SHAPE_MESH:
-    default:{
-      if (s.mesh.empty ())
-        throw std::invalid_argument ("shape=mesh needs the 'mesh' property (an OBJ or STL file)");
-      mcv::TriangleMesh mesh = mcv::LoadMesh (s.mesh);  /* names the file */
-      try {
-        return mcv::MakeMesh (pose, std::move (mesh));
-      } catch (const std::invalid_argument & e) {
-        throw std::runtime_error (s.mesh + ": " + e.what ());
-      }
-    }
-  }
-}
-
-/* Where the object's origin goes, `dx` along the belt: 'position', or, when
- * no position is set, resting on the belt (its lowest point, `lowest` below
- * its origin, at z = 0) under the default rig centre. */
-static cv::Vec3d
-object_origin (const Settings & s, double lowest, double dx)
-{
-  if (s.position_set)
-    return cv::Vec3d (s.position[0] + dx, s.position[1], s.position[2]);
-  const cv::Vec3d centre = mcv::DefaultRigCentre ();
-  return cv::Vec3d (centre[0] + dx, centre[1], -lowest);
-}
-
-/* The scene at `seconds` into the stream: `count` copies of `shape` (built
- * by build_shape, whose lowest point is `lowest`), spaced along the belt
- * behind the first, all moved by belt-speed * seconds along +x. */
-static cv::Mat
-render_scene (const Settings & s, const mcv::Shape & shape, double lowest,
-    const mcv::Camera & camera, double seconds)
-{
-  mcv::Scene scene;
-  scene.style = s.style == GST_MCVSCENESRC_STYLE_SIMPLE ?
-      mcv::SceneStyle::kSimple : mcv::SceneStyle::kRealistic;
-  const double travel = s.belt_speed * seconds;
-  for (int k = 0; k < s.count; k++)
-    scene.Add (shape.MovedTo (object_origin (s, lowest, travel - k * s.spacing)));
-  mcv::RenderOptions options;
-  options.noise_sigma = s.noise;
-  options.blur_sigma = s.blur;
-  options.supersample = s.supersample;
-  options.seed = s.seed;
-  switch (s.output) {
-    case GST_MCVSCENESRC_OUTPUT_MASK:
-      return mcv::RenderMask (camera, scene);
-    case GST_MCVSCENESRC_OUTPUT_BACKGROUND:
-      return mcv::RenderBackground (camera, scene, options);
-    case GST_MCVSCENESRC_OUTPUT_IMAGE:
-    default:
-      return mcv::RenderBGR (camera, scene, options);
-  }
+  mcv::BeltSceneSpec spec;
+  spec.solid = (mcv::SolidKind) s.shape;
+  spec.radius = s.radius;
+  spec.semi_axes = cv::Vec3d (s.semi_axes[0], s.semi_axes[1], s.semi_axes[2]);
+  spec.e1 = s.exponents[0];
+  spec.e2 = s.exponents[1];
+  spec.mesh = s.mesh;
+  spec.orientation = cv::Vec3d (s.orientation[0], s.orientation[1], s.orientation[2]);
+  spec.position_set = s.position_set;
+  spec.position = cv::Vec3d (s.position[0], s.position[1], s.position[2]);
+  spec.style = (mcv::SceneStyle) s.style;
+  spec.output = (mcv::SceneOutput) s.output;
+  spec.options.noise_sigma = s.noise;
+  spec.options.blur_sigma = s.blur;
+  spec.options.supersample = s.supersample;
+  spec.options.seed = s.seed;
+  spec.belt_speed = s.belt_speed;
+  spec.count = s.count;
+  spec.spacing = s.spacing;
+  return spec;
 }
 
 static gboolean
@@ -528,7 +364,7 @@ gst_mcvscenesrc_start (GstBaseSrc * src)
   }
   mcv::Camera camera;
   try {
-    camera = resolve_camera (s);
+    camera = mcv::ResolveSceneCamera (s.calibration, s.rig, s.camera);
   } catch (const mcv::CalibrationError & e) {
     GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS, ("%s", e.what ()),
         ("calibration file %s, key '%s'", e.file ().c_str (), e.key ().c_str ()));
@@ -539,15 +375,14 @@ gst_mcvscenesrc_start (GstBaseSrc * src)
   }
 
   cv::Mat rendered;
-  std::shared_ptr < const mcv::Shape > shape;
-  double lowest = 0;
+  std::shared_ptr < const mcv::BeltScene > scene;
   try {
-    shape = build_shape (s);
-    lowest = shape->Bounds ().lo[2];
+    scene = std::make_shared < const mcv::BeltScene > (scene_spec (s));
+    const std::shared_ptr < const mcv::Shape > first = scene->FirstObject ();
     GST_INFO_OBJECT (self, "rendering %d x %s, %.3f cm^3 each, %dx%d", s.count,
-        shape->MovedTo (object_origin (s, lowest, 0.0))->Describe ().c_str (),
-        shape->VolumeMm3 () / 1000, camera.width, camera.height);
-    rendered = render_scene (s, *shape, lowest, camera, 0.0);
+        first->Describe ().c_str (), first->VolumeMm3 () / 1000, camera.width,
+        camera.height);
+    rendered = scene->Render (camera, 0.0);
   } catch (const std::invalid_argument & e) {
     GST_ELEMENT_ERROR (self, RESOURCE, SETTINGS, ("%s", e.what ()), (NULL));
     return FALSE;
@@ -565,9 +400,7 @@ gst_mcvscenesrc_start (GstBaseSrc * src)
   st.n_frames = 0;
   st.first_index = 0;
   st.moving = s.belt_speed != 0;
-  st.scene = s;
-  st.shape = shape;
-  st.lowest = lowest;
+  st.scene = scene;
   GST_OBJECT_UNLOCK (self);
   return TRUE;
 }
@@ -580,7 +413,7 @@ gst_mcvscenesrc_stop (GstBaseSrc * src)
   State & st = *self->state;
   st.started = false;
   st.rendered.release ();
-  st.shape.reset ();
+  st.scene.reset ();
   gst_clear_buffer (&st.frame);
   GST_OBJECT_UNLOCK (self);
   return TRUE;
@@ -630,88 +463,6 @@ gst_mcvscenesrc_fixate (GstBaseSrc * src, GstCaps * caps)
   return GST_BASE_SRC_CLASS (gst_mcvscenesrc_parent_class)->fixate (src, caps);
 }
 
-/* Writes the rendered image (BGR or GRAY8) into a mapped frame of a packed
- * format, honouring the frame's stride. */
-static void
-write_packed (const cv::Mat & img, GstVideoFrame * frame)
-{
-  const int w = GST_VIDEO_FRAME_WIDTH (frame), h = GST_VIDEO_FRAME_HEIGHT (frame);
-  const bool gray = img.channels () == 1;
-  void *data = GST_VIDEO_FRAME_PLANE_DATA (frame, 0);
-  const size_t stride = GST_VIDEO_FRAME_PLANE_STRIDE (frame, 0);
-  switch (GST_VIDEO_FRAME_FORMAT (frame)) {
-    case GST_VIDEO_FORMAT_GRAY8:{
-      cv::Mat out (h, w, CV_8UC1, data, stride);
-      if (gray)
-        img.copyTo (out);
-      else
-        cv::cvtColor (img, out, cv::COLOR_BGR2GRAY);
-      break;
-    }
-    case GST_VIDEO_FORMAT_BGR:{
-      cv::Mat out (h, w, CV_8UC3, data, stride);
-      if (gray)
-        cv::cvtColor (img, out, cv::COLOR_GRAY2BGR);
-      else
-        img.copyTo (out);
-      break;
-    }
-    case GST_VIDEO_FORMAT_RGB:{
-      cv::Mat out (h, w, CV_8UC3, data, stride);
-      cv::cvtColor (img, out, gray ? cv::COLOR_GRAY2RGB : cv::COLOR_BGR2RGB);
-      break;
-    }
-    case GST_VIDEO_FORMAT_BGRx:
-    default:{
-      cv::Mat out (h, w, CV_8UC4, data, stride);
-      cv::cvtColor (img, out, gray ? cv::COLOR_GRAY2BGRA : cv::COLOR_BGR2BGRA);
-      break;
-    }
-  }
-}
-
-/* The rendered image as a buffer of the negotiated format. */
-static GstBuffer *
-make_frame (const cv::Mat & img, const GstVideoInfo * info)
-{
-  GstBuffer *buf = gst_buffer_new_allocate (NULL, GST_VIDEO_INFO_SIZE (info), NULL);
-  GstVideoFrame frame;
-  if (!gst_video_frame_map (&frame, info, buf, GST_MAP_WRITE)) {
-    gst_buffer_unref (buf);
-    return NULL;
-  }
-  if (GST_VIDEO_INFO_FORMAT (info) == GST_VIDEO_FORMAT_I420) {
-    /* Planar YUV: let GStreamer's converter apply the colorimetry. */
-    GstVideoInfo bgr_info;
-    gst_video_info_set_format (&bgr_info, GST_VIDEO_FORMAT_BGR, GST_VIDEO_INFO_WIDTH (info),
-        GST_VIDEO_INFO_HEIGHT (info));
-    GST_VIDEO_INFO_FPS_N (&bgr_info) = GST_VIDEO_INFO_FPS_N (info);
-    GST_VIDEO_INFO_FPS_D (&bgr_info) = GST_VIDEO_INFO_FPS_D (info);
-    GST_VIDEO_INFO_PAR_N (&bgr_info) = GST_VIDEO_INFO_PAR_N (info);
-    GST_VIDEO_INFO_PAR_D (&bgr_info) = GST_VIDEO_INFO_PAR_D (info);
-    GstBuffer *bgr = gst_buffer_new_allocate (NULL, GST_VIDEO_INFO_SIZE (&bgr_info), NULL);
-    GstVideoFrame bgr_frame;
-    gst_video_frame_map (&bgr_frame, &bgr_info, bgr, GST_MAP_WRITE);
-    write_packed (img, &bgr_frame);
-    GstVideoConverter *conv = gst_video_converter_new (&bgr_info, (GstVideoInfo *) info, NULL);
-    if (conv) {
-      gst_video_converter_frame (conv, &bgr_frame, &frame);
-      gst_video_converter_free (conv);
-    }
-    gst_video_frame_unmap (&bgr_frame);
-    gst_buffer_unref (bgr);
-    if (!conv) {
-      gst_video_frame_unmap (&frame);
-      gst_buffer_unref (buf);
-      return NULL;
-    }
-  } else {
-    write_packed (img, &frame);
-  }
-  gst_video_frame_unmap (&frame);
-  return buf;
-}
-
 static gboolean
 gst_mcvscenesrc_set_caps (GstBaseSrc * src, GstCaps * caps)
 {
@@ -731,7 +482,7 @@ gst_mcvscenesrc_set_caps (GstBaseSrc * src, GstCaps * caps)
   const cv::Mat img = st.rendered;
   GST_OBJECT_UNLOCK (self);
 
-  GstBuffer *frame = make_frame (img, &info);
+  GstBuffer *frame = mcv_buffer_from_mat (img, &info);
   if (!frame)
     return FALSE;
   GST_OBJECT_LOCK (self);
@@ -787,23 +538,21 @@ gst_mcvscenesrc_create (GstPushSrc * psrc, GstBuffer ** outbuf)
   GstBuffer *buf;
   if (st.moving && index > 0) {
     /* The belt moves: this frame's scene, rendered without the lock held. */
-    const Settings scene = st.scene;
-    const std::shared_ptr < const mcv::Shape > shape = st.shape;
-    const double lowest = st.lowest;
+    const std::shared_ptr < const mcv::BeltScene > scene = st.scene;
     const mcv::Camera camera = st.camera;
     const GstVideoInfo info = st.info;
     const double seconds = (double) frame_time (&info, index) / GST_SECOND;
     GST_OBJECT_UNLOCK (self);
     cv::Mat img;
     try {
-      img = render_scene (scene, *shape, lowest, camera, seconds);
+      img = scene->Render (camera, seconds);
     } catch (const std::exception & e) {
       GST_ELEMENT_ERROR (self, STREAM, FAILED, ("%s", e.what ()), (NULL));
       if (clock)
         gst_object_unref (clock);
       return GST_FLOW_ERROR;
     }
-    buf = make_frame (img, &info);
+    buf = mcv_buffer_from_mat (img, &info);
     if (!buf) {
       GST_ELEMENT_ERROR (self, STREAM, FAILED, ("Cannot convert the rendered frame"), (NULL));
       if (clock)
@@ -914,84 +663,227 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
   gobject_class->get_property = gst_mcvscenesrc_get_property;
   gobject_class->finalize = gst_mcvscenesrc_finalize;
 
-  g_object_class_install_property (gobject_class, PROP_CALIBRATION,
+  /**
+   * GstMcvSceneSrc:calibration:
+   *
+   * A one-camera calibration file (the keys of docs/CALIBRATION.md): the
+   * camera rendered, its image size and its lens distortion. Takes precedence
+   * over `rig` and the default rig.
+   */
+  props ().Add (gobject_class,
       g_param_spec_string ("calibration", "Calibration",
           "One-camera calibration file (the format of docs/CALIBRATION.md); overrides the default rig",
-          NULL, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_RIG,
+          NULL, MCV_PARAM_RW_READY),
+      &Settings::calibration);
+  /**
+   * GstMcvSceneSrc:rig:
+   *
+   * A rig calibration file; the camera rendered is its `camera_N` for
+   * N = `camera`.
+   */
+  props ().Add (gobject_class,
       g_param_spec_string ("rig", "Rig",
           "Rig calibration file (camera_0, camera_1, ... maps); the camera is 'camera'",
-          NULL, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_CAMERA,
+          NULL, MCV_PARAM_RW_READY),
+      &Settings::rig);
+  /**
+   * GstMcvSceneSrc:camera:
+   *
+   * Index of the camera rendered, in `rig` or, without one, in the
+   * built-in default rig (0 top, 1 east, 2 north, 3 west, 4 south). An index
+   * the rig does not hold fails the state change.
+   */
+  props ().Add (gobject_class,
       g_param_spec_int ("camera", "Camera",
           "Camera index in 'rig', or in the built-in default rig (0 top, 1 east, 2 north, "
-          "3 west, 4 south)", 0, G_MAXINT, DEFAULT_CAMERA, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_SHAPE,
+          "3 west, 4 south)", 0, G_MAXINT, DEFAULT_CAMERA, MCV_PARAM_RW_READY),
+      &Settings::camera);
+  /**
+   * GstMcvSceneSrc:shape:
+   *
+   * The solid rendered: `sphere` (`radius`), `ellipsoid` (`semi-axes`),
+   * `superquadric` (`semi-axes` and `exponents`) or `mesh` (the file `mesh`).
+   * Each has an exactly known volume, which the tests measure against.
+   */
+  props ().Add (gobject_class,
       g_param_spec_enum ("shape", "Shape", "The object's shape",
-          gst_mcvscenesrc_shape_get_type (), DEFAULT_SHAPE, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_RADIUS,
+          gst_mcvscenesrc_shape_get_type (), DEFAULT_SHAPE, MCV_PARAM_RW_READY),
+      &Settings::shape);
+  /**
+   * GstMcvSceneSrc:radius:
+   *
+   * With shape=sphere: the radius in millimetres.
+   */
+  props ().Add (gobject_class,
       g_param_spec_double ("radius", "Radius", "Sphere radius (mm)",
-          0.001, 10000, DEFAULT_RADIUS, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_SEMI_AXES,
+          0.001, 10000, DEFAULT_RADIUS, MCV_PARAM_RW_READY),
+      &Settings::radius);
+  /**
+   * GstMcvSceneSrc:semi-axes:
+   *
+   * With shape=ellipsoid or superquadric: the semi-axes a, b, c in
+   * millimetres along the object's own x, y and z axes. Three numbers;
+   * anything else fails the state change.
+   */
+  prop_semi_axes = props ().AddCustom (gobject_class,
       gst_param_spec_array ("semi-axes", "Semi-axes",
           "Ellipsoid / superquadric semi-axes a, b, c along the object axes (mm)",
           g_param_spec_double ("semi-axis", "Semi-axis", "mm", 0.001, 10000, 30,
               MCV_PARAM_RW), MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_EXPONENTS,
+  /**
+   * GstMcvSceneSrc:exponents:
+   *
+   * With shape=superquadric: the exponents e1 and e2 (0.02 to 4). 1, 1 is
+   * the ellipsoid; smaller values square the solid off towards a box.
+   */
+  prop_exponents = props ().AddCustom (gobject_class,
       gst_param_spec_array ("exponents", "Exponents",
           "Superquadric exponents e1 (north-south), e2 (east-west), 0.02..4: 1, 1 is the "
           "ellipsoid, small values a box",
           g_param_spec_double ("exponent", "Exponent", "Superquadric exponent", 0.02, 4, 1,
               MCV_PARAM_RW), MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_MESH,
+  /**
+   * GstMcvSceneSrc:mesh:
+   *
+   * With shape=mesh: a closed triangle mesh, OBJ or ASCII or binary STL,
+   * in millimetres. Read once when the element starts; a file that cannot be
+   * read, or a mesh that is not closed, fails the state change.
+   */
+  props ().Add (gobject_class,
       g_param_spec_string ("mesh", "Mesh",
           "Closed triangle mesh file for shape=mesh: OBJ, or ASCII or binary STL (mm)",
-          NULL, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_POSITION,
+          NULL, MCV_PARAM_RW_READY),
+      &Settings::mesh);
+  /**
+   * GstMcvSceneSrc:position:
+   *
+   * World position x, y, z in millimetres of the object's origin. Empty
+   * (the default): the object rests on the belt, its lowest point at z = 0,
+   * its origin above the default rig centre (80, -50).
+   */
+  prop_position = props ().AddCustom (gobject_class,
       gst_param_spec_array ("position", "Position",
           "World position x, y, z of the object's origin (mm); empty: resting on the belt "
           "with its origin above the default rig centre (80, -50)",
           g_param_spec_double ("coordinate", "Coordinate", "mm", -G_MAXDOUBLE, G_MAXDOUBLE, 0,
               MCV_PARAM_RW), MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_ORIENTATION,
+  /**
+   * GstMcvSceneSrc:orientation:
+   *
+   * The object's turn: yaw, roll and pitch in degrees, R = Rz(yaw)
+   * Rx(roll) Ry(pitch).
+   */
+  prop_orientation = props ().AddCustom (gobject_class,
       gst_param_spec_array ("orientation", "Orientation",
           "Yaw, roll, pitch in degrees: R = Rz(yaw) Rx(roll) Ry(pitch)",
           g_param_spec_double ("angle", "Angle", "degrees", -G_MAXDOUBLE, G_MAXDOUBLE, 0,
               MCV_PARAM_RW), MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_STYLE,
+  /**
+   * GstMcvSceneSrc:style:
+   *
+   * The look of the scene: `simple` (the paper's lab: black belt, bright
+   * object) or `realistic` (a dark-grey belt with black beyond it, soft
+   * shadows and dark undersides, which needs silhouettesegment with a
+   * background).
+   */
+  props ().Add (gobject_class,
       g_param_spec_enum ("style", "Style", "The look of the scene",
-          gst_mcvscenesrc_style_get_type (), DEFAULT_STYLE, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_NOISE,
+          gst_mcvscenesrc_style_get_type (), DEFAULT_STYLE, MCV_PARAM_RW_READY),
+      &Settings::style);
+  /**
+   * GstMcvSceneSrc:noise:
+   *
+   * Gaussian pixel noise added to the image: its standard deviation in
+   * grey levels, drawn from `seed`.
+   */
+  props ().Add (gobject_class,
       g_param_spec_double ("noise", "Noise",
           "Gaussian pixel noise, standard deviation in grey levels",
-          0, 255, DEFAULT_NOISE, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_BLUR,
+          0, 255, DEFAULT_NOISE, MCV_PARAM_RW_READY),
+      &Settings::noise);
+  /**
+   * GstMcvSceneSrc:blur:
+   *
+   * Gaussian blur of the image, sigma in pixels; 0 = none.
+   */
+  props ().Add (gobject_class,
       g_param_spec_double ("blur", "Blur", "Gaussian blur, sigma in pixels (0 = none)",
-          0, 100, DEFAULT_BLUR, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_SUPERSAMPLE,
+          0, 100, DEFAULT_BLUR, MCV_PARAM_RW_READY),
+      &Settings::blur);
+  /**
+   * GstMcvSceneSrc:supersample:
+   *
+   * Rays per pixel side: above 1 the edges are anti-aliased, as a real
+   * lens renders them.
+   */
+  props ().Add (gobject_class,
       g_param_spec_int ("supersample", "Supersample",
           "Rays per pixel side (anti-aliased edges when > 1)",
-          1, 16, DEFAULT_SUPERSAMPLE, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_SEED,
+          1, 16, DEFAULT_SUPERSAMPLE, MCV_PARAM_RW_READY),
+      &Settings::supersample);
+  /**
+   * GstMcvSceneSrc:seed:
+   *
+   * Seed of the pixel noise: the same seed gives the same images.
+   */
+  props ().Add (gobject_class,
       g_param_spec_uint64 ("seed", "Seed", "Seed of the pixel noise",
-          0, G_MAXUINT64, DEFAULT_SEED, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_OUTPUT,
+          0, G_MAXUINT64, DEFAULT_SEED, MCV_PARAM_RW_READY),
+      &Settings::seed);
+  /**
+   * GstMcvSceneSrc:output:
+   *
+   * What is rendered: `image` (the camera's image), `mask` (the exact
+   * silhouette, 255 where the ray through the pixel centre hits the object)
+   * or `background` (the empty belt, for silhouettesegment's background).
+   */
+  props ().Add (gobject_class,
       g_param_spec_enum ("output", "Output", "What to render",
-          gst_mcvscenesrc_output_get_type (), DEFAULT_OUTPUT, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_BELT_SPEED,
+          gst_mcvscenesrc_output_get_type (), DEFAULT_OUTPUT, MCV_PARAM_RW_READY),
+      &Settings::output);
+  /**
+   * GstMcvSceneSrc:belt-speed:
+   *
+   * Speed of the belt along +x in mm/s. 0: the scene is rendered once and
+   * pushed for every buffer. Otherwise each frame is rendered with the objects
+   * moved by speed x running time.
+   */
+  props ().Add (gobject_class,
       g_param_spec_double ("belt-speed", "Belt speed",
           "Speed of the belt along +x in mm/s (0: a still scene, rendered once; otherwise "
           "every frame is rendered with the objects moved by speed x time)",
-          -10000, 10000, 0, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_COUNT,
+          -10000, 10000, 0, MCV_PARAM_RW_READY),
+      &Settings::belt_speed);
+  /**
+   * GstMcvSceneSrc:count:
+   *
+   * Number of objects, one behind the other along the belt (-x), `spacing`
+   * apart.
+   */
+  props ().Add (gobject_class,
       g_param_spec_int ("count", "Count",
           "Number of objects, one behind the other along the belt (-x), 'spacing' apart",
-          1, 100, 1, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_SPACING,
+          1, 100, 1, MCV_PARAM_RW_READY),
+      &Settings::count);
+  /**
+   * GstMcvSceneSrc:spacing:
+   *
+   * Distance in millimetres between consecutive objects' origins along the
+   * belt.
+   */
+  props ().Add (gobject_class,
       g_param_spec_double ("spacing", "Spacing",
           "Distance in mm between consecutive objects along the belt", 0, 100000, 120,
-          MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_IS_LIVE,
+          MCV_PARAM_RW_READY),
+      &Settings::spacing);
+  /**
+   * GstMcvSceneSrc:is-live:
+   *
+   * Act as a live source: frames are produced in real time against the
+   * clock, the first at the next multiple of the frame duration in running
+   * time, so that several live sources share one frame grid.
+   */
+  prop_is_live = props ().AddCustom (gobject_class,
       g_param_spec_boolean ("is-live", "Is live",
           "Act as a live source (frames in real time against the clock)",
           DEFAULT_IS_LIVE, MCV_PARAM_RW_READY));

@@ -50,11 +50,11 @@
  *
  * ## Example launch line
  * |[
- * gst-launch-1.0 filesrc location=static/s04_egg_a/rgb_cam1_east.png ! pngdec ! \
- *   videoconvert ! silhouettesegment background=background/cam1_east.png ! \
- *   videoconvert ! pngenc ! filesink location=/tmp/mask_cam1_east.png
- * ]| Run in the dev data folder (shared/data/dev): segments one view of the
- * egg against the empty-belt image of its camera and writes the mask.
+ * gst-launch-1.0 filesrc location=egg_cam1.png ! pngdec ! videoconvert ! \
+ *   silhouettesegment background=belt_cam1.png ! videoconvert ! pngenc ! \
+ *   filesink location=mask_cam1.png
+ * ]| Segments one camera's image of an egg against that camera's image of
+ * the empty belt and writes the mask.
  *
  * |[
  * gst-launch-1.0 v4l2src device=/dev/video1 ! videoconvert ! \
@@ -76,6 +76,7 @@
 #include <exception>
 #include <string>
 
+#include "gstmcvprops.h"
 #include "gstmcvutil.h"
 #include "segment/segmentation.h"
 
@@ -84,22 +85,6 @@ GST_DEBUG_CATEGORY_STATIC (gst_silhouettesegment_debug);
 
 #define SINK_FORMATS "{ GRAY8, RGB, BGR, RGBx, BGRx, xRGB, xBGR, RGBA, BGRA, I420, NV12, YUY2 }"
 
-enum
-{
-  PROP_0,
-  PROP_METHOD,
-  PROP_THRESHOLD,
-  PROP_BLUR,
-  PROP_OPEN,
-  PROP_CLOSE,
-  PROP_KEEP_LARGEST,
-  PROP_FILL_HOLES,
-  PROP_INVERT,
-  PROP_NOISE_FACTOR,
-  PROP_BACKGROUND,
-  PROP_LEARN_BACKGROUND,
-  PROP_SOFT_EDGES,
-};
 
 #define DEFAULT_METHOD GST_SILHOUETTE_SEGMENT_METHOD_ITERATIVE
 #define DEFAULT_THRESHOLD 128.0
@@ -126,6 +111,15 @@ struct SilhouetteSettings
   gint learn_background = 0;
   gboolean soft_edges = FALSE;
 };
+
+/* The properties, each stored in a member of SilhouetteSettings
+ * (gstmcvprops.h). */
+static McvPropertyTable<SilhouetteSettings> &
+props (void)
+{
+  static McvPropertyTable<SilhouetteSettings> table;
+  return table;
+}
 
 struct _GstSilhouetteSegment
 {
@@ -169,106 +163,14 @@ static void
 gst_silhouettesegment_set_property (GObject * object, guint prop_id,
     const GValue * value, GParamSpec * pspec)
 {
-  GstSilhouetteSegment *self = GST_SILHOUETTESEGMENT (object);
-  SilhouetteSettings *s = self->settings;
-
-  GST_OBJECT_LOCK (self);
-  switch (prop_id) {
-    case PROP_METHOD:
-      s->method = (GstSilhouetteSegmentMethod) g_value_get_enum (value);
-      break;
-    case PROP_THRESHOLD:
-      s->threshold = g_value_get_double (value);
-      break;
-    case PROP_BLUR:
-      s->blur = g_value_get_int (value);
-      break;
-    case PROP_OPEN:
-      s->open = g_value_get_int (value);
-      break;
-    case PROP_CLOSE:
-      s->close = g_value_get_int (value);
-      break;
-    case PROP_KEEP_LARGEST:
-      s->keep_largest = g_value_get_boolean (value);
-      break;
-    case PROP_FILL_HOLES:
-      s->fill_holes = g_value_get_boolean (value);
-      break;
-    case PROP_INVERT:
-      s->invert = g_value_get_boolean (value);
-      break;
-    case PROP_NOISE_FACTOR:
-      s->noise_factor = g_value_get_double (value);
-      break;
-    case PROP_BACKGROUND:{
-      const gchar *path = g_value_get_string (value);
-      s->background = path ? path : "";
-      break;
-    }
-    case PROP_LEARN_BACKGROUND:
-      s->learn_background = g_value_get_int (value);
-      break;
-    case PROP_SOFT_EDGES:
-      s->soft_edges = g_value_get_boolean (value);
-      break;
-    default:
-      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
-      break;
-  }
-  GST_OBJECT_UNLOCK (self);
+  props ().SetProperty (object, *GST_SILHOUETTESEGMENT (object)->settings, prop_id, value, pspec);
 }
 
 static void
 gst_silhouettesegment_get_property (GObject * object, guint prop_id,
     GValue * value, GParamSpec * pspec)
 {
-  GstSilhouetteSegment *self = GST_SILHOUETTESEGMENT (object);
-  const SilhouetteSettings *s = self->settings;
-
-  GST_OBJECT_LOCK (self);
-  switch (prop_id) {
-    case PROP_METHOD:
-      g_value_set_enum (value, s->method);
-      break;
-    case PROP_THRESHOLD:
-      g_value_set_double (value, s->threshold);
-      break;
-    case PROP_BLUR:
-      g_value_set_int (value, s->blur);
-      break;
-    case PROP_OPEN:
-      g_value_set_int (value, s->open);
-      break;
-    case PROP_CLOSE:
-      g_value_set_int (value, s->close);
-      break;
-    case PROP_KEEP_LARGEST:
-      g_value_set_boolean (value, s->keep_largest);
-      break;
-    case PROP_FILL_HOLES:
-      g_value_set_boolean (value, s->fill_holes);
-      break;
-    case PROP_INVERT:
-      g_value_set_boolean (value, s->invert);
-      break;
-    case PROP_NOISE_FACTOR:
-      g_value_set_double (value, s->noise_factor);
-      break;
-    case PROP_BACKGROUND:
-      g_value_set_string (value, s->background.empty () ? NULL : s->background.c_str ());
-      break;
-    case PROP_LEARN_BACKGROUND:
-      g_value_set_int (value, s->learn_background);
-      break;
-    case PROP_SOFT_EDGES:
-      g_value_set_boolean (value, s->soft_edges);
-      break;
-    default:
-      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
-      break;
-  }
-  GST_OBJECT_UNLOCK (self);
+  props ().GetProperty (object, *GST_SILHOUETTESEGMENT (object)->settings, prop_id, value, pspec);
 }
 
 /* Loads the reference (or arms learning) for the stream about to start; an
@@ -585,54 +487,146 @@ gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
   gobject_class->get_property = gst_silhouettesegment_get_property;
   gobject_class->finalize = gst_silhouettesegment_finalize;
 
-  g_object_class_install_property (gobject_class, PROP_METHOD,
+  /**
+   * GstSilhouetteSegment:method:
+   *
+   * How the global threshold is chosen, per frame: `iterative` (the
+   * isodata threshold, the paper's), `otsu`, or `fixed` (the `threshold`
+   * property). With a background it is chosen on the difference image.
+   */
+  props ().Add (gobject_class,
       g_param_spec_enum ("method", "Method", "How the threshold is chosen",
-          GST_TYPE_SILHOUETTE_SEGMENT_METHOD, DEFAULT_METHOD, MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_THRESHOLD,
+          GST_TYPE_SILHOUETTE_SEGMENT_METHOD, DEFAULT_METHOD, MCV_PARAM_RW_PLAYING),
+      &SilhouetteSettings::method);
+  /**
+   * GstSilhouetteSegment:threshold:
+   *
+   * With method=fixed: the grey level (or, with a background, the level of
+   * the difference image) above which a pixel is object.
+   */
+  props ().Add (gobject_class,
       g_param_spec_double ("threshold", "Threshold",
           "Level for method=fixed: grey level, or difference level with a background "
-          "(pixels above it are object)", 0.0, 255.0, DEFAULT_THRESHOLD, MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_BLUR,
+          "(pixels above it are object)", 0.0, 255.0, DEFAULT_THRESHOLD, MCV_PARAM_RW_PLAYING),
+      &SilhouetteSettings::threshold);
+  /**
+   * GstSilhouetteSegment:blur:
+   *
+   * Size in pixels of the Gaussian kernel applied before the threshold; 0
+   * turns it off, even sizes are rounded up to the next odd one.
+   */
+  props ().Add (gobject_class,
       g_param_spec_int ("blur", "Blur", "Gaussian kernel size in px (0 = off; even sizes round up)",
-          0, MAX_KERNEL, DEFAULT_BLUR, MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_OPEN,
+          0, MAX_KERNEL, DEFAULT_BLUR, MCV_PARAM_RW_PLAYING),
+      &SilhouetteSettings::blur);
+  /**
+   * GstSilhouetteSegment:open:
+   *
+   * Size in pixels of the elliptical opening applied to the mask: removes
+   * specks smaller than the kernel. 0 turns it off.
+   */
+  props ().Add (gobject_class,
       g_param_spec_int ("open", "Open",
           "Elliptical opening kernel size in px (removes specks; 0 = off)",
-          0, MAX_KERNEL, DEFAULT_OPEN, MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_CLOSE,
+          0, MAX_KERNEL, DEFAULT_OPEN, MCV_PARAM_RW_PLAYING),
+      &SilhouetteSettings::open);
+  /**
+   * GstSilhouetteSegment:close:
+   *
+   * Size in pixels of the elliptical closing applied after the opening:
+   * fills pinholes and cracks narrower than the kernel. 0 turns it off.
+   */
+  props ().Add (gobject_class,
       g_param_spec_int ("close", "Close",
           "Elliptical closing kernel size in px (fills pinholes; 0 = off)",
-          0, MAX_KERNEL, DEFAULT_CLOSE, MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_KEEP_LARGEST,
+          0, MAX_KERNEL, DEFAULT_CLOSE, MCV_PARAM_RW_PLAYING),
+      &SilhouetteSettings::close);
+  /**
+   * GstSilhouetteSegment:keep-largest:
+   *
+   * Keep only the largest connected silhouette of each frame (one object
+   * in view; crumbs and reflections elsewhere are dropped).
+   */
+  props ().Add (gobject_class,
       g_param_spec_boolean ("keep-largest", "Keep largest",
-          "Keep only the largest connected silhouette", FALSE, MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_FILL_HOLES,
+          "Keep only the largest connected silhouette", FALSE, MCV_PARAM_RW_PLAYING),
+      &SilhouetteSettings::keep_largest);
+  /**
+   * GstSilhouetteSegment:fill-holes:
+   *
+   * Fill the regions of belt that the silhouette encloses, so that the mask
+   * has no holes.
+   */
+  props ().Add (gobject_class,
       g_param_spec_boolean ("fill-holes", "Fill holes",
-          "Fill belt regions enclosed by the silhouette", FALSE, MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_INVERT,
+          "Fill belt regions enclosed by the silhouette", FALSE, MCV_PARAM_RW_PLAYING),
+      &SilhouetteSettings::fill_holes);
+  /**
+   * GstSilhouetteSegment:invert:
+   *
+   * The object is darker than the belt: the grey threshold keeps the
+   * pixels below it, and with a background on GRAY8 input a darkening counts
+   * instead of a brightening. No effect on colour input with a background,
+   * where chroma decides.
+   */
+  props ().Add (gobject_class,
       g_param_spec_boolean ("invert", "Invert",
           "Object darker than the belt (grey threshold, or GRAY8 input with a background; "
           "no effect on colour input with a background)",
-          FALSE, MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_NOISE_FACTOR,
+          FALSE, MCV_PARAM_RW_PLAYING),
+      &SilhouetteSettings::invert);
+  /**
+   * GstSilhouetteSegment:noise-factor:
+   *
+   * With a background: pixels whose difference exceeds this many times
+   * the measured noise, and that connect to confident object pixels, join the
+   * silhouette (hysteresis; keeps dark undersides and soft edges).
+   */
+  props ().Add (gobject_class,
       g_param_spec_double ("noise-factor", "Noise factor",
           "With a background: weak (hysteresis) level in multiples of the measured noise",
-          1.0, 100.0, DEFAULT_NOISE_FACTOR, MCV_PARAM_RW_PLAYING));
-  g_object_class_install_property (gobject_class, PROP_BACKGROUND,
+          1.0, 100.0, DEFAULT_NOISE_FACTOR, MCV_PARAM_RW_PLAYING),
+      &SilhouetteSettings::noise_factor);
+  /**
+   * GstSilhouetteSegment:background:
+   *
+   * An image of the empty belt from this camera (any format OpenCV
+   * reads), the size of the frames. When set, the threshold applies to the
+   * shadow-aware difference against it. Read when the element starts: a file
+   * that cannot be read fails the state change with an error naming it and why.
+   */
+  props ().Add (gobject_class,
       g_param_spec_string ("background", "Background",
           "Image of the empty belt from this camera (PNG, JPEG, ...); when set the threshold "
-          "applies to the shadow-aware difference against it", NULL, MCV_PARAM_RW_READY));
-  g_object_class_install_property (gobject_class, PROP_LEARN_BACKGROUND,
+          "applies to the shadow-aware difference against it", NULL, MCV_PARAM_RW_READY),
+      &SilhouetteSettings::background);
+  /**
+   * GstSilhouetteSegment:learn-background:
+   *
+   * Average the first N frames as the empty-belt reference (start with
+   * the belt empty); their masks are empty and flagged `learning`. Once
+   * learned it replaces `background`. 0 turns learning off.
+   */
+  props ().Add (gobject_class,
       g_param_spec_int ("learn-background", "Learn background",
           "Learn the empty belt from the first N frames (their masks are empty; 0 = off; "
-          "replaces background= once learned)", 0, G_MAXINT, 0, MCV_PARAM_RW_READY));
-
-  g_object_class_install_property (gobject_class, PROP_SOFT_EDGES,
+          "replaces background= once learned)", 0, G_MAXINT, 0, MCV_PARAM_RW_READY),
+      &SilhouetteSettings::learn_background);
+  /**
+   * GstSilhouetteSegment:soft-edges:
+   *
+   * With a background: the pixels along the outline carry the object's
+   * coverage 0..255 from the anti-aliased edge (>= 128 are exactly the hard
+   * mask's pixels), for mcvolume soft-masks=true. Off: masks are 0/255, for
+   * consumers that count any non-zero pixel as object.
+   */
+  props ().Add (gobject_class,
       g_param_spec_boolean ("soft-edges", "Soft edges",
           "With a background: pixels along the outline carry the object's coverage 0..255 "
           "(from the anti-aliased edge; >= 128 is inside, exactly the hard mask) for a "
           "sub-pixel point test; off: 0/255 (consumers that count any non-zero pixel as "
-          "object need it off)", FALSE, MCV_PARAM_RW_PLAYING));
+          "object need it off)", FALSE, MCV_PARAM_RW_PLAYING),
+      &SilhouetteSettings::soft_edges);
 
   gst_element_class_set_static_metadata (element_class, "Silhouette segmentation",
       "Filter/Analyzer/Video",
