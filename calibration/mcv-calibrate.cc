@@ -1,5 +1,5 @@
 // mcv-calibrate: Zhang's-method calibration of one camera, or of a whole rig,
-// into the calibration files of DESIGN.md.
+// into the calibration files of docs/CALIBRATION.md.
 //
 //   mcv-calibrate --board 9x6 --square 25
 //       --intrinsics 'captures/cam0/board_*.png' --extrinsic captures/cam0/belt.png

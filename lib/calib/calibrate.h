@@ -1,5 +1,5 @@
-// Zhang's-method calibration of one camera against the world frame of
-// DESIGN.md: intrinsics from hand-held chessboard views (with outlier
+// Zhang's-method calibration of one camera against the world frame
+// (README, "Units and frames"): intrinsics from hand-held chessboard views (with outlier
 // rejection), extrinsics from the board lying flat on the belt.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The calibration chessboard: its geometry in the world frame of DESIGN.md,
+// The calibration chessboard: its geometry in the world frame (README, "Units and frames"),
 // detection with sub-pixel refinement, and the orientation check that makes
 // every camera agree on which inner corner is the origin.
 #pragma once
@@ -12,7 +12,7 @@ namespace mcv {
 
 // A chessboard counted by inner corners: `cols` along a row (the x direction
 // of the board frame), `rows` rows. One odd and one even count make the
-// 180-degree orientation unambiguous (DESIGN.md, "Units and frames").
+// 180-degree orientation unambiguous (README, "Units and frames").
 struct BoardSpec {
   int cols = 9;
   int rows = 6;

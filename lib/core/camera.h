@@ -1,5 +1,5 @@
 // A calibrated camera: OpenCV's pinhole model with lens distortion, in the
-// world frame of DESIGN.md (belt plane z = 0, z up, millimetres).
+// world frame of README, "Units and frames" (belt plane z = 0, z up, millimetres).
 #pragma once
 
 #include <opencv2/core.hpp>

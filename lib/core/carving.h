@@ -25,7 +25,7 @@ VoxelGrid MakeVoxelGrid(const Box& box, uint64_t voxels);
 // Volume of the views' visual hull inside `box` by voxel counting: the box
 // is divided into about `voxels` near-cubic voxels (MakeVoxelGrid), a voxel
 // is counted when its centre projects into a non-zero mask pixel in every
-// view (the pixel rule of DESIGN.md), and the volume is the count times the
+// view (the pixel rule of README, "Units and frames"), and the volume is the count times the
 // voxel volume. Deterministic: stderr is 0; points is the voxel count, hits
 // the voxels kept; no adjustment (1). Parallel over slices. Throws
 // Cancelled (core/cancel.h) when `cancel` is set while it runs.

@@ -216,7 +216,7 @@ std::vector<CellClass> ClassifyCells(const std::vector<View>& views, const Box& 
     // Pixel (c, r) of the image is (c - roi.x, r - roi.y) of the sums; the
     // cells' rectangles are clipped to the ROI (the image's reachable part).
     const int ox = roi.x, oy = roi.y, cols = roi.x + roi.width, rows = roi.y + roi.height;
-    // Per vertex, the pixels its neighbourhood can fall in (DESIGN.md:
+    // Per vertex, the pixels its neighbourhood can fall in (README:
     // pixel floor(u + 0.5)), widened by the margin; a vertex behind the
     // camera marks its cells undecided. Then per cell the extremes over its
     // eight vertices, by three separable passes (min of lows, max of highs).

@@ -48,7 +48,7 @@ namespace mcv {
 // The straightforward test of one point against one view, in double
 // precision: the pinhole projection K [R | t] with a division, or the full
 // camera model when the view has distortion; then the pixel the point falls in
-// (DESIGN.md) and the mask byte. This is the reference the kernel agrees with.
+// (README, "Units and frames") and the mask byte. This is the reference the kernel agrees with.
 class ExactProjector {
  public:
   ExactProjector() = default;

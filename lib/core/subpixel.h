@@ -11,7 +11,7 @@
 namespace mcv {
 
 // The camera seen through an f-times finer pixel grid: with pixel centres at
-// integers (DESIGN.md), a point at (u, v) on the original grid is at
+// integers (README, "Units and frames"), a point at (u, v) on the original grid is at
 // u' = f (u + 0.5) - 0.5, v' = f (v + 0.5) - 0.5 on the fine one, so
 // fx' = f fx, fy' = f fy, skew' = f skew, cx' = f cx + (f - 1) / 2 (the same
 // for cy); the image is f times wider and taller; distortion (which acts on

@@ -33,7 +33,7 @@ struct Box {
 };
 
 // True when the world point projects into a non-zero pixel of the view's mask
-// (the pixel it falls in, DESIGN.md); false when behind the camera or outside
+// (the pixel it falls in, README "Units and frames"); false when behind the camera or outside
 // the image.
 bool InsideSilhouette(const View& view, const cv::Vec3d& x_world);
 

@@ -1,5 +1,5 @@
 // The default five-camera rig (see renderer.h), shaped like the paper's and
-// like the development rig of shared/data/dev.
+// like the development rig the accuracy tests measure against.
 #include "render/renderer.h"
 
 #include <cmath>

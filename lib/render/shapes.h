@@ -1,7 +1,7 @@
 // Solid shapes of known volume for the synthetic renderer and for tests:
 // an exact inside test, a ray intersection, an axis-aligned bound, a volume.
 //
-// Every shape lives in the world frame of DESIGN.md (millimetres, z up).
+// Every shape lives in the world frame (README, "Units and frames": millimetres, z up).
 // Posed shapes are defined in their own object frame and placed by a rigid
 // Pose (X_world = R * X_object + t), so ray parameters (distances) are the
 // same in both frames.
