@@ -31,11 +31,6 @@ class McVolumeFaults : public ::testing::Test {
   static void SetUpTestSuite() { gst_init(nullptr, nullptr); }
 };
 
-void SetCaps(Rig& rig, const std::vector<cv::Mat>& masks) {
-  for (size_t i = 0; i < masks.size(); ++i)
-    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(masks[i].cols, masks[i].rows).c_str());
-}
-
 // Every WARNING text on the rig's bus so far, joined.
 std::string Warnings(Rig& rig) {
   std::string all;
@@ -92,8 +87,7 @@ const GstStructure* PadStats(const GstStructure* stats, int i) {
 TEST_F(McVolumeFaults, GapEventIsAMissingCamera) {
   const Masks& b = BallMasks();
   Rig rig(5, "rig=" + b.rig_file + " points=5000 seed=1");
-  rig.Attach();
-  SetCaps(rig, b.masks);
+  rig.Attach(b.masks);
   ASSERT_TRUE(gst_harness_push_event(rig.h(0), gst_event_new_gap(0, kFrame)));
   for (int i = 1; i < 5; ++i)
     ASSERT_EQ(gst_harness_push(rig.h(i), MaskBuffer(b.masks[i], 0, kFrame)), GST_FLOW_OK);
@@ -125,8 +119,7 @@ TEST_F(McVolumeFaults, GapEventIsAMissingCamera) {
 TEST_F(McVolumeFaults, EmptyOrGapBufferIsAMissingCamera) {
   const Masks& b = BallMasks();
   Rig rig(5, "rig=" + b.rig_file + " points=5000 seed=1");
-  rig.Attach();
-  SetCaps(rig, b.masks);
+  rig.Attach(b.masks);
   for (int k = 0; k < 2; ++k) {
     const GstClockTime pts = k * kFrame;
     for (int i = 0; i < 5; ++i) {
@@ -157,8 +150,7 @@ TEST_F(McVolumeFaults, EmptyOrGapBufferIsAMissingCamera) {
 TEST_F(McVolumeFaults, CameraAheadIsNamedOnceAndTheOthersKeepMeasuring) {
   const Masks& b = BallMasks();
   Rig rig(5, "rig=" + b.rig_file + " points=3000 seed=2");
-  rig.Attach();
-  SetCaps(rig, b.masks);
+  rig.Attach(b.masks);
   // Its one frame waits for the others to reach it (a second would block,
   // as any camera's does whose frame has not been taken yet).
   ASSERT_EQ(gst_harness_push(rig.h(3), MaskBuffer(b.masks[3], 10 * GST_SECOND, kFrame)),
@@ -201,8 +193,7 @@ TEST_F(McVolumeFaults, CameraAheadIsNamedOnceAndTheOthersKeepMeasuring) {
 TEST_F(McVolumeFaults, CameraBehindIsDroppedNamedAndNoSetIsLost) {
   const Masks& b = BallMasks();
   Rig rig(5, "rig=" + b.rig_file + " points=3000 seed=2");
-  rig.Attach();
-  SetCaps(rig, b.masks);
+  rig.Attach(b.masks);
   const int sets = 8;
   const GstClockTime start = 20 * GST_SECOND;
   std::vector<std::string> records;
@@ -252,8 +243,7 @@ TEST_F(McVolumeFaults, LongMeasurementStopsOnStateChangeAndFlush) {
   const Masks& b = BallMasks();
   for (const char* how : {"state", "flush", "seek"}) {
     Rig rig(5, "rig=" + b.rig_file + " points=4294967295");
-    rig.Attach();
-    SetCaps(rig, b.masks);
+    rig.Attach(b.masks);
     PushSet(rig, b.masks, 0);
     std::this_thread::sleep_for(std::chrono::seconds(1));  // measuring now (it takes tens of s)
     const auto t0 = std::chrono::steady_clock::now();
@@ -375,8 +365,7 @@ TEST_F(McVolumeFaults, SwappedCamerasAreNamedInconsistent) {
   const Masks& b = BallMasks();
   for (bool swapped : {false, true}) {
     Rig rig(5, "rig=" + b.rig_file + " points=20000 seed=5");
-    rig.Attach();
-    SetCaps(rig, b.masks);
+    rig.Attach(b.masks);
     std::vector<cv::Mat> masks = b.masks;
     if (swapped) std::swap(masks[0], masks[1]);
     PushSet(rig, masks, 0);
@@ -408,8 +397,7 @@ TEST_F(McVolumeFaults, SwappedCamerasAreNamedInconsistent) {
 TEST_F(McVolumeFaults, ConesThatDoNotMeetAreNeverComplete) {
   const Masks& b = BallMasks();
   Rig rig(5, "rig=" + b.rig_file + " points=5000");
-  rig.Attach();
-  SetCaps(rig, b.masks);
+  rig.Attach(b.masks);
   std::vector<cv::Mat> masks = b.masks;
   // The top view's ball moved 500 px across: no point of space is inside
   // every silhouette.
@@ -434,8 +422,7 @@ TEST_F(McVolumeFaults, SizeChangeUnderInlineCalibrationIsAnError) {
   const Masks& b = BallMasks();
   Rig rig(2, "points=3000");
   for (int i = 0; i < 2; ++i) SetInlineCalibration(rig.pad(i), b.rig[i]);
-  rig.Attach();
-  SetCaps(rig, {b.masks[0], b.masks[1]});
+  rig.Attach(b.masks, 2);
   PushSet(rig, {b.masks[0], b.masks[1]}, 0);
   GstBuffer* out = gst_harness_pull(rig.h(0));
   ASSERT_NE(out, nullptr);

@@ -109,6 +109,18 @@ class Rig {
     gst_object_unref(bus_);
     gst_object_unref(element_);
   }
+  // Attach(), then SetMaskCaps(masks, n).
+  void Attach(const std::vector<cv::Mat>& masks, int n = -1) {
+    Attach();
+    SetMaskCaps(masks, n);
+  }
+  // Each of the first n harnesses (all when n < 0) feeds its pad masks of
+  // its mask's size.
+  void SetMaskCaps(const std::vector<cv::Mat>& masks, int n = -1) {
+    if (n < 0) n = static_cast<int>(masks.size());
+    for (int i = 0; i < n; ++i)
+      gst_harness_set_src_caps_str(harnesses_[i], MaskCaps(masks[i].cols, masks[i].rows).c_str());
+  }
   GstElement* element() { return element_; }
   GstHarness* h(int i) { return harnesses_[i]; }
   GstBus* bus() { return bus_; }

@@ -76,9 +76,7 @@ TEST_F(McVolume, ChildProxySetsPadPropertiesFromParseLaunch) {
 TEST_F(McVolume, MessageMetaAndJsonAgree) {
   const Masks& b = BallMasks();
   Rig rig(5, "rig=" + b.rig_file + " points=20000 seed=7");
-  rig.Attach();
-  for (int i = 0; i < 5; ++i)
-    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(b.masks[i].cols, b.masks[i].rows).c_str());
+  rig.Attach(b.masks, 5);
   PushSet(rig, b.masks, 0);
 
   GstBuffer* out = gst_harness_pull(rig.h(0));
@@ -138,9 +136,7 @@ TEST_F(McVolume, AdjustmentScalesVolumeAndError) {
   for (int k = 0; k < 2; ++k) {
     Rig rig(5, "rig=" + b.rig_file + " points=5000 seed=3 adjustment=" +
                    std::to_string(adjustment[k]));
-    rig.Attach();
-    for (int i = 0; i < 5; ++i)
-      gst_harness_set_src_caps_str(rig.h(i), MaskCaps(b.masks[i].cols, b.masks[i].rows).c_str());
+    rig.Attach(b.masks, 5);
     PushSet(rig, b.masks, 0);
     GstBuffer* out = gst_harness_pull(rig.h(0));
     ASSERT_NE(out, nullptr);
@@ -161,8 +157,7 @@ TEST_F(McVolume, EmptySilhouetteGivesIncompleteZero) {
   rig.Attach();
   std::vector<cv::Mat> masks = b.masks;
   masks[2] = cv::Mat(masks[2].size(), CV_8UC1, cv::Scalar(0));  // a new buffer, not the shared one
-  for (int i = 0; i < 5; ++i)
-    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(masks[i].cols, masks[i].rows).c_str());
+  rig.SetMaskCaps(masks, 5);
   PushSet(rig, masks, 0);
   GstBuffer* out = gst_harness_pull(rig.h(0));
   ASSERT_NE(out, nullptr);
@@ -183,8 +178,7 @@ TEST_F(McVolume, BorderCutSilhouetteIsFlaggedIncomplete) {
   const cv::Rect r = cv::boundingRect(masks[1]);
   masks[1].row(0).setTo(0);
   cv::rectangle(masks[1], cv::Rect(r.x, 0, r.width, r.y + 1), cv::Scalar(255), cv::FILLED);
-  for (int i = 0; i < 5; ++i)
-    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(masks[i].cols, masks[i].rows).c_str());
+  rig.SetMaskCaps(masks, 5);
   PushSet(rig, masks, 0);
   GstBuffer* out = gst_harness_pull(rig.h(0));
   ASSERT_NE(out, nullptr);
@@ -199,8 +193,7 @@ TEST_F(McVolume, FramesMatchByRunningTime) {
   Rig rig(2, "rig=" + b.rig_file + " points=2000");
   rig.Attach();
   std::vector<cv::Mat> two = {b.masks[0], b.masks[1]};
-  for (int i = 0; i < 2; ++i)
-    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(two[i].cols, two[i].rows).c_str());
+  rig.SetMaskCaps(two, 2);
   const GstClockTime frame = GST_SECOND / 30;
   // sink_0 starts one frame earlier: its first frame has no partner. (An
   // aggregator pad holds one frame, so the pushes alternate.)
@@ -343,9 +336,7 @@ TEST_F(McVolume, InlineCalibrationTakesImageSizeFromCaps) {
   std::string props = "points=5000 seed=2";
   Rig rig(2, props);
   for (int i = 0; i < 2; ++i) SetInlineCalibration(rig.pad(i), b.rig[i]);
-  rig.Attach();
-  for (int i = 0; i < 2; ++i)
-    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(b.masks[i].cols, b.masks[i].rows).c_str());
+  rig.Attach(b.masks, 2);
   PushSet(rig, {b.masks[0], b.masks[1]}, 0);
   GstBuffer* out = gst_harness_pull(rig.h(0));
   ASSERT_NE(out, nullptr);
@@ -369,9 +360,7 @@ TEST_F(McVolume, LateCameraNeverBlocksTheOthers) {
   Rig rig(3, "rig=" + b.rig_file + " points=2000 latency=10000000");
   rig.Attach();
   gst_harness_use_testclock(rig.h(0));
-  for (int i = 0; i < 3; ++i) {
-    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(b.masks[i].cols, b.masks[i].rows).c_str());
-  }
+  rig.SetMaskCaps(b.masks, 3);
   // Set 0: every camera on time.
   PushSet(rig, {b.masks[0], b.masks[1], b.masks[2]}, 0);
   GstBuffer* out = gst_harness_pull(rig.h(0));
@@ -414,8 +403,7 @@ TEST_F(McVolume, SetsBelowMinViewsAreSkipped) {
   Rig rig(3, "rig=" + b.rig_file + " points=2000 latency=10000000 min-views=3");
   rig.Attach();
   gst_harness_use_testclock(rig.h(0));
-  for (int i = 0; i < 3; ++i)
-    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(b.masks[i].cols, b.masks[i].rows).c_str());
+  rig.SetMaskCaps(b.masks, 3);
   for (int i = 0; i < 2; ++i)
     ASSERT_EQ(gst_harness_push(rig.h(i), MaskBuffer(b.masks[i], 0, frame)), GST_FLOW_OK);
   ASSERT_TRUE(gst_harness_crank_single_clock_wait(rig.h(0)));
@@ -434,9 +422,7 @@ TEST_F(McVolume, EndedCameraIsNamedAndTheRestKeepsMeasuring) {
   const Masks& b = BallMasks();
   const GstClockTime frame = GST_SECOND / 30;
   Rig rig(3, "rig=" + b.rig_file + " points=2000");
-  rig.Attach();
-  for (int i = 0; i < 3; ++i)
-    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(b.masks[i].cols, b.masks[i].rows).c_str());
+  rig.Attach(b.masks, 3);
   PushSet(rig, {b.masks[0], b.masks[1], b.masks[2]}, 0);
   GstBuffer* out = gst_harness_pull(rig.h(0));
   ASSERT_NE(out, nullptr);
@@ -471,8 +457,7 @@ TEST_F(McVolume, AnnotatedVideoWhenDownstreamAsksForIt) {
   Rig rig(5, "rig=" + b.rig_file + " points=5000 seed=4");
   rig.Attach();
   gst_harness_set_sink_caps_str(rig.h(0), "video/x-raw,format=BGRx");
-  for (int i = 0; i < 5; ++i)
-    gst_harness_set_src_caps_str(rig.h(i), MaskCaps(b.masks[i].cols, b.masks[i].rows).c_str());
+  rig.SetMaskCaps(b.masks, 5);
   PushSet(rig, b.masks, 0);
   GstBuffer* out = gst_harness_pull(rig.h(0));
   ASSERT_NE(out, nullptr);
@@ -523,9 +508,7 @@ TEST_F(McVolume, TargetRelativeErrorAndCarving) {
   const Masks& b = BallMasks();
   {
     Rig rig(5, "rig=" + b.rig_file + " points=10000 target-rel-error=0.001 seed=8");
-    rig.Attach();
-    for (int i = 0; i < 5; ++i)
-      gst_harness_set_src_caps_str(rig.h(i), MaskCaps(b.masks[i].cols, b.masks[i].rows).c_str());
+    rig.Attach(b.masks, 5);
     PushSet(rig, b.masks, 0);
     GstBuffer* out = gst_harness_pull(rig.h(0));
     ASSERT_NE(out, nullptr);
@@ -536,9 +519,7 @@ TEST_F(McVolume, TargetRelativeErrorAndCarving) {
   }
   {
     Rig rig(5, "rig=" + b.rig_file + " method=carving voxels=50000");
-    rig.Attach();
-    for (int i = 0; i < 5; ++i)
-      gst_harness_set_src_caps_str(rig.h(i), MaskCaps(b.masks[i].cols, b.masks[i].rows).c_str());
+    rig.Attach(b.masks, 5);
     PushSet(rig, b.masks, 0);
     GstBuffer* out = gst_harness_pull(rig.h(0));
     ASSERT_NE(out, nullptr);

@@ -171,6 +171,13 @@ GstHarness* Harness(const std::string& launch) {
   return h;
 }
 
+// The element of `launch` fed frames of `src_caps`.
+GstHarness* Harness(const std::string& launch, const std::string& src_caps) {
+  GstHarness* h = Harness(launch);
+  gst_harness_set_src_caps_str(h, src_caps.c_str());
+  return h;
+}
+
 const cv::Rect kBox(100, 61, 77, 53);  // odd origin and size
 
 cv::Vec3b TwoLevel(int x, int y) {
@@ -192,11 +199,10 @@ TEST_F(SilhouetteSegmentTest, NegotiatesEveryFormatAndMasksTheKnownForeground) {
   for (const FormatCase& fc : cases) {
     SCOPED_TRACE(std::string(fc.format) + " " + std::to_string(fc.width) + "x" +
                  std::to_string(fc.height));
-    GstHarness* h = Harness("silhouettesegment blur=0 open=0 close=0");
     const std::string caps = std::string("video/x-raw,format=") + fc.format +
                              ",width=" + std::to_string(fc.width) +
                              ",height=" + std::to_string(fc.height) + ",framerate=25/1";
-    gst_harness_set_src_caps_str(h, caps.c_str());
+    GstHarness* h = Harness("silhouettesegment blur=0 open=0 close=0", caps);
     GstBuffer* out = gst_harness_push_and_pull(h, MakeFrame(caps, TwoLevel));
     ASSERT_NE(out, nullptr);
 
@@ -266,9 +272,8 @@ TEST_F(SilhouetteSegmentTest, UpstreamCapsOfferEveryInputFormatAtTheMaskSize) {
 }
 
 TEST_F(SilhouetteSegmentTest, BorderTouchingAndEmptyMasksAreReportedInTheMeta) {
-  GstHarness* h = Harness("silhouettesegment blur=0 open=0 close=0");
   const std::string caps = "video/x-raw,format=BGRx,width=160,height=120,framerate=25/1";
-  gst_harness_set_src_caps_str(h, caps.c_str());
+  GstHarness* h = Harness("silhouettesegment blur=0 open=0 close=0", caps);
   const cv::Rect cut(0, 40, 30, 20);
   GstBuffer* out = gst_harness_push_and_pull(h, MakeFrame(caps, [&](int x, int y) {
     return cut.contains({x, y}) ? cv::Vec3b(220, 220, 220) : cv::Vec3b(20, 20, 20);
@@ -308,6 +313,15 @@ TEST_F(SilhouetteSegmentTest, BorderTouchingAndEmptyMasksAreReportedInTheMeta) {
   gst_harness_teardown(h);
 }
 
+// Reads every property but soft-edges of a silhouettesegment.
+void GetSegmentProperties(GstElement* e, int* method, double* threshold, int* blur, int* open,
+                          int* close, gboolean* keep, gboolean* fill, gboolean* invert,
+                          gchar** background, int* learn, double* noise) {
+  g_object_get(e, "method", method, "threshold", threshold, "blur", blur, "open", open, "close",
+               close, "keep-largest", keep, "fill-holes", fill, "invert", invert, "background",
+               background, "learn-background", learn, "noise-factor", noise, NULL);
+}
+
 TEST_F(SilhouetteSegmentTest, PropertiesRoundTrip) {
   GstElement* e = gst_element_factory_make("silhouettesegment", nullptr);
   ASSERT_NE(e, nullptr);
@@ -316,10 +330,8 @@ TEST_F(SilhouetteSegmentTest, PropertiesRoundTrip) {
   double threshold = 0, noise = 0;
   gboolean keep = TRUE, fill = TRUE, invert = TRUE;
   gchar* background = reinterpret_cast<gchar*>(1);
-  g_object_get(e, "method", &method, "threshold", &threshold, "blur", &blur, "open", &open,
-               "close", &close, "keep-largest", &keep, "fill-holes", &fill, "invert", &invert,
-               "background", &background, "learn-background", &learn, "noise-factor", &noise,
-               NULL);
+  GetSegmentProperties(e, &method, &threshold, &blur, &open, &close, &keep, &fill, &invert,
+                       &background, &learn, &noise);
   EXPECT_EQ(method, 0);
   EXPECT_DOUBLE_EQ(threshold, 128.0);
   EXPECT_EQ(blur, 5);
@@ -339,10 +351,8 @@ TEST_F(SilhouetteSegmentTest, PropertiesRoundTrip) {
   g_object_set(e, "threshold", 42.5, "blur", 7, "open", 3, "close", 9, "keep-largest", TRUE,
                "fill-holes", TRUE, "invert", TRUE, "background", "/belt/cam0.png",
                "learn-background", 12, "noise-factor", 6.0, NULL);
-  g_object_get(e, "method", &method, "threshold", &threshold, "blur", &blur, "open", &open,
-               "close", &close, "keep-largest", &keep, "fill-holes", &fill, "invert", &invert,
-               "background", &background, "learn-background", &learn, "noise-factor", &noise,
-               NULL);
+  GetSegmentProperties(e, &method, &threshold, &blur, &open, &close, &keep, &fill, &invert,
+                       &background, &learn, &noise);
   EXPECT_EQ(method, 1);
   EXPECT_DOUBLE_EQ(threshold, 42.5);
   EXPECT_EQ(blur, 7);
@@ -467,10 +477,9 @@ TEST_F(SilhouetteSegmentTest, BackgroundFileKeepsTheObjectAndDropsTheShadow) {
   ASSERT_TRUE(cv::imwrite(path, scene.background));
   for (const char* format : {"BGRx", "RGB", "I420", "NV12", "YUY2"}) {
     SCOPED_TRACE(format);
-    GstHarness* h = Harness("silhouettesegment background=\"" + path + "\"");
     const std::string caps = std::string("video/x-raw,format=") + format +
                              ",width=321,height=240,framerate=10/1";
-    gst_harness_set_src_caps_str(h, caps.c_str());
+    GstHarness* h = Harness("silhouettesegment background=\"" + path + "\"", caps);
     GstBuffer* out = gst_harness_push_and_pull(
         h, MakeFrame(caps, [&](int x, int y) { return scene.frame.at<cv::Vec3b>(y, x); }));
     ASSERT_NE(out, nullptr);
@@ -512,9 +521,8 @@ TEST_F(SilhouetteSegmentTest, BackgroundOfAnotherSizeIsAnError) {
 }
 
 TEST_F(SilhouetteSegmentTest, LearnsTheBeltFromTheFirstFrames) {
-  GstHarness* h = Harness("silhouettesegment learn-background=3");
   const std::string caps = "video/x-raw,format=BGR,width=200,height=150,framerate=25/1";
-  gst_harness_set_src_caps_str(h, caps.c_str());
+  GstHarness* h = Harness("silhouettesegment learn-background=3", caps);
   for (unsigned i = 0; i < 3; ++i) {
     const BeltScene empty = MakeBeltScene(200, 150, 10 + i);
     GstBuffer* out = gst_harness_push_and_pull(
@@ -641,8 +649,8 @@ TEST_F(SilhouetteSegmentTest, SoftEdgesCarryCoverageAlongTheOutline) {
   cv::Mat masks[2];
   for (int on = 0; on < 2; ++on) {
     GstHarness* h = Harness(std::string("silhouettesegment learn-background=1 soft-edges=") +
-                            (on ? "true" : "false"));
-    gst_harness_set_src_caps_str(h, caps.c_str());
+                                (on ? "true" : "false"),
+                            caps);
     GstBuffer* out = gst_harness_push_and_pull(
         h, MakeFrame(caps, [&](int x, int y) { return scene.background.at<cv::Vec3b>(y, x); }));
     ASSERT_NE(out, nullptr);
