@@ -3,6 +3,7 @@ mcv_lib_sources += files(
   'view.cc',
   'calibration.cc',
   'mask_extent.cc',
+  'mask.cc',
   'bounds.cc',
   'lp.cc',
   'sampler.cc',

@@ -1,5 +1,8 @@
 mcv_lib_sources += files(
+  'edges.cc',
+  'formats.cc',
   'grey_fast.cc',
   'hysteresis.cc',
   'segmentation.cc',
+  'threshold.cc',
 )

@@ -1,10 +1,21 @@
-// Silhouette segmentation (paper section 4, and beyond it): grey from any
-// input, denoise, automatic threshold, morphological opening then closing;
-// background difference against an empty-belt reference, shadow-aware and
-// using chroma where the object is coloured and the belt is neutral.
+// Silhouette segmentation (paper section 4, and beyond it): the pipeline
+// that composes the units of lib/segment.
+//   - Without a background: grey from any input (formats.h), denoise,
+//     automatic threshold (threshold.h), morphological opening then closing
+//     (core/mask.h).
+//   - With an empty-belt reference: a background difference, shadow-aware
+//     and using chroma where the object is coloured and the belt is
+//     neutral; hysteresis (hysteresis.h) and the half-coverage edge or the
+//     soft edges (edges.h) along the outline.
+// Callers need only this header: it includes the frame formats, the
+// thresholds and the mask operations.
 #pragma once
 
+#include "core/mask.h"
+#include "segment/edges.h"
+#include "segment/formats.h"
 #include "segment/hysteresis.h"
+#include "segment/threshold.h"
 
 #include <opencv2/core.hpp>
 
@@ -14,77 +25,6 @@
 #include <vector>
 
 namespace mcv {
-
-// Raw video layouts the segmenter reads directly (names as GStreamer's).
-enum class PixelFormat {
-  kGray8, kRGB, kBGR, kRGBx, kBGRx, kxRGB, kxBGR, kRGBA, kBGRA, kI420, kNV12, kYUY2,
-};
-
-// Parses "GRAY8", "BGRx", "I420", ... ; returns false on an unknown name.
-bool PixelFormatFromString(const std::string& name, PixelFormat* format);
-// The GStreamer name of a format ("GRAY8", "BGRx", ...).
-const char* PixelFormatName(PixelFormat format);
-// True for I420, NV12 and YUY2 (luma plane plus subsampled chroma).
-bool IsYuv(PixelFormat format);
-
-// The YCbCr matrix of a YUV frame (RGB frames are converted with BT.601).
-enum class YuvMatrix { kBT601, kBT709 };
-
-// A borrowed frame: plane pointers and strides as the buffer has them (rows
-// may be padded). Planes unused by the format are null.
-//   GRAY8, packed RGB/BGR (3 bytes), RGBx/BGRx/xRGB/xBGR/RGBA/BGRA (4 bytes),
-//   YUY2 (Y0 U Y1 V per pixel pair): plane 0 only.
-//   I420: Y, U, V planes (chroma ceil(w/2) x ceil(h/2)).
-//   NV12: Y plane, interleaved UV plane (ceil(w/2) pairs x ceil(h/2)).
-struct ImageView {
-  PixelFormat format = PixelFormat::kGray8;
-  int width = 0;
-  int height = 0;
-  std::array<const uint8_t*, 3> planes = {nullptr, nullptr, nullptr};
-  std::array<int, 3> strides = {0, 0, 0};
-  // YUV frames only: matrix and range of the samples (limited = Y 16..235,
-  // chroma 16..240, as most cameras and encoders deliver).
-  YuvMatrix yuv_matrix = YuvMatrix::kBT601;
-  bool yuv_full_range = false;
-
-  // Views over a continuous cv::Mat (CV_8UC1 grey, CV_8UC3 BGR, CV_8UC4 BGRx).
-  static ImageView FromMat(const cv::Mat& image);
-};
-
-// Grey image of a frame: for GRAY8, I420 and NV12 the Y plane itself (a
-// borrowed view, no copy, no conversion); for YUY2 the Y samples extracted
-// into a new image; for RGB-like formats the luma (ITU-R BT.601 weights).
-cv::Mat GreyFromImage(const ImageView& frame);
-
-enum class ThresholdMethod { kIterative, kOtsu, kFixed };
-
-// Gonzalez & Woods' iterative (isodata) threshold on a 256-bin histogram:
-// start at the mean, repeat T = (mean below T + mean above T) / 2 until it
-// moves by less than `epsilon`. Returns the threshold in grey levels; pixels
-// with value > T are foreground. An empty histogram gives 0; a histogram with
-// all its mass on one side of T keeps that side's mean for the empty one.
-double IterativeThreshold(const std::array<double, 256>& histogram, double epsilon = 0.5);
-// Otsu's threshold: the level t maximising the between-class variance of
-// {<= t} and {> t}. Where several levels tie (an empty gap between two
-// modes), returns the middle of the tied range.
-double OtsuThreshold(const std::array<double, 256>& histogram);
-std::array<double, 256> Histogram(const cv::Mat& grey);
-
-// Robust standard deviation from a histogram of integer-valued samples
-// (bin i holds value i + offset): interquartile range / 1.349, with the
-// quartiles interpolated inside bins so quantised data is handled.
-double RobustSigmaFromHistogram(const double* histogram, int bins);
-
-// Mask helpers (CV_8UC1, 0 or 255).
-// Opening then closing with elliptical kernels of the given sizes (0 = off).
-void OpenClose(cv::Mat* mask, int open_size, int close_size);
-// Keeps only the largest 8-connected component.
-void KeepLargestComponent(cv::Mat* mask);
-// Fills background regions that do not reach the image border.
-void FillHoles(cv::Mat* mask);
-// (Whether a mask touches the image border: mcv::TouchesBorder, core/measure.h.)
-// Intersection over union of two masks (nonzero = foreground); 1 if both empty.
-double MaskIoU(const cv::Mat& a, const cv::Mat& b);
 
 struct SegmentParams {
   ThresholdMethod method = ThresholdMethod::kIterative;
@@ -107,12 +47,12 @@ struct SegmentParams {
 };
 
 struct SegmentResult {
-  // CV_8UC1, frame size: 0 or 255; with soft_edges (and a background) the
-  // pixels along the outline carry the object's coverage instead, 0..255,
-  // from the anti-aliased edge (the pixel's evidence as a fraction of the
-  // object's next to it), and exactly the hard mask's pixels are >= 128:
-  // thresholding at 128 gives the hard mask back. area, bbox and
-  // touches_border describe the hard mask.
+  // CV_8UC1, frame size: 0 or 255.
+  // With soft_edges (and a background) the pixels along the outline carry
+  // the object's coverage instead, 0..255, from the anti-aliased edge (the
+  // pixel's evidence as a fraction of the object's next to it). Exactly
+  // the hard mask's pixels are >= 128: thresholding at 128 gives the hard
+  // mask back. area, bbox and touches_border describe the hard mask.
   cv::Mat mask;
   int area = 0;            // foreground pixels
   cv::Rect bbox;           // bounding rectangle of the foreground (empty when area = 0)
@@ -131,23 +71,33 @@ struct SegmentResult {
   cv::Rect work_region;
 };
 
-// Segments frames of one camera. Without a background it is the paper's
-// pipeline on grey. With a background (set from an image, or learned from the
-// first frames while the belt is empty) the threshold applies to a
-// shadow-aware colour difference against it:
-//   - the reference is first scaled by the belt's measured gain (exposure
-//     or lamp drift);
-//   - brightness: luma increase over the belt (a shadow never brightens);
+// Segments frames of one camera.
+//
+// Without a background it is the paper's pipeline on grey: blur, the
+// automatic (or fixed) threshold, opening then closing, then optionally the
+// largest component and filled holes.
+//
+// With a background (set from an image, or learned from the first frames
+// while the belt is empty) the threshold applies to a shadow-aware colour
+// difference against it. The reference is first scaled by the belt's
+// measured gain (exposure or lamp drift); then, per pixel, two cues:
+//   - brightness: the luma increase over the belt (a shadow never
+//     brightens);
 //   - chroma: the chroma left after removing a pure darkening of the belt's
-//     colour (a shadow scales the belt's colour, it does not change its hue),
-//     in noise-equivalent luma levels;
-// the difference level is the larger of the two. The automatic threshold on
-// its histogram picks confident object pixels; pixels above a weak level
-// (noise_factor times the measured noise) that connect to them are added
-// (hysteresis), then each boundary pixel is kept when its evidence reaches
-// half the local object level (half-coverage edge). Grey-only frames (GRAY8)
-// have no chroma, and a darkening cannot be told from a shadow there: only
-// brightening counts (with `invert`, only darkening, shadows included).
+//     colour (a shadow scales the belt's colour, it does not change its
+//     hue), in noise-equivalent luma levels.
+// The difference level is the larger of the two. Then:
+//   1. the automatic threshold on its histogram picks confident object
+//      pixels;
+//   2. pixels above a weak level (noise_factor times the measured noise)
+//      that connect to them are added (hysteresis);
+//   3. each boundary pixel is kept when its evidence reaches half the local
+//      object level (half-coverage edge);
+//   4. opening, closing and the options, as without a background;
+//   5. with soft_edges, each outline pixel's coverage (SegmentResult::mask).
+// Grey-only frames (GRAY8) have no chroma, and a darkening cannot be told
+// from a shadow there: only brightening counts (with `invert`, only
+// darkening, shadows included).
 class Segmenter {
  public:
   explicit Segmenter(const SegmentParams& params = SegmentParams());
@@ -171,25 +121,26 @@ class Segmenter {
   }
   void ClearBackground();
 
-  // Throws std::invalid_argument when the frame does not match the
-  // background's size.
+  // Segments one frame into a new mask. Throws std::invalid_argument for
+  // an empty frame, or one that does not match the background (its size,
+  // or the layout it was learned from).
   SegmentResult Segment(const ImageView& frame);
   // The same, writing the mask into `mask_out`: a CV_8UC1 image of the
   // frame's size, typically a header onto an output buffer with its own
-  // stride (rows may be padded). Every pixel of it is written (the same
-  // values Segment(frame) returns), nothing around it is read or written,
-  // and result.mask is a header onto its pixels, so the caller needs no copy. Throws std::invalid_argument
-  // when mask_out is null, not CV_8UC1 or not the frame's size.
+  // stride (rows may be padded).
+  //   - Every pixel of it is written (the same values Segment(frame)
+  //     returns); nothing around it is read or written.
+  //   - result.mask is a header onto its pixels, so the caller needs no
+  //     copy.
+  // Throws std::invalid_argument as Segment(frame) does, and when mask_out
+  // is null, not CV_8UC1 or not the frame's size.
   SegmentResult Segment(const ImageView& frame, cv::Mat* mask_out);
 
-  // Normalised planes of a frame: full-range luma (CV_32F, frame size) and
-  // centred full-range chroma Cb, Cr (CV_32F, at the format's chroma
-  // resolution; empty for GRAY8). Public for tests and tools.
-  struct Planes {
-    cv::Mat y, cb, cr;
-    bool valid() const { return !y.empty(); }
-    bool has_chroma() const { return !cb.empty(); }
-  };
+  // Normalised planes of a frame (YCbCrPlanes, formats.h): full-range luma
+  // (CV_32F, frame size) and centred full-range chroma Cb, Cr (CV_32F, at
+  // the format's chroma resolution; empty for GRAY8). Public for tests and
+  // tools.
+  using Planes = YCbCrPlanes;
   static Planes PlanesFromImage(const ImageView& frame);
 
  private:
@@ -209,7 +160,6 @@ class Segmenter {
   SegmentResult SegmentDifference(const ImageView& frame, cv::Mat* out);
   void SampleReference(const Planes& p, int chroma_layout);
   SegmentResult SegmentInto(const ImageView& frame, cv::Mat* out);
-  static void PlanesInto(const ImageView& frame, Planes* planes);
 
   SegmentParams params_;
   cv::Mat background_image_;  // reference image as given (BGR or grey)
@@ -231,8 +181,8 @@ class Segmenter {
   cv::Mat grid_bg_;         // the unblurred reference at those samples (Y, Cb, Cr)
   cv::Mat smooth_;           // the grey path's blurred frame
   std::vector<uint16_t> blur_rows_;
-  cv::Mat region_mask_;
-  std::array<cv::Mat, 4> edge_work_;  // the edge rules' levels and interior     // the mask inside the crop, before it goes out
+  cv::Mat region_mask_;  // the mask inside the crop, before it goes out
+  EdgeWork edge_work_;   // the edge rules' levels and interior
   HysteresisBuffers hysteresis_;
   int learn_remaining_ = 0;
 };

@@ -7,7 +7,7 @@ core_test_rig_dep = declare_dependency(link_with : core_test_rig,
   dependencies : [mcv_dep, opencv_dep, gtest_dep])
 
 foreach name : ['camera', 'calibration', 'bounds', 'lp', 'sampler', 'estimator', 'measure',
-                'mask_extent', 'clip_mask', 'consistency', 'frame_set', 'record']
+                'mask_extent', 'mask', 'clip_mask', 'consistency', 'frame_set', 'record']
   exe = executable('core-' + name + '-test', name + '_test.cc',
     dependencies : core_test_rig_dep)
   test('core-' + name, exe, env : test_env, suite : 'core',

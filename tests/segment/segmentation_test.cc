@@ -1,6 +1,7 @@
 // Unit tests of lib/segment: thresholds with hand-computed answers, grey and
 // plane extraction from every pixel format (padded strides, odd widths),
-// mask helpers, and the segmenter on constructed frames.
+// the border flag, and the segmenter on constructed frames. (The mask
+// operations are tested in tests/core/mask_test.cc.)
 #include "core/measure.h"
 #include "segment/segmentation.h"
 
@@ -377,47 +378,7 @@ TEST(Planes, RgbOrderDoesNotMatter) {
   EXPECT_NEAR(p.cr.at<float>(0, 1), 127.5, 1e-3);
 }
 
-// ---- mask helpers --------------------------------------------------------
-
-TEST(OpenClose, OpeningRemovesSpecksClosingFillsPinholes) {
-  cv::Mat mask = cv::Mat::zeros(60, 60, CV_8UC1);
-  mask(cv::Rect(10, 10, 30, 30)).setTo(255);
-  mask.at<uint8_t>(25, 25) = 0;                 // pinhole in the object
-  mask(cv::Rect(50, 50, 2, 2)).setTo(255);     // speck on the belt
-  OpenClose(&mask, 5, 5);
-  EXPECT_EQ(mask.at<uint8_t>(25, 25), 255);
-  EXPECT_EQ(cv::countNonZero(mask(cv::Rect(48, 48, 6, 6))), 0);
-  EXPECT_EQ(mask.at<uint8_t>(20, 20), 255);
-  // Off means off.
-  cv::Mat same = cv::Mat::zeros(20, 20, CV_8UC1);
-  same.at<uint8_t>(5, 5) = 255;
-  OpenClose(&same, 0, 0);
-  EXPECT_EQ(cv::countNonZero(same), 1);
-}
-
-TEST(KeepLargestComponent, KeepsOnlyTheBiggestBlob) {
-  cv::Mat mask = cv::Mat::zeros(50, 50, CV_8UC1);
-  mask(cv::Rect(2, 2, 10, 10)).setTo(255);    // 100 px
-  mask(cv::Rect(20, 20, 20, 15)).setTo(255);  // 300 px
-  mask(cv::Rect(45, 2, 3, 3)).setTo(255);     // 9 px
-  KeepLargestComponent(&mask);
-  EXPECT_EQ(cv::countNonZero(mask), 300);
-  EXPECT_EQ(mask.at<uint8_t>(25, 25), 255);
-  EXPECT_EQ(mask.at<uint8_t>(5, 5), 0);
-}
-
-TEST(FillHoles, FillsEnclosedBackgroundOnly) {
-  cv::Mat mask = cv::Mat::zeros(40, 40, CV_8UC1);
-  cv::rectangle(mask, cv::Rect(5, 5, 20, 20), cv::Scalar(255), 2);  // ring: 16x16 hole
-  // A notch open to the image border is not a hole.
-  mask(cv::Rect(30, 0, 10, 10)).setTo(255);
-  mask(cv::Rect(33, 0, 3, 6)).setTo(0);
-  const int before = cv::countNonZero(mask);
-  FillHoles(&mask);
-  EXPECT_EQ(cv::countNonZero(mask), before + 16 * 16);
-  EXPECT_EQ(mask.at<uint8_t>(15, 15), 255);
-  EXPECT_EQ(mask.at<uint8_t>(2, 34), 0);
-}
+// ---- the border flag of the results ------------------------------------
 
 TEST(TouchesBorder, OnlyTheOutermostRowsAndColumnsCount) {
   cv::Mat mask = cv::Mat::zeros(30, 40, CV_8UC1);
@@ -429,14 +390,6 @@ TEST(TouchesBorder, OnlyTheOutermostRowsAndColumnsCount) {
     EXPECT_TRUE(TouchesBorder(m)) << p;
   }
   EXPECT_FALSE(TouchesBorder(cv::Mat()));
-}
-
-TEST(MaskIoU, ByHand) {
-  cv::Mat a = cv::Mat::zeros(10, 10, CV_8UC1), b = a.clone();
-  a(cv::Rect(0, 0, 4, 5)).setTo(255);  // 20
-  b(cv::Rect(2, 0, 4, 5)).setTo(1);    // 20, overlap 10
-  EXPECT_DOUBLE_EQ(MaskIoU(a, b), 10.0 / 30.0);
-  EXPECT_DOUBLE_EQ(MaskIoU(cv::Mat::zeros(3, 3, CV_8UC1), cv::Mat::zeros(3, 3, CV_8UC1)), 1.0);
 }
 
 // ---- the segmenter on constructed frames ---------------------------------
