@@ -1,5 +1,6 @@
 #include "core/objects.h"
 
+#include "core/mask.h"
 #include "core/mask_extent.h"
 
 #include <opencv2/imgproc.hpp>
@@ -9,13 +10,6 @@
 namespace mcv {
 
 namespace {
-
-bool ClearOfBorder(const cv::Mat& mask, int margin) {
-  const cv::Rect r = MaskBoundingRect(mask);
-  if (r.area() == 0) return false;
-  return r.x >= margin && r.y >= margin && r.x + r.width <= mask.cols - margin &&
-         r.y + r.height <= mask.rows - margin;
-}
 
 // In every side view: an object shares the view when its mask (the view's
 // mask inside its box image) holds pixels that another object's mask holds
@@ -66,8 +60,7 @@ void MarkSharedViews(const std::vector<View>& views, int top, std::vector<Object
 
 }  // namespace
 
-cv::Mat ClipMaskToBox(const cv::Mat& mask, const Camera& camera, const Box& box, int grow_px) {
-  if (box.Empty()) return cv::Mat::zeros(mask.size(), CV_8UC1);
+bool BoxImageHull(const Camera& camera, const Box& box, std::vector<cv::Point>* hull) {
   // Points along the twelve edges, so that a distorted image of an edge is
   // followed, not just its corners.
   constexpr int kSteps = 16;
@@ -83,13 +76,19 @@ cv::Mat ClipMaskToBox(const cv::Mat& mask, const Camera& camera, const Box& box,
           if (axis == 1) p = {xs[a], ys[0] + t * (ys[1] - ys[0]), zs[b]};
           if (axis == 2) p = {xs[a], ys[b], zs[0] + t * (zs[1] - zs[0])};
           cv::Point2d px;
-          // A box reaching behind the camera has no bounded image: keep all.
-          if (!camera.ImgFromWorld(p, &px)) return mask.clone();
+          if (!camera.ImgFromWorld(p, &px)) return false;
           image.emplace_back(cvRound(std::clamp(px.x, -1e6, 1e6)),
                              cvRound(std::clamp(px.y, -1e6, 1e6)));
         }
+  cv::convexHull(image, *hull);
+  return true;
+}
+
+cv::Mat ClipMaskToBox(const cv::Mat& mask, const Camera& camera, const Box& box, int grow_px) {
+  if (box.Empty()) return cv::Mat::zeros(mask.size(), CV_8UC1);
   std::vector<cv::Point> hull;
-  cv::convexHull(image, hull);
+  // A box reaching behind the camera has no bounded image: keep all.
+  if (!BoxImageHull(camera, box, &hull)) return mask.clone();
   // The filled hull lies in its points' bounding rectangle and the growth
   // adds grow_px around it: only that rectangle (in the frame) can keep
   // pixels. Drawn there, shifted by whole pixels, the hull covers the same

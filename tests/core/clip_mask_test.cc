@@ -1,7 +1,8 @@
-// ClipMaskToBox (core/objects.h), which draws the box's image only over the
-// rectangle it can reach, against the same construction over the whole
-// frame: random boxes around, inside, across the edge of and beyond the
-// paper ball's silhouettes, with and without growth.
+// BoxImageHull (core/objects.h) against the box's image worked out by hand
+// for a camera looking straight down; and ClipMaskToBox, which draws that
+// image only over the rectangle it can reach, against the same hull drawn
+// over the whole frame: random boxes around, inside, across the edge of and
+// beyond the paper ball's silhouettes, with and without growth.
 #include "core/objects.h"
 #include "test_rig.h"
 
@@ -14,29 +15,61 @@
 namespace mcv {
 namespace {
 
-// The whole-frame construction: the convex hull of the box edges' images
-// filled in a frame-sized region, grown, and'ed with the mask.
+std::vector<cv::Point> Sorted(std::vector<cv::Point> points) {
+  std::sort(points.begin(), points.end(), [](const cv::Point& a, const cv::Point& b) {
+    return a.x != b.x ? a.x < b.x : a.y < b.y;
+  });
+  return points;
+}
+
+// A pinhole 1000 mm above the origin looking straight down (fx = fy =
+// 1000, principal point (640, 360), image x along world +x, image y along
+// world -y): (x, y, z) lands at (640 + 1000 x / (1000 - z),
+// 360 - 1000 y / (1000 - z)), exactly in doubles for these boxes.
+Camera DownCamera() {
+  Camera camera;
+  camera.width = 1280;
+  camera.height = 720;
+  camera.K = cv::Matx33d(1000, 0, 640, 0, 1000, 360, 0, 0, 1);
+  camera.R = cv::Matx33d(1, 0, 0, 0, -1, 0, 0, 0, -1);
+  camera.t = cv::Vec3d(0, 0, 1000);
+  return camera;
+}
+
+// A box's image under DownCamera is the rectangle of its top face (the
+// nearer one, drawn larger); the other edges' images lie inside it.
+TEST(BoxImageHull, ABoxUnderAPinholeLooksDownOnItsTopFace) {
+  const Camera camera = DownCamera();
+  const Box flat{-100, 100, -50, 50, 0, 0};
+  std::vector<cv::Point> hull;
+  ASSERT_TRUE(BoxImageHull(camera, flat, &hull));
+  // 100 mm at 1000 mm is 100 px: the corners are exact, the edge points
+  // between them on the rectangle's sides.
+  EXPECT_EQ(Sorted(hull), Sorted({{540, 310}, {740, 310}, {740, 410}, {540, 410}}));
+  // A box 100 mm high: its top face at 900 mm, scaled by 10 / 9.
+  // x: 640 -+ 111.1 = 528.9, 751.1; y: 360 -+ 55.6 = 304.4, 415.6.
+  const Box tall{-100, 100, -50, 50, 0, 100};
+  ASSERT_TRUE(BoxImageHull(camera, tall, &hull));
+  EXPECT_EQ(Sorted(hull), Sorted({{529, 304}, {751, 304}, {751, 416}, {529, 416}}));
+}
+
+TEST(BoxImageHull, ABoxReachingBehindTheCameraHasNoBoundedImage) {
+  const Camera camera = DownCamera();
+  std::vector<cv::Point> hull = {{1, 2}};
+  EXPECT_FALSE(BoxImageHull(camera, Box{-10, 10, -10, 10, 0, 1200}, &hull));
+  EXPECT_EQ(hull, std::vector<cv::Point>({{1, 2}}));  // unchanged
+  // And ClipMaskToBox then keeps the whole mask.
+  const cv::Mat mask(720, 1280, CV_8UC1, cv::Scalar(255));
+  EXPECT_EQ(cv::countNonZero(ClipMaskToBox(mask, camera, Box{-10, 10, -10, 10, 0, 1200}, 0)),
+            720 * 1280);
+}
+
+// The whole-frame construction: the box's image (BoxImageHull) filled in a
+// frame-sized region, grown, and'ed with the mask.
 cv::Mat ClipWholeFrame(const cv::Mat& mask, const Camera& camera, const Box& box, int grow_px) {
   if (box.Empty()) return cv::Mat::zeros(mask.size(), CV_8UC1);
-  constexpr int kSteps = 16;
-  std::vector<cv::Point> image;
-  const double xs[2] = {box.x_l, box.x_u}, ys[2] = {box.y_l, box.y_u}, zs[2] = {box.z_l, box.z_u};
-  for (int axis = 0; axis < 3; ++axis)
-    for (int a = 0; a < 2; ++a)
-      for (int b = 0; b < 2; ++b)
-        for (int k = 0; k <= kSteps; ++k) {
-          const double t = double(k) / kSteps;
-          cv::Vec3d p;
-          if (axis == 0) p = {xs[0] + t * (xs[1] - xs[0]), ys[a], zs[b]};
-          if (axis == 1) p = {xs[a], ys[0] + t * (ys[1] - ys[0]), zs[b]};
-          if (axis == 2) p = {xs[a], ys[b], zs[0] + t * (zs[1] - zs[0])};
-          cv::Point2d px;
-          if (!camera.ImgFromWorld(p, &px)) return mask.clone();
-          image.emplace_back(cvRound(std::clamp(px.x, -1e6, 1e6)),
-                             cvRound(std::clamp(px.y, -1e6, 1e6)));
-        }
   std::vector<cv::Point> hull;
-  cv::convexHull(image, hull);
+  if (!BoxImageHull(camera, box, &hull)) return mask.clone();
   cv::Mat region = cv::Mat::zeros(mask.size(), CV_8UC1);
   cv::fillConvexPoly(region, hull, cv::Scalar(255));
   if (grow_px > 0)
@@ -54,15 +87,9 @@ TEST(ClipMaskToBox, SameAsOverTheWholeFrame) {
   std::uniform_real_distribution<double> centre(-250, 250), half(0.5, 150), up(0, 200);
   int kept = 0, partial = 0;
   for (int trial = 0; trial < 150; ++trial) {
-    Box box;
     const double cx = ball.centre[0] + centre(rng), cy = ball.centre[1] + centre(rng);
     const double hx = half(rng), hy = half(rng);
-    box.x_l = cx - hx;
-    box.x_u = cx + hx;
-    box.y_l = cy - hy;
-    box.y_u = cy + hy;
-    box.z_l = 0;
-    box.z_u = up(rng);
+    const Box box{cx - hx, cx + hx, cy - hy, cy + hy, 0, up(rng)};
     const int grow = trial % 4;  // 0 .. 3 px
     for (size_t v = 0; v < views.size(); ++v) {
       // A mask that covers the whole frame too, so the clip's own shape shows.
