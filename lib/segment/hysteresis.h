@@ -1,6 +1,6 @@
-// Hysteresis on a float evidence image, without allocation once its
-// buffers have grown to the image size: the kernel of the background
-// difference (segmentation.cc), public so tests can compare it with a
+// Hysteresis on a float evidence image: the kernel of the background
+// difference (segmentation.cc). It allocates nothing once its buffers have
+// grown to the image size. Public so tests can compare it with a
 // straightforward flood.
 #pragma once
 
@@ -17,10 +17,13 @@ struct HysteresisBuffers {
   std::vector<int> stack;
 };
 
-// Sets `out` (CV_8UC1, evidence's size; reallocated only when its size or
-// type differ) to 255 where a pixel of `evidence` (CV_32F) is above
-// `strong`, or is above `weak` and 8-connected through pixels above `weak`
-// to such a pixel; 0 elsewhere ("above" = not at or below: NaN is above). `out` may be a view with its own stride.
+// Sets every pixel of `out` from `evidence` (CV_32F):
+//   - 255 where the evidence is above `strong`, or is above `weak` and
+//     8-connected through pixels above `weak` to such a pixel;
+//   - 0 elsewhere.
+// "Above" means not at or below: NaN is above.
+// `out` is CV_8UC1 of the evidence's size, reallocated only when its size
+// or type differ; it may be a view with its own stride.
 // Throws std::invalid_argument for evidence that is not CV_32F.
 void Hysteresis(const cv::Mat& evidence, float weak, float strong, HysteresisBuffers* buffers,
                 cv::Mat* out);
