@@ -18,17 +18,14 @@
 #include <string>
 #include <vector>
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  cv::setNumThreads(1);
-  return 0;
-}
+MCV_FUZZ_OPENCV_ONE_THREAD()
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
-  static const char* const kSuffixes[] = {".yml", ".xml", ".json", ".yaml"};
-  const uint8_t choice = data[0];
-  const std::string path = mcv::fuzz::WriteScratch(data + 1, size - 1, kSuffixes[choice % 4]);
-  const bool rig = (choice >> 2) & 1;
+  const mcv::fuzz::ScratchFile file = mcv::fuzz::WriteScratchFile(
+      data, size, {".yml", ".xml", ".json", ".yaml"});
+  const std::string& path = file.path;
+  const bool rig = (file.choice >> 2) & 1;
   try {
     std::vector<mcv::Camera> cameras;
     if (rig) {

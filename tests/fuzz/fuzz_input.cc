@@ -29,4 +29,9 @@ std::string WriteScratch(const uint8_t* data, size_t size, const std::string& su
   return path;
 }
 
+ScratchFile WriteScratchFile(const uint8_t* data, size_t size, const char* const (&suffixes)[4]) {
+  const uint8_t choice = data[0];
+  return {choice, WriteScratch(data + 1, size - 1, suffixes[choice % 4])};
+}
+
 }  // namespace mcv::fuzz

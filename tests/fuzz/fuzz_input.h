@@ -70,4 +70,13 @@ std::string ScratchPath(const std::string& suffix);
 // Writes the bytes to ScratchPath(suffix) and returns the path.
 std::string WriteScratch(const uint8_t* data, size_t size, const std::string& suffix);
 
+// A file input: its first byte picks the file's suffix, suffixes[byte % 4]
+// (its higher bits are left for the target's other choices), the bytes after
+// it are the file, written with WriteScratch. size must be at least 1.
+struct ScratchFile {
+  uint8_t choice;    // the first byte
+  std::string path;  // where the rest was written
+};
+ScratchFile WriteScratchFile(const uint8_t* data, size_t size, const char* const (&suffixes)[4]);
+
 }  // namespace mcv::fuzz

@@ -18,16 +18,12 @@
 #include <stdexcept>
 #include <string>
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  cv::setNumThreads(1);
-  return 0;
-}
+MCV_FUZZ_OPENCV_ONE_THREAD()
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
-  static const char* const kSuffixes[] = {".obj", ".stl", ".OBJ", ".STL"};
-  const uint8_t choice = data[0];
-  const std::string path = mcv::fuzz::WriteScratch(data + 1, size - 1, kSuffixes[choice % 4]);
+  const std::string path =
+      mcv::fuzz::WriteScratchFile(data, size, {".obj", ".stl", ".OBJ", ".STL"}).path;
   mcv::TriangleMesh mesh;
   bool loaded = false;
   try {

@@ -131,10 +131,7 @@ void CheckResult(const mcv::SegmentResult& r, const mcv::ImageView& frame, bool 
 
 }  // namespace
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  cv::setNumThreads(1);
-  return 0;
-}
+MCV_FUZZ_OPENCV_ONE_THREAD()
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   FuzzInput in(data, size);
