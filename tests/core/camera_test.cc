@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
 
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -34,6 +35,25 @@ std::vector<Model> Models() {
        {-0.2, 0.04, 0.0008, 0.0004, -0.003, 0.02, -0.004, 0.001, 0.002, -0.001, 0.0015, -0.0005,
         0.01, -0.015}},
   };
+}
+
+// ImgFromWorld of each point against cv::projectPoints with these
+// distortion coefficients, within 1e-8 px; what(i) names point i in a
+// failure. A point ImgFromWorld refuses is a fatal failure.
+void ExpectImgFromWorldMatchesProjectPoints(const Camera& cam, const std::vector<cv::Vec3d>& pts,
+                                            const std::vector<double>& distortion,
+                                            const std::function<std::string(size_t)>& what) {
+  cv::Mat rvec;
+  cv::Rodrigues(cv::Mat(cam.R), rvec);
+  std::vector<cv::Point2d> expected;
+  cv::projectPoints(pts, rvec, cv::Mat(cam.t), cv::Mat(cam.K), distortion, expected);
+  ASSERT_EQ(expected.size(), pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) {
+    cv::Point2d px;
+    ASSERT_TRUE(cam.ImgFromWorld(pts[i], &px));
+    EXPECT_NEAR(px.x, expected[i].x, 1e-8) << what(i);
+    EXPECT_NEAR(px.y, expected[i].y, 1e-8) << what(i);
+  }
 }
 
 class CameraModelTest : public ::testing::TestWithParam<Model> {
@@ -74,18 +94,9 @@ TEST_P(CameraModelTest, PixelRayPassesThroughThePoint) {
 
 TEST_P(CameraModelTest, ImgFromWorldMatchesProjectPoints) {
   const Camera cam = Cam();  // no skew: projectPoints ignores K(0, 1)
-  const std::vector<cv::Vec3d> pts = WorldPoints(cam);
-  cv::Mat rvec;
-  cv::Rodrigues(cv::Mat(cam.R), rvec);
-  std::vector<cv::Point2d> expected;
-  cv::projectPoints(pts, rvec, cv::Mat(cam.t), cv::Mat(cam.K), cam.distortion, expected);
-  ASSERT_EQ(expected.size(), pts.size());
-  for (size_t i = 0; i < pts.size(); ++i) {
-    cv::Point2d px;
-    ASSERT_TRUE(cam.ImgFromWorld(pts[i], &px));
-    EXPECT_NEAR(px.x, expected[i].x, 1e-8) << "point " << i;
-    EXPECT_NEAR(px.y, expected[i].y, 1e-8) << "point " << i;
-  }
+  ASSERT_NO_FATAL_FAILURE(ExpectImgFromWorldMatchesProjectPoints(
+      cam, WorldPoints(cam), cam.distortion,
+      [](size_t i) { return "point " + std::to_string(i); }));
 }
 
 TEST_P(CameraModelTest, UndistortInvertsDistort) {
@@ -123,16 +134,8 @@ TEST(CameraTest, EachCoefficientMatchesProjectPointsAlone) {
     const std::vector<cv::Vec3d> pts = {cam.WorldFromCam({0.5 * 300, 0.3 * 300, 300}),
                                         cam.WorldFromCam({-0.4 * 200, 0.2 * 200, 200}),
                                         cam.WorldFromCam({0.1 * 400, -0.33 * 400, 400})};
-    cv::Mat rvec;
-    cv::Rodrigues(cv::Mat(cam.R), rvec);
-    std::vector<cv::Point2d> expected;
-    cv::projectPoints(pts, rvec, cv::Mat(cam.t), cv::Mat(cam.K), d, expected);
-    for (size_t j = 0; j < pts.size(); ++j) {
-      cv::Point2d px;
-      ASSERT_TRUE(cam.ImgFromWorld(pts[j], &px));
-      EXPECT_NEAR(px.x, expected[j].x, 1e-8) << "coefficient " << i;
-      EXPECT_NEAR(px.y, expected[j].y, 1e-8) << "coefficient " << i;
-    }
+    ASSERT_NO_FATAL_FAILURE(ExpectImgFromWorldMatchesProjectPoints(
+        cam, pts, d, [i](size_t) { return "coefficient " + std::to_string(i); }));
   }
 }
 

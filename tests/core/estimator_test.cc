@@ -3,6 +3,7 @@
 // tolerances from the estimator's own standard error.
 #include "core/bounds.h"
 #include "core/estimator.h"
+#include "inside_all.h"
 #include "test_rig.h"
 
 #include <gtest/gtest.h>
@@ -18,6 +19,7 @@ namespace mcv {
 namespace {
 
 using test::Ellipsoid;
+using test::InsideAll;
 
 const char* Name(SamplerKind k) { return k == SamplerKind::kRandom ? "random" : "sobol"; }
 
@@ -263,12 +265,6 @@ struct BallViews {
 const BallViews& B() {
   static const BallViews b;
   return b;
-}
-
-bool InsideAll(const std::vector<View>& views, const cv::Vec3d& x) {
-  for (const View& v : views)
-    if (!InsideSilhouette(v, x)) return false;
-  return true;
 }
 
 // The early exit (a point is rejected at the first view it falls outside)

@@ -206,37 +206,42 @@ TEST(RecordFromJson, RefusesMalformedLinesNamingWhy) {
   ExpectRefused("{", "expected a key");
   ExpectRefused(good + "x", "text after the object");
   ExpectRefused(good.substr(0, good.size() - 1), "expected ',' or '}'");
-  ExpectRefused(Replace(good, "\"views\":5", "\"views\":\"5\""), "views: not an integer");
-  ExpectRefused(Replace(good, "\"points\":65536", "\"points\":-1"), "points: not a count");
-  ExpectRefused(Replace(good, "\"points\":65536", "\"points\":99999999999999999999"),
-                "points: 99999999999999999999 is out of range");
-  ExpectRefused(Replace(good, "\"hits\":30000", "\"hits\":30001"), "hit-fraction: not hits");
-  ExpectRefused(Replace(good, "\"complete\":true", "\"complete\":1"), "complete: not true");
-  ExpectRefused(Replace(good, "\"sampler\":", "\"sampler\":1,\"x\":"), "sampler: not a string");
-  ExpectRefused(Replace(good, ",\"set\":12", ""), "set: missing");
-  ExpectRefused(Replace(good, "\"set\":12", "\"set\":12,\"set\":12"), "set: twice");
-  ExpectRefused(Replace(good, "\"set\":12", "\"set\":12,\"colour\":1"),
-                "\"colour\": not a field");
-  ExpectRefused(Replace(good, "\"volume\":123.456789", "\"volume\":1e999"), "out of range");
-  ExpectRefused(Replace(good, "\"volume\":123.456789", "\"volume\":01"), "leading 0");
-  ExpectRefused(Replace(good, "\"volume\":123.456789", "\"volume\":1."), "after '.'");
-  ExpectRefused(Replace(good, "\"volume\":123.456789", "\"volume\":1e306"),
-                "volume: a volume beyond");
-  ExpectRefused(Replace(good, "\"box\":[", "\"box\":[1,"), "box: not an array of 6");
-  ExpectRefused(Replace(good, "\"missing\":[\"sink_1\"]", "\"missing\":[1]"),
-                "missing: not a string");
-  ExpectRefused(Replace(good, "\"missing\":[\"sink_1\"]", "\"missing\":[[]]"),
-                "an array in an array");
-  ExpectRefused(Replace(good, "\"sets\":[10,11,12]", "\"sets\":[]"), "sets: empty");
-  ExpectRefused(Replace(good, "\"sets\":[10,11,12]", "\"sets\":[1.5]"), "sets: not a count");
-  ExpectRefused(Replace(good, "\"spread\":1.2345", "\"spread\":-1"), "spread: negative");
-  ExpectRefused(Replace(good, "\"note\":\"never fully in view\\n\"", "\"note\":\"\""),
-                "note: empty");
-  ExpectRefused(Replace(good, "\"sink_1\"", "\"sink\\q\""), "an unknown escape");
-  ExpectRefused(Replace(good, "\"sink_1\"", "\"sink\\u12\""), "four hex digits");
-  ExpectRefused(Replace(good, "\"sink_1\"", "\"sink\\ud800\""), "a surrogate");
-  ExpectRefused(Replace(good, "\"sink_1\"", "\"sink\n\""), "a control character");
-  ExpectRefused(Replace(good, "\"sink_1\"", "\"sink"), "");
+  // The good line with one field spoiled: the text replaced, its
+  // replacement, what the error must say.
+  struct Spoiled {
+    const char* from;
+    const char* to;
+    const char* what;
+  };
+  const Spoiled spoiled[] = {
+      {"\"views\":5", "\"views\":\"5\"", "views: not an integer"},
+      {"\"points\":65536", "\"points\":-1", "points: not a count"},
+      {"\"points\":65536", "\"points\":99999999999999999999",
+       "points: 99999999999999999999 is out of range"},
+      {"\"hits\":30000", "\"hits\":30001", "hit-fraction: not hits"},
+      {"\"complete\":true", "\"complete\":1", "complete: not true"},
+      {"\"sampler\":", "\"sampler\":1,\"x\":", "sampler: not a string"},
+      {",\"set\":12", "", "set: missing"},
+      {"\"set\":12", "\"set\":12,\"set\":12", "set: twice"},
+      {"\"set\":12", "\"set\":12,\"colour\":1", "\"colour\": not a field"},
+      {"\"volume\":123.456789", "\"volume\":1e999", "out of range"},
+      {"\"volume\":123.456789", "\"volume\":01", "leading 0"},
+      {"\"volume\":123.456789", "\"volume\":1.", "after '.'"},
+      {"\"volume\":123.456789", "\"volume\":1e306", "volume: a volume beyond"},
+      {"\"box\":[", "\"box\":[1,", "box: not an array of 6"},
+      {"\"missing\":[\"sink_1\"]", "\"missing\":[1]", "missing: not a string"},
+      {"\"missing\":[\"sink_1\"]", "\"missing\":[[]]", "an array in an array"},
+      {"\"sets\":[10,11,12]", "\"sets\":[]", "sets: empty"},
+      {"\"sets\":[10,11,12]", "\"sets\":[1.5]", "sets: not a count"},
+      {"\"spread\":1.2345", "\"spread\":-1", "spread: negative"},
+      {"\"note\":\"never fully in view\\n\"", "\"note\":\"\"", "note: empty"},
+      {"\"sink_1\"", "\"sink\\q\"", "an unknown escape"},
+      {"\"sink_1\"", "\"sink\\u12\"", "four hex digits"},
+      {"\"sink_1\"", "\"sink\\ud800\"", "a surrogate"},
+      {"\"sink_1\"", "\"sink\n\"", "a control character"},
+      {"\"sink_1\"", "\"sink", ""},
+  };
+  for (const Spoiled& c : spoiled) ExpectRefused(Replace(good, c.from, c.to), c.what);
   MeasurementRecord no_volume = Full();
   no_volume.estimate.volume_mm3 = 0;
   ExpectRefused(Replace(no_volume.ToJson(), "\"mass\":0", "\"mass\":5"),

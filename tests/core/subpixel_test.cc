@@ -10,6 +10,7 @@
 // verdicts differ.
 #include "core/subpixel.h"
 
+#include "inside_all.h"
 #include "test_rig.h"
 
 #include <gtest/gtest.h>
@@ -23,6 +24,8 @@
 
 namespace mcv {
 namespace {
+
+using test::InsideAll;
 
 TEST(FinerGridCamera, KeepsPixelCentresAtIntegers) {
   Camera cam = test::LookAt(cv::Vec3d(300, -40, 250), cv::Vec3d(80, -50, 20), 950, 640, 480,
@@ -116,12 +119,6 @@ cv::Mat CoverageMask(const Camera& cam, const cv::Mat& hard, const test::Ellipso
   cv::Mat coverage = cv::Mat::zeros(cam.height, cam.width, CV_8UC1);
   cv::resize(fine, coverage(roi), roi.size(), 0, 0, cv::INTER_AREA);
   return coverage;
-}
-
-bool InsideAll(const std::vector<View>& views, const cv::Vec3d& x) {
-  for (const View& v : views)
-    if (!InsideSilhouette(v, x)) return false;
-  return true;
 }
 
 // At factor 1 the view is the soft mask thresholded at one half (>= 128),
