@@ -14,7 +14,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <string>
+#include <vector>
 #include <unistd.h>
 
 namespace mcv {
@@ -287,6 +289,18 @@ double FrameSeconds(int n) {
   return static_cast<double>(gst_util_uint64_scale(n, GST_SECOND, 30)) / GST_SECOND;
 }
 
+// Pulls `frames` buffers from h: each must be, pixel for pixel, what
+// expected(n) renders for frame n.
+void ExpectFrames(GstHarness* h, int frames, const std::function<cv::Mat(int n)>& expected) {
+  for (int n = 0; n < frames; ++n) {
+    GstBuffer* buf = gst_harness_pull(h);
+    ASSERT_NE(buf, nullptr) << "frame " << n;
+    const cv::Mat image = expected(n);
+    EXPECT_EQ(MaxAbsDiff(BufferToMat(h, buf), image), 0) << "frame " << n;
+    gst_buffer_unref(buf);
+  }
+}
+
 TEST(SceneSrcTest, BeltFramesAreTheScenesBuiltAtTheMovedPositions) {
   {
     // Two meshes from a file resting on the belt (no position), turned.
@@ -299,9 +313,7 @@ TEST(SceneSrcTest, BeltFramesAreTheScenesBuiltAtTheMovedPositions) {
                                      " orientation=<30,0,10> belt-speed=450 count=2 spacing=90 "
                                      "output=mask num-buffers=4",
                                  "video/x-raw, format=GRAY8");
-    for (int n = 0; n < 4; ++n) {
-      GstBuffer* buf = gst_harness_pull(h);
-      ASSERT_NE(buf, nullptr) << "frame " << n;
+    ASSERT_NO_FATAL_FAILURE(ExpectFrames(h, 4, [&](int n) {
       Scene scene;
       for (int k = 0; k < 2; ++k) {
         Pose pose = turn;
@@ -310,9 +322,8 @@ TEST(SceneSrcTest, BeltFramesAreTheScenesBuiltAtTheMovedPositions) {
       }
       const cv::Mat expected = RenderMask(DefaultRig()[0], scene);
       EXPECT_GT(cv::countNonZero(expected), 5000) << "frame " << n;
-      EXPECT_EQ(MaxAbsDiff(BufferToMat(h, buf), expected), 0) << "frame " << n;
-      gst_buffer_unref(buf);
-    }
+      return expected;
+    }));
     gst_harness_teardown(h);
     std::remove(path.c_str());
   }
@@ -324,17 +335,13 @@ TEST(SceneSrcTest, BeltFramesAreTheScenesBuiltAtTheMovedPositions) {
                                  "position=<40.0,-45.0,25.0> belt-speed=-300 count=3 "
                                  "spacing=70 num-buffers=3",
                                  "video/x-raw, format=BGR");
-    for (int n = 0; n < 3; ++n) {
-      GstBuffer* buf = gst_harness_pull(h);
-      ASSERT_NE(buf, nullptr) << "frame " << n;
+    ASSERT_NO_FATAL_FAILURE(ExpectFrames(h, 3, [&](int n) {
       Scene scene;
       scene.style = SceneStyle::kRealistic;
       for (int k = 0; k < 3; ++k)
         scene.Add(MakeSphere(cv::Vec3d(40.0 + (-300 * FrameSeconds(n) - k * 70.0), -45, 25), 25));
-      EXPECT_EQ(MaxAbsDiff(BufferToMat(h, buf), RenderBGR(DefaultRig()[2], scene, opt)), 0)
-          << "frame " << n;
-      gst_buffer_unref(buf);
-    }
+      return RenderBGR(DefaultRig()[2], scene, opt);
+    }));
     gst_harness_teardown(h);
   }
 }
@@ -421,48 +428,41 @@ std::string StartError(const std::string& props) {
   return text;
 }
 
+// StartError(props) must name each of `names` (a file, a key, a property).
+void ExpectStartErrorNames(const std::string& props, const std::vector<std::string>& names) {
+  const std::string e = StartError(props);
+  for (const std::string& name : names) EXPECT_NE(e.find(name), std::string::npos) << e;
+}
+
 TEST(SceneSrcTest, BadInputFailsTheStateChangeNamingTheFile) {
   const std::string missing = TempPath("no-such-camera.yml");
-  std::string e = StartError("calibration=" + missing);
-  EXPECT_NE(e.find(missing), std::string::npos) << e;
-  e = StartError("rig=" + TempPath("no-such-rig.yml"));
-  EXPECT_NE(e.find(TempPath("no-such-rig.yml")), std::string::npos) << e;
+  ExpectStartErrorNames("calibration=" + missing, {missing});
+  ExpectStartErrorNames("rig=" + TempPath("no-such-rig.yml"), {TempPath("no-such-rig.yml")});
   // A calibration file missing a key: the message names file and key.
   const std::string partial = TempPath("partial.yml");
   {
     std::ofstream f(partial);
     f << "%YAML:1.0\n---\nimage_width: 1280\nimage_height: 720\n";
   }
-  e = StartError("calibration=" + partial);
-  EXPECT_NE(e.find(partial), std::string::npos) << e;
-  EXPECT_NE(e.find("camera_matrix"), std::string::npos) << e;
+  ExpectStartErrorNames("calibration=" + partial, {partial, "camera_matrix"});
   std::remove(partial.c_str());
   // Camera index out of range, of the default rig and of a rig file.
-  e = StartError("camera=5");
-  EXPECT_NE(e.find("camera"), std::string::npos) << e;
-  EXPECT_NE(e.find("0..4"), std::string::npos) << e;
+  ExpectStartErrorNames("camera=5", {"camera", "0..4"});
   const std::string rig = SourceRoot() + "/calibration/rig/default-rig.yml";
-  e = StartError("rig=" + rig + " camera=7");
-  EXPECT_NE(e.find(rig), std::string::npos) << e;
+  ExpectStartErrorNames("rig=" + rig + " camera=7", {rig});
   // Mesh problems.
   const std::string no_mesh = TempPath("no-such-mesh.stl");
-  e = StartError("shape=mesh mesh=" + no_mesh);
-  EXPECT_NE(e.find(no_mesh), std::string::npos) << e;
-  e = StartError("shape=mesh");
-  EXPECT_NE(e.find("mesh"), std::string::npos) << e;
+  ExpectStartErrorNames("shape=mesh mesh=" + no_mesh, {no_mesh});
+  ExpectStartErrorNames("shape=mesh", {"mesh"});
   TriangleMesh open = MakeIcosphere(20, 2);
   open.triangles.pop_back();
   const std::string open_path = TempPath("open.obj");
   SaveMeshObj(open_path, open);
-  e = StartError("shape=mesh mesh=" + open_path);
-  EXPECT_NE(e.find(open_path), std::string::npos) << e;
-  EXPECT_NE(e.find("not closed"), std::string::npos) << e;
+  ExpectStartErrorNames("shape=mesh mesh=" + open_path, {open_path, "not closed"});
   std::remove(open_path.c_str());
   // Malformed array properties are errors, not silently ignored.
-  e = StartError("shape=ellipsoid semi-axes=<40.0,30.0>");
-  EXPECT_NE(e.find("semi-axes"), std::string::npos) << e;
-  e = StartError("position=<80.0,-50.0>");
-  EXPECT_NE(e.find("position"), std::string::npos) << e;
+  ExpectStartErrorNames("shape=ellipsoid semi-axes=<40.0,30.0>", {"semi-axes"});
+  ExpectStartErrorNames("position=<80.0,-50.0>", {"position"});
   // And good input starts.
   EXPECT_EQ(StartError("camera=4 output=mask"), "");
 }

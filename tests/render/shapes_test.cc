@@ -423,29 +423,26 @@ TEST(ShapesTest, ObjQuadsNegativeIndicesAndSlashes) {
   std::remove(path.c_str());
 }
 
-TEST(ShapesTest, MalformedMeshFilesNameFileAndLine) {
-  const std::string path = TempPath("bad.obj");
+// LoadMesh of a file of these bytes (written to path) must throw
+// std::runtime_error, and its message hold `where` (the file and the line).
+void ExpectMeshError(const std::string& path, const std::string& bytes, const std::string& where) {
   {
     std::ofstream f(path);
-    f << "v 0 0 0\nv 1 0 0\nf 1 2 3\n";
+    f << bytes;
   }
   try {
     LoadMesh(path);
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find(path + ":3"), std::string::npos) << what;
+    EXPECT_NE(what.find(where), std::string::npos) << what;
   }
-  {
-    std::ofstream f(path);
-    f << "v 0 0 zero\n";
-  }
-  try {
-    LoadMesh(path);
-    FAIL() << "expected an error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(path + ":1"), std::string::npos) << e.what();
-  }
+}
+
+TEST(ShapesTest, MalformedMeshFilesNameFileAndLine) {
+  const std::string path = TempPath("bad.obj");
+  ASSERT_NO_FATAL_FAILURE(ExpectMeshError(path, "v 0 0 0\nv 1 0 0\nf 1 2 3\n", path + ":3"));
+  ASSERT_NO_FATAL_FAILURE(ExpectMeshError(path, "v 0 0 zero\n", path + ":1"));
   std::remove(path.c_str());
   const std::string stl = TempPath("bad.stl");
   {
