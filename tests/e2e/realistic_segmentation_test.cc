@@ -42,20 +42,29 @@ cv::Mat TakeGray(GstSample* sample) {
   return out;
 }
 
-cv::Mat PullGray(const std::string& desc) {
+// The pipeline `desc`, parsed; a parse error is a test failure.
+GstElement* Launch(const std::string& desc) {
   GError* err = nullptr;
   GstElement* pipe = gst_parse_launch(desc.c_str(), &err);
   EXPECT_EQ(err, nullptr) << (err ? err->message : "") << "\n" << desc;
+  return pipe;
+}
+
+// The first frame the appsink gives within 60 s (GRAY8, copied out); none
+// is a test failure naming what was awaited and the pipeline.
+cv::Mat PullFirstGray(GstElement* sink, const std::string& what, const std::string& desc) {
+  GstSample* sample = gst_app_sink_try_pull_sample(GST_APP_SINK(sink), 60 * GST_SECOND);
+  if (sample) return TakeGray(sample);
+  ADD_FAILURE() << "no " << what << " from: " << desc;
+  return cv::Mat();
+}
+
+cv::Mat PullGray(const std::string& desc) {
+  GstElement* pipe = Launch(desc);
   if (!pipe) return cv::Mat();
   GstElement* sink = gst_bin_get_by_name(GST_BIN(pipe), "out");
   EXPECT_NE(gst_element_set_state(pipe, GST_STATE_PLAYING), GST_STATE_CHANGE_FAILURE);
-  GstSample* sample = gst_app_sink_try_pull_sample(GST_APP_SINK(sink), 60 * GST_SECOND);
-  cv::Mat out;
-  if (sample) {
-    out = TakeGray(sample);
-  } else {
-    ADD_FAILURE() << "no frame from: " << desc;
-  }
+  const cv::Mat out = PullFirstGray(sink, "frame", desc);
   gst_element_set_state(pipe, GST_STATE_NULL);
   gst_object_unref(sink);
   gst_object_unref(pipe);
@@ -137,9 +146,7 @@ cv::Mat SegmentThroughElement(const cv::Mat& bgr, const std::string& props) {
                            std::to_string(bgr.cols) + ",height=" + std::to_string(bgr.rows) +
                            ",framerate=30/1 ! silhouettesegment " + props +
                            " ! appsink name=out";
-  GError* err = nullptr;
-  GstElement* pipe = gst_parse_launch(desc.c_str(), &err);
-  EXPECT_EQ(err, nullptr) << (err ? err->message : "") << "\n" << desc;
+  GstElement* pipe = Launch(desc);
   if (!pipe) return cv::Mat();
   GstElement* src = gst_bin_get_by_name(GST_BIN(pipe), "in");
   GstElement* sink = gst_bin_get_by_name(GST_BIN(pipe), "out");
@@ -152,13 +159,7 @@ cv::Mat SegmentThroughElement(const cv::Mat& bgr, const std::string& props) {
   GST_BUFFER_DURATION(buffer) = GST_SECOND / 30;
   EXPECT_EQ(gst_app_src_push_buffer(GST_APP_SRC(src), buffer), GST_FLOW_OK);
   gst_app_src_end_of_stream(GST_APP_SRC(src));
-  GstSample* sample = gst_app_sink_try_pull_sample(GST_APP_SINK(sink), 60 * GST_SECOND);
-  cv::Mat out;
-  if (sample) {
-    out = TakeGray(sample);
-  } else {
-    ADD_FAILURE() << "no mask from: " << desc;
-  }
+  const cv::Mat out = PullFirstGray(sink, "mask", desc);
   gst_element_set_state(pipe, GST_STATE_NULL);
   gst_object_unref(src);
   gst_object_unref(sink);
