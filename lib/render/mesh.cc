@@ -22,11 +22,6 @@
 namespace mcv {
 namespace {
 
-using render_detail::kInf;
-using render_detail::kPi;
-using render_detail::Normalized;
-using render_detail::Vec3String;
-
 // --------------------------------------------------------------------- mesh
 
 struct BvhNode {

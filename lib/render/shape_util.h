@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: LGPL-2.1-or-later
 // Copyright (C) 2026 gst-mcvolume developers
 //
-// Small helpers shared by shapes.cc and mesh.cc (not part of the API).
+// Small helpers shared by shapes.cc and mesh.cc (not part of the API; no
+// other file includes this header).
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -28,4 +29,11 @@ inline std::string Vec3String(const cv::Vec3d& v) {
 }
 
 }  // namespace render_detail
+
+// The two files that include this header name the helpers unqualified.
+using render_detail::kInf;
+using render_detail::kPi;
+using render_detail::Normalized;
+using render_detail::Vec3String;
+
 }  // namespace mcv

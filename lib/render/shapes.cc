@@ -12,11 +12,6 @@
 namespace mcv {
 namespace {
 
-using render_detail::kInf;
-using render_detail::kPi;
-using render_detail::Normalized;
-using render_detail::Vec3String;
-
 // Smallest root of A s^2 + B s + C = 0 above s_min (A > 0); false if none.
 bool NearestQuadraticRoot(double A, double B, double C, double s_min, double* s) {
   const double disc = B * B - 4 * A * C;
