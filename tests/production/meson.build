@@ -1,23 +1,16 @@
 # Production-line behaviour: several objects at once, one record per object.
-production_objects_test = executable('production_objects_test', 'objects_test.cc',
-  dependencies : [mcv_dep, gtest_dep])
-test('several objects at once', production_objects_test,
-  env : test_env, suite : 'production', timeout : 300)
-
-production_tracker_test = executable('production_tracker_test', 'tracker_test.cc',
-  dependencies : [mcv_dep, gtest_dep])
-test('one record per object', production_tracker_test,
-  env : test_env, suite : 'production')
-
-production_per_object_test = executable('production_per_object_test', 'per_object_test.cc',
-  dependencies : [mcv_dep, gtest_dep, gstcheck_dep, gst_dep, gstvideo_dep, mcvmeta_dep])
-test('per-object trigger on a belt', production_per_object_test,
-  env : test_env, suite : 'production', depends : mcvolume_plugin, timeout : 300)
-
-production_shared_views_test = executable('production_shared_views_test', 'shared_views_test.cc',
-  dependencies : [mcv_dep, gtest_dep])
-test('objects sharing a view', production_shared_views_test,
-  env : test_env, suite : 'production', timeout : 600)
+# [source, test name, timeout in seconds (30 is meson's default), the
+# dependencies beyond lib and GoogleTest, the plugins the test loads].
+foreach t : [
+    ['objects_test.cc', 'several objects at once', 300, [], []],
+    ['tracker_test.cc', 'one record per object', 30, [], []],
+    ['per_object_test.cc', 'per-object trigger on a belt', 300,
+     [gstcheck_dep, gst_dep, gstvideo_dep, mcvmeta_dep], [mcvolume_plugin]],
+    ['shared_views_test.cc', 'objects sharing a view', 600, [], []]]
+  exe = executable('production_' + t[0].replace('.cc', ''), t[0],
+    dependencies : [mcv_dep, gtest_dep] + t[3])
+  test(t[1], exe, env : test_env, suite : 'production', timeout : t[2], depends : t[4])
+endforeach
 
 production_passage_test = executable('production_passage_test', 'passage_test.cc',
   dependencies : [mcv_devdata_dep, gtest_dep])

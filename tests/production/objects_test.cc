@@ -9,6 +9,7 @@
 #include "core/objects.h"
 #include "render/renderer.h"
 #include "render/shapes.h"
+#include "production_params.h"
 
 #include <algorithm>
 #include <cmath>
@@ -26,13 +27,6 @@ std::vector<View> Views(const std::vector<Camera>& rig,
   std::vector<View> views;
   for (const Camera& cam : rig) views.push_back({cam, RenderMask(cam, scene)});
   return views;
-}
-
-MeasureParams Params(uint64_t seed) {
-  MeasureParams p;
-  p.estimator.points = 200000;
-  p.estimator.seed = seed;
-  return p;
 }
 
 struct Layout {

@@ -66,6 +66,18 @@ GstBuffer* MaskBuffer(const cv::Mat& mask, GstClockTime pts) {
   return buf;
 }
 
+// One output buffer: its bytes (the record's JSON line) and its meta are
+// kept, the buffer released.
+void TakeRecord(GstBuffer* out, std::vector<std::string>* records,
+                std::vector<GstMcVolumeMeta>* metas) {
+  GstMapInfo map;
+  gst_buffer_map(out, &map, GST_MAP_READ);
+  records->emplace_back(reinterpret_cast<const char*>(map.data), map.size);
+  gst_buffer_unmap(out, &map);
+  metas->push_back(*gst_buffer_get_mcvolume_meta(out));
+  gst_buffer_unref(out);
+}
+
 // The sets a per-object record combines, read by lib's record reader.
 std::vector<uint64_t> SetsOf(const std::string& json) {
   mcv::MeasurementRecord r;
@@ -130,25 +142,13 @@ TEST(PerObject, ThreeBallsOnABeltGiveThreeRecords) {
         ev = gst_harness_try_pull_event(h[0]);
       }
       if (eos) {
-        while ((out = gst_harness_try_pull(h[0]))) {
-          GstMapInfo map;
-          gst_buffer_map(out, &map, GST_MAP_READ);
-          records.emplace_back(reinterpret_cast<const char*>(map.data), map.size);
-          gst_buffer_unmap(out, &map);
-          metas.push_back(*gst_buffer_get_mcvolume_meta(out));
-          gst_buffer_unref(out);
-        }
+        while ((out = gst_harness_try_pull(h[0]))) TakeRecord(out, &records, &metas);
         break;
       }
       g_usleep(20000);
       continue;
     }
-    GstMapInfo map;
-    gst_buffer_map(out, &map, GST_MAP_READ);
-    records.emplace_back(reinterpret_cast<const char*>(map.data), map.size);
-    gst_buffer_unmap(out, &map);
-    metas.push_back(*gst_buffer_get_mcvolume_meta(out));
-    gst_buffer_unref(out);
+    TakeRecord(out, &records, &metas);
   }
   for (auto it = h.rbegin(); it != h.rend(); ++it) gst_harness_teardown(*it);
   gst_object_unref(element);

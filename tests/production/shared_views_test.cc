@@ -14,6 +14,7 @@
 #include "core/tracker.h"
 #include "render/renderer.h"
 #include "render/shapes.h"
+#include "production_params.h"
 
 #include <algorithm>
 #include <cmath>
@@ -39,13 +40,6 @@ std::vector<View> ViewsOf(const std::vector<Camera>& rig, const std::vector<cv::
   std::vector<View> views;
   for (size_t v = 0; v < rig.size(); ++v) views.push_back({rig[v], masks[v]});
   return views;
-}
-
-MeasureParams Params(uint64_t seed) {
-  MeasureParams p;
-  p.estimator.points = 200000;
-  p.estimator.seed = seed;
-  return p;
 }
 
 // Two balls of radius 30 mm in line along the belt, 150 mm apart (the belt
