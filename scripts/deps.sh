@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages gst-mcvolume needs to build, test and run,
 # only those that are missing. Run as root (or with sudo available).
+# Sourced (scripts/fuzz.sh), it only defines missing_packages and
+# install_packages, for other package lists.
 set -euo pipefail
 
 PACKAGES=(
@@ -12,23 +14,39 @@ PACKAGES=(
   python3-gi python3-gst-1.0 gir1.2-gstreamer-1.0
 )
 
-missing=()
-for p in "${PACKAGES[@]}"; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
-    missing+=("$p")
-  fi
-done
+# missing_packages PACKAGE...: sets the array `missing` to those of the
+# packages that are not installed.
+missing_packages() {
+  missing=()
+  local p
+  for p in "$@"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+      missing+=("$p")
+    fi
+  done
+}
 
+# install_packages NAME PACKAGE...: installs the packages with apt-get,
+# through sudo when not root (without either it exits); NAME begins the
+# messages.
+install_packages() {
+  local name=$1
+  shift
+  local sudo=""
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "$name: need root to install: $*" >&2; exit 1; }
+    sudo="sudo"
+  fi
+  echo "$name: installing $*"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "$@"
+}
+
+[ "${BASH_SOURCE[0]}" = "$0" ] || return 0
+
+missing_packages "${PACKAGES[@]}"
 if [ ${#missing[@]} -eq 0 ]; then
   echo "deps: all ${#PACKAGES[@]} packages present"
   exit 0
 fi
-
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then
-  command -v sudo >/dev/null || { echo "deps: need root to install: ${missing[*]}" >&2; exit 1; }
-  SUDO="sudo"
-fi
-echo "deps: installing ${missing[*]}"
-$SUDO apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+install_packages deps "${missing[@]}"

@@ -47,21 +47,9 @@ BUILD=${MCV_FUZZ_BUILD:-build-fuzz}
 JOBS=${MCV_FUZZ_JOBS:-2}
 
 # Debian's clang and its runtime libraries (libFuzzer, the sanitizers).
-PACKAGES=(clang libclang-rt-14-dev)
-missing=()
-for p in "${PACKAGES[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  SUDO=""
-  if [ "$(id -u)" -ne 0 ]; then
-    command -v sudo >/dev/null || { echo "fuzz: need root to install: ${missing[*]}" >&2; exit 1; }
-    SUDO="sudo"
-  fi
-  echo "fuzz: installing ${missing[*]}"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+. "$ROOT/scripts/deps.sh"
+missing_packages clang libclang-rt-14-dev
+[ ${#missing[@]} -eq 0 ] || install_packages fuzz "${missing[@]}"
 
 if [ ! -f "$BUILD/build.ninja" ]; then
   # UBSan stops at the first report, so libFuzzer keeps the input.
