@@ -63,29 +63,25 @@ case " $cases " in *" d "*)
   done ;;
 esac
 
-launch_a() {  # frames
-  local l="mcvolume name=mcv rig=$rig points=$points ! fakesink sync=false"
-  for cam in 0 1 2 3 4; do
-    l+=" mcvscenesrc camera=$cam num-buffers=$1 ! silhouettesegment ! mcv.sink_$cam"
-  done
-  echo "$l"
-}
 jpeg_src() {  # cam frames
   echo "multifilesrc location=$tmp/cam$1.jpg loop=true num-buffers=$2 caps=image/jpeg,framerate=30/1 ! jpegdec"
 }
-launch_b() {
+# The camera branches of (a), (b) and (d): camera, frames -> up to the mask.
+branch_a() { echo "mcvscenesrc camera=$1 num-buffers=$2 ! silhouettesegment"; }
+branch_b() { echo "$(jpeg_src "$1" "$2") ! silhouettesegment"; }
+branch_d() {
+  echo "mcvscenesrc camera=$1 style=realistic num-buffers=$2 ! video/x-raw,format=$format" \
+    "! silhouettesegment background=$tmp/empty$1.png"
+}
+# mcvolume into fakesink, fed by the five branches: measured BRANCH FRAMES.
+measured() {
   local l="mcvolume name=mcv rig=$rig points=$points ! fakesink sync=false"
-  for cam in 0 1 2 3 4; do l+=" $(jpeg_src $cam "$1") ! silhouettesegment ! mcv.sink_$cam"; done
+  for cam in 0 1 2 3 4; do l+=" $("$1" $cam "$2") ! mcv.sink_$cam"; done
   echo "$l"
 }
-launch_d() {
-  local l="mcvolume name=mcv rig=$rig points=$points ! fakesink sync=false"
-  for cam in 0 1 2 3 4; do
-    l+=" mcvscenesrc camera=$cam style=realistic num-buffers=$1 ! video/x-raw,format=$format"
-    l+=" ! silhouettesegment background=$tmp/empty$cam.png ! mcv.sink_$cam"
-  done
-  echo "$l"
-}
+launch_a() { measured branch_a "$1"; }  # frames
+launch_b() { measured branch_b "$1"; }
+launch_d() { measured branch_d "$1"; }
 launch_c() {
   local l=""
   for cam in 0 1 2 3 4; do l+=" $(jpeg_src $cam "$1") ! fakesink sync=false"; done

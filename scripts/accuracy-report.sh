@@ -21,7 +21,23 @@ dev_args=""
 "$build/tools/mcv-accuracy" --out "$work" $dev_args "$@"
 mkdir -p "$root/docs/images"
 cd "$work"
-gnuplot <<'GP'
+# The six curves of ball.dat, one line each of a gnuplot plot command: the
+# paper's Table 3 (columns 1:DY), then the five methods, x in columns 4, 8,
+# ..., 20 and y DY columns after it; the Table's title and the methods' end
+# in PAPER_NOTE and NOTE. Wide lines for the Table and for Sobol' R=8.
+#   ball_curves DY PAPER_NOTE NOTE
+ball_curves() {
+  printf 'plot "ball.dat" u 1:%d w lp lw 2 t "paper'"'"'s Table 3%s", \\\n' "$1" "$2"
+  x=4
+  for title in "paper's method, ours" "random, tight box" "Sobol' Owen, tight box, R=8" \
+      "Sobol' Owen, tight box, R=4" "Sobol' Owen, tight box, R=2"; do
+    case $x in 12) width=" lw 2" ;; *) width="" ;; esac
+    printf '     "" u %d:%d w lp%s t "%s%s", \\\n' "$x" $((x + $1)) "$width" "$title" "$3"
+    x=$((x + 4))
+  done
+}
+{
+  cat <<'GP'
 set terminal pngcairo size 900,600 font ",11"
 set logscale xy
 set grid
@@ -30,23 +46,17 @@ set xlabel "N (points drawn)"
 set output "accuracy-error.png"
 set title "Mean absolute relative error, ball, exact masks (100 runs per N)"
 set ylabel "mean |V - ref| / ref (%)"
-plot "ball.dat" u 1:2 w lp lw 2 t "paper's Table 3 (vs exact, real ball)", \
-     "" u 4:6 w lp t "paper's method, ours (vs hull)", \
-     "" u 8:10 w lp t "random, tight box (vs hull)", \
-     "" u 12:14 w lp lw 2 t "Sobol' Owen, tight box, R=8 (vs hull)", \
-     "" u 16:18 w lp t "Sobol' Owen, tight box, R=4 (vs hull)", \
-     "" u 20:22 w lp t "Sobol' Owen, tight box, R=2 (vs hull)", \
+GP
+  ball_curves 2 " (vs exact, real ball)" " (vs hull)"
+  cat <<'GP'
      "" u 12:(0.36*(100000/$12)**0.5) w l dt 2 t "N^-1/2", \
      "" u 12:(0.05*(100000/$12)**(5.0/6)) w l dt 3 t "N^-5/6"
 set output "accuracy-cv.png"
 set title "Coefficient of variation, ball, exact masks (100 runs per N)"
 set ylabel "CV (%)"
-plot "ball.dat" u 1:3 w lp lw 2 t "paper's Table 3", \
-     "" u 4:7 w lp t "paper's method, ours", \
-     "" u 8:11 w lp t "random, tight box", \
-     "" u 12:15 w lp lw 2 t "Sobol' Owen, tight box, R=8", \
-     "" u 16:19 w lp t "Sobol' Owen, tight box, R=4", \
-     "" u 20:23 w lp t "Sobol' Owen, tight box, R=2", \
+GP
+  ball_curves 3 "" ""
+  cat <<'GP'
      0.05 w l dt 2 t "goal 0.05 %"
 set output "accuracy-carving.png"
 set title "Space carving (voxel centres), ball, exact masks"
@@ -55,6 +65,7 @@ set ylabel "|V - hull| / hull (%)"
 plot "carving.dat" u 1:($2 > 0 ? $2 : 1e-4) w lp lw 2 t "paper's box", \
      "" u 1:($3 > 0 ? $3 : 1e-4) w lp lw 2 t "tight box"
 GP
+} | gnuplot
 cp accuracy-error.png accuracy-cv.png accuracy-carving.png "$root/docs/images/"
 cp ACCURACY.md "$root/docs/ACCURACY.md"
 echo "accuracy-report: wrote docs/ACCURACY.md and docs/images/accuracy-*.png"
