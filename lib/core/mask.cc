@@ -11,6 +11,13 @@
 
 namespace mcv {
 
+bool TouchesBorder(const cv::Mat& mask) {
+  if (mask.empty()) return false;
+  const int last_row = mask.rows - 1, last_col = mask.cols - 1;
+  if (cv::countNonZero(mask.row(0)) || cv::countNonZero(mask.row(last_row))) return true;
+  return cv::countNonZero(mask.col(0)) || cv::countNonZero(mask.col(last_col));
+}
+
 void OpenClose(cv::Mat* mask, int open_size, int close_size) {
   if (open_size > 1) {
     const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(open_size, open_size));

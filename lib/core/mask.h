@@ -1,8 +1,8 @@
 // Operations on binary silhouette masks: CV_8UC1 images, 0 = belt,
 // non-zero (255) = object. Pure functions of the mask's pixels, shared by
 // the segmenter (lib/segment) and the per-set work on its masks.
-// (Whether a mask touches the image border: TouchesBorder, core/measure.h;
-// where its pixels are: core/mask_extent.h.)
+// (Where a mask's pixels are, found once for several questions:
+// core/mask_extent.h.)
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -33,6 +33,10 @@ void FillHoles(cv::Mat* mask);
 // foreground); 1 when both are empty. Throws std::invalid_argument when
 // their sizes differ.
 double MaskIoU(const cv::Mat& a, const cv::Mat& b);
+
+// True when any non-zero pixel lies on the outermost rows or columns (the
+// object is cut by the frame); false for an empty mask.
+bool TouchesBorder(const cv::Mat& mask);
 
 // True when the mask has foreground and all of it keeps at least
 // `margin_px` px from every image border (margin 0: any non-empty mask).

@@ -20,7 +20,7 @@ struct MaskExtent {
 
   bool Empty() const { return rect.area() == 0; }
   // True when a non-zero pixel lies on the outermost rows or columns
-  // (the same as TouchesBorder, core/measure.h).
+  // (the same as TouchesBorder, core/mask.h).
   bool TouchesBorder() const {
     return !Empty() && (rect.x == 0 || rect.y == 0 || rect.x + rect.width == size.width ||
                         rect.y + rect.height == size.height);

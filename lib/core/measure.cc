@@ -12,13 +12,6 @@
 
 namespace mcv {
 
-bool TouchesBorder(const cv::Mat& mask) {
-  if (mask.empty()) return false;
-  const int last_row = mask.rows - 1, last_col = mask.cols - 1;
-  if (cv::countNonZero(mask.row(0)) || cv::countNonZero(mask.row(last_row))) return true;
-  return cv::countNonZero(mask.col(0)) || cv::countNonZero(mask.col(last_col));
-}
-
 const char* SamplerName(SamplerKind kind) {
   return kind == SamplerKind::kRandom ? "random" : "sobol";
 }

@@ -5,6 +5,7 @@
 #include "core/bounds.h"
 #include "core/consistency.h"
 #include "core/estimator.h"
+#include "core/mask.h"
 #include "core/record.h"
 
 #include <string>
@@ -47,9 +48,6 @@ struct MeasureParams {
   // to hold more than this object, e.g. a neighbour's (shared views).
   std::vector<int> unchecked_views;
 };
-
-// True when any non-zero pixel lies on the outermost rows or columns.
-bool TouchesBorder(const cv::Mat& mask);
 
 // Measures the views (names label them in the record). A view whose
 // silhouette is empty gives volume 0 and complete = false; one cut by the
