@@ -59,10 +59,10 @@ if [ "$mode" = interval ]; then
   case "$every" in *.*) rate="$(awk "BEGIN{printf \"%d/1000\", 1000/$every}")" ;; esac
   line="$source ! videoconvert ! videoscale ! $caps ! tee name=t \
 t. ! queue ! videoconvert ! $sink sync=false \
-t. ! queue leaky=downstream max-size-buffers=2 ! videorate drop-only=true ! video/x-raw,framerate=$rate ! videoconvert ! pngenc ! multifilesink location=$out/${name}_%05d.png"
-  echo "gst-launch-1.0 -e $line"
-  # shellcheck disable=SC2086
-  exec gst-launch-1.0 -e $line
+t. ! queue leaky=downstream max-size-buffers=2 ! videorate drop-only=true ! video/x-raw,framerate=$rate ! videoconvert ! pngenc ! multifilesink location=$(mcv_q "$out/${name}_%05d.png")"
+  echo "gst-launch-1.0 -e $(mcv_show_launch "$line")"
+  mcv_launch_words "$line"
+  exec gst-launch-1.0 -e "${mcv_words[@]}"
 fi
 
 # --key: a valve in front of the file sink, opened for one frame per Enter.
@@ -73,10 +73,10 @@ tmp=$(mktemp -d)
 trap 'kill $pid 2>/dev/null; rm -rf "$tmp"' EXIT INT TERM
 line="$source ! videoconvert ! videoscale ! $caps ! tee name=t \
 t. ! queue ! videoconvert ! $sink sync=false \
-t. ! queue leaky=downstream max-size-buffers=1 ! videorate drop-only=true ! video/x-raw,framerate=5/1 ! videoconvert ! pngenc ! multifilesink location=$tmp/latest_%05d.png max-files=10"
-echo "gst-launch-1.0 -e $line"
-# shellcheck disable=SC2086
-gst-launch-1.0 -e $line &
+t. ! queue leaky=downstream max-size-buffers=1 ! videorate drop-only=true ! video/x-raw,framerate=5/1 ! videoconvert ! pngenc ! multifilesink location=$(mcv_q "$tmp/latest_%05d.png") max-files=10"
+echo "gst-launch-1.0 -e $(mcv_show_launch "$line")"
+mcv_launch_words "$line"
+gst-launch-1.0 -e "${mcv_words[@]}" &
 pid=$!
 n=0
 while [ -e "$out/${name}_$(printf %05d $n).png" ]; do n=$((n + 1)); done

@@ -197,9 +197,36 @@ mcv_rig_or_sample() {
 
 # --- Pipeline pieces -------------------------------------------------------
 
+# mcv_q VALUE: VALUE as one word of a launch line, so that a path with
+# spaces stays one property value: its spaces and tabs are held as \x1f
+# until mcv_launch_words splits the line.
+mcv_q() {
+  local v="${1// /$'\x1f'}"
+  printf '%s' "${v//$'\t'/$'\x1f'}"
+}
+
+# mcv_launch_words [LINE]: the words of LINE (default: the variable launch)
+# in the array mcv_words, for gst-launch-1.0 "${mcv_words[@]}": split at
+# spaces, a value given through mcv_q one word with its spaces (gst-launch
+# keeps each argument whole), no word globbed.
+mcv_launch_words() {
+  local line="${1-$launch}" w
+  local -a split
+  read -r -a split <<< "$line"
+  mcv_words=()
+  for w in "${split[@]}"; do mcv_words+=("${w//$'\x1f'/ }"); done
+}
+
+# mcv_show_launch [LINE]: the launch line as a shell command would give it
+# (a quoted value's spaces escaped), for the line the scripts print.
+mcv_show_launch() {
+  local line="${1-$launch}"
+  printf '%s' "${line//$'\x1f'/\\ }"
+}
+
 # mcv_records_sink: where the JSON records go: --output FILE, or stdout.
 mcv_records_sink() {
-  if [ -n "${output:-}" ]; then echo "filesink location=$output"; else echo "fdsink fd=1"; fi
+  if [ -n "${output:-}" ]; then echo "filesink location=$(mcv_q "$output")"; else echo "fdsink fd=1"; fi
 }
 
 # mcv_num_buffers FRAMES: "num-buffers=FRAMES", or nothing for FRAMES < 0
@@ -238,7 +265,7 @@ mcv_camera_branch() {
     local background="${background_images[$n]:-}"
     if [ -n "$background" ]; then
       mcv_need_file "background" "$background"
-      segmentation+=" background=$background"
+      segmentation+=" background=$(mcv_q "$background")"
     fi
     if [ "${learn:-0}" -gt 0 ]; then segmentation+=" learn-background=$learn"; fi
   fi

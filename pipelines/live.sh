@@ -30,7 +30,7 @@ rig="$1"; shift
 mcv_need_file "rig file" "$rig"
 mcv_need_gst_launch
 
-launch="mcvolume name=mcv rig=$rig points=$points latency=$latency ! $(mcv_records_sink)"
+launch="mcvolume name=mcv rig=$(mcv_q "$rig") points=$points latency=$latency ! $(mcv_records_sink)"
 n=0
 for dev in "$@"; do
   mcv_camera_branch "$n" "v4l2src device=$dev do-timestamp=true ! $caps ! $(mcv_decoder "$caps")" \
@@ -38,6 +38,6 @@ for dev in "$@"; do
   n=$((n + 1))
 done
 
-echo "gst-launch-1.0 -e $launch" >&2
-# shellcheck disable=SC2086
-exec gst-launch-1.0 -q -e $launch
+echo "gst-launch-1.0 -e $(mcv_show_launch "$launch")" >&2
+mcv_launch_words "$launch"
+exec gst-launch-1.0 -q -e "${mcv_words[@]}"

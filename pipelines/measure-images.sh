@@ -24,14 +24,14 @@ rig="$1"; shift
 mcv_need_file "rig file" "$rig"
 mcv_need_gst_launch
 
-launch="mcvolume name=mcv rig=$rig points=$points $measure_props ! fdsink fd=1"
+launch="mcvolume name=mcv rig=$(mcv_q "$rig") points=$points $measure_props ! fdsink fd=1"
 n=0
 for img in "$@"; do
   mcv_need_file "image" "$img"
-  mcv_camera_branch "$n" "filesrc location=$img ! decodebin ! videoconvert" "imagefreeze num-buffers=1"
+  mcv_camera_branch "$n" "filesrc location=$(mcv_q "$img") ! decodebin ! videoconvert" "imagefreeze num-buffers=1"
   n=$((n + 1))
 done
 
-echo "gst-launch-1.0 -q $launch" >&2
-# shellcheck disable=SC2086
-exec gst-launch-1.0 -q $launch
+echo "gst-launch-1.0 -q $(mcv_show_launch "$launch")" >&2
+mcv_launch_words "$launch"
+exec gst-launch-1.0 -q "${mcv_words[@]}"

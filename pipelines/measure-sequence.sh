@@ -48,7 +48,7 @@ mcv_need_file "rig file" "$rig"
 mcv_need_gst_launch
 
 num_buffers="$(mcv_num_buffers "$frames")"
-launch="mcvolume name=mcv rig=$rig points=$points trigger=$trigger $measure_props ! fdsink fd=1"
+launch="mcvolume name=mcv rig=$(mcv_q "$rig") points=$points trigger=$trigger $measure_props ! fdsink fd=1"
 n=0
 for pattern in "$@"; do
   case "$pattern" in
@@ -66,11 +66,11 @@ for pattern in "$@"; do
   # multifilesrc stamps frame k (from --start) at k / framerate, so frame k
   # of every camera falls into one set.
   mcv_camera_branch "$n" \
-    "multifilesrc location=$pattern start-index=$start index=$start $num_buffers caps=$caps ! $decode ! videoconvert" \
+    "multifilesrc location=$(mcv_q "$pattern") start-index=$start index=$start $num_buffers caps=$caps ! $decode ! videoconvert" \
     "queue"
   n=$((n + 1))
 done
 
-echo "gst-launch-1.0 -q $launch" >&2
-# shellcheck disable=SC2086
-exec gst-launch-1.0 -q $launch
+echo "gst-launch-1.0 -q $(mcv_show_launch "$launch")" >&2
+mcv_launch_words "$launch"
+exec gst-launch-1.0 -q "${mcv_words[@]}"

@@ -73,18 +73,18 @@ num_buffers="$(mcv_num_buffers "$frames")"
 # Records go to the muxer's text track and to stdout. timecodescale=1 keeps
 # every timestamp to the nanosecond (Matroska's default is 1 ms), so a replay
 # sees exactly the times the live run matched its frame sets by.
-launch="matroskamux name=mux timecodescale=1 ! filesink location=$out"
+launch="matroskamux name=mux timecodescale=1 ! filesink location=$(mcv_q "$out")"
 # gap-buffers: with trigger=per-object most sets give no record; an empty
 # GAP buffer for each keeps the text track a track that matroskamux waits
 # for, so the records of objects still in view at the end are written before
 # the file is closed (a GAP event would make the track sparse).
-launch+=" mcvolume name=mcv rig=$rig seed=$seed points=$points latency=$latency gap-buffers=true $measure_props"
+launch+=" mcvolume name=mcv rig=$(mcv_q "$rig") seed=$seed points=$points latency=$latency gap-buffers=true $measure_props"
 launch+=" ! tee name=records records. ! $mux_queue ! mux.subtitle_0 records. ! queue ! $(mcv_records_sink)"
 n=0
 for dev in "$@"; do
   if [ "$synthetic" -eq 1 ]; then
     # Raw frames: lossless, and matroskamux stores them as V_UNCOMPRESSED.
-    src="mcvscenesrc camera=$n rig=$rig is-live=true $num_buffers $scene_props ! video/x-raw,format=$format,framerate=$fps/1"
+    src="mcvscenesrc camera=$n rig=$(mcv_q "$rig") is-live=true $num_buffers $scene_props ! video/x-raw,format=$format,framerate=$fps/1"
     decode="videoconvert"
   else
     src="v4l2src device=$dev do-timestamp=true $num_buffers ! $caps"
@@ -97,6 +97,6 @@ for dev in "$@"; do
   n=$((n + 1))
 done
 
-echo "gst-launch-1.0 -q -e $launch" >&2
-# shellcheck disable=SC2086
-exec gst-launch-1.0 -q -e $launch
+echo "gst-launch-1.0 -q -e $(mcv_show_launch "$launch")" >&2
+mcv_launch_words "$launch"
+exec gst-launch-1.0 -q -e "${mcv_words[@]}"

@@ -36,12 +36,12 @@ if [ "$recorded" -eq 1 ]; then
   [ $# -eq 1 ] || mcv_usage_error
   file="$1"
   mcv_need_file "recording" "$file"
-  launch="filesrc location=$file ! matroskademux name=d d.subtitle_0 ! queue ! fdsink fd=1"
-  echo "gst-launch-1.0 -q $launch" >&2
+  launch="filesrc location=$(mcv_q "$file") ! matroskademux name=d d.subtitle_0 ! queue ! fdsink fd=1"
+  echo "gst-launch-1.0 -q $(mcv_show_launch "$launch")" >&2
   # matroskademux hands a UTF-8 text track out as Pango markup, with the
   # JSON's quotes escaped; undo that (&amp; last).
-  # shellcheck disable=SC2086
-  gst-launch-1.0 -q $launch |
+  mcv_launch_words "$launch"
+  gst-launch-1.0 -q "${mcv_words[@]}" |
     sed -e 's/&quot;/"/g' -e "s/&apos;/'/g" -e "s/&#39;/'/g" -e 's/&lt;/</g' -e 's/&gt;/>/g' \
         -e 's/&amp;/\&/g' |
     if [ -n "$output" ]; then cat > "$output"; else cat; fi
@@ -53,14 +53,14 @@ file="$1"; rig="$2"
 mcv_need_file "recording" "$file"
 mcv_need_file "rig file" "$rig"
 
-launch="filesrc location=$file ! matroskademux name=d"
-launch+=" mcvolume name=mcv rig=$rig seed=$seed points=$points $measure_props ! $(mcv_records_sink)"
+launch="filesrc location=$(mcv_q "$file") ! matroskademux name=d"
+launch+=" mcvolume name=mcv rig=$(mcv_q "$rig") seed=$seed points=$points $measure_props ! $(mcv_records_sink)"
 for ((n = 0; n < cameras; n++)); do
   # decodebin passes raw tracks through and decodes MJPEG (jpegdec, as live).
   mcv_camera_branch "$n" \
     "d.video_$n ! queue max-size-buffers=16 max-size-bytes=0 max-size-time=0 ! decodebin ! videoconvert"
 done
 
-echo "gst-launch-1.0 -q $launch" >&2
-# shellcheck disable=SC2086
-exec gst-launch-1.0 -q $launch
+echo "gst-launch-1.0 -q $(mcv_show_launch "$launch")" >&2
+mcv_launch_words "$launch"
+exec gst-launch-1.0 -q "${mcv_words[@]}"

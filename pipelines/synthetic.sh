@@ -26,14 +26,14 @@ mcv_parse_options --no-operands "$@"
 mcv_rig_or_sample
 mcv_need_gst_launch
 
-launch="mcvolume name=mcv rig=$rig points=$points sampler=$sampler bounds=$bounds ! fdsink fd=1"
+launch="mcvolume name=mcv rig=$(mcv_q "$rig") points=$points sampler=$sampler bounds=$bounds ! fdsink fd=1"
 for cam in 0 1 2 3 4; do
   mcv_camera_branch "$cam" "mcvscenesrc camera=$cam radius=$radius num-buffers=$frames"
 done
 
-echo "gst-launch-1.0 -q $launch" >&2
-# shellcheck disable=SC2086
-out="$(gst-launch-1.0 -q $launch)"
+echo "gst-launch-1.0 -q $(mcv_show_launch "$launch")" >&2
+mcv_launch_words
+out="$(gst-launch-1.0 -q "${mcv_words[@]}")"
 echo "$out"
 
 true_cm3="$(awk -v r="$radius" 'BEGIN { printf "%.2f", 4.0 / 3.0 * 3.14159265358979 * r * r * r / 1000.0 }')"

@@ -118,7 +118,8 @@ installed_scripts="$(installed_path "$src/synthetic.sh")"
 installed_scripts="${installed_scripts%/*}"
 installed_rig="$(installed_path "$MCV_SOURCE_ROOT/calibration/rig/default-rig.yml")"
 [ -d "$tmp/stage$prefix" ] || fail "nothing staged under $tmp/stage$prefix"
-moved="$tmp/elsewhere/opt/gst-mcvolume-relocated"
+# A path with spaces on the way: the scripts keep each path one value.
+moved="$tmp/else where/opt/gst-mcvolume relocated"
 mkdir -p "${moved%/*}"
 mv "$tmp/stage$prefix" "$moved"
 installed="$moved/$installed_scripts"
@@ -142,11 +143,23 @@ for run in "$installed/synthetic.sh" "$tmp/bin/mcv-demo"; do
   out="$(cd "$tmp" && "$run" 2>"$tmp/err")" || status=$?
   err="$(cat "$tmp/err")"
   [ "$status" -eq 0 ] || fail "$run exits $status: $err"
-  grep -qF "rig=$rig " <<< "$err" || fail "$run does not use the rig installed beside it ($rig): $err"
+  grep -qF "rig=${rig// /\\ } " <<< "$err" || fail "$run does not use the rig installed beside it ($rig): $err"
   grep -qF '"volume":215.91547837264835,' <<< "$out" || fail "$run: not the demo record: $out"
   grep -qF 'measured volume: 215.92 cm^3 +- 0.258 cm^3 (standard error)   true volume: 208.75 cm^3 (sphere, r = 36.8 mm)' \
     <<< "$out" || fail "$run: not the demo's summary line: $out"
 done
+
+# Images whose paths have spaces, measured by the moved copy.
+masks=()
+for n in 0 1 2 3 4; do
+  gst-launch-1.0 -q mcvscenesrc camera=$n output=mask num-buffers=1 ! pngenc ! \
+    filesink location="$tmp/else where/mask $n.png" || fail "cannot render mask $n"
+  masks+=("$tmp/else where/mask $n.png")
+done
+status=0
+out="$("$installed/measure-images.sh" --masks "$rig" "${masks[@]}" 2>"$tmp/err")" || status=$?
+[ "$status" -eq 0 ] || fail "measure-images.sh on paths with spaces exits $status: $(cat "$tmp/err")"
+grep -q '"complete":true' <<< "$out" || fail "measure-images.sh on paths with spaces: no complete record: $out"
 
 # Without its rig the moved copy stops: it never takes a rig from elsewhere.
 mv "${rig%/*}" "$tmp/rig-away"
