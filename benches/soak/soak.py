@@ -162,10 +162,16 @@ class Monitor:
         return s
 
 
-def finish(mon, warmup, args):
+def finish(mon, warmup, unit, args, problems):
+    """The monitor's summary after `warmup` units (sets, frames, ...) of
+    warm-up, its trace written when asked; resources that grew after the
+    warm-up are a problem."""
     if args.trace:
         mon.write(args.trace)
-    return mon.summary(warmup)
+    s = mon.summary(warmup)
+    if not s["ok"]:
+        problems.append("resources grew after warm-up (%d %s)" % (warmup, unit))
+    return s
 
 
 def describe(s):
@@ -436,9 +442,7 @@ def soak_sets(args, wd):
     problems = ledger.check()
     if not pump.eos:
         problems.append("no EOS")
-    s = finish(mon, max(1, n // 10), args)
-    if not s["ok"]:
-        problems.append("resources grew after warm-up (%d sets)" % max(1, n // 10))
+    s = finish(mon, max(1, n // 10), "sets", args, problems)
     figures = ("%d sets, %d JSON records, %d bus messages, last set %d, %.0f sets/s "
                "(%.0f after warm-up); warm-up %d sets; %s; %s") % (
         n, ledger.n_json, ledger.n_bus, ledger.last_json, n / wall, s["rate"], max(1, n // 10),
@@ -501,9 +505,7 @@ def soak_segment(args, wd):
     if boxes["incomplete"]:
         problems.append("%d records not complete or with a view missing" % boxes["incomplete"])
     warm = max(1, frames // 10)
-    s = finish(mon, warm, args)
-    if not s["ok"]:
-        problems.append("resources grew after warm-up (%d frames)" % warm)
+    s = finish(mon, warm, "frames", args, problems)
     figures = ("%d frames (%d cameras x %d, realistic I420 vs the empty belt), %d records, "
                "every box the same: %s, %.0f frames/s (%.0f after warm-up); warm-up %d "
                "frames; %s; %s") % (
@@ -687,9 +689,7 @@ def soak_objects(args, wd):
     if problems:
         problems += st["problems"]
     warm = max(1, n // 10)
-    s = finish(mon, warm, args)
-    if not s["ok"]:
-        problems.append("resources grew after warm-up (%d records)" % warm)
+    s = finish(mon, warm, "records", args, problems)
     figures = ("%d balls on the belt in %d sets: %d records (%d complete, one per ball; "
                "%d of the ball entering at EOS), %d bus messages, box-to-ball residual "
                "<= %.2f mm, %.1f sets/s, %.2f balls/s after warm-up; warm-up %d records; "
@@ -762,9 +762,7 @@ def soak_cycles(args, wd):
         os.unlink(os.path.join(tmp, name))
     os.rmdir(tmp)
     warm = min(n - 1, max(10, n // 5))
-    s = finish(mon, warm, args)
-    if not s["ok"]:
-        problems.append("resources grew after warm-up (%d cycles)" % warm)
+    s = finish(mon, warm, "cycles", args, problems)
     numbering = ("sets numbered from %s on each run" % "/".join(str(x) for x in sorted(first_sets))
                  if len(first_sets) <= 2 else "sets numbered on from run to run")
     figures = ("%d cycles NULL -> PLAYING -> NULL (even: %d sets to EOS, all checked; odd: "
@@ -891,9 +889,7 @@ def soak_seeks(args, wd):
     os.unlink(mkv)
     os.rmdir(tmp)
     warm = min(n - 1, max(10, n // 5))
-    s = finish(mon, warm, args)
-    if not s["ok"]:
-        problems.append("resources grew after warm-up (%d seeks)" % warm)
+    s = finish(mon, warm, "seeks", args, problems)
     figures = ("%d flushing key-unit seeks on a replayed recording of %d sets (5 GRAY8 "
                "cameras; even: seek again after 2 records, odd: on to EOS, every set "
                "checked); sampled at each EOS, warm-up %d seeks; %s") % (
