@@ -44,10 +44,7 @@ double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// Cuts at 511 characters: two lines of docs/ACCURACY.md are cut there
-// (the setting and the visual hull paragraphs); kept so that the report
-// stays the same until it is regenerated on purpose.
-constexpr auto F = tool::Format<511>;
+constexpr auto F = tool::Format;
 
 std::vector<View> Render(const std::vector<Camera>& rig, const Shape& shape) {
   Scene scene;

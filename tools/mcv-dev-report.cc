@@ -50,7 +50,7 @@ using namespace mcv;
 
 namespace {
 
-constexpr auto F = tool::Format<1023>;
+constexpr auto F = tool::Format;
 
 using tool::NotFoundError;
 using tool::UsageError;

@@ -12,16 +12,17 @@
 
 namespace mcv::tool {
 
-// printf's format and arguments as a string, cut after kMaxChars characters
-// as a fixed buffer of kMaxChars + 1 bytes cuts it.
-template <size_t kMaxChars>
-std::string Format(const char* fmt, ...) {
-  va_list ap;
+// printf's format and arguments as a string, however long.
+inline std::string Format(const char* fmt, ...) {
+  va_list ap, again;
   va_start(ap, fmt);
-  char buf[kMaxChars + 1];
-  std::vsnprintf(buf, sizeof buf, fmt, ap);
+  va_copy(again, ap);
+  const int n = std::vsnprintf(nullptr, 0, fmt, ap);
   va_end(ap);
-  return buf;
+  std::string out(n > 0 ? static_cast<size_t>(n) : 0, '\0');
+  if (n > 0) std::vsnprintf(&out[0], out.size() + 1, fmt, again);
+  va_end(again);
+  return out;
 }
 
 // Arguments that cannot be run: exit status 2. Its message, when it has one,

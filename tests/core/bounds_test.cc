@@ -338,15 +338,6 @@ void ExpectSameBoxBothWays(const std::vector<View>& views, const char* what) {
   }
 }
 
-// `mask` moved by (dx, dy) px, what leaves the frame cut off.
-cv::Mat Shifted(const cv::Mat& mask, int dx, int dy) {
-  cv::Mat out(mask.size(), CV_8UC1, cv::Scalar(0));
-  const cv::Rect frame(0, 0, mask.cols, mask.rows);
-  const cv::Rect src = frame & (frame - cv::Point(dx, dy));
-  mask(src).copyTo(out(src + cv::Point(dx, dy)));
-  return out;
-}
-
 TEST(BoundsTest, FastTightBoxIsTheWholeFrameOne) {
   ExpectSameBoxBothWays(S().ball_exact, "ball, exact masks");
   ExpectSameBoxBothWays(S().ball_cover, "ball, covering masks");
