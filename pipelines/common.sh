@@ -23,6 +23,9 @@
 #   both there).
 # - mcv_camera_branch: camera N's branch into mcvolume (named mcv), with the
 #   segmentation the script's options ask for.
+# - The launch line: a path goes in through mcv_q, so that spaces in it
+#   stay inside its value; mcv_exec_launch prints the command and runs it
+#   (mcv_launch_words splits the line into gst-launch-1.0's arguments).
 
 # The script that sourced this file, its links resolved.
 mcv_script="$(readlink -f -- "${BASH_SOURCE[1]}")"
@@ -270,4 +273,12 @@ mcv_camera_branch() {
     if [ "${learn:-0}" -gt 0 ]; then segmentation+=" learn-background=$learn"; fi
   fi
   launch+=" $source ! $segmentation${before_mcv:+ ! $before_mcv} ! mcv.sink_$n"
+}
+
+# mcv_exec_launch FLAG...: prints the gst-launch-1.0 command (FLAGs, then
+# the variable launch) on stderr, then runs it in place of the script.
+mcv_exec_launch() {
+  echo "gst-launch-1.0 $* $(mcv_show_launch)" >&2
+  mcv_launch_words
+  exec gst-launch-1.0 "$@" "${mcv_words[@]}"
 }

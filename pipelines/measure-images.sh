@@ -32,6 +32,4 @@ for img in "$@"; do
   n=$((n + 1))
 done
 
-echo "gst-launch-1.0 -q $(mcv_show_launch "$launch")" >&2
-mcv_launch_words "$launch"
-exec gst-launch-1.0 -q "${mcv_words[@]}"
+mcv_exec_launch -q

@@ -71,6 +71,4 @@ for pattern in "$@"; do
   n=$((n + 1))
 done
 
-echo "gst-launch-1.0 -q $(mcv_show_launch "$launch")" >&2
-mcv_launch_words "$launch"
-exec gst-launch-1.0 -q "${mcv_words[@]}"
+mcv_exec_launch -q

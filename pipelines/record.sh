@@ -97,6 +97,4 @@ for dev in "$@"; do
   n=$((n + 1))
 done
 
-echo "gst-launch-1.0 -q -e $(mcv_show_launch "$launch")" >&2
-mcv_launch_words "$launch"
-exec gst-launch-1.0 -q -e "${mcv_words[@]}"
+mcv_exec_launch -q -e

@@ -61,6 +61,4 @@ for ((n = 0; n < cameras; n++)); do
     "d.video_$n ! queue max-size-buffers=16 max-size-bytes=0 max-size-time=0 ! decodebin ! videoconvert"
 done
 
-echo "gst-launch-1.0 -q $(mcv_show_launch "$launch")" >&2
-mcv_launch_words "$launch"
-exec gst-launch-1.0 -q "${mcv_words[@]}"
+mcv_exec_launch -q
