@@ -27,3 +27,9 @@ subdir('examples')
 subdir('report')
 subdir('fuzz')
 subdir('golden')
+
+# The layout of the C++ sources outside plugins/ (.clang-format; plugins/
+# keeps GStreamer's element style).
+test('format', find_program('bash'),
+  args : [meson.project_source_root() / 'scripts' / 'check-format.sh'],
+  suite : 'style', timeout : 300)
