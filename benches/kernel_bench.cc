@@ -84,7 +84,10 @@ struct Baseline {
       bool inside = true;
       for (const FloatView& v : views) {
         const float w = v.P[2][0] * x + v.P[2][1] * y + v.P[2][2] * z + v.P[2][3];
-        if (w <= 0) { inside = false; break; }
+        if (w <= 0) {
+          inside = false;
+          break;
+        }
         const float u = (v.P[0][0] * x + v.P[0][1] * y + v.P[0][2] * z + v.P[0][3]) / w;
         const float vv = (v.P[1][0] * x + v.P[1][1] * y + v.P[1][2] * z + v.P[1][3]) / w;
         const int col = static_cast<int>(std::floor(u + 0.5f));
@@ -141,8 +144,10 @@ void EstimateBall(benchmark::State& state, int threads, Estimator estimate) {
 // The straightforward estimator (double projection, virtual sampler per
 // point): what EstimateVolume did before the kernel.
 void BM_Reference(benchmark::State& state) {
-  EstimateBall(state, 1, [](const std::vector<View>& views, const Box& box,
-                            const EstimatorParams& p) { return EstimateVolumeReference(views, box, p); });
+  EstimateBall(state, 1,
+               [](const std::vector<View>& views, const Box& box, const EstimatorParams& p) {
+                 return EstimateVolumeReference(views, box, p);
+               });
 }
 
 // EstimateVolume through the kernel: Prepare (bit masks, projections) and
@@ -173,8 +178,10 @@ void BM_KernelThreads(benchmark::State& state) {
     uint64_t hits[2];
     for (int t = 0; t < 2; ++t) {
       const auto start = std::chrono::steady_clock::now();
-      const double own0 = clock_s(CLOCK_THREAD_CPUTIME_ID), proc0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
-      const VolumeEstimate e = EstimateVolume(BallViews(), BallBox(), Params(SamplerKind::kSobol, n, t + 1));
+      const double own0 = clock_s(CLOCK_THREAD_CPUTIME_ID),
+                   proc0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+      const VolumeEstimate e = EstimateVolume(BallViews(), BallBox(),
+                                              Params(SamplerKind::kSobol, n, t + 1));
       wall[t] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       own[t] += clock_s(CLOCK_THREAD_CPUTIME_ID) - own0;
       proc[t] += clock_s(CLOCK_PROCESS_CPUTIME_ID) - proc0;
@@ -417,31 +424,64 @@ void BM_RenderBGR(benchmark::State& state) {
 constexpr int kRandom = static_cast<int>(SamplerKind::kRandom);
 constexpr int kSobol = static_cast<int>(SamplerKind::kSobol);
 
-BENCHMARK(BM_Baseline)->ArgNames({"N", "scale%"})
-    ->Args({10000, 100})->Args({100000, 100})->Args({1000000, 100})
-    ->Args({100000, 50})->Args({100000, 150})->Args({100000, 200})
+BENCHMARK(BM_Baseline)
+    ->ArgNames({"N", "scale%"})
+    ->Args({10000, 100})
+    ->Args({100000, 100})
+    ->Args({1000000, 100})
+    ->Args({100000, 50})
+    ->Args({100000, 150})
+    ->Args({100000, 200})
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Reference)->ArgNames({"sampler", "N"})
-    ->ArgsProduct({{kRandom, kSobol}, {10000, 100000, 1000000}})->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Kernel)->ArgNames({"sampler", "N", "threads"})
+BENCHMARK(BM_Reference)
+    ->ArgNames({"sampler", "N"})
+    ->ArgsProduct({{kRandom, kSobol}, {10000, 100000, 1000000}})
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Kernel)
+    ->ArgNames({"sampler", "N", "threads"})
     ->ArgsProduct({{kRandom, kSobol}, {10000, 100000, 1000000}, {1}})
-    ->Args({kSobol, 100000, 2})->Args({kSobol, 1000000, 2})
-    ->UseRealTime()->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_KernelThreads)->ArgNames({"N"})->Arg(1000000)->Arg(4000000)
-    ->UseRealTime()->Unit(benchmark::kMillisecond);
+    ->Args({kSobol, 100000, 2})
+    ->Args({kSobol, 1000000, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_KernelThreads)
+    ->ArgNames({"N"})
+    ->Arg(1000000)
+    ->Arg(4000000)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KernelIsa)->ArgNames({"isa"})->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KernelPrepare)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_KernelImageSize)->ArgNames({"scale%"})->Arg(50)->Arg(100)->Arg(150)->Arg(200)
+BENCHMARK(BM_KernelImageSize)
+    ->ArgNames({"scale%"})
+    ->Arg(50)
+    ->Arg(100)
+    ->Arg(150)
+    ->Arg(200)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KernelViews)->ArgNames({"views"})->DenseRange(2, 5)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Sampler)->ArgNames({"sampler"})->Arg(kRandom)->Arg(kSobol)
+BENCHMARK(BM_Sampler)
+    ->ArgNames({"sampler"})
+    ->Arg(kRandom)
+    ->Arg(kSobol)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_SamplerFillPlanar)->ArgNames({"path"})->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_SamplerFill)->ArgNames({"sampler"})->Arg(kRandom)->Arg(kSobol)
+BENCHMARK(BM_SamplerFillPlanar)
+    ->ArgNames({"path"})
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SamplerFill)
+    ->ArgNames({"sampler"})
+    ->Arg(kRandom)
+    ->Arg(kSobol)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Stratified)->ArgNames({"N"})->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TightBox)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_TightBoxWholeFrame)->ArgNames({"solveLP"})->Arg(1)->Arg(0)
+BENCHMARK(BM_TightBoxWholeFrame)
+    ->ArgNames({"solveLP"})
+    ->Arg(1)
+    ->Arg(0)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ScanMask)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CountObjects)->Unit(benchmark::kMicrosecond);

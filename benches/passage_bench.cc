@@ -71,8 +71,15 @@ void BM_MeasurePassageKnownMotion(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(MeasurePassage(sets, params).estimate.volume_mm3);
 }
 
-BENCHMARK(BM_MeasurePassage)->ArgNames({"scale%"})->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_MeasurePassageKnownMotion)->ArgNames({"scale%"})->Arg(50)->Arg(100)
+BENCHMARK(BM_MeasurePassage)
+    ->ArgNames({"scale%"})
+    ->Arg(50)
+    ->Arg(100)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MeasurePassageKnownMotion)
+    ->ArgNames({"scale%"})
+    ->Arg(50)
+    ->Arg(100)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

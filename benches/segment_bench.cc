@@ -33,7 +33,8 @@ Frame MakeFrame(const cv::Mat& bgr, PixelFormat format, double scale = 1.0) {
   f.view.height = h;
   auto packed = [&](int code) {
     cv::Mat m;
-    if (code < 0) m = src.clone(); else cv::cvtColor(src, m, code);
+    if (code < 0) m = src.clone();
+    else cv::cvtColor(src, m, code);
     f.planes = {m};
     f.view.planes = {m.data, nullptr, nullptr};
     f.view.strides = {static_cast<int>(m.step[0]), 0, 0};
@@ -81,12 +82,15 @@ Frame MakeFrame(const cv::Mat& bgr, PixelFormat format, double scale = 1.0) {
       f.view.strides = {2 * w, 0, 0};
       break;
     }
-    default: packed(cv::COLOR_BGR2BGRA); f.view.format = PixelFormat::kBGRx; break;
+    default:
+      packed(cv::COLOR_BGR2BGRA);
+      f.view.format = PixelFormat::kBGRx;
+      break;
   }
   return f;
 }
 
-const PixelFormat kFormats[] = {PixelFormat::kRGB, PixelFormat::kBGRx, PixelFormat::kI420,
+const PixelFormat kFormats[] = {PixelFormat::kRGB,  PixelFormat::kBGRx, PixelFormat::kI420,
                                 PixelFormat::kNV12, PixelFormat::kYUY2, PixelFormat::kGray8};
 
 // range(0): format index; range(1): 0 = the paper's grey threshold (simple
@@ -224,23 +228,31 @@ void BM_SubpixelView(benchmark::State& state) {
 
 BENCHMARK(BM_SegmentSoftEdges)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SubpixelView)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Segment)->ArgNames({"format", "background", "scale%"})
+BENCHMARK(BM_Segment)
+    ->ArgNames({"format", "background", "scale%"})
     ->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1}, {100}})
-    ->Args({1, 1, 50})->Args({1, 1, 150})->Args({1, 1, 200})
-    ->Args({2, 1, 50})->Args({2, 1, 150})->Args({2, 1, 200})
+    ->Args({1, 1, 50})
+    ->Args({1, 1, 150})
+    ->Args({1, 1, 200})
+    ->Args({2, 1, 50})
+    ->Args({2, 1, 150})
+    ->Args({2, 1, 200})
     ->Unit(benchmark::kMillisecond);
 // The same frames with the CPU column counting every thread of the process:
 // work OpenCV hands to its worker threads (and their spinning) shows here,
 // not in BM_Segment's thread time.
-BENCHMARK(BM_Segment)->Name("BM_SegmentProcessCPU")->ArgNames({"format", "background", "scale%"})
+BENCHMARK(BM_Segment)
+    ->Name("BM_SegmentProcessCPU")
+    ->ArgNames({"format", "background", "scale%"})
     ->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1}, {100}})
-    ->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SegmentInto)->ArgNames({"format", "background"})
-    ->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_GreyFromImage)->ArgNames({"format"})->DenseRange(0, 5)
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_GaussianBlur5)->ArgNames({"avx2"})->DenseRange(0, 1)
-    ->Unit(benchmark::kMicrosecond);
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SegmentInto)
+    ->ArgNames({"format", "background"})
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GreyFromImage)->ArgNames({"format"})->DenseRange(0, 5)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GaussianBlur5)->ArgNames({"avx2"})->DenseRange(0, 1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_OpenClose)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Hysteresis)->Unit(benchmark::kMicrosecond);
 

@@ -161,7 +161,8 @@ std::vector<std::string> Expand(const std::string& pattern) {
 bool IsImageName(const fs::path& p) {
   std::string ext = p.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-  static const char* kExt[] = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pgm", ".ppm", ".webp"};
+  static const char* kExt[] = {".png",  ".jpg", ".jpeg", ".bmp", ".tif",
+                               ".tiff", ".pgm", ".ppm",  ".webp"};
   return std::any_of(std::begin(kExt), std::end(kExt), [&](const char* e) { return ext == e; });
 }
 
@@ -198,10 +199,8 @@ std::vector<mcv::CameraInputs> DiscoverRig(const std::string& dir) {
     std::vector<fs::path> candidates;
     for (const auto& entry : fs::directory_iterator(path)) {
       if (!entry.is_regular_file() || !IsImageName(entry.path())) continue;
-      if (entry.path().stem() == "belt")
-        candidates.push_back(entry.path());
-      else
-        in.intrinsic_files.push_back(entry.path().string());
+      if (entry.path().stem() == "belt") candidates.push_back(entry.path());
+      else in.intrinsic_files.push_back(entry.path().string());
     }
     std::sort(in.intrinsic_files.begin(), in.intrinsic_files.end());
     for (const char* sub : {"flat", "belt"}) {
@@ -214,7 +213,8 @@ std::vector<mcv::CameraInputs> DiscoverRig(const std::string& dir) {
     }
     if (candidates.empty())
       throw mcv::CalibrateError(in.label + ": no belt image (looked for " + path.string() +
-                                "/belt.png and " + (fs::path(dir) / "flat" / folder).string() + ".png)");
+                                "/belt.png and " + (fs::path(dir) / "flat" / folder).string() +
+                                ".png)");
     if (candidates.size() > 1)
       throw mcv::CalibrateError(in.label + ": more than one belt image: " + candidates[0].string() +
                                 " and " + candidates[1].string());
@@ -238,8 +238,10 @@ void WriteAnnotations(const std::string& dir, const mcv::CameraInputs& in,
   fs::create_directories(dir);
   const std::string tag = FileLabel(in.label);
   for (size_t i = 0; i < cal.images.size(); ++i) {
-    const cv::Mat img = mcv::AnnotateCorners(cal.images[i], board, cal.intrinsics.views[i].detection);
-    const std::string path = (fs::path(dir) / (tag + "_" + Stem(in.intrinsic_files[i]) + "_corners.png")).string();
+    const cv::Mat img = mcv::AnnotateCorners(cal.images[i], board,
+                                             cal.intrinsics.views[i].detection);
+    const std::string path =
+        (fs::path(dir) / (tag + "_" + Stem(in.intrinsic_files[i]) + "_corners.png")).string();
     if (!cv::imwrite(path, img)) throw mcv::CalibrateError(path + ": cannot write");
   }
   const cv::Mat axes = mcv::AnnotateWorldAxes(cal.extrinsic_image, board, cal.extrinsics.detection,
@@ -252,15 +254,16 @@ void PrintSummary(const std::vector<mcv::CameraInputs>& inputs,
                   const std::vector<mcv::CameraCalibration>& cals) {
   std::cout << "\n"
             << std::left << std::setw(16) << "camera" << std::right << std::setw(8) << "images"
-            << std::setw(10) << "RMS px" << std::setw(10) << "belt px" << "   "
-            << std::left << std::setw(30) << "centre (x, y, z) mm"
+            << std::setw(10) << "RMS px" << std::setw(10) << "belt px"
+            << "   " << std::left << std::setw(30) << "centre (x, y, z) mm"
             << "viewing direction (elevation, azimuth)\n";
   for (size_t i = 0; i < cals.size(); ++i) {
     const mcv::Camera& c = cals[i].camera;
     const cv::Vec3d o = c.Centre(), d = c.ViewingDirection();
     std::ostringstream used, centre, dir;
     used << cals[i].intrinsics.used << "/" << cals[i].intrinsics.views.size();
-    centre << std::fixed << std::setprecision(1) << "(" << o[0] << ", " << o[1] << ", " << o[2] << ")";
+    centre << std::fixed << std::setprecision(1) << "(" << o[0] << ", " << o[1] << ", " << o[2]
+           << ")";
     const double elevation = std::asin(std::clamp(-d[2], -1.0, 1.0)) * 180 / kPi;
     const double azimuth = std::atan2(d[1], d[0]) * 180 / kPi;
     dir << std::fixed << std::setprecision(3) << "(" << d[0] << ", " << d[1] << ", " << d[2] << ")"
@@ -315,7 +318,8 @@ int Run(const Args& args) {
   std::vector<std::string> failures;
   for (const mcv::CameraInputs& in : inputs) {
     try {
-      cals.push_back(mcv::CalibrateCameraFromFiles(in, board, options, progress, !args.annotate.empty()));
+      cals.push_back(
+          mcv::CalibrateCameraFromFiles(in, board, options, progress, !args.annotate.empty()));
       if (!args.annotate.empty()) {
         WriteAnnotations(args.annotate, in, cals.back(), board);
         cals.back().images.clear();
@@ -344,7 +348,8 @@ int Run(const Args& args) {
   } else {
     fs::create_directories(args.output);
     for (size_t i = 0; i < cameras.size(); ++i) {
-      const std::string path = (fs::path(args.output) / ("cam" + std::to_string(i) + ".yml")).string();
+      const std::string path =
+          (fs::path(args.output) / ("cam" + std::to_string(i) + ".yml")).string();
       mcv::SaveCamera(path, cameras[i]);
       written.push_back(path);
     }

@@ -88,8 +88,8 @@ Stats Repeat(const std::vector<View>& views, const Box& box, const Method& m, ui
     p.replicates = m.replicates;
     p.seed = MixSeed(1000 + r);
     const double t0 = Now();
-    const VolumeEstimate e =
-        m.stratified ? EstimateVolumeStratified(views, box, p) : EstimateVolume(views, box, p);
+    const VolumeEstimate e = m.stratified ? EstimateVolumeStratified(views, box, p)
+                                          : EstimateVolume(views, box, p);
     s.mean_ms += (Now() - t0) * 1000 / runs;
     v.push_back(e.volume_mm3);
     s.mean_se += e.stderr_mm3 / runs;
@@ -141,8 +141,9 @@ TriangleMesh BentMango(double a, double b, double c, double rise) {
 TriangleMesh DimpledApple(double radius, double depth, double width) {
   return Deformed(MakeIcosphere(1.0, 5), [=](const cv::Vec3d& p) {
     const double theta = std::acos(std::max(-1.0, std::min(1.0, p[2])));
-    const double r = radius * (1 - depth * std::exp(-theta * theta / (width * width)) -
-                               0.6 * depth * std::exp(-(CV_PI - theta) * (CV_PI - theta) / (width * width)));
+    const double r = radius *
+                     (1 - depth * std::exp(-theta * theta / (width * width)) -
+                      0.6 * depth * std::exp(-(CV_PI - theta) * (CV_PI - theta) / (width * width)));
     return cv::Vec3d(r * p[0], r * p[1], 0.92 * r * p[2]);
   });
 }
@@ -169,7 +170,8 @@ std::vector<Item> Shapes(bool quick) {
   add("bent mango 100x64x56", "mango", OnBelt(BentMango(50, 32, 28, 9), 15));
   add("dimpled apple r=38", "apple", OnBelt(DimpledApple(38, 0.12, 0.45), 0));
   add("bread roll (superquadric)", "roll",
-      MakeSuperquadric(Pose::FromYawRollPitch(25, 0, 0, {ctr[0], ctr[1], 26}), {55, 36, 26}, 0.45, 0.8));
+      MakeSuperquadric(Pose::FromYawRollPitch(25, 0, 0, {ctr[0], ctr[1], 26}), {55, 36, 26}, 0.45,
+                       0.8));
   add("potato seed 1", "potato", OnBelt(MakeBumpyMesh(36, 0.22, 5, 1), 0));
   if (quick) return s;
   // Classes of varied members, for the cross-validated adjustment.
@@ -179,9 +181,11 @@ std::vector<Item> Shapes(bool quick) {
         Ellipsoid(ell[i][0], ell[i][1], ell[i][2], 10 + 17 * i));
   const double egg[4][3] = {{54, 42, 0.10}, {62, 45, 0.15}, {56, 40, 0.18}, {60, 46, 0.08}};
   for (int i = 0; i < 4; ++i)
-    add(F("egg %gx%g k=%.2f", egg[i][0], egg[i][1], egg[i][2]), "egg", OnBelt(Egg(egg[i][0], egg[i][1], egg[i][2]), 40 * i));
+    add(F("egg %gx%g k=%.2f", egg[i][0], egg[i][1], egg[i][2]), "egg",
+        OnBelt(Egg(egg[i][0], egg[i][1], egg[i][2]), 40 * i));
   for (uint32_t seed = 2; seed <= 6; ++seed)
-    add(F("potato seed %u", seed), "potato", OnBelt(MakeBumpyMesh(33 + seed, 0.22, 5, seed), 23.0 * seed));
+    add(F("potato seed %u", seed), "potato",
+        OnBelt(MakeBumpyMesh(33 + seed, 0.22, 5, seed), 23.0 * seed));
   return s;
 }
 
@@ -191,7 +195,8 @@ struct DevScene {
   std::string id;
   double exact = 0, hull_ref = 0;
   std::vector<View> views;
-  std::vector<View> segmented;  // masks from Segmenter on the rendered frames (empty-belt reference)
+  // Masks from Segmenter on the rendered frames (empty-belt reference).
+  std::vector<View> segmented;
   std::vector<double> iou;
 };
 
@@ -218,8 +223,8 @@ std::vector<DevScene> LoadDev(const std::string& dir) {
     // The real segmentation of the rendered frames, against the empty belt.
     for (size_t i = 0; i < scene.images.size() && i < s.views.size(); ++i) {
       const cv::Mat rgb = cv::imread(dir + "/" + scene.images[i], cv::IMREAD_COLOR);
-      const cv::Mat background =
-          cv::imread(dir + "/" + devdata::BackgroundOf(scene, i), cv::IMREAD_COLOR);
+      const cv::Mat background = cv::imread(dir + "/" + devdata::BackgroundOf(scene, i),
+                                            cv::IMREAD_COLOR);
       if (rgb.empty() || background.empty()) break;
       Segmenter segmenter;
       segmenter.SetBackground(background);
@@ -287,29 +292,35 @@ int Run(const Options& opt) {
   const VolumeEstimate hull_est = DenseHull(views);
   const double hull = hull_est.volume_mm3;
   const Aabb aabb = ball->Bounds();
-  const double aabb_v = (aabb.hi[0] - aabb.lo[0]) * (aabb.hi[1] - aabb.lo[1]) * (aabb.hi[2] - aabb.lo[2]);
+  const double aabb_v = (aabb.hi[0] - aabb.lo[0]) * (aabb.hi[1] - aabb.lo[1]) *
+                        (aabb.hi[2] - aabb.lo[2]);
   const double p_paper = hull / paper_box.VolumeMm3(), p_tight = hull / tight_box.VolumeMm3();
 
   const std::vector<Method> methods = {
       {"paper: random points, paper's box", SamplerKind::kRandom, BoundsKind::kPaper, 8},
       {"random points, tight box", SamplerKind::kRandom, BoundsKind::kTight, 8},
-      {"Sobol' (Owen), tight box, 8 randomizations (default)", SamplerKind::kSobol, BoundsKind::kTight, 8},
+      {"Sobol' (Owen), tight box, 8 randomizations (default)", SamplerKind::kSobol,
+       BoundsKind::kTight, 8},
       {"Sobol' (Owen), tight box, 4 randomizations", SamplerKind::kSobol, BoundsKind::kTight, 4},
       {"Sobol' (Owen), tight box, 2 randomizations", SamplerKind::kSobol, BoundsKind::kTight, 2},
-      {"Sobol' (Owen), 8 randomizations, only in the tight box's undecided cells (method=stratified, 32768 cells)",
+      {"Sobol' (Owen), 8 randomizations, only in the tight box's undecided cells "
+       "(method=stratified, 32768 cells)",
        SamplerKind::kSobol, BoundsKind::kTight, 8, true},
   };
-  const std::vector<uint64_t> ns = {1000, 10000, 20000, 30000, 40000, 50000, 60000, 70000, 80000, 90000, 100000};
+  const std::vector<uint64_t> ns = {1000,  10000, 20000, 30000, 40000, 50000,
+                                    60000, 70000, 80000, 90000, 100000};
   std::vector<std::vector<Stats>> table(methods.size());
   for (size_t m = 0; m < methods.size(); ++m) {
     log("ball: " + methods[m].name);
     const Box& box = methods[m].bounds == BoundsKind::kPaper ? paper_box : tight_box;
-    for (uint64_t n : ns) table[m].push_back(Repeat(views, box, methods[m], n, opt.runs, exact, hull));
+    for (uint64_t n : ns)
+      table[m].push_back(Repeat(views, box, methods[m], n, opt.runs, exact, hull));
   }
   {
     std::ofstream dat(opt.out_dir + "/ball.dat");
     dat << "# N paper_err paper_cv";
-    for (size_t m = 0; m < methods.size(); ++m) dat << " m" << m << "_points m" << m << "_err_exact m" << m << "_err_hull m" << m << "_cv";
+    for (size_t m = 0; m < methods.size(); ++m)
+      dat << " m" << m << "_points m" << m << "_err_exact m" << m << "_err_hull m" << m << "_cv";
     dat << "\n";
     for (size_t i = 0; i < ns.size(); ++i) {
       dat << ns[i] << " " << kPaperTable[i][2] << " " << kPaperTable[i][3];
@@ -337,7 +348,10 @@ int Run(const Options& opt) {
           const cv::Vec3d x = tight_box.At(u[0], u[1], u[2]);
           bool in = true;
           for (const ExactProjector& q : projectors)
-            if (!q.Inside(x)) { in = false; break; }
+            if (!q.Inside(x)) {
+              in = false;
+              break;
+            }
           hits += in;
         }
       }
@@ -348,9 +362,14 @@ int Run(const Options& opt) {
     for (double x : vs) ss += (x - mean) * (x - mean);
     return std::sqrt(ss / (vs.size() - 1)) / mean;
   };
-  struct ScrambleRow { uint64_t per_rep; uint32_t reps; double lin, owen; };
+  struct ScrambleRow {
+    uint64_t per_rep;
+    uint32_t reps;
+    double lin, owen;
+  };
   std::vector<ScrambleRow> scramble_rows;
-  for (auto [per_rep, reps] : std::vector<std::pair<uint64_t, uint32_t>>{{4096, 25}, {8192, 13}, {16384, 7}, {1024, 10}}) {
+  for (auto [per_rep, reps] :
+       std::vector<std::pair<uint64_t, uint32_t>>{{4096, 25}, {8192, 13}, {16384, 7}, {1024, 10}}) {
     const int m = opt.quick ? 20 : 100;
     scramble_rows.push_back({per_rep, reps, scramble_cv(Scramble::kLinear, per_rep, reps, m),
                              scramble_cv(Scramble::kOwen, per_rep, reps, m)});
@@ -358,7 +377,10 @@ int Run(const Options& opt) {
 
   // Carving.
   log("ball: carving");
-  struct CarveRow { uint64_t voxels; double paper_v, paper_ms, tight_v, tight_ms; };
+  struct CarveRow {
+    uint64_t voxels;
+    double paper_v, paper_ms, tight_v, tight_ms;
+  };
   std::vector<CarveRow> carve;
   for (uint64_t vox : std::vector<uint64_t>{1000, 10000, 100000, 1000000, 10000000}) {
     if (opt.quick && vox > 1000000) break;
@@ -375,8 +397,9 @@ int Run(const Options& opt) {
     std::ofstream dat(opt.out_dir + "/carving.dat");
     dat << "# voxels paper_err_hull tight_err_hull paper_err_exact tight_err_exact\n";
     for (const CarveRow& r : carve)
-      dat << r.voxels << " " << 100 * std::abs(r.paper_v / hull - 1) << " " << 100 * std::abs(r.tight_v / hull - 1)
-          << " " << 100 * std::abs(r.paper_v / exact - 1) << " " << 100 * std::abs(r.tight_v / exact - 1) << "\n";
+      dat << r.voxels << " " << 100 * std::abs(r.paper_v / hull - 1) << " "
+          << 100 * std::abs(r.tight_v / hull - 1) << " " << 100 * std::abs(r.paper_v / exact - 1)
+          << " " << 100 * std::abs(r.tight_v / exact - 1) << "\n";
   }
 
   // N for 0.1 % relative standard error.
@@ -397,11 +420,18 @@ int Run(const Options& opt) {
   // From the fixed-N table: the smallest N whose CV is below 0.1 %.
   uint64_t table_n_01 = 0;
   for (size_t i = 0; i < ns.size(); ++i)
-    if (table[2][i].cv <= 1e-3) { table_n_01 = static_cast<uint64_t>(table[2][i].mean_points); break; }
+    if (table[2][i].cv <= 1e-3) {
+      table_n_01 = static_cast<uint64_t>(table[2][i].mean_points);
+      break;
+    }
 
   // Adaptive N.
   log("ball: adaptive");
-  struct AdaptRow { double target; double mean_points, max_points, reached, mean_rel_se, rms_err, bias, bias_se; int batches_max; };
+  struct AdaptRow {
+    double target;
+    double mean_points, max_points, reached, mean_rel_se, rms_err, bias, bias_se;
+    int batches_max;
+  };
   std::vector<AdaptRow> adapt;
   for (double target : {1e-3, 5e-4, 2e-4}) {
     AdaptRow row{target, 0, 0, 0, 0, 0, 0, 0, 0};
@@ -421,7 +451,10 @@ int Run(const Options& opt) {
     }
     double mean = 0, ss = 0, sq = 0;
     for (double x : vs) mean += x / vs.size();
-    for (double x : vs) { ss += (x - mean) * (x - mean); sq += (x / hull - 1) * (x / hull - 1); }
+    for (double x : vs) {
+      ss += (x - mean) * (x - mean);
+      sq += (x / hull - 1) * (x / hull - 1);
+    }
     row.rms_err = std::sqrt(sq / vs.size());
     row.bias = mean / hull - 1;
     row.bias_se = std::sqrt(ss / (vs.size() - 1) / vs.size()) / hull;
@@ -430,7 +463,10 @@ int Run(const Options& opt) {
 
   // ===== Shapes =====
   log("shapes");
-  struct ShapeRow { std::string name, cls; double exact, hull, hull_se, measured, se, hit_tight, box_ratio; };
+  struct ShapeRow {
+    std::string name, cls;
+    double exact, hull, hull_se, measured, se, hit_tight, box_ratio;
+  };
   std::vector<ShapeRow> shape_rows;
   for (const Item& it : Shapes(opt.quick)) {
     log("  " + it.name);
@@ -442,22 +478,37 @@ int Run(const Options& opt) {
     const Box tb = TightBox(v);
     const VolumeEstimate e = EstimateVolume(v, tb, p);
     const Box pb = PaperBox(v, FindTopView(v));
-    shape_rows.push_back({it.name, it.cls, it.shape->VolumeMm3(), h.volume_mm3, h.stderr_mm3, e.volume_mm3,
-                          e.stderr_mm3, h.volume_mm3 / tb.VolumeMm3(), tb.VolumeMm3() / pb.VolumeMm3()});
+    shape_rows.push_back({it.name, it.cls, it.shape->VolumeMm3(), h.volume_mm3, h.stderr_mm3,
+                          e.volume_mm3, e.stderr_mm3, h.volume_mm3 / tb.VolumeMm3(),
+                          tb.VolumeMm3() / pb.VolumeMm3()});
   }
   const double ball_adjust = exact / hull;
 
   // ===== Dev scenes =====
   std::vector<DevScene> dev;
   if (!opt.dev_dir.empty()) dev = LoadDev(opt.dev_dir);
-  struct DevRow { std::string id; double exact, hull_ref, hull, hull_se; Stats qmc, paper; double hit_tight, hit_paper;
-                  bool seg = false; Stats seg_qmc; double seg_hull = 0, min_iou = 1; };
+  struct DevRow {
+    std::string id;
+    double exact, hull_ref, hull, hull_se;
+    Stats qmc, paper;
+    double hit_tight, hit_paper;
+    bool seg = false;
+    Stats seg_qmc;
+    double seg_hull = 0, min_iou = 1;
+  };
   std::vector<DevRow> dev_rows;
   for (const DevScene& s : dev) {
     log("dev: " + s.id);
     const VolumeEstimate h = DenseHull(s.views);
     const Box tb = TightBox(s.views), pb = PaperBox(s.views, FindTopView(s.views));
-    DevRow row{s.id, s.exact, s.hull_ref, h.volume_mm3, h.stderr_mm3, {}, {}, h.volume_mm3 / tb.VolumeMm3(),
+    DevRow row{s.id,
+               s.exact,
+               s.hull_ref,
+               h.volume_mm3,
+               h.stderr_mm3,
+               {},
+               {},
+               h.volume_mm3 / tb.VolumeMm3(),
                h.volume_mm3 / pb.VolumeMm3()};
     row.qmc = Repeat(s.views, tb, methods[2], 100000, opt.runs, s.exact, s.hull_ref);
     row.paper = Repeat(s.views, pb, methods[0], 100000, opt.runs, s.exact, s.hull_ref);
@@ -481,52 +532,79 @@ int Run(const Options& opt) {
   P("Generated by `scripts/accuracy-report.sh` (the program `tools/mcv-accuracy.cc`); every number "
     "and plot below comes from one run of it. Do not edit by hand.");
   P("");
-  P(F("Setting: the paper's simulation on our synthetic rig: the default five-camera rig (`DefaultRig()`, "
-      "1280x720, f = 1000 px), the paper's ball (r = 36.8 mm, exact volume %.2f cm^3) resting on the belt, "
-      "exact silhouettes from `RenderMask` (a pixel is inside when the ray through its centre hits the ball). "
-      "Protocol of the paper's Table 3: %d repetitions per N with independent seeds; mean measured volume, "
-      "mean absolute relative error, coefficient of variation (CV = sd / mean), mean time per estimate "
-      "(box given; this machine, %d threads available).", exact / 1000, opt.runs, cv::getNumberOfCPUs()));
+  P(F("Setting: the paper's simulation on our synthetic rig: the default five-camera rig "
+      "(`DefaultRig()`, "
+      "1280x720, f = 1000 px), the paper's ball (r = 36.8 mm, exact volume %.2f cm^3) resting on "
+      "the belt, "
+      "exact silhouettes from `RenderMask` (a pixel is inside when the ray through its centre hits "
+      "the ball). "
+      "Protocol of the paper's Table 3: %d repetitions per N with independent seeds; mean measured "
+      "volume, "
+      "mean absolute relative error, coefficient of variation (CV = sd / mean), mean time per "
+      "estimate "
+      "(box given; this machine, %d threads available).",
+      exact / 1000, opt.runs, cv::getNumberOfCPUs()));
   P("");
   P("## Two references: the exact volume and the visual hull");
   P("");
   P(F("Five silhouettes do not determine a ball: every method here measures the *visual hull*, the "
       "intersection of the five silhouette cones, which is larger than the ball. Its volume, by "
-      "scrambled Sobol' points (2^24 points in the tight box), is **%.3f cm^3 +- %.4f** (standard error), "
-      "**%+.2f %%** above the exact volume. That excess is the method's bias, removed by the adjustment "
-      "factor (here %.4f); the sampling error is what remains around the hull. So each error is given "
-      "twice: against the exact volume (what the paper reports; dominated by the hull's excess) and against "
+      "scrambled Sobol' points (2^24 points in the tight box), is **%.3f cm^3 +- %.4f** (standard "
+      "error), "
+      "**%+.2f %%** above the exact volume. That excess is the method's bias, removed by the "
+      "adjustment "
+      "factor (here %.4f); the sampling error is what remains around the hull. So each error is "
+      "given "
+      "twice: against the exact volume (what the paper reports; dominated by the hull's excess) "
+      "and against "
       "the dense hull (the sampling error alone).",
       hull / 1000, hull_est.stderr_mm3 / 1000, 100 * (hull / exact - 1), ball_adjust));
   P("");
-  P("The paper's figures were on real images of a real ball, whose hull excess was absorbed by an adjustment "
-    "they do not state; their mean volume (209.4 cm^3 at N = 1e5) is 0.3 % from the exact one. Their errors "
-    "are therefore comparable to ours *against the hull* (sampling error), and their CV to our CV.");
+  P("The paper's figures were on real images of a real ball, whose hull excess was absorbed by an "
+    "adjustment "
+    "they do not state; their mean volume (209.4 cm^3 at N = 1e5) is 0.3 % from the exact one. "
+    "Their errors "
+    "are therefore comparable to ours *against the hull* (sampling error), and their CV to our "
+    "CV.");
   P("");
   P("## Boxes");
   P("");
-  P("| box | x | y | z | volume (cm^3) | / ball's AABB | hit fraction (hull / box) | time to build (ms) |");
+  P("| box | x | y | z | volume (cm^3) | / ball's AABB | hit fraction (hull / box) | time to build "
+    "(ms) |");
   P("| --- | --- | --- | --- | --- | --- | --- | --- |");
   auto box_row = [&](const char* name, const Box& b, double ms) {
-    P(F("| %s | %.2f .. %.2f | %.2f .. %.2f | %.2f .. %.2f | %.1f | %.3f | %.3f | %.2f |", name, b.x_l, b.x_u, b.y_l,
-        b.y_u, b.z_l, b.z_u, b.VolumeMm3() / 1000, b.VolumeMm3() / aabb_v, hull / b.VolumeMm3(), ms));
+    P(F("| %s | %.2f .. %.2f | %.2f .. %.2f | %.2f .. %.2f | %.1f | %.3f | %.3f | %.2f |", name,
+        b.x_l, b.x_u, b.y_l, b.y_u, b.z_l, b.z_u, b.VolumeMm3() / 1000, b.VolumeMm3() / aabb_v,
+        hull / b.VolumeMm3(), ms));
   };
   box_row("paper's (section 4)", paper_box, paper_box_ms);
   box_row("tight (convex-hull cones, certified LP)", tight_box, tight_box_ms);
-  P(F("| ball's own AABB (not available to a measurement) | %.2f .. %.2f | %.2f .. %.2f | %.2f .. %.2f | %.1f | 1 | %.3f | |",
-      aabb.lo[0], aabb.hi[0], aabb.lo[1], aabb.hi[1], aabb.lo[2], aabb.hi[2], aabb_v / 1000, hull / aabb_v));
+  P(F("| ball's own AABB (not available to a measurement) | %.2f .. %.2f | %.2f .. %.2f | %.2f .. "
+      "%.2f | %.1f | 1 | %.3f | |",
+      aabb.lo[0], aabb.hi[0], aabb.lo[1], aabb.hi[1], aabb.lo[2], aabb.hi[2], aabb_v / 1000,
+      hull / aabb_v));
   P("");
-  P("The tight box (`TightBox`, lib/core/bounds.cc) is the axis-aligned bounding box of the intersection of "
-    "the belt's half-space z >= 0 with, per view, the cone over the convex hull of the silhouette's pixel "
-    "corners (every object point projects into its silhouette, so it lies in every cone: the box never cuts "
-    "the object). Each of its six faces is a linear program over those half-spaces, solved by a small dual "
-    "simplex in bounds.cc; the solver only *proposes* the bound: the three planes active at its optimum "
+  P("The tight box (`TightBox`, lib/core/bounds.cc) is the axis-aligned bounding box of the "
+    "intersection of "
+    "the belt's half-space z >= 0 with, per view, the cone over the convex hull of the "
+    "silhouette's pixel "
+    "corners (every object point projects into its silhouette, so it lies in every cone: the box "
+    "never cuts "
+    "the object). Each of its six faces is a linear program over those half-spaces, solved by a "
+    "small dual "
+    "simplex in bounds.cc; the solver only *proposes* the bound: the three planes active at its "
+    "optimum "
     "give a dual certificate "
-    "(y >= 0 with y1 n1 + y2 n2 + y3 n3 = e, so e . x <= y . d for every point of the intersection), checked "
-    "in double precision, and a face without a certificate keeps the octagon-cone bound of the previous "
-    "construction (vertex enumeration). On the core tests' rig it matches the visual hull's own extent (found "
-    "by a hill climb inside the hull) to 0.1 % in volume (tests/core/bounds_test.cc prints it); its top lies "
-    "above the ball because the hull itself does (the side cameras look down at about 40 degrees). Under lens "
+    "(y >= 0 with y1 n1 + y2 n2 + y3 n3 = e, so e . x <= y . d for every point of the "
+    "intersection), checked "
+    "in double precision, and a face without a certificate keeps the octagon-cone bound of the "
+    "previous "
+    "construction (vertex enumeration). On the core tests' rig it matches the visual hull's own "
+    "extent (found "
+    "by a hill climb inside the hull) to 0.1 % in volume (tests/core/bounds_test.cc prints it); "
+    "its top lies "
+    "above the ball because the hull itself does (the side cameras look down at about 40 degrees). "
+    "Under lens "
     "distortion every boundary pixel's corners are used, with a slack for curved pixel edges.");
   P("");
   P("## Table 3, reproduced");
@@ -535,18 +613,24 @@ int Run(const Options& opt) {
   P("");
   P("| N | mean V (cm^3) | mean abs. rel. error (%) | CV (%) | mean time (s) |");
   P("| --- | --- | --- | --- | --- |");
-  for (const auto& r : kPaperTable) P(F("| %.0f | %.2f | %.2f | %.2f | %.2f |", r[0], r[1], r[2], r[3], r[4]));
+  for (const auto& r : kPaperTable)
+    P(F("| %.0f | %.2f | %.2f | %.2f | %.2f |", r[0], r[1], r[2], r[3], r[4]));
   for (size_t m = 0; m < methods.size(); ++m) {
     P("");
     P("Ours: **" + methods[m].name + "**" +
-      (methods[m].sampler == SamplerKind::kSobol ? " (randomizations of 2^k points: the points drawn are between N and N (1 + 1/R), shown)" : "") + ":");
+      (methods[m].sampler == SamplerKind::kSobol ? " (randomizations of 2^k points: the points "
+                                                   "drawn are between N and N (1 + 1/R), shown)"
+                                                 : "") +
+      ":");
     P("");
-    P("| N | points drawn | mean V (cm^3) | abs. rel. error vs exact (%) | abs. rel. error vs hull (%) | CV (%) | mean reported SE (%) | mean time (ms) |");
+    P("| N | points drawn | mean V (cm^3) | abs. rel. error vs exact (%) | abs. rel. error vs hull "
+      "(%) | CV (%) | mean reported SE (%) | mean time (ms) |");
     P("| --- | --- | --- | --- | --- | --- | --- | --- |");
     for (size_t i = 0; i < ns.size(); ++i) {
       const Stats& s = table[m][i];
-      P(F("| %llu | %.0f | %.3f | %.3f | %.4f | %.4f | %.4f | %.2f |", (unsigned long long)ns[i], s.mean_points,
-          s.mean_v / 1000, 100 * s.mean_abs_exact, 100 * s.mean_abs_hull, 100 * s.cv, 100 * s.mean_se, s.mean_ms));
+      P(F("| %llu | %.0f | %.3f | %.3f | %.4f | %.4f | %.4f | %.2f |", (unsigned long long)ns[i],
+          s.mean_points, s.mean_v / 1000, 100 * s.mean_abs_exact, 100 * s.mean_abs_hull, 100 * s.cv,
+          100 * s.mean_se, s.mean_ms));
     }
   }
   P("");
@@ -564,149 +648,228 @@ int Run(const Options& opt) {
   P("| method | CV (%) | mean abs. error vs hull (%) | vs exact (%) | figure to reach |");
   P("| --- | --- | --- | --- | --- |");
   P("| paper's Table 3 | 0.32 | (0.36 vs exact, after their adjustment) | 0.36 | |");
-  P(F("| ours, paper's method (random, paper's box) | %.3f | %.3f | %.2f | |", 100 * pp.cv, 100 * pp.mean_abs_hull, 100 * pp.mean_abs_exact));
-  P(F("| ours, Sobol' + tight box (R = 8, default) | %.4f | %.4f | %.2f | CV <= 0.05: %s; error <= 0.05: %s |", 100 * q.cv,
-      100 * q.mean_abs_hull, 100 * q.mean_abs_exact, q.cv <= 5e-4 ? "**met**" : "**not met**",
+  P(F("| ours, paper's method (random, paper's box) | %.3f | %.3f | %.2f | |", 100 * pp.cv,
+      100 * pp.mean_abs_hull, 100 * pp.mean_abs_exact));
+  P(F("| ours, Sobol' + tight box (R = 8, default) | %.4f | %.4f | %.2f | CV <= 0.05: %s; error <= "
+      "0.05: %s |",
+      100 * q.cv, 100 * q.mean_abs_hull, 100 * q.mean_abs_exact,
+      q.cv <= 5e-4 ? "**met**" : "**not met**",
       q.mean_abs_hull <= 5e-4 ? "**met**" : "**not met**"));
-  P(F("| ours, Sobol' + tight box (R = 4) | %.4f | %.4f | %.2f | CV <= 0.05: %s; error <= 0.05: %s |", 100 * q4.cv,
-      100 * q4.mean_abs_hull, 100 * q4.mean_abs_exact, q4.cv <= 5e-4 ? "**met**" : "**not met**",
+  P(F("| ours, Sobol' + tight box (R = 4) | %.4f | %.4f | %.2f | CV <= 0.05: %s; error <= 0.05: %s "
+      "|",
+      100 * q4.cv, 100 * q4.mean_abs_hull, 100 * q4.mean_abs_exact,
+      q4.cv <= 5e-4 ? "**met**" : "**not met**",
       q4.mean_abs_hull <= 5e-4 ? "**met**" : "**not met**"));
-  P(F("| ours, Sobol' + tight box (R = 2; draws %.0f points) | %.4f | %.4f | %.2f | CV <= 0.05: %s; error <= 0.05: %s |", q2.mean_points, 100 * q2.cv,
-      100 * q2.mean_abs_hull, 100 * q2.mean_abs_exact, q2.cv <= 5e-4 ? "**met**" : "**not met**",
+  P(F("| ours, Sobol' + tight box (R = 2; draws %.0f points) | %.4f | %.4f | %.2f | CV <= 0.05: "
+      "%s; error <= 0.05: %s |",
+      q2.mean_points, 100 * q2.cv, 100 * q2.mean_abs_hull, 100 * q2.mean_abs_exact,
+      q2.cv <= 5e-4 ? "**met**" : "**not met**",
       q2.mean_abs_hull <= 5e-4 ? "**met**" : "**not met**"));
-  P(F("| ours, `method=stratified` (Sobol', R = 8, undecided cells of the tight box; draws %.0f points) | %.4f | %.4f | %.2f | CV <= 0.05: %s; error <= 0.05: %s |",
+  P(F("| ours, `method=stratified` (Sobol', R = 8, undecided cells of the tight box; draws %.0f "
+      "points) | %.4f | %.4f | %.2f | CV <= 0.05: %s; error <= 0.05: %s |",
       qs.mean_points, 100 * qs.cv, 100 * qs.mean_abs_hull, 100 * qs.mean_abs_exact,
-      qs.cv <= 5e-4 ? "**met**" : "**not met**", qs.mean_abs_hull <= 5e-4 ? "**met**" : "**not met**"));
-  P(F("| space carving, 100,000 voxels in the paper's box (paper: 12.59 %% vs exact) | 0 (deterministic) | %.3f | %.2f | |",
+      qs.cv <= 5e-4 ? "**met**" : "**not met**",
+      qs.mean_abs_hull <= 5e-4 ? "**met**" : "**not met**"));
+  P(F("| space carving, 100,000 voxels in the paper's box (paper: 12.59 %% vs exact) | 0 "
+      "(deterministic) | %.3f | %.2f | |",
       100 * std::abs(carve[2].paper_v / hull - 1), 100 * std::abs(carve[2].paper_v / exact - 1)));
   P("");
-  P(F("Against the exact volume every five-view method is %.1f %% high: that is the hull, not the sampling, and it "
-      "is what the adjustment factor (below, cross-validated per product class) is for.", 100 * (hull / exact - 1)));
+  P(F("Against the exact volume every five-view method is %.1f %% high: that is the hull, not the "
+      "sampling, and it "
+      "is what the adjustment factor (below, cross-validated per product class) is for.",
+      100 * (hull / exact - 1)));
   P("");
   P("### Points needed for 0.1 % relative standard error");
   P("");
-  P(F("- plain Monte Carlo in the paper's box (binomial, hit fraction %.3f): N = (1 - p) / (p 0.001^2) = **%.0f**",
+  P(F("- plain Monte Carlo in the paper's box (binomial, hit fraction %.3f): N = (1 - p) / (p "
+      "0.001^2) = **%.0f**",
       p_paper, n_plain_paper));
-  P(F("- plain Monte Carlo in the tight box (hit fraction %.3f): **%.0f**", p_tight, n_plain_tight));
-  P(F("- scrambled Sobol' in the tight box, adaptive (`target-rel-error` = 0.001, starting at 2048 points, %d runs): "
-      "mean **%.0f** points (target met in %.0f %% of runs), i.e. **%.1fx fewer** than the paper's method (goal: at least 10x)",
+  P(F("- plain Monte Carlo in the tight box (hit fraction %.3f): **%.0f**", p_tight,
+      n_plain_tight));
+  P(F("- scrambled Sobol' in the tight box, adaptive (`target-rel-error` = 0.001, starting at 2048 "
+      "points, %d runs): "
+      "mean **%.0f** points (target met in %.0f %% of runs), i.e. **%.1fx fewer** than the paper's "
+      "method (goal: at least 10x)",
       adapt_runs, qmc_points_01, 100 * qmc_reached_01, n_plain_paper / qmc_points_01));
   if (table_n_01)
-    P(F("- from the fixed-N table: the first N whose observed CV is below 0.1 %% draws %llu points (%.1fx fewer than "
-        "the paper's method); the adaptive rule draws %.1fx that, because it stops on the *estimated* SE and grows N "
-        "by at least doubling", (unsigned long long)table_n_01, n_plain_paper / table_n_01,
-        qmc_points_01 / table_n_01));
+    P(F("- from the fixed-N table: the first N whose observed CV is below 0.1 %% draws %llu points "
+        "(%.1fx fewer than "
+        "the paper's method); the adaptive rule draws %.1fx that, because it stops on the "
+        "*estimated* SE and grows N "
+        "by at least doubling",
+        (unsigned long long)table_n_01, n_plain_paper / table_n_01, qmc_points_01 / table_n_01));
   P("");
   P("## How the standard error of quasi-Monte Carlo is computed");
   P("");
-  P("Sobol' points are deterministic; their error cannot be read off one run. Each measurement draws R "
-    "independent randomizations (at least `replicates` R, default 8) of the same 2^k-point Sobol' net (k the "
-    "smallest with 2^k 2R > N, so there are between R and 2R of them and N to N (1 + 1/R) points), each scrambled afresh. Under nested "
-    "uniform (Owen) scrambling every point is uniform on the box, so each randomization's hit fraction f_r is "
-    "an unbiased estimate of the hull fraction, and the R of them are independent and identically distributed. "
-    "The estimate is their mean and its standard error is s / sqrt(R), s the sample standard deviation of the "
-    "f_r (times the box volume). The reported SE is itself an estimate with R - 1 degrees of freedom (relative "
-    "noise about 1 / sqrt(2 (R - 1)), 20 % for 13 randomizations); the tables compare its mean to the observed CV.");
+  P("Sobol' points are deterministic; their error cannot be read off one run. Each measurement "
+    "draws R "
+    "independent randomizations (at least `replicates` R, default 8) of the same 2^k-point Sobol' "
+    "net (k the "
+    "smallest with 2^k 2R > N, so there are between R and 2R of them and N to N (1 + 1/R) points), "
+    "each scrambled afresh. Under nested "
+    "uniform (Owen) scrambling every point is uniform on the box, so each randomization's hit "
+    "fraction f_r is "
+    "an unbiased estimate of the hull fraction, and the R of them are independent and identically "
+    "distributed. "
+    "The estimate is their mean and its standard error is s / sqrt(R), s the sample standard "
+    "deviation of the "
+    "f_r (times the box volume). The reported SE is itself an estimate with R - 1 degrees of "
+    "freedom (relative "
+    "noise about 1 / sqrt(2 (R - 1)), 20 % for 13 randomizations); the tables compare its mean to "
+    "the observed CV.");
   P("");
-  P("Why fewer randomizations help: for the indicator of a solid with a smooth surface the variance of one "
-    "scrambled net of n points falls as n^(-1-2/3) (the surface discontinuity limits it; by the same theory "
-    "higher-order digital nets, which need a smooth integrand, cannot help an indicator: not tried). Other "
-    "direction numbers cannot help either where it counts: any valid choice makes three Sobol' coordinates a "
-    "(1, 3)-sequence in base 2 (t = sum of the polynomial degrees minus one), and t = 0 is impossible for a "
-    "three-dimensional base-2 sequence; a (0, m, 3)-net exists only as a fixed-size net (the index i / n as one "
-    "coordinate), which the extensible Sampler interface does not offer (not tried). With N = R n fixed the variance of the mean "
-    "is proportional to R^(2/3) N^(-5/3): fewer, larger randomizations give a smaller error, at the price of a "
-    "noisier SE. At N = 1e5, R = 8 (the default) draws 13 randomizations of 8192 points (106,496); R = 4 draws 7 of "
-    "16384 (114,688) and R = 2 draws 4 of 32768 (131,072): the tables above show each with the points it drew. "
+  P("Why fewer randomizations help: for the indicator of a solid with a smooth surface the "
+    "variance of one "
+    "scrambled net of n points falls as n^(-1-2/3) (the surface discontinuity limits it; by the "
+    "same theory "
+    "higher-order digital nets, which need a smooth integrand, cannot help an indicator: not "
+    "tried). Other "
+    "direction numbers cannot help either where it counts: any valid choice makes three Sobol' "
+    "coordinates a "
+    "(1, 3)-sequence in base 2 (t = sum of the polynomial degrees minus one), and t = 0 is "
+    "impossible for a "
+    "three-dimensional base-2 sequence; a (0, m, 3)-net exists only as a fixed-size net (the index "
+    "i / n as one "
+    "coordinate), which the extensible Sampler interface does not offer (not tried). With N = R n "
+    "fixed the variance of the mean "
+    "is proportional to R^(2/3) N^(-5/3): fewer, larger randomizations give a smaller error, at "
+    "the price of a "
+    "noisier SE. At N = 1e5, R = 8 (the default) draws 13 randomizations of 8192 points (106,496); "
+    "R = 4 draws 7 of "
+    "16384 (114,688) and R = 2 draws 4 of 32768 (131,072): the tables above show each with the "
+    "points it drew. "
     "Scaled to the default's points by N^(-5/6), their CVs at N = 1e5 would be " +
     F("%.4f %% (R = 8), %.4f %% (R = 4) and %.4f %% (R = 2)", 100 * table[2].back().cv,
-      100 * table[3].back().cv * std::pow(table[3].back().mean_points / table[2].back().mean_points, 5.0 / 6),
-      100 * table[4].back().cv * std::pow(table[4].back().mean_points / table[2].back().mean_points, 5.0 / 6)) +
+      100 * table[3].back().cv *
+          std::pow(table[3].back().mean_points / table[2].back().mean_points, 5.0 / 6),
+      100 * table[4].back().cv *
+          std::pow(table[4].back().mean_points / table[2].back().mean_points, 5.0 / 6)) +
     ": fewer randomizations are better per point too, at the price of a noisier reported SE.");
   P("");
-  P(F("Scrambles compared (ball, tight box, the same points through the exact projection; CV over %d independent "
-      "seeds, so each CV is itself uncertain by about 1 / sqrt(2 (%d - 1)) = %.0f %%):", opt.quick ? 20 : 100, opt.quick ? 20 : 100,
+  P(F("Scrambles compared (ball, tight box, the same points through the exact projection; CV over "
+      "%d independent "
+      "seeds, so each CV is itself uncertain by about 1 / sqrt(2 (%d - 1)) = %.0f %%):",
+      opt.quick ? 20 : 100, opt.quick ? 20 : 100,
       100 / std::sqrt(2.0 * ((opt.quick ? 20 : 100) - 1))));
   P("");
-  P("| randomizations x points | linear scramble + digital shift (Matousek) CV (%) | nested uniform (Owen, hash-based) CV (%) |");
+  P("| randomizations x points | linear scramble + digital shift (Matousek) CV (%) | nested "
+    "uniform (Owen, hash-based) CV (%) |");
   P("| --- | --- | --- |");
   for (const ScrambleRow& r : scramble_rows)
-    P(F("| %u x %llu | %.4f | %.4f |", r.reps, (unsigned long long)r.per_rep, 100 * r.lin, 100 * r.owen));
+    P(F("| %u x %llu | %.4f | %.4f |", r.reps, (unsigned long long)r.per_rep, 100 * r.lin,
+        100 * r.owen));
   P("");
-  P("On this indicator the two scrambles are within each other's noise: the gain comes from the tight box and "
-    "the number of randomizations, not from the scramble. Owen scrambling (Laine-Karras / Burley hash form: "
-    "each digit flipped by a hash of the seed and the digits above it, then a random digital shift so that each "
-    "point is exactly uniform) is nevertheless the default, because its variance is provably never more than a "
-    "constant times plain Monte Carlo's for any square-integrable integrand (Owen 1997), which the linear "
+  P("On this indicator the two scrambles are within each other's noise: the gain comes from the "
+    "tight box and "
+    "the number of randomizations, not from the scramble. Owen scrambling (Laine-Karras / Burley "
+    "hash form: "
+    "each digit flipped by a hash of the seed and the digits above it, then a random digital shift "
+    "so that each "
+    "point is exactly uniform) is nevertheless the default, because its variance is provably never "
+    "more than a "
+    "constant times plain Monte Carlo's for any square-integrable integrand (Owen 1997), which the "
+    "linear "
     "scramble does not guarantee, and it costs a few integer operations per coordinate.");
   P("");
   P("## Adaptive N (`target-rel-error`, `max-points`)");
   P("");
-  P(F("Starting at 10,000 points, capped at 10,000,000; %d runs per target; errors against the dense hull.", adapt_runs));
+  P(F("Starting at 10,000 points, capped at 10,000,000; %d runs per target; errors against the "
+      "dense hull.",
+      adapt_runs));
   P("");
-  P("| target | mean points | max points | target met | mean reported rel. SE | rms rel. error vs hull | bias vs hull (+- its SE) | max batches |");
+  P("| target | mean points | max points | target met | mean reported rel. SE | rms rel. error vs "
+    "hull | bias vs hull (+- its SE) | max batches |");
   P("| --- | --- | --- | --- | --- | --- | --- | --- |");
   for (const AdaptRow& a : adapt)
-    P(F("| %.2f %% | %.0f | %.0f | %.0f %% | %.4f %% | %.4f %% | %+.4f %% +- %.4f %% | %d |", 100 * a.target, a.mean_points,
-        a.max_points, 100 * a.reached, 100 * a.mean_rel_se, 100 * a.rms_err, 100 * a.bias, 100 * a.bias_se, a.batches_max));
+    P(F("| %.2f %% | %.0f | %.0f | %.0f %% | %.4f %% | %.4f %% | %+.4f %% +- %.4f %% | %d |",
+        100 * a.target, a.mean_points, a.max_points, 100 * a.reached, 100 * a.mean_rel_se,
+        100 * a.rms_err, 100 * a.bias, 100 * a.bias_se, a.batches_max));
   P("");
-  P("`EstimateVolumeAdaptive` (lib/core/adaptive.cc) first runs the plain estimate with `points`; while the "
-    "relative SE is above the target it adds a batch of fresh, independent randomizations (a derived seed), "
-    "sized from the error so far and the sampler's rate (N^(-5/6) for Sobol', N^(-1/2) for random points), at "
-    "least doubling the points, at most 8x, never past `max-points`. Nothing is thrown away: all batches are "
-    "combined, with weights fixed by their sizes alone (w ~ N^(5/3), the inverse of the model variance), not by "
-    "their observed errors, so a batch that happens to look precise is not favoured. Each batch is unbiased "
+  P("`EstimateVolumeAdaptive` (lib/core/adaptive.cc) first runs the plain estimate with `points`; "
+    "while the "
+    "relative SE is above the target it adds a batch of fresh, independent randomizations (a "
+    "derived seed), "
+    "sized from the error so far and the sampler's rate (N^(-5/6) for Sobol', N^(-1/2) for random "
+    "points), at "
+    "least doubling the points, at most 8x, never past `max-points`. Nothing is thrown away: all "
+    "batches are "
+    "combined, with weights fixed by their sizes alone (w ~ N^(5/3), the inverse of the model "
+    "variance), not by "
+    "their observed errors, so a batch that happens to look precise is not favoured. Each batch is "
+    "unbiased "
     "given the batches before it; the only way the stopping rule can bias the result is through a "
-    "correlation between a batch's estimate and its own SE (it decides whether to stop). For an indicator that "
-    "correlation is weak, and the bias column above measures it: it is compared with its own standard error.");
+    "correlation between a batch's estimate and its own SE (it decides whether to stop). For an "
+    "indicator that "
+    "correlation is weak, and the bias column above measures it: it is compared with its own "
+    "standard error.");
   P("");
   P("## Space carving");
   P("");
-  P("| voxels | paper's box: V (cm^3) | vs exact (%) | vs hull (%) | time (ms) | tight box: V (cm^3) | vs exact (%) | vs hull (%) | time (ms) |");
+  P("| voxels | paper's box: V (cm^3) | vs exact (%) | vs hull (%) | time (ms) | tight box: V "
+    "(cm^3) | vs exact (%) | vs hull (%) | time (ms) |");
   P("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
   for (const CarveRow& r : carve)
-    P(F("| %llu | %.2f | %+.2f | %+.3f | %.1f | %.2f | %+.2f | %+.3f | %.1f |", (unsigned long long)r.voxels, r.paper_v / 1000,
-        100 * (r.paper_v / exact - 1), 100 * (r.paper_v / hull - 1), r.paper_ms, r.tight_v / 1000,
-        100 * (r.tight_v / exact - 1), 100 * (r.tight_v / hull - 1), r.tight_ms));
+    P(F("| %llu | %.2f | %+.2f | %+.3f | %.1f | %.2f | %+.2f | %+.3f | %.1f |",
+        (unsigned long long)r.voxels, r.paper_v / 1000, 100 * (r.paper_v / exact - 1),
+        100 * (r.paper_v / hull - 1), r.paper_ms, r.tight_v / 1000, 100 * (r.tight_v / exact - 1),
+        100 * (r.tight_v / hull - 1), r.tight_ms));
   P("");
   P("![carving error against voxels](images/accuracy-carving.png)");
   P("");
-  P("Ours (`method=carving`, `CarveVolume`): the box is divided into about `voxels` near-cubic voxels, a voxel "
-    "is counted when its *centre* projects into the silhouette in every view, and the volume is the count times "
-    "the voxel volume. This is a midpoint rule on the visual hull and converges to it as the voxels shrink. The "
-    "paper's comparison (Chalidabhongse et al.'s space carving, 100,000 voxels in the bounding box, 235.04 "
-    "cm^3, +12.59 %) is not specified further; a carving that keeps a voxel when any part of it projects "
-    "inside the silhouettes (the conservative variant, common in carving) overestimates by about the surface "
+  P("Ours (`method=carving`, `CarveVolume`): the box is divided into about `voxels` near-cubic "
+    "voxels, a voxel "
+    "is counted when its *centre* projects into the silhouette in every view, and the volume is "
+    "the count times "
+    "the voxel volume. This is a midpoint rule on the visual hull and converges to it as the "
+    "voxels shrink. The "
+    "paper's comparison (Chalidabhongse et al.'s space carving, 100,000 voxels in the bounding "
+    "box, 235.04 "
+    "cm^3, +12.59 %) is not specified further; a carving that keeps a voxel when any part of it "
+    "projects "
+    "inside the silhouettes (the conservative variant, common in carving) overestimates by about "
+    "the surface "
     "area times half a voxel edge: " +
-    F("at 100,000 voxels in the paper's box (edge %.2f mm) that is %.1f cm^2 x %.2f mm = %.1f %% of the ball, which "
+    F("at 100,000 voxels in the paper's box (edge %.2f mm) that is %.1f cm^2 x %.2f mm = %.1f %% "
+      "of the ball, which "
       "with the hull's own %+.1f %% gives about %+.1f %%, consistent with the paper's +12.59 %%. ",
-      std::cbrt(paper_box.VolumeMm3() / 1e5), 4 * CV_PI * 36.8 * 36.8 / 100, std::cbrt(paper_box.VolumeMm3() / 1e5) / 2,
-      100 * 4 * CV_PI * 36.8 * 36.8 * std::cbrt(paper_box.VolumeMm3() / 1e5) / 2 / exact, 100 * (hull / exact - 1),
-      100 * ((hull + 4 * CV_PI * 36.8 * 36.8 * std::cbrt(paper_box.VolumeMm3() / 1e5) / 2) / exact - 1)) +
+      std::cbrt(paper_box.VolumeMm3() / 1e5), 4 * CV_PI * 36.8 * 36.8 / 100,
+      std::cbrt(paper_box.VolumeMm3() / 1e5) / 2,
+      100 * 4 * CV_PI * 36.8 * 36.8 * std::cbrt(paper_box.VolumeMm3() / 1e5) / 2 / exact,
+      100 * (hull / exact - 1),
+      100 * ((hull + 4 * CV_PI * 36.8 * 36.8 * std::cbrt(paper_box.VolumeMm3() / 1e5) / 2) / exact -
+             1)) +
     "(A guess at their variant, not a reproduction.) "
     "Our centre rule has no such systematic excess, but its error is not random either: it is a "
     "deterministic function of where the grid falls, with no standard error to report.");
   P("");
   P("## Shapes that are not balls");
   P("");
-  P("Each shape rests on the belt under the rig; exact masks from the renderer; measured with Sobol' + tight "
-    "box, N = 100,000, one seed. 'Hull excess' is the dense hull against the exact volume: the five-view "
+  P("Each shape rests on the belt under the rig; exact masks from the renderer; measured with "
+    "Sobol' + tight "
+    "box, N = 100,000, one seed. 'Hull excess' is the dense hull against the exact volume: the "
+    "five-view "
     "method's bias for that shape. 'Hit fraction' is hull / tight box.");
   P("");
-  P("| shape | class | exact (cm^3) | dense hull (cm^3) | hull excess (%) | measured (cm^3) +- SE | measured vs exact (%) | measured vs hull (%) | hit fraction | tight / paper box |");
+  P("| shape | class | exact (cm^3) | dense hull (cm^3) | hull excess (%) | measured (cm^3) +- SE "
+    "| measured vs exact (%) | measured vs hull (%) | hit fraction | tight / paper box |");
   P("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
   for (const ShapeRow& r : shape_rows)
-    P(F("| %s | %s | %.2f | %.2f | %+.2f | %.2f +- %.3f | %+.2f | %+.3f | %.3f | %.3f |", r.name.c_str(), r.cls.c_str(),
-        r.exact / 1000, r.hull / 1000, 100 * (r.hull / r.exact - 1), r.measured / 1000, r.se / 1000,
-        100 * (r.measured / r.exact - 1), 100 * (r.measured / r.hull - 1), r.hit_tight, r.box_ratio));
+    P(F("| %s | %s | %.2f | %.2f | %+.2f | %.2f +- %.3f | %+.2f | %+.3f | %.3f | %.3f |",
+        r.name.c_str(), r.cls.c_str(), r.exact / 1000, r.hull / 1000, 100 * (r.hull / r.exact - 1),
+        r.measured / 1000, r.se / 1000, 100 * (r.measured / r.exact - 1),
+        100 * (r.measured / r.hull - 1), r.hit_tight, r.box_ratio));
   P("");
   P("### After the adjustment, cross-validated");
   P("");
-  P("The adjustment of a class is fitted as `mcv-fit-adjustment` does (mean ratio exact / measured). "
-    "Leave-one-out: each member is adjusted by the factor fitted on the *other* members of its class. For "
+  P("The adjustment of a class is fitted as `mcv-fit-adjustment` does (mean ratio exact / "
+    "measured). "
+    "Leave-one-out: each member is adjusted by the factor fitted on the *other* members of its "
+    "class. For "
     "comparison, the error when the ball's factor is used for everything.");
   P("");
-  P(F("| class | members | fitted factor | LOO mean abs. error (%%) | LOO max abs. error (%%) | unadjusted mean abs. error (%%) | with the ball's factor (%.4f): mean abs. error (%%) |", ball_adjust));
+  P(F("| class | members | fitted factor | LOO mean abs. error (%%) | LOO max abs. error (%%) | "
+      "unadjusted mean abs. error (%%) | with the ball's factor (%.4f): mean abs. error (%%) |",
+      ball_adjust));
   P("| --- | --- | --- | --- | --- | --- | --- |");
   std::map<std::string, std::vector<const ShapeRow*>> classes;
   for (const ShapeRow& r : shape_rows) classes[r.cls].push_back(&r);
@@ -719,7 +882,8 @@ int Run(const Options& opt) {
       ballf += std::abs(ball_adjust * r->measured / r->exact - 1) / n;
     }
     if (n < 2) {
-      P(F("| %s | 1 | %.4f | (needs 2) | | %.2f | %.2f |", cls.c_str(), all, 100 * raw, 100 * ballf));
+      P(F("| %s | 1 | %.4f | (needs 2) | | %.2f | %.2f |", cls.c_str(), all, 100 * raw,
+          100 * ballf));
       continue;
     }
     double loo_mean = 0, loo_max = 0;
@@ -731,89 +895,125 @@ int Run(const Options& opt) {
       loo_mean += err / n;
       loo_max = std::max(loo_max, err);
     }
-    P(F("| %s | %zu | %.4f | %.2f | %.2f | %.2f | %.2f |", cls.c_str(), n, all, 100 * loo_mean, 100 * loo_max, 100 * raw, 100 * ballf));
+    P(F("| %s | %zu | %.4f | %.2f | %.2f | %.2f | %.2f |", cls.c_str(), n, all, 100 * loo_mean,
+        100 * loo_max, 100 * raw, 100 * ballf));
   }
   P("");
-  P("The hull's excess depends on the shape and, for a non-convex or tilted object, on its pose: a single "
-    "factor per product class is only as good as the class is uniform. The LOO column is the error to expect "
-    "on a new object of the class; fit the factor on reference objects of the product (tools/mcv-fit-adjustment).");
+  P("The hull's excess depends on the shape and, for a non-convex or tilted object, on its pose: a "
+    "single "
+    "factor per product class is only as good as the class is uniform. The LOO column is the error "
+    "to expect "
+    "on a new object of the class; fit the factor on reference objects of the product "
+    "(tools/mcv-fit-adjustment).");
   P("");
   P("## Development renders (data/dev)");
   P("");
   if (dev_rows.empty()) {
     P("Not found when this report was generated (pass `--dev` / set MCV_DEV_DATA).");
   } else {
-    P("Blender Cycles renders with true masks and true cameras (`gt_cameras.yml`); the dense visual hull figure of "
-      "`ground_truth.json` (adaptive voxel carving by the data's authors) is the hull reference here, and ours is shown beside it. "
-      "N = 100,000, " + std::to_string(opt.runs) + " repetitions.");
+    P("Blender Cycles renders with true masks and true cameras (`gt_cameras.yml`); the dense "
+      "visual hull figure of "
+      "`ground_truth.json` (adaptive voxel carving by the data's authors) is the hull reference "
+      "here, and ours is shown beside it. "
+      "N = 100,000, " +
+      std::to_string(opt.runs) + " repetitions.");
     P("");
-    P("| scene | exact (cm^3) | hull, ground_truth.json (cm^3) | hull, ours (cm^3) +- SE | method | mean V (cm^3) | vs exact (%) | mean abs. error vs hull (%) | CV (%) | hit fraction |");
+    P("| scene | exact (cm^3) | hull, ground_truth.json (cm^3) | hull, ours (cm^3) +- SE | method "
+      "| mean V (cm^3) | vs exact (%) | mean abs. error vs hull (%) | CV (%) | hit fraction |");
     P("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     for (const DevRow& r : dev_rows) {
-      P(F("| %s | %.3f | %.3f | %.3f +- %.4f | paper (random, paper's box) | %.3f | %+.2f | %.3f | %.3f | %.3f |", r.id.c_str(),
-          r.exact / 1000, r.hull_ref / 1000, r.hull / 1000, r.hull_se / 1000, r.paper.mean_v / 1000,
-          100 * (r.paper.mean_v / r.exact - 1), 100 * r.paper.mean_abs_hull, 100 * r.paper.cv, r.hit_paper));
+      P(F("| %s | %.3f | %.3f | %.3f +- %.4f | paper (random, paper's box) | %.3f | %+.2f | %.3f | "
+          "%.3f | %.3f |",
+          r.id.c_str(), r.exact / 1000, r.hull_ref / 1000, r.hull / 1000, r.hull_se / 1000,
+          r.paper.mean_v / 1000, 100 * (r.paper.mean_v / r.exact - 1), 100 * r.paper.mean_abs_hull,
+          100 * r.paper.cv, r.hit_paper));
       P(F("| | | | | Sobol' + tight box | %.3f | %+.2f | %.4f | %.4f | %.3f |", r.qmc.mean_v / 1000,
-          100 * (r.qmc.mean_v / r.exact - 1), 100 * r.qmc.mean_abs_hull, 100 * r.qmc.cv, r.hit_tight));
+          100 * (r.qmc.mean_v / r.exact - 1), 100 * r.qmc.mean_abs_hull, 100 * r.qmc.cv,
+          r.hit_tight));
     }
     P("");
-    P("The same scenes through the real segmentation (`Segmenter` with the empty-belt reference, default "
-      "parameters) of the rendered frames instead of the true masks: the segmentation's error adds to the hull's.");
+    P("The same scenes through the real segmentation (`Segmenter` with the empty-belt reference, "
+      "default "
+      "parameters) of the rendered frames instead of the true masks: the segmentation's error adds "
+      "to the hull's.");
     P("");
-    P("| scene | lowest IoU of the five masks | dense hull of the segmented masks (cm^3) | vs true-mask hull (%) | Sobol' + tight box mean V (cm^3) | vs exact (%) | CV (%) |");
+    P("| scene | lowest IoU of the five masks | dense hull of the segmented masks (cm^3) | vs "
+      "true-mask hull (%) | Sobol' + tight box mean V (cm^3) | vs exact (%) | CV (%) |");
     P("| --- | --- | --- | --- | --- | --- | --- |");
     for (const DevRow& r : dev_rows) {
       if (!r.seg) {
         P("| " + r.id + " | (no usable masks) | | | | | |");
         continue;
       }
-      P(F("| %s | %.4f | %.3f | %+.2f | %.3f | %+.2f | %.4f |", r.id.c_str(), r.min_iou, r.seg_hull / 1000,
-          100 * (r.seg_hull / r.hull_ref - 1), r.seg_qmc.mean_v / 1000, 100 * (r.seg_qmc.mean_v / r.exact - 1),
-          100 * r.seg_qmc.cv));
+      P(F("| %s | %.4f | %.3f | %+.2f | %.3f | %+.2f | %.4f |", r.id.c_str(), r.min_iou,
+          r.seg_hull / 1000, 100 * (r.seg_hull / r.hull_ref - 1), r.seg_qmc.mean_v / 1000,
+          100 * (r.seg_qmc.mean_v / r.exact - 1), 100 * r.seg_qmc.cv));
     }
     P("");
-    P("View by view (IoU, boundary error in pixels, the volume error each view's segmentation causes), with the "
-      "true cameras and with the project's own calibration: [ACCURACY-DEV.md](ACCURACY-DEV.md), regenerated by "
+    P("View by view (IoU, boundary error in pixels, the volume error each view's segmentation "
+      "causes), with the "
+      "true cameras and with the project's own calibration: [ACCURACY-DEV.md](ACCURACY-DEV.md), "
+      "regenerated by "
       "`scripts/dev-report.sh`.");
   }
   P("");
   P("## Using it on a line");
   P("");
-  P("The `mcvolume` properties behind these figures: `points` (N), `sampler` (random / sobol), `bounds` "
-    "(paper / tight), `method` (monte-carlo / carving / stratified), `voxels` (for carving), `cells` (for "
+  P("The `mcvolume` properties behind these figures: `points` (N), `sampler` (random / sobol), "
+    "`bounds` "
+    "(paper / tight), `method` (monte-carlo / carving / stratified), `voxels` (for carving), "
+    "`cells` (for "
     "stratified), `target-rel-error` (0 = off; "
-    "else N grows from `points` until the relative standard error is below it), `max-points` (the cap), "
-    "`adjustment` (the product class's factor). The record's `points` says how many points were drawn, "
+    "else N grows from `points` until the relative standard error is below it), `max-points` (the "
+    "cap), "
+    "`adjustment` (the product class's factor). The record's `points` says how many points were "
+    "drawn, "
     "`stderr` the standard error.");
   P("");
   P("To fit the adjustment of a product class, measure reference objects of known volume (water "
-    "displacement, or a calibrated solid), write their volumes as `id,true_volume_cm3` lines, and run");
+    "displacement, or a calibrated solid), write their volumes as `id,true_volume_cm3` lines, and "
+    "run");
   P("");
   P("```");
   P("mcv-fit-adjustment --reference refs.csv measurements.jsonl");
   P("```");
   P("");
-  P("on mcvolume's JSON lines (matched by `object-id`, or in file order when they carry none; the raw "
-    "volume is used, so an adjustment already applied does not matter). It prints the factor (mean of the "
-    "ratios true / measured), its standard error, the expected error of one new object (the ratios' scatter), "
-    "the least-squares factor for comparison, and every object's residual, also left out of the fit. "
-    "`--value` prints the factor alone: `adjustment=$(mcv-fit-adjustment --value --reference refs.csv m.jsonl)`. "
-    "The mean ratio is the default because a hull's excess is a fraction of the volume set by the shape: "
-    "ratios of one class scatter alike at any size, and each object counts once (least squares through the "
+  P("on mcvolume's JSON lines (matched by `object-id`, or in file order when they carry none; the "
+    "raw "
+    "volume is used, so an adjustment already applied does not matter). It prints the factor (mean "
+    "of the "
+    "ratios true / measured), its standard error, the expected error of one new object (the "
+    "ratios' scatter), "
+    "the least-squares factor for comparison, and every object's residual, also left out of the "
+    "fit. "
+    "`--value` prints the factor alone: `adjustment=$(mcv-fit-adjustment --value --reference "
+    "refs.csv m.jsonl)`. "
+    "The mean ratio is the default because a hull's excess is a fraction of the volume set by the "
+    "shape: "
+    "ratios of one class scatter alike at any size, and each object counts once (least squares "
+    "through the "
     "origin, `--method ls`, would weight large objects by the square of their volume).");
   P("");
   P("## Not covered here");
   P("");
-  P("- The real segmentation is shown on the development renders only, not on the synthetic ball of Table 3 "
+  P("- The real segmentation is shown on the development renders only, not on the synthetic ball "
+    "of Table 3 "
     "(its renderer's frames would need the same empty-belt reference).");
-  P("- Timings are of the estimator alone (box given) on this machine, which was shared with other builds while "
-    "the report ran (2 cores, often loaded): read them as upper bounds. The tight box itself and the kernel's "
-    "timings are in docs/PERFORMANCE.md. The stratified rows' times include classifying the cells.");
+  P("- Timings are of the estimator alone (box given) on this machine, which was shared with other "
+    "builds while "
+    "the report ran (2 cores, often loaded): read them as upper bounds. The tight box itself and "
+    "the kernel's "
+    "timings are in docs/PERFORMANCE.md. The stratified rows' times include classifying the "
+    "cells.");
   if (q.cv > 5e-4)
-    P(F("- The goal CV <= 0.05 %% at N = 1e5 (paper 0.32 %%) is not reached by the default estimator (8 "
-        "randomizations, %.3f %%), whose volume is box volume x hits / points as in the paper; `method=stratified` "
-        "reaches %.4f %% at the same N by sampling only the cells the silhouettes leave undecided (its record's "
-        "points and hits are then those cells', docs/RECORD.md).", 100 * q.cv, 100 * qs.cv));
+    P(F("- The goal CV <= 0.05 %% at N = 1e5 (paper 0.32 %%) is not reached by the default "
+        "estimator (8 "
+        "randomizations, %.3f %%), whose volume is box volume x hits / points as in the paper; "
+        "`method=stratified` "
+        "reaches %.4f %% at the same N by sampling only the cells the silhouettes leave undecided "
+        "(its record's "
+        "points and hits are then those cells', docs/RECORD.md).",
+        100 * q.cv, 100 * qs.cv));
   std::ofstream(opt.out_dir + "/ACCURACY.md") << md.str();
   log("written " + opt.out_dir + "/ACCURACY.md");
   return 0;

@@ -102,7 +102,8 @@ std::vector<DevScene> LoadScenes(const std::string& dir, const std::vector<std::
   }
   for (const std::string& id : only)
     if (std::none_of(out.begin(), out.end(), [&](const DevScene& s) { return s.id == id; }) &&
-        std::none_of(skipped->begin(), skipped->end(), [&](const std::string& s) { return s.rfind(id + " (", 0) == 0; }))
+        std::none_of(skipped->begin(), skipped->end(),
+                     [&](const std::string& s) { return s.rfind(id + " (", 0) == 0; }))
       throw NotFoundError("--scene " + id + ": no such scene in " + gt_file);
   if (out.empty())
     throw std::runtime_error(gt_file + ": no scenes with images, masks and an exact volume_mm3");
@@ -118,8 +119,8 @@ cv::Mat ReadImage(const std::string& path, int flags) {
 cv::Mat ReadMask(const std::string& path, const Camera& cam) {
   cv::Mat m = ReadImage(path, cv::IMREAD_GRAYSCALE);
   if (m.cols != cam.width || m.rows != cam.height)
-    throw std::runtime_error(path + F(": mask is %dx%d, the camera's images are %dx%d", m.cols, m.rows,
-                                      cam.width, cam.height));
+    throw std::runtime_error(path + F(": mask is %dx%d, the camera's images are %dx%d", m.cols,
+                                      m.rows, cam.width, cam.height));
   return m != 0;  // 0 / 255
 }
 
@@ -128,8 +129,8 @@ cv::Mat ReadMask(const std::string& path, const Camera& cam) {
 // Pixels of the mask with a 4-neighbour outside it (the image border counts as outside).
 cv::Mat Boundary(const cv::Mat& mask) {
   cv::Mat eroded;
-  cv::erode(mask, eroded, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)), cv::Point(-1, -1), 1,
-            cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::erode(mask, eroded, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)),
+            cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
   return mask & ~eroded;
 }
 
@@ -148,7 +149,8 @@ struct MaskStats {
   double boundary_mean = -1, boundary_p95 = -1, boundary_max = -1;  // < 0: a mask is empty
 };
 
-void DistancesFrom(const cv::Mat& from_boundary, const cv::Mat& to_boundary, std::vector<float>* out) {
+void DistancesFrom(const cv::Mat& from_boundary, const cv::Mat& to_boundary,
+                   std::vector<float>* out) {
   cv::Mat dist;
   // Distance to the nearest zero pixel: zeros on to_boundary.
   const cv::Mat not_boundary = ~to_boundary;
@@ -231,8 +233,8 @@ Volume Estimate(const std::vector<View>& views, const Box& box, const EstimatorP
 // The volume change from replacing view i's true mask by `seg_i`: the region
 // inside every true silhouette but outside seg_i is lost, the region inside
 // seg_i and every other true silhouette but outside true mask i is gained.
-Volume SwapDelta(const std::vector<Camera>& cams, const std::vector<cv::Mat>& truth, const cv::Mat& seg_i, size_t i,
-                 const Box& box, const EstimatorParams& p) {
+Volume SwapDelta(const std::vector<Camera>& cams, const std::vector<cv::Mat>& truth,
+                 const cv::Mat& seg_i, size_t i, const Box& box, const EstimatorParams& p) {
   Volume out;
   if (box.Empty()) {
     out.note = "no box";
@@ -246,9 +248,15 @@ Volume SwapDelta(const std::vector<Camera>& cams, const std::vector<cv::Mat>& tr
     return true;
   };
   const VolumeEstimate lost = EstimateVolume(
-      [&](const cv::Vec3d& x) { return InsideSilhouette(tv[i], x) && !InsideSilhouette(sv, x) && others(x); }, box, p);
+      [&](const cv::Vec3d& x) {
+        return InsideSilhouette(tv[i], x) && !InsideSilhouette(sv, x) && others(x);
+      },
+      box, p);
   const VolumeEstimate gained = EstimateVolume(
-      [&](const cv::Vec3d& x) { return InsideSilhouette(sv, x) && !InsideSilhouette(tv[i], x) && others(x); }, box, p);
+      [&](const cv::Vec3d& x) {
+        return InsideSilhouette(sv, x) && !InsideSilhouette(tv[i], x) && others(x);
+      },
+      box, p);
   out.ok = true;
   out.v = gained.volume_mm3 - lost.volume_mm3;
   out.se = gained.stderr_mm3 + lost.stderr_mm3;
@@ -263,7 +271,8 @@ Volume SwapDelta(const std::vector<Camera>& cams, const std::vector<cv::Mat>& tr
 struct CameraRun {
   std::string label;
   Volume truth, seg, paper;
-  Volume element;  // segmented masks through Measure at mcvolume's defaults (100,000 points, tight box)
+  Volume element;  // segmented masks through Measure at mcvolume's defaults (100,000 points, tight
+                   // box)
   Volume soft;     // soft-edged masks read through SubpixelView (sub-pixel point test)
   std::vector<Volume> swap;  // view i's segmented mask in the true set
   // The change swap[i] - truth measured directly: the volume the swap gains
@@ -297,10 +306,10 @@ CameraRun RunCameras(const std::string& label, const std::vector<Camera>& cams,
   Box box;
   for (size_t k = 0; k < sets.size(); ++k) {
     try {
-      if (std::any_of(sets[k].begin(), sets[k].end(), [](const cv::Mat& m) { return cv::countNonZero(m) == 0; }))
+      if (std::any_of(sets[k].begin(), sets[k].end(),
+                      [](const cv::Mat& m) { return cv::countNonZero(m) == 0; }))
         notes[k] = "an empty silhouette";
-      else
-        box = Union(box, TightBox(MakeViews(cams, sets[k])));
+      else box = Union(box, TightBox(MakeViews(cams, sets[k])));
     } catch (const BoundsError& e) {
       notes[k] = e.what();
     }
@@ -317,7 +326,8 @@ CameraRun RunCameras(const std::string& label, const std::vector<Camera>& cams,
   run.truth = v[0];
   run.seg = v[1];
   run.swap.assign(v.begin() + 2, v.begin() + 2 + truth.size());
-  for (size_t i = 0; i < truth.size(); ++i) run.swap_delta.push_back(SwapDelta(cams, truth, seg[i], i, box, p));
+  for (size_t i = 0; i < truth.size(); ++i)
+    run.swap_delta.push_back(SwapDelta(cams, truth, seg[i], i, box, p));
   run.grow.assign(v.begin() + 2 + truth.size(), v.end());
   {
     MeasureParams mp;  // mcvolume's defaults: Sobol', tight box, 100,000 points
@@ -337,7 +347,8 @@ CameraRun RunCameras(const std::string& label, const std::vector<Camera>& cams,
   } else {
     try {
       std::vector<View> sv;
-      for (size_t i = 0; i < cams.size(); ++i) sv.push_back(SubpixelView(View{cams[i], soft[i]}, kSubpixelFactor));
+      for (size_t i = 0; i < cams.size(); ++i)
+        sv.push_back(SubpixelView(View{cams[i], soft[i]}, kSubpixelFactor));
       run.soft = Estimate(sv, TightBox(sv), p);
     } catch (const BoundsError& e) {
       run.soft.note = e.what();
@@ -345,7 +356,8 @@ CameraRun RunCameras(const std::string& label, const std::vector<Camera>& cams,
   }
   // The paper's pipeline gets its own box (its masks may bound a far larger region).
   try {
-    if (std::any_of(paper.begin(), paper.end(), [](const cv::Mat& m) { return cv::countNonZero(m) == 0; })) {
+    if (std::any_of(paper.begin(), paper.end(),
+                    [](const cv::Mat& m) { return cv::countNonZero(m) == 0; })) {
       run.paper.note = "an empty silhouette";
     } else {
       const std::vector<View> pv = MakeViews(cams, paper);
@@ -370,14 +382,16 @@ double RotationAngleDeg(const cv::Matx33d& a, const cv::Matx33d& b) {
 // One view's panel: the frame around the object with the segmented-only
 // pixels in red and the true-only pixels in blue (top: whole object; bottom:
 // a 4x zoom where the two masks disagree most), labelled.
-cv::Mat ViewPanel(const cv::Mat& rgb, const cv::Mat& seg, const cv::Mat& truth, const std::string& label) {
+cv::Mat ViewPanel(const cv::Mat& rgb, const cv::Mat& seg, const cv::Mat& truth,
+                  const std::string& label) {
   const int kHeight = 240, kZoomWindow = 60, kZoom = 4;
   cv::Mat tinted;
   rgb.copyTo(tinted);
   tinted.setTo(cv::Scalar(0, 0, 255), seg & ~truth);
   tinted.setTo(cv::Scalar(255, 64, 0), truth & ~seg);
   cv::Rect box = cv::boundingRect(truth) | cv::boundingRect(seg);
-  box = cv::Rect(box.x - 8, box.y - 8, box.width + 16, box.height + 16) & cv::Rect(0, 0, rgb.cols, rgb.rows);
+  box = cv::Rect(box.x - 8, box.y - 8, box.width + 16, box.height + 16) &
+        cv::Rect(0, 0, rgb.cols, rgb.rows);
   if (box.empty()) box = cv::Rect(0, 0, rgb.cols, rgb.rows);
   const int side = std::max(box.width, box.height);
   const double scale = double(kHeight) / side;
@@ -403,9 +417,10 @@ cv::Mat ViewPanel(const cv::Mat& rgb, const cv::Mat& seg, const cv::Mat& truth, 
   cv::resize(tinted(zoom), bottom, cv::Size(), kZoom, kZoom, cv::INTER_NEAREST);
   cv::Mat panel;
   cv::vconcat(top, bottom, panel);
-  cv::rectangle(panel, cv::Rect(0, kHeight, panel.cols, panel.rows - kHeight), cv::Scalar(255, 255, 255), 1);
-  cv::putText(panel, label, cv::Point(6, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1,
-              cv::LINE_AA);
+  cv::rectangle(panel, cv::Rect(0, kHeight, panel.cols, panel.rows - kHeight),
+                cv::Scalar(255, 255, 255), 1);
+  cv::putText(panel, label, cv::Point(6, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
   return panel;
 }
 
@@ -442,7 +457,8 @@ struct Options {
 };
 
 constexpr char kUsage[] =
-    "usage: mcv-dev-report --dev DATA_DIR [--calib RIG.yml] [--points N] [--seed S] [--scene ID]...\n"
+    "usage: mcv-dev-report --dev DATA_DIR [--calib RIG.yml] [--points N] [--seed S] "
+    "[--scene ID]...\n"
     "                      [--md FILE] [--json FILE] [--segmented-masks DIR] [--save-masks DIR]\n"
     "                      [--images DIR]\n"
     "       mcv-dev-report --dev DATA_DIR --board-spec\n";
@@ -473,7 +489,8 @@ Options ParseArgs(int argc, char** argv) {
       } catch (const std::exception&) {
         used = 0;
       }
-      if (used != s.size() || s.empty() || s[0] == '-') throw UsageError(a + " " + s + ": not a whole number");
+      if (used != s.size() || s.empty() || s[0] == '-')
+        throw UsageError(a + " " + s + ": not a whole number");
       (a == "--points" ? opt.points : opt.seed) = x;
     } else {
       throw UsageError("unknown argument '" + a + "'");
@@ -506,11 +523,11 @@ SceneResult EvaluateScene(const DevScene& scene, const Options& opt, const std::
     truth.push_back(ReadMask(v.mask, v.cam.camera));
     const cv::Mat rgb = ReadImage(v.image, cv::IMREAD_COLOR);
     if (rgb.cols != v.cam.camera.width || rgb.rows != v.cam.camera.height)
-      throw std::runtime_error(v.image + F(": image is %dx%d, the camera's are %dx%d", rgb.cols, rgb.rows,
-                                           v.cam.camera.width, v.cam.camera.height));
+      throw std::runtime_error(v.image + F(": image is %dx%d, the camera's are %dx%d", rgb.cols,
+                                           rgb.rows, v.cam.camera.width, v.cam.camera.height));
     if (!opt.seg_dir.empty()) {
-      seg.push_back(ReadMask(opt.seg_dir + "/" + scene.id + "/" + fs::path(v.mask).filename().string(),
-                             v.cam.camera));
+      seg.push_back(ReadMask(
+          opt.seg_dir + "/" + scene.id + "/" + fs::path(v.mask).filename().string(), v.cam.camera));
       r.seg_thresholds.push_back(-1);
       r.noise_sigma.push_back(-1);
     } else {
@@ -521,7 +538,8 @@ SceneResult EvaluateScene(const DevScene& scene, const Options& opt, const std::
       SegmentParams soft_params = element_params;  // silhouettesegment soft-edges=true
       soft_params.soft_edges = true;
       segmenter.set_params(soft_params);
-      soft.push_back(segmenter.Segment(ImageView::FromMat(rgb)).mask);  // the hard mask (0/255; of a soft mask, its pixels >= 128)
+      soft.push_back(segmenter.Segment(ImageView::FromMat(rgb))
+                         .mask);  // the hard mask (0/255; of a soft mask, its pixels >= 128)
       r.seg_thresholds.push_back(s.threshold);
       r.noise_sigma.push_back(s.noise_sigma);
     }
@@ -533,12 +551,14 @@ SceneResult EvaluateScene(const DevScene& scene, const Options& opt, const std::
     r.paper_stats.push_back(CompareMasks(paper.back(), truth.back()));
     if (!own.empty()) {
       if (v.cam.index < 0 || v.cam.index >= static_cast<int>(own.size()))
-        throw std::runtime_error(opt.calib + ": no camera_" + std::to_string(v.cam.index) + " for " + v.image);
+        throw std::runtime_error(opt.calib + ": no camera_" + std::to_string(v.cam.index) +
+                                 " for " + v.image);
       own_cams.push_back(own[v.cam.index]);
     }
     if (!opt.image_dir.empty())
-      panels.push_back(ViewPanel(rgb, seg.back(), truth.back(),
-                                 F("%s %s IoU %.4f", v.cam.key.c_str(), v.cam.name.c_str(), r.seg_stats.back().iou)));
+      panels.push_back(ViewPanel(
+          rgb, seg.back(), truth.back(),
+          F("%s %s IoU %.4f", v.cam.key.c_str(), v.cam.name.c_str(), r.seg_stats.back().iou)));
     if (!opt.save_dir.empty()) {
       const fs::path d = fs::path(opt.save_dir) / scene.id;
       fs::create_directories(d);
@@ -565,45 +585,59 @@ void WriteJson(const Options& opt, const std::vector<SceneResult>& results) {
   cv::FileStorage js(opt.json_path, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
   if (!js.isOpened()) throw std::runtime_error(opt.json_path + ": cannot be written");
   js << "points" << static_cast<double>(opt.points) << "seed" << static_cast<double>(opt.seed);
-  js << "scenes" << "[";
+  js << "scenes"
+     << "[";
   for (const SceneResult& r : results) {
-    js << "{" << "id" << r.scene.id << "exact_mm3" << r.scene.exact_mm3 << "hull_mm3" << r.scene.hull_mm3;
-    js << "views" << "[";
+    js << "{"
+       << "id" << r.scene.id << "exact_mm3" << r.scene.exact_mm3 << "hull_mm3" << r.scene.hull_mm3;
+    js << "views"
+       << "[";
     for (size_t i = 0; i < r.scene.views.size(); ++i) {
       const MaskStats& s = r.seg_stats[i];
       const MaskStats& p = r.paper_stats[i];
-      js << "{" << "camera" << r.scene.views[i].cam.key << "name" << r.scene.views[i].cam.name
+      js << "{"
+         << "camera" << r.scene.views[i].cam.key << "name" << r.scene.views[i].cam.name
          << "area_true" << s.area_true << "area_seg" << s.area_seg << "iou" << s.iou << "area_error"
-         << s.area_error << "edge_offset_px" << s.edge_offset << "edge_error_px" << s.edge_error << "boundary_mean_px" << s.boundary_mean << "boundary_p95_px" << s.boundary_p95
-         << "boundary_max_px" << s.boundary_max << "paper_area" << p.area_seg << "paper_iou" << p.iou
-         << "}";
+         << s.area_error << "edge_offset_px" << s.edge_offset << "edge_error_px" << s.edge_error
+         << "boundary_mean_px" << s.boundary_mean << "boundary_p95_px" << s.boundary_p95
+         << "boundary_max_px" << s.boundary_max << "paper_area" << p.area_seg << "paper_iou"
+         << p.iou << "}";
     }
     js << "]";
-    js << "cameras" << "[";
+    js << "cameras"
+       << "[";
     for (const CameraRun& run : r.runs) {
       auto put = [&](const char* key, const Volume& v) {
-        js << key << "{" << "ok" << static_cast<int>(v.ok) << "volume_mm3" << v.v << "stderr_mm3" << v.se
-           << "points" << static_cast<double>(v.points) << "hit_fraction" << v.hit_fraction << "note"
-           << v.note << "}";
+        js << key << "{"
+           << "ok" << static_cast<int>(v.ok) << "volume_mm3" << v.v << "stderr_mm3" << v.se
+           << "points" << static_cast<double>(v.points) << "hit_fraction" << v.hit_fraction
+           << "note" << v.note << "}";
       };
-      js << "{" << "label" << run.label;
+      js << "{"
+         << "label" << run.label;
       put("true_masks", run.truth);
       put("segmented", run.seg);
       put("paper", run.paper);
       put("element", run.element);
       put("soft", run.soft);
-      js << "swap" << "[";
+      js << "swap"
+         << "[";
       for (size_t i = 0; i < run.swap.size(); ++i)
-        js << "{" << "ok" << static_cast<int>(run.swap[i].ok) << "volume_mm3" << run.swap[i].v << "stderr_mm3"
-           << run.swap[i].se << "delta_mm3" << run.swap_delta[i].v << "delta_stderr_mm3" << run.swap_delta[i].se
-           << "}";
+        js << "{"
+           << "ok" << static_cast<int>(run.swap[i].ok) << "volume_mm3" << run.swap[i].v
+           << "stderr_mm3" << run.swap[i].se << "delta_mm3" << run.swap_delta[i].v
+           << "delta_stderr_mm3" << run.swap_delta[i].se << "}";
       js << "]";
-      js << "grow" << "[";
+      js << "grow"
+         << "[";
       for (const Volume& v : run.grow)
-        js << "{" << "ok" << static_cast<int>(v.ok) << "volume_mm3" << v.v << "stderr_mm3" << v.se << "}";
-      js << "]" << "}";
+        js << "{"
+           << "ok" << static_cast<int>(v.ok) << "volume_mm3" << v.v << "stderr_mm3" << v.se << "}";
+      js << "]"
+         << "}";
     }
-    js << "]" << "}";
+    js << "]"
+       << "}";
   }
   js << "]";
 }
@@ -624,7 +658,8 @@ std::string Markdown(const Options& opt, const std::vector<SceneResult>& results
   }();
   P("## Setting");
   P("");
-  P(F("- Scenes: every entry of `ground_truth.json` with images and masks (%zu here); cameras matched to "
+  P(F("- Scenes: every entry of `ground_truth.json` with images and masks (%zu here); cameras "
+      "matched to "
       "images by the `camN` in the image name.",
       results.size()));
   if (!skipped.empty()) {
@@ -633,36 +668,58 @@ std::string Markdown(const Options& opt, const std::vector<SceneResult>& results
     P("- Not evaluated: " + list + ".");
   }
   P(opt.seg_dir.empty()
-        ? F("- Segmentation: lib's `Segmenter` on the BGR frames with the scene camera's empty-belt image as "
-            "reference, at silhouettesegment's defaults (method iterative, blur %d, open %d, close %d, "
-            "noise-factor %g, keep-largest %s, fill-holes %s): what `silhouettesegment background=...` does.",
-            element_params.blur, element_params.open, element_params.close, element_params.noise_factor,
-            element_params.keep_largest ? "true" : "false", element_params.fill_holes ? "true" : "false")
+        ? F("- Segmentation: lib's `Segmenter` on the BGR frames with the scene camera's "
+            "empty-belt image as "
+            "reference, at silhouettesegment's defaults (method iterative, blur %d, open %d, close "
+            "%d, "
+            "noise-factor %g, keep-largest %s, fill-holes %s): what `silhouettesegment "
+            "background=...` does.",
+            element_params.blur, element_params.open, element_params.close,
+            element_params.noise_factor, element_params.keep_largest ? "true" : "false",
+            element_params.fill_holes ? "true" : "false")
         : "- Segmentation: masks read from `" + opt.seg_dir + "` (`--segmented-masks`).");
-  P(F("- Soft edges (comparison): the same segmentation with `soft-edges=true`, each mask read through "
-      "`SubpixelView` (bilinear coverage at the projected point, inside from one half) on a %dx finer grid, in "
-      "its own tight box. The dense hull of ground_truth.json is carved from pixel-centre masks, so it is the "
+  P(F("- Soft edges (comparison): the same segmentation with `soft-edges=true`, each mask read "
+      "through "
+      "`SubpixelView` (bilinear coverage at the projected point, inside from one half) on a %dx "
+      "finer grid, in "
+      "its own tight box. The dense hull of ground_truth.json is carved from pixel-centre masks, "
+      "so it is the "
       "reference of the hard masks; a sub-pixel outline aims at the object's own cones instead.",
       kSubpixelFactor));
-  P("- Paper's pipeline (comparison): the same `Segmenter` without a reference: grey, Gaussian, isodata "
+  P("- Paper's pipeline (comparison): the same `Segmenter` without a reference: grey, Gaussian, "
+    "isodata "
     "threshold, opening then closing.");
-  P("- Per view: IoU with the true mask; boundary distance = distance (px, Euclidean) from each boundary "
-    "pixel (a mask pixel with a 4-neighbour outside) of one mask to the nearest boundary pixel of the other, "
-    "both ways, pooled: mean and 95th percentile; signed area error (segmented - true) / true, and the same as a mean edge offset: the area difference "
-    "divided by the true outline's length (px, + = outwards); edge error: the pixels where the masks differ divided "
-    "by that length (px), the mean absolute displacement of the outline below the pixel grid's 1 px steps.");
-  P(F("- Volumes: `EstimateVolume`, Sobol' points with Owen scrambling, 8 randomizations, %llu points, seed "
-      "%llu. The true, segmented and swapped sets of one scene and one camera set share one box (the union of "
-      "their tight boxes) and the same points, so their differences come only from the pixels where the masks "
-      "differ. Largest relative standard error of any volume below: %.4f %%; a difference between two volumes "
+  P("- Per view: IoU with the true mask; boundary distance = distance (px, Euclidean) from each "
+    "boundary "
+    "pixel (a mask pixel with a 4-neighbour outside) of one mask to the nearest boundary pixel of "
+    "the other, "
+    "both ways, pooled: mean and 95th percentile; signed area error (segmented - true) / true, and "
+    "the same as a mean edge offset: the area difference "
+    "divided by the true outline's length (px, + = outwards); edge error: the pixels where the "
+    "masks differ divided "
+    "by that length (px), the mean absolute displacement of the outline below the pixel grid's 1 "
+    "px steps.");
+  P(F("- Volumes: `EstimateVolume`, Sobol' points with Owen scrambling, 8 randomizations, %llu "
+      "points, seed "
+      "%llu. The true, segmented and swapped sets of one scene and one camera set share one box "
+      "(the union of "
+      "their tight boxes) and the same points, so their differences come only from the pixels "
+      "where the masks "
+      "differ. Largest relative standard error of any volume below: %.4f %%; a difference between "
+      "two volumes "
       "has at most the sum of their SEs.",
-      static_cast<unsigned long long>(opt.points), static_cast<unsigned long long>(opt.seed), 100 * rel_se_hint));
+      static_cast<unsigned long long>(opt.points), static_cast<unsigned long long>(opt.seed),
+      100 * rel_se_hint));
   P("- \"swap\": the true set with that one view's segmented mask: the volume error that view's "
-    "segmentation causes on its own, estimated directly as the volume it gains minus the volume it loses "
-    "(each region counted on its own in the same box, +- the sum of their SEs). \"1 px growth\": the true set with that view's true mask grown by one "
-    "pixel (4-neighbour dilation, an edge offset of about 0.9 px): the volume's sensitivity to that view's "
+    "segmentation causes on its own, estimated directly as the volume it gains minus the volume it "
+    "loses "
+    "(each region counted on its own in the same box, +- the sum of their SEs). \"1 px growth\": "
+    "the true set with that view's true mask grown by one "
+    "pixel (4-neighbour dilation, an edge offset of about 0.9 px): the volume's sensitivity to "
+    "that view's "
     "boundary, to read an edge offset as a volume error.");
-  P("- References: `visual_hull.volume_mm3` of ground_truth.json (dense carving of the true masks with the "
+  P("- References: `visual_hull.volume_mm3` of ground_truth.json (dense carving of the true masks "
+    "with the "
     "true cameras) and the exact volume of the object.");
   P(own.empty() ? "- Own calibration: not run (no `--calib`)."
                 : "- Own calibration: `" + fs::path(opt.calib).filename().string() +
@@ -672,10 +729,12 @@ std::string Markdown(const Options& opt, const std::vector<SceneResult>& results
   // Summary.
   P("## Summary");
   P("");
-  P("Volume error of the segmented masks (the product's measurement before adjustment), and of the true masks "
+  P("Volume error of the segmented masks (the product's measurement before adjustment), and of the "
+    "true masks "
     "(the floor of five-view silhouettes):");
   P("");
-  P("| scene | exact (cm^3) | hull (cm^3) | cameras | true masks vs hull (%) | segmented (cm^3) | vs hull (%) | "
+  P("| scene | exact (cm^3) | hull (cm^3) | cameras | true masks vs hull (%) | segmented (cm^3) | "
+    "vs hull (%) | "
     "vs exact (%) | paper's pipeline vs hull (%) |");
   P("| --- | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: |");
   std::vector<double> sum_abs(2, 0), sum_abs_exact(2, 0);
@@ -685,9 +744,10 @@ std::string Markdown(const Options& opt, const std::vector<SceneResult>& results
       const CameraRun& run = r.runs[k];
       const double hull = r.scene.hull_mm3;
       P("| " + r.scene.id + " | " + F("%.3f", r.scene.exact_mm3 / 1000) + " | " +
-        (hull > 0 ? F("%.3f", hull / 1000) : "n/a") + " | " + run.label + " | " + Rel(run.truth, hull) + " | " +
-        (run.seg.ok ? F("%.3f", run.seg.v / 1000) : "n/a") + " | " + Rel(run.seg, hull) + " | " +
-        Rel(run.seg, r.scene.exact_mm3) + " | " + Rel(run.paper, hull) + " |");
+        (hull > 0 ? F("%.3f", hull / 1000) : "n/a") + " | " + run.label + " | " +
+        Rel(run.truth, hull) + " | " + (run.seg.ok ? F("%.3f", run.seg.v / 1000) : "n/a") + " | " +
+        Rel(run.seg, hull) + " | " + Rel(run.seg, r.scene.exact_mm3) + " | " +
+        Rel(run.paper, hull) + " |");
       if (run.seg.ok && hull > 0) {
         sum_abs[k] += std::fabs(run.seg.v / hull - 1);
         sum_abs_exact[k] += std::fabs(run.seg.v / r.scene.exact_mm3 - 1);
@@ -698,7 +758,8 @@ std::string Markdown(const Options& opt, const std::vector<SceneResult>& results
   P("");
   for (size_t k = 0; k < 2; ++k) {
     if (count[k] == 0) continue;
-    P(F("- Mean absolute error of the segmented masks against the dense hull, %s: **%.2f %%** over %d scenes "
+    P(F("- Mean absolute error of the segmented masks against the dense hull, %s: **%.2f %%** over "
+        "%d scenes "
         "(issue #4: at most 2 %%, goal 0.5 %%); against the exact volume %.2f %%.",
         k == 0 ? "true cameras" : "own calibration", 100 * sum_abs[k] / count[k], count[k],
         100 * sum_abs_exact[k] / count[k]));
@@ -710,21 +771,27 @@ std::string Markdown(const Options& opt, const std::vector<SceneResult>& results
     P("## " + s.id + (s.object.empty() ? "" : " (" + s.object + ")"));
     P("");
     P(F("Exact volume %.3f cm^3; dense hull %s.", s.exact_mm3 / 1000,
-        s.hull_mm3 > 0 ? F("%.3f cm^3 (%s %% over exact)", s.hull_mm3 / 1000, Pct(s.hull_mm3 / s.exact_mm3 - 1).c_str()).c_str()
+        s.hull_mm3 > 0 ? F("%.3f cm^3 (%s %% over exact)", s.hull_mm3 / 1000,
+                           Pct(s.hull_mm3 / s.exact_mm3 - 1).c_str())
+                             .c_str()
                        : "not given"));
     P("");
     if (!r.image.empty()) {
       P("![" + s.id + ": segmented-only pixels red, true-only blue](images/" + r.image + ")");
       P("");
-      P("Segmented-only pixels red, true-only pixels blue; below each view, a 4x zoom of the 60 x 60 px window "
+      P("Segmented-only pixels red, true-only pixels blue; below each view, a 4x zoom of the 60 x "
+        "60 px window "
         "where the two masks differ most.");
       P("");
     }
-    P("Per view (segmented masks; the volume columns: swap that view's segmented mask alone into the true "
+    P("Per view (segmented masks; the volume columns: swap that view's segmented mask alone into "
+      "the true "
       "set, change against the true set):");
     P("");
-    std::string head = "| view | true px | segmented px | area error (%) | edge offset (px) | edge error (px) | IoU | "
-                       "boundary mean (px) | boundary p95 (px) | threshold |";
+    std::string head =
+        "| view | true px | segmented px | area error (%) | edge offset (px) | edge error (px) | "
+        "IoU | "
+        "boundary mean (px) | boundary p95 (px) | threshold |";
     std::string rule = "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |";
     for (const CameraRun& run : r.runs) {
       head += " swap, " + run.label + " (%) |";
@@ -737,16 +804,24 @@ std::string Markdown(const Options& opt, const std::vector<SceneResult>& results
     for (size_t i = 0; i < s.views.size(); ++i) {
       const MaskStats& m = r.seg_stats[i];
       std::string row = "| " + ViewLabel(s.views[i]) + F(" | %d | %d | ", m.area_true, m.area_seg) +
-                        Pct(m.area_error) + F(" | %+.3f | %.3f | %.4f | ", m.edge_offset, m.edge_error, m.iou) +
-                        (m.boundary_mean >= 0 ? F("%.3f | %.2f", m.boundary_mean, m.boundary_p95) : "n/a | n/a") +
-                        " | " + (r.seg_thresholds[i] >= 0 ? F("%.1f", r.seg_thresholds[i]) : "-") + " |";
+                        Pct(m.area_error) +
+                        F(" | %+.3f | %.3f | %.4f | ", m.edge_offset, m.edge_error, m.iou) +
+                        (m.boundary_mean >= 0 ? F("%.3f | %.2f", m.boundary_mean, m.boundary_p95)
+                                              : "n/a | n/a") +
+                        " | " + (r.seg_thresholds[i] >= 0 ? F("%.1f", r.seg_thresholds[i]) : "-") +
+                        " |";
       for (const CameraRun& run : r.runs)
-        row += " " + (run.swap_delta[i].ok && run.truth.ok
-                          ? Pct(run.swap_delta[i].v / run.truth.v, 3) + " +- " + F("%.3f", 100 * run.swap_delta[i].se / run.truth.v)
-                          : "n/a") +
+        row += " " +
+               (run.swap_delta[i].ok && run.truth.ok
+                    ? Pct(run.swap_delta[i].v / run.truth.v, 3) + " +- " +
+                          F("%.3f", 100 * run.swap_delta[i].se / run.truth.v)
+                    : "n/a") +
                " |";
       const CameraRun& first = r.runs.front();
-      row += " " + (first.grow[i].ok && first.truth.ok ? Pct(first.grow[i].v / first.truth.v - 1, 3) : "n/a") + " |";
+      row += " " +
+             (first.grow[i].ok && first.truth.ok ? Pct(first.grow[i].v / first.truth.v - 1, 3)
+                                                 : "n/a") +
+             " |";
       P(row);
     }
     // Sum of the swaps against the whole effect.
@@ -759,7 +834,8 @@ std::string Markdown(const Options& opt, const std::vector<SceneResult>& results
         sum += v.v / run.truth.v;
       }
       if (all)
-        P(F("\n%s: the single-view effects add up to %s %%; all segmented masks together give %s %% "
+        P(F("\n%s: the single-view effects add up to %s %%; all segmented masks together give %s "
+            "%% "
             "against the true masks.",
             run.label.c_str(), Pct(sum, 3).c_str(), Pct(run.seg.v / run.truth.v - 1, 3).c_str()));
     }
@@ -776,19 +852,22 @@ std::string Markdown(const Options& opt, const std::vector<SceneResult>& results
           {"segmented with soft-edges=true, sub-pixel test (`SubpixelView` x4)", &run.soft},
           {"paper's pipeline", &run.paper}};
       for (const auto& [name, v] : rows)
-        P(std::string("| ") + name + " | " + run.label + " | " + VolCell(*v) + " | " + Rel(*v, s.hull_mm3) +
-          " | " + Rel(*v, s.exact_mm3) + " | " + (v->ok ? F("%.3f", v->hit_fraction) : "n/a") + " |");
+        P(std::string("| ") + name + " | " + run.label + " | " + VolCell(*v) + " | " +
+          Rel(*v, s.hull_mm3) + " | " + Rel(*v, s.exact_mm3) + " | " +
+          (v->ok ? F("%.3f", v->hit_fraction) : "n/a") + " |");
     }
     P("");
     P("Paper's pipeline per view:");
     P("");
-    P("| view | threshold (grey) | pixels | area error (%) | IoU | boundary mean (px) | boundary p95 (px) |");
+    P("| view | threshold (grey) | pixels | area error (%) | IoU | boundary mean (px) | boundary "
+      "p95 (px) |");
     P("| --- | ---: | ---: | ---: | ---: | ---: | ---: |");
     for (size_t i = 0; i < s.views.size(); ++i) {
       const MaskStats& m = r.paper_stats[i];
-      P("| " + ViewLabel(s.views[i]) + F(" | %.1f | %d | ", r.paper_thresholds[i], m.area_seg) + Pct(m.area_error) +
-        F(" | %.4f | ", m.iou) +
-        (m.boundary_mean >= 0 ? F("%.2f | %.2f", m.boundary_mean, m.boundary_p95) : "n/a | n/a") + " |");
+      P("| " + ViewLabel(s.views[i]) + F(" | %.1f | %d | ", r.paper_thresholds[i], m.area_seg) +
+        Pct(m.area_error) + F(" | %.4f | ", m.iou) +
+        (m.boundary_mean >= 0 ? F("%.2f | %.2f", m.boundary_mean, m.boundary_p95) : "n/a | n/a") +
+        " |");
     }
     P("");
   }
@@ -796,12 +875,14 @@ std::string Markdown(const Options& opt, const std::vector<SceneResult>& results
   if (!own.empty() && !results.empty()) {
     P("## Own calibration against the true cameras");
     P("");
-    P("| camera | focal length (%) | principal point (px) | centre (mm) | rotation (deg) | RMS (px) |");
+    P("| camera | focal length (%) | principal point (px) | centre (mm) | rotation (deg) | RMS "
+      "(px) |");
     P("| --- | ---: | ---: | ---: | ---: | ---: |");
     for (const DevView& v : results.front().scene.views) {
       const Camera& t = v.cam.camera;
       const Camera& o = own[v.cam.index];
-      const double df = std::max(std::fabs(o.K(0, 0) / t.K(0, 0) - 1), std::fabs(o.K(1, 1) / t.K(1, 1) - 1));
+      const double df = std::max(std::fabs(o.K(0, 0) / t.K(0, 0) - 1),
+                                 std::fabs(o.K(1, 1) / t.K(1, 1) - 1));
       const double dc = std::hypot(o.K(0, 2) - t.K(0, 2), o.K(1, 2) - t.K(1, 2));
       P("| " + v.cam.key + " " + v.cam.name +
         F(" | %.3f | %.2f | %.2f | %.3f | %.3f |", 100 * df, dc, cv::norm(o.Centre() - t.Centre()),
@@ -817,7 +898,8 @@ int Run(const Options& opt) {
 
   std::vector<std::string> skipped;
   const std::vector<DevScene> scenes = LoadScenes(opt.dev, opt.only, &skipped);
-  for (const std::string& s : skipped) std::fprintf(stderr, "mcv-dev-report: skipped %s\n", s.c_str());
+  for (const std::string& s : skipped)
+    std::fprintf(stderr, "mcv-dev-report: skipped %s\n", s.c_str());
   std::vector<Camera> own;
   if (!opt.calib.empty()) own = LoadRig(opt.calib);
 

@@ -132,7 +132,8 @@ std::vector<Pair> ReadPairs(const Options& opt) {
     } catch (const mcv::FitInputError& e) {
       error = e.what();
     }
-    for (const std::string& s : skipped) std::fprintf(stderr, "mcv-fit-adjustment: %s\n", s.c_str());
+    for (const std::string& s : skipped)
+      std::fprintf(stderr, "mcv-fit-adjustment: %s\n", s.c_str());
     if (!error.empty()) Fail(error);
     measured.insert(measured.end(), more.begin(), more.end());
   }
@@ -145,7 +146,8 @@ std::vector<Pair> ReadPairs(const Options& opt) {
     for (const mcv::FitMeasurement& m : measured) {
       const auto it = truth.find(m.id);
       if (m.id.empty() || it == truth.end()) {
-        std::fprintf(stderr, "mcv-fit-adjustment: measurement of object %s has no reference, skipped\n",
+        std::fprintf(stderr,
+                     "mcv-fit-adjustment: measurement of object %s has no reference, skipped\n",
                      m.id.empty() ? "(no id)" : m.id.c_str());
         continue;
       }
@@ -155,9 +157,11 @@ std::vector<Pair> ReadPairs(const Options& opt) {
     if (measured.size() != refs.size())
       Fail("no object-id in the measurements and " + std::to_string(measured.size()) +
            " measurements for " + std::to_string(refs.size()) + " references");
-    for (size_t i = 0; i < refs.size(); ++i) pairs.push_back({refs[i].id, refs[i].true_volume_cm3, measured[i].volume_cm3});
+    for (size_t i = 0; i < refs.size(); ++i)
+      pairs.push_back({refs[i].id, refs[i].true_volume_cm3, measured[i].volume_cm3});
   }
-  if (pairs.size() < 2) Fail("need at least two measured references, have " + std::to_string(pairs.size()));
+  if (pairs.size() < 2)
+    Fail("need at least two measured references, have " + std::to_string(pairs.size()));
   return pairs;
 }
 
@@ -186,18 +190,22 @@ int Run(const Options& opt) {
   std::ostringstream out;
   out.precision(6);
   out << "{\"adjustment\":" << a << ",\"stderr\":" << se << ",\"method\":\"" << opt.method << "\""
-      << ",\"objects\":" << n << ",\"mean-ratio\":" << a_ratio << ",\"mean-ratio-stderr\":" << se_ratio
-      << ",\"least-squares\":" << a_ls << ",\"least-squares-stderr\":" << se_ls
+      << ",\"objects\":" << n << ",\"mean-ratio\":" << a_ratio
+      << ",\"mean-ratio-stderr\":" << se_ratio << ",\"least-squares\":" << a_ls
+      << ",\"least-squares-stderr\":"
+      << se_ls
       // One new object of the class: its ratio scatters by sd, plus the fit's own error.
-      << ",\"prediction-rel-error\":" << sd_ratio * std::sqrt(1 + 1.0 / n) / a_ratio << ",\"residuals\":[";
+      << ",\"prediction-rel-error\":" << sd_ratio * std::sqrt(1 + 1.0 / n) / a_ratio
+      << ",\"residuals\":[";
   double loo_sum = 0;
   for (size_t i = 0; i < n; ++i) {
     const Pair& p = pairs[i];
     const double fit = a * p.measured, loo = Fit(pairs, ls, i) * p.measured;
     loo_sum += std::abs(loo / p.truth - 1);
-    out << (i ? "," : "") << "{\"id\":\"" << p.id << "\",\"true\":" << p.truth << ",\"measured\":" << p.measured
-        << ",\"adjusted\":" << fit << ",\"rel-error\":" << fit / p.truth - 1
-        << ",\"loo-rel-error\":" << loo / p.truth - 1 << "}";
+    out << (i ? "," : "") << "{\"id\":\"" << p.id << "\",\"true\":" << p.truth
+        << ",\"measured\":" << p.measured << ",\"adjusted\":" << fit
+        << ",\"rel-error\":" << fit / p.truth - 1 << ",\"loo-rel-error\":" << loo / p.truth - 1
+        << "}";
   }
   out << "],\"loo-mean-abs-rel-error\":" << loo_sum / n << "}";
   std::printf("%s\n", out.str().c_str());

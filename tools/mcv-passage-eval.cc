@@ -52,13 +52,13 @@ namespace {
 struct Options {
   std::string dev;
   bool render = false;
-  bool exact_masks = true;   // --masks exact|segmented
-  bool soft_edges = true;    // segmented: silhouettesegment soft-edges
-  std::string only;          // render: run only the cases whose name contains it
+  bool exact_masks = true;  // --masks exact|segmented
+  bool soft_edges = true;   // segmented: silhouettesegment soft-edges
+  std::string only;         // render: run only the cases whose name contains it
   PassageParams passage;
   uint64_t points = 100000;
-  bool per_set = false;      // print each set's displacement error
-  bool diag = false;         // dev: the segmentation's mean boundary offset per camera and object
+  bool per_set = false;  // print each set's displacement error
+  bool diag = false;     // dev: the segmentation's mean boundary offset per camera and object
   std::string widths = "both";  // render: --width 640|1280|both
 };
 
@@ -176,7 +176,10 @@ double AnalyticPassageHull(const TruthObject& tr, const PassageResult& p) {
       const cv::Vec3d dir = y - c;
       const double s = std::max(0.0, -c.dot(dir) / dir.dot(dir));  // nearest point of the ray
       const cv::Vec3d q = c + s * dir;
-      if (q.dot(q) > 1) { inside = false; break; }
+      if (q.dot(q) > 1) {
+        inside = false;
+        break;
+      }
     }
     in += inside;
   }
@@ -209,11 +212,13 @@ void Report(const std::string& sequence, const std::vector<TrackedObject>& done,
         if (it == tr->position.end()) continue;
         const cv::Vec3d err = t.passage.displacement_mm[k] - (it->second - ref);
         if (per_set)
-          std::fprintf(stderr, "  %s set %3llu: d = (%8.3f %7.3f %6.3f) error (%6.3f %6.3f %6.3f) misfit %.4f\n",
-                       r.object.c_str(), (unsigned long long)t.passage.sets[k],
-                       t.passage.displacement_mm[k][0], t.passage.displacement_mm[k][1],
-                       t.passage.displacement_mm[k][2], err[0], err[1], err[2],
-                       k < t.passage.set_misfit.size() ? t.passage.set_misfit[k] : -1.0);
+          std::fprintf(
+              stderr,
+              "  %s set %3llu: d = (%8.3f %7.3f %6.3f) error (%6.3f %6.3f %6.3f) misfit %.4f\n",
+              r.object.c_str(), (unsigned long long)t.passage.sets[k],
+              t.passage.displacement_mm[k][0], t.passage.displacement_mm[k][1],
+              t.passage.displacement_mm[k][2], err[0], err[1], err[2],
+              k < t.passage.set_misfit.size() ? t.passage.set_misfit[k] : -1.0);
         sq += err.dot(err);
         mx = std::max(mx, cv::norm(err));
         n++;
@@ -228,14 +233,19 @@ void Report(const std::string& sequence, const std::vector<TrackedObject>& done,
     g_rows.push_back(r);
     const double em = r.exact > 0 ? 100 * (r.median / r.exact - 1) : 0;
     const double ep = r.exact > 0 ? 100 * (r.passage / r.exact - 1) : 0;
-    const std::string hull = r.analytic_hull > 0 ? std::to_string(100 * (r.analytic_hull / r.exact - 1)).substr(0, 5) : "-";
-    std::printf("| %s | %s | %.2f | %.2f | %+.2f | %s | %.2f ± %.2f | %+.2f | %d | %d | %.3f | %s | %.0f |%s%s\n",
-                r.sequence.c_str(), r.object.c_str(), r.exact / 1e3, r.median / 1e3, em, hull.c_str(),
-                r.passage / 1e3, r.passage_se / 1e3, ep, r.sets, r.views, r.residual,
-                r.true_align >= 0 ? (std::to_string(r.true_align).substr(0, 5) + " / " +
-                                     std::to_string(r.max_align).substr(0, 5)).c_str()
-                                  : "-",
-                1e3 * r.seconds, r.note.empty() ? "" : " ", r.note.c_str());
+    const std::string hull =
+        r.analytic_hull > 0 ? std::to_string(100 * (r.analytic_hull / r.exact - 1)).substr(0, 5)
+                            : "-";
+    std::printf(
+        "| %s | %s | %.2f | %.2f | %+.2f | %s | %.2f ± %.2f | %+.2f | %d | %d | %.3f | %s | %.0f "
+        "|%s%s\n",
+        r.sequence.c_str(), r.object.c_str(), r.exact / 1e3, r.median / 1e3, em, hull.c_str(),
+        r.passage / 1e3, r.passage_se / 1e3, ep, r.sets, r.views, r.residual,
+        r.true_align >= 0 ? (std::to_string(r.true_align).substr(0, 5) + " / " +
+                             std::to_string(r.max_align).substr(0, 5))
+                                .c_str()
+                          : "-",
+        1e3 * r.seconds, r.note.empty() ? "" : " ", r.note.c_str());
     std::fflush(stdout);
   }
 }
@@ -250,10 +260,11 @@ cv::Mat Read(const std::string& path, int flags) {
 
 void RunDev(const Options& opt) {
   const std::string dir = opt.dev;
-  const std::vector<devdata::DevCamera> cams =
-      devdata::LoadNamedCameras(dir + "/gt_cameras_seq.yml");
-  if (cams.size() < 5) throw std::runtime_error(dir + "/gt_cameras_seq.yml: no camera cam" +
-                                                std::to_string(cams.size()));
+  const std::vector<devdata::DevCamera> cams = devdata::LoadNamedCameras(dir +
+                                                                         "/gt_cameras_seq.yml");
+  if (cams.size() < 5)
+    throw std::runtime_error(dir + "/gt_cameras_seq.yml: no camera cam" +
+                             std::to_string(cams.size()));
   std::vector<std::string> names;  // "cam0_top": how the frames are filed
   std::vector<Camera> rig;
   std::vector<Segmenter> seg;
@@ -286,14 +297,17 @@ void RunDev(const Options& opt) {
     for (int i = 0; i < 5; ++i) {
       views[i].camera = rig[i];
       if (opt.diag) {
-        const cv::Mat label = Read(devdata::SequenceMask(dir, id, names[i], f), cv::IMREAD_UNCHANGED);
+        const cv::Mat label = Read(devdata::SequenceMask(dir, id, names[i], f),
+                                   cv::IMREAD_UNCHANGED);
         const cv::Mat rgb = Read(devdata::SequenceFrame(dir, id, names[i], f), cv::IMREAD_COLOR);
         const cv::Mat s = seg[i].Segment(ImageView::FromMat(rgb)).mask >= 128;
         for (size_t j = 0; j < truth.size(); ++j) {
           const cv::Mat own = (label & (1 << j)) != 0;
           const cv::Mat others = (label & ~(1 << j)) != 0;
           const cv::Rect r = cv::boundingRect(own);
-          if (r.area() == 0 || r.x < 8 || r.y < 8 || r.br().x > label.cols - 8 || r.br().y > label.rows - 8) continue;
+          if (r.area() == 0 || r.x < 8 || r.y < 8 || r.br().x > label.cols - 8 ||
+              r.br().y > label.rows - 8)
+            continue;
           cv::Mat region;
           cv::dilate(own, region, cv::Mat(), cv::Point(-1, -1), 12);
           cv::Mat near_other;
@@ -310,7 +324,8 @@ void RunDev(const Options& opt) {
         continue;
       }
       if (opt.exact_masks) {
-        const cv::Mat label = Read(devdata::SequenceMask(dir, id, names[i], f), cv::IMREAD_UNCHANGED);
+        const cv::Mat label = Read(devdata::SequenceMask(dir, id, names[i], f),
+                                   cv::IMREAD_UNCHANGED);
         views[i].mask = label != 0;
       } else {
         const cv::Mat rgb = Read(devdata::SequenceFrame(dir, id, names[i], f), cv::IMREAD_COLOR);
@@ -322,10 +337,11 @@ void RunDev(const Options& opt) {
   }
   if (opt.diag) {
     for (size_t j = 0; j < truth.size(); ++j) {
-      std::printf("%s: missed exact pixels / outline length, px, per camera:", truth[j].name.c_str());
+      std::printf("%s: missed exact pixels / outline length, px, per camera:",
+                  truth[j].name.c_str());
       for (int i = 0; i < 5; ++i)
-        std::printf(" %s %+.3f (%d)", names[i].c_str(), offset_n[j][i] ? offset_sum[j][i] / offset_n[j][i] : 0.0,
-                    offset_n[j][i]);
+        std::printf(" %s %+.3f (%d)", names[i].c_str(),
+                    offset_n[j][i] ? offset_sum[j][i] / offset_n[j][i] : 0.0, offset_n[j][i]);
       std::printf("\n");
     }
     return;
@@ -342,8 +358,8 @@ struct RenderCase {
   // The shape with its origin at `position` (and rotated by `angle_deg` of
   // rolling about the belt's y axis, 0 for objects fixed on the belt).
   std::function<std::shared_ptr<const Shape>(const cv::Vec3d& position, double roll_deg)> make;
-  double y_mm = 0;       // offset across the belt from the rig centre
-  double step_mm = 10;   // belt travel per set
+  double y_mm = 0;      // offset across the belt from the rig centre
+  double step_mm = 10;  // belt travel per set
   double roll_deg_per_mm = 0;
   cv::Vec3d colour = cv::Vec3d(0.03, 0.20, 0.75);
   // Ellipsoids: semi-axes, yaw (degrees); the solid rests on the belt.
@@ -377,7 +393,8 @@ void RunRender(const Options& opt, const RenderCase& rc, int width) {
   truth.rotation = Pose::FromYawRollPitch(rc.yaw_deg, 0, 0, {0, 0, 0}).R;
   g_rig = rig;
   Runner run(opt);
-  const double span = 200;  // travel from -span to +span around the rig centre (beyond: out of view)
+  const double span =
+      200;  // travel from -span to +span around the rig centre (beyond: out of view)
   uint64_t set = 0;
   for (double x = -span; x <= span + 1e-9; x += rc.step_mm, ++set) {
     const cv::Vec3d pos = centre + cv::Vec3d(x, rc.y_mm, 0);
@@ -407,8 +424,8 @@ void RunRender(const Options& opt, const RenderCase& rc, int width) {
   run.Finish();
   // The rendered sequence holds one object: keep only the first record
   // (a second one would be a segmentation fragment, reported as such).
-  Report(rc.name + " " + std::to_string(width) + (opt.exact_masks ? " exact" : " rendered"), run.done,
-         {truth}, run.seconds, opt.per_set);
+  Report(rc.name + " " + std::to_string(width) + (opt.exact_masks ? " exact" : " rendered"),
+         run.done, {truth}, run.seconds, opt.per_set);
 }
 
 std::vector<RenderCase> RenderCases() {
@@ -420,7 +437,8 @@ std::vector<RenderCase> RenderCases() {
   };
   auto ellipsoid = [](cv::Vec3d axes, double yaw) {
     return [axes, yaw](const cv::Vec3d& p, double roll) -> std::shared_ptr<const Shape> {
-      return MakeEllipsoid(Pose::FromYawRollPitch(yaw, 0, roll, p + cv::Vec3d(0, 0, axes[2])), axes);
+      return MakeEllipsoid(Pose::FromYawRollPitch(yaw, 0, roll, p + cv::Vec3d(0, 0, axes[2])),
+                           axes);
     };
   };
   RenderCase c;
@@ -433,16 +451,22 @@ std::vector<RenderCase> RenderCases() {
   c = {"ball r25 y+40 fast", ball(25), 40, 20};
   c.analytic = true, c.axes = {25, 25, 25};
   cases.push_back(c);
-  cases.push_back({"superquadric", [](const cv::Vec3d& p, double) -> std::shared_ptr<const Shape> {
-                     return MakeSuperquadric(Pose::FromYawRollPitch(20, 0, 0, p + cv::Vec3d(0, 0, 20)),
-                                             {32, 24, 20}, 0.6, 0.8);
-                   }, -30, 12});
-  cases.push_back({"potato mesh", [](const cv::Vec3d& p, double) -> std::shared_ptr<const Shape> {
+  cases.push_back({"superquadric",
+                   [](const cv::Vec3d& p, double) -> std::shared_ptr<const Shape> {
+                     return MakeSuperquadric(
+                         Pose::FromYawRollPitch(20, 0, 0, p + cv::Vec3d(0, 0, 20)), {32, 24, 20},
+                         0.6, 0.8);
+                   },
+                   -30, 12});
+  cases.push_back({"potato mesh",
+                   [](const cv::Vec3d& p, double) -> std::shared_ptr<const Shape> {
                      static const TriangleMesh mesh = MakeBumpyMesh(30, 0.18, 4, 7);
                      double zmin = 1e9;
                      for (const cv::Vec3d& v : mesh.vertices) zmin = std::min(zmin, v[2]);
-                     return MakeMesh(Pose::FromYawRollPitch(0, 0, 0, p + cv::Vec3d(0, 0, -zmin)), mesh);
-                   }, 20, 10});
+                     return MakeMesh(Pose::FromYawRollPitch(0, 0, 0, p + cv::Vec3d(0, 0, -zmin)),
+                                     mesh);
+                   },
+                   20, 10});
   cases.push_back({"rolling ellipsoid", ellipsoid({40, 28, 22}, 0), 0, 10, 1.2});
   return cases;
 }
@@ -477,8 +501,7 @@ Options ParseArgs(int argc, char** argv) {
     else if (a == "--known-motion") {  // mm per set (renders) along the belt
       opt.passage.known_motion = true;
       opt.passage.belt_velocity = cv::Vec3d(std::stod(next()), 0, 0);
-    }
-    else throw UsageError("");
+    } else throw UsageError("");
   }
   if (opt.dev.empty() && !opt.render) throw UsageError("");
   return opt;
@@ -486,7 +509,10 @@ Options ParseArgs(int argc, char** argv) {
 
 // The table on stdout: the development sequence, then the renders.
 int Run(const Options& opt) {
-  std::printf("| sequence | object | exact cm³ | set median cm³ | median error %% | exact passage hull %% | passage cm³ | passage error %% | sets | views | alignment residual mm | true alignment error rms / max mm | CPU ms | note\n");
+  std::printf(
+      "| sequence | object | exact cm³ | set median cm³ | median error %% | exact passage hull %% "
+      "| passage cm³ | passage error %% | sets | views | alignment residual mm | true alignment "
+      "error rms / max mm | CPU ms | note\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   if (!opt.dev.empty()) RunDev(opt);
   if (opt.render)

@@ -63,12 +63,13 @@ cv::Mat RenderBoard(const Camera& camera, const BoardSpec& board, const BoardPos
         const bool in_squares = a >= -1 && a <= board.cols - 1 && b >= -1 && b <= board.rows - 1;
         const bool front = normal.dot(ray.direction) < 0;
         value = (front && in_squares && BoardSpec::SquareIsBlack(a, b)) ? options.black
-                                                                       : options.white;
+                                                                        : options.white;
       }
     }
     cv::Vec3d belt_hit;
     // The board lying on the belt is on top of it (same plane).
-    if (options.draw_belt && IntersectPlane(ray, up, 0.0, &belt_hit) && cv::norm(belt_hit - ray.origin) < board_s - 1e-3)
+    if (options.draw_belt && IntersectPlane(ray, up, 0.0, &belt_hit) &&
+        cv::norm(belt_hit - ray.origin) < board_s - 1e-3)
       value = options.belt;
     return value;
   };

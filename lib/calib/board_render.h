@@ -12,16 +12,16 @@
 namespace mcv {
 
 struct BoardRenderOptions {
-  double margin_mm = 15;   // white card beyond the outer squares
-  int supersample = 4;     // rays per pixel side
-  double black = 25;       // grey levels of the print
+  double margin_mm = 15;  // white card beyond the outer squares
+  int supersample = 4;    // rays per pixel side
+  double black = 25;      // grey levels of the print
   double white = 215;
-  double belt = 38;        // the belt plane z = 0 (dark grey, as on the line)
+  double belt = 38;  // the belt plane z = 0 (dark grey, as on the line)
   // Draw the belt plane. Off for hand-held views taken with the camera off
   // the rig (intrinsics do not need the belt), where the board may be
   // anywhere in front of the camera.
   bool draw_belt = true;
-  double far = 12;         // rays that hit neither board nor belt
+  double far = 12;           // rays that hit neither board nor belt
   double noise_sigma = 1.0;  // Gaussian pixel noise, grey levels
   uint64_t seed = 1;
 };

@@ -36,12 +36,9 @@ int CalibrationFlags(DistortionModel model) {
   switch (model) {
     case DistortionModel::kNone:
       return cv::CALIB_FIX_K1 | cv::CALIB_FIX_K2 | cv::CALIB_FIX_K3 | cv::CALIB_ZERO_TANGENT_DIST;
-    case DistortionModel::kRadial:
-      return cv::CALIB_FIX_K3 | cv::CALIB_ZERO_TANGENT_DIST;
-    case DistortionModel::kStandard:
-      return 0;
-    case DistortionModel::kRational:
-      return cv::CALIB_RATIONAL_MODEL;
+    case DistortionModel::kRadial: return cv::CALIB_FIX_K3 | cv::CALIB_ZERO_TANGENT_DIST;
+    case DistortionModel::kStandard: return 0;
+    case DistortionModel::kRational: return cv::CALIB_RATIONAL_MODEL;
   }
   return 0;
 }
@@ -89,7 +86,8 @@ IntrinsicResult CalibrateIntrinsics(const std::vector<BoardView>& views, const B
     report.detection = v.detection;
     report.found = v.detection.found;
     report.used = report.found;
-    if (!report.found) report.reason = v.detection.note.empty() ? "board not found" : v.detection.note;
+    if (!report.found)
+      report.reason = v.detection.note.empty() ? "board not found" : v.detection.note;
     result.views.push_back(std::move(report));
   }
   const std::vector<cv::Point3f> object = board.ObjectPoints();
@@ -118,10 +116,9 @@ IntrinsicResult CalibrateIntrinsics(const std::vector<BoardView>& views, const B
     std::vector<cv::Mat> rvecs, tvecs;
     double rms = 0;
     try {
-      rms = cv::calibrateCamera(object_points, image_points, image_size, K, dist, rvecs, tvecs,
-                                flags,
-                                cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS,
-                                                 200, 1e-12));
+      rms = cv::calibrateCamera(
+          object_points, image_points, image_size, K, dist, rvecs, tvecs, flags,
+          cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 200, 1e-12));
     } catch (const cv::Exception& e) {
       throw CalibrateError(std::string("calibrateCamera failed: ") + e.what());
     }
@@ -186,8 +183,9 @@ ExtrinsicResult EstimateWorldFrame(const Detection& flat, const BoardSpec& board
   cv::Mat rvec, tvec;
   if (!cv::solvePnP(object, flat.corners, Km, dist, rvec, tvec, false, cv::SOLVEPNP_IPPE))
     throw CalibrateError(name + ": solvePnP failed on the flat board");
-  cv::solvePnPRefineLM(object, flat.corners, Km, dist, rvec, tvec,
-                       cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-12));
+  cv::solvePnPRefineLM(
+      object, flat.corners, Km, dist, rvec, tvec,
+      cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-12));
   cv::Mat Rm;
   cv::Rodrigues(rvec, Rm);
   ExtrinsicResult result;
@@ -197,8 +195,8 @@ ExtrinsicResult EstimateWorldFrame(const Detection& flat, const BoardSpec& board
   result.rms_px = ViewRms(object, flat.corners, rvec, tvec, Km, dist);
   const cv::Vec3d centre = -(result.R.t() * result.t);
   if (!(centre[2] > 0))
-    throw CalibrateError(name + ": the camera comes out below the belt (z = " + Fixed(centre[2], 1) +
-                         " mm); the board must lie printed face up");
+    throw CalibrateError(name + ": the camera comes out below the belt (z = " +
+                         Fixed(centre[2], 1) + " mm); the board must lie printed face up");
   return result;
 }
 
@@ -258,10 +256,8 @@ CameraCalibration CalibrateCameraFromFiles(const CameraInputs& inputs, const Boa
   for (const ViewReport& v : intr.views) {
     std::ostringstream line;
     line << "[" << label << "]   " << std::left << std::setw(24) << v.name << " ";
-    if (v.used)
-      line << "RMS " << Fixed(v.rms_px, 3) << " px";
-    else
-      line << "left out: " << v.reason;
+    if (v.used) line << "RMS " << Fixed(v.rms_px, 3) << " px";
+    else line << "left out: " << v.reason;
     say(line.str());
   }
   {
@@ -273,7 +269,8 @@ CameraCalibration CalibrateCameraFromFiles(const CameraInputs& inputs, const Boa
     say(line.str());
   }
 
-  if (inputs.extrinsic_file.empty()) throw CalibrateError(label + ": no belt image for the extrinsics");
+  if (inputs.extrinsic_file.empty())
+    throw CalibrateError(label + ": no belt image for the extrinsics");
   cv::Mat flat = cv::imread(inputs.extrinsic_file, cv::IMREAD_COLOR);
   if (flat.empty()) throw CalibrateError(inputs.extrinsic_file + ": not an image OpenCV can read");
   if (flat.size() != size)
@@ -281,7 +278,8 @@ CameraCalibration CalibrateCameraFromFiles(const CameraInputs& inputs, const Boa
                          std::to_string(flat.rows) + ", the board images " +
                          std::to_string(size.width) + "x" + std::to_string(size.height));
   const Detection flat_det = DetectBoard(flat, board);
-  out.extrinsics = EstimateWorldFrame(flat_det, board, intr.K, intr.distortion, inputs.extrinsic_file);
+  out.extrinsics = EstimateWorldFrame(flat_det, board, intr.K, intr.distortion,
+                                      inputs.extrinsic_file);
   if (keep_images) out.extrinsic_image = flat;
 
   Camera& cam = out.camera;
@@ -309,10 +307,8 @@ namespace {
 
 cv::Mat ToBgr(const cv::Mat& image) {
   cv::Mat out;
-  if (image.channels() == 1)
-    cv::cvtColor(image, out, cv::COLOR_GRAY2BGR);
-  else
-    out = image.clone();
+  if (image.channels() == 1) cv::cvtColor(image, out, cv::COLOR_GRAY2BGR);
+  else out = image.clone();
   return out;
 }
 
@@ -367,7 +363,8 @@ cv::Mat AnnotateWorldAxes(const cv::Mat& image, const BoardSpec& board, const De
     cv::polylines(out, line, false, axis.colour, 3 * scale, cv::LINE_AA, 4);
     cv::Point2d tip;
     camera.ImgFromWorld(axis.end * 1.12, &tip);
-    cv::putText(out, axis.label, cv::Point(static_cast<int>(tip.x) - 6 * scale, static_cast<int>(tip.y) + 6 * scale),
+    cv::putText(out, axis.label,
+                cv::Point(static_cast<int>(tip.x) - 6 * scale, static_cast<int>(tip.y) + 6 * scale),
                 cv::FONT_HERSHEY_SIMPLEX, 0.7 * scale, axis.colour, 2 * scale, cv::LINE_AA);
   }
   cv::circle(out, Fix(origin), 5 * scale * 16, {255, 255, 255}, -1, cv::LINE_AA, 4);

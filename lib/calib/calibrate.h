@@ -44,11 +44,11 @@ struct IntrinsicOptions {
 
 // One hand-held board view as it went through the calibration.
 struct ViewReport {
-  std::string name;         // file name, for messages
+  std::string name;  // file name, for messages
   bool found = false;
   bool used = false;
-  double rms_px = -1;       // reprojection RMS in the final calibration (or when rejected)
-  std::string reason;       // why left out
+  double rms_px = -1;  // reprojection RMS in the final calibration (or when rejected)
+  std::string reason;  // why left out
   Detection detection;
 };
 
@@ -58,8 +58,8 @@ struct IntrinsicResult {
   std::vector<double> distortion;  // 5 or 8 coefficients
   double rms_px = -1;              // over all corners of the used views
   int used = 0;
-  std::vector<ViewReport> views;   // every input view, in input order
-  int rounds = 0;                  // calibrations run (1 + outliers removed)
+  std::vector<ViewReport> views;  // every input view, in input order
+  int rounds = 0;                 // calibrations run (1 + outliers removed)
 };
 
 // A board view given to CalibrateIntrinsics: name and detection.
@@ -78,7 +78,7 @@ IntrinsicResult CalibrateIntrinsics(const std::vector<BoardView>& views, const B
 struct ExtrinsicResult {
   cv::Matx33d R = cv::Matx33d::eye();  // cam_from_world
   cv::Vec3d t;
-  double rms_px = -1;                 // reprojection RMS of the flat view
+  double rms_px = -1;  // reprojection RMS of the flat view
   Detection detection;
 };
 
@@ -98,7 +98,7 @@ double ReprojectionRms(const Camera& camera, const BoardSpec& board,
 using ProgressFn = std::function<void(const std::string&)>;
 
 struct CameraInputs {
-  std::string label;                        // e.g. "cam0", for messages
+  std::string label;  // e.g. "cam0", for messages
   std::vector<std::string> intrinsic_files;
   std::string extrinsic_file;
 };

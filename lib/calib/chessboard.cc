@@ -119,7 +119,8 @@ cv::Matx33d GridHomography(const BoardSpec& board, const std::vector<cv::Point2f
   std::vector<cv::Point2f> grid;
   grid.reserve(corners.size());
   for (int r = 0; r < board.rows; ++r)
-    for (int c = 0; c < board.cols; ++c) grid.emplace_back(static_cast<float>(c), static_cast<float>(r));
+    for (int c = 0; c < board.cols; ++c)
+      grid.emplace_back(static_cast<float>(c), static_cast<float>(r));
   const cv::Mat Hm = cv::findHomography(grid, corners, 0);
   return Hm.empty() ? cv::Matx33d::zeros() : cv::Matx33d(Hm);
 }
@@ -167,10 +168,27 @@ std::string PatternContinues(const cv::Mat& image, const BoardSpec& board,
     for (int k = 0; k < n; ++k) {
       int a, b;
       double c, r;
-      if (side == 0) { a = -1; b = k - 1; c = -d; r = b + 0.5; }
-      else if (side == 1) { a = board.cols - 1; b = k - 1; c = board.cols - 1 + d; r = b + 0.5; }
-      else if (side == 2) { a = k - 1; b = -1; c = a + 0.5; r = -d; }
-      else { a = k - 1; b = board.rows - 1; c = a + 0.5; r = board.rows - 1 + d; }
+      if (side == 0) {
+        a = -1;
+        b = k - 1;
+        c = -d;
+        r = b + 0.5;
+      } else if (side == 1) {
+        a = board.cols - 1;
+        b = k - 1;
+        c = board.cols - 1 + d;
+        r = b + 0.5;
+      } else if (side == 2) {
+        a = k - 1;
+        b = -1;
+        c = a + 0.5;
+        r = -d;
+      } else {
+        a = k - 1;
+        b = board.rows - 1;
+        c = a + 0.5;
+        r = board.rows - 1 + d;
+      }
       if (BoardSpec::SquareIsBlack(a, b)) continue;
       const double m = SampleAt(grey, H, c, r);
       if (std::isnan(m)) continue;
@@ -258,13 +276,16 @@ Detection DetectBoard(const cv::Mat& image, const BoardSpec& board, Detector det
     // scale * i + (scale - 1) / 2), then sub-pixel refinement there. The
     // window must stay inside the squares next to each corner: a bit over a
     // third of the shortest corner spacing.
-    for (cv::Point2f& p : corners) p = p * static_cast<float>(scale) + cv::Point2f(0.5f, 0.5f) * static_cast<float>(scale - 1);
+    for (cv::Point2f& p : corners)
+      p = p * static_cast<float>(scale) + cv::Point2f(0.5f, 0.5f) * static_cast<float>(scale - 1);
     double spacing = 1e9;
     for (int r = 0; r < board.rows; ++r)
       for (int c = 0; c < board.cols; ++c) {
         const cv::Point2f p = corners[r * board.cols + c];
-        if (c + 1 < board.cols) spacing = std::min(spacing, cv::norm(corners[r * board.cols + c + 1] - p));
-        if (r + 1 < board.rows) spacing = std::min(spacing, cv::norm(corners[(r + 1) * board.cols + c] - p));
+        if (c + 1 < board.cols)
+          spacing = std::min(spacing, cv::norm(corners[r * board.cols + c + 1] - p));
+        if (r + 1 < board.rows)
+          spacing = std::min(spacing, cv::norm(corners[(r + 1) * board.cols + c] - p));
       }
     const int half = std::clamp(static_cast<int>(spacing * 0.35), 2, 11);
     cv::cornerSubPix(grey, corners, cv::Size(half, half), cv::Size(-1, -1),

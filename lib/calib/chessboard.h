@@ -38,9 +38,9 @@ struct BoardSpec {
 BoardSpec ParseBoardSize(const std::string& text, double square_mm);
 
 enum class Detector {
-  kClassic,   // findChessboardCorners + cornerSubPix
+  kClassic,      // findChessboardCorners + cornerSubPix
   kSectorBased,  // findChessboardCornersSB
-  kAuto,      // classic first, sector-based when the classic one fails
+  kAuto,         // classic first, sector-based when the classic one fails
 };
 
 struct Detection {
@@ -56,7 +56,7 @@ struct Detection {
   // Colour score in [-1, 1]: +1 when every inner square is where the board's
   // colouring puts it, after reordering.
   double orientation_score = 0;
-  std::string note;  // why not found / why not verified
+  std::string note;      // why not found / why not verified
   std::string detector;  // which detector found it
 };
 

@@ -35,11 +35,12 @@ VolumeEstimate EstimateVolumeAdaptive(const std::vector<View>& views, const Box&
   double volume = wv_sum / w_sum, se = std::sqrt(w2se2_sum) / w_sum;
   while (relative(volume, se) > target_rel_error && points < max_points) {
     // Points to reach the target at this rate, from the error so far.
-    const double wanted = double(points) * std::pow(relative(volume, se) / target_rel_error, 1 / rate);
+    const double wanted = double(points) *
+                          std::pow(relative(volume, se) / target_rel_error, 1 / rate);
     const double total = std::min(1.1 * wanted, 1e18);
     uint64_t next = total > double(points) ? static_cast<uint64_t>(total) - points : 0;
-    next = std::max(next, points);       // at least double what is there
-    next = std::min(next, 8 * points);   // a noisy early error must not overshoot wildly
+    next = std::max(next, points);      // at least double what is there
+    next = std::min(next, 8 * points);  // a noisy early error must not overshoot wildly
     next = std::min(next, max_points - points);
     if (next == 0) break;
     EstimatorParams p = params;

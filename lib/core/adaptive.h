@@ -11,8 +11,8 @@
 namespace mcv {
 
 struct AdaptiveInfo {
-  int batches = 0;          // EstimateVolume calls
-  bool reached = false;     // the target was met (else max_points stopped it)
+  int batches = 0;       // EstimateVolume calls
+  bool reached = false;  // the target was met (else max_points stopped it)
 };
 
 // Batch 0 is EstimateVolume(views, box, params) (params.points points, the

@@ -41,7 +41,8 @@ void DrawBox(const View& view, const Box& box, const cv::Rect& tile, const cv::S
 void RenderAnnotation(const std::vector<View>& views, const std::vector<std::string>& names,
                       const std::vector<MeasurementRecord>& records, cv::Mat& canvas) {
   canvas.setTo(cv::Scalar(40, 40, 40, 255));
-  const std::vector<cv::Rect> tiles = AnnotationTiles(static_cast<int>(views.size()), canvas.size());
+  const std::vector<cv::Rect> tiles = AnnotationTiles(static_cast<int>(views.size()),
+                                                      canvas.size());
   const cv::Scalar green(80, 220, 80, 255), orange(0, 160, 255, 255), white(255, 255, 255, 255);
   for (size_t v = 0; v < views.size(); ++v) {
     const cv::Rect& tile = tiles[v];

@@ -20,7 +20,8 @@ namespace {
 
 cv::Rect MaskRect(const View& view, int index) {
   if (view.mask.empty() || view.mask.type() != CV_8UC1)
-    throw BoundsError("view " + std::to_string(index) + ": mask missing or not 8-bit single-channel");
+    throw BoundsError("view " + std::to_string(index) +
+                      ": mask missing or not 8-bit single-channel");
   const cv::Rect r = MaskBoundingRect(view.mask);
   if (r.area() == 0) throw BoundsError("view " + std::to_string(index) + ": empty silhouette");
   return r;
@@ -86,10 +87,8 @@ void OutlinePixelsWholeFrame(const cv::Mat& mask, bool hull_only, std::vector<cv
   for (const auto& c : contours) all.insert(all.end(), c.begin(), c.end());
   pixels->clear();
   if (all.empty()) return;
-  if (hull_only)
-    cv::convexHull(all, *pixels);
-  else
-    *pixels = all;
+  if (hull_only) cv::convexHull(all, *pixels);
+  else *pixels = all;
 }
 
 // Pixel -> undistorted normalized image coordinates.
@@ -173,10 +172,8 @@ void AddSilhouetteCone(const View& view, const MaskExtent* extent, int index,
                        std::vector<HalfSpace>* octagon, std::vector<HalfSpace>* planes) {
   const Camera& cam = view.camera;
   thread_local std::vector<cv::Point> outline;
-  if (extent)
-    OutlinePixels(view.mask, *extent, !cam.HasDistortion(), &outline);
-  else
-    OutlinePixelsWholeFrame(view.mask, !cam.HasDistortion(), &outline);
+  if (extent) OutlinePixels(view.mask, *extent, !cam.HasDistortion(), &outline);
+  else OutlinePixelsWholeFrame(view.mask, !cam.HasDistortion(), &outline);
   if (outline.empty()) throw BoundsError("view " + std::to_string(index) + ": empty silhouette");
   // The pixels' square corners, in normalized coordinates.
   thread_local std::vector<cv::Point2d> pts;
@@ -245,8 +242,8 @@ bool VertexBounds(const std::vector<HalfSpace>& planes, cv::Vec3d* lo_out, cv::V
         if (std::abs(det) < 1e-12) continue;
         // Cramer's rule in cross-product form.
         const cv::Vec3d x = (planes[i].d * planes[j].n.cross(planes[k].n) +
-                             planes[j].d * planes[k].n.cross(planes[i].n) +
-                             planes[k].d * nij) / det;
+                             planes[j].d * planes[k].n.cross(planes[i].n) + planes[k].d * nij) /
+                            det;
         bool feasible = true;
         const double x_norm = cv::norm(x);
         for (size_t m = 0; m < n && feasible; ++m) {
@@ -331,8 +328,7 @@ int FindTopView(const std::vector<View>& views) {
 }
 
 Box PaperBox(const std::vector<View>& views, int top) {
-  if (top < 0 || top >= static_cast<int>(views.size()))
-    throw BoundsError("paper box: no top view");
+  if (top < 0 || top >= static_cast<int>(views.size())) throw BoundsError("paper box: no top view");
   Box box;
   {
     const View& v = views[top];
@@ -342,8 +338,8 @@ Box PaperBox(const std::vector<View>& views, int top) {
     const double v0 = r.y - 0.5, v1 = r.y + r.height - 0.5;
     box.x_l = box.y_l = std::numeric_limits<double>::infinity();
     box.x_u = box.y_u = -std::numeric_limits<double>::infinity();
-    for (const cv::Point2d& px : {cv::Point2d(u0, v0), cv::Point2d(u1, v0), cv::Point2d(u0, v1),
-                                  cv::Point2d(u1, v1)}) {
+    for (const cv::Point2d& px :
+         {cv::Point2d(u0, v0), cv::Point2d(u1, v0), cv::Point2d(u0, v1), cv::Point2d(u1, v1)}) {
       cv::Vec3d hit;
       if (!IntersectPlane(v.camera.WorldRayFromImg(px), {0, 0, 1}, 0, &hit))
         throw BoundsError("paper box: the top view's rectangle does not reach the belt");
@@ -436,8 +432,10 @@ Box TightBoxOf(const std::vector<View>& views, const std::vector<MaskExtent>* ex
         if (!vertex_box()) return Box();
         for (int b = 0; b < 3; ++b)
           if (hi[b] > 0.999 * kFar || lo[b] < -0.999 * kFar)
-            throw BoundsError("tight box: the views do not enclose the object (unbounded along "
-                              "axis " + std::string(1, "xyz"[b]) + ")");
+            throw BoundsError(
+                "tight box: the views do not enclose the object (unbounded along "
+                "axis " +
+                std::string(1, "xyz"[b]) + ")");
       }
   if (!have_vertex_box) {
     lo = cv::Vec3d(-kFar, -kFar, -kFar);

@@ -25,9 +25,9 @@ std::string Message(const std::string& file, const std::string& key, const std::
 }
 
 // Limits of what can be a camera of a belt rig (ValidateCamera).
-constexpr int kMaxImageSide = 32768;           // px
-constexpr double kMinFieldOfView = 0.01;       // rad across the larger image side (0.57 deg)
-constexpr double kMaxCentreDistanceMm = 1e6;   // a camera within 1 km of the world origin
+constexpr int kMaxImageSide = 32768;          // px
+constexpr double kMinFieldOfView = 0.01;      // rad across the larger image side (0.57 deg)
+constexpr double kMaxCentreDistanceMm = 1e6;  // a camera within 1 km of the world origin
 
 std::string Num(double v) {
   std::ostringstream out;
@@ -56,7 +56,8 @@ cv::Mat ReadMatrix(const cv::FileNode& parent, const std::string& key, const std
   if (node.isMap()) {
     const cv::FileNode r = node["rows"], c = node["cols"], data = node["data"];
     if (!r.isInt() || !c.isInt())
-      throw CalibrationError(file, prefix + key, "is not a matrix (rows and cols must be whole numbers)");
+      throw CalibrationError(file, prefix + key,
+                             "is not a matrix (rows and cols must be whole numbers)");
     const int nr = static_cast<int>(r), nc = static_cast<int>(c);
     if (nr < 1 || nc < 1 || nr > kMaxSide || nc > kMaxSide)
       throw CalibrationError(file, prefix + key,
@@ -67,8 +68,9 @@ cv::Mat ReadMatrix(const cv::FileNode& parent, const std::string& key, const std
                              "is not a matrix (its data must hold rows x cols = " +
                                  std::to_string(nr * nc) + " values)");
   } else if (node.isSeq() && node.size() > static_cast<size_t>(kMaxSide * kMaxSide)) {
-    throw CalibrationError(file, prefix + key, "holds " + std::to_string(node.size()) +
-                                                   " values: more than any calibration matrix");
+    throw CalibrationError(
+        file, prefix + key,
+        "holds " + std::to_string(node.size()) + " values: more than any calibration matrix");
   }
   cv::Mat m;
   try {
@@ -102,7 +104,8 @@ int ReadInt(const cv::FileNode& parent, const std::string& key, const std::strin
             const std::string& prefix) {
   const cv::FileNode node = parent[key];
   if (node.empty() || node.isNone()) throw CalibrationError(file, prefix + key, "missing");
-  if (!node.isInt() && !node.isReal()) throw CalibrationError(file, prefix + key, "is not a number");
+  if (!node.isInt() && !node.isReal())
+    throw CalibrationError(file, prefix + key, "is not a number");
   const double v = node.real();
   if (v != std::floor(v)) throw CalibrationError(file, prefix + key, "is not a whole number");
   if (!(v >= -kMaxImageSide && v <= kMaxImageSide)) {
@@ -156,8 +159,12 @@ std::string DistortionProblem(const Camera& cam) {
       const double r = cv::norm(d - cam.Distort(cv::Point2d(0, 0)));
       // The Jacobian of the model at x, by central differences.
       const double e = 1e-6 * std::max(1e-3, cv::norm(ideal));
-      const cv::Point2d dx = (cam.Distort(x + cv::Point2d(e, 0)) - cam.Distort(x - cv::Point2d(e, 0))) / (2 * e);
-      const cv::Point2d dy = (cam.Distort(x + cv::Point2d(0, e)) - cam.Distort(x - cv::Point2d(0, e))) / (2 * e);
+      const cv::Point2d dx = (cam.Distort(x + cv::Point2d(e, 0)) -
+                              cam.Distort(x - cv::Point2d(e, 0))) /
+                             (2 * e);
+      const cv::Point2d dy = (cam.Distort(x + cv::Point2d(0, e)) -
+                              cam.Distort(x - cv::Point2d(0, e))) /
+                             (2 * e);
       const double det = dx.x * dy.y - dx.y * dy.x;
       std::ostringstream where;
       where << " on the way to pixel (" << px.x << ", " << px.y << ")";
@@ -205,10 +212,11 @@ void ValidatePlausible(const Camera& cam, const std::string& source, const KeyNa
                                " px differ more than ten-fold (pixels are not that oblong)");
   if (!(std::abs(skew) <= fx))
     throw CalibrationError(source, name("camera_matrix"),
-                           "skew " + Num(skew) + " is larger than the focal length fx = " + Num(fx) +
-                               " (image axes less than 45 degrees apart)");
+                           "skew " + Num(skew) + " is larger than the focal length fx = " +
+                               Num(fx) + " (image axes less than 45 degrees apart)");
   const double cx = cam.K(0, 2), cy = cam.K(1, 2);
-  if (!(cx >= -cam.width && cx <= 2.0 * cam.width) || !(cy >= -cam.height && cy <= 2.0 * cam.height))
+  if (!(cx >= -cam.width && cx <= 2.0 * cam.width) ||
+      !(cy >= -cam.height && cy <= 2.0 * cam.height))
     throw CalibrationError(source, name("camera_matrix"),
                            "principal point (" + Num(cx) + ", " + Num(cy) +
                                ") px lies more than an image away from the " +
@@ -216,9 +224,9 @@ void ValidatePlausible(const Camera& cam, const std::string& source, const KeyNa
                                " image");
   const cv::Vec3d centre = cam.Centre();
   if (!(cv::norm(centre) <= kMaxCentreDistanceMm))
-    throw CalibrationError(source, name("translation_vector"),
-                           "puts the camera " + Num(cv::norm(centre)) +
-                               " mm from the world origin (at most 1 km)");
+    throw CalibrationError(
+        source, name("translation_vector"),
+        "puts the camera " + Num(cv::norm(centre)) + " mm from the world origin (at most 1 km)");
   if (cam.HasDistortion()) {
     const std::string bad = DistortionProblem(cam);
     if (!bad.empty()) throw CalibrationError(source, name("distortion_coefficients"), bad);
@@ -229,8 +237,10 @@ void ValidatePlausible(const Camera& cam, const std::string& source, const KeyNa
 // before caps); the checks that need it wait for ValidateInlineCamera.
 void ValidateKeys(const Camera& cam, const std::string& source, const KeyName& name,
                   bool size_known = true) {
-  if (size_known && cam.width <= 0) throw CalibrationError(source, name("image_width"), "must be positive");
-  if (size_known && cam.height <= 0) throw CalibrationError(source, name("image_height"), "must be positive");
+  if (size_known && cam.width <= 0)
+    throw CalibrationError(source, name("image_width"), "must be positive");
+  if (size_known && cam.height <= 0)
+    throw CalibrationError(source, name("image_height"), "must be positive");
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) {
       if (!std::isfinite(cam.K(r, c)))
@@ -245,12 +255,13 @@ void ValidateKeys(const Camera& cam, const std::string& source, const KeyName& n
                            "must be upper triangular with a last row of 0 0 1");
   const size_t n = cam.distortion.size();
   if (!(n == 0 || n == 4 || n == 5 || n == 8 || n == 12 || n == 14))
-    throw CalibrationError(source, name("distortion_coefficients"),
-                           "has " + std::to_string(n) +
-                               " coefficients; OpenCV's model takes 4, 5, 8, 12 or 14");
+    throw CalibrationError(
+        source, name("distortion_coefficients"),
+        "has " + std::to_string(n) + " coefficients; OpenCV's model takes 4, 5, 8, 12 or 14");
   for (double c : cam.distortion)
     if (!std::isfinite(c))
-      throw CalibrationError(source, name("distortion_coefficients"), "holds a value that is not finite");
+      throw CalibrationError(source, name("distortion_coefficients"),
+                             "holds a value that is not finite");
   const cv::Matx33d should_be_eye = cam.R * cam.R.t();
   double worst = 0;
   for (int r = 0; r < 3; ++r)
@@ -265,7 +276,8 @@ void ValidateKeys(const Camera& cam, const std::string& source, const KeyName& n
     throw CalibrationError(source, name("rotation_matrix"), "is a reflection (determinant -1)");
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(cam.t[i]))
-      throw CalibrationError(source, name("translation_vector"), "holds a value that is not finite");
+      throw CalibrationError(source, name("translation_vector"),
+                             "holds a value that is not finite");
   if (size_known) ValidatePlausible(cam, source, name);
 }
 
@@ -368,14 +380,16 @@ void WriteCamera(cv::FileStorage& fs, const Camera& cam) {
 // dropped and Windows line ends are read as plain ones.
 std::string ReadText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in.good()) throw CalibrationError(path, "", "cannot be opened (no such file, or not readable)");
+  if (!in.good())
+    throw CalibrationError(path, "", "cannot be opened (no such file, or not readable)");
   std::ostringstream bytes;
   bytes << in.rdbuf();
   if (in.bad()) throw CalibrationError(path, "", "cannot be read");
   std::string text = bytes.str();
   if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
-    throw CalibrationError(path, "", "is empty: a calibration file is OpenCV FileStorage YAML, XML or JSON");
+    throw CalibrationError(path, "",
+                           "is empty: a calibration file is OpenCV FileStorage YAML, XML or JSON");
   for (size_t i = 0; i < text.size(); ++i) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
     if (c == 0 || (c < 0x20 && c != '\t' && c != '\n' && c != '\r' && c != '\f')) {
@@ -433,8 +447,8 @@ cv::FileStorage OpenRead(const std::string& path, const std::string& map_prefix 
       if (!fs.open(path, cv::FileStorage::READ) || !fs.isOpened())
         throw CalibrationError(path, "", "is not a readable compressed OpenCV FileStorage file");
     } catch (const cv::Exception& e) {
-      throw CalibrationError(path, "", "is not a readable compressed OpenCV FileStorage file (" +
-                                           e.err + ")");
+      throw CalibrationError(
+          path, "", "is not a readable compressed OpenCV FileStorage file (" + e.err + ")");
     }
     if (!fs.root().isMap()) throw CalibrationError(path, "", "holds no map of calibration keys");
     RefuseRepeatedKeys(fs.root(), path, "", map_prefix);
@@ -444,20 +458,22 @@ cv::FileStorage OpenRead(const std::string& path, const std::string& map_prefix 
   cv::FileStorage fs;
   try {
     if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY) || !fs.isOpened())
-      throw CalibrationError(path, "", std::string("is not an OpenCV FileStorage file (read as ") +
-                                           FormatName(text) + ")");
+      throw CalibrationError(
+          path, "",
+          std::string("is not an OpenCV FileStorage file (read as ") + FormatName(text) + ")");
   } catch (const cv::Exception& e) {
-    throw CalibrationError(path, "", std::string("is not a readable OpenCV FileStorage ") +
-                                         FormatName(text) + " file (" + e.err + ")");
+    throw CalibrationError(path, "",
+                           std::string("is not a readable OpenCV FileStorage ") + FormatName(text) +
+                               " file (" + e.err + ")");
   } catch (const CalibrationError&) {
     throw;
   } catch (const std::exception& e) {
     // OpenCV's parsers also fail with standard exceptions on some malformed text.
-    throw CalibrationError(path, "", std::string("is not a readable OpenCV FileStorage ") +
-                                         FormatName(text) + " file (" + e.what() + ")");
+    throw CalibrationError(path, "",
+                           std::string("is not a readable OpenCV FileStorage ") + FormatName(text) +
+                               " file (" + e.what() + ")");
   }
-  if (!fs.root().isMap())
-    throw CalibrationError(path, "", "holds no map of calibration keys");
+  if (!fs.root().isMap()) throw CalibrationError(path, "", "holds no map of calibration keys");
   RefuseRepeatedKeys(fs.root(), path, "", map_prefix);
   return fs;
 }
@@ -467,14 +483,15 @@ cv::FileStorage OpenRead(const std::string& path, const std::string& map_prefix 
 // leave a line without its rig.
 void WriteText(const std::string& path, const std::string& text) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw CalibrationError(path, "", std::string("cannot be written: ") + std::strerror(errno));
+  if (!f)
+    throw CalibrationError(path, "", std::string("cannot be written: ") + std::strerror(errno));
   const size_t wrote = std::fwrite(text.data(), 1, text.size(), f);
   int err = wrote == text.size() ? 0 : errno;
   if (std::fflush(f) != 0 && !err) err = errno;
   if (std::fclose(f) != 0 && !err) err = errno;
   if (wrote != text.size() || err)
-    throw CalibrationError(path, "", std::string("cannot be written: ") +
-                                         std::strerror(err ? err : EIO));
+    throw CalibrationError(path, "",
+                           std::string("cannot be written: ") + std::strerror(err ? err : EIO));
 }
 
 bool EndsWith(const std::string& path, const char* suffix) {
@@ -497,7 +514,8 @@ cv::FileStorage OpenWrite(const std::string& path) {
   cv::FileStorage fs;
   try {
     const bool opened = gz ? fs.open(path, cv::FileStorage::WRITE)
-                           : fs.open(path, cv::FileStorage::WRITE | cv::FileStorage::MEMORY | format);
+                           : fs.open(path,
+                                     cv::FileStorage::WRITE | cv::FileStorage::MEMORY | format);
     if (!opened || !fs.isOpened()) throw CalibrationError(path, "", "cannot be written");
   } catch (const cv::Exception& e) {
     throw CalibrationError(path, "", "cannot be written (" + e.err + ")");
@@ -514,9 +532,7 @@ CalibrationError::CalibrationError(const std::string& file, const std::string& k
                                    const std::string& what)
     : std::runtime_error(Message(file, key, what)), file_(file), key_(key) {}
 
-void ValidateCamera(const Camera& cam, const std::string& source) {
-  ValidateKeys(cam, source, "");
-}
+void ValidateCamera(const Camera& cam, const std::string& source) { ValidateKeys(cam, source, ""); }
 
 static Camera LoadCameraUnguarded(const std::string& path);
 static std::vector<Camera> LoadRigUnguarded(const std::string& path, const std::string& map_prefix);
@@ -536,8 +552,8 @@ auto Guarded(const std::string& path, const Read& read) -> decltype(read()) {
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const std::exception& e) {
-    throw CalibrationError(path, "", std::string("cannot be read as a calibration file (") +
-                                         e.what() + ")");
+    throw CalibrationError(path, "",
+                           std::string("cannot be read as a calibration file (") + e.what() + ")");
   }
 }
 
@@ -562,7 +578,8 @@ static Camera LoadCameraUnguarded(const std::string& path) {
   return ReadCamera(root, path, "");
 }
 
-static std::vector<Camera> LoadRigUnguarded(const std::string& path, const std::string& map_prefix) {
+static std::vector<Camera> LoadRigUnguarded(const std::string& path,
+                                            const std::string& map_prefix) {
   cv::FileStorage fs = OpenRead(path, map_prefix);
   const std::string& m = map_prefix;
   std::vector<Camera> cams;
@@ -583,8 +600,9 @@ static std::vector<Camera> LoadRigUnguarded(const std::string& path, const std::
         std::stoull(key.substr(m.size(), 18)) < cams.size())
       continue;
     throw CalibrationError(path, missing,
-                           "missing, but the file holds " + key + ": camera maps must be numbered " +
-                               m + "0, " + m + "1, ... without gaps");
+                           "missing, but the file holds " + key +
+                               ": camera maps must be numbered " + m + "0, " + m +
+                               "1, ... without gaps");
   }
   return cams;
 }
@@ -625,22 +643,24 @@ void FinishWrite(const std::string& path, cv::FileStorage& fs, size_t cameras, b
     throw CalibrationError(path, "", std::string("was not written whole: ") + e.what());
   }
   if (back != cameras)
-    throw CalibrationError(path, "", "was not written whole: " + std::to_string(back) + " of " +
-                                         std::to_string(cameras) + " cameras read back");
+    throw CalibrationError(path, "",
+                           "was not written whole: " + std::to_string(back) + " of " +
+                               std::to_string(cameras) + " cameras read back");
 }
 
 }  // namespace
 
 Camera CameraFromArrays(int width, int height, const std::vector<double>& camera_matrix,
-                        const std::vector<double>& distortion,
-                        const std::vector<double>& rotation,
+                        const std::vector<double>& distortion, const std::vector<double>& rotation,
                         const std::vector<double>& translation, const std::string& source) {
   if (camera_matrix.size() != 9)
-    throw CalibrationError(source, "camera-matrix",
-                           "needs 9 values (3x3, row-major), has " + std::to_string(camera_matrix.size()));
+    throw CalibrationError(
+        source, "camera-matrix",
+        "needs 9 values (3x3, row-major), has " + std::to_string(camera_matrix.size()));
   if (rotation.size() != 9)
-    throw CalibrationError(source, "rotation",
-                           "needs 9 values (3x3, row-major), has " + std::to_string(rotation.size()));
+    throw CalibrationError(
+        source, "rotation",
+        "needs 9 values (3x3, row-major), has " + std::to_string(rotation.size()));
   if (translation.size() != 3)
     throw CalibrationError(source, "translation",
                            "needs 3 values (mm), has " + std::to_string(translation.size()));

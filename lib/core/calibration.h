@@ -57,8 +57,7 @@ void SaveRig(const std::string& path, const std::vector<Camera>& cameras);
 // caps): the checks that need it are left to ValidateInlineCamera, called
 // once the size is set.
 Camera CameraFromArrays(int width, int height, const std::vector<double>& camera_matrix,
-                        const std::vector<double>& distortion,
-                        const std::vector<double>& rotation,
+                        const std::vector<double>& distortion, const std::vector<double>& rotation,
                         const std::vector<double>& translation, const std::string& source);
 void ValidateInlineCamera(const Camera& camera, const std::string& source);
 

@@ -18,8 +18,7 @@ cv::Matx33d TiltMatrix(double tau_x, double tau_y) {
   const cv::Matx33d rot_x(1, 0, 0, 0, cx, sx, 0, -sx, cx);
   const cv::Matx33d rot_y(cy, 0, -sy, 0, 1, 0, sy, 0, cy);
   const cv::Matx33d rot_xy = rot_y * rot_x;
-  const cv::Matx33d proj_z(rot_xy(2, 2), 0, -rot_xy(0, 2), 0, rot_xy(2, 2), -rot_xy(1, 2), 0, 0,
-                           1);
+  const cv::Matx33d proj_z(rot_xy(2, 2), 0, -rot_xy(0, 2), 0, rot_xy(2, 2), -rot_xy(1, 2), 0, 0, 1);
   return proj_z * rot_xy;
 }
 

@@ -16,7 +16,7 @@ struct Ray {
 };
 
 struct Camera {
-  int width = 0;   // image size in pixels
+  int width = 0;  // image size in pixels
   int height = 0;
   cv::Matx33d K = cv::Matx33d::eye();  // camera matrix
   // OpenCV's distortion model: (k1 k2 p1 p2 [k3 [k4 k5 k6 [s1 s2 s3 s4 [tx ty]]]]),

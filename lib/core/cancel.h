@@ -22,9 +22,7 @@ class Cancelled : public std::runtime_error {
 // Null: never stopped.
 using CancelFlag = const std::atomic<bool>*;
 
-inline bool IsCancelled(CancelFlag flag) {
-  return flag && flag->load(std::memory_order_relaxed);
-}
+inline bool IsCancelled(CancelFlag flag) { return flag && flag->load(std::memory_order_relaxed); }
 
 inline void ThrowIfCancelled(CancelFlag flag) {
   if (IsCancelled(flag)) throw Cancelled();

@@ -21,7 +21,8 @@ VoxelGrid MakeVoxelGrid(const Box& box, uint64_t voxels) {
   double spread = double(voxels), volume = ex * ey * ez;
   int free_sides = 3;
   auto edge = [&] {
-    return free_sides == 3 ? std::cbrt(volume / spread) : std::pow(volume / spread, 1.0 / free_sides);
+    return free_sides == 3 ? std::cbrt(volume / spread)
+                           : std::pow(volume / spread, 1.0 / free_sides);
   };
   for (int pass = 0; pass < 3; ++pass) {
     const double h = edge();

@@ -101,8 +101,7 @@ bool Disagrees(const ViewAgreement& agreement, const ConsistencyParams& params) 
 }
 
 std::vector<ViewAgreement> CheckViewAgreement(const std::vector<View>& views, const Box& box,
-                                              const ConsistencyParams& params,
-                                              CancelFlag cancel) {
+                                              const ConsistencyParams& params, CancelFlag cancel) {
   std::vector<ViewAgreement> out(views.size());
   if (box.Empty() || params.samples <= 0 || params.steps <= 0) return out;
   const int margin = std::max(0, params.margin_px);
@@ -138,10 +137,8 @@ std::vector<ViewAgreement> CheckViewAgreement(const std::vector<View>& views, co
     g.rect = cv::Rect(rect.x - margin, rect.y - margin, rect.width + 2 * margin,
                       rect.height + 2 * margin) &
              cv::Rect(0, 0, v.mask.cols, v.mask.rows);
-    if (margin > 0)
-      cv::dilate(v.mask(g.rect), g.grown_buffer, SquareKernel(margin));
-    else
-      v.mask(g.rect).copyTo(g.grown_buffer);
+    if (margin > 0) cv::dilate(v.mask(g.rect), g.grown_buffer, SquareKernel(margin));
+    else v.mask(g.rect).copyTo(g.grown_buffer);
     g.mask = g.grown_buffer;
     usable[i] = true;
     ++usable_count;
@@ -157,8 +154,8 @@ std::vector<ViewAgreement> CheckViewAgreement(const std::vector<View>& views, co
     // too thin to have any), on a grid of about `samples` of them.
     cv::Mat inner;
     if (margin > 0) {
-      cv::copyMakeBorder(v.mask(rect), padded, margin, margin, margin, margin,
-                         cv::BORDER_CONSTANT, 0);
+      cv::copyMakeBorder(v.mask(rect), padded, margin, margin, margin, margin, cv::BORDER_CONSTANT,
+                         0);
       cv::erode(padded, inner_buffer, SquareKernel(margin));
       inner = inner_buffer(cv::Rect(margin, margin, rect.width, rect.height));
     } else {
@@ -169,7 +166,8 @@ std::vector<ViewAgreement> CheckViewAgreement(const std::vector<View>& views, co
       inner = v.mask(rect);
       count = cv::countNonZero(inner);
     }
-    const int stride = std::max(1, static_cast<int>(std::floor(std::sqrt(double(count) / params.samples))));
+    const int stride = std::max(
+        1, static_cast<int>(std::floor(std::sqrt(double(count) / params.samples))));
     ViewAgreement& a = out[i];
     for (int r = (stride - 1) / 2; r < inner.rows; r += stride) {
       const uint8_t* row = inner.ptr<uint8_t>(r);

@@ -147,8 +147,8 @@ VolumeEstimate EstimateVolume(const std::function<bool(const cv::Vec3d&)>& insid
   return Run(inside, box, params);
 }
 
-std::vector<CellClass> ClassifyCells(const std::vector<View>& views, const Box& box, int nx,
-                                     int ny, int nz, CancelFlag cancel) {
+std::vector<CellClass> ClassifyCells(const std::vector<View>& views, const Box& box, int nx, int ny,
+                                     int nz, CancelFlag cancel) {
   const size_t count = size_t(nx) * size_t(ny) * size_t(nz);
   std::vector<CellClass> cls(count, CellClass::kInside);
   if (views.empty() || count == 0 || box.Empty()) {
@@ -201,10 +201,14 @@ std::vector<CellClass> ClassifyCells(const std::vector<View>& views, const Box& 
     cv::Rect roi(0, 0, cols_img, rows_img);
     if (all_front) {
       const double lim = 1e7;
-      const int x0 = static_cast<int>(std::max(0.0, std::floor(std::max(-lim, gu0 - kMargin) + 0.5)));
-      const int x1 = static_cast<int>(std::min<double>(cols_img - 1, std::floor(std::min(lim, gu1 + kMargin) + 0.5)));
-      const int y0 = static_cast<int>(std::max(0.0, std::floor(std::max(-lim, gv0 - kMargin) + 0.5)));
-      const int y1 = static_cast<int>(std::min<double>(rows_img - 1, std::floor(std::min(lim, gv1 + kMargin) + 0.5)));
+      const int x0 = static_cast<int>(
+          std::max(0.0, std::floor(std::max(-lim, gu0 - kMargin) + 0.5)));
+      const int x1 = static_cast<int>(
+          std::min<double>(cols_img - 1, std::floor(std::min(lim, gu1 + kMargin) + 0.5)));
+      const int y0 = static_cast<int>(
+          std::max(0.0, std::floor(std::max(-lim, gv0 - kMargin) + 0.5)));
+      const int y1 = static_cast<int>(
+          std::min<double>(rows_img - 1, std::floor(std::min(lim, gv1 + kMargin) + 0.5)));
       roi = x0 <= x1 && y0 <= y1 ? cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1) : cv::Rect();
     }
     cv::Mat sum;

@@ -39,8 +39,8 @@ struct VolumeEstimate {
   double raw_volume_mm3 = 0;  // before adjustment
   double raw_stderr_mm3 = 0;
   double adjustment = 1;
-  uint64_t points = 0;        // points actually drawn
-  uint64_t hits = 0;          // inside every silhouette
+  uint64_t points = 0;  // points actually drawn
+  uint64_t hits = 0;    // inside every silhouette
   Box box;
   double box_volume_mm3 = 0;
   double hit_fraction() const { return points ? double(hits) / double(points) : 0.0; }
@@ -82,15 +82,15 @@ VolumeEstimate EstimateVolumeReference(const std::vector<View>& views, const Box
 enum class CellClass : uint8_t { kOutside = 0, kBoundary = 1, kInside = 2 };
 
 struct StratifiedInfo {
-  int nx = 0, ny = 0, nz = 0;     // the grid
+  int nx = 0, ny = 0, nz = 0;                      // the grid
   uint64_t inside = 0, boundary = 0, outside = 0;  // cells of each class
   double inside_mm3 = 0, boundary_mm3 = 0;
 };
 
 // The classification alone, cell (i, j, k) at index i + nx (j + ny k).
 // Throws Cancelled when `cancel` is set while it runs.
-std::vector<CellClass> ClassifyCells(const std::vector<View>& views, const Box& box, int nx,
-                                     int ny, int nz, CancelFlag cancel = nullptr);
+std::vector<CellClass> ClassifyCells(const std::vector<View>& views, const Box& box, int nx, int ny,
+                                     int nz, CancelFlag cancel = nullptr);
 
 VolumeEstimate EstimateVolumeStratified(const std::vector<View>& views, const Box& box,
                                         const EstimatorParams& params, uint64_t cells = 32768,

@@ -29,10 +29,8 @@ std::vector<FrameFate> MatchFrames(const std::vector<uint64_t>& running_times_ns
   if (best_end == kNoTimeNs) return fate;
   for (size_t i = 0; i < rt.size(); ++i) {
     if (rt[i] == kNoTimeNs) continue;
-    if (rt[i] <= best_end && best_end - rt[i] >= window)
-      fate[i] = FrameFate::kStale;
-    else if (rt[i] > best_end)
-      fate[i] = FrameFate::kAhead;
+    if (rt[i] <= best_end && best_end - rt[i] >= window) fate[i] = FrameFate::kStale;
+    else if (rt[i] > best_end) fate[i] = FrameFate::kAhead;
   }
   return fate;
 }

@@ -69,8 +69,7 @@ struct HitKernel::Worker {
                       uz = std::vector<double>(kBlock);
   std::vector<float> x = std::vector<float>(kBlock), y = std::vector<float>(kBlock),
                      z = std::vector<float>(kBlock);
-  std::vector<uint32_t> id = std::vector<uint32_t>(kBlock),
-                        flags = std::vector<uint32_t>(kBlock);
+  std::vector<uint32_t> id = std::vector<uint32_t>(kBlock), flags = std::vector<uint32_t>(kBlock);
   KernelStats stats;
 };
 
@@ -141,7 +140,8 @@ void HitKernel::Prepare(const std::vector<View>& views, const Box& box,
   box_ = box;
   // The best path this CPU has and core/cpu.h allows, down to scalar.
   isa_ = KernelHasAvx512() ? KernelIsa::kAvx512
-                           : KernelHasAvx2() ? KernelIsa::kAvx2 : KernelIsa::kScalar;
+         : KernelHasAvx2() ? KernelIsa::kAvx2
+                           : KernelIsa::kScalar;
   const bool popcnt = CpuUsable().popcnt;
   view_count_ = views.size();
   if (views_.size() < views.size()) views_.resize(views.size());
@@ -191,9 +191,11 @@ void HitKernel::Prepare(const std::vector<View>& views, const Box& box,
     // Pixels the box can reach, with a margin of two, inside the image.
     const double lim = 1e7;
     const int c0 = static_cast<int>(std::max(0.0, std::floor(std::max(-lim, umin) + 0.5) - 2));
-    const int c1 = static_cast<int>(std::min<double>(cols, std::floor(std::min(lim, umax) + 0.5) + 3));
+    const int c1 = static_cast<int>(
+        std::min<double>(cols, std::floor(std::min(lim, umax) + 0.5) + 3));
     const int r0 = static_cast<int>(std::max(0.0, std::floor(std::max(-lim, vmin) + 0.5) - 2));
-    const int r1 = static_cast<int>(std::min<double>(rows, std::floor(std::min(lim, vmax) + 0.5) + 3));
+    const int r1 = static_cast<int>(
+        std::min<double>(rows, std::floor(std::min(lim, vmax) + 0.5) + 3));
     s.wx0 = c0;
     s.wy0 = r0;
     s.ww = std::max(0, c1 - c0);
@@ -331,7 +333,8 @@ uint64_t HitKernel::CountBlock(Worker& w, size_t n, uint8_t* inside) {
   // hits; the few flagged ones are listed (compacted into id[0 ..)) for the
   // loop below.
   size_t flagged = 0;
-  if (all_fast && !inside && kernel_internal::CountUnflagged(isa_, id, flags, live, &flagged, &hits))
+  if (all_fast && !inside &&
+      kernel_internal::CountUnflagged(isa_, id, flags, live, &flagged, &hits))
     live = flagged;
   for (size_t j = 0; j < live; ++j) {
     const uint32_t i = id[j];

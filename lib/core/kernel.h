@@ -88,9 +88,9 @@ struct KernelOptions {
 constexpr uint64_t kParallelPoints = 1u << 19;
 
 struct KernelStats {
-  uint64_t points = 0;           // points tested
-  uint64_t exact_tests = 0;      // point-view tests redone (or done) in double
-  uint64_t float_tests = 0;      // point-view tests in the float path
+  uint64_t points = 0;       // points tested
+  uint64_t exact_tests = 0;  // point-view tests redone (or done) in double
+  uint64_t float_tests = 0;  // point-view tests in the float path
 };
 
 class HitKernel {
@@ -139,7 +139,7 @@ class HitKernel {
   KernelOptions options_;
   KernelIsa isa_ = KernelIsa::kScalar;
   Box box_;
-  std::vector<ViewState> views_;       // in test order; capacity kept
+  std::vector<ViewState> views_;  // in test order; capacity kept
   std::vector<std::unique_ptr<Worker>> workers_;
   size_t view_count_ = 0;
 };

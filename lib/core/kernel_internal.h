@@ -19,20 +19,20 @@
 namespace mcv {
 
 struct HitKernel::ViewState {
-  int index = 0;             // position in Prepare's views
+  int index = 0;  // position in Prepare's views
   ExactProjector exact;
-  bool fast = false;         // float path (pinhole, box in front, small error)
-  bool inner = false;        // the box's window lies inside the image (not clipped)
+  bool fast = false;   // float path (pinhole, box in front, small error)
+  bool inner = false;  // the box's window lies inside the image (not clipped)
   // Window pixel coordinates (q_u, q_v) = (A0 . p, A1 . p) / (A2 . p) for
   // p = (u - 0.5, 1), u the unit-box coordinates; pixel (floor q_u, floor q_v)
   // of the window is image pixel (wx0 + floor q_u, wy0 + floor q_v).
   float a[3][4] = {};
-  float den_min = 0;         // a point with A2 . p below this is tested exactly
-  float guard = 0;           // px: closer to a pixel edge than this: tested exactly
+  float den_min = 0;  // a point with A2 . p below this is tested exactly
+  float guard = 0;    // px: closer to a pixel edge than this: tested exactly
   int wx0 = 0, wy0 = 0, ww = 0, wh = 0;
-  int row_bits = 0;          // bits per window row (a multiple of 32)
+  int row_bits = 0;            // bits per window row (a multiple of 32)
   std::vector<uint32_t> bits;  // window mask, 1 bit per pixel, capacity kept
-  double reject = 0;         // estimated fraction of the box's points it rejects
+  double reject = 0;           // estimated fraction of the box's points it rejects
 };
 
 namespace kernel_internal {
@@ -48,7 +48,8 @@ class FastMt64 {
   static constexpr int kN = 312, kM = 156;
   void Seed(uint64_t s) {
     mt_[0] = s;
-    for (int i = 1; i < kN; ++i) mt_[i] = 6364136223846793005ull * (mt_[i - 1] ^ (mt_[i - 1] >> 62)) + i;
+    for (int i = 1; i < kN; ++i)
+      mt_[i] = 6364136223846793005ull * (mt_[i - 1] ^ (mt_[i - 1] >> 62)) + i;
     next_ = kN;
   }
   // The next n values in [0, 1).

@@ -11,8 +11,8 @@ namespace kernel_internal {
 
 namespace {
 
-size_t PassScalar(const HitKernel::ViewState& s, int k, float* X, float* Y, float* Z,
-                  uint32_t* id, uint32_t* flags, size_t n) {
+size_t PassScalar(const HitKernel::ViewState& s, int k, float* X, float* Y, float* Z, uint32_t* id,
+                  uint32_t* flags, size_t n) {
   const float(*a)[4] = s.a;
   const float ww = static_cast<float>(s.ww), wh = static_cast<float>(s.wh);
   const float g = s.guard, g1 = 1.0f - s.guard;
@@ -66,14 +66,15 @@ constexpr CompactTable kCompact;
 // One row of the projection, a . (x, y, z, 1), on eight points: three FMAs,
 // innermost the z term.
 __attribute__((target("avx2,fma"))) inline __m256 Row8(const __m256 a[4], __m256 x, __m256 y,
-                                                      __m256 z) {
+                                                       __m256 z) {
   return _mm256_fmadd_ps(a[0], x, _mm256_fmadd_ps(a[1], y, _mm256_fmadd_ps(a[2], z, a[3])));
 }
 
 template <bool kWindowTest>
 __attribute__((target("avx2,fma,popcnt"))) size_t PassAvx2(const HitKernel::ViewState& s, int k,
-                                                         float* X, float* Y, float* Z,
-                                                         uint32_t* id, uint32_t* flags, size_t n) {
+                                                           float* X, float* Y, float* Z,
+                                                           uint32_t* id, uint32_t* flags,
+                                                           size_t n) {
   const __m256i last_word = _mm256_set1_epi32(static_cast<int>(s.bits.size() - 1));
   __m256 a[3][4];  // the view's projection, a coefficient in every lane
   for (int r = 0; r < 3; ++r)
@@ -115,11 +116,12 @@ __attribute__((target("avx2,fma,popcnt"))) size_t PassAvx2(const HitKernel::View
     const __m256i in_i = _mm256_and_si256(_mm256_castps_si256(in), valid);
     const __m256i ok_i = _mm256_castps_si256(ok);
     const __m256i ci = _mm256_cvttps_epi32(fu), ri = _mm256_cvttps_epi32(fv);
-    const __m256i idx =
-        _mm256_and_si256(_mm256_add_epi32(_mm256_mullo_epi32(ri, row_bits), ci), in_i);
+    const __m256i idx = _mm256_and_si256(_mm256_add_epi32(_mm256_mullo_epi32(ri, row_bits), ci),
+                                         in_i);
     // (The clamp only keeps memory safe; decided points are in the window.)
     const __m256i word = _mm256_mask_i32gather_epi32(
-        _mm256_setzero_si256(), bits, _mm256_min_epu32(_mm256_srli_epi32(idx, 5), last_word), in_i, 4);
+        _mm256_setzero_si256(), bits, _mm256_min_epu32(_mm256_srli_epi32(idx, 5), last_word), in_i,
+        4);
     const __m256i bit = _mm256_and_si256(_mm256_srlv_epi32(word, _mm256_and_si256(idx, c31)), one);
     // Kept: in the window with the bit set, or not decidable here (flagged).
     const __m256i inside = _mm256_and_si256(_mm256_cmpeq_epi32(bit, one), in_i);
@@ -141,7 +143,8 @@ __attribute__((target("avx2,fma,popcnt"))) size_t PassAvx2(const HitKernel::View
     _mm256_storeu_ps(X + out, _mm256_permutevar8x32_ps(x, perm));
     _mm256_storeu_ps(Y + out, _mm256_permutevar8x32_ps(y, perm));
     _mm256_storeu_ps(Z + out, _mm256_permutevar8x32_ps(z, perm));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(id + out), _mm256_permutevar8x32_epi32(ids, perm));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(id + out),
+                        _mm256_permutevar8x32_epi32(ids, perm));
     out += static_cast<size_t>(__builtin_popcount(static_cast<unsigned>(m)));
   }
   return out;
@@ -151,7 +154,7 @@ __attribute__((target("avx2,fma,popcnt"))) size_t PassAvx2(const HitKernel::View
 #if MCV_CPU_X86
 // One row of the projection on sixteen points, as Row8.
 __attribute__((target("avx512f"))) inline __m512 Row16(const __m512 a[4], __m512 x, __m512 y,
-                                                      __m512 z) {
+                                                       __m512 z) {
   return _mm512_fmadd_ps(a[0], x, _mm512_fmadd_ps(a[1], y, _mm512_fmadd_ps(a[2], z, a[3])));
 }
 
@@ -167,9 +170,10 @@ __attribute__((target("avx512f"))) inline __m512 Row16(const __m512 a[4], __m512
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
 template <bool kWindowTest>
-__attribute__((target("avx512f,avx2,fma,popcnt"))) size_t PassAvx512(
-    const HitKernel::ViewState& s, int k, float* X, float* Y, float* Z, uint32_t* id,
-    uint32_t* flags, size_t n) {
+__attribute__((target("avx512f,avx2,fma,popcnt"))) size_t PassAvx512(const HitKernel::ViewState& s,
+                                                                     int k, float* X, float* Y,
+                                                                     float* Z, uint32_t* id,
+                                                                     uint32_t* flags, size_t n) {
   const __m512i last_word = _mm512_set1_epi32(static_cast<int>(s.bits.size() - 1));
   __m512 a[3][4];  // the view's projection, a coefficient in every lane
   for (int r = 0; r < 3; ++r)
@@ -185,9 +189,8 @@ __attribute__((target("avx512f,avx2,fma,popcnt"))) size_t PassAvx512(
   size_t out = 0;
   for (size_t i = 0; i < n; i += 16) {
     // Lanes past n hold stale values: never kept.
-    const __mmask16 valid =
-        n - i >= 16 ? static_cast<__mmask16>(0xFFFF)
-                    : static_cast<__mmask16>((1u << (n - i)) - 1u);
+    const __mmask16 valid = n - i >= 16 ? static_cast<__mmask16>(0xFFFF)
+                                        : static_cast<__mmask16>((1u << (n - i)) - 1u);
     const __m512 x = _mm512_loadu_ps(X + i), y = _mm512_loadu_ps(Y + i), z = _mm512_loadu_ps(Z + i);
     const __m512 den = Row16(a[2], x, y, z), nu = Row16(a[0], x, y, z), nv = Row16(a[1], x, y, z);
     const __m512 r = _mm512_div_ps(one_f, den);
@@ -212,7 +215,8 @@ __attribute__((target("avx512f,avx2,fma,popcnt"))) size_t PassAvx512(
     const __m512i idx = _mm512_maskz_add_epi32(in, _mm512_mullo_epi32(ri, row_bits), ci);
     // (The clamp only keeps memory safe; decided points are in the window.)
     const __m512i word = _mm512_mask_i32gather_epi32(
-        _mm512_setzero_si512(), in, _mm512_min_epu32(_mm512_srli_epi32(idx, 5), last_word), bits, 4);
+        _mm512_setzero_si512(), in, _mm512_min_epu32(_mm512_srli_epi32(idx, 5), last_word), bits,
+        4);
     const __mmask16 inside = _mm512_mask_test_epi32_mask(
         in, _mm512_srlv_epi32(word, _mm512_and_si512(idx, c31)), one);
     // Kept: in the window with the bit set, or not decidable here (flagged).
@@ -285,13 +289,15 @@ __attribute__((target("avx2"))) uint64_t CountUnflaggedAvx2(uint32_t* id, const 
     const __m256i valid = _mm256_cmpgt_epi32(_mm256_set1_epi32(static_cast<int>(live - j)), lanes);
     const __m256i ids = _mm256_and_si256(
         _mm256_loadu_si256(reinterpret_cast<const __m256i*>(id + j)), valid);
-    const __m256i f = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(),
-                                                  reinterpret_cast<const int*>(flags), ids, valid, 4);
-    const int nonzero = ~_mm256_movemask_ps(_mm256_castsi256_ps(
-                            _mm256_cmpeq_epi32(f, _mm256_setzero_si256()))) &
+    const __m256i f = _mm256_mask_i32gather_epi32(
+        _mm256_setzero_si256(), reinterpret_cast<const int*>(flags), ids, valid, 4);
+    const int nonzero = ~_mm256_movemask_ps(
+                            _mm256_castsi256_ps(_mm256_cmpeq_epi32(f, _mm256_setzero_si256()))) &
                         _mm256_movemask_ps(_mm256_castsi256_ps(valid));
-    const int lanes_valid = __builtin_popcount(static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(valid))));
-    clear += static_cast<uint64_t>(lanes_valid - __builtin_popcount(static_cast<unsigned>(nonzero)));
+    const int lanes_valid = __builtin_popcount(
+        static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(valid))));
+    clear += static_cast<uint64_t>(lanes_valid -
+                                   __builtin_popcount(static_cast<unsigned>(nonzero)));
     if (nonzero) {
       alignas(32) uint32_t lane_id[8];
       _mm256_store_si256(reinterpret_cast<__m256i*>(lane_id), ids);

@@ -43,15 +43,15 @@ __attribute__((target("avx2"))) void TwistAvx2(uint64_t* mt, double* ready) {
   const __m256i one = _mm256_set1_epi64x(1), zero = _mm256_setzero_si256();
   // mt[i..i+3] from mt[i..i+4] and mt[j..j+3] (a macro: a lambda would not
   // inherit the target attribute).
-#define MCV_TWIST_STEP(i, j)                                                                    \
-  do {                                                                                          \
-    const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(mt + (i)));           \
-    const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(mt + (i) + 1));       \
-    const __m256i c = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(mt + (j)));           \
-    const __m256i y = _mm256_or_si256(_mm256_and_si256(a, upper), _mm256_and_si256(b, lower));  \
-    const __m256i odd = _mm256_sub_epi64(zero, _mm256_and_si256(y, one));                       \
-    const __m256i r = _mm256_xor_si256(_mm256_xor_si256(c, _mm256_srli_epi64(y, 1)),            \
-                                       _mm256_and_si256(odd, matrix));                          \
+#define MCV_TWIST_STEP(i, j)                                                                   \
+  do {                                                                                         \
+    const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(mt + (i)));          \
+    const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(mt + (i) + 1));      \
+    const __m256i c = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(mt + (j)));          \
+    const __m256i y = _mm256_or_si256(_mm256_and_si256(a, upper), _mm256_and_si256(b, lower)); \
+    const __m256i odd = _mm256_sub_epi64(zero, _mm256_and_si256(y, one));                      \
+    const __m256i r = _mm256_xor_si256(_mm256_xor_si256(c, _mm256_srli_epi64(y, 1)),           \
+                                       _mm256_and_si256(odd, matrix));                         \
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(mt + (i)), r);                              \
   } while (0)
   int i = 0;
@@ -73,15 +73,14 @@ __attribute__((target("avx2"))) void TwistAvx2(uint64_t* mt, double* ready) {
     z = _mm256_xor_si256(z, _mm256_and_si256(_mm256_slli_epi64(z, 17), t2));
     z = _mm256_xor_si256(z, _mm256_and_si256(_mm256_slli_epi64(z, 37), t3));
     z = _mm256_xor_si256(z, _mm256_srli_epi64(z, 43));
-    const __m256d hi =
-        _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(_mm256_srli_epi64(z, 32), magic)), two52);
-    const __m256d lo =
-        _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(_mm256_and_si256(z, low32), magic)), two52);
+    const __m256d hi = _mm256_sub_pd(
+        _mm256_castsi256_pd(_mm256_or_si256(_mm256_srli_epi64(z, 32), magic)), two52);
+    const __m256d lo = _mm256_sub_pd(
+        _mm256_castsi256_pd(_mm256_or_si256(_mm256_and_si256(z, low32), magic)), two52);
     const __m256d d = _mm256_add_pd(_mm256_mul_pd(hi, two32), lo);
     _mm256_storeu_pd(ready + k, _mm256_min_pd(_mm256_mul_pd(d, two_m64), below_one));
   }
 }
-
 
 // The same twist and tempering, eight lanes at a time, and the conversion by
 // vcvtuqq2pd: the correctly rounded double(z), as the scalar conversion.
@@ -95,19 +94,19 @@ __attribute__((target("avx512f,avx512dq,avx2"))) void TwistAvx512(uint64_t* mt, 
   const __m512i matrix = _mm512_set1_epi64(static_cast<long long>(0xB5026F5AA96619E9ull));
   const __m512i one = _mm512_set1_epi64(1);
   // mt[i..i+7] from mt[i..i+8] and mt[j..j+7]: the odd y's get the matrix.
-#define MCV_TWIST_STEP8(i, j)                                                                   \
-  do {                                                                                          \
-    const __m512i a = _mm512_loadu_si512(mt + (i));                                             \
-    const __m512i b = _mm512_loadu_si512(mt + (i) + 1);                                         \
-    const __m512i c = _mm512_loadu_si512(mt + (j));                                             \
-    const __m512i y = _mm512_or_si512(_mm512_and_si512(a, upper), _mm512_and_si512(b, lower));  \
-    const __mmask8 odd = _mm512_test_epi64_mask(y, one);                                        \
-    const __m512i r0 = _mm512_xor_si512(c, _mm512_srli_epi64(y, 1));                            \
-    _mm512_storeu_si512(mt + (i), _mm512_mask_xor_epi64(r0, odd, r0, matrix));                  \
+#define MCV_TWIST_STEP8(i, j)                                                                  \
+  do {                                                                                         \
+    const __m512i a = _mm512_loadu_si512(mt + (i));                                            \
+    const __m512i b = _mm512_loadu_si512(mt + (i) + 1);                                        \
+    const __m512i c = _mm512_loadu_si512(mt + (j));                                            \
+    const __m512i y = _mm512_or_si512(_mm512_and_si512(a, upper), _mm512_and_si512(b, lower)); \
+    const __mmask8 odd = _mm512_test_epi64_mask(y, one);                                       \
+    const __m512i r0 = _mm512_xor_si512(c, _mm512_srli_epi64(y, 1));                           \
+    _mm512_storeu_si512(mt + (i), _mm512_mask_xor_epi64(r0, odd, r0, matrix));                 \
   } while (0)
   int i = 0;
-  for (; i + 8 <= kN - kM; i += 8) MCV_TWIST_STEP8(i, i + kM);     // 0 .. 151
-  for (; i < kN - kM; ++i) TwistWord(mt, i, i + 1, i + kM);        // 152 .. 155
+  for (; i + 8 <= kN - kM; i += 8) MCV_TWIST_STEP8(i, i + kM);  // 0 .. 151
+  for (; i < kN - kM; ++i) TwistWord(mt, i, i + 1, i + kM);     // 152 .. 155
   // From 156 on, mt[i - 156 ..] is already new: eight lanes read only those.
   for (; i + 8 <= kN - 1; i += 8) MCV_TWIST_STEP8(i, i + kM - kN);  // 156 .. 307
 #undef MCV_TWIST_STEP8

@@ -90,8 +90,8 @@ bool SolveLpDual(const std::vector<HalfSpace>& planes, const cv::Vec3d& c, cv::V
       return true;
     }
     const cv::Matx33d A_inv_t = A_inv.t();
-    const cv::Vec3d y = A_inv_t * c;                 // c = A^T y
-    const cv::Vec3d w = A_inv_t * plane(enter).n;    // n_enter = A^T w
+    const cv::Vec3d y = A_inv_t * c;               // c = A^T y
+    const cv::Vec3d w = A_inv_t * plane(enter).n;  // n_enter = A^T w
     const double w_max = std::max({std::abs(w[0]), std::abs(w[1]), std::abs(w[2])});
     int leave = -1;
     double best = std::numeric_limits<double>::infinity();

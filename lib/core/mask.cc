@@ -27,7 +27,8 @@ void OpenClose(cv::Mat* mask, int open_size, int close_size) {
     // Closing near the image border must not invent foreground there:
     // dilation pads with background, erosion with foreground (OpenCV's
     // default), which keeps border-touching silhouettes as they are.
-    const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(close_size, close_size));
+    const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE,
+                                                cv::Size(close_size, close_size));
     cv::morphologyEx(*mask, *mask, cv::MORPH_CLOSE, k);
   }
 }

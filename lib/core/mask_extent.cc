@@ -147,8 +147,7 @@ cv::Rect MaskBoundingRect(const cv::Mat& mask) {
 
 int CountObjects(const cv::Mat& mask, const MaskExtent& extent, int min_area_px) {
   CheckMask(mask);
-  if (extent.size != mask.size() ||
-      extent.first.size() != static_cast<size_t>(extent.rect.height))
+  if (extent.size != mask.size() || extent.first.size() != static_cast<size_t>(extent.rect.height))
     throw std::invalid_argument("mask extent was not taken of this mask");
   if (extent.Empty()) return 0;
   // Runs of non-zero pixels, row by row; a run joins every run of the row

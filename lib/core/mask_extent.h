@@ -12,8 +12,8 @@
 namespace mcv {
 
 struct MaskExtent {
-  cv::Rect rect;               // bounding rectangle of the non-zero pixels; empty if none
-  cv::Size size;               // the mask's size
+  cv::Rect rect;  // bounding rectangle of the non-zero pixels; empty if none
+  cv::Size size;  // the mask's size
   // Per row of rect (row rect.y + i at index i): the first and last non-zero
   // column, absolute; -1 and -1 for a row of rect without any.
   std::vector<int> first, last;

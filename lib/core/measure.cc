@@ -48,8 +48,8 @@ void CheckConsistency(const std::vector<View>& views, const std::vector<std::str
     }
   }
   // A view that is not held to the check still helps to check the others.
-  const std::vector<ViewAgreement> agreement =
-      CheckViewAgreement(views, box, params.consistency, params.estimator.cancel);
+  const std::vector<ViewAgreement> agreement = CheckViewAgreement(views, box, params.consistency,
+                                                                  params.estimator.cancel);
   std::string which;
   for (size_t i = 0; i < agreement.size(); ++i) {
     if (!Disagrees(agreement[i], params.consistency)) continue;
@@ -101,10 +101,8 @@ MeasurementRecord MeasureHard(const std::vector<View>& views, const std::vector<
       }
       continue;
     }
-    if (given)
-      extents[i] = (*given)[i];  // a copy into kept buffers: no allocation once warm
-    else
-      ScanMask(mask, &extents[i]);
+    if (given) extents[i] = (*given)[i];  // a copy into kept buffers: no allocation once warm
+    else ScanMask(mask, &extents[i]);
     if (extents[i].Empty()) {
       any_empty = true;
       rec.incomplete_views.push_back(name);
@@ -173,8 +171,7 @@ MeasurementRecord Measure(const std::vector<View>& views, const std::vector<std:
   // so the checks, the box and the count all see the same silhouettes.
   std::vector<View> hard;
   hard.reserve(views.size());
-  for (const View& v : views)
-    hard.push_back(v.mask.empty() ? v : SubpixelView(v, params.subpixel));
+  for (const View& v : views) hard.push_back(v.mask.empty() ? v : SubpixelView(v, params.subpixel));
   // The check's margins are in the cameras' own pixels.
   MeasureParams fine = params;
   fine.consistency.margin_px *= std::max(1, params.subpixel);

@@ -25,20 +25,20 @@ struct MeasureParams {
   EstimatorParams estimator;
   BoundsKind bounds = BoundsKind::kTight;
   MethodKind method = MethodKind::kMonteCarlo;
-  uint64_t voxels = 100000;       // kCarving: voxels in the box
-  uint64_t cells = 32768;         // kStratified: cells the box is divided into
+  uint64_t voxels = 100000;  // kCarving: voxels in the box
+  uint64_t cells = 32768;    // kStratified: cells the box is divided into
   // kMonteCarlo: > 0 draws more points, from estimator.points on, until the
   // relative standard error is below it or max_points are drawn.
   double target_rel_error = 0;
   uint64_t max_points = 10000000;
-  int top_view = -1;          // index of the top view for the paper's box; -1 = find it
-  double density_g_cm3 = 0;   // 0 = no mass
+  int top_view = -1;         // index of the top view for the paper's box; -1 = find it
+  double density_g_cm3 = 0;  // 0 = no mass
   // Soft masks (per-pixel object coverage 0..255, silhouettesegment
   // soft-edges=true): inside where the coverage is at least 128, located to
   // 1/subpixel px by SubpixelView (core/subpixel.h). Off: inside where
   // non-zero, and subpixel is not used.
   bool soft_masks = false;
-  int subpixel = 1;           // 1..16
+  int subpixel = 1;  // 1..16
   // The check that every view's silhouette agrees with the others' and the
   // calibration (core/consistency.h); views that disagree are named in the
   // record's inconsistent_views and make it incomplete.

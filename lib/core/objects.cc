@@ -169,8 +169,8 @@ std::vector<ObjectViews> SeparateObjects(const std::vector<View>& views, int top
       Box box = TightBox(obj.views);
       for (size_t v = 0; v < views.size(); ++v)
         if (static_cast<int>(v) != top)
-          obj.views[v].mask =
-              ClipMaskToBox(views[v].mask, views[v].camera, box, params.clip_grow_px);
+          obj.views[v].mask = ClipMaskToBox(views[v].mask, views[v].camera, box,
+                                            params.clip_grow_px);
       for (size_t v = 0; v < views.size(); ++v)
         if (cv::countNonZero(obj.views[v].mask) == 0) {
           obj.bounded = false;

@@ -12,19 +12,19 @@
 namespace mcv {
 
 struct SeparateParams {
-  int min_area_px = 200;   // top-view components smaller than this are noise
-  int margin_px = 4;       // an object is clear of the border when its mask keeps this margin
-  int clip_grow_px = 3;    // the box's projection is grown by this much before clipping
+  int min_area_px = 200;  // top-view components smaller than this are noise
+  int margin_px = 4;      // an object is clear of the border when its mask keeps this margin
+  int clip_grow_px = 3;   // the box's projection is grown by this much before clipping
 };
 
 // One object's share of a frame set.
 struct ObjectViews {
-  std::vector<View> views;     // same cameras; masks hold only this object's silhouette
-  Box box;                     // its tight box (empty when its views do not meet)
-  cv::Point2d footprint_mm;    // centre of its top-view silhouette reprojected on the belt
-  cv::Rect top_rect;           // its top-view bounding rectangle, px
-  bool clear_of_border = true; // every view's mask keeps margin_px from the image border
-  bool bounded = true;         // false when its box could not be built (note says why)
+  std::vector<View> views;      // same cameras; masks hold only this object's silhouette
+  Box box;                      // its tight box (empty when its views do not meet)
+  cv::Point2d footprint_mm;     // centre of its top-view silhouette reprojected on the belt
+  cv::Rect top_rect;            // its top-view bounding rectangle, px
+  bool clear_of_border = true;  // every view's mask keeps margin_px from the image border
+  bool bounded = true;          // false when its box could not be built (note says why)
   // Views (indices) where this object's mask may hold a neighbour's
   // pixels, because either
   //   - it shares pixels with another object's mask, or
@@ -34,7 +34,7 @@ struct ObjectViews {
   // volume is then an upper bound (a neighbour's silhouette can only add to
   // its hull).
   std::vector<int> shared_views;
-  std::string note;            // why the object is not bounded; empty otherwise
+  std::string note;  // why the object is not bounded; empty otherwise
 };
 
 // Splits one set of views (`top` the index of the top view) into one set

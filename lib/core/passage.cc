@@ -44,13 +44,13 @@ bool CropView(const View& full, int index, const PassageCropParams& params, Pass
 // smoothed) and the projection of a reference-frame point with the set's
 // displacement.
 struct FusedView {
-  int set = 0;                 // index into the fused sets
+  int set = 0;  // index into the fused sets
   const Camera* camera = nullptr;
   bool distorted = false;
   cv::Mat1b coverage;
-  cv::Mat1b deep;              // the coverage's minimum over 7 x 7 pixels
-  double P[3][4] = {};         // pinhole: K [R | t + R d]
-  cv::Vec3d t_moved;           // t + R d
+  cv::Mat1b deep;       // the coverage's minimum over 7 x 7 pixels
+  double P[3][4] = {};  // pinhole: K [R | t + R d]
+  cv::Vec3d t_moved;    // t + R d
 
   void Place(const cv::Vec3d& d) {
     const Camera& c = *camera;
@@ -204,7 +204,8 @@ class Fusion {
       for (int b = 0; b < 16; ++b) r |= ((x >> b) & 1) << (15 - b);
       return r;
     };
-    std::sort(rank.begin(), rank.end(), [&](size_t a, size_t b) { return reversed(a) < reversed(b); });
+    std::sort(rank.begin(), rank.end(),
+              [&](size_t a, size_t b) { return reversed(a) < reversed(b); });
     for (size_t k : rank)
       for (size_t v = first_[k]; v < first_[k + 1]; ++v) order_.push_back(static_cast<int>(v));
   }
@@ -250,7 +251,8 @@ class Fusion {
       const int cell = std::max(
           1, static_cast<int>(std::ceil(std::sqrt(8.0 * cv::countNonZero(f.coverage >= 128) /
                                                   std::max<size_t>(inside.size(), 1)))));
-      cv::Mat1b marked = cv::Mat1b::zeros((core.rows + cell - 1) / cell, (core.cols + cell - 1) / cell);
+      cv::Mat1b marked = cv::Mat1b::zeros((core.rows + cell - 1) / cell,
+                                          (core.cols + cell - 1) / cell);
       for (const cv::Vec3d& x : inside) {
         double u, w;
         if (!f.Project(x, &u, &w)) continue;
@@ -260,8 +262,7 @@ class Fusion {
       }
       int uncovered = 0;
       for (int y = 0; y < core.rows; ++y)
-        for (int x = 0; x < core.cols; ++x)
-          uncovered += core(y, x) && !marked(y / cell, x / cell);
+        for (int x = 0; x < core.cols; ++x) uncovered += core(y, x) && !marked(y / cell, x / cell);
       sum += double(uncovered) / area;
       views++;
     }
@@ -387,9 +388,13 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
     for (size_t i = 0; i < all_sets.size(); ++i)
       if (!all_sets[i].views.empty() && (!all_sets[i].full || !all_sets[i].box.Empty()))
         idx.push_back(i);
-    const bool timed = std::all_of(idx.begin(), idx.end(), [&](size_t i) { return all_sets[i].time_ns >= 0; });
-    auto clock = [&](const PassageSet& s) { return timed ? double(s.time_ns) : double(s.set_index); };
-    std::sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return clock(all_sets[a]) < clock(all_sets[b]); });
+    const bool timed = std::all_of(idx.begin(), idx.end(),
+                                   [&](size_t i) { return all_sets[i].time_ns >= 0; });
+    auto clock = [&](const PassageSet& s) {
+      return timed ? double(s.time_ns) : double(s.set_index);
+    };
+    std::sort(idx.begin(), idx.end(),
+              [&](size_t a, size_t b) { return clock(all_sets[a]) < clock(all_sets[b]); });
     // Thinning needs copies only when the limit bites.
     size_t total = 0;
     for (size_t i : idx) total += all_sets[i].views.size();
@@ -409,7 +414,8 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
                " sets with the object in every view: the median of the sets";
     return res;
   }
-  const bool timed = std::all_of(sets.begin(), sets.end(), [](const PassageSet* s) { return s->time_ns >= 0; });
+  const bool timed = std::all_of(sets.begin(), sets.end(),
+                                 [](const PassageSet* s) { return s->time_ns >= 0; });
   const size_t n = sets.size();
   const size_t ref = full[full.size() / 2];
   std::vector<double> tau(n);
@@ -521,7 +527,8 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
     // intersection of the sets aligned before it (its neighbours towards
     // the reference and beyond), starting from its neighbour's correction,
     // so an error of the initial fit does not propagate from set to set.
-    const std::vector<cv::Vec3d> points = ConsistencyPoints(box, params.estimator.seed, params.refine_points);
+    const std::vector<cv::Vec3d> points = ConsistencyPoints(box, params.estimator.seed,
+                                                            params.refine_points);
     std::vector<int> outside(points.size(), 0);
     for (size_t i = 0; i < points.size(); ++i) outside[i] = fusion.OutsideInSet(ref, points[i]);
     cv::Vec3d carried[2] = {{0, 0, 0}, {0, 0, 0}};

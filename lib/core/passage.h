@@ -43,9 +43,9 @@ namespace mcv {
 // region, with the camera of the crop (principal point moved by -offset,
 // image size the crop's), so the crop is an ordinary View.
 struct PassageView {
-  View view;                // camera of the crop, mask = the crop (owned, CV_8UC1, 0..255)
-  cv::Point offset;         // the crop's top-left pixel in the full image
-  int index = -1;           // the view's index in its set (the element's pad order)
+  View view;         // camera of the crop, mask = the crop (owned, CV_8UC1, 0..255)
+  cv::Point offset;  // the crop's top-left pixel in the full image
+  int index = -1;    // the view's index in its set (the element's pad order)
 };
 
 // What one frame set contributes to an object's passage.
@@ -55,16 +55,16 @@ struct PassageSet {
   // bounds it: such sets place the passage (uniform fit, fused box, the
   // reference) and give the median; the others add their usable views.
   bool full = false;
-  Box box;                         // the set's tight box of the object (world, at that set)
+  Box box;  // the set's tight box of the object (world, at that set)
   uint64_t set_index = 0;
-  int64_t time_ns = -1;            // running time of the set; < 0: set_index is the clock
-  double volume_mm3 = 0;           // the set's own measurement (the median's input)
+  int64_t time_ns = -1;   // running time of the set; < 0: set_index is the clock
+  double volume_mm3 = 0;  // the set's own measurement (the median's input)
   double stderr_mm3 = 0;
 };
 
 struct PassageCropParams {
-  int margin_px = 4;   // a view is used when the object's mask keeps this margin from the border
-  int pad_px = 6;      // the crop extends this far beyond the mask's bounding rectangle
+  int margin_px = 4;  // a view is used when the object's mask keeps this margin from the border
+  int pad_px = 6;     // the crop extends this far beyond the mask's bounding rectangle
 };
 
 // The object's share of a set for the passage: every view of `object` whose
@@ -83,17 +83,17 @@ PassageSet MakePassageSet(const std::vector<View>& views, const Box& box, uint64
                           const PassageCropParams& params = {});
 
 struct PassageParams {
-  EstimatorParams estimator;  // points, sampler seed, replicates (the sampler is Sobol')
-  int max_views = 240;        // the views fused at most (sets evenly thinned beyond it)
-  int min_sets = 3;           // fewer full sets: the median
-  double blur_sigma_px = 1.0; // Gaussian smoothing of every coverage map (0 = none)
+  EstimatorParams estimator;   // points, sampler seed, replicates (the sampler is Sobol')
+  int max_views = 240;         // the views fused at most (sets evenly thinned beyond it)
+  int min_sets = 3;            // fewer full sets: the median
+  double blur_sigma_px = 1.0;  // Gaussian smoothing of every coverage map (0 = none)
   // A point survives when at most max(max_outside, outside_share x views)
   // views see it outside: the views that graze a surface point, and so
   // carve it by their silhouettes' errors, grow with the views fused.
   int max_outside = 2;
   double outside_share = 0.02;
-  int refine_rounds = 3;      // alignment refinement rounds (0 = the uniform fit only)
-  uint32_t refine_points = 1u << 14;  // points of the consistency measure
+  int refine_rounds = 3;               // alignment refinement rounds (0 = the uniform fit only)
+  uint32_t refine_points = 1u << 14;   // points of the consistency measure
   double refine_tolerance_mm = 0.008;  // the refinement's final step
   // A set whose silhouettes (three pixels in from their outline) the
   // passage hull leaves uncovered by more than this share does not fit a
@@ -110,22 +110,22 @@ struct PassageParams {
 };
 
 struct PassageResult {
-  bool ok = false;             // false: not measured as a passage (note says why)
-  VolumeEstimate estimate;     // the passage volume (adjustment 1)
+  bool ok = false;          // false: not measured as a passage (note says why)
+  VolumeEstimate estimate;  // the passage volume (adjustment 1)
   int views_used = 0;
   int sets_used = 0;
   // RMS (mm) of the refined displacements about the best uniform rigid
   // translation (a constant velocity in time): small when the silhouettes
   // agree with a steady belt.
   double alignment_residual_mm = -1;
-  double set_volume_mm3 = 0;   // median of the full sets' own volumes
-  double set_stderr_mm3 = 0;   // its standard error (1.2533 sqrt(sum se^2) / n)
-  uint64_t reference_set = 0;  // d = 0 at this set
-  std::vector<uint64_t> sets;            // set indices fused, in time order
-  std::vector<cv::Vec3d> displacement_mm;  // d_k of each fused set
+  double set_volume_mm3 = 0;                // median of the full sets' own volumes
+  double set_stderr_mm3 = 0;                // its standard error (1.2533 sqrt(sum se^2) / n)
+  uint64_t reference_set = 0;               // d = 0 at this set
+  std::vector<uint64_t> sets;               // set indices fused, in time order
+  std::vector<cv::Vec3d> displacement_mm;   // d_k of each fused set
   std::vector<std::vector<int>> set_views;  // the views fused of each set (PassageView::index)
-  std::vector<double> set_misfit;        // share of each set's silhouettes the passage hull misses
-  cv::Vec3d velocity_mm_s = {0, 0, 0};   // of the uniform fit (per set when no times)
+  std::vector<double> set_misfit;       // share of each set's silhouettes the passage hull misses
+  cv::Vec3d velocity_mm_s = {0, 0, 0};  // of the uniform fit (per set when no times)
   std::string note;
 };
 

@@ -83,7 +83,8 @@ bool Mm3FromCm3(double cm3, double* mm3) {
     *mm3 = cm3;  // NaN, or an infinity that prints as null too
     return true;
   }
-  return Solve(cm3, cm3 * 1000.0, false, [](double x) { return x / 1000.0; }, mm3);
+  return Solve(
+      cm3, cm3 * 1000.0, false, [](double x) { return x / 1000.0; }, mm3);
 }
 
 template <class R>
@@ -136,8 +137,7 @@ void Visit(R& r, RecordFieldVisitor& v) {
     const double expected = e.hit_fraction();
     double x = expected;
     v.Number("hit-fraction", x, nullptr);  // derived: checked, not stored
-    if (kFill && !SameAsPrinted(x, expected))
-      v.Refuse("hit-fraction", "not hits / points");
+    if (kFill && !SameAsPrinted(x, expected)) v.Refuse("hit-fraction", "not hits / points");
   }
   {
     Box x = e.box;
@@ -178,11 +178,10 @@ void Visit(R& r, RecordFieldVisitor& v) {
         // +inf gives a mass that prints as null for every volume.
         const double guess = !std::isfinite(mass) ? HUGE_VAL : volume == 0 ? 1.0 : mass / volume;
         if (Solve(mass, guess, true, gives, &density) ||
-            (mass == 0 && Solve(mass, std::numeric_limits<double>::denorm_min(), true, gives,
-                                &density)))
+            (mass == 0 &&
+             Solve(mass, std::numeric_limits<double>::denorm_min(), true, gives, &density)))
           r.density_g_cm3 = density;
-        else
-          v.Refuse("mass", "no density gives it from the volume");
+        else v.Refuse("mass", "no density gives it from the volume");
       }
     }
   }
@@ -241,9 +240,9 @@ class JsonWriter : public RecordFieldVisitor {
     out_ << ']';
   }
   void BoxField(const char* name, Box& b) override {
-    Key(name) << '[' << mcv::Number(b.x_l) << ',' << mcv::Number(b.x_u) << ','
-              << mcv::Number(b.y_l) << ',' << mcv::Number(b.y_u) << ',' << mcv::Number(b.z_l)
-              << ',' << mcv::Number(b.z_u) << ']';
+    Key(name) << '[' << mcv::Number(b.x_l) << ',' << mcv::Number(b.x_u) << ',' << mcv::Number(b.y_l)
+              << ',' << mcv::Number(b.y_u) << ',' << mcv::Number(b.z_l) << ',' << mcv::Number(b.z_u)
+              << ']';
   }
   void SetList(const char* name, std::vector<uint64_t>& value, bool*) override {
     Key(name) << '[';
@@ -258,10 +257,8 @@ class JsonWriter : public RecordFieldVisitor {
     return out_;
   }
   void OrNull(const char* name, int64_t value) {
-    if (value >= 0)
-      Key(name) << value;
-    else
-      Key(name) << "null";
+    if (value >= 0) Key(name) << value;
+    else Key(name) << "null";
   }
   std::ostringstream out_;
   bool first_ = true;
@@ -272,8 +269,8 @@ class JsonWriter : public RecordFieldVisitor {
 struct JsonItem {
   enum Kind { kNull, kBool, kNumber, kString, kArray } kind = kNull;
   bool flag = false;
-  std::string text;              // the number's or string's text (unescaped)
-  std::vector<JsonItem> items;   // kArray: numbers, nulls or strings
+  std::string text;             // the number's or string's text (unescaped)
+  std::vector<JsonItem> items;  // kArray: numbers, nulls or strings
   size_t offset = 0;
 };
 
@@ -322,8 +319,8 @@ class JsonParser {
     return false;
   }
   void Space() {
-    while (pos_ < s_.size() && (s_[pos_] == ' ' || s_[pos_] == '\t' || s_[pos_] == '\r' ||
-                                s_[pos_] == '\n'))
+    while (pos_ < s_.size() &&
+           (s_[pos_] == ' ' || s_[pos_] == '\t' || s_[pos_] == '\r' || s_[pos_] == '\n'))
       ++pos_;
   }
   bool Word(const char* w) {
@@ -436,9 +433,7 @@ class JsonParser {
           }
           break;
         }
-        default:
-          --pos_;
-          return Fail("an unknown escape in a string", error);
+        default: --pos_; return Fail("an unknown escape in a string", error);
       }
     }
   }
@@ -480,8 +475,7 @@ class JsonReader : public RecordFieldVisitor {
     if (ToSigned(name, *item, &x)) {
       if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max())
         Error(std::string(name) + ": out of range");
-      else
-        value = static_cast<int>(x);
+      else value = static_cast<int>(x);
     }
   }
   void IntegerOrNull(const char* name, int64_t& value) override { OrNull(name, value); }
@@ -558,10 +552,8 @@ class JsonReader : public RecordFieldVisitor {
     }
     if (present) *present = found != nullptr;
     if (!found && !present) {
-      if (partial_)
-        absent_.push_back(name);
-      else
-        Error(std::string(name) + ": missing");
+      if (partial_) absent_.push_back(name);
+      else Error(std::string(name) + ": missing");
     }
     return found;
   }
@@ -584,8 +576,8 @@ class JsonReader : public RecordFieldVisitor {
     return true;
   }
   bool ToUnsigned(const char* name, const JsonItem& item, uint64_t* out) {
-    if (item.kind != JsonItem::kNumber || item.text.find_first_not_of("0123456789") !=
-                                              std::string::npos) {
+    if (item.kind != JsonItem::kNumber ||
+        item.text.find_first_not_of("0123456789") != std::string::npos) {
       Error(std::string(name) + ": not a count");
       return false;
     }

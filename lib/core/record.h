@@ -12,15 +12,15 @@
 namespace mcv {
 
 struct MeasurementRecord {
-  VolumeEstimate estimate;     // mm^3 inside; the record speaks cm^3
-  int views = 0;               // views that took part
-  bool complete = false;       // every view had a usable silhouette not cut by the border
-  int64_t object_id = -1;      // -1: none assigned
-  uint64_t set_index = 0;      // count of frame sets measured, from 0
-  int64_t pts_ns = -1;         // PTS of the frame set, -1 when none
+  VolumeEstimate estimate;  // mm^3 inside; the record speaks cm^3
+  int views = 0;            // views that took part
+  bool complete = false;    // every view had a usable silhouette not cut by the border
+  int64_t object_id = -1;   // -1: none assigned
+  uint64_t set_index = 0;   // count of frame sets measured, from 0
+  int64_t pts_ns = -1;      // PTS of the frame set, -1 when none
   int64_t running_time_ns = -1;
-  double density_g_cm3 = 0;    // 0: no mass reported
-  std::vector<std::string> missing;  // views that had no frame in the set
+  double density_g_cm3 = 0;                   // 0: no mass reported
+  std::vector<std::string> missing;           // views that had no frame in the set
   std::vector<std::string> incomplete_views;  // views whose silhouette is empty or cut
   // Several objects: views whose silhouette of this object merges with a
   // neighbour's (the volume is then an upper bound; see SeparateObjects).

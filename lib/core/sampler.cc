@@ -187,15 +187,16 @@ constexpr int kOwenMix[3] = {0x3d20adea, 0x05526c56, 0x53a22864};
 // Bit reversal of each 32-bit lane: bytes reversed by a shuffle, the bits of
 // each byte by two nibble lookups.
 __attribute__((target("avx2"))) inline __m256i ReverseBits8(__m256i x) {
-  const __m256i bytes = _mm256_setr_epi8(3, 2, 1, 0, 7, 6, 5, 4, 11, 10, 9, 8, 15, 14, 13, 12,
-                                         3, 2, 1, 0, 7, 6, 5, 4, 11, 10, 9, 8, 15, 14, 13, 12);
+  const __m256i bytes = _mm256_setr_epi8(3, 2, 1, 0, 7, 6, 5, 4, 11, 10, 9, 8, 15, 14, 13, 12, 3, 2,
+                                         1, 0, 7, 6, 5, 4, 11, 10, 9, 8, 15, 14, 13, 12);
   // rev4(n) in the high nibble, and in the low nibble.
-  const __m256i rev_hi = _mm256_setr_epi8(
-      0x00, 0x80, 0x40, 0xc0, 0x20, 0xa0, 0x60, 0xe0, 0x10, 0x90, 0x50, 0xd0, 0x30, 0xb0, 0x70, 0xf0,
-      0x00, 0x80, 0x40, 0xc0, 0x20, 0xa0, 0x60, 0xe0, 0x10, 0x90, 0x50, 0xd0, 0x30, 0xb0, 0x70, 0xf0);
-  const __m256i rev_lo = _mm256_setr_epi8(
-      0x0, 0x8, 0x4, 0xc, 0x2, 0xa, 0x6, 0xe, 0x1, 0x9, 0x5, 0xd, 0x3, 0xb, 0x7, 0xf,
-      0x0, 0x8, 0x4, 0xc, 0x2, 0xa, 0x6, 0xe, 0x1, 0x9, 0x5, 0xd, 0x3, 0xb, 0x7, 0xf);
+  const __m256i rev_hi = _mm256_setr_epi8(0x00, 0x80, 0x40, 0xc0, 0x20, 0xa0, 0x60, 0xe0, 0x10,
+                                          0x90, 0x50, 0xd0, 0x30, 0xb0, 0x70, 0xf0, 0x00, 0x80,
+                                          0x40, 0xc0, 0x20, 0xa0, 0x60, 0xe0, 0x10, 0x90, 0x50,
+                                          0xd0, 0x30, 0xb0, 0x70, 0xf0);
+  const __m256i rev_lo = _mm256_setr_epi8(0x0, 0x8, 0x4, 0xc, 0x2, 0xa, 0x6, 0xe, 0x1, 0x9, 0x5,
+                                          0xd, 0x3, 0xb, 0x7, 0xf, 0x0, 0x8, 0x4, 0xc, 0x2, 0xa,
+                                          0x6, 0xe, 0x1, 0x9, 0x5, 0xd, 0x3, 0xb, 0x7, 0xf);
   const __m256i nibble = _mm256_set1_epi8(0x0f);
   x = _mm256_shuffle_epi8(x, bytes);
   const __m256i lo = _mm256_and_si256(x, nibble);
@@ -222,8 +223,7 @@ __attribute__((target("avx2"))) inline __m256i OwenScramble8(__m256i x, uint64_t
 __attribute__((target("avx2"))) inline __m256d CellCentre4(__m128i x) {
   const __m128i bias = _mm_set1_epi32(static_cast<int>(0x80000000u));
   const __m256d d = _mm256_cvtepi32_pd(_mm_xor_si128(x, bias));
-  return _mm256_mul_pd(_mm256_add_pd(d, _mm256_set1_pd(2147483648.5)),
-                       _mm256_set1_pd(kCellScale));
+  return _mm256_mul_pd(_mm256_add_pd(d, _mm256_set1_pd(2147483648.5)), _mm256_set1_pd(kCellScale));
 }
 
 // Eight points of a block: the state of point 8 m (unscrambled for Owen)
@@ -244,18 +244,14 @@ __attribute__((target("avx2"))) void Block8Avx2(const uint32_t state[3], const u
 // The Owen hash starts by reversing the bits of state XOR table, which is
 // Rev(state) XOR Rev(table): the reversed state is stepped alongside, with
 // reversed tables, and the first reversal disappears.
-__attribute__((target("avx2"))) void BlocksPlanarAvx2(uint32_t state[3], uint32_t* index,
-                                                      const uint32_t block[3][8],
-                                                      const uint32_t rev_block[3][8],
-                                                      const uint32_t dir[3][SobolSampler::kBits],
-                                                      const uint32_t rev_dir[3][SobolSampler::kBits],
-                                                      const uint64_t owen_seed[3], bool owen,
-                                                      size_t blocks, double* out[3]) {
+__attribute__((target("avx2"))) void BlocksPlanarAvx2(
+    uint32_t state[3], uint32_t* index, const uint32_t block[3][8], const uint32_t rev_block[3][8],
+    const uint32_t dir[3][SobolSampler::kBits], const uint32_t rev_dir[3][SobolSampler::kBits],
+    const uint64_t owen_seed[3], bool owen, size_t blocks, double* out[3]) {
   __m256i table[3], vs[3], vm[3], shift[3];
   uint32_t rs[3];
   for (int d = 0; d < 3; ++d) {
-    table[d] = _mm256_loadu_si256(
-        reinterpret_cast<const __m256i*>(owen ? rev_block[d] : block[d]));
+    table[d] = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(owen ? rev_block[d] : block[d]));
     const OwenKeys key(owen_seed[d]);
     vs[d] = _mm256_set1_epi32(key.add);
     vm[d] = _mm256_set1_epi32(key.mul);
@@ -320,10 +316,10 @@ __attribute__((target("avx512f,avx512bw,gfni,avx2"))) void BlocksPlanarAvx512(
   __m512i mix[3];
   for (int j = 0; j < 3; ++j) mix[j] = _mm512_set1_epi32(kOwenMix[j]);
   const __m512i rev_byte_bits = _mm512_set1_epi64(0x8040201008040201ll);
-  const __m512i rev_bytes = _mm512_set_epi8(
-      12, 13, 14, 15, 8, 9, 10, 11, 4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11, 4, 5, 6,
-      7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11, 4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9,
-      10, 11, 4, 5, 6, 7, 0, 1, 2, 3);
+  const __m512i rev_bytes = _mm512_set_epi8(12, 13, 14, 15, 8, 9, 10, 11, 4, 5, 6, 7, 0, 1, 2, 3,
+                                            12, 13, 14, 15, 8, 9, 10, 11, 4, 5, 6, 7, 0, 1, 2, 3,
+                                            12, 13, 14, 15, 8, 9, 10, 11, 4, 5, 6, 7, 0, 1, 2, 3,
+                                            12, 13, 14, 15, 8, 9, 10, 11, 4, 5, 6, 7, 0, 1, 2, 3);
   const __m512d half = _mm512_set1_pd(0.5), scale = _mm512_set1_pd(kCellScale);
   for (size_t b = 0; b < pairs; ++b) {
     // The states of the two blocks: s0 now, s1 one step on, s2 after both.
@@ -333,10 +329,9 @@ __attribute__((target("avx512f,avx512bw,gfni,avx2"))) void BlocksPlanarAvx512(
       const uint32_t s0 = owen ? rs[d] : state[d];
       const uint32_t s1 = owen ? s0 ^ rev_block[d][7] ^ rev_dir[d][k0]
                                : s0 ^ block[d][7] ^ dir[d][k0];
-      __m512i x = _mm512_xor_si512(
-          _mm512_mask_set1_epi32(_mm512_set1_epi32(static_cast<int>(s0)), 0xFF00,
-                                 static_cast<int>(s1)),
-          table[d]);
+      __m512i x = _mm512_xor_si512(_mm512_mask_set1_epi32(_mm512_set1_epi32(static_cast<int>(s0)),
+                                                          0xFF00, static_cast<int>(s1)),
+                                   table[d]);
       if (owen) {
         x = _mm512_xor_si512(x, _mm512_mullo_epi32(x, mix[0]));
         x = _mm512_add_epi32(x, vs[d]);

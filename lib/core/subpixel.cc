@@ -38,8 +38,7 @@ View SubpixelView(const View& soft_view, int factor) {
   if (soft.cols != camera.width || soft.rows != camera.height)
     throw std::invalid_argument("SubpixelView: the mask is " + std::to_string(soft.cols) + "x" +
                                 std::to_string(soft.rows) + " but the camera's image is " +
-                                std::to_string(camera.width) + "x" +
-                                std::to_string(camera.height));
+                                std::to_string(camera.width) + "x" + std::to_string(camera.height));
   View fine;
   fine.camera = FinerGridCamera(camera, factor);
   // Where the soft mask is zero, so is every interpolation that involves
@@ -70,9 +69,9 @@ View SubpixelView(const View& soft_view, int factor) {
              cv::INTER_LINEAR);
   // Inside where the coverage is at least 128: above the float just below it.
   cv::threshold(fine_f, fine_f, std::nextafter(128.0f, 0.0f), 255, cv::THRESH_BINARY);
-  fine_f.convertTo(fine.mask(cv::Rect(roi.x * factor, roi.y * factor, roi.width * factor,
-                                      roi.height * factor)),
-                   CV_8U);
+  fine_f.convertTo(
+      fine.mask(cv::Rect(roi.x * factor, roi.y * factor, roi.width * factor, roi.height * factor)),
+      CV_8U);
   return fine;
 }
 

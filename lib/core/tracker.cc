@@ -41,9 +41,10 @@ MeasurementRecord CombineRecords(const std::vector<MeasurementRecord>& sets, Com
       std::sort(v.begin(), v.end());
       return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
     };
-    out.estimate.volume_mm3 = median([](const MeasurementRecord& r) { return r.estimate.volume_mm3; });
-    out.estimate.raw_volume_mm3 =
-        median([](const MeasurementRecord& r) { return r.estimate.raw_volume_mm3; });
+    out.estimate.volume_mm3 = median(
+        [](const MeasurementRecord& r) { return r.estimate.volume_mm3; });
+    out.estimate.raw_volume_mm3 = median(
+        [](const MeasurementRecord& r) { return r.estimate.raw_volume_mm3; });
     out.estimate.stderr_mm3 = 1.2533 * se_mean;
     out.estimate.raw_stderr_mm3 = 1.2533 * raw_se_mean;
   }
@@ -61,9 +62,8 @@ MeasurementRecord CombineRecords(const std::vector<MeasurementRecord>& sets, Com
       if (std::find(out.shared_views.begin(), out.shared_views.end(), v) == out.shared_views.end())
         out.shared_views.push_back(v);
   std::sort(out.shared_views.begin(), out.shared_views.end());
-  out.complete = std::all_of(sets.begin(), sets.end(), [](const MeasurementRecord& r) {
-    return r.complete;
-  });
+  out.complete = std::all_of(sets.begin(), sets.end(),
+                             [](const MeasurementRecord& r) { return r.complete; });
   return out;
 }
 
@@ -72,8 +72,8 @@ ObjectTracker::ObjectTracker(const TrackerParams& params) : params_(params) {}
 TrackedObject ObjectTracker::Combine(const Track& track) const {
   TrackedObject out;
   MeasurementRecord& rec = out.record;
-  const CombineKind per_set =
-      params_.combine == CombineKind::kMean ? CombineKind::kMean : CombineKind::kMedian;
+  const CombineKind per_set = params_.combine == CombineKind::kMean ? CombineKind::kMean
+                                                                    : CombineKind::kMedian;
   if (params_.combine == CombineKind::kPassage && !track.passage.empty()) {
     out.passage_tried = true;
     out.passage = MeasurePassage(track.passage, params_.passage);
@@ -103,8 +103,8 @@ TrackedObject ObjectTracker::Combine(const Track& track) const {
     rec = CombineRecords(track.shared, per_set);
     std::string list;
     for (const std::string& v : rec.shared_views) list += (list.empty() ? "" : ", ") + v;
-    rec.note = "every set with the object fully in view shares a view with a neighbour (" +
-               list + "): the volume is an upper bound";
+    rec.note = "every set with the object fully in view shares a view with a neighbour (" + list +
+               "): the volume is an upper bound";
   } else {
     // Never fully inside every view: what its sets allow, flagged.
     rec = CombineRecords(track.partial, per_set);
@@ -141,7 +141,8 @@ std::vector<MeasurementRecord> ObjectTracker::Update(const std::vector<Observati
 
 std::vector<MeasurementRecord> ObjectTracker::Finish() { return RecordsOf(FinishObjects()); }
 
-std::vector<TrackedObject> ObjectTracker::UpdateObjects(const std::vector<Observation>& observations) {
+std::vector<TrackedObject> ObjectTracker::UpdateObjects(
+    const std::vector<Observation>& observations) {
   // Where each track's object should be now.
   std::vector<cv::Point2d> predicted(tracks_.size());
   for (size_t t = 0; t < tracks_.size(); ++t)
@@ -158,7 +159,8 @@ std::vector<TrackedObject> ObjectTracker::UpdateObjects(const std::vector<Observ
       if (d <= params_.gate_mm) pairs.push_back({d, t, o});
     }
   }
-  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.dist < b.dist; });
+  std::sort(pairs.begin(), pairs.end(),
+            [](const Pair& a, const Pair& b) { return a.dist < b.dist; });
   std::vector<int> track_of(observations.size(), -1);
   std::vector<bool> track_used(tracks_.size(), false);
   for (const Pair& p : pairs) {
@@ -193,8 +195,8 @@ std::vector<TrackedObject> ObjectTracker::UpdateObjects(const std::vector<Observ
       if (off.x > 0 && std::abs(off.y) <= params_.gate_mm && cv::norm(off) <= 4 * params_.gate_mm) {
         jumps_++;
         // Per set: a track missed for a while last stood several sets ago.
-        const double per_set =
-            cv::norm(observations[o].footprint_mm - tracks_[t].last) / (1 + tracks_[t].missed);
+        const double per_set = cv::norm(observations[o].footprint_mm - tracks_[t].last) /
+                               (1 + tracks_[t].missed);
         largest_jump_mm_ = std::max(largest_jump_mm_, per_set);
         break;
       }
@@ -215,8 +217,7 @@ std::vector<TrackedObject> ObjectTracker::UpdateObjects(const std::vector<Observ
   for (size_t t = 0; t < tracks_.size(); ++t) {
     if (!track_used[t] && ++tracks_[t].missed > params_.max_missed)
       done.push_back(Combine(tracks_[t]));
-    else
-      kept.push_back(std::move(tracks_[t]));
+    else kept.push_back(std::move(tracks_[t]));
   }
   for (Track& t : added) kept.push_back(std::move(t));
   tracks_ = std::move(kept);

@@ -26,8 +26,8 @@ namespace mcv {
 enum class CombineKind { kMedian, kMean, kPassage };
 
 struct TrackerParams {
-  double gate_mm = 30;    // largest footprint move between two sets still the same object
-  int max_missed = 2;     // sets an object may go unseen before it is taken as gone
+  double gate_mm = 30;  // largest footprint move between two sets still the same object
+  int max_missed = 2;   // sets an object may go unseen before it is taken as gone
   CombineKind combine = CombineKind::kMedian;
   // kPassage: the views kept per object at most (sets evenly thinned beyond
   // it, ThinPassage), and the passage measurement's parameters.
@@ -85,15 +85,14 @@ class ObjectTracker {
     cv::Point2d velocity;
     int updates = 0;
     int missed = 0;
-    std::vector<MeasurementRecord> clear;    // sets with the object fully in view, alone in every view
+    // Sets with the object fully in view, alone in every view.
+    std::vector<MeasurementRecord> clear;
     std::vector<MeasurementRecord> shared;   // fully in view, some view shared with a neighbour
     std::vector<MeasurementRecord> partial;  // the others
     std::vector<PassageSet> passage;         // kPassage: the clear sets' views
     void Add(const Observation& obs, bool keep_passage, int max_passage_views) {
-      if (!obs.clear)
-        partial.push_back(obs.record);
-      else
-        (obs.record.shared_views.empty() ? clear : shared).push_back(obs.record);
+      if (!obs.clear) partial.push_back(obs.record);
+      else (obs.record.shared_views.empty() ? clear : shared).push_back(obs.record);
       // Every set gives the views where the object is inside, clear and
       // alone (MakePassageSet leaves the others out), also one with shared
       // views or where the object is not yet inside every view.

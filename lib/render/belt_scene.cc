@@ -11,16 +11,14 @@ namespace mcv {
 namespace {
 
 std::shared_ptr<const Shape> BuildSolid(const BeltSceneSpec& s) {
-  const Pose pose =
-      Pose::FromYawRollPitch(s.orientation[0], s.orientation[1], s.orientation[2], cv::Vec3d(0, 0, 0));
+  const Pose pose = Pose::FromYawRollPitch(s.orientation[0], s.orientation[1], s.orientation[2],
+                                           cv::Vec3d(0, 0, 0));
   switch (s.solid) {
     case SolidKind::kSphere:
       if (!(s.radius > 0)) throw std::invalid_argument("property 'radius' must be positive");
       return MakeSphere(pose.t, s.radius);
-    case SolidKind::kEllipsoid:
-      return MakeEllipsoid(pose, s.semi_axes);
-    case SolidKind::kSuperquadric:
-      return MakeSuperquadric(pose, s.semi_axes, s.e1, s.e2);
+    case SolidKind::kEllipsoid: return MakeEllipsoid(pose, s.semi_axes);
+    case SolidKind::kSuperquadric: return MakeSuperquadric(pose, s.semi_axes, s.e1, s.e2);
     case SolidKind::kMesh:
     default: {
       if (s.mesh.empty())
@@ -42,7 +40,8 @@ BeltScene::BeltScene(const BeltSceneSpec& spec) : spec_(spec), solid_(BuildSolid
 }
 
 cv::Vec3d BeltScene::Origin(double dx) const {
-  if (spec_.position_set) return cv::Vec3d(spec_.position[0] + dx, spec_.position[1], spec_.position[2]);
+  if (spec_.position_set)
+    return cv::Vec3d(spec_.position[0] + dx, spec_.position[1], spec_.position[2]);
   const cv::Vec3d centre = DefaultRigCentre();
   return cv::Vec3d(centre[0] + dx, centre[1], -lowest_);
 }
@@ -53,15 +52,13 @@ cv::Mat BeltScene::Render(const Camera& camera, double seconds) const {
   Scene scene;
   scene.style = spec_.style;
   const double travel = spec_.belt_speed * seconds;
-  for (int k = 0; k < spec_.count; k++) scene.Add(solid_->MovedTo(Origin(travel - k * spec_.spacing)));
+  for (int k = 0; k < spec_.count; k++)
+    scene.Add(solid_->MovedTo(Origin(travel - k * spec_.spacing)));
   switch (spec_.output) {
-    case SceneOutput::kMask:
-      return RenderMask(camera, scene);
-    case SceneOutput::kBackground:
-      return RenderBackground(camera, scene, spec_.options);
+    case SceneOutput::kMask: return RenderMask(camera, scene);
+    case SceneOutput::kBackground: return RenderBackground(camera, scene, spec_.options);
     case SceneOutput::kImage:
-    default:
-      return RenderBGR(camera, scene, spec_.options);
+    default: return RenderBGR(camera, scene, spec_.options);
   }
 }
 

@@ -27,11 +27,11 @@ enum class SceneOutput {
 
 struct BeltSceneSpec {
   SolidKind solid = SolidKind::kSphere;
-  double radius = 36.8;                   // sphere, mm
-  cv::Vec3d semi_axes{40, 30, 25};        // ellipsoid, superquadric: a, b, c, mm
-  double e1 = 1, e2 = 1;                  // superquadric exponents
-  std::string mesh;                       // mesh: OBJ or STL file, mm
-  cv::Vec3d orientation{0, 0, 0};         // yaw, roll, pitch, degrees
+  double radius = 36.8;             // sphere, mm
+  cv::Vec3d semi_axes{40, 30, 25};  // ellipsoid, superquadric: a, b, c, mm
+  double e1 = 1, e2 = 1;            // superquadric exponents
+  std::string mesh;                 // mesh: OBJ or STL file, mm
+  cv::Vec3d orientation{0, 0, 0};   // yaw, roll, pitch, degrees
   // Where the first object's origin is. Unset: resting on the belt (its
   // lowest point at z = 0) under the default rig centre.
   bool position_set = false;
@@ -39,9 +39,9 @@ struct BeltSceneSpec {
   SceneStyle style = SceneStyle::kSimple;
   SceneOutput output = SceneOutput::kImage;
   RenderOptions options;
-  double belt_speed = 0;                  // mm/s along +x; 0: the scene stands still
-  int count = 1;                          // objects, one behind the other along -x
-  double spacing = 120;                   // mm between consecutive objects' origins
+  double belt_speed = 0;  // mm/s along +x; 0: the scene stands still
+  int count = 1;          // objects, one behind the other along -x
+  double spacing = 120;   // mm between consecutive objects' origins
 };
 
 class BeltScene {

@@ -30,9 +30,9 @@ Camera BaseCamera() {
 // world +z as possible: rows of R are the camera axes in world coordinates.
 Camera LookAt(const cv::Vec3d& centre, const cv::Vec3d& target) {
   Camera cam = BaseCamera();
-  const cv::Vec3d z = cv::normalize(target - centre);           // forward
+  const cv::Vec3d z = cv::normalize(target - centre);              // forward
   const cv::Vec3d x = cv::normalize(z.cross(cv::Vec3d(0, 0, 1)));  // right
-  const cv::Vec3d y = z.cross(x);                                // down
+  const cv::Vec3d y = z.cross(x);                                  // down
   cam.R = cv::Matx33d(x[0], x[1], x[2], y[0], y[1], y[2], z[0], z[1], z[2]);
   cam.t = -(cam.R * centre);
   return cam;

@@ -49,8 +49,9 @@ class MeshBvh {
         if (tri[k] < 0 || tri[k] >= nv)
           throw std::invalid_argument("mesh triangle index out of range");
     if (!mesh_.IsClosed())
-      throw std::invalid_argument("mesh is not closed (an edge is not shared by exactly two "
-                                  "consistently oriented triangles)");
+      throw std::invalid_argument(
+          "mesh is not closed (an edge is not shared by exactly two "
+          "consistently oriented triangles)");
     volume_ = mesh_.VolumeMm3();
     if (volume_ < 0) {  // inside out: flip every triangle
       for (auto& tri : mesh_.triangles) std::swap(tri[1], tri[2]);
@@ -69,7 +70,7 @@ class MeshBvh {
   const std::vector<cv::Vec3d>& vertices() const { return mesh_.vertices; }
   size_t triangle_count() const { return mesh_.triangles.size(); }
   double volume() const { return volume_; }
-  const Aabb& box() const { return nodes_[0].box; }  // object frame
+  const Aabb& box() const { return nodes_[0].box; }                  // object frame
   const cv::Vec3d& sphere_centre() const { return sphere_centre_; }  // object frame
   double sphere_radius() const { return sphere_radius_; }
 
@@ -170,7 +171,8 @@ class MeshBvh {
     // Reorder triangles to leaf order so leaves index contiguous ranges.
     std::vector<Tri> tris(n);
     std::vector<cv::Vec3i> triangles(n);
-    for (int i = 0; i < n; ++i) tris[i] = tris_[order_[i]], triangles[i] = mesh_.triangles[order_[i]];
+    for (int i = 0; i < n; ++i)
+      tris[i] = tris_[order_[i]], triangles[i] = mesh_.triangles[order_[i]];
     tris_.swap(tris);
     mesh_.triangles.swap(triangles);
     order_.clear();
@@ -294,12 +296,13 @@ class MeshShape : public Shape {
     double best = kInf;
     int best_tri = -1;
     double bu = 0, bv = 0;
-    bvh_->ForEachHit(r, s_min, kInf,
-                     [&](int tri, const TriangleHit& h) {
-                       if (h.t < best) best = h.t, best_tri = tri, bu = h.u, bv = h.v;
-                       return true;
-                     },
-                     &best);
+    bvh_->ForEachHit(
+        r, s_min, kInf,
+        [&](int tri, const TriangleHit& h) {
+          if (h.t < best) best = h.t, best_tri = tri, bu = h.u, bv = h.v;
+          return true;
+        },
+        &best);
     if (best_tri < 0) return false;
     *s = best;
     if (normal) *normal = pose_.R * bvh_->ShadingNormal(best_tri, bu, bv);
@@ -346,7 +349,8 @@ std::string Lower(std::string s) {
 }
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 [[noreturn]] void Fail(const std::string& path, int line, const std::string& what) {
@@ -399,8 +403,9 @@ TriangleMesh LoadObj(const std::string& path, const std::string& text) {
         const long n = static_cast<long>(mesh.vertices.size());
         const long zero_based = i > 0 ? i - 1 : n + i;
         if (zero_based < 0 || zero_based >= n)
-          Fail(path, line_no, "face index " + std::to_string(i) + " out of range (" +
-                                  std::to_string(n) + " vertices so far)");
+          Fail(path, line_no,
+               "face index " + std::to_string(i) + " out of range (" + std::to_string(n) +
+                   " vertices so far)");
         idx.push_back(static_cast<int>(zero_based));
       }
       if (idx.size() < 3) Fail(path, line_no, "face with fewer than 3 vertices");
@@ -462,8 +467,9 @@ TriangleMesh LoadStl(const std::string& path, const std::string& data) {
     tag = Lower(tag);
     if (!seen_solid) {
       if (tag != "solid")
-        Fail(path, line_no, "neither a binary STL (size does not match the facet count) nor an "
-                            "ASCII STL (no \"solid\")");
+        Fail(path, line_no,
+             "neither a binary STL (size does not match the facet count) nor an "
+             "ASCII STL (no \"solid\")");
       seen_solid = true;
     } else if (tag == "vertex") {
       cv::Vec3d v;
@@ -542,7 +548,8 @@ void SaveMeshObj(const std::string& path, const TriangleMesh& mesh) {
   std::fprintf(f, "# gst-mcvolume mesh: %zu vertices, %zu triangles, mm\n", mesh.vertices.size(),
                mesh.triangles.size());
   for (const auto& v : mesh.vertices) std::fprintf(f, "v %.17g %.17g %.17g\n", v[0], v[1], v[2]);
-  for (const auto& t : mesh.triangles) std::fprintf(f, "f %d %d %d\n", t[0] + 1, t[1] + 1, t[2] + 1);
+  for (const auto& t : mesh.triangles)
+    std::fprintf(f, "f %d %d %d\n", t[0] + 1, t[1] + 1, t[2] + 1);
   if (std::fclose(f) != 0) Fail(path, 0, "error writing mesh file");
 }
 
@@ -592,8 +599,8 @@ std::unique_ptr<Shape> MakeMesh(const Pose& pose, TriangleMesh mesh) {
 TriangleMesh MakeIcosphere(double radius, int subdivisions) {
   const double p = (1 + std::sqrt(5.0)) / 2;
   TriangleMesh mesh;
-  mesh.vertices = {{-1, p, 0}, {1, p, 0}, {-1, -p, 0}, {1, -p, 0}, {0, -1, p}, {0, 1, p},
-                   {0, -1, -p}, {0, 1, -p}, {p, 0, -1}, {p, 0, 1}, {-p, 0, -1}, {-p, 0, 1}};
+  mesh.vertices = {{-1, p, 0},  {1, p, 0},  {-1, -p, 0}, {1, -p, 0}, {0, -1, p},  {0, 1, p},
+                   {0, -1, -p}, {0, 1, -p}, {p, 0, -1},  {p, 0, 1},  {-p, 0, -1}, {-p, 0, 1}};
   mesh.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                     {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                     {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
@@ -656,8 +663,8 @@ TriangleMesh MakeBumpyMesh(double radius, double amplitude, int subdivisions, ui
   return mesh;
 }
 
-TriangleMesh MakeDumbbellMesh(double half_length, double end_radius, double neck_radius,
-                              int rings, int segments) {
+TriangleMesh MakeDumbbellMesh(double half_length, double end_radius, double neck_radius, int rings,
+                              int segments) {
   if (!(half_length > 0 && end_radius > 0 && neck_radius > 0 && rings >= 4 && segments >= 3))
     throw std::invalid_argument("bad dumbbell parameters");
   // Profile r(t) = sqrt(1 - t^2) (neck + k t^2), t = x / half_length in
@@ -694,7 +701,8 @@ TriangleMesh MakeDumbbellMesh(double half_length, double end_radius, double neck
   mesh.vertices.emplace_back(half_length, 0, 0);
   const int last = static_cast<int>(mesh.vertices.size()) - 1;
   auto ring_vertex = [&](int i, int j) { return 1 + (i - 1) * segments + (j % segments); };
-  for (int j = 0; j < segments; ++j) mesh.triangles.emplace_back(0, ring_vertex(1, j + 1), ring_vertex(1, j));
+  for (int j = 0; j < segments; ++j)
+    mesh.triangles.emplace_back(0, ring_vertex(1, j + 1), ring_vertex(1, j));
   for (int i = 1; i < rings - 1; ++i)
     for (int j = 0; j < segments; ++j) {
       const int a = ring_vertex(i, j), b = ring_vertex(i, j + 1), c = ring_vertex(i + 1, j),

@@ -15,11 +15,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kGoldenAngle = 2.39996322972865332;  // pi (3 - sqrt 5)
 
 struct StyleParams {
-  double ambient;         // objects: fraction of the light that reaches every surface
-  double belt_ambient;    // the same for the belt (light scattered by the hall)
-  bool shadows;           // cast shadow rays (object on belt, self-shadowing)
-  bool belt_edges;        // a finite grey belt with black beyond it
-  double belt_albedo;     // where there are no edges, the whole plane
+  double ambient;       // objects: fraction of the light that reaches every surface
+  double belt_ambient;  // the same for the belt (light scattered by the hall)
+  bool shadows;         // cast shadow rays (object on belt, self-shadowing)
+  bool belt_edges;      // a finite grey belt with black beyond it
+  double belt_albedo;   // where there are no edges, the whole plane
 };
 
 StyleParams ParamsFor(const Scene& scene) {
@@ -121,7 +121,8 @@ class Tracer {
     const int count = NumLightPoints();
     bool may_shadow = false;
     if (style_.shadows)
-      for (size_t i = 0; i < scene_.objects.size() && !may_shadow; ++i) may_shadow = MayShadow(p, i);
+      for (size_t i = 0; i < scene_.objects.size() && !may_shadow; ++i)
+        may_shadow = MayShadow(p, i);
     if (!may_shadow && count / stride > 8) {
       // Unshadowed, the irradiance is smooth: 8 of the spread-out points
       // integrate it to well under a grey level (and 4x faster).
@@ -156,7 +157,8 @@ class Tracer {
     if (with_objects && HitObject(ray, s_belt, &s, &n, &which)) {
       const cv::Vec3d p = ray.At(s);
       if (n.dot(ray.direction) > 0) n = -n;  // seen from inside (camera in the object)
-      const double e = style_.ambient + (1 - style_.ambient) * Irradiance(p, n, first_light, light_stride);
+      const double e = style_.ambient +
+                       (1 - style_.ambient) * Irradiance(p, n, first_light, light_stride);
       const cv::Vec3d albedo = which < static_cast<int>(scene_.colours_bgr.size())
                                    ? scene_.colours_bgr[which]
                                    : cv::Vec3d(0.03, 0.20, 0.75);
@@ -165,12 +167,11 @@ class Tracer {
     if (s_belt == kInf) return cv::Vec3d(0, 0, 0);  // above the horizon: dark hall
     const cv::Vec3d p = ray.At(s_belt);
     double albedo = style_.belt_albedo;
-    if (style_.belt_edges &&
-        std::fabs(p[1] - scene_.belt_centre_y_mm) > scene_.belt_half_width_mm)
+    if (style_.belt_edges && std::fabs(p[1] - scene_.belt_centre_y_mm) > scene_.belt_half_width_mm)
       albedo = scene_.floor_albedo;
-    const double e = style_.belt_ambient + (1 - style_.belt_ambient) *
-                                               Irradiance(p, cv::Vec3d(0, 0, 1), first_light,
-                                                                     light_stride);
+    const double e = style_.belt_ambient +
+                     (1 - style_.belt_ambient) *
+                         Irradiance(p, cv::Vec3d(0, 0, 1), first_light, light_stride);
     return cv::Vec3d(albedo, albedo, albedo) * e;
   }
 
@@ -215,7 +216,8 @@ cv::Mat Render(const Camera& camera, const Scene& scene, const RenderOptions& op
                                    stride == n_sub ? first : 0, stride == n_sub ? n_sub : 1);
           }
         sum /= static_cast<double>(ss * ss);
-        for (int c = 0; c < 3; ++c) out[col][c] = static_cast<float>(255.0 * SrgbFromLinear(sum[c]));
+        for (int c = 0; c < 3; ++c)
+          out[col][c] = static_cast<float>(255.0 * SrgbFromLinear(sum[c]));
       }
     }
   });

@@ -25,27 +25,27 @@ struct Scene {
   std::vector<std::shared_ptr<const Shape>> objects;
   std::vector<cv::Vec3d> colours_bgr;  // per object, 0..1 (default orange)
   SceneStyle style = SceneStyle::kSimple;
-  double belt_half_width_mm = 230;     // belt spans |y - belt_centre_y| <= half width
-                                       // (230: the dev rig's belt, fitted to its images)
+  double belt_half_width_mm = 230;  // belt spans |y - belt_centre_y| <= half width
+                                    // (230: the dev rig's belt, fitted to its images)
   double belt_centre_y_mm = -50;
 
   // Added: the light and the materials. Colours are linear reflectances
   // (0..1); the defaults give a belt of about sRGB 36 under the light and
   // a black (sRGB ~8) floor beyond the belt edges in kRealistic.
   cv::Vec3d light_centre_mm = cv::Vec3d(0, -110, 650);  // disc centre, facing down
-  double light_radius_mm = 200;    // kRealistic: soft shadows (0 = point light)
-  int light_samples = 32;          // kRealistic: shadow rays per shaded point
-  double belt_albedo = 0.021;      // kRealistic belt
-  double floor_albedo = 0.0025;    // kRealistic: beyond the belt edges
+  double light_radius_mm = 200;  // kRealistic: soft shadows (0 = point light)
+  int light_samples = 32;        // kRealistic: shadow rays per shaded point
+  double belt_albedo = 0.021;    // kRealistic belt
+  double floor_albedo = 0.0025;  // kRealistic: beyond the belt edges
   // Adds an object with its colour (default orange).
   void Add(std::shared_ptr<const Shape> object,
            const cv::Vec3d& colour_bgr = cv::Vec3d(0.03, 0.20, 0.75));
 };
 
 struct RenderOptions {
-  double noise_sigma = 0;   // Gaussian pixel noise, grey levels
-  double blur_sigma = 0;    // Gaussian blur, px
-  int supersample = 1;      // rays per pixel side (anti-aliased edges when > 1)
+  double noise_sigma = 0;  // Gaussian pixel noise, grey levels
+  double blur_sigma = 0;   // Gaussian blur, px
+  int supersample = 1;     // rays per pixel side (anti-aliased edges when > 1)
   uint64_t seed = 1;
 };
 
@@ -54,7 +54,8 @@ cv::Mat RenderBGR(const Camera& camera, const Scene& scene, const RenderOptions&
 // Exact silhouette: 255 where the ray through the pixel centre hits any object.
 cv::Mat RenderMask(const Camera& camera, const Scene& scene);
 // The empty belt under the same options (for background references).
-cv::Mat RenderBackground(const Camera& camera, const Scene& scene, const RenderOptions& options = {});
+cv::Mat RenderBackground(const Camera& camera, const Scene& scene,
+                         const RenderOptions& options = {});
 
 // The default five-camera rig: camera 0 above the belt looking down, cameras
 // 1..4 around it at 90 degrees (east, north, west, south), tilted down,

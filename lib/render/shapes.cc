@@ -102,8 +102,7 @@ class EllipsoidShape : public Shape {
   bool Intersect(const Ray& ray, double s_min, double* s, cv::Vec3d* normal) const override {
     const Ray r = pose_.ObjectFromWorld(ray);
     const cv::Vec3d p(r.origin[0] / abc_[0], r.origin[1] / abc_[1], r.origin[2] / abc_[2]);
-    const cv::Vec3d q(r.direction[0] / abc_[0], r.direction[1] / abc_[1],
-                      r.direction[2] / abc_[2]);
+    const cv::Vec3d q(r.direction[0] / abc_[0], r.direction[1] / abc_[1], r.direction[2] / abc_[2]);
     double hit;
     if (!NearestQuadraticRoot(q.dot(q), 2 * p.dot(q), p.dot(p) - 1, s_min, &hit)) return false;
     *s = hit;
@@ -372,8 +371,7 @@ bool Aabb::ClipRay(const Ray& ray, double* s_enter, double* s_exit) const {
   return true;
 }
 
-Pose Pose::FromYawRollPitch(double yaw_deg, double roll_deg, double pitch_deg,
-                            const cv::Vec3d& t) {
+Pose Pose::FromYawRollPitch(double yaw_deg, double roll_deg, double pitch_deg, const cv::Vec3d& t) {
   const double y = yaw_deg * kPi / 180, r = roll_deg * kPi / 180, p = pitch_deg * kPi / 180;
   const cv::Matx33d Rz(std::cos(y), -std::sin(y), 0, std::sin(y), std::cos(y), 0, 0, 0, 1);
   const cv::Matx33d Rx(1, 0, 0, 0, std::cos(r), -std::sin(r), 0, std::sin(r), std::cos(r));

@@ -21,8 +21,8 @@ struct Aabb {
   cv::Vec3d hi;
 
   bool Contains(const cv::Vec3d& x) const {
-    return x[0] >= lo[0] && x[0] <= hi[0] && x[1] >= lo[1] && x[1] <= hi[1] &&
-           x[2] >= lo[2] && x[2] <= hi[2];
+    return x[0] >= lo[0] && x[0] <= hi[0] && x[1] >= lo[1] && x[1] <= hi[1] && x[2] >= lo[2] &&
+           x[2] <= hi[2];
   }
   // Slab test: the ray's parameter interval inside the box, clipped to
   // [*s_enter, *s_exit] on input. Returns false when it is empty.
@@ -82,10 +82,10 @@ std::unique_ptr<Shape> MakeSuperquadric(const Pose& pose, const cv::Vec3d& semi_
 double SuperquadricVolumeMm3(const cv::Vec3d& semi_axes, double e1, double e2);
 
 struct TriangleMesh {
-  std::vector<cv::Vec3d> vertices;            // object frame, mm
-  std::vector<cv::Vec3i> triangles;           // counter-clockwise seen from outside
-  double VolumeMm3() const;                   // divergence theorem
-  bool IsClosed() const;                      // every edge shared by exactly two triangles
+  std::vector<cv::Vec3d> vertices;   // object frame, mm
+  std::vector<cv::Vec3i> triangles;  // counter-clockwise seen from outside
+  double VolumeMm3() const;          // divergence theorem
+  bool IsClosed() const;             // every edge shared by exactly two triangles
 };
 
 // Reads an OBJ (v / f lines) or STL (ASCII or binary) file; throws

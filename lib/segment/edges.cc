@@ -33,8 +33,10 @@ struct EdgeLevels {
 
   EdgeRow Row(int r, const cv::Mat& e_luma, const cv::Mat& e_chroma) {
     const bool chroma = !e_chroma.empty();
-    return {m_roi.ptr<uint8_t>(r), interior.ptr<uint8_t>(r),
-            e_luma.ptr<float>(roi.y + r) + roi.x, level_luma.ptr<float>(r),
+    return {m_roi.ptr<uint8_t>(r),
+            interior.ptr<uint8_t>(r),
+            e_luma.ptr<float>(roi.y + r) + roi.x,
+            level_luma.ptr<float>(r),
             chroma ? e_chroma.ptr<float>(roi.y + r) + roi.x : nullptr,
             chroma ? level_chroma.ptr<float>(r) : nullptr};
   }
@@ -117,8 +119,8 @@ void HalfCoverageEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double we
   });
 }
 
-void SoftEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double weak, int blur,
-               cv::Mat* mask, EdgeWork* work) {
+void SoftEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double weak, int blur, cv::Mat* mask,
+               EdgeWork* work) {
   const float w = static_cast<float>(weak);
   ForEdgeRegion(e_luma, e_chroma, blur, 2, mask, work, [w](const EdgeRow& row, int c) {
     if (row.inside[c]) return;

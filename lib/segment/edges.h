@@ -48,7 +48,7 @@ void HalfCoverageEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double we
 // thresholding at 128 gives the hard mask back. Belt pixels within a
 // window of the silhouette get their fraction too; the interior (a window
 // inside the outline) stays 255 and the rest 0.
-void SoftEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double weak, int blur,
-               cv::Mat* mask, EdgeWork* work);
+void SoftEdges(const cv::Mat& e_luma, const cv::Mat& e_chroma, double weak, int blur, cv::Mat* mask,
+               EdgeWork* work);
 
 }  // namespace mcv

@@ -52,8 +52,8 @@ cv::Mat Wrap(const ImageView& frame, int plane, int rows, int cols, int type) {
 // lane) into the low byte of four 32-bit lanes, zeros above.
 __attribute__((target("avx2"))) inline __m256i SpreadChannel(int k) {
   const char c = static_cast<char>(k);
-  return _mm256_setr_epi8(c, -1, -1, -1, c + 3, -1, -1, -1, c + 6, -1, -1, -1, c + 9, -1, -1, -1,
-                          c, -1, -1, -1, c + 3, -1, -1, -1, c + 6, -1, -1, -1, c + 9, -1, -1, -1);
+  return _mm256_setr_epi8(c, -1, -1, -1, c + 3, -1, -1, -1, c + 6, -1, -1, -1, c + 9, -1, -1, -1, c,
+                          -1, -1, -1, c + 3, -1, -1, -1, c + 6, -1, -1, -1, c + 9, -1, -1, -1);
 }
 
 template <int kChannels>
@@ -85,8 +85,8 @@ __attribute__((target("avx2,fma"))) void FusedLumaRows(const ImageView& frame,
         sum = _mm256_fmadd_ps(w2, x2, sum);
         sum = _mm256_fmadd_ps(w3, x3, sum);
         const __m256i v = _mm256_cvtps_epi32(sum);
-        const __m128i v16 =
-            _mm_packs_epi32(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+        const __m128i v16 = _mm_packs_epi32(_mm256_castsi256_si128(v),
+                                            _mm256_extracti128_si256(v, 1));
         _mm_storel_epi64(reinterpret_cast<__m128i*>(out + c), _mm_packus_epi16(v16, v16));
       }
     } else {
@@ -107,17 +107,17 @@ __attribute__((target("avx2,fma"))) void FusedLumaRows(const ImageView& frame,
         const __m256 x2 = _mm256_cvtepi32_ps(_mm256_shuffle_epi8(px, s2));
         const __m256 sum = _mm256_fmadd_ps(w2, x2, _mm256_fmadd_ps(w0, x0, _mm256_mul_ps(w1, x1)));
         const __m256i v = _mm256_cvtps_epi32(sum);
-        const __m128i v16 =
-            _mm_packs_epi32(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+        const __m128i v16 = _mm_packs_epi32(_mm256_castsi256_si128(v),
+                                            _mm256_extracti128_si256(v, 1));
         _mm_storel_epi64(reinterpret_cast<__m128i*>(out + c), _mm_packus_epi16(v16, v16));
       }
     }
     for (; c < frame.width; ++c, src += kChannels) {
       float s;
       if constexpr (kChannels == 3) {
-        s = __builtin_fmaf(m[2], static_cast<float>(src[2]),
-                           __builtin_fmaf(m[0], static_cast<float>(src[0]),
-                                          m[1] * static_cast<float>(src[1])));
+        s = __builtin_fmaf(
+            m[2], static_cast<float>(src[2]),
+            __builtin_fmaf(m[0], static_cast<float>(src[0]), m[1] * static_cast<float>(src[1])));
       } else {
         s = m[0] * static_cast<float>(src[0]);
         s = __builtin_fmaf(m[1], static_cast<float>(src[1]), s);
@@ -132,8 +132,8 @@ __attribute__((target("avx2,fma"))) void FusedLumaRows(const ImageView& frame,
 
 bool FastLuma(const ImageView& frame, const RgbLayout& layout, cv::Mat* grey) {
 #ifdef MCV_FAST_LUMA
-  static const bool supported =
-      cv::checkHardwareSupport(CV_CPU_AVX2) && cv::checkHardwareSupport(CV_CPU_FMA3);
+  static const bool supported = cv::checkHardwareSupport(CV_CPU_AVX2) &&
+                                cv::checkHardwareSupport(CV_CPU_FMA3);
   if (!supported) return false;
   grey->create(frame.height, frame.width, CV_8UC1);
   if (layout.channels == 3) FusedLumaRows<3>(frame, layout, grey);
@@ -201,7 +201,8 @@ int RgbxRowSse2(const uint8_t* src, int n, const RgbLayout& l, float kr, float k
   for (; c + 4 <= n; c += 4) {
     const __m128i px = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 4 * c));
     const __m128 R = channel(px, l.r), G = channel(px, l.g), B = channel(px, l.b);
-    const __m128 Y = _mm_add_ps(_mm_add_ps(_mm_mul_ps(wr, R), _mm_mul_ps(wg, G)), _mm_mul_ps(wb, B));
+    const __m128 Y = _mm_add_ps(_mm_add_ps(_mm_mul_ps(wr, R), _mm_mul_ps(wg, G)),
+                                _mm_mul_ps(wb, B));
     _mm_storeu_ps(y + c, Y);
     _mm_storeu_ps(u + c, _mm_mul_ps(_mm_sub_ps(B, Y), mb));
     _mm_storeu_ps(v + c, _mm_mul_ps(_mm_sub_ps(R, Y), mr));
@@ -257,8 +258,8 @@ cv::Size ChromaSize(ChromaLayout layout, int width, int height) {
   }
 }
 
-void YCbCrFromRgb(const cv::Mat& pixels, const RgbLayout& layout, YuvMatrix matrix,
-                  cv::Mat* y, cv::Mat* cb, cv::Mat* cr) {
+void YCbCrFromRgb(const cv::Mat& pixels, const RgbLayout& layout, YuvMatrix matrix, cv::Mat* y,
+                  cv::Mat* cb, cv::Mat* cr) {
   const LumaWeights w = WeightsOf(matrix);
   const double kg = 1.0 - w.kr - w.kb;
   cv::Mat m = cv::Mat::zeros(3, layout.channels, CV_32F);
@@ -310,7 +311,8 @@ ImageView ImageView::FromMat(const cv::Mat& image) {
     case CV_8UC1: view.format = PixelFormat::kGray8; break;
     case CV_8UC3: view.format = PixelFormat::kBGR; break;
     case CV_8UC4: view.format = PixelFormat::kBGRx; break;
-    default: throw std::invalid_argument("ImageView::FromMat: expected CV_8UC1, CV_8UC3 or CV_8UC4");
+    default:
+      throw std::invalid_argument("ImageView::FromMat: expected CV_8UC1, CV_8UC3 or CV_8UC4");
   }
   view.width = image.cols;
   view.height = image.rows;
@@ -325,8 +327,7 @@ cv::Mat GreyFromImage(const ImageView& frame) {
   switch (frame.format) {
     case PixelFormat::kGray8:
     case PixelFormat::kI420:
-    case PixelFormat::kNV12:
-      return Wrap(frame, 0, h, w, CV_8UC1);
+    case PixelFormat::kNV12: return Wrap(frame, 0, h, w, CV_8UC1);
     case PixelFormat::kYUY2: {
       // Y0 U Y1 V: every pixel is a (Y, chroma) byte pair; Y is channel 0.
       if (!frame.planes[0]) throw std::invalid_argument("segmentation: frame plane is missing");
@@ -386,9 +387,7 @@ void YCbCrPlanesInto(const ImageView& frame, YCbCrPlanes* p) {
   auto luma = [&](uint8_t v) { return v * ys + yo; };
   auto chroma = [&](uint8_t v) { return (v - 128.0f) * cscale; };
   switch (frame.format) {
-    case PixelFormat::kGray8:
-      Wrap(frame, 0, h, w, CV_8UC1).convertTo(p->y, CV_32F);
-      return;
+    case PixelFormat::kGray8: Wrap(frame, 0, h, w, CV_8UC1).convertTo(p->y, CV_32F); return;
     case PixelFormat::kI420:
     case PixelFormat::kNV12:
     case PixelFormat::kYUY2: {

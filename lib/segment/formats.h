@@ -14,7 +14,18 @@ namespace mcv {
 
 // Raw video layouts the segmenter reads directly (names as GStreamer's).
 enum class PixelFormat {
-  kGray8, kRGB, kBGR, kRGBx, kBGRx, kxRGB, kxBGR, kRGBA, kBGRA, kI420, kNV12, kYUY2,
+  kGray8,
+  kRGB,
+  kBGR,
+  kRGBx,
+  kBGRx,
+  kxRGB,
+  kxBGR,
+  kRGBA,
+  kBGRA,
+  kI420,
+  kNV12,
+  kYUY2,
 };
 
 // Parses "GRAY8", "BGRx", "I420", ... ; returns false on an unknown name.
@@ -82,8 +93,8 @@ cv::Size ChromaSize(ChromaLayout layout, int width, int height);
 // Full-resolution Y, Cb, Cr (CV_32F, full range, chroma centred on 0) of
 // BGR/RGB-like 8-bit pixels (`pixels` of layout.channels channels), with
 // the given matrix.
-void YCbCrFromRgb(const cv::Mat& pixels, const RgbLayout& layout, YuvMatrix matrix,
-                  cv::Mat* y, cv::Mat* cb, cv::Mat* cr);
+void YCbCrFromRgb(const cv::Mat& pixels, const RgbLayout& layout, YuvMatrix matrix, cv::Mat* y,
+                  cv::Mat* cb, cv::Mat* cr);
 
 // Normalised planes of a frame: full-range luma (CV_32F, frame size) and
 // centred full-range chroma Cb, Cr (CV_32F, at the format's chroma

@@ -16,15 +16,19 @@ namespace {
 #if MCV_CPU_X86
 // The same row sums, sixteen at a time (the padded row has the four
 // replicated pixels, so every load stays inside it).
-__attribute__((target("avx2"))) int HorizontalRowAvx2(const uint8_t* padded, int w,
-                                                      uint16_t* out) {
+__attribute__((target("avx2"))) int HorizontalRowAvx2(const uint8_t* padded, int w, uint16_t* out) {
   int c = 0;
   for (; c + 16 <= w; c += 16) {
-    const __m256i p0 = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(padded + c)));
-    const __m256i p1 = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(padded + c + 1)));
-    const __m256i p2 = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(padded + c + 2)));
-    const __m256i p3 = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(padded + c + 3)));
-    const __m256i p4 = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(padded + c + 4)));
+    const __m256i p0 = _mm256_cvtepu8_epi16(
+        _mm_loadu_si128(reinterpret_cast<const __m128i*>(padded + c)));
+    const __m256i p1 = _mm256_cvtepu8_epi16(
+        _mm_loadu_si128(reinterpret_cast<const __m128i*>(padded + c + 1)));
+    const __m256i p2 = _mm256_cvtepu8_epi16(
+        _mm_loadu_si128(reinterpret_cast<const __m128i*>(padded + c + 2)));
+    const __m256i p3 = _mm256_cvtepu8_epi16(
+        _mm_loadu_si128(reinterpret_cast<const __m128i*>(padded + c + 3)));
+    const __m256i p4 = _mm256_cvtepu8_epi16(
+        _mm_loadu_si128(reinterpret_cast<const __m128i*>(padded + c + 4)));
     const __m256i outer = _mm256_add_epi16(p0, p4);
     const __m256i inner = _mm256_slli_epi16(_mm256_add_epi16(p1, p3), 2);
     const __m256i centre = _mm256_add_epi16(_mm256_slli_epi16(p2, 2), _mm256_slli_epi16(p2, 1));
@@ -42,12 +46,11 @@ __attribute__((target("avx2"))) int HorizontalRowAvx2(const uint8_t* padded, int
 // spread (edges, texture, noise) are counted in the tables.
 struct WindowCountsAvx2 {
   __m256i acc[7];
-  int base = -1;   // no window yet
+  int base = -1;    // no window yet
   int vectors = 0;  // counted in the window since the last flush (< 256)
 };
 
-__attribute__((target("avx2"))) inline void FlushWindow(WindowCountsAvx2* w,
-                                                         LevelCounts* counts) {
+__attribute__((target("avx2"))) inline void FlushWindow(WindowCountsAvx2* w, LevelCounts* counts) {
   if (w->vectors == 0) return;
   const __m256i zero = _mm256_setzero_si256();
   uint64_t rest = 32u * static_cast<uint64_t>(w->vectors);
@@ -66,16 +69,16 @@ __attribute__((target("avx2"))) inline void FlushWindow(WindowCountsAvx2* w,
 
 // Counts a vector whose levels less the window's base, `d`, are all 0 .. 7.
 __attribute__((target("avx2"))) inline void AddToWindow(__m256i d, WindowCountsAvx2* w,
-                                                         LevelCounts* counts) {
+                                                        LevelCounts* counts) {
   for (int k = 0; k < 7; ++k)
-    w->acc[k] = _mm256_sub_epi8(w->acc[k], _mm256_cmpeq_epi8(d, _mm256_set1_epi8(static_cast<char>(k))));
+    w->acc[k] = _mm256_sub_epi8(w->acc[k],
+                                _mm256_cmpeq_epi8(d, _mm256_set1_epi8(static_cast<char>(k))));
   if (++w->vectors == 255) FlushWindow(w, counts);
 }
 
 // Counts the levels of one vector `v` (also stored at `bytes`).
 __attribute__((target("avx2"))) inline void CountVector(__m256i v, const uint8_t* bytes,
-                                                         WindowCountsAvx2* w,
-                                                         LevelCounts* counts) {
+                                                        WindowCountsAvx2* w, LevelCounts* counts) {
   const __m256i outside = _mm256_set1_epi8(static_cast<char>(0xf8));
   if (w->base >= 0) {
     // v - base wraps below the window, so one test covers both sides.
@@ -128,7 +131,8 @@ __attribute__((target("avx2"))) int VerticalRowAvx2(const uint16_t* a, const uin
       const __m256i vd = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(d + o));
       const __m256i ve = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(e + o));
       const __m256i sum = _mm256_add_epi16(
-          _mm256_add_epi16(_mm256_add_epi16(va, ve), _mm256_slli_epi16(_mm256_add_epi16(vb, vd), 2)),
+          _mm256_add_epi16(_mm256_add_epi16(va, ve),
+                           _mm256_slli_epi16(_mm256_add_epi16(vb, vd), 2)),
           _mm256_add_epi16(_mm256_slli_epi16(vm, 2), _mm256_slli_epi16(vm, 1)));
       half[k] = _mm256_srli_epi16(_mm256_add_epi16(sum, round), 8);
     }
@@ -158,8 +162,8 @@ void HorizontalRow(const uint8_t* src, int w, uint8_t* padded, uint16_t* out, bo
   const __m128i zero = _mm_setzero_si128();
   for (; c + 8 <= w; c += 8) {
     auto load = [&](int k) {
-      return _mm_unpacklo_epi8(
-          _mm_loadl_epi64(reinterpret_cast<const __m128i*>(padded + c + k)), zero);
+      return _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(padded + c + k)),
+                               zero);
     };
     const __m128i p0 = load(0), p1 = load(1), p2 = load(2), p3 = load(3), p4 = load(4);
     const __m128i outer = _mm_add_epi16(p0, p4);
@@ -174,12 +178,10 @@ void HorizontalRow(const uint8_t* src, int w, uint8_t* padded, uint16_t* out, bo
                                    4 * padded[c + 3] + padded[c + 4]);
 }
 
-
 }  // namespace
 
 void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
-                                std::array<double, 256>* histogram,
-                                std::vector<uint16_t>* rows) {
+                                std::array<double, 256>* histogram, std::vector<uint16_t>* rows) {
   if (grey.type() != CV_8UC1 || grey.empty())
     throw std::invalid_argument("GaussianBlur5WithHistogram: expected a non-empty CV_8UC1 image");
   const int w = grey.cols, h = grey.rows;
@@ -225,7 +227,8 @@ void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
         };
         const __m128i mid = ld(m);
         const __m128i sum = _mm_add_epi16(
-            _mm_add_epi16(_mm_add_epi16(ld(a), ld(e)), _mm_slli_epi16(_mm_add_epi16(ld(b), ld(d)), 2)),
+            _mm_add_epi16(_mm_add_epi16(ld(a), ld(e)),
+                          _mm_slli_epi16(_mm_add_epi16(ld(b), ld(d)), 2)),
             _mm_add_epi16(_mm_slli_epi16(mid, 2), _mm_slli_epi16(mid, 1)));
         half[k] = _mm_srli_epi16(_mm_add_epi16(sum, round), 8);
       }
@@ -263,8 +266,8 @@ void ThresholdInto(const cv::Mat& src, int level, bool invert, cv::Mat* out) {
       const __m128i tv = _mm_set1_epi8(static_cast<char>(t ^ 0x80));
       const __m128i inv = _mm_set1_epi8(invert ? static_cast<char>(0xff) : 0);
       for (; c + 16 <= src.cols; c += 16) {
-        const __m128i v =
-            _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s + c)), flip);
+        const __m128i v = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s + c)),
+                                        flip);
         _mm_storeu_si128(reinterpret_cast<__m128i*>(o + c),
                          _mm_xor_si128(_mm_cmpgt_epi8(v, tv), inv));
       }

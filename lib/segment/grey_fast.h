@@ -22,8 +22,7 @@ namespace mcv {
 // only when its size or type differ. AVX2 where core/cpu.h allows it, else
 // SSE2: the same results either way.
 void GaussianBlur5WithHistogram(const cv::Mat& grey, cv::Mat* smooth,
-                                std::array<double, 256>* histogram,
-                                std::vector<uint16_t>* rows);
+                                std::array<double, 256>* histogram, std::vector<uint16_t>* rows);
 
 // 256-bin level counts in eight interleaved tables, so that a run of equal
 // levels (the belt) does not wait on one counter's previous increment, and

@@ -145,9 +145,12 @@ void Hysteresis(const cv::Mat& evidence, float weak, float strong, HysteresisBuf
       while (c + 16 <= w) {
         const unsigned le =
             static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(_mm_loadu_ps(e + c), level))) |
-            static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(_mm_loadu_ps(e + c + 4), level))) << 4 |
-            static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(_mm_loadu_ps(e + c + 8), level))) << 8 |
-            static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(_mm_loadu_ps(e + c + 12), level))) << 12;
+            static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(_mm_loadu_ps(e + c + 4), level)))
+                << 4 |
+            static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(_mm_loadu_ps(e + c + 8), level)))
+                << 8 |
+            static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(_mm_loadu_ps(e + c + 12), level)))
+                << 12;
         const unsigned skip = le | BytesEqual(st + row + c, 2);
         if (skip != 0xffff) {
           c += __builtin_ctz(~skip);
@@ -180,8 +183,9 @@ void Hysteresis(const cv::Mat& evidence, float weak, float strong, HysteresisBuf
 #ifdef __SSE2__
     const __m128i in = _mm_set1_epi8(2);
     for (; c + 16 <= w; c += 16)
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(o + c),
-                       _mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s + c)), in));
+      _mm_storeu_si128(
+          reinterpret_cast<__m128i*>(o + c),
+          _mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s + c)), in));
 #endif
     for (; c < w; ++c) o[c] = s[c] == 2 ? 255 : 0;
   }

@@ -108,8 +108,8 @@ struct ChromaResidual {
 };
 
 // The frame's chroma less the belt's chroma scaled by the luma ratio.
-inline ChromaResidual ChromaResidualAt(float y, float yb, float cb, float cr, float bcb,
-                                       float bcr, float gain) {
+inline ChromaResidual ChromaResidualAt(float y, float yb, float cb, float cr, float bcb, float bcr,
+                                       float gain) {
   const float belt = gain * yb;
   const float ratio = std::clamp(y / std::max(belt, 1.0f), 0.0f, 1.0f) * gain;
   return {cb - ratio * bcb, cr - ratio * bcr};
@@ -359,8 +359,7 @@ SegmentResult Segmenter::Segment(const ImageView& frame, cv::Mat* mask_out) {
     throw std::invalid_argument("Segmenter::Segment: mask_out is " +
                                 std::to_string(mask_out->cols) + "x" +
                                 std::to_string(mask_out->rows) + " but the frame is " +
-                                std::to_string(frame.width) + "x" +
-                                std::to_string(frame.height));
+                                std::to_string(frame.width) + "x" + std::to_string(frame.height));
   // A header of its own onto the caller's pixels: were mask_out a submatrix,
   // OpenCV's filters would read the caller's pixels around it at the image
   // edge instead of treating it as the whole image (as a fresh mask is).
@@ -381,8 +380,9 @@ SegmentResult Segmenter::SegmentInto(const ImageView& frame, cv::Mat* out) {
       learned_key_ = SpaceKey(frame);
     } else {
       if (SpaceKey(frame) != learned_key_ || p.y.size() != learn_sum_.y.size())
-        throw std::invalid_argument("segmentation: frame format or size changed while learning "
-                                    "the background");
+        throw std::invalid_argument(
+            "segmentation: frame format or size changed while learning "
+            "the background");
       learn_sum_.y += p.y;
       if (p.has_chroma()) {
         learn_sum_.cb += p.cb;
@@ -421,10 +421,8 @@ SegmentResult Segmenter::SegmentGrey(const ImageView& frame, cv::Mat* out) {
     GaussianBlur5WithHistogram(grey, &smooth_, &histogram, &blur_rows_);
     smooth = smooth_;
   } else {
-    if (k > 0)
-      cv::GaussianBlur(grey, smooth, cv::Size(k, k), 0, 0, cv::BORDER_REPLICATE);
-    else
-      smooth = grey;
+    if (k > 0) cv::GaussianBlur(grey, smooth, cv::Size(k, k), 0, 0, cv::BORDER_REPLICATE);
+    else smooth = grey;
     histogram = Histogram(smooth);
   }
   SegmentResult result;
@@ -442,8 +440,7 @@ SegmentResult Segmenter::SegmentGrey(const ImageView& frame, cv::Mat* out) {
     FillStats(&result);
     return result;
   }
-  cv::Mat roi = result.mask(MorphologyRegion(box, params_.open, params_.close,
-                                             result.mask.size()));
+  cv::Mat roi = result.mask(MorphologyRegion(box, params_.open, params_.close, result.mask.size()));
   OpenClose(&roi, params_.open, params_.close);
   if (params_.keep_largest) KeepLargestComponent(&result.mask);
   if (params_.fill_holes) FillHoles(&result.mask);
@@ -456,8 +453,7 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame, cv::Mat* out)
   if (bg.y.cols != frame.width || bg.y.rows != frame.height)
     throw std::invalid_argument("segmentation: the background is " + std::to_string(bg.y.cols) +
                                 "x" + std::to_string(bg.y.rows) + " but the frame is " +
-                                std::to_string(frame.width) + "x" +
-                                std::to_string(frame.height));
+                                std::to_string(frame.width) + "x" + std::to_string(frame.height));
   const ChromaLayout layout = ChromaLayoutOf(frame.format);
   const cv::Rect whole(0, 0, frame.width, frame.height);
   cv::Rect core, crop = whole;
@@ -501,8 +497,7 @@ SegmentResult Segmenter::SegmentDifference(const ImageView& frame, cv::Mat* out)
 // samples' own robust spread, and counts when another changed sample is
 // among its 8 neighbours (a lone one is noise). Shadows count too: this only
 // bounds the work; the segmentation proper decides what is object.
-Segmenter::ChangeResult Segmenter::FindChange(const ImageView& frame, float* gain,
-                                              cv::Rect* core) {
+Segmenter::ChangeResult Segmenter::FindChange(const ImageView& frame, float* gain, cv::Rect* core) {
   const int w = frame.width, h = frame.height;
   const int gw = w / kGridStep, gh = h / kGridStep;
   if (gw < 8 || gh < 8) return ChangeResult::kWhole;
@@ -534,8 +529,10 @@ Segmenter::ChangeResult Segmenter::FindChange(const ImageView& frame, float* gai
         case PixelFormat::kI420: {
           Y = row0[c] * ys + yo;
           const int cr_ = r / 2, cc = c / 2;
-          Cb = (frame.planes[1][static_cast<size_t>(cr_) * frame.strides[1] + cc] - 128.0f) * cscale;
-          Cr = (frame.planes[2][static_cast<size_t>(cr_) * frame.strides[2] + cc] - 128.0f) * cscale;
+          Cb = (frame.planes[1][static_cast<size_t>(cr_) * frame.strides[1] + cc] - 128.0f) *
+               cscale;
+          Cr = (frame.planes[2][static_cast<size_t>(cr_) * frame.strides[2] + cc] - 128.0f) *
+               cscale;
           break;
         }
         case PixelFormat::kNV12: {
@@ -582,10 +579,8 @@ Segmenter::ChangeResult Segmenter::FindChange(const ImageView& frame, float* gai
     const float* g = grid_.ptr<float>(j);
     for (int i = 0; i < gw; ++i) AddQuarter(g[3 * i] - *gain * g[3 * i + 1], &hist_y);
   }
-  const float sigma_y = static_cast<float>(
-      std::max(QuarterSigma(hist_y), kMinNoiseSigma));
-  const float sigma_c = static_cast<float>(
-      std::max(QuarterSigma(hist_c), kMinNoiseSigma));
+  const float sigma_y = static_cast<float>(std::max(QuarterSigma(hist_y), kMinNoiseSigma));
+  const float sigma_c = static_cast<float>(std::max(QuarterSigma(hist_c), kMinNoiseSigma));
   changed_.create(gh, gw, CV_8UC1);
   for (int j = 0; j < gh; ++j) {
     const float* g = grid_.ptr<float>(j);
@@ -626,8 +621,7 @@ Segmenter::ChangeResult Segmenter::FindChange(const ImageView& frame, float* gai
 // gain < 0: measure the belt's gain here too.
 SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes& full_bg,
                                        int chroma_layout, const cv::Rect& crop,
-                                       const cv::Rect& core, float measured_gain,
-                                       cv::Mat* out) {
+                                       const cv::Rect& core, float measured_gain, cv::Mat* out) {
   const ChromaLayout layout = static_cast<ChromaLayout>(chroma_layout);
   const int csx = layout == ChromaLayout::kFull ? 1 : 2;
   const int csy = layout == ChromaLayout::k420 ? 2 : 1;
@@ -641,11 +635,11 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
                     static_cast<size_t>(crop.x) * bpp;
   if (frame.format == PixelFormat::kI420) {
     for (int k = 1; k < 3; ++k)
-      frame.planes[k] = full_frame.planes[k] + static_cast<size_t>(crop.y / 2) * full_frame.strides[k] +
-                        crop.x / 2;
+      frame.planes[k] = full_frame.planes[k] +
+                        static_cast<size_t>(crop.y / 2) * full_frame.strides[k] + crop.x / 2;
   } else if (frame.format == PixelFormat::kNV12) {
-    frame.planes[1] = full_frame.planes[1] + static_cast<size_t>(crop.y / 2) * full_frame.strides[1] +
-                      crop.x;
+    frame.planes[1] = full_frame.planes[1] +
+                      static_cast<size_t>(crop.y / 2) * full_frame.strides[1] + crop.x;
   }
   Planes bg;
   bg.y = full_bg.y(crop);
@@ -687,8 +681,7 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
       ForBeltSamples(core, r, 1, size.width, 2,
                      [&](int c) { AddQuarter(y[c] - gain * yb[c], &luma_hist); });
   }
-  const double sigma_luma =
-      std::max(QuarterSigma(luma_hist), kMinNoiseSigma);
+  const double sigma_luma = std::max(QuarterSigma(luma_hist), kMinNoiseSigma);
 
   // Chroma evidence: what is left of the frame's chroma after removing the
   // belt's chroma scaled by the luma ratio (a shadow multiplies the belt's
@@ -720,16 +713,14 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
       residual_.resize(2 * static_cast<size_t>(cs.width));
       float* rcb = residual_.data();
       float* rcr = rcb + cs.width;
-      ChromaResidualRow(y, yb, cb, cr, bcb, bcr, gain, cs.width, distance.ptr<float>(r), rcb,
-                        rcr);
+      ChromaResidualRow(y, yb, cb, cr, bcb, bcr, gain, cs.width, distance.ptr<float>(r), rcb, rcr);
       if (r % step == 0)
         ForBeltSamples(core, r * csy, csx, cs.width, step, [&](int c) {
           AddQuarter(rcb[c], &chroma_hist);
           AddQuarter(rcr[c], &chroma_hist);
         });
     }
-    const double sigma_chroma =
-        std::max(QuarterSigma(chroma_hist), kMinNoiseSigma);
+    const double sigma_chroma = std::max(QuarterSigma(chroma_hist), kMinNoiseSigma);
     if (cs != size) cv::resize(chroma_small_, e_chroma_, size, 0, 0, cv::INTER_LINEAR);
     // In noise-equivalent luma levels, so one weak level serves both cues.
     e_chroma_ *= sigma_luma / sigma_chroma;
@@ -769,8 +760,7 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
   // The whole frame is worked on in the output itself; a region in a
   // buffer of its own (kept), then copied into the output.
   cv::Mat mask = region ? region_mask_ : *out;
-  Hysteresis(evidence_, static_cast<float>(weak), static_cast<float>(strong), &hysteresis_,
-             &mask);
+  Hysteresis(evidence_, static_cast<float>(weak), static_cast<float>(strong), &hysteresis_, &mask);
   if (region) region_mask_ = mask;
   HalfCoverageEdges(e_luma_, e_chroma_, weak, params_.blur, &mask, &edge_work_);
   PostProcess(params_, &mask);

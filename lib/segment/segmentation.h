@@ -34,9 +34,9 @@ struct SegmentParams {
   int close = 5;           // elliptical closing kernel size, 0 = off
   bool keep_largest = false;
   bool fill_holes = false;
-  bool invert = false;     // object darker than the background (grey threshold, or the
-                           // luma difference of GRAY8 frames; no effect on colour frames
-                           // with a background)
+  bool invert = false;  // object darker than the background (grey threshold, or the
+                        // luma difference of GRAY8 frames; no effect on colour frames
+                        // with a background)
   // With a background: the weak (hysteresis) level in multiples of the
   // measured noise of the difference; pixels above it join the silhouette
   // when connected to pixels above the automatic threshold.
@@ -54,9 +54,9 @@ struct SegmentResult {
   // the hard mask's pixels are >= 128: thresholding at 128 gives the hard
   // mask back. area, bbox and touches_border describe the hard mask.
   cv::Mat mask;
-  int area = 0;            // foreground pixels
-  cv::Rect bbox;           // bounding rectangle of the foreground (empty when area = 0)
-  double threshold = 0;    // the threshold used (grey, or difference level)
+  int area = 0;                 // foreground pixels
+  cv::Rect bbox;                // bounding rectangle of the foreground (empty when area = 0)
+  double threshold = 0;         // the threshold used (grey, or difference level)
   bool touches_border = false;  // foreground reaches the outermost row or column
   // With a background: the measured noise (std, grey levels) of the luma
   // difference and the weak level used; 0 without a background.
@@ -154,8 +154,7 @@ class Segmenter {
   // The paths write the mask into *out (CV_8UC1, frame size; allocated by
   // Segment(frame), the caller's with Segment(frame, mask_out)).
   SegmentResult SegmentRegion(const ImageView& frame, const Planes& bg, int chroma_layout,
-                              const cv::Rect& crop, const cv::Rect& core, float gain,
-                              cv::Mat* out);
+                              const cv::Rect& crop, const cv::Rect& core, float gain, cv::Mat* out);
   SegmentResult SegmentGrey(const ImageView& frame, cv::Mat* out);
   SegmentResult SegmentDifference(const ImageView& frame, cv::Mat* out);
   void SampleReference(const Planes& p, int chroma_layout);
@@ -165,7 +164,7 @@ class Segmenter {
   cv::Mat background_image_;  // reference image as given (BGR or grey)
   Planes learned_;            // or: reference learned from frames (frame space)
   int learned_key_ = -1;
-  Planes cached_;             // background in the current frames' space, blurred
+  Planes cached_;  // background in the current frames' space, blurred
   int cached_key_ = -1;
   int cached_blur_ = -1;
   Planes learn_sum_;
@@ -177,9 +176,9 @@ class Segmenter {
   cv::Mat y_small_, chroma_small_, e_luma_, e_chroma_, evidence_;
   std::vector<float> ratios_;
   std::vector<float> residual_;  // one row of the chroma residual (Cb then Cr)
-  cv::Mat grid_, changed_;  // FindChange's samples
-  cv::Mat grid_bg_;         // the unblurred reference at those samples (Y, Cb, Cr)
-  cv::Mat smooth_;           // the grey path's blurred frame
+  cv::Mat grid_, changed_;       // FindChange's samples
+  cv::Mat grid_bg_;              // the unblurred reference at those samples (Y, Cb, Cr)
+  cv::Mat smooth_;               // the grey path's blurred frame
   std::vector<uint16_t> blur_rows_;
   cv::Mat region_mask_;  // the mask inside the crop, before it goes out
   EdgeWork edge_work_;   // the edge rules' levels and interior

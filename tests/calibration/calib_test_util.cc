@@ -52,8 +52,9 @@ CameraErrors Compare(const Camera& recovered, const Camera& truth) {
 
 std::string Describe(const CameraErrors& e) {
   char buf[200];
-  std::snprintf(buf, sizeof buf, "fx %.3f %%  fy %.3f %%  pp %.2f px  centre %.3f mm  rotation %.4f deg",
-                e.fx_pct, e.fy_pct, e.pp_px, e.centre_mm, e.rotation_deg);
+  std::snprintf(buf, sizeof buf,
+                "fx %.3f %%  fy %.3f %%  pp %.2f px  centre %.3f mm  rotation %.4f deg", e.fx_pct,
+                e.fy_pct, e.pp_px, e.centre_mm, e.rotation_deg);
   return buf;
 }
 

@@ -20,8 +20,8 @@ TEST(BoardSpec, CornersFollowTheWorldFrame) {
   const std::vector<cv::Point3f> p = b.ObjectPoints();
   ASSERT_EQ(p.size(), 54u);
   EXPECT_EQ(p[0], cv::Point3f(0, 0, 0));
-  EXPECT_EQ(p[1], cv::Point3f(25, 0, 0));     // along the row: +x
-  EXPECT_EQ(p[9], cv::Point3f(0, -25, 0));    // next row: -y
+  EXPECT_EQ(p[1], cv::Point3f(25, 0, 0));   // along the row: +x
+  EXPECT_EQ(p[9], cv::Point3f(0, -25, 0));  // next row: -y
   EXPECT_EQ(p[53], cv::Point3f(200, -125, 0));
   // x (along the row) cross (-y, towards the next row) points into the
   // belt: z = x cross y is up, so the frame is right-handed with z up.
@@ -51,8 +51,10 @@ TEST(BoardSpec, ParseAndProblems) {
 Camera Looking(double azimuth_deg, const BoardSpec& b) {
   const double az = azimuth_deg * 3.14159265358979323846 / 180, el = 0.8;
   const cv::Vec3d mid(b.square_mm * (b.cols - 1) / 2, -b.square_mm * (b.rows - 1) / 2, 0);
-  const cv::Vec3d c = mid + 350 * cv::Vec3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-  const cv::Vec3d z = cv::normalize(mid - c), x = cv::normalize(z.cross(cv::Vec3d(0, 0, 1))), y = z.cross(x);
+  const cv::Vec3d c = mid + 350 * cv::Vec3d(std::cos(el) * std::cos(az),
+                                            std::cos(el) * std::sin(az), std::sin(el));
+  const cv::Vec3d z = cv::normalize(mid - c), x = cv::normalize(z.cross(cv::Vec3d(0, 0, 1))),
+                  y = z.cross(x);
   Camera cam;
   cam.width = 960;
   cam.height = 600;
@@ -130,11 +132,11 @@ TEST(Render, SquaresEdgesAndBelt) {
     return static_cast<int>(img.at<cv::Vec3b>(p)[0]);
   };
   const double s = b.square_mm;
-  EXPECT_EQ(grey_at({-0.5 * s, 0.5 * s, 0}), 25);   // black beyond the first corner
-  EXPECT_EQ(grey_at({0.5 * s, 0.5 * s, 0}), 215);   // white next to it
-  EXPECT_EQ(grey_at({0.5 * s, -0.5 * s, 0}), 25);   // inner square (0, 0) black
-  EXPECT_EQ(grey_at({-s - 7, -2 * s, 0}), 215);      // white margin
-  EXPECT_EQ(grey_at({-s - 40, -2 * s, 0}), 38);      // the belt beyond the card
+  EXPECT_EQ(grey_at({-0.5 * s, 0.5 * s, 0}), 25);  // black beyond the first corner
+  EXPECT_EQ(grey_at({0.5 * s, 0.5 * s, 0}), 215);  // white next to it
+  EXPECT_EQ(grey_at({0.5 * s, -0.5 * s, 0}), 25);  // inner square (0, 0) black
+  EXPECT_EQ(grey_at({-s - 7, -2 * s, 0}), 215);    // white margin
+  EXPECT_EQ(grey_at({-s - 40, -2 * s, 0}), 38);    // the belt beyond the card
   // Anti-aliasing: a pixel whose centre sits on an edge is in between.
   cv::Point2d on_edge;
   cam.ImgFromWorld({3 * s, -2.5 * s, 0}, &on_edge);
@@ -170,7 +172,8 @@ TEST(Intrinsics, OutlierIsLeftOutAndNamed) {
   opt.supersample = 3;
   for (size_t k = 0; k < poses.size(); ++k) {
     opt.seed = k + 1;
-    views.push_back({"view" + std::to_string(k), DetectBoard(RenderBoard(cam, b, poses[k], opt), b)});
+    views.push_back(
+        {"view" + std::to_string(k), DetectBoard(RenderBoard(cam, b, poses[k], opt), b)});
     ASSERT_TRUE(views.back().detection.found);
   }
   // A view taken through another lens (as when a capture from another

@@ -26,9 +26,8 @@ TEST(DevData, FiveCamerasMatchTheTruth) {
   const std::vector<Camera> truth = devdata::LoadCameras((dev / "gt_cameras.yml").string());
   ASSERT_EQ(truth.size(), 5u);
   const std::string out = test::MakeTempDir("mcv-calib-dev");
-  const test::RunResult r = test::RunTool(
-      g_tool, {"--board", "9x6", "--square", "20", "--rig", (dev / "calib").string(), "--output",
-               out});
+  const test::RunResult r = test::RunTool(g_tool, {"--board", "9x6", "--square", "20", "--rig",
+                                                   (dev / "calib").string(), "--output", out});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // The dev folders are camN_name/ with the flat views in flat/.
   EXPECT_NE(r.output.find("cam2 (north)"), std::string::npos) << r.output;

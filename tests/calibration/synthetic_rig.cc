@@ -12,8 +12,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-Camera LookAt(const cv::Vec3d& centre, const cv::Vec3d& target, const cv::Vec3d& up_hint,
-              double f, double aspect, double cx, double cy, std::vector<double> distortion) {
+Camera LookAt(const cv::Vec3d& centre, const cv::Vec3d& target, const cv::Vec3d& up_hint, double f,
+              double aspect, double cx, double cy, std::vector<double> distortion) {
   const cv::Vec3d z = cv::normalize(target - centre);
   const cv::Vec3d x = cv::normalize(z.cross(up_hint));
   const cv::Vec3d y = z.cross(x);
@@ -52,8 +52,8 @@ std::vector<Camera> SyntheticRig(const BoardSpec& board) {
   const double k1[] = {-0.05, -0.07, -0.04, -0.065};
   for (int i = 0; i < 4; ++i) {
     const double az = i * 90.0 * kPi / 180, el = elevation[i] * kPi / 180, d = 400;
-    const cv::Vec3d c = mid + d * cv::Vec3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
-                                            std::sin(el));
+    const cv::Vec3d c = mid + d * cv::Vec3d(std::cos(el) * std::cos(az),
+                                            std::cos(el) * std::sin(az), std::sin(el));
     rig.push_back(LookAt(c, mid, {0, 0, 1}, focal[i], 1.0 - 0.0004 * i, cxs[i], cys[i],
                          {k1[i], 0.03, -0.0002 * i, 0.0003, 0}));
   }
@@ -66,10 +66,10 @@ std::vector<BoardPose> HandHeldPoses(const Camera& camera, const BoardSpec& boar
   };
   // Offsets in mm at the given depth; tilts and roll in degrees.
   const P poses[] = {
-      {0, 0, 300, 0, 0, 0},        {-40, -30, 320, 35, 0, 5},   {40, 30, 320, -35, 0, -5},
-      {-45, 30, 310, 0, 38, 10},   {45, -30, 310, 0, -38, -10}, {0, 0, 290, 25, 25, 0},
-      {0, 0, 295, -25, -25, 20},   {-50, 0, 330, 20, -30, -15}, {50, 0, 330, -20, 30, 15},
-      {0, -35, 340, 40, 0, 0},     {0, 30, 350, -30, 10, 90},   {0, 0, 320, 10, -15, 180},
+      {0, 0, 300, 0, 0, 0},      {-40, -30, 320, 35, 0, 5},   {40, 30, 320, -35, 0, -5},
+      {-45, 30, 310, 0, 38, 10}, {45, -30, 310, 0, -38, -10}, {0, 0, 290, 25, 25, 0},
+      {0, 0, 295, -25, -25, 20}, {-50, 0, 330, 20, -30, -15}, {50, 0, 330, -20, 30, 15},
+      {0, -35, 340, 40, 0, 0},   {0, 30, 350, -30, 10, 90},   {0, 0, 320, 10, -15, 180},
   };
   std::vector<BoardPose> out;
   for (const P& p : poses) {

@@ -116,9 +116,10 @@ TEST_F(Tool, BallMeasuresTheSameWithTheRecoveredCalibration) {
   EXPECT_TRUE(with_truth.complete);
   EXPECT_TRUE(with_recovered.complete);
   const double rel = v_rec / v_true - 1;
-  std::printf("ball: true calibration %.1f mm^3 (stderr %.1f), recovered %.1f mm^3 (stderr %.1f): %+.3f %%\n",
-              v_true, with_truth.estimate.stderr_mm3, v_rec, with_recovered.estimate.stderr_mm3,
-              100 * rel);
+  std::printf(
+      "ball: true calibration %.1f mm^3 (stderr %.1f), recovered %.1f mm^3 (stderr %.1f): %+.3f "
+      "%%\n",
+      v_true, with_truth.estimate.stderr_mm3, v_rec, with_recovered.estimate.stderr_mm3, 100 * rel);
   EXPECT_LT(std::abs(rel), 0.005);
 }
 
@@ -165,14 +166,17 @@ TEST_F(Tool, OutlierIsNamedAndTheRestStillCalibrate) {
   away.t = cv::Vec3d(5000, 0, 0);
   cv::imwrite((dir / "board_13.png").string(), RenderBoard(truth_[1], board, away, opt));
 
-  const test::RunResult r =
-      test::RunTool(g_tool, Args({"--intrinsics", (dir / "board_*.png").string(), "--extrinsic",
-                                  (dir / "belt.png").string(), "--output", out_ + "/cam1.yml"}));
+  const test::RunResult r = test::RunTool(
+      g_tool, Args({"--intrinsics", (dir / "board_*.png").string(), "--extrinsic",
+                    (dir / "belt.png").string(), "--output", out_ + "/cam1.yml"}));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("board_12.png             left out: outlier"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("board_13.png: left out: no 10x7 chessboard found"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("board_12.png             left out: outlier"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("board_13.png: left out: no 10x7 chessboard found"), std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("intrinsics from 12 of 14 images"), std::string::npos) << r.output;
-  test::ExpectWithinTolerance(test::Compare(LoadCamera(out_ + "/cam1.yml"), truth_[1]), "cam1 with outlier");
+  test::ExpectWithinTolerance(test::Compare(LoadCamera(out_ + "/cam1.yml"), truth_[1]),
+                              "cam1 with outlier");
 }
 
 TEST_F(Tool, TooFewImagesSaysHowManyWereUsable) {
@@ -180,7 +184,8 @@ TEST_F(Tool, TooFewImagesSaysHowManyWereUsable) {
       g_tool, Args({"--intrinsics", captures_ + "/cam0/board_0[0-3].png", "--extrinsic",
                     captures_ + "/cam0/belt.png", "--output", out_ + "/cam0.yml"}));
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.output.find("only 4 usable board images of 4, at least 6 needed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("only 4 usable board images of 4, at least 6 needed"), std::string::npos)
+      << r.output;
   EXPECT_TRUE(OutputEmpty());
 }
 
@@ -224,14 +229,12 @@ TEST_F(Tool, BoardSizeThatDoesNotMatch) {
 
 TEST_F(Tool, SquareSizeOfZeroAndOtherUsageErrors) {
   const std::vector<std::vector<std::string>> cases = {
-      {"--board", "10x7", "--square", "0"},
-      {"--board", "10x7", "--square", "-5"},
-      {"--board", "10x7", "--square", "abc"},
-      {"--board", "10by7", "--square", "18"},
+      {"--board", "10x7", "--square", "0"},   {"--board", "10x7", "--square", "-5"},
+      {"--board", "10x7", "--square", "abc"}, {"--board", "10by7", "--square", "18"},
       {"--board", "8x6", "--square", "18"},
   };
-  const std::vector<std::string> expect = {"square size", "square size", "not a number", "COLSxROWS",
-                                           "odd"};
+  const std::vector<std::string> expect = {"square size", "square size", "not a number",
+                                           "COLSxROWS", "odd"};
   for (size_t i = 0; i < cases.size(); ++i) {
     std::vector<std::string> a = cases[i];
     for (const char* s : {"--intrinsics"}) a.push_back(s);
@@ -259,8 +262,8 @@ TEST_F(Tool, RigCameraWhoseBeltImageShowsNoBoard) {
   cv::imwrite((rig / "cam1" / "belt.png").string(),
               RenderBoard(truth_[1], test::SyntheticBoard(), away));
   const fs::path out = fs::path(out_) / "rig-out";
-  const test::RunResult r =
-      test::RunTool(g_tool, Args({"--rig", rig.string(), "--output", out.string()}));
+  const test::RunResult r = test::RunTool(g_tool,
+                                          Args({"--rig", rig.string(), "--output", out.string()}));
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("error: cam1: " + (rig / "cam1" / "belt.png").string() +
                           ": the board flat on the belt is not found"),

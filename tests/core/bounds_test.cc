@@ -35,8 +35,8 @@ std::vector<View> Covering(std::vector<View> views) {
 // Masks are the slow part (a ray per pixel per view): made once per binary.
 struct Scenes {
   std::vector<Camera> rig = test::PaperRig();
-  std::vector<Camera> distorted_rig =
-      test::PaperRig({-0.28, 0.07, 0.001, -0.0005, -0.008, 0.0, 0.0, 0.0});
+  std::vector<Camera> distorted_rig = test::PaperRig(
+      {-0.28, 0.07, 0.001, -0.0005, -0.008, 0.0, 0.0, 0.0});
   Ellipsoid ball = test::PaperBall();
   Ellipsoid ellipsoid = test::TiltedEllipsoid();
   std::vector<View> ball_exact = test::ExactViews(rig, ball);
@@ -62,7 +62,8 @@ void ExpectContainsShape(const Box& box, const Ellipsoid& shape) {
   ASSERT_FALSE(box.Empty()) << Describe(box);
   int outside = 0;
   for (const cv::Vec3d& p : shape.SurfacePoints(20000))
-    if (!box.Contains(p) && ++outside <= 5) ADD_FAILURE() << "surface point " << p << " outside " << Describe(box);
+    if (!box.Contains(p) && ++outside <= 5)
+      ADD_FAILURE() << "surface point " << p << " outside " << Describe(box);
   EXPECT_EQ(outside, 0);
 }
 
@@ -83,7 +84,8 @@ void ExpectContainsVisualHull(const Box& box, const std::vector<View>& views,
     for (const View& v : views) all = all && InsideSilhouette(v, p);
     if (!all) continue;
     ++inside;
-    if (!box.Contains(p) && ++outside <= 5) ADD_FAILURE() << "hull point " << p << " outside " << Describe(box);
+    if (!box.Contains(p) && ++outside <= 5)
+      ADD_FAILURE() << "hull point " << p << " outside " << Describe(box);
   }
   EXPECT_GT(inside, 10000);  // the test saw the hull
   EXPECT_EQ(outside, 0);
@@ -153,9 +155,7 @@ TEST(BoundsTest, PaperBoxContainsTiltedEllipsoid) {
   ExpectContainsShape(box, S().ellipsoid);
 }
 
-TEST(BoundsTest, TightBoxContainsBall) {
-  ExpectContainsShape(TightBox(S().ball_cover), S().ball);
-}
+TEST(BoundsTest, TightBoxContainsBall) { ExpectContainsShape(TightBox(S().ball_cover), S().ball); }
 
 TEST(BoundsTest, TightBoxContainsTiltedEllipsoid) {
   ExpectContainsShape(TightBox(S().ellipsoid_cover), S().ellipsoid);
@@ -191,10 +191,8 @@ double HullReach(const std::vector<View>& views, const cv::Vec3d& start, int axi
   for (int it = 0; it < 20000; ++it) {
     cv::Vec3d d(g(rng), g(rng), g(rng));
     const cv::Vec3d q = best + step * d / cv::norm(d);
-    if (sign * q[axis] > sign * best[axis] && q[2] >= 0 && InsideAll(views, q))
-      best = q;
-    else if (it % 50 == 49)
-      step = std::max(1e-3, step * 0.9);
+    if (sign * q[axis] > sign * best[axis] && q[2] >= 0 && InsideAll(views, q)) best = q;
+    else if (it % 50 == 49) step = std::max(1e-3, step * 0.9);
   }
   return best[axis];
 }
@@ -230,8 +228,10 @@ void CompareBoxes(const std::vector<View>& views, const Ellipsoid& shape, const 
               Describe(tight).c_str(), tight.VolumeMm3(), tight.VolumeMm3() / truth.VolumeMm3(),
               tight.VolumeMm3() / hull.VolumeMm3(), tight.VolumeMm3() / paper.VolumeMm3());
   EXPECT_LE(tight.VolumeMm3(), paper.VolumeMm3());
-  const double lo_t[3] = {tight.x_l, tight.y_l, tight.z_l}, hi_t[3] = {tight.x_u, tight.y_u, tight.z_u};
-  const double lo_s[3] = {truth.x_l, truth.y_l, truth.z_l}, hi_s[3] = {truth.x_u, truth.y_u, truth.z_u};
+  const double lo_t[3] = {tight.x_l, tight.y_l, tight.z_l},
+               hi_t[3] = {tight.x_u, tight.y_u, tight.z_u};
+  const double lo_s[3] = {truth.x_l, truth.y_l, truth.z_l},
+               hi_s[3] = {truth.x_u, truth.y_u, truth.z_u};
   const double lo_h[3] = {hull.x_l, hull.y_l, hull.z_l}, hi_h[3] = {hull.x_u, hull.y_u, hull.z_u};
   for (int a = 0; a < 3; ++a) {
     SCOPED_TRACE("axis " + std::string(1, "xyz"[a]));
@@ -314,7 +314,8 @@ void ExpectSameBoxBothWays(const std::vector<View>& views, const char* what) {
   // optimum gave no certificate the old box kept the octagon's looser side:
   // never is the new box looser.
   const Box old = TightBoxWholeFrame(views, true);
-  const double lo_new[3] = {fast.x_l, fast.y_l, fast.z_l}, hi_new[3] = {fast.x_u, fast.y_u, fast.z_u};
+  const double lo_new[3] = {fast.x_l, fast.y_l, fast.z_l},
+               hi_new[3] = {fast.x_u, fast.y_u, fast.z_u};
   const double lo_old[3] = {old.x_l, old.y_l, old.z_l}, hi_old[3] = {old.x_u, old.y_u, old.z_u};
   if (old.Empty() || fast.Empty()) {
     EXPECT_EQ(old.Empty(), fast.Empty()) << Describe(fast) << " / " << Describe(old);
@@ -332,9 +333,10 @@ void ExpectSameBoxBothWays(const std::vector<View>& views, const char* what) {
     EXPECT_GE(lo_new[a], lo_old[a] - hair_lo) << "axis " << a;
     EXPECT_LE(hi_new[a], hi_old[a] + hair_hi) << "axis " << a;
     if (lo_new[a] - lo_old[a] > 1e-6 || hi_old[a] - hi_new[a] > 1e-6)
-      std::printf("%s: along %c, %.3f mm tighter than with cv::solveLP (%.3f mm below, %.3f above)\n",
-                  what, "xyz"[a], (lo_new[a] - lo_old[a]) + (hi_old[a] - hi_new[a]),
-                  lo_new[a] - lo_old[a], hi_old[a] - hi_new[a]);
+      std::printf(
+          "%s: along %c, %.3f mm tighter than with cv::solveLP (%.3f mm below, %.3f above)\n", what,
+          "xyz"[a], (lo_new[a] - lo_old[a]) + (hi_old[a] - hi_new[a]), lo_new[a] - lo_old[a],
+          hi_old[a] - hi_new[a]);
   }
 }
 
@@ -348,7 +350,8 @@ TEST(BoundsTest, FastTightBoxIsTheWholeFrameOne) {
   {
     const Ellipsoid other = Ellipsoid::Sphere({80 - 95, -50 + 40, 25}, 25);
     std::vector<View> both = test::ExactViews(S().rig, other);
-    for (size_t i = 0; i < both.size(); ++i) cv::bitwise_or(both[i].mask, S().ball_exact[i].mask, both[i].mask);
+    for (size_t i = 0; i < both.size(); ++i)
+      cv::bitwise_or(both[i].mask, S().ball_exact[i].mask, both[i].mask);
     ExpectSameBoxBothWays(both, "two objects");
     std::vector<View> distorted = test::ExactViews(S().distorted_rig, other);
     for (size_t i = 0; i < distorted.size(); ++i)
@@ -373,7 +376,11 @@ TEST(BoundsTest, FastTightBoxIsTheWholeFrameOne) {
       }
       ASSERT_TRUE(ScanMask(cut[i].mask).TouchesBorder());
       const std::string what = "view " + std::to_string(i) + " touching the border (" +
-                               std::string(k == 0 ? "right" : k == 1 ? "bottom" : k == 2 ? "left" : "top") + ")";
+                               std::string(k == 0   ? "right"
+                                           : k == 1 ? "bottom"
+                                           : k == 2 ? "left"
+                                                    : "top") +
+                               ")";
       ExpectSameBoxBothWays(cut, what.c_str());
     }
   }

@@ -63,8 +63,8 @@ std::map<std::string, std::string> GoodKeys() {
 }
 
 std::string Matrix(int rows, int cols, const std::string& data) {
-  return "!!opencv-matrix\n   rows: " + std::to_string(rows) + "\n   cols: " +
-         std::to_string(cols) + "\n   dt: d\n   data: [ " + data + " ]";
+  return "!!opencv-matrix\n   rows: " + std::to_string(rows) +
+         "\n   cols: " + std::to_string(cols) + "\n   dt: d\n   data: [ " + data + " ]";
 }
 
 // The keys as YAML, each line indented by `indent`.
@@ -194,7 +194,9 @@ TEST_F(CalibrationFileTest, NonFileStorageFileIsRejected) {
   for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
            {"garbage.yml", "this: is: [not, yaml\n{{{\n"},
            {"garbage.txt", "just some words\nand more\n"},
-           {"binary.yml", std::string("\x7f" "ELF\x02\x01\x01\0\0\0", 10)},
+           {"binary.yml", std::string("\x7f"
+                                      "ELF\x02\x01\x01\0\0\0",
+                                      10)},
            {"empty.yml", ""}}) {
     SCOPED_TRACE(name);
     const std::string path = Write(name, text);
@@ -211,9 +213,9 @@ TEST_F(CalibrationFileTest, NonFileStorageFileIsRejected) {
 }
 
 TEST_F(CalibrationFileTest, EachMissingKeyIsNamed) {
-  for (const std::string key : {"image_width", "image_height", "camera_matrix",
-                                "distortion_coefficients", "rotation_matrix",
-                                "translation_vector"}) {
+  for (const std::string key :
+       {"image_width", "image_height", "camera_matrix", "distortion_coefficients",
+        "rotation_matrix", "translation_vector"}) {
     SCOPED_TRACE(key);
     auto keys = GoodKeys();
     keys.erase(key);
@@ -299,7 +301,7 @@ TEST_F(CalibrationFileTest, NonPositiveFocalLengthIsNamed) {
 
 TEST_F(CalibrationFileTest, BadImageSizeIsNamed) {
   const std::vector<std::pair<std::string, std::string>> bad = {
-      {"image_width", "0"},     {"image_height", "-720"}, {"image_width", "1280.5"},
+      {"image_width", "0"},     {"image_height", "-720"},    {"image_width", "1280.5"},
       {"image_height", "tall"}, {"image_width", "[ 1280 ]"},
   };
   int i = 0;
@@ -328,8 +330,9 @@ TEST_F(CalibrationFileTest, DistortionLengthsOpenCvDoesNotKnowAreNamed) {
     for (int i = 0; i < n; ++i) data += std::string(i ? ", " : "") + "0.001";
     auto keys = GoodKeys();
     keys["distortion_coefficients"] = Matrix(1, n, data);
-    EXPECT_EQ(LoadCamera(Write("ok" + std::to_string(n) + ".yml", OneCamera(keys))).distortion.size(),
-              static_cast<size_t>(n));
+    EXPECT_EQ(
+        LoadCamera(Write("ok" + std::to_string(n) + ".yml", OneCamera(keys))).distortion.size(),
+        static_cast<size_t>(n));
   }
 }
 
@@ -402,24 +405,47 @@ TEST(CameraFromArraysTest, ErrorsNameThePropertyThatWasSet) {
   const std::vector<double> K = {1000, 0, 639.5, 0, 1000, 359.5, 0, 0, 1};
   const std::vector<double> R = {1, 0, 0, 0, -1, 0, 0, 0, -1};
   const std::vector<double> t = {0, 0, 300};
-  ExpectRejected([&] { CameraFromArrays(640, 480, {1000, 0, 0, 1000, 0, 0, 1, 0}, {}, R, t, src); },
-                 src, "camera-matrix", "9 values");
-  ExpectRejected([&] { CameraFromArrays(640, 480, K, {}, {1, 0, 0, 0, 1, 0, 0, 0, 1, 0}, t, src); },
-                 src, "rotation", "9 values");
-  ExpectRejected([&] { CameraFromArrays(640, 480, K, {}, R, {0, 0}, src); }, src, "translation",
-                 "3 values");
-  // Values of the right count but wrong content name the same properties.
-  ExpectRejected([&] { CameraFromArrays(640, 480, K, {0.1, 0.2, 0.3}, R, t, src); }, src,
-                 "distortion");
-  ExpectRejected([&] { CameraFromArrays(640, 480, K, {}, {1, 0, 0, 0, 2, 0, 0, 0, 1}, t, src); },
-                 src, "rotation");
-  ExpectRejected([&] { CameraFromArrays(640, 480, K, {}, {1, 0, 0, 0, 1, 0, 0, 0, -1}, t, src); },
-                 src, "rotation", "reflection");
   ExpectRejected(
-      [&] { CameraFromArrays(640, 480, {0, 0, 320, 0, 1000, 240, 0, 0, 1}, {}, R, t, src); }, src,
-      "camera-matrix", "focal");
-  ExpectRejected([&] { CameraFromArrays(640, 480, K, {}, R, {0, 0, NAN}, src); }, src,
-                 "translation");
+      [&] {
+        CameraFromArrays(640, 480, {1000, 0, 0, 1000, 0, 0, 1, 0}, {}, R, t, src);
+      },
+      src, "camera-matrix", "9 values");
+  ExpectRejected(
+      [&] {
+        CameraFromArrays(640, 480, K, {}, {1, 0, 0, 0, 1, 0, 0, 0, 1, 0}, t, src);
+      },
+      src, "rotation", "9 values");
+  ExpectRejected(
+      [&] {
+        CameraFromArrays(640, 480, K, {}, R, {0, 0}, src);
+      },
+      src, "translation", "3 values");
+  // Values of the right count but wrong content name the same properties.
+  ExpectRejected(
+      [&] {
+        CameraFromArrays(640, 480, K, {0.1, 0.2, 0.3}, R, t, src);
+      },
+      src, "distortion");
+  ExpectRejected(
+      [&] {
+        CameraFromArrays(640, 480, K, {}, {1, 0, 0, 0, 2, 0, 0, 0, 1}, t, src);
+      },
+      src, "rotation");
+  ExpectRejected(
+      [&] {
+        CameraFromArrays(640, 480, K, {}, {1, 0, 0, 0, 1, 0, 0, 0, -1}, t, src);
+      },
+      src, "rotation", "reflection");
+  ExpectRejected(
+      [&] {
+        CameraFromArrays(640, 480, {0, 0, 320, 0, 1000, 240, 0, 0, 1}, {}, R, t, src);
+      },
+      src, "camera-matrix", "focal");
+  ExpectRejected(
+      [&] {
+        CameraFromArrays(640, 480, K, {}, R, {0, 0, NAN}, src);
+      },
+      src, "translation");
 }
 
 TEST(ValidateCameraTest, RejectsNonPositiveImageSize) {
@@ -469,17 +495,16 @@ std::map<std::string, std::string> DevSpelling(std::map<std::string, std::string
 TEST_F(CalibrationFileTest, BothPoseSpellingsGiveTheSameCamera) {
   const Camera ours = LoadCamera(Write("ours.yml", OneCamera(GoodKeys())));
   ExpectSameCamera(LoadCamera(Write("dev.yml", OneCamera(DevSpelling(GoodKeys())))), ours);
-  const std::vector<Camera> rig =
-      LoadRig(Write("dev-rig.yml", Rig({GoodKeys(), DevSpelling(GoodKeys())})));
+  const std::vector<Camera> rig = LoadRig(
+      Write("dev-rig.yml", Rig({GoodKeys(), DevSpelling(GoodKeys())})));
   ASSERT_EQ(rig.size(), 2u);
   ExpectSameCamera(rig[0], ours);
   ExpectSameCamera(rig[1], ours);
   auto dev = DevSpelling(GoodKeys());
   dev["name"] = "top";
   dev["camera_centre"] = Matrix(3, 1, "0., 0., 0.");
-  const std::string path =
-      Write("gt.yml", "%YAML:1.0\n---\nunits: mm\ncam0:\n" + Body(dev, "   ") + "cam1:\n" +
-                          Body(dev, "   "));
+  const std::string path = Write("gt.yml", "%YAML:1.0\n---\nunits: mm\ncam0:\n" + Body(dev, "   ") +
+                                               "cam1:\n" + Body(dev, "   "));
   const std::vector<Camera> cams = LoadRig(path, "cam");
   ASSERT_EQ(cams.size(), 2u);
   ExpectSameCamera(cams[1], ours);
@@ -527,7 +552,6 @@ TEST_F(CalibrationFileTest, RigWithAGapIsRejected) {
   ExpectRejected([&] { LoadRig(path); }, path, "camera_2", "missing");
 }
 
-
 // Files in the forms users give them: Windows line ends, a byte order mark,
 // a path with spaces and non-ASCII letters: all read as the plain file.
 TEST_F(CalibrationFileTest, LineEndsByteOrderMarkAndPathsAreRead) {
@@ -569,8 +593,7 @@ TEST_F(CalibrationFileTest, RepeatedKeysAreRefused) {
   const std::string rig = Rig(cams);
   const std::string twice = Write("twice.yml", rig + "camera_2:\n" + Body(GoodKeys(), "   "));
   ExpectRejected([&] { LoadRig(twice); }, twice, "camera_2", "more than once");
-  const std::string inner =
-      Write("inner.yml", OneCamera(GoodKeys()) + "image_width: 640\n");
+  const std::string inner = Write("inner.yml", OneCamera(GoodKeys()) + "image_width: 640\n");
   ExpectRejected([&] { LoadCamera(inner); }, inner, "image_width", "more than once");
   const std::string in_map = Write(
       "in-map.yml", Rig(cams) + "camera_3:\n" + Body(GoodKeys(), "   ") + "   image_height: 480\n");
@@ -620,8 +643,9 @@ TEST_F(CalibrationFileTest, FailedWritesAreErrors) {
 // (found by the calibration fuzz target): a CalibrationError naming the file.
 TEST_F(CalibrationFileTest, ParserFailuresNameTheFile) {
   auto keys = GoodKeys();
-  keys["camera_matrix"] = "!!opencv-matrix\n   rows: 3\n   :loc3 s\n   dt: d\n"
-                          "   data: [ 1000., 0., 639.5, 0., 1001., 359.5, 0., 0., 1. ]";
+  keys["camera_matrix"] =
+      "!!opencv-matrix\n   rows: 3\n   :loc3 s\n   dt: d\n"
+      "   data: [ 1000., 0., 639.5, 0., 1001., 359.5, 0., 0., 1. ]";
   const std::string path = Write("mangled.yml", OneCamera(keys));
   try {
     LoadCamera(path);

@@ -121,12 +121,14 @@ TEST_P(CameraModelTest, HasDistortionOnlyForNonZeroCoefficients) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllModels, CameraModelTest, ::testing::ValuesIn(Models()),
-                         [](const ::testing::TestParamInfo<Model>& info) { return info.param.name; });
+                         [](const ::testing::TestParamInfo<Model>& info) {
+                           return info.param.name;
+                         });
 
 TEST(CameraTest, EachCoefficientMatchesProjectPointsAlone) {
   // One coefficient at a time, so a swapped index cannot hide behind others.
-  const std::vector<double> values = {-0.2, 0.05, 0.002, -0.003, -0.01, 0.03, -0.02, 0.01,
-                                      0.004, -0.003, 0.002, -0.001, 0.02, -0.03};
+  const std::vector<double> values = {-0.2, 0.05,  0.002,  -0.003, -0.01,  0.03, -0.02,
+                                      0.01, 0.004, -0.003, 0.002,  -0.001, 0.02, -0.03};
   for (size_t i = 0; i < values.size(); ++i) {
     std::vector<double> d(14, 0.0);
     d[i] = values[i];
@@ -174,8 +176,8 @@ TEST(CameraTest, PointsBehindTheCameraDoNotProject) {
   const Camera cam = test::PaperRig()[0];
   cv::Point2d px(-7, -7);
   EXPECT_FALSE(cam.ImgFromWorld({80, -50, 400}, &px));  // above the top camera
-  EXPECT_FALSE(cam.ImgFromWorld(cam.Centre(), &px));     // z_cam = 0
-  EXPECT_EQ(px, cv::Point2d(-7, -7));                    // left unchanged
+  EXPECT_FALSE(cam.ImgFromWorld(cam.Centre(), &px));    // z_cam = 0
+  EXPECT_EQ(px, cv::Point2d(-7, -7));                   // left unchanged
   EXPECT_TRUE(cam.ImgFromWorld({80, -50, 0}, &px));
   EXPECT_NEAR(px.x, 639.5, 1e-9);  // the principal point
   EXPECT_NEAR(px.y, 359.5, 1e-9);
@@ -189,7 +191,7 @@ TEST(CameraTest, IntersectPlane) {
   EXPECT_FALSE(IntersectPlane(down, {0, 0, 1}, 20, &hit));  // behind the origin
   const Ray sideways{{1, 2, 10}, {1, 0, 0}};
   EXPECT_FALSE(IntersectPlane(sideways, {0, 0, 1}, 0, &hit));  // parallel
-  ASSERT_TRUE(IntersectPlane(sideways, {2, 0, 0}, 8, &hit));     // 2x = 8
+  ASSERT_TRUE(IntersectPlane(sideways, {2, 0, 0}, 8, &hit));   // 2x = 8
   EXPECT_NEAR(cv::norm(hit - cv::Vec3d(4, 2, 10)), 0.0, 1e-12);
 }
 
@@ -221,11 +223,11 @@ TEST(ViewTest, InsideSilhouetteUsesThePixelAPointFallsIn) {
 TEST(ViewTest, InsideSilhouetteIsFalseOutsideTheImage) {
   View v = UnitView();
   v.mask.setTo(255);
-  EXPECT_TRUE(InsideSilhouette(v, {-0.5, -0.5, 1}));   // pixel (0, 0)
-  EXPECT_FALSE(InsideSilhouette(v, {-0.51, 0, 1}));    // pixel (-1, 0)
-  EXPECT_TRUE(InsideSilhouette(v, {5.49, 4.49, 1}));   // pixel (5, 4)
-  EXPECT_FALSE(InsideSilhouette(v, {5.5, 0, 1}));      // pixel (6, 0)
-  EXPECT_FALSE(InsideSilhouette(v, {0, 4.5, 1}));      // pixel (0, 5)
+  EXPECT_TRUE(InsideSilhouette(v, {-0.5, -0.5, 1}));  // pixel (0, 0)
+  EXPECT_FALSE(InsideSilhouette(v, {-0.51, 0, 1}));   // pixel (-1, 0)
+  EXPECT_TRUE(InsideSilhouette(v, {5.49, 4.49, 1}));  // pixel (5, 4)
+  EXPECT_FALSE(InsideSilhouette(v, {5.5, 0, 1}));     // pixel (6, 0)
+  EXPECT_FALSE(InsideSilhouette(v, {0, 4.5, 1}));     // pixel (0, 5)
 }
 
 }  // namespace

@@ -93,8 +93,8 @@ TEST(ClipMaskToBox, SameAsOverTheWholeFrame) {
     const int grow = trial % 4;  // 0 .. 3 px
     for (size_t v = 0; v < views.size(); ++v) {
       // A mask that covers the whole frame too, so the clip's own shape shows.
-      const cv::Mat& mask = trial % 2 ? views[v].mask : cv::Mat(views[v].mask.size(), CV_8UC1,
-                                                                 cv::Scalar(255));
+      const cv::Mat& mask = trial % 2 ? views[v].mask
+                                      : cv::Mat(views[v].mask.size(), CV_8UC1, cv::Scalar(255));
       const cv::Mat fast = ClipMaskToBox(mask, views[v].camera, box, grow);
       const cv::Mat whole = ClipWholeFrame(mask, views[v].camera, box, grow);
       ASSERT_EQ(fast.size(), whole.size());

@@ -64,8 +64,8 @@ TEST(ViewAgreement, CorrectRigsNeverDisagree) {
   const ConsistencyParams p;
   int tested = 0;
   double worst = 0;
-  for (const std::vector<Camera>& rig :
-       {test::PaperRig(), HalfSize(test::PaperRig()), test::PaperRig({-0.2, 0.05, 0.001, -0.002, 0.003})}) {
+  for (const std::vector<Camera>& rig : {test::PaperRig(), HalfSize(test::PaperRig()),
+                                         test::PaperRig({-0.2, 0.05, 0.001, -0.002, 0.003})}) {
     for (const test::Ellipsoid& shape : Shapes()) {
       const std::vector<View> views = test::ExactViews(rig, shape);
       const Box box = TightBox(views);

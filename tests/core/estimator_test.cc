@@ -66,7 +66,8 @@ TEST(EstimatorTest, AnalyticSphereWithinThreeStandardErrors) {
     for (uint64_t n : {10000u, 30000u, 100000u})
       for (uint64_t seed : {1u, 2u, 3u}) {
         const VolumeEstimate e = s.Estimate(Params(kind, n, seed));
-        SCOPED_TRACE(std::string(Name(kind)) + " N " + std::to_string(n) + " seed " + std::to_string(seed));
+        SCOPED_TRACE(std::string(Name(kind)) + " N " + std::to_string(n) + " seed " +
+                     std::to_string(seed));
         EXPECT_GE(e.points, n);
         EXPECT_GT(e.stderr_mm3, 0.0);
         EXPECT_LE(std::abs(e.volume_mm3 - truth), 3 * e.stderr_mm3)
@@ -129,10 +130,11 @@ TEST(EstimatorTest, ReportedStandardErrorIsHonest) {
       }
       const Spread sp = Repeat(s, kind, n, runs);
       const double ratio = sp.sd / sp.mean_stderr;
-      std::printf("%s N %llu: sd of %d estimates %.2f mm^3, mean reported stderr %.2f mm^3, "
-                  "ratio %.3f (allowed [%.3f, %.3f])\n",
-                  Name(kind), static_cast<unsigned long long>(n), runs, sp.sd, sp.mean_stderr,
-                  ratio, lo, hi);
+      std::printf(
+          "%s N %llu: sd of %d estimates %.2f mm^3, mean reported stderr %.2f mm^3, "
+          "ratio %.3f (allowed [%.3f, %.3f])\n",
+          Name(kind), static_cast<unsigned long long>(n), runs, sp.sd, sp.mean_stderr, ratio, lo,
+          hi);
       EXPECT_GE(ratio, lo) << Name(kind) << " N " << n;
       EXPECT_LE(ratio, hi) << Name(kind) << " N " << n;
       // The mean of 50 unbiased estimates: within 3.5 of its standard errors.
@@ -153,11 +155,12 @@ TEST(EstimatorTest, SobolSpreadIsSmallerThanRandomAtEqualN) {
   for (uint64_t n : {16384u, 100000u}) {
     const Spread random = Repeat(s, SamplerKind::kRandom, n, 50);
     const Spread sobol = Repeat(s, SamplerKind::kSobol, n, 50);
-    std::printf("N %llu: sd random %.2f mm^3 (%.3f %%), sobol %.2f mm^3 (%.3f %%), ratio %.2f; "
-                "mean reported stderr ratio %.2f\n",
-                static_cast<unsigned long long>(n), random.sd, 100 * random.sd / s.ball.VolumeMm3(),
-                sobol.sd, 100 * sobol.sd / s.ball.VolumeMm3(), random.sd / sobol.sd,
-                random.mean_stderr / sobol.mean_stderr);
+    std::printf(
+        "N %llu: sd random %.2f mm^3 (%.3f %%), sobol %.2f mm^3 (%.3f %%), ratio %.2f; "
+        "mean reported stderr ratio %.2f\n",
+        static_cast<unsigned long long>(n), random.sd, 100 * random.sd / s.ball.VolumeMm3(),
+        sobol.sd, 100 * sobol.sd / s.ball.VolumeMm3(), random.sd / sobol.sd,
+        random.mean_stderr / sobol.mean_stderr);
     EXPECT_GT(random.sd / sobol.sd, 1.5) << "N " << n;
     EXPECT_GT(random.mean_stderr / sobol.mean_stderr, 2.5) << "N " << n;
   }
@@ -190,8 +193,8 @@ TEST(EstimatorTest, EmptyBoxOrNoPointsGiveZero) {
     Box empty = s.box;
     empty.z_u = empty.z_l;  // flat
     for (const Box& box : {Box(), empty}) {
-      const VolumeEstimate z =
-          EstimateVolume([](const cv::Vec3d&) { return true; }, box, Params(kind, 10000, 1));
+      const VolumeEstimate z = EstimateVolume([](const cv::Vec3d&) { return true; }, box,
+                                              Params(kind, 10000, 1));
       EXPECT_EQ(z.volume_mm3, 0.0);
       EXPECT_EQ(z.stderr_mm3, 0.0);
       EXPECT_EQ(z.raw_volume_mm3, 0.0);
@@ -203,7 +206,8 @@ TEST(EstimatorTest, EmptyBoxOrNoPointsGiveZero) {
     const VolumeEstimate none = s.Estimate(Params(kind, 0, 1));
     EXPECT_EQ(none.volume_mm3, 0.0);
     EXPECT_EQ(none.points, 0u);
-    const VolumeEstimate no_views = EstimateVolume(std::vector<View>{}, s.box, Params(kind, 1000, 1));
+    const VolumeEstimate no_views = EstimateVolume(std::vector<View>{}, s.box,
+                                                   Params(kind, 1000, 1));
     EXPECT_EQ(no_views.volume_mm3, 0.0);
     EXPECT_EQ(no_views.hits, 0u);
   }
@@ -212,13 +216,13 @@ TEST(EstimatorTest, EmptyBoxOrNoPointsGiveZero) {
 TEST(EstimatorTest, FullAndEmptyIndicatorsAreExact) {
   const AnalyticBall s;
   for (SamplerKind kind : {SamplerKind::kRandom, SamplerKind::kSobol}) {
-    const VolumeEstimate all =
-        EstimateVolume([](const cv::Vec3d&) { return true; }, s.box, Params(kind, 5000, 1));
+    const VolumeEstimate all = EstimateVolume([](const cv::Vec3d&) { return true; }, s.box,
+                                              Params(kind, 5000, 1));
     EXPECT_DOUBLE_EQ(all.volume_mm3, s.box.VolumeMm3());
     EXPECT_EQ(all.stderr_mm3, 0.0);
     EXPECT_EQ(all.hits, all.points);
-    const VolumeEstimate nothing =
-        EstimateVolume([](const cv::Vec3d&) { return false; }, s.box, Params(kind, 5000, 1));
+    const VolumeEstimate nothing = EstimateVolume([](const cv::Vec3d&) { return false; }, s.box,
+                                                  Params(kind, 5000, 1));
     EXPECT_EQ(nothing.volume_mm3, 0.0);
     EXPECT_EQ(nothing.stderr_mm3, 0.0);
   }
@@ -248,8 +252,12 @@ TEST(EstimatorTest, PointsAreDrawnInWholeReplicates) {
   // Every point drawn is in the box.
   const Box& box = s.box;
   std::atomic<int> outside{0};
-  EstimateVolume([&](const cv::Vec3d& x) { outside += !box.Contains(x); return true; }, box,
-                 Params(SamplerKind::kSobol, 20000, 2));
+  EstimateVolume(
+      [&](const cv::Vec3d& x) {
+        outside += !box.Contains(x);
+        return true;
+      },
+      box, Params(SamplerKind::kSobol, 20000, 2));
   EXPECT_EQ(outside.load(), 0);
 }
 
@@ -257,8 +265,8 @@ TEST(EstimatorTest, PointsAreDrawnInWholeReplicates) {
 struct BallViews {
   Ellipsoid ball = test::PaperBall();
   std::vector<View> views = test::ExactViews(test::PaperRig(), ball);
-  std::vector<View> distorted =
-      test::ExactViews(test::PaperRig({-0.2, 0.04, 0.0008, 0.0004, -0.003, 0.02, -0.004, 0.001}), ball);
+  std::vector<View> distorted = test::ExactViews(
+      test::PaperRig({-0.2, 0.04, 0.0008, 0.0004, -0.003, 0.02, -0.004, 0.001}), ball);
   Box box = TightBox(views);
 };
 
@@ -283,8 +291,8 @@ TEST(EstimatorTest, ViewOrderAndEarlyExitDoNotChangeHits) {
       std::rotate(order.begin(), order.begin() + 2, order.end());
       EXPECT_EQ(EstimateVolume(order, B().box, p).hits, base.hits);
       const auto& vs = *views;
-      const VolumeEstimate plain =
-          EstimateVolume([&vs](const cv::Vec3d& x) { return InsideAll(vs, x); }, B().box, p);
+      const VolumeEstimate plain = EstimateVolume(
+          [&vs](const cv::Vec3d& x) { return InsideAll(vs, x); }, B().box, p);
       EXPECT_EQ(plain.hits, base.hits) << Name(kind);
       EXPECT_EQ(plain.volume_mm3, base.volume_mm3);
     }
@@ -332,10 +340,11 @@ TEST(EstimatorTest, FiveExactViewsMatchADenseGridCountAndExceedTheBall) {
   const double grid_fine = GridCount(B().views, box, 320);
   const double grid_coarse = GridCount(B().views, box, 200);
   const double truth = B().ball.VolumeMm3();
-  std::printf("grid 320^3: %.0f mm^3, 200^3: %.0f mm^3 (%.3f %% apart); ball %.0f mm^3, "
-              "hull / ball = %.4f\n",
-              grid_fine, grid_coarse, 100 * std::abs(grid_fine - grid_coarse) / grid_fine, truth,
-              grid_fine / truth);
+  std::printf(
+      "grid 320^3: %.0f mm^3, 200^3: %.0f mm^3 (%.3f %% apart); ball %.0f mm^3, "
+      "hull / ball = %.4f\n",
+      grid_fine, grid_coarse, 100 * std::abs(grid_fine - grid_coarse) / grid_fine, truth,
+      grid_fine / truth);
   for (SamplerKind kind : {SamplerKind::kRandom, SamplerKind::kSobol})
     for (uint64_t seed : {1u, 2u}) {
       const VolumeEstimate e = EstimateVolume(B().views, box, Params(kind, 100000, seed));

@@ -136,8 +136,8 @@ TEST(FrameSetMeasurer, EverySetIsOneMeasureOfTheSetStamped) {
   // A camera missing from the set: named, and the record is not complete.
   std::vector<mcv::View> four(views.begin(), views.begin() + 4);
   stamp.missing = {"sink_4"};
-  const mcv::FrameSetResult got = measurer.Measure(
-      four, {kNames.begin(), kNames.begin() + 4}, 0, stamp, p);
+  const mcv::FrameSetResult got = measurer.Measure(four, {kNames.begin(), kNames.begin() + 4}, 0,
+                                                   stamp, p);
   ASSERT_EQ(got.records.size(), 1u);
   EXPECT_FALSE(got.records[0].complete);
   EXPECT_EQ(got.records[0].missing, std::vector<std::string>{"sink_4"});
@@ -167,8 +167,7 @@ TEST(FrameSetMeasurer, SeveralObjectsInOneSetAreMeasuredEachAlone) {
                    ? 0
                    : 1;
     matched.insert(best);
-    EXPECT_NEAR(r.volume_cm3(), alone[best].volume_cm3(), ThreeSigma(r, alone[best]))
-        << r.ToJson();
+    EXPECT_NEAR(r.volume_cm3(), alone[best].volume_cm3(), ThreeSigma(r, alone[best])) << r.ToJson();
   }
   EXPECT_EQ(matched.count(0), 1u);
   EXPECT_EQ(matched.count(1), 1u);
@@ -183,8 +182,8 @@ TEST(FrameSetMeasurer, PerObjectGivesOneRecordPerObjectAsItLeaves) {
   std::vector<mcv::MeasurementRecord> records;
   const int sets = 18;
   for (int set = 0; set < sets; ++set) {
-    std::vector<mcv::View> views =
-        ViewsOf({Ball(-20 + 20.0 * set, 30, 28), Ball(-200 + 20.0 * set, -30, 24)});
+    std::vector<mcv::View> views = ViewsOf(
+        {Ball(-20 + 20.0 * set, 30, 28), Ball(-200 + 20.0 * set, -30, 24)});
     const mcv::FrameSetResult got = measurer.Measure(views, kNames, 0, {}, p);
     EXPECT_EQ(got.skipped, mcv::SetSkip::kNone);
     for (const mcv::MeasurementRecord& r : got.records) records.push_back(r);

@@ -84,8 +84,8 @@ int CheckAgreement(const std::vector<View>& views, const Box& box, const std::ve
       ++disagree;
       double nearest = INFINITY;
       for (const View& v : views) nearest = std::min(nearest, EdgeDistance(v, x));
-      EXPECT_LT(nearest, 1e-3) << what << ": point " << i << " disagrees "
-                               << nearest << " px from a pixel edge";
+      EXPECT_LT(nearest, 1e-3) << what << ": point " << i << " disagrees " << nearest
+                               << " px from a pixel edge";
     }
   }
   uint64_t sum = 0;
@@ -121,12 +121,18 @@ TEST(KernelTest, SameHitsAsTheExactProjectionForEverySamplerAndCamera) {
   const struct {
     const char* name;
     const std::vector<View>* views;
-  } rigs[] = {{"pinhole", &R().pinhole}, {"distorted", &R().distorted},
-              {"mixed", &R().mixed}, {"tilted", &R().tilted}};
+  } rigs[] = {{"pinhole", &R().pinhole},
+              {"distorted", &R().distorted},
+              {"mixed", &R().mixed},
+              {"tilted", &R().tilted}};
   for (const auto& rig : rigs) {
     const Box tight = TightBox(*rig.views);
     Box loose = tight;  // a box much larger than the object (more edges, more misses)
-    loose.x_l -= 30; loose.x_u += 30; loose.y_l -= 30; loose.y_u += 30; loose.z_u += 40;
+    loose.x_l -= 30;
+    loose.x_u += 30;
+    loose.y_l -= 30;
+    loose.y_u += 30;
+    loose.z_u += 40;
     for (const Box* box : std::vector<const Box*>{&tight, &loose})
       for (SamplerKind kind : {SamplerKind::kRandom, SamplerKind::kSobol})
         for (KernelIsa isa : Isas()) {
@@ -145,7 +151,9 @@ TEST(KernelTest, SameHitsAsTheExactProjectionForEverySamplerAndCamera) {
 TEST(KernelTest, SimdPathsGiveTheScalarPathsVerdicts) {
   const std::vector<View>& views = R().pinhole;
   Box box = TightBox(views);
-  box.x_l -= 10; box.x_u += 10; box.z_u += 10;  // looser: more edges and misses
+  box.x_l -= 10;
+  box.x_u += 10;
+  box.z_u += 10;  // looser: more edges and misses
   for (SamplerKind kind : {SamplerKind::kRandom, SamplerKind::kSobol}) {
     const size_t n = 50000 + 1023;
     const std::vector<double> u = SamplerPoints(kind, 5, 1, n);
@@ -187,8 +195,8 @@ TEST(KernelTest, SimdPathsGiveTheScalarPathsVerdicts) {
 TEST(KernelTest, PointsNearPixelEdgesAgree) {
   const std::vector<View>& views = R().pinhole;
   const Box box = TightBox(views);
-  const cv::Vec3d lo(box.x_l, box.y_l, box.z_l), ext(box.x_u - box.x_l, box.y_u - box.y_l,
-                                                     box.z_u - box.z_l);
+  const cv::Vec3d lo(box.x_l, box.y_l, box.z_l),
+      ext(box.x_u - box.x_l, box.y_u - box.y_l, box.z_u - box.z_l);
   std::vector<double> u;
   for (size_t vi = 0; vi < views.size(); ++vi) {
     const View& view = views[vi];
@@ -209,7 +217,8 @@ TEST(KernelTest, PointsNearPixelEdgesAgree) {
       }
   }
   ASSERT_GT(u.size() / 3, 10000u);
-  for (KernelIsa isa : Isas()) CheckAgreement(views, box, u, isa, std::string("edges ") + IsaName(isa));
+  for (KernelIsa isa : Isas())
+    CheckAgreement(views, box, u, isa, std::string("edges ") + IsaName(isa));
 }
 
 // The float path's guard band (twice its rounding error bound) is below
@@ -298,22 +307,22 @@ TEST(KernelTest, FastRandomStreamIsTheSamplers) {
   const Box box = TightBox(R().pinhole);
   // Every path's copy of the stream (its twist follows the kernel's path).
   for (KernelIsa isa : Isas())
-  for (uint64_t seed : {0u, 1u, 77u}) {
-    const ScopedCpuPathLimit limit(isa);
-    uint64_t with[1], without[1];
-    HitKernel kernel;
-    KernelOptions opt;
-    kernel.Prepare(R().pinhole, box, opt);
-    ASSERT_EQ(kernel.isa(), isa);
-    kernel.CountReplicates(SamplerKind::kRandom, seed, 1, 200003, with);
-    opt.fast_random = false;
-    kernel.Prepare(R().pinhole, box, opt);
-    kernel.CountReplicates(SamplerKind::kRandom, seed, 1, 200003, without);
-    EXPECT_EQ(with[0], without[0]) << seed << " " << IsaName(isa);
-    // And point by point on the sampler's own points.
-    const std::vector<double> u = SamplerPoints(SamplerKind::kRandom, seed, 0, 200003);
-    EXPECT_EQ(kernel.CountPoints(u.data(), u.size() / 3), with[0]) << seed << " " << IsaName(isa);
-  }
+    for (uint64_t seed : {0u, 1u, 77u}) {
+      const ScopedCpuPathLimit limit(isa);
+      uint64_t with[1], without[1];
+      HitKernel kernel;
+      KernelOptions opt;
+      kernel.Prepare(R().pinhole, box, opt);
+      ASSERT_EQ(kernel.isa(), isa);
+      kernel.CountReplicates(SamplerKind::kRandom, seed, 1, 200003, with);
+      opt.fast_random = false;
+      kernel.Prepare(R().pinhole, box, opt);
+      kernel.CountReplicates(SamplerKind::kRandom, seed, 1, 200003, without);
+      EXPECT_EQ(with[0], without[0]) << seed << " " << IsaName(isa);
+      // And point by point on the sampler's own points.
+      const std::vector<double> u = SamplerPoints(SamplerKind::kRandom, seed, 0, 200003);
+      EXPECT_EQ(kernel.CountPoints(u.data(), u.size() / 3), with[0]) << seed << " " << IsaName(isa);
+    }
 }
 
 // A box that sticks out of the images and behind no camera, and one that
@@ -322,7 +331,11 @@ TEST(KernelTest, BoxesReachingOutOfTheImagesAgree) {
   const std::vector<View>& views = R().pinhole;
   const Box tight = TightBox(views);
   Box wide = tight;
-  wide.x_l -= 400; wide.x_u += 400; wide.y_l -= 400; wide.y_u += 400; wide.z_u += 150;
+  wide.x_l -= 400;
+  wide.x_u += 400;
+  wide.y_l -= 400;
+  wide.y_u += 400;
+  wide.z_u += 150;
   Box behind = tight;
   behind.z_u += 600;  // above the top camera (365 mm)
   for (const Box* box : std::vector<const Box*>{&wide, &behind})

@@ -13,8 +13,8 @@ namespace {
 TEST(OpenClose, OpeningRemovesSpecksClosingFillsPinholes) {
   cv::Mat mask = cv::Mat::zeros(60, 60, CV_8UC1);
   mask(cv::Rect(10, 10, 30, 30)).setTo(255);
-  mask.at<uint8_t>(25, 25) = 0;                 // pinhole in the object
-  mask(cv::Rect(50, 50, 2, 2)).setTo(255);     // speck on the belt
+  mask.at<uint8_t>(25, 25) = 0;             // pinhole in the object
+  mask(cv::Rect(50, 50, 2, 2)).setTo(255);  // speck on the belt
   OpenClose(&mask, 5, 5);
   EXPECT_EQ(mask.at<uint8_t>(25, 25), 255);
   EXPECT_EQ(cv::countNonZero(mask(cv::Rect(48, 48, 6, 6))), 0);
@@ -75,8 +75,8 @@ TEST(MorphologyRegion, GrowsTheBoxByWhatTheFourPassesReachClippedToTheImage) {
 TEST(MorphologyRegion, OpeningAndClosingItAloneGivesTheWholeMask) {
   cv::Mat mask = cv::Mat::zeros(60, 80, CV_8UC1);
   cv::circle(mask, {20, 25}, 9, cv::Scalar(255), cv::FILLED);
-  mask.at<uint8_t>(25, 20) = 0;                 // a pinhole
-  mask(cv::Rect(31, 20, 2, 2)).setTo(255);     // a speck close by
+  mask.at<uint8_t>(25, 20) = 0;             // a pinhole
+  mask(cv::Rect(31, 20, 2, 2)).setTo(255);  // a speck close by
   cv::Mat whole = mask.clone();
   OpenClose(&whole, 5, 7);
   cv::Mat roi = mask(MorphologyRegion({11, 16, 22, 19}, 5, 7, mask.size()));
@@ -86,7 +86,7 @@ TEST(MorphologyRegion, OpeningAndClosingItAloneGivesTheWholeMask) {
 
 TEST(ClearOfBorder, TheForegroundMustKeepTheMarginOnEverySide) {
   cv::Mat mask = cv::Mat::zeros(20, 30, CV_8UC1);
-  EXPECT_FALSE(ClearOfBorder(mask, 0));  // nothing in view
+  EXPECT_FALSE(ClearOfBorder(mask, 0));     // nothing in view
   mask(cv::Rect(4, 4, 22, 12)).setTo(255);  // 4 px from every side
   EXPECT_TRUE(ClearOfBorder(mask, 0));
   EXPECT_TRUE(ClearOfBorder(mask, 4));

@@ -226,7 +226,8 @@ TEST(MeasureTest, UnboundedAndInconsistentViewsGiveZeroWithANote) {
   const test::Ellipsoid& ball = B().ball;
   const Camera near = test::LookAt({80 + 350, -50, 36.8}, {80, -50, 36.8});
   const Camera far = test::LookAt({80 + 700, -50, 36.8}, {80, -50, 36.8});
-  const std::vector<View> open = {{near, test::ExactMask(near, ball)}, {far, test::ExactMask(far, ball)}};
+  const std::vector<View> open = {{near, test::ExactMask(near, ball)},
+                                  {far, test::ExactMask(far, ball)}};
   const MeasurementRecord r = Measure(open, {}, Params(BoundsKind::kTight));
   EXPECT_FALSE(r.complete);
   EXPECT_EQ(r.volume_cm3(), 0.0);

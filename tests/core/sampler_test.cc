@@ -57,8 +57,8 @@ TEST_P(BothSamplers, ResetRestartsTheSequence) {
 TEST_P(BothSamplers, OtherSeedsAndReplicatesGiveOtherSequences) {
   auto s = Make();
   const auto base = Draw(*s, 42, 0, 4096);
-  for (const auto& [seed, replicate] :
-       std::vector<std::pair<uint64_t, uint32_t>>{{43, 0}, {42, 1}, {0, 0}, {42, 15}, {1ull << 40, 0}}) {
+  for (const auto& [seed, replicate] : std::vector<std::pair<uint64_t, uint32_t>>{
+           {43, 0}, {42, 1}, {0, 0}, {42, 15}, {1ull << 40, 0}}) {
     const auto other = Draw(*s, seed, replicate, 4096);
     int same = 0;
     for (size_t i = 0; i < base.size(); ++i)
@@ -142,7 +142,8 @@ TEST(RandomSamplerTest, MomentsAndIndependenceOfCoordinates) {
 // 2^-(k+1) of 1/2.
 TEST(SobolSamplerTest, EveryBlockStratifiesEachCoordinate) {
   SobolSampler s;
-  for (const auto& [seed, replicate] : std::vector<std::pair<uint64_t, uint32_t>>{{0, 0}, {17, 3}, {123456789, 15}}) {
+  for (const auto& [seed, replicate] :
+       std::vector<std::pair<uint64_t, uint32_t>>{{0, 0}, {17, 3}, {123456789, 15}}) {
     const auto pts = Draw(s, seed, replicate, 1 << 16);
     for (int k = 0; k <= 16; ++k) {
       const size_t block = size_t{1} << k;
@@ -153,7 +154,8 @@ TEST(SobolSamplerTest, EveryBlockStratifiesEachCoordinate) {
           double mean = 0;
           for (size_t i = b * block; i < (b + 1) * block; ++i) {
             const size_t cell = static_cast<size_t>(pts[i].u[d] * block);
-            ASSERT_FALSE(seen[cell]) << "k " << k << " block " << b << " dim " << d << " cell " << cell;
+            ASSERT_FALSE(seen[cell])
+                << "k " << k << " block " << b << " dim " << d << " cell " << cell;
             seen[cell] = true;
             mean += pts[i].u[d];
           }
@@ -185,14 +187,16 @@ std::map<uint64_t, int> CountCells(const std::vector<Point>& pts, size_t begin, 
 // A wrong direction number breaks one of these at some m.
 TEST(SobolSamplerTest, ScrambledPointsKeepTheNetProperty) {
   SobolSampler s;
-  for (const auto& [seed, replicate] : std::vector<std::pair<uint64_t, uint32_t>>{{0, 0}, {99, 7}}) {
+  for (const auto& [seed, replicate] :
+       std::vector<std::pair<uint64_t, uint32_t>>{{0, 0}, {99, 7}}) {
     const auto pts = Draw(s, seed, replicate, 1 << 13);
     for (int m = 1; m <= 12; ++m)
       for (size_t begin : {size_t{0}, size_t{1} << m}) {
         for (int d0 = 0; d0 <= m; ++d0) {
           const auto counts = CountCells(pts, begin, m, {0, 1}, {d0, m - d0});
           EXPECT_EQ(counts.size(), size_t{1} << m) << "m " << m << " split " << d0;
-          for (const auto& [cell, count] : counts) ASSERT_EQ(count, 1) << "m " << m << " split " << d0;
+          for (const auto& [cell, count] : counts)
+            ASSERT_EQ(count, 1) << "m " << m << " split " << d0;
         }
         for (int d0 = 0; d0 <= m - 1; ++d0)
           for (int d1 = 0; d0 + d1 <= m - 1; ++d1) {

@@ -55,7 +55,8 @@ TEST(FinerGridCamera, KeepsPixelCentresAtIntegers) {
 double Bilinear(const cv::Mat& m, double u, double v) {
   u = std::clamp(u, 0.0, m.cols - 1.0);
   v = std::clamp(v, 0.0, m.rows - 1.0);
-  const int c = std::min(static_cast<int>(u), m.cols - 2), r = std::min(static_cast<int>(v), m.rows - 2);
+  const int c = std::min(static_cast<int>(u), m.cols - 2),
+            r = std::min(static_cast<int>(v), m.rows - 2);
   const double a = u - c, b = v - r;
   return (1 - a) * (1 - b) * m.at<uint8_t>(r, c) + a * (1 - b) * m.at<uint8_t>(r, c + 1) +
          (1 - a) * b * m.at<uint8_t>(r + 1, c) + a * b * m.at<uint8_t>(r + 1, c + 1);
@@ -95,10 +96,8 @@ TEST(SubpixelView, IsTheSoftMaskInterpolatedAtOneHalf) {
 
   EXPECT_THROW(SubpixelView(View{cam, soft}, 0), std::invalid_argument);
   EXPECT_THROW(SubpixelView(View{cam, soft}, 17), std::invalid_argument);
-  EXPECT_THROW(SubpixelView(View{cam, cv::Mat::zeros(47, 64, CV_8UC1)}, 2),
-               std::invalid_argument);
-  EXPECT_THROW(SubpixelView(View{cam, cv::Mat::zeros(48, 64, CV_16UC1)}, 2),
-               std::invalid_argument);
+  EXPECT_THROW(SubpixelView(View{cam, cv::Mat::zeros(47, 64, CV_8UC1)}, 2), std::invalid_argument);
+  EXPECT_THROW(SubpixelView(View{cam, cv::Mat::zeros(48, 64, CV_16UC1)}, 2), std::invalid_argument);
 }
 
 // Coverage (0..255) of each pixel by the sphere's silhouette: the mean of
@@ -192,10 +191,11 @@ TEST(SubpixelView, SoftMasksLocateTheSphereHullBetterThanPixelCentres) {
   // is at most the discordant fraction).
   const double se_hard = std::sqrt(static_cast<double>(hard_discord)) * scale;
   const double se_soft = std::sqrt(static_cast<double>(soft_discord)) * scale;
-  std::printf("exact hull %.1f mm^3; pixel-centre masks %+.1f (SE %.1f, %+.3f %%), soft masks x%d "
-              "%+.1f (SE %.1f, %+.3f %%)\n",
-              v_exact, e_hard, se_hard, 100 * e_hard / v_exact, kFactor, e_soft, se_soft,
-              100 * e_soft / v_exact);
+  std::printf(
+      "exact hull %.1f mm^3; pixel-centre masks %+.1f (SE %.1f, %+.3f %%), soft masks x%d "
+      "%+.1f (SE %.1f, %+.3f %%)\n",
+      v_exact, e_hard, se_hard, 100 * e_hard / v_exact, kFactor, e_soft, se_soft,
+      100 * e_soft / v_exact);
   // Fewer points disagree with the exact hull through the soft masks (the
   // boundary is located to a fraction of a pixel), by more than the binomial
   // spread of the discordance counts.

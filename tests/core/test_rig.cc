@@ -88,8 +88,8 @@ std::vector<cv::Vec3d> Ellipsoid::SurfacePoints(int n) const {
   for (int i = 0; i < n; ++i) {
     const double z = 1 - 2 * (i + 0.5) / n, r = std::sqrt(1 - z * z), phi = golden * i;
     const cv::Vec3d u(r * std::cos(phi), r * std::sin(phi), z);
-    pts.push_back(centre + Q * cv::Vec3d(semi_axes[0] * u[0], semi_axes[1] * u[1],
-                                         semi_axes[2] * u[2]));
+    pts.push_back(centre +
+                  Q * cv::Vec3d(semi_axes[0] * u[0], semi_axes[1] * u[1], semi_axes[2] * u[2]));
   }
   // The extreme point along world axis j: centre +- A A^T e_j / |A^T e_j|.
   const cv::Matx33d A = Q * cv::Matx33d::diag(semi_axes);

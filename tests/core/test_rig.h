@@ -14,8 +14,8 @@ namespace mcv::test {
 
 // A camera at `centre` looking at `target`, image x to the right of the
 // viewing direction, y down (OpenCV), principal point in the image centre.
-Camera LookAt(const cv::Vec3d& centre, const cv::Vec3d& target, double fx = 1000,
-              int width = 1280, int height = 720, const std::vector<double>& distortion = {});
+Camera LookAt(const cv::Vec3d& centre, const cv::Vec3d& target, double fx = 1000, int width = 1280,
+              int height = 720, const std::vector<double>& distortion = {});
 
 // The paper's rig: camera 0 looks straight down from 365 mm above
 // (80, -50, 0); cameras 1..4 stand around it at azimuths 0, 90, 180, 270

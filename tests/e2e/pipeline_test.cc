@@ -91,8 +91,8 @@ PipelineRun RunPipeline(const std::string& scene, const std::string& measure) {
     gst_object_unref(sink);
   }
   GstBus* bus = gst_element_get_bus(pipe);
-  GstMessage* msg =
-      gst_bus_timed_pop_filtered(bus, 30 * GST_SECOND, (GstMessageType)(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
+  GstMessage* msg = gst_bus_timed_pop_filtered(
+      bus, 30 * GST_SECOND, (GstMessageType)(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
   EXPECT_NE(msg, nullptr);
   if (msg) {
     EXPECT_EQ(GST_MESSAGE_TYPE(msg), GST_MESSAGE_EOS);
@@ -177,8 +177,9 @@ void ExpectAgreesWithHull(const PipelineRun& run, const Hull& hull) {
   const double measured = run.meta.volume * 1000.0, se = run.meta.stderr_ * 1000.0;
   const double tolerance = 3.0 * std::sqrt(se * se + hull.stderr_mm3 * hull.stderr_mm3);
   EXPECT_NEAR(measured, hull.volume_mm3, tolerance)
-      << "measured " << measured << " +- " << se << " mm^3, dense visual hull "
-      << hull.volume_mm3 << " +- " << hull.stderr_mm3 << " mm^3\n" << run.json;
+      << "measured " << measured << " +- " << se << " mm^3, dense visual hull " << hull.volume_mm3
+      << " +- " << hull.stderr_mm3 << " mm^3\n"
+      << run.json;
   // The estimator's error must be honest but not vacuous: well under 1 %.
   EXPECT_LT(se, 0.005 * measured);
 }
@@ -192,8 +193,8 @@ TEST_F(EndToEnd, PaperBallMeasuresItsVisualHull) {
   const std::unique_ptr<mcv::Shape> ball = mcv::PaperBall();
   const double true_mm3 = ball->VolumeMm3();
   EXPECT_NEAR(true_mm3 / 1000.0, 208.75, 0.01);
-  const Hull hull =
-      DenseVisualHull(mcv::LoadRig(RigFile()), run.masks, ball->Bounds(), 12.0, 0.5, 4);
+  const Hull hull = DenseVisualHull(mcv::LoadRig(RigFile()), run.masks, ball->Bounds(), 12.0, 0.5,
+                                    4);
   ExpectAgreesWithHull(run, hull);
   // Theory: five silhouettes bound a shape at least as large as the ball;
   // here strictly larger, by far more than the errors.
@@ -223,8 +224,8 @@ TEST_F(EndToEnd, NonConvexMeshMeasuresItsVisualHull) {
   mcv::Pose pose;
   pose.t = position;
   const std::unique_ptr<mcv::Shape> solid = mcv::MakeMesh(pose, mesh);
-  const Hull hull =
-      DenseVisualHull(mcv::LoadRig(RigFile()), run.masks, solid->Bounds(), 12.0, 0.5, 4);
+  const Hull hull = DenseVisualHull(mcv::LoadRig(RigFile()), run.masks, solid->Bounds(), 12.0, 0.5,
+                                    4);
   ExpectAgreesWithHull(run, hull);
   EXPECT_GT(hull.volume_mm3 - 3 * hull.stderr_mm3, solid->VolumeMm3());
   std::remove(path.c_str());

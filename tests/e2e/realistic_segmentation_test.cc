@@ -78,8 +78,8 @@ void Render(const std::string& scene, const std::string& path) {
   ASSERT_NE(pipe, nullptr);
   gst_element_set_state(pipe, GST_STATE_PLAYING);
   GstBus* bus = gst_element_get_bus(pipe);
-  GstMessage* msg = gst_bus_timed_pop_filtered(bus, 60 * GST_SECOND,
-                                               (GstMessageType)(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
+  GstMessage* msg = gst_bus_timed_pop_filtered(
+      bus, 60 * GST_SECOND, (GstMessageType)(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
   ASSERT_NE(msg, nullptr);
   EXPECT_EQ(GST_MESSAGE_TYPE(msg), GST_MESSAGE_EOS);
   gst_message_unref(msg);
@@ -110,7 +110,8 @@ TEST_P(RealisticSegmentation, MatchesTheExactSilhouetteInEveryView) {
   const Scene& s = GetParam();
   const std::string dir = g_get_tmp_dir();
   for (int cam = 0; cam < 5; ++cam) {
-    const std::string scene = std::string(s.props) + " style=realistic noise=1.5 supersample=3 camera=" +
+    const std::string scene = std::string(s.props) +
+                              " style=realistic noise=1.5 supersample=3 camera=" +
                               std::to_string(cam);
     const std::string bg = dir + "/mcv-realistic-bg-" + std::to_string(getpid()) + "-" +
                            std::to_string(cam) + ".png";
@@ -126,8 +127,10 @@ TEST_P(RealisticSegmentation, MatchesTheExactSilhouetteInEveryView) {
     ASSERT_FALSE(truth.empty());
     ASSERT_FALSE(mask.empty());
     const double iou = IoU(mask, truth), iou_paper = IoU(paper, truth);
-    std::printf("%s camera %d: IoU %.4f with the empty-belt reference, %.4f with the paper's "
-                "global threshold\n", s.name, cam, iou, iou_paper);
+    std::printf(
+        "%s camera %d: IoU %.4f with the empty-belt reference, %.4f with the paper's "
+        "global threshold\n",
+        s.name, cam, iou, iou_paper);
     EXPECT_GE(iou, 0.97) << s.name << " camera " << cam;
     std::remove(bg.c_str());
   }
@@ -136,16 +139,16 @@ TEST_P(RealisticSegmentation, MatchesTheExactSilhouetteInEveryView) {
 INSTANTIATE_TEST_SUITE_P(
     Scenes, RealisticSegmentation,
     ::testing::Values(Scene{"ball", ""},
-                      Scene{"egg", "shape=ellipsoid semi-axes=\"<29.0,21.0,21.0>\" "
-                                   "position=\"<80.0,-50.0,21.0>\" orientation=\"<25.0,0.0,0.0>\""}),
+                      Scene{"egg",
+                            "shape=ellipsoid semi-axes=\"<29.0,21.0,21.0>\" "
+                            "position=\"<80.0,-50.0,21.0>\" orientation=\"<25.0,0.0,0.0>\""}),
     [](const ::testing::TestParamInfo<Scene>& info) { return std::string(info.param.name); });
 
 // One BGR frame through `appsrc ! silhouettesegment <props> ! appsink`.
 cv::Mat SegmentThroughElement(const cv::Mat& bgr, const std::string& props) {
   const std::string desc = "appsrc name=in format=time caps=video/x-raw,format=BGR,width=" +
                            std::to_string(bgr.cols) + ",height=" + std::to_string(bgr.rows) +
-                           ",framerate=30/1 ! silhouettesegment " + props +
-                           " ! appsink name=out";
+                           ",framerate=30/1 ! silhouettesegment " + props + " ! appsink name=out";
   GstElement* pipe = Launch(desc);
   if (!pipe) return cv::Mat();
   GstElement* src = gst_bin_get_by_name(GST_BIN(pipe), "in");
@@ -168,8 +171,8 @@ cv::Mat SegmentThroughElement(const cv::Mat& bgr, const std::string& props) {
 }
 
 // A closed mesh resting on the belt (its lowest vertex at z = 0) at (x, y).
-std::shared_ptr<const mcv::Shape> OnTheBelt(const mcv::TriangleMesh& mesh, double yaw_deg,
-                                            double x, double y) {
+std::shared_ptr<const mcv::Shape> OnTheBelt(const mcv::TriangleMesh& mesh, double yaw_deg, double x,
+                                            double y) {
   const mcv::Pose turn = mcv::Pose::FromYawRollPitch(yaw_deg, 0, 0, cv::Vec3d(0, 0, 0));
   double z_min = 1e9;
   for (const cv::Vec3d& v : mesh.vertices) z_min = std::min(z_min, turn.WorldFromObject(v)[2]);
@@ -197,9 +200,9 @@ mcv::Scene PaleEggScene() {
   mcv::Scene scene;
   scene.style = mcv::SceneStyle::kRealistic;
   const cv::Vec3d axes(29.0, 21.0, 21.0);
-  scene.Add(mcv::MakeEllipsoid(mcv::Pose::FromYawRollPitch(-35, 0, 0, cv::Vec3d(70, -40, 21.0)),
-                               axes),
-            kPaleEggBgr);
+  scene.Add(
+      mcv::MakeEllipsoid(mcv::Pose::FromYawRollPitch(-35, 0, 0, cv::Vec3d(70, -40, 21.0)), axes),
+      kPaleEggBgr);
   return scene;
 }
 
@@ -265,8 +268,8 @@ TEST(RealisticSegmentationScenes, EmptyBeltIsEmptyAndTwoObjectsAreTwo) {
     ASSERT_TRUE(cv::imwrite(bg, mcv::RenderBackground(rig[cam], two, options)));
     mcv::RenderOptions other = options;
     other.seed = 400 + cam;
-    const cv::Mat empty =
-        SegmentThroughElement(mcv::RenderBackground(rig[cam], two, other), "background=" + bg);
+    const cv::Mat empty = SegmentThroughElement(mcv::RenderBackground(rig[cam], two, other),
+                                                "background=" + bg);
     ASSERT_FALSE(empty.empty());
     EXPECT_EQ(cv::countNonZero(empty), 0);
 

@@ -75,8 +75,8 @@ TEST(Scripts, SyntheticDemoPrintsMeasuredAndTrueVolume) {
 // The development rig's true cameras, as a rig file of ours.
 std::string TrueRigFile(const std::string& dev) {
   const std::vector<mcv::Camera> cams = mcv::devdata::LoadCameras(dev + "/gt_cameras.yml");
-  const std::string path =
-      std::string(g_get_tmp_dir()) + "/mcv-dev-true-rig-" + std::to_string(getpid()) + ".yml";
+  const std::string path = std::string(g_get_tmp_dir()) + "/mcv-dev-true-rig-" +
+                           std::to_string(getpid()) + ".yml";
   mcv::SaveRig(path, cams);
   return path;
 }
@@ -109,8 +109,10 @@ TEST(Scripts, MeasureImagesOnDevMasksMatchesTheirVisualHull) {
     const double err_mm3 = JsonNumber(json.substr(vh), "numerical_error_mm3");
     scene.hull_error_cm3 = err_mm3 / 1000.0;
 
-    std::vector<std::string> argv = {"bash", Env("MCV_SOURCE_ROOT") + "/pipelines/measure-images.sh",
-                                     "--masks", "--points", "400000", rig};
+    std::vector<std::string> argv = {
+        "bash",    Env("MCV_SOURCE_ROOT") + "/pipelines/measure-images.sh",
+        "--masks", "--points",
+        "400000",  rig};
     for (int i = 0; i < 5; ++i)
       argv.push_back(dev + "/static/" + scene.id + "/mask_cam" + std::to_string(i) + "_" +
                      names[i] + ".png");
@@ -166,8 +168,10 @@ TEST(Scripts, MeasureSequenceGivesOneRecordPerObjectOfABelt) {
   RunCommand({"bash", "-c", render.str()}, &status, &err);
   ASSERT_EQ(status, 0) << err;
 
-  std::vector<std::string> argv = {"bash", root + "/pipelines/measure-sequence.sh", "--points",
-                                   "50000", "--framerate", "10", "--backgrounds"};
+  std::vector<std::string> argv = {"bash",         root + "/pipelines/measure-sequence.sh",
+                                   "--points",     "50000",
+                                   "--framerate",  "10",
+                                   "--backgrounds"};
   std::string bgs;
   for (int c = 0; c < 5; ++c) bgs += (c ? "," : "") + dir + "/bg" + std::to_string(c) + ".png";
   argv.push_back(bgs);
@@ -196,8 +200,8 @@ TEST(Scripts, MeasureSequenceGivesOneRecordPerObjectOfABelt) {
     double truth = 0, truth_var = 0;
     for (int f : sets) {
       mcv::Scene scene;
-      scene.objects.push_back(mcv::MakeSphere(
-          cv::Vec3d(kStartX + kStep * f - kSpacing * k, c[1], kRadius), kRadius));
+      scene.objects.push_back(
+          mcv::MakeSphere(cv::Vec3d(kStartX + kStep * f - kSpacing * k, c[1], kRadius), kRadius));
       std::vector<mcv::View> views;
       for (const mcv::Camera& cam : cams) views.push_back({cam, mcv::RenderMask(cam, scene)});
       mcv::MeasureParams p;

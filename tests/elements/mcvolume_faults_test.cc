@@ -198,8 +198,7 @@ TEST_F(McVolumeFaults, CameraBehindIsDroppedNamedAndNoSetIsLost) {
   const GstClockTime start = 20 * GST_SECOND;
   std::vector<std::string> records;
   for (int k = 0; k < sets; ++k) {
-    ASSERT_EQ(gst_harness_push(rig.h(1), MaskBuffer(b.masks[1], k * kFrame, kFrame)),
-              GST_FLOW_OK);
+    ASSERT_EQ(gst_harness_push(rig.h(1), MaskBuffer(b.masks[1], k * kFrame, kFrame)), GST_FLOW_OK);
     for (int i = 0; i < 5; ++i) {
       if (i != 1) {
         ASSERT_EQ(gst_harness_push(rig.h(i), MaskBuffer(b.masks[i], start + k * kFrame, kFrame)),
@@ -262,8 +261,8 @@ TEST_F(McVolumeFaults, LongMeasurementStopsOnStateChangeAndFlush) {
       // A flushing seek from downstream: the base class joins the streaming
       // thread before it forwards the seek (which the harness cannot do).
       gst_harness_push_upstream_event(
-          rig.h(0), gst_event_new_seek(1.0, GST_FORMAT_TIME, GST_SEEK_FLAG_FLUSH,
-                                       GST_SEEK_TYPE_SET, 0, GST_SEEK_TYPE_NONE, -1));
+          rig.h(0), gst_event_new_seek(1.0, GST_FORMAT_TIME, GST_SEEK_FLAG_FLUSH, GST_SEEK_TYPE_SET,
+                                       0, GST_SEEK_TYPE_NONE, -1));
     } else {
       flush(true);
     }
@@ -329,7 +328,8 @@ TEST_F(McVolumeFaults, WorkSizingPropertiesAreBounded) {
 TEST_F(McVolumeFaults, CalibrationThatCannotBeTrueIsRefused) {
   const Masks& b = BallMasks();
   std::ifstream in(b.rig_file);
-  const std::string rig_text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string rig_text((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
   const size_t c2 = rig_text.find("camera_2:"), c3 = rig_text.find("camera_3:");
   ASSERT_NE(c2, std::string::npos);
   const std::string twice = rig_text + rig_text.substr(c2, c3 - c2);
@@ -385,7 +385,8 @@ TEST_F(McVolumeFaults, SwappedCamerasAreNamedInconsistent) {
     while ((msg = rig.Pop(GST_MESSAGE_ELEMENT)) && !gst_message_has_name(msg, "mcvolume"))
       gst_message_unref(msg);
     ASSERT_NE(msg, nullptr);
-    const GValue* list = gst_structure_get_value(gst_message_get_structure(msg), "inconsistent-views");
+    const GValue* list = gst_structure_get_value(gst_message_get_structure(msg),
+                                                 "inconsistent-views");
     ASSERT_NE(list, nullptr);
     EXPECT_EQ(gst_value_list_get_size(list) > 0, swapped);
     gst_message_unref(msg);
@@ -461,12 +462,12 @@ std::vector<std::string> BeltRecords(int top_frames, std::string* seen,
                                      const std::string& belt = "belt-speed=360 count=3 spacing=200",
                                      const std::string& props = "", int other_frames = 40) {
   std::string desc = "mcvolume name=m rig=" + std::string(g_getenv("MCV_SOURCE_ROOT")) +
-                     "/calibration/rig/default-rig.yml trigger=per-object points=5000 " +
-                     props + " ! "
+                     "/calibration/rig/default-rig.yml trigger=per-object points=5000 " + props +
+                     " ! "
                      "appsink name=out sync=false";
   for (int cam = 0; cam < 5; ++cam)
-    desc += " mcvscenesrc camera=" + std::to_string(cam) +
-            " output=mask " + belt + " radius=30 "
+    desc += " mcvscenesrc camera=" + std::to_string(cam) + " output=mask " + belt +
+            " radius=30 "
             "position=\"<-70.0,-50.0,30.0>\" num-buffers=" +
             std::to_string(cam == 0 ? top_frames : other_frames) + " ! m.sink_" +
             std::to_string(cam);
@@ -523,10 +524,8 @@ TEST_F(McVolumeFaults, TopCameraEndingEarlyInventsNoObjects) {
       EXPECT_GE(id, 0) << r;
       EXPECT_TRUE(ids.insert(static_cast<long>(id)).second) << "object twice: " << r;
     }
-    if (top_frames == 40)
-      EXPECT_EQ(records.size(), 3u) << seen;
-    else
-      EXPECT_LE(records.size(), 3u) << seen;
+    if (top_frames == 40) EXPECT_EQ(records.size(), 3u) << seen;
+    else EXPECT_LE(records.size(), 3u) << seen;
   }
 }
 

@@ -51,8 +51,8 @@ inline const Masks& BallMasks() {
 }
 
 inline std::string TempFile(const std::string& name, const std::string& text) {
-  const std::string path =
-      std::string(g_get_tmp_dir()) + "/mcvolume-test-" + std::to_string(getpid()) + "-" + name;
+  const std::string path = std::string(g_get_tmp_dir()) + "/mcvolume-test-" +
+                           std::to_string(getpid()) + "-" + name;
   std::ofstream(path) << text;
   return path;
 }
@@ -64,8 +64,7 @@ inline GstBuffer* MaskBuffer(const cv::Mat& mask, GstClockTime pts, GstClockTime
   GstBuffer* buf = gst_buffer_new_allocate(nullptr, info.size, nullptr);
   GstMapInfo map;
   gst_buffer_map(buf, &map, GST_MAP_WRITE);
-  for (int r = 0; r < mask.rows; ++r)
-    memcpy(map.data + r * info.stride[0], mask.ptr(r), mask.cols);
+  for (int r = 0; r < mask.rows; ++r) memcpy(map.data + r * info.stride[0], mask.ptr(r), mask.cols);
   gst_buffer_unmap(buf, &map);
   GST_BUFFER_PTS(buf) = pts;
   GST_BUFFER_DURATION(buf) = duration;
@@ -182,8 +181,7 @@ inline mcv::MeasurementRecord RecordOf(const std::string& json) {
 
 inline void PushSet(Rig& rig, const std::vector<cv::Mat>& masks, GstClockTime pts) {
   for (size_t i = 0; i < masks.size(); ++i)
-    ASSERT_EQ(gst_harness_push(rig.h(i), MaskBuffer(masks[i], pts, GST_SECOND / 30)),
-              GST_FLOW_OK);
+    ASSERT_EQ(gst_harness_push(rig.h(i), MaskBuffer(masks[i], pts, GST_SECOND / 30)), GST_FLOW_OK);
 }
 
 // Sets a pad's inline calibration (camera-matrix, rotation, translation)

@@ -53,9 +53,9 @@ TEST_F(McVolume, DefaultsAndProperties) {
 TEST_F(McVolume, ChildProxySetsPadPropertiesFromParseLaunch) {
   const std::string file = BallMasks().rig_file;
   GError* err = nullptr;
-  const std::string desc =
-      "mcvolume name=m sink_0::calibration=" + file + " sink_1::role=top ! fakesink "
-      "fakesrc ! m.sink_0 fakesrc ! m.sink_1";
+  const std::string desc = "mcvolume name=m sink_0::calibration=" + file +
+                           " sink_1::role=top ! fakesink "
+                           "fakesrc ! m.sink_0 fakesrc ! m.sink_1";
   GstElement* pipe = gst_parse_launch(desc.c_str(), &err);
   ASSERT_NE(pipe, nullptr) << (err ? err->message : "");
   ASSERT_EQ(err, nullptr) << err->message;
@@ -100,8 +100,8 @@ TEST_F(McVolume, MessageMetaAndJsonAgree) {
   guint views = 0;
   ASSERT_TRUE(gst_structure_get(s, "volume", G_TYPE_DOUBLE, &volume, "stderr", G_TYPE_DOUBLE, &se,
                                 "points", G_TYPE_UINT64, &points, "hits", G_TYPE_UINT64, &hits,
-                                "complete", G_TYPE_BOOLEAN, &complete, "views", G_TYPE_UINT,
-                                &views, nullptr));
+                                "complete", G_TYPE_BOOLEAN, &complete, "views", G_TYPE_UINT, &views,
+                                nullptr));
   EXPECT_TRUE(complete);
   EXPECT_EQ(views, 5u);
   EXPECT_GE(points, 20000u);
@@ -134,8 +134,8 @@ TEST_F(McVolume, AdjustmentScalesVolumeAndError) {
   double volume[2], se[2], raw[2];
   const double adjustment[2] = {1.0, 0.9};
   for (int k = 0; k < 2; ++k) {
-    Rig rig(5, "rig=" + b.rig_file + " points=5000 seed=3 adjustment=" +
-                   std::to_string(adjustment[k]));
+    Rig rig(
+        5, "rig=" + b.rig_file + " points=5000 seed=3 adjustment=" + std::to_string(adjustment[k]));
     rig.Attach(b.masks, 5);
     PushSet(rig, b.masks, 0);
     GstBuffer* out = gst_harness_pull(rig.h(0));
@@ -243,16 +243,17 @@ TEST_F(McVolume, PadWithoutCalibrationFailsNamingThePad) {
 }
 
 TEST_F(McVolume, MalformedCalibrationNamesFileAndKey) {
-  const std::string bad = TempFile("bad.yml",
-                                   "%YAML:1.0\n---\nimage_width: 1280\nimage_height: 720\n"
-                                   "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n"
-                                   "   dt: d\n   data: [ 1000., 0., 640., 0., 1000., 360., 0., 0., 1. ]\n"
-                                   "distortion_coefficients: !!opencv-matrix\n   rows: 1\n"
-                                   "   cols: 5\n   dt: d\n   data: [ 0., 0., 0., 0., 0. ]\n"
-                                   "rotation_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n"
-                                   "   dt: d\n   data: [ 1., 0., 0., 0., 2., 0., 0., 0., 1. ]\n"
-                                   "translation_vector: !!opencv-matrix\n   rows: 3\n   cols: 1\n"
-                                   "   dt: d\n   data: [ 0., 0., 500. ]\n");
+  const std::string bad = TempFile(
+      "bad.yml",
+      "%YAML:1.0\n---\nimage_width: 1280\nimage_height: 720\n"
+      "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n"
+      "   dt: d\n   data: [ 1000., 0., 640., 0., 1000., 360., 0., 0., 1. ]\n"
+      "distortion_coefficients: !!opencv-matrix\n   rows: 1\n"
+      "   cols: 5\n   dt: d\n   data: [ 0., 0., 0., 0., 0. ]\n"
+      "rotation_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n"
+      "   dt: d\n   data: [ 1., 0., 0., 0., 2., 0., 0., 0., 1. ]\n"
+      "translation_vector: !!opencv-matrix\n   rows: 3\n   cols: 1\n"
+      "   dt: d\n   data: [ 0., 0., 500. ]\n");
   const std::string missing = TempFile("missing.yml", "%YAML:1.0\n---\nimage_width: 1280\n");
   const std::string unreadable = TempFile("garbage.yml", "this is : not [ yaml");
   for (const auto& [file, key] : {std::pair<std::string, std::string>(bad, "rotation_matrix"),
@@ -482,7 +483,8 @@ TEST_F(McVolume, AnnotatedVideoWhenDownstreamAsksForIt) {
   const uint8_t* data = (const uint8_t*)GST_VIDEO_FRAME_PLANE_DATA(&frame, 0);
   const int stride = GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0);
   const cv::Rect ball = cv::boundingRect(b.masks[0]);
-  const int cx = (ball.x + ball.width / 2) * 320 / 1280, cy = (ball.y + ball.height / 2) * 180 / 720;
+  const int cx = (ball.x + ball.width / 2) * 320 / 1280,
+            cy = (ball.y + ball.height / 2) * 180 / 720;
   EXPECT_EQ(data[cy * stride + cx * 4 + 1], 255);
   int green = 0;
   for (int y = 0; y < 180; ++y)

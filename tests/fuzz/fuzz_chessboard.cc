@@ -62,8 +62,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       MCV_FUZZ_CHECK(d.reordered == "" || d.reordered == "reversed" || d.reordered == "mirrored" ||
                          d.reordered == "mirrored+reversed",
                      "reordered \"%s\"", d.reordered.c_str());
-      MCV_FUZZ_CHECK(std::isfinite(d.orientation_score) && std::abs(d.orientation_score) <= 1 + 1e-9,
-                     "orientation score %g", d.orientation_score);
+      MCV_FUZZ_CHECK(
+          std::isfinite(d.orientation_score) && std::abs(d.orientation_score) <= 1 + 1e-9,
+          "orientation score %g", d.orientation_score);
     }
   } catch (const std::exception& e) {
     MCV_FUZZ_CHECK(false, "DetectBoard threw: %s", e.what());

@@ -82,8 +82,7 @@ void RoundTrip(FuzzInput* in) {
   {
     mcv::MeasurementRecord back;
     std::string error;
-    MCV_FUZZ_CHECK(mcv::RecordFromJson(line, &back, &error), "%s: %s", error.c_str(),
-                   line.c_str());
+    MCV_FUZZ_CHECK(mcv::RecordFromJson(line, &back, &error), "%s: %s", error.c_str(), line.c_str());
     MCV_FUZZ_CHECK(back.ToJson() == line, "read back as %s: %s", back.ToJson().c_str(),
                    line.c_str());
   }
@@ -108,8 +107,8 @@ void RoundTrip(FuzzInput* in) {
     return;
   }
   MCV_FUZZ_CHECK(m.size() == 1, "%zu measurements from one record: %s", m.size(), line.c_str());
-  MCV_FUZZ_CHECK(m[0].volume_cm3 == expected, "read %.17g, record holds %.17g: %s",
-                 m[0].volume_cm3, expected, line.c_str());
+  MCV_FUZZ_CHECK(m[0].volume_cm3 == expected, "read %.17g, record holds %.17g: %s", m[0].volume_cm3,
+                 expected, line.c_str());
   const std::string id = r.object_id >= 0 ? std::to_string(r.object_id) : "";
   MCV_FUZZ_CHECK(m[0].id == id, "read id \"%s\", record holds \"%s\": %s", m[0].id.c_str(),
                  id.c_str(), line.c_str());
@@ -155,8 +154,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (mode == 0) {
       std::vector<std::string> skipped;
       for (const mcv::FitMeasurement& m : mcv::ReadMeasurements(stream, "input.jsonl", &skipped))
-        MCV_FUZZ_CHECK(std::isfinite(m.volume_cm3) && m.volume_cm3 > 0, "volume %g",
-                       m.volume_cm3);
+        MCV_FUZZ_CHECK(std::isfinite(m.volume_cm3) && m.volume_cm3 > 0, "volume %g", m.volume_cm3);
     } else {
       for (const mcv::FitReference& r : mcv::ReadReferences(stream, "refs.csv"))
         MCV_FUZZ_CHECK(std::isfinite(r.true_volume_cm3) && r.true_volume_cm3 > 0, "volume %g",

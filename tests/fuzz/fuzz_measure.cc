@@ -103,10 +103,9 @@ void CheckRecord(const mcv::MeasurementRecord& r, size_t views, double adjustmen
                  (unsigned long long)e.points);
   MCV_FUZZ_CHECK(e.raw_volume_mm3 <= e.box.VolumeMm3() * (1 + 1e-9) + 1e-9,
                  "raw volume %g beyond the box's %g", e.raw_volume_mm3, e.box.VolumeMm3());
-  MCV_FUZZ_CHECK(std::abs(e.volume_mm3 - e.raw_volume_mm3 * adjustment) <=
-                     1e-9 * (1 + e.volume_mm3),
-                 "volume %g is not raw %g x adjustment %g", e.volume_mm3, e.raw_volume_mm3,
-                 adjustment);
+  MCV_FUZZ_CHECK(
+      std::abs(e.volume_mm3 - e.raw_volume_mm3 * adjustment) <= 1e-9 * (1 + e.volume_mm3),
+      "volume %g is not raw %g x adjustment %g", e.volume_mm3, e.raw_volume_mm3, adjustment);
   if (views < 2) MCV_FUZZ_CHECK(e.volume_mm3 == 0 && !r.complete, "a volume from %zu views", views);
   if (r.complete) MCV_FUZZ_CHECK(e.volume_mm3 > 0, "complete with volume 0");
   const std::string json = r.ToJson();

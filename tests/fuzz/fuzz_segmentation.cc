@@ -104,10 +104,10 @@ cv::Mat MakeBackground(FuzzInput* in, int w, int h) {
 }
 
 void CheckResult(const mcv::SegmentResult& r, const mcv::ImageView& frame, bool soft) {
-  MCV_FUZZ_CHECK(r.mask.type() == CV_8UC1 && r.mask.cols == frame.width &&
-                     r.mask.rows == frame.height,
-                 "mask %dx%d type %d for a %dx%d frame", r.mask.cols, r.mask.rows, r.mask.type(),
-                 frame.width, frame.height);
+  MCV_FUZZ_CHECK(
+      r.mask.type() == CV_8UC1 && r.mask.cols == frame.width && r.mask.rows == frame.height,
+      "mask %dx%d type %d for a %dx%d frame", r.mask.cols, r.mask.rows, r.mask.type(), frame.width,
+      frame.height);
   cv::Mat hard = r.mask >= 128;
   if (!soft) {
     const int other = cv::countNonZero((r.mask != 0) & (r.mask != 255));

@@ -32,12 +32,12 @@ inline bool FuzzVerbose() {
 }
 
 // A broken rule is a crash: libFuzzer keeps the input, the replay test fails.
-#define MCV_FUZZ_CHECK(cond, ...)                                         \
-  do {                                                                    \
-    if (!(cond)) {                                                        \
+#define MCV_FUZZ_CHECK(cond, ...)                                                   \
+  do {                                                                              \
+    if (!(cond)) {                                                                  \
       std::fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond); \
-      std::fprintf(stderr, __VA_ARGS__);                                  \
-      std::fprintf(stderr, "\n");                                         \
-      std::abort();                                                       \
-    }                                                                     \
+      std::fprintf(stderr, __VA_ARGS__);                                            \
+      std::fprintf(stderr, "\n");                                                   \
+      std::abort();                                                                 \
+    }                                                                               \
   } while (0)

@@ -127,7 +127,8 @@ void CalibrationSeeds(const std::string& source_root) {
     mcv::SaveRig(path, rig);
     Write("calibration", std::string("default-rig") + suffixes[s], seed(s, true, ReadFile(path)));
     mcv::SaveCamera(path, rig[1]);
-    Write("calibration", std::string("cam1-distorted") + suffixes[s], seed(s, false, ReadFile(path)));
+    Write("calibration", std::string("cam1-distorted") + suffixes[s],
+          seed(s, false, ReadFile(path)));
     std::remove(path.c_str());
   }
 }
@@ -183,8 +184,8 @@ void ChessboardSeeds() {
     camera.height = c.h;
     camera.K = cv::Matx33d(c.w, 0, (c.w - 1) / 2.0, 0, c.w, (c.h - 1) / 2.0, 0, 0, 1);
     const double depth = 1.25 * (c.cols + 3) * board.square_mm;
-    const mcv::BoardPose pose =
-        mcv::BoardPoseInFrontOf(camera, board, 0, 0, depth, c.tilt_x, c.tilt_y, c.roll);
+    const mcv::BoardPose pose = mcv::BoardPoseInFrontOf(camera, board, 0, 0, depth, c.tilt_x,
+                                                        c.tilt_y, c.roll);
     mcv::BoardRenderOptions options;
     options.draw_belt = false;
     options.supersample = 2;
@@ -192,7 +193,8 @@ void ChessboardSeeds() {
     cv::Mat image = bgr;
     if (!c.colour) cv::cvtColor(bgr, image, cv::COLOR_BGR2GRAY);
     const mcv::Detection d = mcv::DetectBoard(image, board, c.detector);
-    if (!d.found) throw std::runtime_error(std::string("seed board not detected: ") + c.name + ": " + d.note);
+    if (!d.found)
+      throw std::runtime_error(std::string("seed board not detected: ") + c.name + ": " + d.note);
     Encoder e;
     e.Int(c.cols, 2, 12);
     e.Int(c.rows, 2, 12);
@@ -232,16 +234,10 @@ std::vector<std::vector<uint8_t>> Planes(const cv::Mat& bgr, mcv::PixelFormat f)
   };
   cv::Mat m;
   switch (f) {
-    case mcv::PixelFormat::kGray8:
-      cv::cvtColor(bgr, m, cv::COLOR_BGR2GRAY);
-      return {flat(m)};
+    case mcv::PixelFormat::kGray8: cv::cvtColor(bgr, m, cv::COLOR_BGR2GRAY); return {flat(m)};
     case mcv::PixelFormat::kBGR: return {flat(bgr)};
-    case mcv::PixelFormat::kRGB:
-      cv::cvtColor(bgr, m, cv::COLOR_BGR2RGB);
-      return {flat(m)};
-    case mcv::PixelFormat::kBGRx:
-      cv::cvtColor(bgr, m, cv::COLOR_BGR2BGRA);
-      return {flat(m)};
+    case mcv::PixelFormat::kRGB: cv::cvtColor(bgr, m, cv::COLOR_BGR2RGB); return {flat(m)};
+    case mcv::PixelFormat::kBGRx: cv::cvtColor(bgr, m, cv::COLOR_BGR2BGRA); return {flat(m)};
     default: break;
   }
   cv::Mat i420;
@@ -291,7 +287,7 @@ void SegmentationSeeds() {
     mcv::PixelFormat format;
     int background;  // 0 none, 1 image, 3 learned from the first frame
     bool soft;
-    int pad;         // row padding of each plane
+    int pad;  // row padding of each plane
   };
   const Case cases[] = {
       {"bgr-no-background", mcv::PixelFormat::kBGR, 0, false, 0},
@@ -372,8 +368,8 @@ void MeasureSeeds() {
     e.Bool(true);  // Sobol
     e.Int(2048, 1, 4096);
     e.Int(8, 1, 16);
-    e.Byte(1);        // seed
-    e.Int(1, 0, 3);   // adjustment 1
+    e.Byte(1);       // seed
+    e.Int(1, 0, 3);  // adjustment 1
     e.Int(4096, 1, 8192);
     e.Int(256, 1, 1024);
     if (c.adaptive) {
@@ -405,7 +401,7 @@ void MeasureSeeds() {
       for (int k = 0; k < 6; ++k) e.Real(0, k < 3 ? -0.15 : -30, k < 3 ? 0.15 : 30);
       e.Int(0, 0, 5);  // no distortion
       e.Int(1, 0, 3);
-      e.Int(0, 0, 5);  // rendered mask
+      e.Int(0, 0, 5);            // rendered mask
       if (c.soft) e.Bool(true);  // blurred edges
     }
     e.Int(-1, -1, c.views - 1);  // find the top view

@@ -166,7 +166,8 @@ Output RunPipeline(const std::string& desc, bool video) {
       if (gst_video_frame_map(&frame, &info, buf, GST_MAP_READ)) {
         // The pixels row by row, without the rows' padding.
         GChecksum* sum = g_checksum_new(G_CHECKSUM_SHA256);
-        const int row_bytes = GST_VIDEO_FRAME_COMP_PSTRIDE(&frame, 0) * GST_VIDEO_FRAME_WIDTH(&frame);
+        const int row_bytes = GST_VIDEO_FRAME_COMP_PSTRIDE(&frame, 0) *
+                              GST_VIDEO_FRAME_WIDTH(&frame);
         for (int r = 0; r < GST_VIDEO_FRAME_HEIGHT(&frame); ++r)
           g_checksum_update(sum,
                             static_cast<const guchar*>(GST_VIDEO_FRAME_PLANE_DATA(&frame, 0)) +
@@ -311,7 +312,8 @@ class Golden : public ::testing::Test {
 
 // The README's main command: the record the README prints.
 TEST_F(Golden, ReadmeDemo) {
-  const Output out = RunPipeline(Pipeline("rig=" + Rig(), [](int c) { return DemoBranch(c); }), false);
+  const Output out = RunPipeline(Pipeline("rig=" + Rig(), [](int c) { return DemoBranch(c); }),
+                                 false);
   // The README's figure, checked on its own as well.
   EXPECT_NE(out.jsonl.find("\"volume\":215.91547837264835,"), std::string::npos) << out.jsonl;
   CheckAll("demo", out);
@@ -320,31 +322,31 @@ TEST_F(Golden, ReadmeDemo) {
 // The README's second command: the paper's pseudo-random points and box.
 TEST_F(Golden, ReadmeRandomPaperBox) {
   const Output out = RunPipeline(Pipeline("rig=" + Rig() + " sampler=random bounds=paper",
-                                  [](int c) { return DemoBranch(c, 4); }),
-                         false);
+                                          [](int c) { return DemoBranch(c, 4); }),
+                                 false);
   CheckAll("random-paper", out);
 }
 
 TEST_F(Golden, Carving) {
   CheckAll("carving", RunPipeline(Pipeline("rig=" + Rig() + " method=carving",
-                                   [](int c) { return DemoBranch(c); }),
-                          false));
+                                           [](int c) { return DemoBranch(c); }),
+                                  false));
 }
 
 // Stratified, with a seed, an adjustment and a density (mass).
 TEST_F(Golden, Stratified) {
   CheckAll("stratified",
-           RunPipeline(Pipeline("rig=" + Rig() + " method=stratified seed=7 adjustment=0.95 density=1.05",
+           RunPipeline(
+               Pipeline("rig=" + Rig() + " method=stratified seed=7 adjustment=0.95 density=1.05",
                         [](int c) { return DemoBranch(c); }),
                false));
 }
 
 // Points drawn until the relative error is reached.
 TEST_F(Golden, TargetRelativeError) {
-  CheckAll("target-rel-error",
-           RunPipeline(Pipeline("rig=" + Rig() + " target-rel-error=0.0004",
-                        [](int c) { return DemoBranch(c); }),
-               false));
+  CheckAll("target-rel-error", RunPipeline(Pipeline("rig=" + Rig() + " target-rel-error=0.0004",
+                                                    [](int c) { return DemoBranch(c); }),
+                                           false));
 }
 
 // Enough points that the kernel splits the replicates between threads
@@ -358,40 +360,41 @@ TEST_F(Golden, ManyPointsOnThreads) {
 
 // trigger=per-object: three balls pass, one record each.
 TEST_F(Golden, PerObjectBelt) {
-  CheckAll("per-object-belt",
-           RunPipeline(Pipeline("rig=" + Rig() + " trigger=per-object points=5000", BeltBranch), false));
+  CheckAll(
+      "per-object-belt",
+      RunPipeline(Pipeline("rig=" + Rig() + " trigger=per-object points=5000", BeltBranch), false));
 }
 
 // Two balls in every view at once, every-set: one record per object per set.
 TEST_F(Golden, SeveralObjectsInOneSet) {
   CheckAll("several-objects",
            RunPipeline(Pipeline("rig=" + Rig(),
-                        [](int c) {
-                          return "mcvscenesrc camera=" + std::to_string(c) +
-                                 " count=2 spacing=110 radius=30 "
-                                 "position=\"<135.0,-50.0,30.0>\" num-buffers=2 ! "
-                                 "silhouettesegment";
-                        }),
-               false));
+                                [](int c) {
+                                  return "mcvscenesrc camera=" + std::to_string(c) +
+                                         " count=2 spacing=110 radius=30 "
+                                         "position=\"<135.0,-50.0,30.0>\" num-buffers=2 ! "
+                                         "silhouettesegment";
+                                }),
+                       false));
 }
 
 // A turned superquadric as exact masks, the paper's box and random points.
 TEST_F(Golden, SuperquadricMasks) {
   CheckAll("superquadric",
            RunPipeline(Pipeline("rig=" + Rig() + " sampler=random bounds=paper seed=3",
-                        [](int c) {
-                          return "mcvscenesrc camera=" + std::to_string(c) +
-                                 " shape=superquadric semi-axes=\"<40.0,28.0,22.0>\" "
-                                 "exponents=\"<0.5,0.8>\" orientation=\"<30.0,0.0,0.0>\" "
-                                 "output=mask num-buffers=1";
-                        }),
-               false));
+                                [](int c) {
+                                  return "mcvscenesrc camera=" + std::to_string(c) +
+                                         " shape=superquadric semi-axes=\"<40.0,28.0,22.0>\" "
+                                         "exponents=\"<0.5,0.8>\" orientation=\"<30.0,0.0,0.0>\" "
+                                         "output=mask num-buffers=1";
+                                }),
+                       false));
 }
 
 // Two meshes (a file) on a moving belt, exact masks.
 std::string MeshBeltBranch(int cam) {
-  return "mcvscenesrc camera=" + std::to_string(cam) + " shape=mesh mesh=" +
-         Env("MCV_SOURCE_ROOT") +
+  return "mcvscenesrc camera=" + std::to_string(cam) +
+         " shape=mesh mesh=" + Env("MCV_SOURCE_ROOT") +
          "/tests/fuzz/corpus/mesh/dumbbell.obj orientation=\"<20.0,0.0,0.0>\" output=mask "
          "belt-speed=600 count=2 spacing=150 position=\"<20.0,-50.0,6.5>\" num-buffers=20";
 }
@@ -418,16 +421,16 @@ TEST_F(Golden, OperatorView) {
 std::string DevStaticBranch(const std::string& scene, int cam, const std::string& segment) {
   const std::string dev = DevData(), name = std::to_string(cam) + "_" + kCameraNames[cam];
   return "filesrc location=" + dev + "/static/" + scene + "/rgb_cam" + name +
-         ".png ! pngdec ! videoconvert ! silhouettesegment background=" + dev +
-         "/background/cam" + name + ".png " + segment + " ! imagefreeze num-buffers=1";
+         ".png ! pngdec ! videoconvert ! silhouettesegment background=" + dev + "/background/cam" +
+         name + ".png " + segment + " ! imagefreeze num-buffers=1";
 }
 
 void DevStatic(const std::string& golden, const std::string& scene, const std::string& measure,
                const std::string& segment) {
   const std::string rig = DevRigFile("gt_cameras.yml");
   CheckAll(golden, RunPipeline(Pipeline("rig=" + rig + " " + measure,
-                                [&](int c) { return DevStaticBranch(scene, c, segment); }),
-                       false));
+                                        [&](int c) { return DevStaticBranch(scene, c, segment); }),
+                               false));
   std::remove(rig.c_str());
 }
 
@@ -454,14 +457,16 @@ TEST_F(Golden, DevSequencePerObject) {
   const std::string rig = DevRigFile("gt_cameras_seq.yml"), dev = DevData();
   CheckAll("dev-sequence",
            RunPipeline(Pipeline("rig=" + rig + " trigger=per-object points=20000",
-                        [&](int c) {
-                          const std::string name = std::to_string(c) + "_" + kCameraNames[c];
-                          return "multifilesrc location=" + dev + "/seq/d1_ball_egg_egg/cam" +
-                                 name + "/frame_%03d.jpg caps=image/jpeg,framerate=30/1 ! "
-                                 "jpegdec ! videoconvert ! silhouettesegment background=" +
-                                 dev + "/background_seq/cam" + name + ".jpg ! queue";
-                        }),
-               false));
+                                [&](int c) {
+                                  const std::string name = std::to_string(c) + "_" +
+                                                           kCameraNames[c];
+                                  return "multifilesrc location=" + dev +
+                                         "/seq/d1_ball_egg_egg/cam" + name +
+                                         "/frame_%03d.jpg caps=image/jpeg,framerate=30/1 ! "
+                                         "jpegdec ! videoconvert ! silhouettesegment background=" +
+                                         dev + "/background_seq/cam" + name + ".jpg ! queue";
+                                }),
+                       false));
   std::remove(rig.c_str());
 }
 

@@ -105,8 +105,8 @@ TEST_P(TwoObjects, EachMeasuresAsIfAlone) {
     if (!l.overlap) {
       EXPECT_NEAR(excess, 0.0, 3 * se)
           << l.name << " ball " << k << ": with its neighbour " << together.estimate.volume_mm3
-          << " +- " << together.estimate.stderr_mm3 << " mm^3, alone "
-          << solo.estimate.volume_mm3 << " +- " << solo.estimate.stderr_mm3;
+          << " +- " << together.estimate.stderr_mm3 << " mm^3, alone " << solo.estimate.volume_mm3
+          << " +- " << solo.estimate.stderr_mm3;
     } else {
       EXPECT_GT(excess, -3 * se) << l.name << " ball " << k;
       std::printf("%s, ball %d: with its neighbour %+.2f %% of its volume alone (+- %.2f %%)\n",
@@ -127,28 +127,28 @@ TEST_P(TwoObjects, EachMeasuresAsIfAlone) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Layouts, TwoObjects,
-    ::testing::Values(
-        // In line along the belt, 30 mm apart: the east and west cameras see
-        // one behind the other.
-        Layout{"along the belt", {-45, 0, 0}, {45, 0, 0}, 30, 30, true},
-        // Across the belt: the north and south cameras see them overlap.
-        Layout{"across the belt", {0, -42, 0}, {0, 40, 0}, 30, 28, true},
-        // Diagonal, different sizes: apart in every view.
-        Layout{"diagonal", {-40, -35, 0}, {42, 38, 0}, 33, 24, false},
-        Layout{"diagonal close", {-35, -30, 0}, {35, 30, 0}, 30, 30, false}),
-    [](const ::testing::TestParamInfo<Layout>& info) {
-      std::string n = info.param.name;
-      for (char& ch : n)
-        if (ch == ' ') ch = '_';
-      return n;
-    });
+INSTANTIATE_TEST_SUITE_P(Layouts, TwoObjects,
+                         ::testing::Values(
+                             // In line along the belt, 30 mm apart: the east and west cameras see
+                             // one behind the other.
+                             Layout{"along the belt", {-45, 0, 0}, {45, 0, 0}, 30, 30, true},
+                             // Across the belt: the north and south cameras see them overlap.
+                             Layout{"across the belt", {0, -42, 0}, {0, 40, 0}, 30, 28, true},
+                             // Diagonal, different sizes: apart in every view.
+                             Layout{"diagonal", {-40, -35, 0}, {42, 38, 0}, 33, 24, false},
+                             Layout{"diagonal close", {-35, -30, 0}, {35, 30, 0}, 30, 30, false}),
+                         [](const ::testing::TestParamInfo<Layout>& info) {
+                           std::string n = info.param.name;
+                           for (char& ch : n)
+                             if (ch == ' ') ch = '_';
+                           return n;
+                         });
 
 TEST(SeparateObjects, EmptyBeltHasNoObjectsAndNoiseIsNotAnObject) {
   const std::vector<Camera> rig = DefaultRig();
   std::vector<View> views;
-  for (const Camera& cam : rig) views.push_back({cam, cv::Mat::zeros(cam.height, cam.width, CV_8UC1)});
+  for (const Camera& cam : rig)
+    views.push_back({cam, cv::Mat::zeros(cam.height, cam.width, CV_8UC1)});
   const int top = FindTopView(views);
   EXPECT_TRUE(SeparateObjects(views, top).empty());
   // A speck of 5x5 px in the top view is below min_area_px.

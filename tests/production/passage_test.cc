@@ -44,7 +44,7 @@ struct Passage {
     for (const PassageSet& s : sets) n += s.full;
     return n;
   }
-  std::vector<cv::Vec3d> position;   // per set index: the object's true position
+  std::vector<cv::Vec3d> position;  // per set index: the object's true position
   std::vector<Observation> observations;
   double exact_mm3 = 0;
 };
@@ -98,8 +98,8 @@ VolumeEstimate ExactPassageHull(const std::vector<Camera>& rig, const Passage& p
   std::vector<cv::Vec3d> eyes;  // camera centres in the unit-sphere frame
   for (size_t k = 0; k < r.sets.size(); ++k)
     for (int v : r.set_views[k])
-      eyes.push_back(Ainv * (rig[v].Centre() - (p.position[r.sets[k]] - p.position[r.reference_set]) -
-                             centre));
+      eyes.push_back(Ainv * (rig[v].Centre() -
+                             (p.position[r.sets[k]] - p.position[r.reference_set]) - centre));
   EstimatorParams ep;
   ep.points = 400000;
   return EstimateVolume(
@@ -124,7 +124,8 @@ ShapeAt Ball(double r) {
 ShapeAt Ellipsoid(const cv::Vec3d& axes, double yaw_deg, double roll_deg_per_mm = 0) {
   return [=](const cv::Vec3d& p, double x) {
     return MakeEllipsoid(
-        Pose::FromYawRollPitch(yaw_deg, 0, roll_deg_per_mm * x, p + cv::Vec3d(0, 0, axes[2])), axes);
+        Pose::FromYawRollPitch(yaw_deg, 0, roll_deg_per_mm * x, p + cv::Vec3d(0, 0, axes[2])),
+        axes);
   };
 }
 
@@ -226,10 +227,10 @@ TEST_P(PassageVolume, WithinHalfAPercentOfTheExactPassageHull) {
   const double exact = p.exact_mm3, se = r.estimate.stderr_mm3;
   EXPECT_GT(se, 0);
   EXPECT_LT(se, 0.002 * exact);
-  const VolumeEstimate hull =
-      ExactPassageHull(DefaultRigAt(c.width), p, r,
-                       Pose::FromYawRollPitch(yaw, 0, 0, {0, 0, 0}).R * cv::Matx33d::diag(axes),
-                       cv::Vec3d(0, 0, axes[2]));
+  const VolumeEstimate hull = ExactPassageHull(
+      DefaultRigAt(c.width), p, r,
+      Pose::FromYawRollPitch(yaw, 0, 0, {0, 0, 0}).R * cv::Matx33d::diag(axes),
+      cv::Vec3d(0, 0, axes[2]));
   EXPECT_GE(hull.volume_mm3, exact);
   const double tolerance = 0.005 * exact + 3 * std::hypot(se, hull.stderr_mm3);
   EXPECT_NEAR(r.estimate.volume_mm3, hull.volume_mm3, tolerance)

@@ -15,6 +15,7 @@
 #include "core/measure.h"
 #include "core/record.h"
 #include "gstmcvolumemeta.h"
+#include "../elements/mcvolume_harness.h"
 #include "render/renderer.h"
 #include "render/shapes.h"
 
@@ -28,7 +29,7 @@ namespace {
 
 constexpr int kViews = 5;
 constexpr int kSets = 26;
-constexpr double kStepMm = 12.0;             // belt travel per frame set
+constexpr double kStepMm = 12.0;  // belt travel per frame set
 const GstClockTime kFrame = GST_SECOND / 30;
 
 struct Ball {
@@ -53,17 +54,9 @@ std::vector<cv::Mat> Masks(const std::vector<mcv::Camera>& rig,
   return masks;
 }
 
+// One frame of masks, as the element tests make them.
 GstBuffer* MaskBuffer(const cv::Mat& mask, GstClockTime pts) {
-  GstVideoInfo info;
-  gst_video_info_set_format(&info, GST_VIDEO_FORMAT_GRAY8, mask.cols, mask.rows);
-  GstBuffer* buf = gst_buffer_new_allocate(nullptr, info.size, nullptr);
-  GstMapInfo map;
-  gst_buffer_map(buf, &map, GST_MAP_WRITE);
-  for (int r = 0; r < mask.rows; ++r) memcpy(map.data + r * info.stride[0], mask.ptr(r), mask.cols);
-  gst_buffer_unmap(buf, &map);
-  GST_BUFFER_PTS(buf) = pts;
-  GST_BUFFER_DURATION(buf) = kFrame;
-  return buf;
+  return mcvtest::MaskBuffer(mask, pts, kFrame);
 }
 
 // One output buffer: its bytes (the record's JSON line) and its meta are
@@ -89,8 +82,8 @@ std::vector<uint64_t> SetsOf(const std::string& json) {
 TEST(PerObject, ThreeBallsOnABeltGiveThreeRecords) {
   gst_init(nullptr, nullptr);
   const std::vector<mcv::Camera> rig = mcv::DefaultRig();
-  const std::string rig_file =
-      std::string(g_get_tmp_dir()) + "/mcv-per-object-rig-" + std::to_string(getpid()) + ".yml";
+  const std::string rig_file = std::string(g_get_tmp_dir()) + "/mcv-per-object-rig-" +
+                               std::to_string(getpid()) + ".yml";
   mcv::SaveRig(rig_file, rig);
 
   GstElement* element = gst_parse_launch(
@@ -106,7 +99,8 @@ TEST(PerObject, ThreeBallsOnABeltGiveThreeRecords) {
   for (int i = 0; i < kViews; ++i) {
     h.push_back(gst_harness_new_with_element(element, ("sink_" + std::to_string(i)).c_str(),
                                              i == 0 ? "src" : nullptr));
-    gst_harness_set_src_caps_str(h[i], "video/x-raw,format=GRAY8,width=1280,height=720,framerate=30/1");
+    gst_harness_set_src_caps_str(h[i],
+                                 "video/x-raw,format=GRAY8,width=1280,height=720,framerate=30/1");
   }
 
   // Which balls the top camera sees at each set, and when two are in view.

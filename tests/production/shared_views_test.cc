@@ -145,16 +145,16 @@ TEST(SharedViews, PerObjectRecordUsesOnlySetsWithoutASharedView) {
     for (const MeasurementRecord& r : shared_sets) solo_of_shared.push_back(solo[k][r.set_index]);
     const MeasurementRecord leak = CombineRecords(shared_sets, CombineKind::kMean);
     const MeasurementRecord leak_alone = CombineRecords(solo_of_shared, CombineKind::kMean);
-    std::printf("ball %d: %zu sets combined, %+.2f %% (+- %.2f %%) vs alone; the %zu shared sets "
-                "left out measure %+.2f %% (+- %.2f %%) vs alone\n",
-                k, rec.sets.size(),
-                100 * (rec.estimate.volume_mm3 - alone.estimate.volume_mm3) /
-                    alone.estimate.volume_mm3,
-                100 * se / alone.estimate.volume_mm3, shared_sets.size(),
-                100 * (leak.estimate.volume_mm3 - leak_alone.estimate.volume_mm3) /
-                    leak_alone.estimate.volume_mm3,
-                100 * std::hypot(leak.estimate.stderr_mm3, leak_alone.estimate.stderr_mm3) /
-                    leak_alone.estimate.volume_mm3);
+    std::printf(
+        "ball %d: %zu sets combined, %+.2f %% (+- %.2f %%) vs alone; the %zu shared sets "
+        "left out measure %+.2f %% (+- %.2f %%) vs alone\n",
+        k, rec.sets.size(),
+        100 * (rec.estimate.volume_mm3 - alone.estimate.volume_mm3) / alone.estimate.volume_mm3,
+        100 * se / alone.estimate.volume_mm3, shared_sets.size(),
+        100 * (leak.estimate.volume_mm3 - leak_alone.estimate.volume_mm3) /
+            leak_alone.estimate.volume_mm3,
+        100 * std::hypot(leak.estimate.stderr_mm3, leak_alone.estimate.stderr_mm3) /
+            leak_alone.estimate.volume_mm3);
     // A shared view can only add the neighbour's cone to the hull.
     EXPECT_GT(leak.estimate.volume_mm3 - leak_alone.estimate.volume_mm3,
               -3 * std::hypot(leak.estimate.stderr_mm3, leak_alone.estimate.stderr_mm3));
@@ -276,19 +276,21 @@ TEST(SharedViews, InLineSpacingWhereEastAndWestStopOverlapping) {
     figure = steps;
   }
   ASSERT_GT(figure, 0) << "in-line balls share a view at every spacing up to " << max_steps * grid;
-  std::printf("in-line balls of radius %.1f mm: east/west silhouettes of a ball in full view "
-              "and its neighbour no longer meet from a spacing of %.0f mm (10 mm grid); at "
-              "%.0f mm they still do\n",
-              radius, figure * grid, (figure - 1) * grid);
+  std::printf(
+      "in-line balls of radius %.1f mm: east/west silhouettes of a ball in full view "
+      "and its neighbour no longer meet from a spacing of %.0f mm (10 mm grid); at "
+      "%.0f mm they still do\n",
+      radius, figure * grid, (figure - 1) * grid);
   int figure_top = -1;  // the same while both balls are inside the top view
   for (int steps = max_steps; steps >= static_cast<int>(std::ceil(2 * radius / grid)); --steps) {
     if (worst(steps, nullptr, true) >= 0) break;
     figure_top = steps;
   }
   ASSERT_GT(figure_top, 0);
-  std::printf("while both are inside the top view (both found as objects): from %.0f mm; at "
-              "%.0f mm they still meet\n",
-              figure_top * grid, (figure_top - 1) * grid);
+  std::printf(
+      "while both are inside the top view (both found as objects): from %.0f mm; at "
+      "%.0f mm they still meet\n",
+      figure_top * grid, (figure_top - 1) * grid);
   std::vector<int> others;
   EXPECT_EQ(worst(figure, &others), -1);
   EXPECT_TRUE(others.empty()) << "north/south/top views overlap at the figure";

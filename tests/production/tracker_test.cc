@@ -73,7 +73,8 @@ TEST(Tracker, ObjectNeverFullyInViewIsFlaggedNotDropped) {
   ObjectTracker tracker;
   std::vector<MeasurementRecord> records;
   for (uint64_t set = 0; set < 4; ++set)
-    for (const MeasurementRecord& r : tracker.Update({Seen(100.0 + 10 * set, 0, false, 7e4, 20, set)}))
+    for (const MeasurementRecord& r :
+         tracker.Update({Seen(100.0 + 10 * set, 0, false, 7e4, 20, set)}))
       records.push_back(r);
   for (int gone = 0; gone < 3; ++gone)
     for (const MeasurementRecord& r : tracker.Update({})) records.push_back(r);

@@ -25,7 +25,8 @@ struct Case {
 };
 
 // Points on a superquadric's surface (object frame), by its parametrisation.
-std::vector<cv::Vec3d> SuperquadricSurface(const Pose& pose, const cv::Vec3d& a, double e1, double e2) {
+std::vector<cv::Vec3d> SuperquadricSurface(const Pose& pose, const cv::Vec3d& a, double e1,
+                                           double e2) {
   auto spow = [](double c, double e) { return (c < 0 ? -1 : 1) * std::pow(std::abs(c), e); };
   std::vector<cv::Vec3d> pts;
   for (int i = 0; i <= 60; ++i) {
@@ -33,7 +34,8 @@ std::vector<cv::Vec3d> SuperquadricSurface(const Pose& pose, const cv::Vec3d& a,
     for (int j = 0; j < 120; ++j) {
       const double w = -CV_PI + 2 * CV_PI * j / 120;
       const cv::Vec3d p(a[0] * spow(std::cos(eta), e1) * spow(std::cos(w), e2),
-                        a[1] * spow(std::cos(eta), e1) * spow(std::sin(w), e2), a[2] * spow(std::sin(eta), e1));
+                        a[1] * spow(std::cos(eta), e1) * spow(std::sin(w), e2),
+                        a[2] * spow(std::sin(eta), e1));
       pts.push_back(pose.WorldFromObject(p));
     }
   }
@@ -49,7 +51,8 @@ std::vector<Case> Cases() {
       for (int j = 0; j < 120; ++j) {
         const double th = CV_PI * i / 60, ph = 2 * CV_PI * j / 120;
         k.surface.push_back(c + cv::Vec3d(0, 0, 36.8) +
-                            36.8 * cv::Vec3d(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)));
+                            36.8 * cv::Vec3d(std::sin(th) * std::cos(ph),
+                                             std::sin(th) * std::sin(ph), std::cos(th)));
       }
     cases.push_back(std::move(k));
   }
@@ -80,7 +83,8 @@ std::vector<Case> Cases() {
   // Bumpy "potato" meshes: the mesh lies in the hull of its vertices.
   for (uint32_t seed : {1u, 4u}) {
     TriangleMesh mesh = MakeBumpyMesh(34, 0.25, 4, seed);
-    const Pose pose = Pose::FromYawRollPitch(40.0 * seed, 15, 10, c + cv::Vec3d(10.0 * seed, -8, 45));
+    const Pose pose = Pose::FromYawRollPitch(40.0 * seed, 15, 10,
+                                             c + cv::Vec3d(10.0 * seed, -8, 45));
     std::vector<cv::Vec3d> pts;
     for (const cv::Vec3d& v : mesh.vertices) pts.push_back(pose.WorldFromObject(v));
     cases.push_back({"bumpy mesh seed " + std::to_string(seed), MakeMesh(pose, mesh), pts});
@@ -101,18 +105,19 @@ TEST(TightBoxQuality, ContainsEveryTrueSurfacePoint) {
       if (p[2] < 0) continue;  // below the belt: not seen, not bounded
       if (!tight.Contains(p)) {
         ++outside;
-        worst = std::max({worst, tight.x_l - p[0], p[0] - tight.x_u, tight.y_l - p[1], p[1] - tight.y_u,
-                          p[2] - tight.z_u});
+        worst = std::max({worst, tight.x_l - p[0], p[0] - tight.x_u, tight.y_l - p[1],
+                          p[1] - tight.y_u, p[2] - tight.z_u});
       }
     }
     EXPECT_EQ(outside, 0) << "worst " << worst << " mm";
     EXPECT_LE(tight.VolumeMm3(), paper.VolumeMm3());
     // The hit fraction: the shape over the box.
     const Box exact_tight = TightBox(exact);
-    std::printf("%-32s tight %.1f cm^3, paper %.1f cm^3, shape %.1f cm^3: hit fraction %.3f (paper %.3f)\n",
-                k.name.c_str(), exact_tight.VolumeMm3() / 1000, paper.VolumeMm3() / 1000,
-                k.shape->VolumeMm3() / 1000, k.shape->VolumeMm3() / exact_tight.VolumeMm3(),
-                k.shape->VolumeMm3() / PaperBox(exact, FindTopView(exact)).VolumeMm3());
+    std::printf(
+        "%-32s tight %.1f cm^3, paper %.1f cm^3, shape %.1f cm^3: hit fraction %.3f (paper %.3f)\n",
+        k.name.c_str(), exact_tight.VolumeMm3() / 1000, paper.VolumeMm3() / 1000,
+        k.shape->VolumeMm3() / 1000, k.shape->VolumeMm3() / exact_tight.VolumeMm3(),
+        k.shape->VolumeMm3() / PaperBox(exact, FindTopView(exact)).VolumeMm3());
   }
 }
 

@@ -36,8 +36,8 @@ TEST(CarvingQuality, ConvergesToTheVisualHull) {
   for (uint64_t n : {10000u, 100000u, 1000000u}) {
     const VolumeEstimate e = CarveVolume(views, box, n);
     const double err = std::abs(e.volume_mm3 / hull - 1);
-    std::printf("%llu voxels: %.3f cm^3, %.4f %% from the hull\n", (unsigned long long)n, e.volume_mm3 / 1000,
-                100 * err);
+    std::printf("%llu voxels: %.3f cm^3, %.4f %% from the hull\n", (unsigned long long)n,
+                e.volume_mm3 / 1000, 100 * err);
     EXPECT_EQ(e.stderr_mm3, 0.0);
     EXPECT_EQ(e.points, MakeVoxelGrid(box, n).count());
     EXPECT_DOUBLE_EQ(e.volume_mm3, e.hits * MakeVoxelGrid(box, n).voxel_volume_mm3());

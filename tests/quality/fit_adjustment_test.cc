@@ -63,8 +63,9 @@ TEST(FitAdjustment, RecoversAKnownFactor) {
     // By id, in reverse order, with an adjustment already applied (the
     // tool must fit the raw volume).
     for (int i = 19; i >= 0; --i)
-      meas << "{\"volume\":" << 0.9 * measured[i] << ",\"stderr\":0.1,\"raw-volume\":" << measured[i]
-           << ",\"object-id\":" << (100 + i) << "}\n";
+      meas << "{\"volume\":" << 0.9 * measured[i]
+           << ",\"stderr\":0.1,\"raw-volume\":" << measured[i] << ",\"object-id\":" << (100 + i)
+           << "}\n";
   }
   for (const std::string& file : {jsonl, ordered}) {
     int status;

@@ -51,9 +51,10 @@ TEST(StratifiedTest, CellClassificationIsConservative) {
           ++checked;
         }
       }
-  std::printf("grid %dx%dx%d: %llu inside, %llu boundary, %llu outside cells; %llu points checked\n",
-              g.nx, g.ny, g.nz, (unsigned long long)counts[2], (unsigned long long)counts[1],
-              (unsigned long long)counts[0], (unsigned long long)checked);
+  std::printf(
+      "grid %dx%dx%d: %llu inside, %llu boundary, %llu outside cells; %llu points checked\n", g.nx,
+      g.ny, g.nz, (unsigned long long)counts[2], (unsigned long long)counts[1],
+      (unsigned long long)counts[0], (unsigned long long)checked);
   EXPECT_GT(counts[2], 0u);
   EXPECT_GT(counts[0], 0u);
   EXPECT_GT(counts[1], 0u);
@@ -109,12 +110,14 @@ TEST(StratifiedTest, UnbiasedHonestAndTighterThanPlainAtN1e5) {
     }
     return s / kRuns;
   }();
-  std::printf("dense hull %.1f +- %.1f mm^3; boundary cells %llu of %d (%.1f %% of the box)\n", hull,
-              hull_se, (unsigned long long)info.boundary, info.nx * info.ny * info.nz,
+  std::printf("dense hull %.1f +- %.1f mm^3; boundary cells %llu of %d (%.1f %% of the box)\n",
+              hull, hull_se, (unsigned long long)info.boundary, info.nx * info.ny * info.nz,
               100.0 * info.boundary_mm3 / box.VolumeMm3());
-  std::printf("stratified: mean %.1f, CV %.4f %%, mean reported SE %.4f %%, mean abs error vs hull %.4f %%\n",
-              strat.mean, 100 * strat.sd / strat.mean, 100 * strat.mean_se / strat.mean,
-              100 * abs_err_mean / hull);
+  std::printf(
+      "stratified: mean %.1f, CV %.4f %%, mean reported SE %.4f %%, mean abs error vs hull %.4f "
+      "%%\n",
+      strat.mean, 100 * strat.sd / strat.mean, 100 * strat.mean_se / strat.mean,
+      100 * abs_err_mean / hull);
   std::printf("plain:      mean %.1f, CV %.4f %%, mean reported SE %.4f %%\n", plain.mean,
               100 * plain.sd / plain.mean, 100 * plain.mean_se / plain.mean);
   // Unbiased: the mean of 100 within 4 standard errors (its own and the

@@ -59,15 +59,15 @@ class Recording : public ::testing::Test {
     file_ = dir_ + "/run.mkv";
     int status = 0;
     std::string err;
-    live_ = RunCommand({"bash", Script("record.sh"), "--synthetic", "--format", "GRAY8", "--frames",
-                 "8", "--seed", "7", "--points", "20000", "--latency", Latency(), "--measure",
-                 Measure(), file_},
-                &status, &err);
+    live_ = RunCommand(
+        {"bash", Script("record.sh"), "--synthetic", "--format", "GRAY8", "--frames", "8", "--seed",
+         "7", "--points", "20000", "--latency", Latency(), "--measure", Measure(), file_},
+        &status, &err);
     record_status_ = status;
     record_err_ = err;
     replayed_ = RunCommand({"bash", Script("replay.sh"), "--seed", "7", "--points", "20000",
-                     "--measure", Measure(), file_, Rig()},
-                    &status, &err);
+                            "--measure", Measure(), file_, Rig()},
+                           &status, &err);
     replay_status_ = status;
     replay_err_ = err;
   }
@@ -141,7 +141,8 @@ TEST_F(Recording, FileHoldsTheRecordsMadeLive) {
   ASSERT_EQ(record_status_, 0) << record_err_;
   int status = 0;
   std::string err;
-  const std::string stored = RunCommand({"bash", Script("replay.sh"), "--recorded", file_}, &status, &err);
+  const std::string stored = RunCommand({"bash", Script("replay.sh"), "--recorded", file_}, &status,
+                                        &err);
   ASSERT_EQ(status, 0) << err;
   ASSERT_GE(Lines(live_).size(), 2u) << record_err_;
   EXPECT_EQ(stored, live_) << "the text track holds exactly the JSON lines printed live";
@@ -202,11 +203,11 @@ TEST(RecordingPerObject, RecordsAreStoredAndReplayed) {
   const std::string measure = "trigger=per-object sync-tolerance=99000000 min-views=5";
   int status = 0;
   std::string err;
-  const std::string live =
-      RunCommand({"bash", Script("record.sh"), "--synthetic", "--format", "GRAY8", "--frames", "8",
-                  "--seed", "7", "--points", "20000", "--latency", "3000000000", "--scene",
-                  "count=2 spacing=160", "--measure", measure, file},
-                 &status, &err);
+  const std::string live = RunCommand(
+      {"bash", Script("record.sh"), "--synthetic", "--format", "GRAY8", "--frames", "8", "--seed",
+       "7", "--points", "20000", "--latency", "3000000000", "--scene", "count=2 spacing=160",
+       "--measure", measure, file},
+      &status, &err);
   ASSERT_EQ(status, 0) << err;
   const std::vector<std::string> a = Lines(live);
   ASSERT_EQ(a.size(), 2u) << live << err;
@@ -214,8 +215,8 @@ TEST(RecordingPerObject, RecordsAreStoredAndReplayed) {
     EXPECT_EQ(Integer(a[i], "object-id"), static_cast<long long>(i)) << a[i];
     EXPECT_NE(a[i].find("\"sets\":["), std::string::npos) << a[i];
   }
-  const std::string stored =
-      RunCommand({"bash", Script("replay.sh"), "--recorded", file}, &status, &err);
+  const std::string stored = RunCommand({"bash", Script("replay.sh"), "--recorded", file}, &status,
+                                        &err);
   ASSERT_EQ(status, 0) << err;
   EXPECT_EQ(Lines(stored), a) << "the file's record track:\n" << stored;
   const std::string replayed = RunCommand({"bash", Script("replay.sh"), "--seed", "7", "--points",
@@ -224,7 +225,8 @@ TEST(RecordingPerObject, RecordsAreStoredAndReplayed) {
   ASSERT_EQ(status, 0) << err;
   const std::vector<std::string> b = Lines(replayed);
   ASSERT_EQ(b.size(), a.size()) << replayed;
-  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(WithoutRunningTime(b[i]), WithoutRunningTime(a[i]));
+  for (size_t i = 0; i < a.size(); ++i)
+    EXPECT_EQ(WithoutRunningTime(b[i]), WithoutRunningTime(a[i]));
   g_remove(file.c_str());
   g_rmdir(dir);
   g_free(dir);
@@ -234,16 +236,26 @@ TEST(RecordingInterrupted, IsStillAPlayableFileWithItsRecords) {
   gchar* dir = g_dir_make_tmp("mcv-recording-XXXXXX", nullptr);
   const std::string file = std::string(dir) + "/interrupted.mkv";
   const std::string script = Script("record.sh");
-  const char* argv[] = {"bash",     script.c_str(), "--synthetic", "--format",
-                        "GRAY8",    "--points",     "20000",       "--latency",
-                        "3000000000", "--measure", "sync-tolerance=99000000 min-views=5",
-                        file.c_str(), nullptr};
+  const char* argv[] = {"bash",
+                        script.c_str(),
+                        "--synthetic",
+                        "--format",
+                        "GRAY8",
+                        "--points",
+                        "20000",
+                        "--latency",
+                        "3000000000",
+                        "--measure",
+                        "sync-tolerance=99000000 min-views=5",
+                        file.c_str(),
+                        nullptr};
   GPid pid = 0;
   gint out_fd = -1;
   GError* error = nullptr;
-  ASSERT_TRUE(g_spawn_async_with_pipes(nullptr, const_cast<gchar**>(argv), nullptr,
-                                       (GSpawnFlags)(G_SPAWN_SEARCH_PATH | G_SPAWN_DO_NOT_REAP_CHILD),
-                                       nullptr, nullptr, &pid, nullptr, &out_fd, nullptr, &error))
+  ASSERT_TRUE(
+      g_spawn_async_with_pipes(nullptr, const_cast<gchar**>(argv), nullptr,
+                               (GSpawnFlags)(G_SPAWN_SEARCH_PATH | G_SPAWN_DO_NOT_REAP_CHILD),
+                               nullptr, nullptr, &pid, nullptr, &out_fd, nullptr, &error))
       << (error ? error->message : "");
   // Wait for two records on stdout (the script has exec'd gst-launch by then).
   std::string seen;
@@ -273,16 +285,19 @@ TEST(RecordingInterrupted, IsStillAPlayableFileWithItsRecords) {
   // The file plays to the end, and holds every record printed before the end.
   int status = 0;
   std::string err;
-  const std::string stored = RunCommand({"bash", Script("replay.sh"), "--recorded", file}, &status, &err);
+  const std::string stored = RunCommand({"bash", Script("replay.sh"), "--recorded", file}, &status,
+                                        &err);
   EXPECT_EQ(status, 0) << err;
   EXPECT_EQ(stored, seen);
-  const std::string replayed = RunCommand({"bash", Script("replay.sh"), "--points", "20000", "--measure",
-                                    "sync-tolerance=99000000 min-views=5", file, Rig()},
-                                   &status, &err);
+  const std::string replayed = RunCommand(
+      {"bash", Script("replay.sh"), "--points", "20000", "--measure",
+       "sync-tolerance=99000000 min-views=5", file, Rig()},
+      &status, &err);
   EXPECT_EQ(status, 0) << err;
   const std::vector<std::string> a = Lines(seen), b = Lines(replayed);
   ASSERT_EQ(b.size(), a.size()) << "live:\n" << seen << "replayed:\n" << replayed;
-  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(WithoutRunningTime(b[i]), WithoutRunningTime(a[i]));
+  for (size_t i = 0; i < a.size(); ++i)
+    EXPECT_EQ(WithoutRunningTime(b[i]), WithoutRunningTime(a[i]));
   g_remove(file.c_str());
   g_rmdir(dir);
   g_free(dir);

@@ -12,7 +12,8 @@
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s OUTDIR [ball|dumbbell|superquadric|potato] [ss] [noise] [blur]\n",
+    std::fprintf(stderr,
+                 "usage: %s OUTDIR [ball|dumbbell|superquadric|potato] [ss] [noise] [blur]\n",
                  argv[0]);
     return 2;
   }
@@ -27,9 +28,13 @@ int main(int argc, char** argv) {
   scene.style = mcv::SceneStyle::kRealistic;
   const mcv::Pose pose = mcv::Pose::FromYawRollPitch(25, 0, 8, c + cv::Vec3d(0, 0, 22));
   if (what == "ball") scene.Add(mcv::PaperBall());
-  else if (what == "dumbbell") scene.Add(mcv::MakeMesh(pose, mcv::MakeDumbbellMesh(45, 22, 10, 160, 160)));
-  else if (what == "superquadric") scene.Add(mcv::MakeSuperquadric(pose, cv::Vec3d(35, 25, 22), 0.4, 0.7));
-  else if (what == "potato") scene.Add(mcv::MakeMesh(mcv::Pose::FromYawRollPitch(0, 0, 0, c + cv::Vec3d(0, 0, 32)), mcv::MakeBumpyMesh(32, 0.25, 6, 3)));
+  else if (what == "dumbbell")
+    scene.Add(mcv::MakeMesh(pose, mcv::MakeDumbbellMesh(45, 22, 10, 160, 160)));
+  else if (what == "superquadric")
+    scene.Add(mcv::MakeSuperquadric(pose, cv::Vec3d(35, 25, 22), 0.4, 0.7));
+  else if (what == "potato")
+    scene.Add(mcv::MakeMesh(mcv::Pose::FromYawRollPitch(0, 0, 0, c + cv::Vec3d(0, 0, 32)),
+                            mcv::MakeBumpyMesh(32, 0.25, 6, 3)));
   const auto rig = mcv::DefaultRig();
   for (size_t i = 0; i < rig.size(); ++i) {
     const auto t0 = std::chrono::steady_clock::now();

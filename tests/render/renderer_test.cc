@@ -199,7 +199,8 @@ TEST(RendererTest, MasksOfNonConvexShapesAgreeWithTheInsideTest) {
         double lo = 0, hi = 1e9;
         bool hit = false;
         if (b.ClipRay(ray, &lo, &hi))
-          for (int k = 0; k <= 3000 && !hit; ++k) hit = shape->Inside(ray.At(lo + (hi - lo) * k / 3000));
+          for (int k = 0; k <= 3000 && !hit; ++k)
+            hit = shape->Inside(ray.At(lo + (hi - lo) * k / 3000));
         const bool in_mask = mask.at<uint8_t>(row, col) != 0;
         ++checked;
         inside_pixels += in_mask;
@@ -256,10 +257,13 @@ TEST(RendererTest, RealisticLook) {
   std::set<int> levels;
   for (int row = 0; row < side.rows; ++row)
     for (int col = 0; col < side.cols; ++col)
-      if (darker.at<uint8_t>(row, col)) levels.insert(bg_grey.at<uint8_t>(row, col) - side_grey.at<uint8_t>(row, col));
+      if (darker.at<uint8_t>(row, col))
+        levels.insert(bg_grey.at<uint8_t>(row, col) - side_grey.at<uint8_t>(row, col));
   EXPECT_GE(levels.size(), 8u) << "a soft, graded shadow";
   // Away from the ball and its shadow, image and background are identical.
-  EXPECT_EQ(cv::norm(side(cv::Rect(0, 600, 300, 120)), RenderBackground(east, scene, opt)(cv::Rect(0, 600, 300, 120)), cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(side(cv::Rect(0, 600, 300, 120)),
+                     RenderBackground(east, scene, opt)(cv::Rect(0, 600, 300, 120)), cv::NORM_INF),
+            0);
 }
 
 TEST(RendererTest, SimpleLookIsBlackBeltBrightObject) {
@@ -321,7 +325,7 @@ TEST(RendererTest, NoiseAndBlurAreSeededAndSized) {
   diff -= c;
   cv::Scalar mean, stddev;
   cv::meanStdDev(diff(cv::Rect(0, 0, 300, 200)), mean, stddev);  // flat belt, no clipping
-  EXPECT_NEAR(stddev[0], 2.0, 0.25);  // includes the 8-bit rounding
+  EXPECT_NEAR(stddev[0], 2.0, 0.25);                             // includes the 8-bit rounding
   EXPECT_NEAR(mean[0], 0, 0.1);
   RenderOptions blurred;
   blurred.blur_sigma = 3;
@@ -421,14 +425,15 @@ TEST(RendererTest, Timings) {
   Scene mesh_scene;
   mesh_scene.style = SceneStyle::kRealistic;
   const TriangleMesh dumbbell = MakeDumbbellMesh(45, 22, 10, 160, 160);
-  mesh_scene.Add(MakeMesh(Pose::FromYawRollPitch(25, 0, 0, DefaultRigCentre() + cv::Vec3d(0, 0, 22)),
-                          dumbbell));
+  mesh_scene.Add(MakeMesh(
+      Pose::FromYawRollPitch(25, 0, 0, DefaultRigCentre() + cv::Vec3d(0, 0, 22)), dumbbell));
   t0 = std::chrono::steady_clock::now();
   RenderBGR(cam, mesh_scene);
   const double mesh_ms = Millis(t0);
-  std::printf("1280x720 sphere: mask %.0f ms, realistic ss=1 %.0f ms (%.0f ms CPU), ss=2 %.0f ms; "
-              "%zu-triangle mesh realistic ss=1 %.0f ms\n",
-              mask_ms, ss1_ms, ss1_cpu_ms, ss2_ms, dumbbell.triangles.size(), mesh_ms);
+  std::printf(
+      "1280x720 sphere: mask %.0f ms, realistic ss=1 %.0f ms (%.0f ms CPU), ss=2 %.0f ms; "
+      "%zu-triangle mesh realistic ss=1 %.0f ms\n",
+      mask_ms, ss1_ms, ss1_cpu_ms, ss2_ms, dumbbell.triangles.size(), mesh_ms);
   EXPECT_LT(ss1_ms, 5000);
   EXPECT_LT(mesh_ms, 20000);
 }

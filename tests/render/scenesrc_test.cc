@@ -65,17 +65,13 @@ cv::Mat BufferToMat(GstHarness* h, GstBuffer* buf, GstVideoInfo* info_out = null
   int type = CV_8UC1;
   switch (GST_VIDEO_INFO_FORMAT(&info)) {
     case GST_VIDEO_FORMAT_BGR:
-    case GST_VIDEO_FORMAT_RGB:
-      type = CV_8UC3;
-      break;
-    case GST_VIDEO_FORMAT_BGRx:
-      type = CV_8UC4;
-      break;
-    default:
-      type = CV_8UC1;  // GRAY8, or the Y plane of I420
+    case GST_VIDEO_FORMAT_RGB: type = CV_8UC3; break;
+    case GST_VIDEO_FORMAT_BGRx: type = CV_8UC4; break;
+    default: type = CV_8UC1;  // GRAY8, or the Y plane of I420
   }
   const cv::Mat wrapped(GST_VIDEO_FRAME_HEIGHT(&frame), GST_VIDEO_FRAME_WIDTH(&frame), type,
-                        GST_VIDEO_FRAME_PLANE_DATA(&frame, 0), GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0));
+                        GST_VIDEO_FRAME_PLANE_DATA(&frame, 0),
+                        GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0));
   cv::Mat copy = wrapped.clone();
   gst_video_frame_unmap(&frame);
   return copy;
@@ -331,10 +327,11 @@ TEST(SceneSrcTest, BeltFramesAreTheScenesBuiltAtTheMovedPositions) {
     // Three balls at a position, the realistic image with its shadows.
     RenderOptions opt;
     opt.supersample = 1;
-    GstHarness* h = StartHarness("mcvscenesrc camera=2 style=realistic supersample=1 radius=25 "
-                                 "position=<40.0,-45.0,25.0> belt-speed=-300 count=3 "
-                                 "spacing=70 num-buffers=3",
-                                 "video/x-raw, format=BGR");
+    GstHarness* h = StartHarness(
+        "mcvscenesrc camera=2 style=realistic supersample=1 radius=25 "
+        "position=<40.0,-45.0,25.0> belt-speed=-300 count=3 "
+        "spacing=70 num-buffers=3",
+        "video/x-raw, format=BGR");
     ASSERT_NO_FATAL_FAILURE(ExpectFrames(h, 3, [&](int n) {
       Scene scene;
       scene.style = SceneStyle::kRealistic;
@@ -383,13 +380,15 @@ TEST(SceneSrcTest, PropertiesRoundTrip) {
 }
 
 TEST(SceneSrcTest, BackgroundOutputIsTheEmptyBelt) {
-  GstHarness* h = StartHarness("mcvscenesrc camera=2 output=background style=realistic supersample=1 "
-                               "num-buffers=1",
-                               "video/x-raw, format=BGR");
+  GstHarness* h = StartHarness(
+      "mcvscenesrc camera=2 output=background style=realistic supersample=1 "
+      "num-buffers=1",
+      "video/x-raw, format=BGR");
   GstBuffer* buf = gst_harness_pull(h);
   ASSERT_NE(buf, nullptr);
   RenderOptions opt;
-  EXPECT_EQ(MaxAbsDiff(BufferToMat(h, buf), RenderBackground(DefaultRig()[2], OneObject(PaperBall()), opt)),
+  EXPECT_EQ(MaxAbsDiff(BufferToMat(h, buf),
+                       RenderBackground(DefaultRig()[2], OneObject(PaperBall()), opt)),
             0);
   gst_buffer_unref(buf);
   gst_harness_teardown(h);

@@ -31,7 +31,8 @@ void MonteCarloVolume(const Shape& shape, int n, uint32_t seed, double* volume, 
   std::uniform_real_distribution<double> u(0, 1);
   int hits = 0;
   for (int i = 0; i < n; ++i) {
-    const cv::Vec3d p(b.lo[0] + u(rng) * (b.hi[0] - b.lo[0]), b.lo[1] + u(rng) * (b.hi[1] - b.lo[1]),
+    const cv::Vec3d p(b.lo[0] + u(rng) * (b.hi[0] - b.lo[0]),
+                      b.lo[1] + u(rng) * (b.hi[1] - b.lo[1]),
                       b.lo[2] + u(rng) * (b.hi[2] - b.lo[2]));
     hits += shape.Inside(p);
   }
@@ -107,8 +108,13 @@ TEST(ShapesTest, SuperquadricVolumeClosedFormLimits) {
 
 TEST(ShapesTest, SuperquadricVolumeMatchesQuadrature) {
   const cv::Vec3d abc(31, 22, 17);
-  for (auto [e1, e2] : {std::pair{0.3, 0.6}, {0.7, 1.4}, {1.0, 1.0}, {1.8, 0.4}, {1.3, 1.9},
-                        {2.5, 0.8}, {0.6, 3.0}}) {
+  for (auto [e1, e2] : {std::pair{0.3, 0.6},
+                        {0.7, 1.4},
+                        {1.0, 1.0},
+                        {1.8, 0.4},
+                        {1.3, 1.9},
+                        {2.5, 0.8},
+                        {0.6, 3.0}}) {
     const double closed = SuperquadricVolumeMm3(abc, e1, e2);
     const double quad = SuperquadricQuadrature(abc, e1, e2, 1500);
     EXPECT_NEAR(quad / closed, 1, 2e-3) << "e1 = " << e1 << " e2 = " << e2;
@@ -282,8 +288,9 @@ TEST(ShapesTest, GeneratedMeshesAreClosedAndNonConvex) {
   int inside_mid = 0, outside_mid = 0;
   for (size_t i = 0; i < potato.triangles.size(); ++i) {
     const cv::Vec3i t = potato.triangles[i];
-    const cv::Vec3d centroid =
-        (potato.vertices[t[0]] + potato.vertices[t[1]] + potato.vertices[t[2]]) / 3.0;
+    const cv::Vec3d centroid = (potato.vertices[t[0]] + potato.vertices[t[1]] +
+                                potato.vertices[t[2]]) /
+                               3.0;
     // Chord between two far-apart vertices.
     const cv::Vec3d other = potato.vertices[(t[0] * 7919) % potato.vertices.size()];
     const cv::Vec3d mid = 0.5 * (centroid + other);
@@ -482,8 +489,8 @@ void ExpectSameShape(const Shape& moved, const Shape& built, uint32_t seed) {
   int hits = 0, inside = 0, differ = 0;
   for (int i = 0; i < 3000; ++i) {
     const cv::Vec3d o = centre + 250 * cv::normalize(cv::Vec3d(u(rng), u(rng), u(rng)));
-    const cv::Vec3d target = centre + 1.2 * cv::Vec3d(half[0] * u(rng), half[1] * u(rng),
-                                                      half[2] * u(rng));
+    const cv::Vec3d target = centre +
+                             1.2 * cv::Vec3d(half[0] * u(rng), half[1] * u(rng), half[2] * u(rng));
     const Ray ray{o, cv::normalize(target - o)};
     double s1 = NAN, s2 = NAN;
     cv::Vec3d n1(NAN, NAN, NAN), n2(NAN, NAN, NAN);

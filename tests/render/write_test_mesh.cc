@@ -27,10 +27,8 @@ int main(int argc, char** argv) {
   try {
     const mcv::TriangleMesh mesh = mcv::MakeBumpyMesh(radius, 0.25, subdivisions, 7);
     const bool stl = path.size() > 4 && path.compare(path.size() - 4, 4, ".stl") == 0;
-    if (stl)
-      mcv::SaveMeshStl(path, mesh, true);
-    else
-      mcv::SaveMeshObj(path, mesh);
+    if (stl) mcv::SaveMeshStl(path, mesh, true);
+    else mcv::SaveMeshObj(path, mesh);
     std::printf("%s: %zu triangles, %.3f cm^3\n", path.c_str(), mesh.triangles.size(),
                 mesh.VolumeMm3() / 1000);
   } catch (const std::exception& e) {

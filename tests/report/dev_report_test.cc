@@ -84,10 +84,13 @@ int RunTool(const std::string& args, std::string* err) {
 std::vector<cv::Point> BoundaryPixels(const cv::Mat& mask) {
   // A mask pixel with a 4-neighbour outside the mask (or the image).
   std::vector<cv::Point> out;
-  auto in = [&](int r, int c) { return r >= 0 && c >= 0 && r < mask.rows && c < mask.cols && mask.at<uint8_t>(r, c); };
+  auto in = [&](int r, int c) {
+    return r >= 0 && c >= 0 && r < mask.rows && c < mask.cols && mask.at<uint8_t>(r, c);
+  };
   for (int r = 0; r < mask.rows; ++r)
     for (int c = 0; c < mask.cols; ++c)
-      if (in(r, c) && (!in(r - 1, c) || !in(r + 1, c) || !in(r, c - 1) || !in(r, c + 1))) out.push_back({c, r});
+      if (in(r, c) && (!in(r - 1, c) || !in(r + 1, c) || !in(r, c - 1) || !in(r, c + 1)))
+        out.push_back({c, r});
   return out;
 }
 
@@ -97,7 +100,8 @@ std::vector<double> BoundaryDistances(const cv::Mat& a, const cv::Mat& b) {
   std::vector<double> d;
   auto nearest = [](const cv::Point& p, const std::vector<cv::Point>& set) {
     double best = 1e300;
-    for (const cv::Point& q : set) best = std::min(best, double(p.x - q.x) * (p.x - q.x) + double(p.y - q.y) * (p.y - q.y));
+    for (const cv::Point& q : set)
+      best = std::min(best, double(p.x - q.x) * (p.x - q.x) + double(p.y - q.y) * (p.y - q.y));
     return std::sqrt(best);
   };
   for (const cv::Point& p : pa) d.push_back(nearest(p, pb));
@@ -122,7 +126,8 @@ struct ReportOut {
 };
 
 VolOut ReadVol(const cv::FileNode& n) {
-  return {static_cast<int>(n["ok"]) != 0, static_cast<double>(n["volume_mm3"]), static_cast<double>(n["stderr_mm3"])};
+  return {static_cast<int>(n["ok"]) != 0, static_cast<double>(n["volume_mm3"]),
+          static_cast<double>(n["stderr_mm3"])};
 }
 
 ReportOut ReadJson(const std::string& path) {
@@ -135,9 +140,11 @@ ReportOut ReadJson(const std::string& path) {
   const cv::FileNode s = scenes[0];
   for (auto it = s["views"].begin(); it != s["views"].end(); ++it) {
     const cv::FileNode v = *it;
-    r.views.push_back({static_cast<int>(v["area_true"]), static_cast<int>(v["area_seg"]), static_cast<double>(v["iou"]),
-                       static_cast<double>(v["area_error"]), static_cast<double>(v["edge_offset_px"]), static_cast<double>(v["edge_error_px"]),
-                       static_cast<double>(v["boundary_mean_px"]), static_cast<double>(v["boundary_p95_px"])});
+    r.views.push_back(
+        {static_cast<int>(v["area_true"]), static_cast<int>(v["area_seg"]),
+         static_cast<double>(v["iou"]), static_cast<double>(v["area_error"]),
+         static_cast<double>(v["edge_offset_px"]), static_cast<double>(v["edge_error_px"]),
+         static_cast<double>(v["boundary_mean_px"]), static_cast<double>(v["boundary_p95_px"])});
   }
   const cv::FileNode cam = s["cameras"][0];
   r.truth = ReadVol(cam["true_masks"]);
@@ -157,8 +164,9 @@ TEST(DevReport, TrueMasksMatchGroundTruth) {
   ASSERT_FALSE(gt.id.empty());
   TempDir d;
   std::string err;
-  ASSERT_EQ(RunTool("--dev '" + g_dev + "' --scene " + gt.id + " --points " + std::to_string(kPoints) + " --json '" +
-                        d.path + "/r.json' --md '" + d.path + "/r.md' --save-masks '" + d.path + "/seg'",
+  ASSERT_EQ(RunTool("--dev '" + g_dev + "' --scene " + gt.id + " --points " +
+                        std::to_string(kPoints) + " --json '" + d.path + "/r.json' --md '" +
+                        d.path + "/r.md' --save-masks '" + d.path + "/seg'",
                     &err),
             0)
       << err;
@@ -167,7 +175,8 @@ TEST(DevReport, TrueMasksMatchGroundTruth) {
   ASSERT_EQ(r.views.size(), gt.masks.size());
   // The true masks are read in the file's order: their pixel counts are the file's.
   ASSERT_EQ(gt.mask_pixels.size(), gt.masks.size());
-  for (size_t i = 0; i < gt.masks.size(); ++i) EXPECT_EQ(r.views[i].area_true, gt.mask_pixels[i]) << "view " << i;
+  for (size_t i = 0; i < gt.masks.size(); ++i)
+    EXPECT_EQ(r.views[i].area_true, gt.mask_pixels[i]) << "view " << i;
   // True masks, true cameras: the same set the dense hull was carved from, so
   // the estimate agrees with it within its own standard error (4 sigma, with
   // the hull's stated numerical error).
@@ -178,8 +187,9 @@ TEST(DevReport, TrueMasksMatchGroundTruth) {
   // The segmented masks' IoU and areas, recomputed here from the saved masks.
   for (size_t i = 0; i < gt.masks.size(); ++i) {
     const cv::Mat truth = cv::imread(gt.masks[i], cv::IMREAD_GRAYSCALE);
-    const cv::Mat seg = cv::imread(d.path + "/seg/" + gt.id + "/" + fs::path(gt.masks[i]).filename().string(),
-                                   cv::IMREAD_GRAYSCALE);
+    const cv::Mat seg = cv::imread(
+        d.path + "/seg/" + gt.id + "/" + fs::path(gt.masks[i]).filename().string(),
+        cv::IMREAD_GRAYSCALE);
     ASSERT_FALSE(seg.empty());
     int both = 0, either = 0, area = 0;
     for (int y = 0; y < truth.rows; ++y)
@@ -218,12 +228,13 @@ TEST(DevReport, KnownMaskErrors) {
       cv::dilate(truth_grown, m, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)));
       grown_mask = m.clone();
     }
-    ASSERT_TRUE(cv::imwrite(d.path + "/masks/" + gt.id + "/" + fs::path(gt.masks[i]).filename().string(), m));
+    ASSERT_TRUE(cv::imwrite(
+        d.path + "/masks/" + gt.id + "/" + fs::path(gt.masks[i]).filename().string(), m));
   }
   std::string err;
-  ASSERT_EQ(RunTool("--dev '" + g_dev + "' --scene " + gt.id + " --points " + std::to_string(kPoints) +
-                        " --json '" + d.path + "/r.json' --md '" + d.path + "/r.md' --segmented-masks '" + d.path +
-                        "/masks'",
+  ASSERT_EQ(RunTool("--dev '" + g_dev + "' --scene " + gt.id + " --points " +
+                        std::to_string(kPoints) + " --json '" + d.path + "/r.json' --md '" +
+                        d.path + "/r.md' --segmented-masks '" + d.path + "/masks'",
                     &err),
             0)
       << err;
@@ -264,9 +275,11 @@ TEST(DevReport, KnownMaskErrors) {
     // (pixel-centre chain) overstates the true length by at most 8.3 % (an
     // 8-connected chain at 22.5 degrees), and understates it by the half-pixel
     // inset, well under 1 % at these sizes.
-    std::printf("grown view %zu: IoU %.4f, boundary mean %.3f p95 %.3f px, edge offset %.3f px, volume %+.3f %% (direct %+.3f +- %.3f %%)\n",
-                i, v.iou, v.b_mean, v.b_p95, v.edge_offset, 100 * (r.swap[i].v / r.truth.v - 1),
-                100 * r.swap[i].delta / r.truth.v, 100 * r.swap[i].delta_se / r.truth.v);
+    std::printf(
+        "grown view %zu: IoU %.4f, boundary mean %.3f p95 %.3f px, edge offset %.3f px, volume "
+        "%+.3f %% (direct %+.3f +- %.3f %%)\n",
+        i, v.iou, v.b_mean, v.b_p95, v.edge_offset, 100 * (r.swap[i].v / r.truth.v - 1),
+        100 * r.swap[i].delta / r.truth.v, 100 * r.swap[i].delta_se / r.truth.v);
     EXPECT_GT(v.edge_offset, std::sqrt(0.5) / 1.0824);
     EXPECT_LT(v.edge_offset, 1.01);
     // The grown mask contains the true one: the differing pixels are the added ones.
@@ -279,7 +292,8 @@ TEST(DevReport, KnownMaskErrors) {
     // the difference of the two volumes within their standard errors.
     EXPECT_GT(r.swap[i].delta, 0);
     EXPECT_GT(r.swap[i].delta_se, 0);
-    EXPECT_NEAR(r.swap[i].delta, r.swap[i].v - r.truth.v, 4 * (r.swap[i].delta_se + r.swap[i].se + r.truth.se));
+    EXPECT_NEAR(r.swap[i].delta, r.swap[i].v - r.truth.v,
+                4 * (r.swap[i].delta_se + r.swap[i].se + r.truth.se));
   }
 }
 
@@ -302,9 +316,9 @@ TEST(DevReport, ElementDefaultsAreSegmentParams) {
   gint method = 0, blur = 0, open = 0, close = 0;
   gdouble threshold = 0, noise_factor = 0;
   gboolean keep_largest = TRUE, fill_holes = TRUE, invert = TRUE, soft_edges = TRUE;
-  g_object_get(e, "method", &method, "blur", &blur, "open", &open, "close", &close, "threshold", &threshold,
-               "noise-factor", &noise_factor, "keep-largest", &keep_largest, "fill-holes", &fill_holes, "invert",
-               &invert, "soft-edges", &soft_edges, nullptr);
+  g_object_get(e, "method", &method, "blur", &blur, "open", &open, "close", &close, "threshold",
+               &threshold, "noise-factor", &noise_factor, "keep-largest", &keep_largest,
+               "fill-holes", &fill_holes, "invert", &invert, "soft-edges", &soft_edges, nullptr);
   GParamSpec* spec = g_object_class_find_property(G_OBJECT_GET_CLASS(e), "method");
   ASSERT_NE(spec, nullptr);
   GEnumClass* enum_class = G_ENUM_CLASS(g_type_class_ref(spec->value_type));
@@ -339,7 +353,8 @@ int main(int argc, char** argv) {
   g_tool = argv[1];
   g_dev = mcv::devdata::DirFromEnv();
   if (g_dev.empty() || !fs::exists(g_dev + "/ground_truth.json")) {
-    std::printf("SKIP: no development data (MCV_DEV_DATA=%s)\n", g_dev.empty() ? "unset" : g_dev.c_str());
+    std::printf("SKIP: no development data (MCV_DEV_DATA=%s)\n",
+                g_dev.empty() ? "unset" : g_dev.c_str());
     return 77;
   }
   return RUN_ALL_TESTS();

@@ -38,7 +38,8 @@ bool LoadView(const std::string& scene, const std::string& camera, View* view) {
 class DevRenders : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (devdata::DirFromEnv().empty()) GTEST_SKIP() << "MCV_DEV_DATA is not set: no dev renders to check";
+    if (devdata::DirFromEnv().empty())
+      GTEST_SKIP() << "MCV_DEV_DATA is not set: no dev renders to check";
     View probe;
     if (!LoadView(kScenes[0], kCameras[0], &probe))
       GTEST_SKIP() << "dev renders not found under MCV_DEV_DATA=" << devdata::DirFromEnv();

@@ -147,9 +147,9 @@ TEST_P(GaussianBlur5, EqualsOpenCVBitForBitWithItsHistogram) {
   std::mt19937 rng(17);
   std::vector<uint16_t> rows;
   cv::Mat smooth;
-  std::vector<cv::Size> sizes = {{1, 1}, {1, 7}, {7, 1}, {2, 2}, {3, 4}, {5, 5}, {16, 3},
-                                 {17, 6}, {31, 33}, {32, 5}, {33, 5}, {47, 9}, {48, 9},
-                                 {63, 4}, {64, 4}, {1280, 720}};
+  std::vector<cv::Size> sizes = {{1, 1},  {1, 7},  {7, 1},   {2, 2},     {3, 4},  {5, 5},
+                                 {16, 3}, {17, 6}, {31, 33}, {32, 5},    {33, 5}, {47, 9},
+                                 {48, 9}, {63, 4}, {64, 4},  {1280, 720}};
   for (int k = 0; k < 60; ++k) {
     std::uniform_int_distribution<int> side(1, 120);
     sizes.push_back({side(rng), side(rng)});
@@ -180,7 +180,8 @@ TEST_P(GaussianBlur5, EqualsOpenCVBitForBitWithItsHistogram) {
     }
     if (k % 3 == 1) {
       const cv::Mat noise = RandomGrey(&rng, size, false);
-      noise(cv::Rect(0, 0, size.width / 3, size.height)).copyTo(g(cv::Rect(0, 0, size.width / 3, size.height)));
+      noise(cv::Rect(0, 0, size.width / 3, size.height))
+          .copyTo(g(cv::Rect(0, 0, size.width / 3, size.height)));
     }
     cv::Mat ref;
     cv::GaussianBlur(g, ref, cv::Size(5, 5), 0, 0, cv::BORDER_REPLICATE);
@@ -247,14 +248,16 @@ TEST_P(GaussianBlur5, HistogramOfNarrowAndWideSpreadsIsExact) {
     cv::Mat g(16, 1280, CV_8UC1);
     for (int r = 0; r < g.rows; ++r)
       for (int c = 0; c < g.cols; ++c)
-        g.at<uint8_t>(r, c) = cv::saturate_cast<uint8_t>(std::fmod(slope * c + r, 300.0) + 0.7 * unit(rng));
+        g.at<uint8_t>(
+            r, c) = cv::saturate_cast<uint8_t>(std::fmod(slope * c + r, 300.0) + 0.7 * unit(rng));
     check(g, "ramp " + std::to_string(slope));
   }
   for (int period : {8, 13, 32, 40}) {
     cv::Mat g(12, 1280, CV_8UC1);
     for (int r = 0; r < g.rows; ++r)
       for (int c = 0; c < g.cols; ++c)
-        g.at<uint8_t>(r, c) = static_cast<uint8_t>((c / period) % 2 ? 40 + (c + r) % 3 : 200 + (c * 7 + r) % 5);
+        g.at<uint8_t>(r, c) = static_cast<uint8_t>((c / period) % 2 ? 40 + (c + r) % 3
+                                                                    : 200 + (c * 7 + r) % 5);
     check(g, "steps " + std::to_string(period));
   }
 }
@@ -292,8 +295,8 @@ Pair MakePair(cv::Size size, cv::Point centre, int radius, uint32_t seed) {
       const cv::Vec3d belt(38, 36, 35), object(60, 120, 190);
       for (int k = 0; k < 3; ++k) {
         p.background.at<cv::Vec3b>(y, x)[k] = cv::saturate_cast<uint8_t>(belt[k] + noise(rng));
-        p.frame.at<cv::Vec3b>(y, x)[k] =
-            cv::saturate_cast<uint8_t>((in ? object[k] : belt[k]) + noise(rng));
+        p.frame.at<cv::Vec3b>(
+            y, x)[k] = cv::saturate_cast<uint8_t>((in ? object[k] : belt[k]) + noise(rng));
       }
     }
   return p;
@@ -302,8 +305,8 @@ Pair MakePair(cv::Size size, cv::Point centre, int radius, uint32_t seed) {
 // Segments through both entry points (a fresh segmenter each, so both see
 // the same history) and compares masks and statistics; the output lies in a
 // wider buffer whose padding must stay untouched.
-void ExpectSameThroughBothEntryPoints(const SegmentParams& params, const Pair& p,
-                                      bool background, PixelFormat format) {
+void ExpectSameThroughBothEntryPoints(const SegmentParams& params, const Pair& p, bool background,
+                                      PixelFormat format) {
   cv::Mat image = p.frame;
   if (format == PixelFormat::kBGRx) cv::cvtColor(p.frame, image, cv::COLOR_BGR2BGRA);
   if (format == PixelFormat::kGray8) cv::cvtColor(p.frame, image, cv::COLOR_BGR2GRAY);

@@ -157,7 +157,8 @@ TestFrame MakeFrame(PixelFormat format, int w, int h) {
     case PixelFormat::kGray8: {
       uint8_t* p = plane(0, w, h);
       for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) f.expected_grey.at<uint8_t>(y, x) = p[y * f.view.strides[0] + x] = Y(x, y);
+        for (int x = 0; x < w; ++x)
+          f.expected_grey.at<uint8_t>(y, x) = p[y * f.view.strides[0] + x] = Y(x, y);
       break;
     }
     case PixelFormat::kI420: {
@@ -165,7 +166,8 @@ TestFrame MakeFrame(PixelFormat format, int w, int h) {
       uint8_t* pu = plane(1, cw, ch);
       uint8_t* pv = plane(2, cw, ch);
       for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) f.expected_grey.at<uint8_t>(y, x) = py[y * f.view.strides[0] + x] = Y(x, y);
+        for (int x = 0; x < w; ++x)
+          f.expected_grey.at<uint8_t>(y, x) = py[y * f.view.strides[0] + x] = Y(x, y);
       for (int y = 0; y < ch; ++y)
         for (int x = 0; x < cw; ++x) {
           pu[y * f.view.strides[1] + x] = U(x, y);
@@ -177,7 +179,8 @@ TestFrame MakeFrame(PixelFormat format, int w, int h) {
       uint8_t* py = plane(0, w, h);
       uint8_t* puv = plane(1, 2 * cw, ch);
       for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) f.expected_grey.at<uint8_t>(y, x) = py[y * f.view.strides[0] + x] = Y(x, y);
+        for (int x = 0; x < w; ++x)
+          f.expected_grey.at<uint8_t>(y, x) = py[y * f.view.strides[0] + x] = Y(x, y);
       for (int y = 0; y < ch; ++y)
         for (int x = 0; x < cw; ++x) {
           puv[y * f.view.strides[1] + 2 * x] = U(x, y);
@@ -203,11 +206,26 @@ TestFrame MakeFrame(PixelFormat format, int w, int h) {
       int n = 4, r = 0, g = 1, b = 2;
       switch (format) {
         case PixelFormat::kRGB: n = 3; break;
-        case PixelFormat::kBGR: n = 3; r = 2; b = 0; break;
+        case PixelFormat::kBGR:
+          n = 3;
+          r = 2;
+          b = 0;
+          break;
         case PixelFormat::kBGRx:
-        case PixelFormat::kBGRA: r = 2; b = 0; break;
-        case PixelFormat::kxRGB: r = 1; g = 2; b = 3; break;
-        case PixelFormat::kxBGR: r = 3; g = 2; b = 1; break;
+        case PixelFormat::kBGRA:
+          r = 2;
+          b = 0;
+          break;
+        case PixelFormat::kxRGB:
+          r = 1;
+          g = 2;
+          b = 3;
+          break;
+        case PixelFormat::kxBGR:
+          r = 3;
+          g = 2;
+          b = 1;
+          break;
         default: break;
       }
       uint8_t* p = plane(0, n * w, h);
@@ -348,8 +366,8 @@ TEST(Planes, YuvLayoutsGiveTheSameNormalisedPlanes) {
   EXPECT_EQ(cv::norm(a.cb, b.cb, cv::NORM_INF), 0);
   EXPECT_EQ(cv::norm(a.cr, b.cr, cv::NORM_INF), 0);
   // Limited range: Y 16 -> 0, chroma 128 -> 0, steps of 255/219 and 255/224.
-  EXPECT_FLOAT_EQ(a.y.at<float>(0, 0), 0.0f);                    // Y(0,0) = 16
-  EXPECT_FLOAT_EQ(a.y.at<float>(0, 1), 13.0f * 255 / 219);       // Y(1,0) = 29
+  EXPECT_FLOAT_EQ(a.y.at<float>(0, 0), 0.0f);               // Y(0,0) = 16
+  EXPECT_FLOAT_EQ(a.y.at<float>(0, 1), 13.0f * 255 / 219);  // Y(1,0) = 29
   EXPECT_FLOAT_EQ(a.cb.at<float>(0, 0), (100.0f - 128) * 255 / 224);
   const TestFrame yuy2 = MakeFrame(PixelFormat::kYUY2, 9, 6);
   const Segmenter::Planes c = Segmenter::PlanesFromImage(yuy2.view);
@@ -359,9 +377,9 @@ TEST(Planes, YuvLayoutsGiveTheSameNormalisedPlanes) {
 
 TEST(Planes, RgbOrderDoesNotMatter) {
   const Segmenter::Planes ref = Segmenter::PlanesFromImage(MakeFrame(PixelFormat::kRGB, 7, 3).view);
-  for (PixelFormat format : {PixelFormat::kBGR, PixelFormat::kRGBx, PixelFormat::kBGRx,
-                             PixelFormat::kxRGB, PixelFormat::kxBGR, PixelFormat::kRGBA,
-                             PixelFormat::kBGRA}) {
+  for (PixelFormat format :
+       {PixelFormat::kBGR, PixelFormat::kRGBx, PixelFormat::kBGRx, PixelFormat::kxRGB,
+        PixelFormat::kxBGR, PixelFormat::kRGBA, PixelFormat::kBGRA}) {
     const Segmenter::Planes p = Segmenter::PlanesFromImage(MakeFrame(format, 7, 3).view);
     EXPECT_LT(cv::norm(p.y, ref.y, cv::NORM_INF), 1e-3) << PixelFormatName(format);
     EXPECT_LT(cv::norm(p.cb, ref.cb, cv::NORM_INF), 1e-3) << PixelFormatName(format);
@@ -384,7 +402,8 @@ TEST(TouchesBorder, OnlyTheOutermostRowsAndColumnsCount) {
   cv::Mat mask = cv::Mat::zeros(30, 40, CV_8UC1);
   mask(cv::Rect(1, 1, 38, 28)).setTo(255);
   EXPECT_FALSE(TouchesBorder(mask));
-  for (const cv::Point p : {cv::Point(0, 10), cv::Point(39, 10), cv::Point(10, 0), cv::Point(10, 29)}) {
+  for (const cv::Point p :
+       {cv::Point(0, 10), cv::Point(39, 10), cv::Point(10, 0), cv::Point(10, 29)}) {
     cv::Mat m = mask.clone();
     m.at<uint8_t>(p) = 255;
     EXPECT_TRUE(TouchesBorder(m)) << p;
@@ -401,12 +420,12 @@ TEST(TouchesBorder, OnlyTheOutermostRowsAndColumnsCount) {
 TEST(Segmenter, GreyMorphologyAroundTheSilhouettesEqualsTheWholeFrame) {
   cv::Mat frame(150, 211, CV_8UC1, cv::Scalar(40));
   cv::circle(frame, {100, 75}, 30, cv::Scalar(210), cv::FILLED);
-  cv::circle(frame, {100, 75}, 2, cv::Scalar(40), cv::FILLED);  // pinhole
-  cv::rectangle(frame, cv::Rect(0, 0, 25, 18), cv::Scalar(200), cv::FILLED);  // corner
-  cv::rectangle(frame, cv::Rect(190, 60, 21, 40), cv::Scalar(220), cv::FILLED);  // right edge
-  cv::rectangle(frame, cv::Rect(140, 120, 30, 4), cv::Scalar(205), cv::FILLED);  // thin bar
+  cv::circle(frame, {100, 75}, 2, cv::Scalar(40), cv::FILLED);                    // pinhole
+  cv::rectangle(frame, cv::Rect(0, 0, 25, 18), cv::Scalar(200), cv::FILLED);      // corner
+  cv::rectangle(frame, cv::Rect(190, 60, 21, 40), cv::Scalar(220), cv::FILLED);   // right edge
+  cv::rectangle(frame, cv::Rect(140, 120, 30, 4), cv::Scalar(205), cv::FILLED);   // thin bar
   cv::rectangle(frame, cv::Rect(140, 126, 30, 24), cv::Scalar(205), cv::FILLED);  // bottom edge
-  frame.at<uint8_t>(10, 120) = 230;  // specks
+  frame.at<uint8_t>(10, 120) = 230;                                               // specks
   frame.at<uint8_t>(140, 20) = 230;
   std::mt19937 rng(7);
   std::normal_distribution<double> noise(0.0, 6.0);
@@ -425,7 +444,8 @@ TEST(Segmenter, GreyMorphologyAroundTheSilhouettesEqualsTheWholeFrame) {
         const SegmentResult r = segmenter.Segment(ImageView::FromMat(frame));
         // The whole-frame pipeline, step by step.
         cv::Mat smooth = frame.clone();
-        if (blur > 0) cv::GaussianBlur(frame, smooth, cv::Size(blur, blur), 0, 0, cv::BORDER_REPLICATE);
+        if (blur > 0)
+          cv::GaussianBlur(frame, smooth, cv::Size(blur, blur), 0, 0, cv::BORDER_REPLICATE);
         const double t = IterativeThreshold(Histogram(smooth));
         cv::Mat expected;
         cv::threshold(smooth, expected, std::floor(t), 255, cv::THRESH_BINARY);
@@ -492,7 +512,7 @@ Scene MakeScene(uint32_t seed, bool with_objects = true) {
   s.truth = cv::Mat::zeros(size, CV_8UC1);
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, 1.5);
-  cv::Mat shade(size, CV_32FC3);   // the clean frame
+  cv::Mat shade(size, CV_32FC3);  // the clean frame
   cv::Mat belt(size, CV_32FC3);
   for (int y = 0; y < size.height; ++y)
     for (int x = 0; x < size.width; ++x) {
@@ -526,8 +546,10 @@ Scene MakeScene(uint32_t seed, bool with_objects = true) {
   for (int y = 0; y < size.height; ++y)
     for (int x = 0; x < size.width; ++x)
       for (int c = 0; c < 3; ++c) {
-        s.frame.at<cv::Vec3b>(y, x)[c] = cv::saturate_cast<uint8_t>(shade.at<cv::Vec3f>(y, x)[c] + noise(rng));
-        s.background.at<cv::Vec3b>(y, x)[c] = cv::saturate_cast<uint8_t>(belt.at<cv::Vec3f>(y, x)[c] + noise(rng));
+        s.frame.at<cv::Vec3b>(
+            y, x)[c] = cv::saturate_cast<uint8_t>(shade.at<cv::Vec3f>(y, x)[c] + noise(rng));
+        s.background.at<cv::Vec3b>(
+            y, x)[c] = cv::saturate_cast<uint8_t>(belt.at<cv::Vec3f>(y, x)[c] + noise(rng));
       }
   return s;
 }
@@ -576,7 +598,7 @@ TEST(Segmenter, WeakPartsConnectedToStrongOnesJoinIsolatedOnesDoNot) {
   const SegmentResult r = segmenter.Segment(ImageView::FromMat(frame));
   EXPECT_DOUBLE_EQ(r.weak_threshold, 2.0);
   EXPECT_GT(r.threshold, 10.0);
-  EXPECT_EQ(cv::countNonZero(r.mask(lone)), 0);             // not connected: noise-like
+  EXPECT_EQ(cv::countNonZero(r.mask(lone)), 0);  // not connected: noise-like
   EXPECT_EQ(cv::countNonZero(r.mask(bright)), bright.area());
   // The faint part is kept whole, also along its seam with the bright part
   // (only the few seam pixels next to the outline may go).
@@ -608,7 +630,7 @@ TEST(Segmenter, GreyFramesCountOnlyBrighteningAgainstTheBelt) {
   const SegmentResult r = segmenter.Segment(ImageView::FromMat(grey));
   cv::Mat in_shadow;
   cv::bitwise_and(r.mask, ShadowMask(), in_shadow);
-  EXPECT_EQ(cv::countNonZero(in_shadow), 0);   // a darkening may be a shadow
+  EXPECT_EQ(cv::countNonZero(in_shadow), 0);     // a darkening may be a shadow
   EXPECT_EQ(r.mask.at<uint8_t>(110, 230), 255);  // the egg
   EXPECT_EQ(r.mask.at<uint8_t>(80, 80), 255);    // the lit top of the ball
   EXPECT_EQ(r.mask.at<uint8_t>(127, 80), 0);     // its dark underside is lost

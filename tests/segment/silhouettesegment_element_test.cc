@@ -85,8 +85,8 @@ GstBuffer* MakeFrame(const std::string& caps_str, const Painter& colour) {
       for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
           const cv::Vec3b c = colour(x, y);
-          plane(0)[y * stride(0) + x] =
-              cv::saturate_cast<uint8_t>(0.299 * c[2] + 0.587 * c[1] + 0.114 * c[0]);
+          plane(0)[y * stride(0) + x] = cv::saturate_cast<uint8_t>(0.299 * c[2] + 0.587 * c[1] +
+                                                                   0.114 * c[0]);
         }
       break;
     case GST_VIDEO_FORMAT_I420:
@@ -275,9 +275,10 @@ TEST_F(SilhouetteSegmentTest, BorderTouchingAndEmptyMasksAreReportedInTheMeta) {
   const std::string caps = "video/x-raw,format=BGRx,width=160,height=120,framerate=25/1";
   GstHarness* h = Harness("silhouettesegment blur=0 open=0 close=0", caps);
   const cv::Rect cut(0, 40, 30, 20);
-  GstBuffer* out = gst_harness_push_and_pull(h, MakeFrame(caps, [&](int x, int y) {
-    return cut.contains({x, y}) ? cv::Vec3b(220, 220, 220) : cv::Vec3b(20, 20, 20);
-  }));
+  GstBuffer* out = gst_harness_push_and_pull(
+      h, MakeFrame(caps, [&](int x, int y) {
+        return cut.contains({x, y}) ? cv::Vec3b(220, 220, 220) : cv::Vec3b(20, 20, 20);
+      }));
   ASSERT_NE(out, nullptr);
   GstVideoRegionOfInterestMeta* roi = nullptr;
   const GstStructure* param = SilhouetteParam(out, &roi);
@@ -387,8 +388,8 @@ TEST_F(SilhouetteSegmentTest, PropertiesRoundTrip) {
 
 // The error's message itself names the file and what is wrong with it.
 TEST_F(SilhouetteSegmentTest, MissingBackgroundFileFailsTheStateChangeNamingTheFile) {
-  const std::string not_image =
-      std::string(g_get_tmp_dir()) + "/silhouettesegment-test-" + std::to_string(getpid()) + ".png";
+  const std::string not_image = std::string(g_get_tmp_dir()) + "/silhouettesegment-test-" +
+                                std::to_string(getpid()) + ".png";
   {
     FILE* f = fopen(not_image.c_str(), "wb");
     ASSERT_NE(f, nullptr);
@@ -611,8 +612,8 @@ TEST_F(SilhouetteSegmentTest, GreyFramesWithAReferenceWarnOnTheBus) {
     GstBus* bus = gst_bus_new();
     gst_element_set_bus(seg, bus);
     GstHarness* h = gst_harness_new_with_element(seg, "sink", "src");
-    const std::string caps =
-        std::string("video/x-raw,format=") + c.format + ",width=160,height=120,framerate=25/1";
+    const std::string caps = std::string("video/x-raw,format=") + c.format +
+                             ",width=160,height=120,framerate=25/1";
     gst_harness_set_src_caps_str(h, caps.c_str());
     GstBuffer* out = gst_harness_push_and_pull(h, MakeFrame(caps, TwoLevel));
     ASSERT_NE(out, nullptr);
@@ -648,9 +649,9 @@ TEST_F(SilhouetteSegmentTest, SoftEdgesCarryCoverageAlongTheOutline) {
   const BeltScene scene = MakeBeltScene(200, 150, 30);
   cv::Mat masks[2];
   for (int on = 0; on < 2; ++on) {
-    GstHarness* h = Harness(std::string("silhouettesegment learn-background=1 soft-edges=") +
-                                (on ? "true" : "false"),
-                            caps);
+    GstHarness* h = Harness(
+        std::string("silhouettesegment learn-background=1 soft-edges=") + (on ? "true" : "false"),
+        caps);
     GstBuffer* out = gst_harness_push_and_pull(
         h, MakeFrame(caps, [&](int x, int y) { return scene.background.at<cv::Vec3b>(y, x); }));
     ASSERT_NE(out, nullptr);

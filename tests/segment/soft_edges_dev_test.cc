@@ -35,8 +35,7 @@ TEST(SoftEdgesDev, SubpixelSoftMasksAgainstTheDenseHull) {
   if (root.empty()) GTEST_SKIP() << "MCV_DEV_DATA is not set";
   if (cv::imread(root + "/background/cam0_top.png").empty())
     GTEST_SKIP() << "dev renders not found under MCV_DEV_DATA=" << root;
-  const std::vector<devdata::DevCamera> cams =
-      devdata::LoadNamedCameras(root + "/gt_cameras.yml");
+  const std::vector<devdata::DevCamera> cams = devdata::LoadNamedCameras(root + "/gt_cameras.yml");
   ASSERT_EQ(cams.size(), 5u);
   for (const char* scene : {"s01_ball_a", "s04_egg_a"}) {
     const devdata::DevScene truth = devdata::FindScene(root, scene);
@@ -70,17 +69,18 @@ TEST(SoftEdgesDev, SubpixelSoftMasksAgainstTheDenseHull) {
     const VolumeEstimate v_hard = EstimateVolume(hard, box, params);
     const VolumeEstimate v_soft = EstimateVolume(soft, box, params);
     auto rel = [&](const VolumeEstimate& v) { return 100 * (v.volume_mm3 / truth.hull_mm3 - 1); };
-    std::printf("%s: dense hull %.0f mm^3 (exact %.0f); true masks %+.3f %%, hard masks %+.3f %%, "
-                "soft masks x%d %+.3f %% (SE %.3f %%); vs exact: hard %+.2f %%, soft %+.2f %%\n",
-                scene, truth.hull_mm3, truth.exact_mm3, rel(v_exact), rel(v_hard), kFactor,
-                rel(v_soft), 100 * v_soft.stderr_mm3 / truth.hull_mm3,
-                100 * (v_hard.volume_mm3 / truth.exact_mm3 - 1),
-                100 * (v_soft.volume_mm3 / truth.exact_mm3 - 1));
+    std::printf(
+        "%s: dense hull %.0f mm^3 (exact %.0f); true masks %+.3f %%, hard masks %+.3f %%, "
+        "soft masks x%d %+.3f %% (SE %.3f %%); vs exact: hard %+.2f %%, soft %+.2f %%\n",
+        scene, truth.hull_mm3, truth.exact_mm3, rel(v_exact), rel(v_hard), kFactor, rel(v_soft),
+        100 * v_soft.stderr_mm3 / truth.hull_mm3, 100 * (v_hard.volume_mm3 / truth.exact_mm3 - 1),
+        100 * (v_soft.volume_mm3 / truth.exact_mm3 - 1));
     // The true masks reproduce the dense hull within the estimator's error
     // (3 SE, plus the hull's own stated numerical error, 1e-5 relative);
     // both kinds of segmented masks are within issue 4's 2 % of it.
     EXPECT_LT(std::abs(v_exact.volume_mm3 - truth.hull_mm3),
-              3 * v_exact.stderr_mm3 + 1e-5 * truth.hull_mm3) << scene;
+              3 * v_exact.stderr_mm3 + 1e-5 * truth.hull_mm3)
+        << scene;
     EXPECT_LT(std::abs(rel(v_hard)), 2.0) << scene;
     EXPECT_LT(std::abs(rel(v_soft)), 2.0) << scene;
   }

@@ -50,7 +50,7 @@ struct DevScene {
   std::string id, object, list;  // list: "static_scenes"
   bool has_volume = false;       // a single exact volume_mm3
   double exact_mm3 = 0;
-  double hull_mm3 = 0, hull_err_mm3 = 0;  // 0 when the file has no dense hull
+  double hull_mm3 = 0, hull_err_mm3 = 0;                // 0 when the file has no dense hull
   std::vector<std::string> images, masks, backgrounds;  // backgrounds: as listed, often none
   std::vector<int> mask_pixels;                         // as listed, often none
 };
@@ -90,10 +90,10 @@ DevSequence LoadSequence(const std::string& dir);
 // Where a sequence's frames lie: DIR/seq/<id>/<camera>/frame_NNN.jpg, its
 // label masks DIR/seq/<id>/mask_<camera>/frame_NNN.png, and the empty belt
 // DIR/background_seq/<camera>.jpg; camera as DevCamera::FileName().
-std::string SequenceFrame(const std::string& dir, const std::string& id,
-                          const std::string& camera, int frame);
-std::string SequenceMask(const std::string& dir, const std::string& id,
-                         const std::string& camera, int frame);
+std::string SequenceFrame(const std::string& dir, const std::string& id, const std::string& camera,
+                          int frame);
+std::string SequenceMask(const std::string& dir, const std::string& id, const std::string& camera,
+                         int frame);
 std::string SequenceBackground(const std::string& dir, const std::string& camera);
 
 }  // namespace mcv::devdata
