@@ -2,10 +2,10 @@
 // file holding camera_0, camera_1, ... maps of the same keys. A camera's pose
 // is spelled rotation_matrix and translation_vector (world to camera, mm),
 // or R and t as the development data's gt_cameras*.yml spell it; one camera
-// spells both keys the same way. Read and
-// written through cv::FileStorage (YAML, or XML/JSON: read by content,
-// written by file name). A file that is empty, binary, or repeats a key is
-// refused, naming the file and key; writes are checked to the last byte.
+// spells both keys the same way. Read and written through cv::FileStorage
+// (YAML, or XML/JSON: read by content, written by file name). A file that
+// is empty, binary, or repeats a key is refused, naming the file and key;
+// writes are checked to the last byte.
 #pragma once
 
 #include "core/camera.h"
