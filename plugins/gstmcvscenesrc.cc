@@ -152,7 +152,6 @@ struct State
   guint64 first_index = 0;
   GstClockID clock_id = nullptr; /* live: the wait for the current frame's time */
   bool flushing = false;         /* unlock(): no waiting until unlock_stop() */
-  bool moving = false;          /* belt-speed set: every frame is rendered anew */
   /* What is rendered, as of start(): its objects built once and moved to
    * each frame's places. */
   std::shared_ptr < const mcv::BeltScene > scene;
@@ -399,7 +398,6 @@ gst_mcvscenesrc_start (GstBaseSrc * src)
   st.started = true;
   st.n_frames = 0;
   st.first_index = 0;
-  st.moving = s.belt_speed != 0;
   st.scene = scene;
   GST_OBJECT_UNLOCK (self);
   return TRUE;
@@ -536,7 +534,7 @@ gst_mcvscenesrc_create (GstPushSrc * psrc, GstBuffer ** outbuf)
   }
   const guint64 index = st.first_index + st.n_frames;
   GstBuffer *buf;
-  if (st.moving && index > 0) {
+  if (st.scene && st.scene->spec ().belt_speed != 0 && index > 0) {
     /* The belt moves: this frame's scene, rendered without the lock held. */
     const std::shared_ptr < const mcv::BeltScene > scene = st.scene;
     const mcv::Camera camera = st.camera;
