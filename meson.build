@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 project('gst-mcvolume', 'cpp', 'c',
   version : '0.1.0',
   license : 'LGPL-2.1-or-later',
@@ -36,7 +38,7 @@ cdata.set_quoted('PACKAGE', meson.project_name())
 cdata.set_quoted('VERSION', meson.project_version())
 cdata.set_quoted('GST_LICENSE', 'LGPL')
 cdata.set_quoted('GST_PACKAGE_NAME', 'gst-mcvolume')
-cdata.set_quoted('GST_PACKAGE_ORIGIN', 'https://example.invalid/gst-mcvolume')
+cdata.set_quoted('GST_PACKAGE_ORIGIN', 'Unknown package origin')
 cdata.set_quoted('MCV_DATADIR', get_option('prefix') / get_option('datadir') / 'gst-mcvolume')
 configure_file(output : 'config.h', configuration : cdata)
 config_inc = include_directories('.')

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // What the benchmarks measure on: the default five-camera rig looking at the
 // paper's ball, its exact silhouettes, and rendered frames, made once per
 // program (and per image size).

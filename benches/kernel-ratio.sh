@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # The kernel's speed-up over the baseline loop as ratios measured in one run:
 # the repetitions of the baseline and of the kernel (both samplers, one
 # thread, Prepare included) run in random interleaved order, so load that

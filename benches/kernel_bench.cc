@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Google Benchmark of the Monte Carlo kernel (core/kernel.h) against the
 // straightforward loop, on five exact 1280x720 silhouettes of the paper's
 // ball from the default rig; and of the other steps of one measurement.

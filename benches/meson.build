@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Benchmarks (issue 5): Google Benchmark programs for lib/, and the pipeline
 # benchmark script. Built by meson, never run as (timed) tests:
 #   build/benches/mcv-bench-kernel     the Monte Carlo kernel against the

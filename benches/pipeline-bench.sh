@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Pipeline benchmark: five 1280x720 views through silhouettesegment and
 # mcvolume (fakesink sync=false, so as fast as the machine goes), from
 #   (a) raw frames from memory: mcvscenesrc renders each camera's view of the

@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Plots of the Google Benchmark results for docs/PERFORMANCE.md:
 #   benches/plot-perf.sh KERNEL_JSON SEGMENT_JSON OUT_DIR
 # (the JSON files from --benchmark_out=... --benchmark_out_format=json with

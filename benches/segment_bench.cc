@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Google Benchmark of silhouette segmentation (segment/segmentation.h): one
 // 1280x720 frame of the paper's ball from the default rig's top camera, in
 // each raw layout a camera or decoder delivers, through mcv::Segmenter.

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // mcv-calibrate: Zhang's-method calibration of one camera, or of a whole rig,
 // into the calibration files of docs/CALIBRATION.md.
 //

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # mcv-calibrate: the Zhang's-method calibration tool (docs/CALIBRATION.md).
 mcv_calibrate = executable('mcv-calibrate', 'mcv-calibrate.cc',
   include_directories : config_inc,

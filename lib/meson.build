@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # The core library: no GStreamer in its public API. Each module folder appends
 # its sources to mcv_lib_sources; headers are included as "module/name.h".
 mcv_lib_sources = []

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # The pipeline scripts go to share/gst-mcvolume/pipelines, beside the sample
 # rig in share/gst-mcvolume/rig (calibration/meson.build): common.sh finds
 # the rig at ../rig from the scripts' own folder, so an installed, staged or

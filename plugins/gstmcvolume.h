@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: LGPL-2.1-or-later
+ * Copyright (C) 2026 gst-mcvolume developers */
 /* mcvolume: the synchronizing aggregator that measures volume from the
  * silhouettes of two or more calibrated cameras. */
 #pragma once

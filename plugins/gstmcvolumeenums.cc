@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 /* gst-mcvolume
  *
  * mcvolume's enum types. Their values are lib's (core/frame_set.h,

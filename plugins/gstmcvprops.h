@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: LGPL-2.1-or-later
+ * Copyright (C) 2026 gst-mcvolume developers */
 /* Property tables shared by the elements.
  *
  * Most properties of an element are a value kept in a member of its

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 /* gst-mcvolume
  *
  * mcvscenesrc: renders one calibrated camera's view of a synthetic object of

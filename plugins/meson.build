@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 subdir('meta')
 
 gst_plugin_cpp_args = ['-DHAVE_CONFIG_H', '-DGST_USE_UNSTABLE_API']

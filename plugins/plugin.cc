@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 /* gst-mcvolume: volume of irregularly shaped food products from five
  * calibrated cameras by the Monte Carlo method. One plugin, three elements. */
 #ifdef HAVE_CONFIG_H

@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Regenerates docs/ACCURACY.md and docs/images/accuracy-*.png: builds
 # tools/mcv-accuracy, runs it (the exact-mask simulation of the paper's
 # Table 3, the shapes, and the development renders when present), and plots

@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Configures (once) and builds gst-mcvolume in ./build.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Checks that the C++ sources outside plugins/ are laid out as .clang-format
 # says (plugins/ keeps GStreamer's element style: plugins/.clang-format).
 # Lists the files that differ and exits non-zero; with --fix rewrites them.

@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # The main job from a fresh clone: install what is missing, build, and run
 # the synthetic five-camera demo (the paper's ball through silhouettesegment
 # and mcvolume), printing the measured volume beside the true one.

@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Installs the Debian 12 packages gst-mcvolume needs to build, test and run,
 # only those that are missing. Run as root (or with sudo available).
 # Sourced (scripts/fuzz.sh), it only defines missing_packages and

@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Regenerates docs/ACCURACY-DEV.md and docs/images/dev-<scene>.png: the accuracy on the development renders
 # (data/dev) with per-view diagnostics. Builds tools/mcv-dev-report and
 # mcv-calibrate, calibrates the rig from the data's calib/ folder with the

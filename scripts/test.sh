@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Installs what is missing, builds, and runs every test (meson test runs them
 # on a private plugin registry pointed at the build tree), then the whole
 # suite again under AddressSanitizer and UBSan in ./build-asan

@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Links GStreamer's own plugins (core elements, videoconvert, codecs, ...)
 # into a folder of the build tree, leaving out any installed copy of ours,
 # so tests run on a private registry that can only find the build tree's

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Every test runs against the build tree's plugin on a private registry, so
 # an installed copy can never make a test pass.
 stock_plugins_dir = meson.current_build_dir() / 'stock-plugins'
@@ -33,3 +35,9 @@ subdir('golden')
 test('format', find_program('bash'),
   args : [meson.project_source_root() / 'scripts' / 'check-format.sh'],
   suite : 'style', timeout : 300)
+
+# Every source file and script carries its licence and copyright (LICENSE is
+# the LGPL 2.1 the README names).
+test('license', find_program('bash'),
+  args : [meson.project_source_root() / 'scripts' / 'check-license.sh'],
+  suite : 'style', timeout : 120)

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Running the project's scripts and tools from a test, as a user runs them.
 #pragma once
 

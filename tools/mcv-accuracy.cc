@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // mcv-accuracy: the program behind docs/ACCURACY.md (run it through
 // scripts/accuracy-report.sh). Every figure of the report is computed here,
 // from exact synthetic silhouettes (lib/render) and the development renders.

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // mcv-dev-report: the accuracy report on the development renders with
 // per-view diagnostics (issue #4). scripts/dev-report.sh runs it and writes
 // docs/ACCURACY-DEV.md.

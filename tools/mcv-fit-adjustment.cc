@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // mcv-fit-adjustment: the adjustment factor of a product class from
 // measurements of reference objects of known volume.
 //

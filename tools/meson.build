@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Command-line tools: fit the adjustment factor of a product class, and the
 # accuracy report's program (scripts/accuracy-report.sh runs it).
 # The fit's input readers, shared with their fuzz target (tests/fuzz).

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // What the command-line tools in tools/ share: main() (parse the arguments,
 // run, and turn what was thrown into a message on stderr and an exit
 // status), and printf-style formatting into a string.

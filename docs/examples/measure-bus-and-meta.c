@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: LGPL-2.1-or-later
+ * Copyright (C) 2026 gst-mcvolume developers */
 /* measure-bus-and-meta: embeds the five-camera synthetic pipeline in a C
  * program and reads every measurement twice, from the bus (the `mcvolume`
  * element message) and from the GstMcVolumeMeta on mcvolume's output buffers

@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 """Measures the paper's ball from five synthetic cameras and prints every
 measurement as it arrives on the bus (the `mcvolume` element message).
 

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // A planar chessboard renderer for calibration tests: a printed board with a
 // white margin in any pose, seen by a calibrated camera (lens distortion
 // included), anti-aliased by supersampling, on a dark belt.

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Zhang's-method calibration of one camera against the world frame
 // (README, "Units and frames"): intrinsics from hand-held chessboard views (with outlier
 // rejection), extrinsics from the board lying flat on the belt.

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The calibration chessboard: its geometry in the world frame (README, "Units and frames"),
 // detection with sub-pixel refinement, and the orientation check that makes
 // every camera agree on which inner corner is the origin.

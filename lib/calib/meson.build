@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Chessboard calibration: detection with the orientation check, intrinsics
 # with outlier rejection, the world frame from the flat board, annotation,
 # and the planar-board renderer the tests calibrate against.

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Adaptive N: draw points until the relative standard error falls below a
 // target (the element's target-rel-error), capped by max-points.
 #pragma once

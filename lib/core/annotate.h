@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The operator's picture of a measurement: every view's silhouette tiled,
 // each with the measured box drawn in it, and the records as text.
 #pragma once

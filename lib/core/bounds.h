@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Bounding boxes from silhouettes: the paper's construction, and a tighter
 // one that provably never cuts the object.
 #pragma once

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Calibration files (docs/CALIBRATION.md): one camera per file, or a rig
 // file holding camera_0, camera_1, ... maps of the same keys. A camera's pose
 // is spelled rotation_matrix and translation_vector (world to camera, mm),

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // A calibrated camera: OpenCV's pinhole model with lens distortion, in the
 // world frame of README, "Units and frames" (belt plane z = 0, z up, millimetres).
 #pragma once

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Space carving by voxel counting: the comparison method of the paper
 // (section 5, after Chalidabhongse et al.), available on the same
 // silhouettes so the comparison can be rerun.

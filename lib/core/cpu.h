@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // CPU dispatch, in one place: whether x86 SIMD code is compiled in, what the
 // running CPU supports, and the one switch that holds every fast path to a
 // lower one.

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The Monte Carlo volume (paper section 4, equation 1): points in a box, the
 // fraction inside every silhouette, times the box volume, times an
 // adjustment; with its standard error.

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The Monte Carlo hit kernel: counts the points of a sampler's sequence that
 // project into every silhouette, fast, and with the same answer as the
 // straightforward per-point projection (estimator.cc's reference).

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The measurement kernel's parts, shared by its three files; for them
 // alone (callers use core/kernel.h):
 //   kernel.cc         the views prepared, blocks of points through the views'

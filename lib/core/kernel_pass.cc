@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The kernel's float passes: one view's test of a block of points in
 // single precision, in scalar code and with AVX2 (eight points at a time)
 // and AVX-512 (sixteen), the same operations in the same order on each, so

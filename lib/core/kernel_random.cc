@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The kernel's pseudo-random point generator: std::mt19937_64's stream as
 // RandomSampler draws it, a whole state at a time, the twist by AVX-512,
 // AVX2 or scalar code (the kernel's path), the same doubles on each.

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Linear programs in three unknowns, for the tight box (core/bounds.h):
 // maximize c . x over a polyhedron {x : n_i . x <= d_i} in the world frame
 // (millimetres), with hundreds of half-spaces at most. Every program lives

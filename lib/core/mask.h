@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Operations on binary silhouette masks: CV_8UC1 images, 0 = belt,
 // non-zero (255) = object. Pure functions of the mask's pixels, shared by
 // the segmenter (lib/segment) and the per-set work on its masks.

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Where a silhouette mask's pixels are, from one pass over it: its bounding
 // rectangle and each row's first and last non-zero column. What the per-set
 // work needs of a 1280x720 mask (is it empty, does it touch the border,

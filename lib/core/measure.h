@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // One measurement from one matched set of silhouettes: checks the views,
 // builds the box, runs the estimator, fills the record.
 #pragma once

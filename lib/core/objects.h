@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Several objects in view at once: one set of views per object, so each is
 // measured on its own and never merged with its neighbour. World
 // coordinates in millimetres, image coordinates in pixels.

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The measurement record (docs/RECORD.md): the same fields on the bus, in
 // the meta and as one JSON object per line of the text output.
 #pragma once

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Point sequences in the unit cube: the paper's pseudo-random points, and
 // randomized quasi-Monte Carlo (Sobol' points, randomized either by nested
 // uniform "Owen" scrambling, the default, or by a random linear matrix

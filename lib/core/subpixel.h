@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Sub-pixel silhouettes: a soft mask (per-pixel object coverage 0..255, as
 // silhouettesegment soft-edges=true writes it) read as the issue-4 point
 // test "interpolate the soft mask bilinearly at the projected point, inside

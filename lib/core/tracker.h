@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // One measurement per object on a moving belt: objects are followed from
 // frame set to frame set by their footprint on the belt, measured in every
 // set where they are fully inside every view, and reported once, when they

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // What the volume estimator works on: calibrated views with their silhouette
 // masks, and the axis-aligned box the points are drawn in.
 #pragma once

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The scene a synthetic camera source renders: `count` copies of one solid
 // of known volume, one behind the other along the belt, standing still or
 // carried along +x by the belt. The solid is built once (a mesh file read

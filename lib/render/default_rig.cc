@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The default five-camera rig (see renderer.h), shaped like the paper's and
 // like the development rig the accuracy tests measure against.
 #include "render/renderer.h"

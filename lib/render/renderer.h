@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Ray-cast rendering of shapes on the belt from calibrated cameras: the
 // "simulation" of the paper, with exact silhouettes for tests.
 //

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The analytic solids (sphere, ellipsoid, superquadric), poses and boxes;
 // meshes are in mesh.cc.
 #include "render/shapes.h"

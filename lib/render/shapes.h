@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Solid shapes of known volume for the synthetic renderer and for tests:
 // an exact inside test, a ray intersection, an axis-aligned bound, a volume.
 //

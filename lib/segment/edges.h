@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The outline of a background-difference silhouette: which boundary pixels
 // stay in the hard mask (the half-coverage rule), and each boundary pixel's
 // coverage by the object (soft edges). Both read the evidence images of the

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Camera frames as the segmenter (segmentation.h) reads them: the raw
 // video layouts, a borrowed view of a frame's planes, and the colour
 // conversions to its grey image and to its normalised luma and chroma

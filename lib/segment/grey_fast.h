@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Single-threaded kernels of the grey-threshold path (segmentation.cc):
 // they stay on the calling thread (OpenCV's parallel loops would hand the
 // work to worker threads that then spin), and fuse the histogram into the

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Hysteresis on a float evidence image: the kernel of the background
 // difference (segmentation.cc). It allocates nothing once its buffers have
 // grown to the image size. Public so tests can compare it with a

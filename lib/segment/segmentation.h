@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Silhouette segmentation (paper section 4, and beyond it): the pipeline
 // that composes the units of lib/segment.
 //   - Without a background: grey from any input (formats.h), denoise,

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The automatic threshold and the noise level of the segmenter: histograms
 // of grey levels (or of difference levels), the thresholds that split them,
 // and robust spreads of quantised samples.

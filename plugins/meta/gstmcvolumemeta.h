@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: LGPL-2.1-or-later
+ * Copyright (C) 2026 gst-mcvolume developers */
 /* GstMcVolumeMeta: one volume measurement attached to mcvolume's output
  * buffers, for applications that read results in a pad probe or an appsink.
  * Fields are those of the measurement record (see docs/RECORD.md). */

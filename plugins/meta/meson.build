@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # The meta API as a small installed library, so applications can read
 # measurements from buffers (pkg-config: gstmcvolumemeta-1.0).
 mcvmeta_lib = library('gstmcvolumemeta-1.0', 'gstmcvolumemeta.c',

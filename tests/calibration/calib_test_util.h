@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Helpers for the calibration tests: running the mcv-calibrate binary, and
 // comparing a recovered camera with the true one.
 #pragma once

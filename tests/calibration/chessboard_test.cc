@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Unit tests of lib/calib: the board's frame, the orientation check on
 // rendered views from both sides of the belt, the renderer itself, the
 // intrinsic calibration's outlier rejection, the world frame.

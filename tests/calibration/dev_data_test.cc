@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // mcv-calibrate (path as the first argument) on the realistic dev renders
 // (MCV_DEV_DATA/calib: Blender Cycles, 12 hand-held views and one flat view
 // per camera): all five cameras against gt_cameras.yml.

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Calibration: lib/calib unit tests, the mcv-calibrate binary on rendered
 # captures of a synthetic five-camera rig, bad input, and the dev data.
 calib_test_support = files('synthetic_rig.cc', 'calib_test_util.cc')

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // A synthetic five-camera rig like the default one (one camera above the
 // belt, four around it 40 degrees down, 1280x720, about 65 degrees of
 // horizontal field, webcam-like barrel distortion), in the world frame of the

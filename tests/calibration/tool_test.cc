@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The installed program, mcv-calibrate (its path is the first argument), on
 // rendered captures of a synthetic five-camera rig: rig mode and one-camera
 // mode recover the true cameras; outliers are named and left out; bad input

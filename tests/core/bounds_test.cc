@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Bounding boxes from exact silhouettes of known shapes: both boxes contain
 // the shape, the tight box contains everything inside all silhouettes, is no
 // bigger than the paper's and close to the shape's own bounds.

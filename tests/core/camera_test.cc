@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Camera model: projection against OpenCV's own, round trips through the
 // inverse, the pixel convention of DESIGN.md.
 #include "core/camera.h"

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // BoxImageHull (core/objects.h) against the box's image worked out by hand
 // for a camera looking straight down; and ClipMaskToBox, which draws that
 // image only over the rectangle it can reach, against the same hull drawn

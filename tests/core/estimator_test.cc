@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The Monte Carlo estimator against known answers: an analytic sphere, and
 // exact silhouettes of the paper's ball seen by the five-camera rig, with
 // tolerances from the estimator's own standard error.

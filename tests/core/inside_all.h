@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The plain all-views test the core tests hold the fast paths against: a
 // world point (mm) is inside the visual hull when every view's silhouette
 // holds it (InsideSilhouette, view by view, stopping at the first miss).

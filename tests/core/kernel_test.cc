@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The fast Monte Carlo kernel (core/kernel.h) against the straightforward
 // per-point projection: the same hits for the same points, except possibly
 // for points within 1e-3 px of a pixel edge (checked by computing those

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The linear programs of core/lp.h on programs solved by hand: a box, a
 // corner cut by a plane, two planes meeting in a line, one with no feasible
 // point, and one open in a direction (its optimum on the far box); the

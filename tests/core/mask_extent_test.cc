@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The one-pass mask scan and the object count on it, against OpenCV's own
 // answers on the whole mask: cv::boundingRect, a row-by-row search, and
 // cv::connectedComponentsWithStats (8-connected) filtered on the area.

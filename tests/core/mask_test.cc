@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Unit tests of the mask operations (core/mask.h), each on a small mask
 // drawn by hand with its answer worked out by hand.
 #include "core/mask.h"

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // One measurement from one set of silhouettes (Measure), and its record as
 // one line of JSON with the keys of DESIGN.md "Measurement record".
 #include "core/measure.h"

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Unit tests of lib/core: each against a known answer (a synthetic camera of
 # known parameters, an exact shape), tolerances from the estimator's own
 # standard error.

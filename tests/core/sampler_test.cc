@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Samplers: reproducible, independent across seeds and replicates, in
 // [0, 1)^3, uniform; the scrambled Sobol' points keep the digital net
 // structure (a linear scramble with unit diagonal plus a digital shift maps

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Sub-pixel silhouettes (core/subpixel.h): the finer-grid camera keeps the
 // pixel-centre convention, the fine hard mask is the soft mask's bilinear
 // interpolation at one half, and on a sphere seen by the paper's rig the

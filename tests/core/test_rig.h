@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Shared fixtures of the core tests: a synthetic five-camera rig of known
 // parameters, exact analytic shapes, and their exact silhouette masks (a
 // pixel is inside when the ray through its centre hits the shape).

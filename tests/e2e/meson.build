@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 e2e_pipeline_test = executable('e2e_pipeline_test', 'pipeline_test.cc',
   dependencies : [mcv_dep, gtest_dep, gst_dep, gstvideo_dep, gstapp_dep, mcvmeta_dep])
 test('end-to-end pipelines', e2e_pipeline_test,

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // End to end: five mcvscenesrc views of a known object through the real
 // silhouettesegment and mcvolume elements. The measured volume must agree,
 // within three standard errors, with the visual hull computed here,

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // silhouettesegment on realistic renders (dark-grey belt, black side walls,
 // soft shadow, dark underside), through the real elements: with an
 // empty-belt reference per camera the mask must match the exact silhouette

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The pipeline scripts, run as a user runs them: the synthetic demo,
 // measure-images.sh on the independently rendered development scenes
 // (../shared/data/dev, when present) against their exact visual hull, and

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // GstHarness tests of mcvolume: caps, properties, child proxy, the three
 // outputs (message, meta, JSON) agreeing, frame matching by running time,
 // and bad input failing cleanly with errors that name the pad, file and key.

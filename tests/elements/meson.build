@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 mcvolume_element_test = executable('mcvolume_test', 'mcvolume_test.cc',
   dependencies : [mcv_dep, gtest_dep, gstcheck_dep, gst_dep, gstvideo_dep, mcvmeta_dep])
 test('mcvolume element', mcvolume_element_test,

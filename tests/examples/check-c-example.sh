@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Runs docs/examples/measure-bus-and-meta on two frame sets and checks its
 # report: two measurements from each place, none disagreeing, and volumes of
 # the ball's five-view visual hull (208.75 cm^3 ball, hull a few % larger).

@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Builds docs/examples/measure-bus-and-meta.c with the command line of
 # docs/EMBEDDING.md, against the build tree's uninstalled pkg-config file
 # (what `meson install` puts in the system differs only in its paths), and

@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Runs docs/examples/measure-bus.py on two frame sets and checks it printed
 # two measurements of the ball's visual hull with their standard errors.
 set -eu

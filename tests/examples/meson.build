@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # The embedding examples of docs/EMBEDDING.md, built and run as a user would.
 examples_dir = meson.project_source_root() / 'docs' / 'examples'
 examples_rig = meson.project_source_root() / 'calibration' / 'rig' / 'default-rig.yml'

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Fuzz targets: one fuzz_<name>.cc per input the project reads or is fed
 # (rig and camera files, frames, silhouettes, meshes, chessboard images, the
 # fit tool's records). With -Dfuzzing=enabled (clang, scripts/fuzz.sh) each

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Production-line behaviour: several objects at once, one record per object.
 # [source, test name, timeout in seconds (30 is meson's default), the
 # dependencies beyond lib and GoogleTest, the plugins the test loads].

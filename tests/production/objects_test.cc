@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Several objects in view at once: each measured on its own must agree with
 // the same object measured alone, within their standard errors (the union's
 // phantom regions must not leak into either object's volume).

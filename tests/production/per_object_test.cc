@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // trigger=per-object on a synthetic belt: three balls of known volume move
 // through the five default views, two of them in view at once for part of
 // the run, and the stream ends while the last is still in view. Exactly three

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Two objects whose silhouettes merge in a side view for part of their
 // passage. Inside one object's box such a view cannot say which pixels are
 // whose (binary silhouettes), so the object's hull takes in part of the

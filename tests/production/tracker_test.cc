@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // One record per object: the tracker follows footprints from set to set and
 // combines the sets where the object was fully in view.
 #include <gtest/gtest.h>

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Adaptive N: it meets its target, reports every point it drew, respects
 // the cap, and stays unbiased against the dense hull.
 #include "core/adaptive.h"

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The tight box never cuts the object: it contains true surface points of a
 // ball, ellipsoids, superquadrics and bumpy meshes in several poses, seen
 // through masks that cover every pixel the silhouette meets; and it is

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Space carving converges to the visual hull as the voxels shrink, and
 // Measure dispatches to it.
 #include "core/bounds.h"

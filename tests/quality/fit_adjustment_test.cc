@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // mcv-fit-adjustment, run as a program: it recovers a known factor from
 // synthetic measurements (matched by object-id, and by order), within the
 // standard error it reports, and rejects bad input with a message.

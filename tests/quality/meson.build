@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Estimator quality: statistical tests with fixed seeds, tolerances from the
 # estimators' own standard errors (docs/ACCURACY.md has the full figures).
 foreach name : ['sampler', 'bounds', 'adaptive', 'carving', 'stratified']

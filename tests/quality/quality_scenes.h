@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Shared scenes of the quality tests: exact silhouettes of known shapes seen
 // by the default rig, rendered once per test binary.
 #pragma once

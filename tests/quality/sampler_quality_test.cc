@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Randomized quasi-Monte Carlo against pseudo-random points on the paper's
 // ball (exact masks, tight box): at equal N the Sobol' spread is several
 // times smaller, its reported standard error matches its spread, and the

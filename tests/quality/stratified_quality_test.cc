@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The opt-in stratified estimator (EstimateVolumeStratified): its cell
 // classification never misjudges a point, it is unbiased against the dense
 // visual hull within its standard error, its reported standard error matches

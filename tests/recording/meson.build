@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Recording and replay (pipelines/record.sh, pipelines/replay.sh), run as a
 # user runs them. The scripts call gst-launch-1.0; the discoverer checks the
 # file's tracks.

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Recording and replay, as a user runs them: pipelines/record.sh records a
 // live synthetic run (five mcvscenesrc, fixed seed) to a Matroska file,
 // pipelines/replay.sh measures the file again, and the replayed records must

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Render module: shapes, renderer, default rig, and the mcvscenesrc element.
 render_unit_tests = {
   'shapes': 'shapes_test.cc',

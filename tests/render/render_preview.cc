@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Renders the paper's ball (or a dumbbell / superquadric) from the five
 // default cameras into PNGs, with timings: a visual check of the renderer.
 //   render_preview OUTDIR [ball|dumbbell|superquadric|potato] [supersample] [noise] [blur]

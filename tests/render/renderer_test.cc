@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Renderer: exact silhouettes against the analytic projection of a sphere
 // (a conic) and against the independent renderer's masks of the dev data;
 // the realistic look; determinism; timings.

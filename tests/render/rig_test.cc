@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The default rig: its geometry as documented, and the shipped calibration
 // files (calibration/rig/) equal to DefaultRig().
 #include "core/calibration.h"

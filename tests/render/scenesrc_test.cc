@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // mcvscenesrc with GstHarness: caps, timestamps, num-buffers, formats, the
 // exact mask against RenderMask, files, bad input, live mode.
 #include "core/calibration.h"

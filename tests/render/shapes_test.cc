@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Shapes: exact volumes against closed forms and independent integrals,
 // the inside test against the ray intersection, mesh files round trips, and
 // shapes moved by MovedTo bit for bit the shapes built at the new place.

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Writes the default rig's calibration files (renderer.h DefaultRig()):
 //   write_default_rig OUTDIR   ->  OUTDIR/default-rig.yml, OUTDIR/cam0.yml .. cam4.yml
 // The shipped calibration/rig/ files were written by this program; the

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // tools/mcv-dev-report on one development scene (MCV_DEV_DATA): its numbers
 // against ground_truth.json, against masks of known error, and against
 // computations of the test's own; and silhouettesegment's defaults against

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # The development-renders report (tools/mcv-dev-report) on one dev scene:
 # its numbers against ground_truth.json and masks of known error. Skipped
 # (exit 77) without MCV_DEV_DATA.

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // tool::Format (tools/tool.h), which the report tools write every line of
 // their Markdown with: a line is never cut, however long.
 #include <gtest/gtest.h>

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: LGPL-2.1-or-later
+# Copyright (C) 2026 gst-mcvolume developers
 # Segmentation: unit tests of lib/segment, the dev-render IoU check, and the
 # silhouettesegment element under GstHarness.
 segmentation_test = executable('segmentation_test',

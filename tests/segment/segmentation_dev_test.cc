@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Silhouettes of the realistic dev renders (shared/data/dev) against their
 // exact masks: intersection over union >= 0.97 on every view of both scenes,
 // from BGR frames and from I420 frames (chroma from the U/V planes).

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The fast paths of lib/segment against straightforward references over many
 // random inputs, and the segmenter's caller-provided output mask.
 #include "core/cpu.h"

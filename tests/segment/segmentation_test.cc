@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Unit tests of lib/segment: thresholds with hand-computed answers, grey and
 // plane extraction from every pixel format (padded strides, odd widths),
 // the border flag, and the segmenter on constructed frames. (The mask

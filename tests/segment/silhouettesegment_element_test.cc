@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // silhouettesegment under GstHarness: caps negotiation for every kind of
 // input (padded strides, odd sizes), mask content on synthetic frames of
 // known foreground, the ROI meta, properties, the empty-belt reference (file

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // Soft edges and sub-pixel views on the realistic dev renders
 // (shared/data/dev): the visual hull through the segmenter's masks, with
 // the true cameras, against ground_truth.json's dense visual hull (voxel

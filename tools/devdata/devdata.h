@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The development data (a folder such as data/dev; its README describes it):
 // the true cameras of gt_cameras.yml and gt_cameras_seq.yml, the scenes of
 // ground_truth.json, the moving-belt sequence of seq_ground_truth.json, and

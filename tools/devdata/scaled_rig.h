@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: LGPL-2.1-or-later
+// Copyright (C) 2026 gst-mcvolume developers
 // The default rig (render/renderer.h's DefaultRig, 1280x720) at another
 // image width, for renders of our own at the development sequence's size.
 #pragma once
