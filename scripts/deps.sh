@@ -11,7 +11,7 @@ PACKAGES=(
   build-essential pkg-config meson ninja-build
   libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev
   gstreamer1.0-tools gstreamer1.0-plugins-base gstreamer1.0-plugins-good
-  libopencv-dev libeigen3-dev
+  libopencv-dev libeigen3-dev libjson-glib-dev
   libgtest-dev libbenchmark-dev
   clang-format-14
   python3-gi python3-gst-1.0 gir1.2-gstreamer-1.0
