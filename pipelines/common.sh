@@ -282,3 +282,98 @@ mcv_exec_launch() {
   mcv_launch_words
   exec gst-launch-1.0 "$@" "${mcv_words[@]}"
 }
+
+# mcv_run_launch FLAG...: like mcv_exec_launch, but gst-launch-1.0 runs as
+# a child in a session of its own, so that the script can do more when it
+# ends; SIGINT and SIGTERM to the script are passed on to it once (Ctrl-C
+# at a terminal reaches the script only, and gst-launch -e turns it into
+# end-of-stream). Returns gst-launch's exit status.
+mcv_run_launch() {
+  echo "gst-launch-1.0 $* $(mcv_show_launch)" >&2
+  mcv_launch_words
+  local mcv__pid mcv__status
+  trap 'kill -INT "$mcv__pid" 2>/dev/null' INT
+  trap 'kill -TERM "$mcv__pid" 2>/dev/null' TERM
+  setsid gst-launch-1.0 "$@" "${mcv_words[@]}" &
+  mcv__pid=$!
+  # wait returns early (status > 128) when a trapped signal arrives; wait
+  # again until gst-launch has really ended.
+  while :; do
+    mcv__status=0
+    wait "$mcv__pid" || mcv__status=$?
+    kill -0 "$mcv__pid" 2>/dev/null || break
+  done
+  trap - INT TERM
+  return "$mcv__status"
+}
+
+# --- Settings in a recording -----------------------------------------------
+#
+# record.sh writes what a replay needs into the Matroska file: global tags
+# MCV_<NAME> (the names in mcv_setting_names) and the rig file as an
+# attachment. mkvpropedit and mkvextract (Debian package mkvtoolnix) write
+# and read them.
+mcv_setting_names=(SOFTWARE CAMERAS SEED POINTS LANE MEASURE SEGMENT CALIBRATION RIG)
+
+mcv__xml_escape() {
+  local v="${1//&/&amp;}"
+  v="${v//</&lt;}"
+  v="${v//>/&gt;}"
+  printf '%s' "${v//\"/&quot;}"
+}
+
+# mcv_write_settings FILE.mkv RIG: tags FILE.mkv with the variables
+# setting_<NAME> and attaches RIG.
+mcv_write_settings() {
+  local file="$1" rig_file="$2" xml name var
+  command -v mkvpropedit >/dev/null ||
+    mcv_die 1 "mkvpropedit not found (Debian package mkvtoolnix): $file holds no settings"
+  xml="$(mktemp)"
+  {
+    echo '<?xml version="1.0" encoding="UTF-8"?>'
+    echo '<Tags><Tag><Targets><TargetTypeValue>50</TargetTypeValue></Targets>'
+    for name in "${mcv_setting_names[@]}"; do
+      var="setting_$name"
+      printf '<Simple><Name>MCV_%s</Name><String>%s</String></Simple>\n' \
+        "$name" "$(mcv__xml_escape "${!var-}")"
+    done
+    echo '</Tag></Tags>'
+  } > "$xml"
+  local status=0
+  mkvpropedit -q "$file" --tags "global:$xml" \
+    --attachment-name "${rig_file##*/}" --attachment-mime-type application/x-yaml \
+    --attachment-description "mcvolume rig calibration" --add-attachment "$rig_file" >&2 || status=$?
+  rm -f "$xml"
+  [ "$status" -eq 0 ] || mcv_die 1 "could not write the settings into $file (mkvpropedit status $status)"
+}
+
+# mcv_read_settings FILE.mkv DIR: sets recorded_<NAME> for every MCV_ tag
+# of FILE.mkv, and extracts its rig attachment into DIR (recorded_rig_file);
+# returns 1 when the file holds no settings.
+mcv_read_settings() {
+  local file="$1" dir="$2" xml name value line
+  command -v mkvextract >/dev/null || mcv_die 1 "mkvextract not found (Debian package mkvtoolnix)"
+  xml="$dir/tags.xml"
+  mkvextract "$file" tags "$xml" >/dev/null 2>&1 || return 1
+  [ -s "$xml" ] && grep -q '<Name>MCV_' "$xml" || return 1
+  name=""
+  while IFS= read -r line; do
+    if [[ $line =~ \<Name\>MCV_([A-Z_]+)\</Name\> ]]; then
+      name="${BASH_REMATCH[1]}"
+    elif [ -n "$name" ] && [[ $line =~ \<String\>(.*)\</String\> ]]; then
+      value="${BASH_REMATCH[1]}"
+      value="${value//&lt;/<}"
+      value="${value//&gt;/>}"
+      value="${value//&quot;/\"}"
+      value="${value//&apos;/\'}"
+      printf -v "recorded_$name" '%s' "${value//&amp;/&}"
+      name=""
+    elif [[ $line =~ \<String/\> ]] && [ -n "$name" ]; then
+      printf -v "recorded_$name" '%s' ""
+      name=""
+    fi
+  done < "$xml"
+  recorded_rig_file="$dir/${recorded_RIG:-rig.yml}"
+  mkvextract "$file" attachments "1:$recorded_rig_file" >/dev/null 2>&1 || return 1
+  return 0
+}

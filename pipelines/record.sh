@@ -97,4 +97,22 @@ for dev in "$@"; do
   n=$((n + 1))
 done
 
-mcv_exec_launch -q -e
+mcv_run_launch -q -e || exit $?
+
+# What a replay needs, into the file: the settings as tags, the rig as an
+# attachment (replay.sh FILE.mkv then needs nothing else). The lane and the
+# calibration's hash are those of the first record, when there is one.
+first_record="$(bash "$mcv_dir/replay.sh" --recorded "$out" 2>/dev/null | head -n 1)" || true
+record_field() {  # record_field NAME: the string field NAME of the first record
+  [[ $first_record =~ \"$1\":\"([^\"]*)\" ]] && printf '%s' "${BASH_REMATCH[1]}"
+}
+setting_SOFTWARE="$(gst-inspect-1.0 mcvolume 2>/dev/null | sed -n 's/^ *Version *//p' | head -n 1)"
+setting_CAMERAS=$n
+setting_SEED=$seed
+setting_POINTS=$points
+setting_LANE="$(record_field lane || true)"
+setting_MEASURE="$measure_props"
+setting_SEGMENT="$segment_props"
+setting_CALIBRATION="$(record_field calibration || true)"
+setting_RIG="${rig##*/}"
+mcv_write_settings "$out" "$rig"

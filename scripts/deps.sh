@@ -13,7 +13,7 @@ PACKAGES=(
   gstreamer1.0-tools gstreamer1.0-plugins-base gstreamer1.0-plugins-good
   libopencv-dev libeigen3-dev libjson-glib-dev
   libgtest-dev libbenchmark-dev
-  clang-format-14
+  clang-format-14 mkvtoolnix
   python3-gi python3-gst-1.0 gir1.2-gstreamer-1.0
 )
 

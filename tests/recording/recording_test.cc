@@ -46,9 +46,12 @@ long long Integer(const std::string& json, const std::string& key) {
   return std::strtoll(json.c_str() + at + k.size(), nullptr, 10);
 }
 
-// The record without its running time (see RunningTimeIsShiftedByTheFileStart).
+// The record without its running time (see RunningTimeIsShiftedByTheFileStart)
+// and without the fields that are the replay's own: the wall-clock time
+// `utc` and the `id` made from it.
 std::string WithoutRunningTime(const std::string& json) {
-  return std::regex_replace(json, std::regex("\"running-time\":[0-9]+,?"), "");
+  return std::regex_replace(
+      json, std::regex("\"(running-time\":[0-9]+|utc\":\"[^\"]*\"|id\":\"[^\"]*\"),?"), "");
 }
 
 class Recording : public ::testing::Test {
@@ -150,6 +153,31 @@ TEST_F(Recording, FileHoldsTheRecordsMadeLive) {
   EXPECT_EQ(stored, live_) << "the text track holds exactly the JSON lines printed live";
 }
 
+// The file describes itself: the settings it was measured with are tags,
+// the rig is attached, and a replay with other settings says so.
+TEST_F(Recording, FileHoldsItsSettingsAndRig) {
+  ASSERT_EQ(record_status_, 0) << record_err_;
+  int status = 0;
+  std::string err;
+  const std::string settings = RunCommand({"bash", Script("replay.sh"), "--settings", file_},
+                                          &status, &err);
+  ASSERT_EQ(status, 0) << err;
+  for (const char* line : {"CAMERAS=5", "SEED=7", "POINTS=20000", "RIG=default-rig.yml"})
+    EXPECT_NE(settings.find(std::string(line) + "\n"), std::string::npos) << line << "\n"
+                                                                          << settings;
+  EXPECT_NE(settings.find("SOFTWARE=" + Env("MCV_VERSION") + "\n"), std::string::npos) << settings;
+  // Measured again with another seed: the replay runs, and says that its
+  // records will not be the recording's.
+  const std::string other = RunCommand(
+      {"bash", Script("replay.sh"), "--seed", "3", "--cameras", "5", file_}, &status, &err);
+  ASSERT_EQ(status, 0) << err;
+  EXPECT_NE(err.find("replay: --seed \"3\" differs from the recorded \"7\""), std::string::npos)
+      << err;
+  EXPECT_EQ(err.find("--cameras"), std::string::npos) << "the same value is no difference: " << err;
+  EXPECT_EQ(Lines(other).size(), Lines(live_).size());
+  EXPECT_NE(other, replayed_);
+}
+
 TEST_F(Recording, FileHoldsFiveCamerasAndOneTextTrack) {
   ASSERT_EQ(record_status_, 0) << record_err_;
   GError* error = nullptr;
@@ -221,10 +249,11 @@ TEST(RecordingPerObject, RecordsAreStoredAndReplayed) {
                                         &err);
   ASSERT_EQ(status, 0) << err;
   EXPECT_EQ(Lines(stored), a) << "the file's record track:\n" << stored;
-  const std::string replayed = RunCommand({"bash", Script("replay.sh"), "--seed", "7", "--points",
-                                           "20000", "--measure", measure, file, Rig()},
-                                          &status, &err);
+  // The file alone: the replay takes the trigger, seed and points from the
+  // settings recorded in it, and the rig from its attachment.
+  const std::string replayed = RunCommand({"bash", Script("replay.sh"), file}, &status, &err);
   ASSERT_EQ(status, 0) << err;
+  EXPECT_EQ(err.find("differs"), std::string::npos) << err;
   const std::vector<std::string> b = Lines(replayed);
   ASSERT_EQ(b.size(), a.size()) << replayed;
   for (size_t i = 0; i < a.size(); ++i)
