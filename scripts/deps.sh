@@ -10,7 +10,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential pkg-config meson ninja-build
   libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev
-  gstreamer1.0-tools gstreamer1.0-plugins-base gstreamer1.0-plugins-good
+  gstreamer1.0-tools gstreamer1.0-plugins-base gstreamer1.0-plugins-base-apps gstreamer1.0-plugins-good
   libopencv-dev libeigen3-dev libjson-glib-dev
   libgtest-dev libbenchmark-dev
   clang-format-14 mkvtoolnix
