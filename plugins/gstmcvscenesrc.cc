@@ -6,8 +6,9 @@
  * known volume on the belt (the paper's "simulation").
  *
  * The scene itself is lib's (render/belt_scene.h); this file is the source
- * element around it: 20 documented properties (most of its length), its caps
- * (the frames are written by gstmcvframe.cc) and the timing of a live source.
+ * element around it: 21 documented properties (one a deprecated alias;
+ * most of its length), its caps (the frames are written by gstmcvframe.cc)
+ * and the timing of a live source.
  */
 
 /**
@@ -41,7 +42,7 @@
  * development images: a dark-grey belt with black beyond its edges, soft
  * shadows and dark undersides, which needs a segmentation against the empty
  * belt (`output=background` renders it). `supersample` anti-aliases the edges,
- * `blur` and `noise` imitate a webcam (the noise is seeded by `seed`, so
+ * `blur-sigma` and `noise` imitate a webcam (the noise is seeded by `seed`, so
  * runs repeat exactly). `output=mask` gives the exact silhouette instead
  * (255 where the ray through the pixel centre hits the object, GRAY8
  * preferred), `output=background` the empty belt.
@@ -105,7 +106,7 @@ GST_DEBUG_CATEGORY_STATIC (gst_mcvscenesrc_debug);
 #define DEFAULT_RADIUS 36.8
 #define DEFAULT_STYLE GST_MCVSCENESRC_STYLE_SIMPLE
 #define DEFAULT_NOISE 0.0
-#define DEFAULT_BLUR 0.0
+#define DEFAULT_BLUR_SIGMA 0.0
 #define DEFAULT_SUPERSAMPLE 2
 #define DEFAULT_SEED 1
 #define DEFAULT_OUTPUT GST_MCVSCENESRC_OUTPUT_IMAGE
@@ -119,7 +120,7 @@ struct Settings
   std::string calibration;
   std::string rig;
   int camera = DEFAULT_CAMERA;
-  GstMcvSceneSrcShape shape = DEFAULT_SHAPE;
+  GstMcVolumeSceneSrcShape shape = DEFAULT_SHAPE;
   double radius = DEFAULT_RADIUS;
   double semi_axes[3] = { 40, 30, 25 };
   double exponents[2] = { 1, 1 };
@@ -127,12 +128,12 @@ struct Settings
   bool position_set = false;
   double position[3] = { 0, 0, 0 };
   double orientation[3] = { 0, 0, 0 };
-  GstMcvSceneSrcStyle style = DEFAULT_STYLE;
+  GstMcVolumeSceneSrcStyle style = DEFAULT_STYLE;
   double noise = DEFAULT_NOISE;
-  double blur = DEFAULT_BLUR;
+  double blur_sigma = DEFAULT_BLUR_SIGMA;
   int supersample = DEFAULT_SUPERSAMPLE;
   guint64 seed = DEFAULT_SEED;
-  GstMcvSceneSrcOutput output = DEFAULT_OUTPUT;
+  GstMcVolumeSceneSrcOutput output = DEFAULT_OUTPUT;
   double belt_speed = 0;        /* mm/s along +x; 0: the scene stands still */
   int count = 1;                /* objects, one behind the other along the belt */
   double spacing = 120;         /* mm between consecutive objects' origins */
@@ -161,14 +162,14 @@ struct State
 
 }  // namespace
 
-struct _GstMcvSceneSrc
+struct _GstMcVolumeSceneSrc
 {
   GstPushSrc parent;
   Settings *settings;
   State *state;
 };
 
-G_DEFINE_TYPE_WITH_CODE (GstMcvSceneSrc, gst_mcvscenesrc, GST_TYPE_PUSH_SRC,
+G_DEFINE_TYPE_WITH_CODE (GstMcVolumeSceneSrc, gst_mcvscenesrc, GST_TYPE_PUSH_SRC,
     GST_DEBUG_CATEGORY_INIT (gst_mcvscenesrc_debug, "mcvscenesrc", 0,
         "synthetic calibrated-camera scene source"));
 GST_ELEMENT_REGISTER_DEFINE (mcvscenesrc, "mcvscenesrc", GST_RANK_NONE, GST_TYPE_MCVSCENESRC);
@@ -189,7 +190,7 @@ gst_mcvscenesrc_shape_get_type (void)
     {GST_MCVSCENESRC_SHAPE_MESH, "Closed triangle mesh from an OBJ or STL file", "mesh"},
     {0, NULL, NULL},
   };
-  return mcv_enum_type_once (&type, "GstMcvSceneSrcShape", values);
+  return mcv_enum_type_once (&type, "GstMcVolumeSceneSrcShape", values);
 }
 
 GType
@@ -202,7 +203,7 @@ gst_mcvscenesrc_style_get_type (void)
         "Dark-grey belt, black beyond it, soft shadows, dark undersides", "realistic"},
     {0, NULL, NULL},
   };
-  return mcv_enum_type_once (&type, "GstMcvSceneSrcStyle", values);
+  return mcv_enum_type_once (&type, "GstMcVolumeSceneSrcStyle", values);
 }
 
 GType
@@ -215,7 +216,7 @@ gst_mcvscenesrc_output_get_type (void)
     {GST_MCVSCENESRC_OUTPUT_BACKGROUND, "The empty belt", "background"},
     {0, NULL, NULL},
   };
-  return mcv_enum_type_once (&type, "GstMcvSceneSrcOutput", values);
+  return mcv_enum_type_once (&type, "GstMcVolumeSceneSrcOutput", values);
 }
 
 /* ------------------------------------------------------------ properties */
@@ -232,7 +233,7 @@ props (void)
 static guint prop_semi_axes, prop_exponents, prop_position, prop_orientation, prop_is_live;
 
 static void
-set_doubles (const GValue * value, double *out, gint n, GstMcvSceneSrc * self,
+set_doubles (const GValue * value, double *out, gint n, GstMcVolumeSceneSrc * self,
     const char *name, bool * set = nullptr)
 {
   gdouble tmp[8];
@@ -261,7 +262,7 @@ static void
 gst_mcvscenesrc_set_property (GObject * object, guint prop_id, const GValue * value,
     GParamSpec * pspec)
 {
-  GstMcvSceneSrc *self = GST_MCVSCENESRC (object);
+  GstMcVolumeSceneSrc *self = GST_MCVSCENESRC (object);
   if (prop_id == prop_is_live) {
     gst_base_src_set_live (GST_BASE_SRC (self), g_value_get_boolean (value));
     return;
@@ -287,7 +288,7 @@ static void
 gst_mcvscenesrc_get_property (GObject * object, guint prop_id, GValue * value,
     GParamSpec * pspec)
 {
-  GstMcvSceneSrc *self = GST_MCVSCENESRC (object);
+  GstMcVolumeSceneSrc *self = GST_MCVSCENESRC (object);
   if (prop_id == prop_is_live) {
     g_value_set_boolean (value, gst_base_src_is_live (GST_BASE_SRC (self)));
     return;
@@ -342,7 +343,7 @@ scene_spec (const Settings & s)
   spec.style = (mcv::SceneStyle) s.style;
   spec.output = (mcv::SceneOutput) s.output;
   spec.options.noise_sigma = s.noise;
-  spec.options.blur_sigma = s.blur;
+  spec.options.blur_sigma = s.blur_sigma;
   spec.options.supersample = s.supersample;
   spec.options.seed = s.seed;
   spec.belt_speed = s.belt_speed;
@@ -354,7 +355,7 @@ scene_spec (const Settings & s)
 static gboolean
 gst_mcvscenesrc_start (GstBaseSrc * src)
 {
-  GstMcvSceneSrc *self = GST_MCVSCENESRC (src);
+  GstMcVolumeSceneSrc *self = GST_MCVSCENESRC (src);
   GST_OBJECT_LOCK (self);
   const Settings s = *self->settings;
   GST_OBJECT_UNLOCK (self);
@@ -408,7 +409,7 @@ gst_mcvscenesrc_start (GstBaseSrc * src)
 static gboolean
 gst_mcvscenesrc_stop (GstBaseSrc * src)
 {
-  GstMcvSceneSrc *self = GST_MCVSCENESRC (src);
+  GstMcVolumeSceneSrc *self = GST_MCVSCENESRC (src);
   GST_OBJECT_LOCK (self);
   State & st = *self->state;
   st.started = false;
@@ -424,7 +425,7 @@ gst_mcvscenesrc_stop (GstBaseSrc * src)
 static GstCaps *
 gst_mcvscenesrc_get_caps (GstBaseSrc * src, GstCaps * filter)
 {
-  GstMcvSceneSrc *self = GST_MCVSCENESRC (src);
+  GstMcVolumeSceneSrc *self = GST_MCVSCENESRC (src);
   GstCaps *caps;
   GST_OBJECT_LOCK (self);
   const State & st = *self->state;
@@ -466,7 +467,7 @@ gst_mcvscenesrc_fixate (GstBaseSrc * src, GstCaps * caps)
 static gboolean
 gst_mcvscenesrc_set_caps (GstBaseSrc * src, GstCaps * caps)
 {
-  GstMcvSceneSrc *self = GST_MCVSCENESRC (src);
+  GstMcVolumeSceneSrc *self = GST_MCVSCENESRC (src);
   GstVideoInfo info;
   if (!gst_video_info_from_caps (&info, caps) || GST_VIDEO_INFO_FPS_N (&info) <= 0) {
     GST_ERROR_OBJECT (self, "unusable caps %" GST_PTR_FORMAT, caps);
@@ -506,7 +507,7 @@ frame_time (const GstVideoInfo * info, guint64 n)
 static GstFlowReturn
 gst_mcvscenesrc_create (GstPushSrc * psrc, GstBuffer ** outbuf)
 {
-  GstMcvSceneSrc *self = GST_MCVSCENESRC (psrc);
+  GstMcVolumeSceneSrc *self = GST_MCVSCENESRC (psrc);
   /* Like a camera that timestamps frames by the clock at capture, and not
    * like a pseudo-live source that GstBaseSrc syncs (which shifts every
    * source's timestamps to the moment its first frame was made): a live
@@ -601,7 +602,7 @@ gst_mcvscenesrc_create (GstPushSrc * psrc, GstBuffer ** outbuf)
 static gboolean
 gst_mcvscenesrc_unlock (GstBaseSrc * src)
 {
-  GstMcvSceneSrc *self = GST_MCVSCENESRC (src);
+  GstMcVolumeSceneSrc *self = GST_MCVSCENESRC (src);
   GST_OBJECT_LOCK (self);
   self->state->flushing = true;
   if (self->state->clock_id)
@@ -613,7 +614,7 @@ gst_mcvscenesrc_unlock (GstBaseSrc * src)
 static gboolean
 gst_mcvscenesrc_unlock_stop (GstBaseSrc * src)
 {
-  GstMcvSceneSrc *self = GST_MCVSCENESRC (src);
+  GstMcVolumeSceneSrc *self = GST_MCVSCENESRC (src);
   GST_OBJECT_LOCK (self);
   self->state->flushing = false;
   GST_OBJECT_UNLOCK (self);
@@ -623,7 +624,7 @@ gst_mcvscenesrc_unlock_stop (GstBaseSrc * src)
 static gboolean
 gst_mcvscenesrc_query (GstBaseSrc * src, GstQuery * query)
 {
-  GstMcvSceneSrc *self = GST_MCVSCENESRC (src);
+  GstMcVolumeSceneSrc *self = GST_MCVSCENESRC (src);
   if (GST_QUERY_TYPE (query) == GST_QUERY_LATENCY) {
     GST_OBJECT_LOCK (self);
     const bool have = self->state->frame != nullptr;
@@ -644,7 +645,7 @@ gst_mcvscenesrc_query (GstBaseSrc * src, GstQuery * query)
 static void
 gst_mcvscenesrc_finalize (GObject * object)
 {
-  GstMcvSceneSrc *self = GST_MCVSCENESRC (object);
+  GstMcVolumeSceneSrc *self = GST_MCVSCENESRC (object);
   gst_clear_buffer (&self->state->frame);
   delete self->state;
   delete self->settings;
@@ -652,7 +653,7 @@ gst_mcvscenesrc_finalize (GObject * object)
 }
 
 static void
-gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
+gst_mcvscenesrc_class_init (GstMcVolumeSceneSrcClass * klass)
 {
   GObjectClass *gobject_class = G_OBJECT_CLASS (klass);
   GstElementClass *element_class = GST_ELEMENT_CLASS (klass);
@@ -664,7 +665,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
   gobject_class->finalize = gst_mcvscenesrc_finalize;
 
   /**
-   * GstMcvSceneSrc:calibration:
+   * GstMcVolumeSceneSrc:calibration:
    *
    * A one-camera calibration file (the keys of docs/CALIBRATION.md): the
    * camera rendered, its image size and its lens distortion. Takes precedence
@@ -676,7 +677,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
           NULL, MCV_PARAM_RW_READY),
       &Settings::calibration);
   /**
-   * GstMcvSceneSrc:rig:
+   * GstMcVolumeSceneSrc:rig:
    *
    * A rig calibration file; the camera rendered is its `camera_N` for
    * N = `camera`.
@@ -687,7 +688,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
           NULL, MCV_PARAM_RW_READY),
       &Settings::rig);
   /**
-   * GstMcvSceneSrc:camera:
+   * GstMcVolumeSceneSrc:camera:
    *
    * Index of the camera rendered, in `rig` or, without one, in the
    * built-in default rig (0 top, 1 east, 2 north, 3 west, 4 south). An index
@@ -699,7 +700,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
           "3 west, 4 south)", 0, G_MAXINT, DEFAULT_CAMERA, MCV_PARAM_RW_READY),
       &Settings::camera);
   /**
-   * GstMcvSceneSrc:shape:
+   * GstMcVolumeSceneSrc:shape:
    *
    * The solid rendered: `sphere` (`radius`), `ellipsoid` (`semi-axes`),
    * `superquadric` (`semi-axes` and `exponents`) or `mesh` (the file `mesh`).
@@ -710,7 +711,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
           gst_mcvscenesrc_shape_get_type (), DEFAULT_SHAPE, MCV_PARAM_RW_READY),
       &Settings::shape);
   /**
-   * GstMcvSceneSrc:radius:
+   * GstMcVolumeSceneSrc:radius:
    *
    * With shape=sphere: the radius in millimetres.
    */
@@ -719,7 +720,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
           0.001, 10000, DEFAULT_RADIUS, MCV_PARAM_RW_READY),
       &Settings::radius);
   /**
-   * GstMcvSceneSrc:semi-axes:
+   * GstMcVolumeSceneSrc:semi-axes:
    *
    * With shape=ellipsoid or superquadric: the semi-axes a, b, c in
    * millimetres along the object's own x, y and z axes. Three numbers;
@@ -731,7 +732,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
           g_param_spec_double ("semi-axis", "Semi-axis", "mm", 0.001, 10000, 30,
               MCV_PARAM_RW), MCV_PARAM_RW_READY));
   /**
-   * GstMcvSceneSrc:exponents:
+   * GstMcVolumeSceneSrc:exponents:
    *
    * With shape=superquadric: the exponents e1 and e2 (0.02 to 4). 1, 1 is
    * the ellipsoid; smaller values square the solid off towards a box.
@@ -743,7 +744,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
           g_param_spec_double ("exponent", "Exponent", "Superquadric exponent", 0.02, 4, 1,
               MCV_PARAM_RW), MCV_PARAM_RW_READY));
   /**
-   * GstMcvSceneSrc:mesh:
+   * GstMcVolumeSceneSrc:mesh:
    *
    * With shape=mesh: a closed triangle mesh, OBJ or ASCII or binary STL,
    * in millimetres. Read once when the element starts; a file that cannot be
@@ -755,7 +756,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
           NULL, MCV_PARAM_RW_READY),
       &Settings::mesh);
   /**
-   * GstMcvSceneSrc:position:
+   * GstMcVolumeSceneSrc:position:
    *
    * World position x, y, z in millimetres of the object's origin. Empty
    * (the default): the object rests on the belt, its lowest point at z = 0,
@@ -768,7 +769,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
           g_param_spec_double ("coordinate", "Coordinate", "mm", -G_MAXDOUBLE, G_MAXDOUBLE, 0,
               MCV_PARAM_RW), MCV_PARAM_RW_READY));
   /**
-   * GstMcvSceneSrc:orientation:
+   * GstMcVolumeSceneSrc:orientation:
    *
    * The object's turn: yaw, roll and pitch in degrees, R = Rz(yaw)
    * Rx(roll) Ry(pitch).
@@ -779,7 +780,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
           g_param_spec_double ("angle", "Angle", "degrees", -G_MAXDOUBLE, G_MAXDOUBLE, 0,
               MCV_PARAM_RW), MCV_PARAM_RW_READY));
   /**
-   * GstMcvSceneSrc:style:
+   * GstMcVolumeSceneSrc:style:
    *
    * The look of the scene: `simple` (the paper's lab: black belt, bright
    * object) or `realistic` (a dark-grey belt with black beyond it, soft
@@ -791,7 +792,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
           gst_mcvscenesrc_style_get_type (), DEFAULT_STYLE, MCV_PARAM_RW_READY),
       &Settings::style);
   /**
-   * GstMcvSceneSrc:noise:
+   * GstMcVolumeSceneSrc:noise:
    *
    * Gaussian pixel noise added to the image: its standard deviation in
    * grey levels, drawn from `seed`.
@@ -802,16 +803,31 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
           0, 255, DEFAULT_NOISE, MCV_PARAM_RW_READY),
       &Settings::noise);
   /**
-   * GstMcvSceneSrc:blur:
+   * GstMcVolumeSceneSrc:blur-sigma:
    *
-   * Gaussian blur of the image, sigma in pixels; 0 = none.
+   * Gaussian blur of the image (a lens slightly out of focus), its sigma in
+   * pixels; 0 = none. Not a kernel size, as silhouettesegment's `blur` is.
    */
   props ().Add (gobject_class,
-      g_param_spec_double ("blur", "Blur", "Gaussian blur, sigma in pixels (0 = none)",
-          0, 100, DEFAULT_BLUR, MCV_PARAM_RW_READY),
-      &Settings::blur);
+      g_param_spec_double ("blur-sigma", "Blur sigma",
+          "Gaussian blur of the image, sigma in pixels (0 = none)",
+          0, 100, DEFAULT_BLUR_SIGMA, MCV_PARAM_RW_READY),
+      &Settings::blur_sigma);
   /**
-   * GstMcvSceneSrc:supersample:
+   * GstMcVolumeSceneSrc:blur:
+   *
+   * Deprecated: use `blur-sigma`. The old name of `blur-sigma` (a sigma in
+   * pixels, where silhouettesegment's `blur` is a kernel size); setting it
+   * sets `blur-sigma`, reading it reads `blur-sigma`.
+   */
+  props ().Add (gobject_class,
+      g_param_spec_double ("blur", "Blur (deprecated)",
+          "Deprecated: use blur-sigma. Gaussian blur of the image, sigma in pixels (0 = none)",
+          0, 100, DEFAULT_BLUR_SIGMA,
+          (GParamFlags) (MCV_PARAM_RW_READY | G_PARAM_DEPRECATED)),
+      &Settings::blur_sigma);
+  /**
+   * GstMcVolumeSceneSrc:supersample:
    *
    * Rays per pixel side: above 1 the edges are anti-aliased, as a real
    * lens renders them.
@@ -822,7 +838,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
           1, 16, DEFAULT_SUPERSAMPLE, MCV_PARAM_RW_READY),
       &Settings::supersample);
   /**
-   * GstMcvSceneSrc:seed:
+   * GstMcVolumeSceneSrc:seed:
    *
    * Seed of the pixel noise: the same seed gives the same images.
    */
@@ -831,7 +847,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
           0, G_MAXUINT64, DEFAULT_SEED, MCV_PARAM_RW_READY),
       &Settings::seed);
   /**
-   * GstMcvSceneSrc:output:
+   * GstMcVolumeSceneSrc:output:
    *
    * What is rendered: `image` (the camera's image), `mask` (the exact
    * silhouette, 255 where the ray through the pixel centre hits the object)
@@ -842,7 +858,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
           gst_mcvscenesrc_output_get_type (), DEFAULT_OUTPUT, MCV_PARAM_RW_READY),
       &Settings::output);
   /**
-   * GstMcvSceneSrc:belt-speed:
+   * GstMcVolumeSceneSrc:belt-speed:
    *
    * Speed of the belt along +x in mm/s. 0: the scene is rendered once and
    * pushed for every buffer. Otherwise each frame is rendered with the objects
@@ -855,7 +871,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
           -10000, 10000, 0, MCV_PARAM_RW_READY),
       &Settings::belt_speed);
   /**
-   * GstMcvSceneSrc:count:
+   * GstMcVolumeSceneSrc:count:
    *
    * Number of objects, one behind the other along the belt (-x), `spacing`
    * apart.
@@ -866,7 +882,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
           1, 100, 1, MCV_PARAM_RW_READY),
       &Settings::count);
   /**
-   * GstMcvSceneSrc:spacing:
+   * GstMcVolumeSceneSrc:spacing:
    *
    * Distance in millimetres between consecutive objects' origins along the
    * belt.
@@ -877,7 +893,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
           MCV_PARAM_RW_READY),
       &Settings::spacing);
   /**
-   * GstMcvSceneSrc:is-live:
+   * GstMcVolumeSceneSrc:is-live:
    *
    * Act as a live source: frames are produced in real time against the
    * clock, the first at the next multiple of the frame duration in running
@@ -892,7 +908,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
   gst_element_class_set_static_metadata (element_class, "Synthetic scene source",
       "Source/Video",
       "Renders one calibrated camera's view of a synthetic object of known volume on the belt",
-      "gst-mcvolume");
+      "gst-mcvolume developers");
 
   basesrc_class->start = GST_DEBUG_FUNCPTR (gst_mcvscenesrc_start);
   basesrc_class->stop = GST_DEBUG_FUNCPTR (gst_mcvscenesrc_stop);
@@ -910,7 +926,7 @@ gst_mcvscenesrc_class_init (GstMcvSceneSrcClass * klass)
 }
 
 static void
-gst_mcvscenesrc_init (GstMcvSceneSrc * self)
+gst_mcvscenesrc_init (GstMcVolumeSceneSrc * self)
 {
   self->settings = new Settings ();
   self->state = new State ();

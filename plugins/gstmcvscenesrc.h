@@ -12,7 +12,7 @@
 G_BEGIN_DECLS
 
 #define GST_TYPE_MCVSCENESRC (gst_mcvscenesrc_get_type ())
-G_DECLARE_FINAL_TYPE (GstMcvSceneSrc, gst_mcvscenesrc, GST, MCVSCENESRC, GstPushSrc)
+G_DECLARE_FINAL_TYPE (GstMcVolumeSceneSrc, gst_mcvscenesrc, GST, MCVSCENESRC, GstPushSrc)
 
 typedef enum
 {
@@ -20,20 +20,20 @@ typedef enum
   GST_MCVSCENESRC_SHAPE_ELLIPSOID,
   GST_MCVSCENESRC_SHAPE_SUPERQUADRIC,
   GST_MCVSCENESRC_SHAPE_MESH,
-} GstMcvSceneSrcShape;
+} GstMcVolumeSceneSrcShape;
 
 typedef enum
 {
   GST_MCVSCENESRC_STYLE_SIMPLE,
   GST_MCVSCENESRC_STYLE_REALISTIC,
-} GstMcvSceneSrcStyle;
+} GstMcVolumeSceneSrcStyle;
 
 typedef enum
 {
   GST_MCVSCENESRC_OUTPUT_IMAGE,
   GST_MCVSCENESRC_OUTPUT_MASK,
   GST_MCVSCENESRC_OUTPUT_BACKGROUND,
-} GstMcvSceneSrcOutput;
+} GstMcVolumeSceneSrcOutput;
 
 GType gst_mcvscenesrc_shape_get_type (void);
 GType gst_mcvscenesrc_style_get_type (void);

@@ -100,7 +100,7 @@ GST_DEBUG_CATEGORY_STATIC (gst_silhouettesegment_debug);
  * kept apart; transform_frame snapshots the settings once per frame. */
 struct SilhouetteSettings
 {
-  GstSilhouetteSegmentMethod method = DEFAULT_METHOD;
+  GstMcVolumeSilhouetteSegmentMethod method = DEFAULT_METHOD;
   gdouble threshold = DEFAULT_THRESHOLD;
   gint blur = DEFAULT_BLUR;
   gint open = DEFAULT_OPEN;
@@ -123,7 +123,7 @@ props (void)
   return table;
 }
 
-struct _GstSilhouetteSegment
+struct _GstMcVolumeSilhouetteSegment
 {
   GstVideoFilter parent;
 
@@ -143,11 +143,11 @@ gst_silhouette_segment_method_get_type (void)
     {GST_SILHOUETTE_SEGMENT_METHOD_FIXED, "The threshold property", "fixed"},
     {0, NULL, NULL},
   };
-  return mcv_enum_type_once (&type, "GstSilhouetteSegmentMethod", values);
+  return mcv_enum_type_once (&type, "GstMcVolumeSilhouetteSegmentMethod", values);
 }
 
 #define gst_silhouettesegment_parent_class parent_class
-G_DEFINE_TYPE_WITH_CODE (GstSilhouetteSegment, gst_silhouettesegment, GST_TYPE_VIDEO_FILTER,
+G_DEFINE_TYPE_WITH_CODE (GstMcVolumeSilhouetteSegment, gst_silhouettesegment, GST_TYPE_VIDEO_FILTER,
     GST_DEBUG_CATEGORY_INIT (gst_silhouettesegment_debug, "silhouettesegment", 0,
         "silhouette segmentation"));
 GST_ELEMENT_REGISTER_DEFINE (silhouettesegment, "silhouettesegment", GST_RANK_NONE,
@@ -180,7 +180,7 @@ gst_silhouettesegment_get_property (GObject * object, guint prop_id,
 static gboolean
 gst_silhouettesegment_start (GstBaseTransform * trans)
 {
-  GstSilhouetteSegment *self = GST_SILHOUETTESEGMENT (trans);
+  GstMcVolumeSilhouetteSegment *self = GST_SILHOUETTESEGMENT (trans);
 
   GST_OBJECT_LOCK (self);
   const std::string path = self->settings->background;
@@ -218,7 +218,7 @@ gst_silhouettesegment_start (GstBaseTransform * trans)
 static gboolean
 gst_silhouettesegment_stop (GstBaseTransform * trans)
 {
-  GstSilhouetteSegment *self = GST_SILHOUETTESEGMENT (trans);
+  GstMcVolumeSilhouetteSegment *self = GST_SILHOUETTESEGMENT (trans);
   self->segmenter->ClearBackground ();
   self->loaded_background->clear ();
   return TRUE;
@@ -345,7 +345,7 @@ static gboolean
 gst_silhouettesegment_set_info (GstVideoFilter * filter, GstCaps * incaps,
     GstVideoInfo * in_info, GstCaps * outcaps, GstVideoInfo * out_info)
 {
-  GstSilhouetteSegment *self = GST_SILHOUETTESEGMENT (filter);
+  GstMcVolumeSilhouetteSegment *self = GST_SILHOUETTESEGMENT (filter);
   mcv::PixelFormat format;
 
   if (!mcv::PixelFormatFromString (GST_VIDEO_INFO_NAME (in_info), &format)) {
@@ -411,7 +411,7 @@ static GstFlowReturn
 gst_silhouettesegment_transform_frame (GstVideoFilter * filter, GstVideoFrame * inframe,
     GstVideoFrame * outframe)
 {
-  GstSilhouetteSegment *self = GST_SILHOUETTESEGMENT (filter);
+  GstMcVolumeSilhouetteSegment *self = GST_SILHOUETTESEGMENT (filter);
 
   GST_OBJECT_LOCK (self);
   const SilhouetteSettings s = *self->settings;
@@ -470,7 +470,7 @@ gst_silhouettesegment_transform_frame (GstVideoFilter * filter, GstVideoFrame * 
 static void
 gst_silhouettesegment_finalize (GObject * object)
 {
-  GstSilhouetteSegment *self = GST_SILHOUETTESEGMENT (object);
+  GstMcVolumeSilhouetteSegment *self = GST_SILHOUETTESEGMENT (object);
   delete self->settings;
   delete self->segmenter;
   delete self->loaded_background;
@@ -478,7 +478,7 @@ gst_silhouettesegment_finalize (GObject * object)
 }
 
 static void
-gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
+gst_silhouettesegment_class_init (GstMcVolumeSilhouetteSegmentClass * klass)
 {
   GObjectClass *gobject_class = G_OBJECT_CLASS (klass);
   GstElementClass *element_class = GST_ELEMENT_CLASS (klass);
@@ -490,7 +490,7 @@ gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
   gobject_class->finalize = gst_silhouettesegment_finalize;
 
   /**
-   * GstSilhouetteSegment:method:
+   * GstMcVolumeSilhouetteSegment:method:
    *
    * How the global threshold is chosen, per frame: `iterative` (the
    * isodata threshold, the paper's), `otsu`, or `fixed` (the `threshold`
@@ -501,7 +501,7 @@ gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
           GST_TYPE_SILHOUETTE_SEGMENT_METHOD, DEFAULT_METHOD, MCV_PARAM_RW_PLAYING),
       &SilhouetteSettings::method);
   /**
-   * GstSilhouetteSegment:threshold:
+   * GstMcVolumeSilhouetteSegment:threshold:
    *
    * With method=fixed: the grey level (or, with a background, the level of
    * the difference image) above which a pixel is object.
@@ -512,7 +512,7 @@ gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
           "(pixels above it are object)", 0.0, 255.0, DEFAULT_THRESHOLD, MCV_PARAM_RW_PLAYING),
       &SilhouetteSettings::threshold);
   /**
-   * GstSilhouetteSegment:blur:
+   * GstMcVolumeSilhouetteSegment:blur:
    *
    * Size in pixels of the Gaussian kernel applied before the threshold; 0
    * turns it off, even sizes are rounded up to the next odd one.
@@ -522,7 +522,7 @@ gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
           0, MAX_KERNEL, DEFAULT_BLUR, MCV_PARAM_RW_PLAYING),
       &SilhouetteSettings::blur);
   /**
-   * GstSilhouetteSegment:open:
+   * GstMcVolumeSilhouetteSegment:open:
    *
    * Size in pixels of the elliptical opening applied to the mask: removes
    * specks smaller than the kernel. 0 turns it off.
@@ -533,7 +533,7 @@ gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
           0, MAX_KERNEL, DEFAULT_OPEN, MCV_PARAM_RW_PLAYING),
       &SilhouetteSettings::open);
   /**
-   * GstSilhouetteSegment:close:
+   * GstMcVolumeSilhouetteSegment:close:
    *
    * Size in pixels of the elliptical closing applied after the opening:
    * fills pinholes and cracks narrower than the kernel. 0 turns it off.
@@ -544,7 +544,7 @@ gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
           0, MAX_KERNEL, DEFAULT_CLOSE, MCV_PARAM_RW_PLAYING),
       &SilhouetteSettings::close);
   /**
-   * GstSilhouetteSegment:keep-largest:
+   * GstMcVolumeSilhouetteSegment:keep-largest:
    *
    * Keep only the largest connected silhouette of each frame (one object
    * in view; crumbs and reflections elsewhere are dropped).
@@ -554,7 +554,7 @@ gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
           "Keep only the largest connected silhouette", FALSE, MCV_PARAM_RW_PLAYING),
       &SilhouetteSettings::keep_largest);
   /**
-   * GstSilhouetteSegment:fill-holes:
+   * GstMcVolumeSilhouetteSegment:fill-holes:
    *
    * Fill the regions of belt that the silhouette encloses, so that the mask
    * has no holes.
@@ -564,7 +564,7 @@ gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
           "Fill belt regions enclosed by the silhouette", FALSE, MCV_PARAM_RW_PLAYING),
       &SilhouetteSettings::fill_holes);
   /**
-   * GstSilhouetteSegment:invert:
+   * GstMcVolumeSilhouetteSegment:invert:
    *
    * The object is darker than the belt: the grey threshold keeps the
    * pixels below it, and with a background on GRAY8 input a darkening counts
@@ -578,7 +578,7 @@ gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
           FALSE, MCV_PARAM_RW_PLAYING),
       &SilhouetteSettings::invert);
   /**
-   * GstSilhouetteSegment:noise-factor:
+   * GstMcVolumeSilhouetteSegment:noise-factor:
    *
    * With a background: pixels whose difference exceeds this many times
    * the measured noise, and that connect to confident object pixels, join the
@@ -590,7 +590,7 @@ gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
           1.0, 100.0, DEFAULT_NOISE_FACTOR, MCV_PARAM_RW_PLAYING),
       &SilhouetteSettings::noise_factor);
   /**
-   * GstSilhouetteSegment:background:
+   * GstMcVolumeSilhouetteSegment:background:
    *
    * An image of the empty belt from this camera (any format OpenCV
    * reads), the size of the frames. When set, the threshold applies to the
@@ -603,7 +603,7 @@ gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
           "applies to the shadow-aware difference against it", NULL, MCV_PARAM_RW_READY),
       &SilhouetteSettings::background);
   /**
-   * GstSilhouetteSegment:learn-background:
+   * GstMcVolumeSilhouetteSegment:learn-background:
    *
    * Average the first N frames as the empty-belt reference (start with
    * the belt empty); their masks are empty and flagged `learning`. Once
@@ -615,7 +615,7 @@ gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
           "replaces background= once learned)", 0, G_MAXINT, 0, MCV_PARAM_RW_READY),
       &SilhouetteSettings::learn_background);
   /**
-   * GstSilhouetteSegment:soft-edges:
+   * GstMcVolumeSilhouetteSegment:soft-edges:
    *
    * With a background: the pixels along the outline carry the object's
    * coverage 0..255 from the anti-aliased edge (>= 128 are exactly the hard
@@ -633,7 +633,7 @@ gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
   gst_element_class_set_static_metadata (element_class, "Silhouette segmentation",
       "Filter/Analyzer/Video",
       "Segments the object on the belt into a GRAY8 silhouette mask, by a global threshold "
-      "or a shadow-aware difference against the empty belt", "gst-mcvolume");
+      "or a shadow-aware difference against the empty belt", "gst-mcvolume developers");
   gst_element_class_add_static_pad_template (element_class, &sink_template);
   gst_element_class_add_static_pad_template (element_class, &src_template);
 
@@ -649,7 +649,7 @@ gst_silhouettesegment_class_init (GstSilhouetteSegmentClass * klass)
 }
 
 static void
-gst_silhouettesegment_init (GstSilhouetteSegment * self)
+gst_silhouettesegment_init (GstMcVolumeSilhouetteSegment * self)
 {
   self->settings = new SilhouetteSettings ();
   self->segmenter = new mcv::Segmenter ();

@@ -11,7 +11,7 @@
 G_BEGIN_DECLS
 
 /**
- * GstSilhouetteSegmentMethod:
+ * GstMcVolumeSilhouetteSegmentMethod:
  * @GST_SILHOUETTE_SEGMENT_METHOD_ITERATIVE: Gonzalez & Woods' iterative
  *   (isodata) threshold, the paper's
  * @GST_SILHOUETTE_SEGMENT_METHOD_OTSU: Otsu's threshold
@@ -24,13 +24,13 @@ typedef enum
   GST_SILHOUETTE_SEGMENT_METHOD_ITERATIVE = 0,
   GST_SILHOUETTE_SEGMENT_METHOD_OTSU = 1,
   GST_SILHOUETTE_SEGMENT_METHOD_FIXED = 2,
-} GstSilhouetteSegmentMethod;
+} GstMcVolumeSilhouetteSegmentMethod;
 
 #define GST_TYPE_SILHOUETTE_SEGMENT_METHOD (gst_silhouette_segment_method_get_type ())
 GType gst_silhouette_segment_method_get_type (void);
 
 #define GST_TYPE_SILHOUETTESEGMENT (gst_silhouettesegment_get_type ())
-G_DECLARE_FINAL_TYPE (GstSilhouetteSegment, gst_silhouettesegment, GST, SILHOUETTESEGMENT, GstVideoFilter)
+G_DECLARE_FINAL_TYPE (GstMcVolumeSilhouetteSegment, gst_silhouettesegment, GST, SILHOUETTESEGMENT, GstVideoFilter)
 
 GST_ELEMENT_REGISTER_DECLARE (silhouettesegment);
 

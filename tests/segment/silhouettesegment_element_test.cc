@@ -375,7 +375,7 @@ TEST_F(SilhouetteSegmentTest, PropertiesRoundTrip) {
   // The enum is a documented plugin API type with the nicks users type.
   GParamSpec* spec = g_object_class_find_property(G_OBJECT_GET_CLASS(e), "method");
   ASSERT_NE(spec, nullptr);
-  EXPECT_STREQ(g_type_name(spec->value_type), "GstSilhouetteSegmentMethod");
+  EXPECT_STREQ(g_type_name(spec->value_type), "GstMcVolumeSilhouetteSegmentMethod");
   EXPECT_TRUE(gst_type_is_plugin_api(spec->value_type, nullptr));
   GEnumClass* klass = static_cast<GEnumClass*>(g_type_class_ref(spec->value_type));
   EXPECT_NE(g_enum_get_value_by_nick(klass, "iterative"), nullptr);
