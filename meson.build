@@ -25,6 +25,8 @@ opencv_dep = dependency('opencv4', version : '>= 4.6')
 eigen_dep = dependency('eigen3', version : '>= 3.4')
 thread_dep = dependency('threads')
 gtest_dep = dependency('gtest', main : true, required : get_option('tests'))
+mosquitto_dep = dependency('libmosquitto', version : '>= 2.0')
+sqlite_dep = dependency('sqlite3', version : '>= 3.31')
 
 # By default the plugin goes where GStreamer looks without any environment
 # variable (its own plugin folder, from pkg-config).

@@ -16,3 +16,4 @@ mcv_lib = static_library('mcv', mcv_lib_sources,
 mcv_dep = declare_dependency(link_with : mcv_lib,
   include_directories : lib_inc,
   dependencies : [opencv_dep, eigen_dep, thread_dep])
+subdir('plant')

@@ -30,6 +30,7 @@ subdir('examples')
 subdir('report')
 subdir('fuzz')
 subdir('golden')
+subdir('plant')
 
 # The layout of the C++ sources outside plugins/ (.clang-format; plugins/
 # keeps GStreamer's element style).
