@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: LGPL-2.1-or-later
 // Copyright (C) 2026 gst-mcvolume developers
 /* gst-mcvolume: volume of irregularly shaped food products from five
- * calibrated cameras by the Monte Carlo method. One plugin, three elements. */
+ * calibrated cameras by the Monte Carlo method. One plugin, four elements. */
 #ifdef HAVE_CONFIG_H
 #include "config.h"
 #endif
@@ -9,6 +9,7 @@
 #include <gst/gst.h>
 
 #include "gstmcvolume.h"
+#include "gstmcvmqttsink.h"
 #include "gstmcvscenesrc.h"
 #include "gstsilhouettesegment.h"
 
@@ -19,6 +20,7 @@ plugin_init (GstPlugin * plugin)
   ok |= GST_ELEMENT_REGISTER (silhouettesegment, plugin);
   ok |= GST_ELEMENT_REGISTER (mcvolume, plugin);
   ok |= GST_ELEMENT_REGISTER (mcvscenesrc, plugin);
+  ok |= GST_ELEMENT_REGISTER (mcvmqttsink, plugin);
   return ok;
 }
 
