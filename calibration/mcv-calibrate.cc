@@ -14,6 +14,7 @@
 #include "calib/calibrate.h"
 #include "calib/chessboard.h"
 #include "core/calibration.h"
+#include "tool.h"
 
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -38,31 +39,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-const char kUsage[] =
-    "usage:\n"
-    "  mcv-calibrate --board COLSxROWS --square MM --intrinsics GLOB [--intrinsics GLOB ...]\n"
-    "                --extrinsic BELT_IMAGE --output CAMERA.yml [options]\n"
-    "  mcv-calibrate --board COLSxROWS --square MM --rig CAPTURES_DIR --output OUT_DIR [options]\n"
-    "\n"
-    "  --board COLSxROWS    inner corners of the chessboard, one count odd, one even (e.g. 9x6)\n"
-    "  --square MM          square size in millimetres\n"
-    "  --intrinsics GLOB    hand-held board images (quote the pattern; may repeat)\n"
-    "  --extrinsic FILE     the board lying flat on the belt: defines the world frame\n"
-    "  --output PATH        one-camera YAML, or in rig mode the folder for rig.yml and camN.yml\n"
-    "  --rig DIR            calibrate every camera folder in DIR: camN/ (board images, and\n"
-    "                       belt.png), or the dev layout camN_name/ with flat/camN_name.png\n"
-    "  --annotate DIR       write images with the detected corners and the world axes\n"
-    "                       (x red, y green, z blue) drawn on the belt\n"
-    "  --distortion MODEL   none | radial | standard (k1 k2 p1 p2 k3, default) | rational\n"
-    "  --min-images N       fewest usable board images (default 6)\n"
-    "  --outlier-ratio X    leave out views whose RMS is above X times the median (default 3)\n"
-    "  --outlier-floor PX   ... and above PX pixels (default 0.5)\n"
-    "  --quiet              print errors only\n"
-    "  --help\n";
-
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using mcv::tool::UsageError;
 
 struct Args {
   std::string board = "9x6";
@@ -79,62 +56,69 @@ struct Args {
   bool quiet = false;
 };
 
-double ParseNumber(const std::string& flag, const std::string& text) {
-  size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v))
-    throw UsageError(flag + " '" + text + "': not a number");
-  return v;
-}
-
 Args ParseArgs(int argc, char** argv) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw UsageError(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--help" || arg == "-h") {
-      std::cout << kUsage;
-      std::exit(0);
-    } else if (arg == "--board") {
-      a.board = value();
-    } else if (arg == "--square") {
-      a.square = value();
-    } else if (arg == "--intrinsics") {
-      a.intrinsics.push_back(value());
-    } else if (arg == "--extrinsic") {
-      a.extrinsic = value();
-    } else if (arg == "--output" || arg == "-o") {
-      a.output = value();
-    } else if (arg == "--rig") {
-      a.rig = value();
-    } else if (arg == "--annotate") {
-      a.annotate = value();
-    } else if (arg == "--distortion") {
-      a.distortion = value();
-    } else if (arg == "--min-images") {
-      const double v = ParseNumber(arg, value());
-      if (v < 3 || v != std::floor(v)) throw UsageError("--min-images: a whole number, at least 3");
-      a.min_images = static_cast<int>(v);
-    } else if (arg == "--outlier-ratio") {
-      a.outlier_ratio = ParseNumber(arg, value());
-      if (!(a.outlier_ratio > 1)) throw UsageError("--outlier-ratio: must be above 1");
-    } else if (arg == "--outlier-floor") {
-      a.outlier_floor = ParseNumber(arg, value());
-      if (!(a.outlier_floor >= 0)) throw UsageError("--outlier-floor: must not be negative");
-    } else if (arg == "--quiet" || arg == "-q") {
-      a.quiet = true;
-    } else {
-      throw UsageError("unknown argument '" + arg + "'");
-    }
-  }
+  mcv::tool::Options cli(
+      "mcv-calibrate",
+      {"--board COLSxROWS --square MM --intrinsics GLOB [--intrinsics GLOB ...]\n"
+       "                     --extrinsic BELT_IMAGE --output CAMERA.yml [OPTION...]",
+       "--board COLSxROWS --square MM --rig CAPTURES_DIR --output OUT_DIR [OPTION...]"},
+      "Calibrates one camera, or every camera of a rig, with Zhang's method: the intrinsics and "
+      "lens\ndistortion from hand-held chessboard images, the pose from one image of the board "
+      "lying flat on\nthe belt, which defines the world frame (x along the board's rows, y "
+      "across, z up; mm).",
+      "Reads the board images (any format OpenCV reads); with --rig, the camera folders of "
+      "CAPTURES_DIR:\ncamN/ (board images and belt.png) or camN_name/ with the belt view in "
+      "flat/camN_name.png.\nWrites CAMERA.yml, or with --rig OUT_DIR/camN.yml and OUT_DIR/rig.yml "
+      "(docs/CALIBRATION.md), and\nwith --annotate the images with the corners and world axes "
+      "drawn. Prints the progress on stderr\nand a summary per camera on stdout. Nothing is "
+      "written unless every camera calibrated.\n\nThe board is counted by inner corners, the "
+      "longer side first (9x6): given the other way (6x9) the\nworld frame's x runs along the "
+      "board's short side, turned by 90 degrees; mcv-calibrate warns.\n\nExit status: 0 on "
+      "success, 1 when calibration fails, 2 on a usage error.");
+  cli.Text("board", 0, "COLSxROWS",
+           "Inner corners of the chessboard, one count odd, one even, the longer side first "
+           "(default 9x6)",
+           &a.board)
+      .Text("square", 0, "MM", "Square size in millimetres (required)", &a.square)
+      .Texts("intrinsics", 0, "GLOB", "Hand-held board images (quote the pattern; may repeat)",
+             &a.intrinsics)
+      .Text("extrinsic", 0, "FILE", "The board lying flat on the belt: defines the world frame",
+            &a.extrinsic)
+      .Text("output", 'o', "PATH",
+            "One camera's YAML, or with --rig the folder for rig.yml and camN.yml", &a.output)
+      .Text("rig", 0, "DIR",
+            "Calibrate every camera folder in DIR: camN/ (board images and belt.png), or the "
+            "layout camN_name/ with flat/camN_name.png",
+            &a.rig)
+      .Text("annotate", 0, "DIR",
+            "Write images with the detected corners and the world axes (x red, y green, z blue) "
+            "drawn on the belt",
+            &a.annotate)
+      .Text("distortion", 0, "MODEL",
+            "none | radial | standard (k1 k2 p1 p2 k3, default) | rational", &a.distortion)
+      .Value(
+          "min-images", 0, "N", "Fewest usable board images (default 6, at least 3)",
+          [&](const std::string& o, const std::string& v) {
+            a.min_images = static_cast<int>(std::min<uint64_t>(mcv::tool::Count(o, v, 3), 1000000));
+          })
+      .Value("outlier-ratio", 0, "X",
+             "Leave out views whose RMS is above X times the median (default 3, above 1)",
+             [&](const std::string& o, const std::string& v) {
+               a.outlier_ratio = mcv::tool::Number(o, v);
+               if (!(a.outlier_ratio > 1)) throw UsageError(o + " " + v + ": must be above 1");
+             })
+      .Value("outlier-floor", 0, "PX", "... and above PX pixels (default 0.5)",
+             [&](const std::string& o, const std::string& v) {
+               a.outlier_floor = mcv::tool::Number(o, v);
+               if (!(a.outlier_floor >= 0))
+                 throw UsageError(o + " " + v + ": must not be negative");
+             })
+      .Flag("quiet", 'q', "No progress and no summary: errors and warnings only", &a.quiet);
+  const std::vector<std::string> operands = cli.Parse(argc, argv);
+  if (!operands.empty())
+    throw UsageError("unexpected argument '" + operands[0] +
+                     "' (quote --intrinsics patterns, or repeat --intrinsics for each)");
   if (a.square.empty()) throw UsageError("--square MM is required (the board's square size)");
   if (a.output.empty()) throw UsageError("--output is required");
   if (a.rig.empty()) {
@@ -278,7 +262,7 @@ void PrintSummary(const std::vector<mcv::CameraInputs>& inputs,
 }
 
 int Run(const Args& args) {
-  const double square = ParseNumber("--square", args.square);
+  const double square = mcv::tool::Number("--square", args.square);
   mcv::BoardSpec board;
   try {
     board = mcv::ParseBoardSize(args.board, square);
@@ -287,6 +271,14 @@ int Run(const Args& args) {
   }
   const std::string problem = board.Problem();
   if (!problem.empty()) throw UsageError(problem);
+  // The pattern looks the same transposed, so the images cannot tell 6x9
+  // from 9x6: only the order of the counts says which way x runs.
+  if (board.cols < board.rows)
+    std::cerr << "mcv-calibrate: warning: --board " << args.board
+              << " gives the shorter side first: "
+              << "the world frame's x axis will run along the board's short side (" << board.cols
+              << " inner corners), turned by 90 degrees from --board " << board.rows << "x"
+              << board.cols << "; count the longer side first unless that is meant\n";
   mcv::IntrinsicOptions options;
   try {
     options.model = mcv::ParseDistortionModel(args.distortion);
@@ -371,13 +363,5 @@ int Run(const Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return Run(ParseArgs(argc, argv));
-  } catch (const UsageError& e) {
-    std::cerr << "mcv-calibrate: " << e.what() << "\n\n" << kUsage;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "mcv-calibrate: error: " << e.what() << "\n";
-    return 1;
-  }
+  return mcv::tool::Main("mcv-calibrate", argc, argv, ParseArgs, Run);
 }

@@ -257,18 +257,34 @@ struct Options {
 
 using tool::UsageError;
 
-constexpr char kUsage[] = "usage: mcv-accuracy --out DIR [--dev DATA_DIR] [--runs N] [--quick]\n";
-
 Options ParseArgs(int argc, char** argv) {
   Options opt;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc) opt.out_dir = argv[++i];
-    else if (a == "--dev" && i + 1 < argc) opt.dev_dir = argv[++i];
-    else if (a == "--runs" && i + 1 < argc) opt.runs = std::atoi(argv[++i]);
-    else if (a == "--quick") opt.quick = true;
-    else throw UsageError("");
-  }
+  tool::Options cli(
+      "mcv-accuracy", {"--out DIR [--dev DATA_DIR] [--runs N] [--quick]"},
+      "Computes every figure of the accuracy report (docs/ACCURACY.md): the paper's Table 3 on "
+      "exact synthetic\nsilhouettes of its ball, the shapes, the samplers and bounds, carving, "
+      "and the development renders.",
+      "Writes DIR/ACCURACY.md and DIR/*.dat (the plots' data; scripts/accuracy-report.sh runs "
+      "this program\nand turns them into docs/images/accuracy-*.png with gnuplot). Progress goes "
+      "to stderr.\nExit status: 0 on success, 1 when a figure cannot be computed, 2 on a usage "
+      "error.");
+  cli.Text("out", 0, "DIR", "Folder for ACCURACY.md and the .dat files (default: .)", &opt.out_dir)
+      .Text("dev", 0, "DATA_DIR",
+            "The development renders (ground_truth.json, static/, calib/); without it, "
+            "their section says they were not found",
+            &opt.dev_dir)
+      .Value("runs", 0, "N",
+             "Runs behind each scatter figure (Table 3's rows, the shapes' Sobol' column; default "
+             "100)",
+             [&](const std::string& o, const std::string& v) {
+               opt.runs = static_cast<int>(tool::Count(o, v, 1));
+             })
+      .Flag("quick", 0,
+            "Six shapes without the classes, fewer carving and adaptive runs: a quick look, not "
+            "the report's figures",
+            &opt.quick);
+  const std::vector<std::string> operands = cli.Parse(argc, argv);
+  if (!operands.empty()) throw UsageError("unexpected argument '" + operands[0] + "'");
   return opt;
 }
 
@@ -1023,6 +1039,4 @@ int Run(const Options& opt) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  return tool::Main("mcv-accuracy", kUsage, argc, argv, ParseArgs, Run);
-}
+int main(int argc, char** argv) { return tool::Main("mcv-accuracy", argc, argv, ParseArgs, Run); }

@@ -458,48 +458,51 @@ struct Options {
   bool board_spec = false;
 };
 
-constexpr char kUsage[] =
-    "usage: mcv-dev-report --dev DATA_DIR [--calib RIG.yml] [--points N] [--seed S] "
-    "[--scene ID]...\n"
-    "                      [--md FILE] [--json FILE] [--segmented-masks DIR] [--save-masks DIR]\n"
-    "                      [--images DIR]\n"
-    "       mcv-dev-report --dev DATA_DIR --board-spec\n";
-
 Options ParseArgs(int argc, char** argv) {
   Options opt;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw UsageError(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--dev") opt.dev = value();
-    else if (a == "--calib") opt.calib = value();
-    else if (a == "--md") opt.md_path = value();
-    else if (a == "--json") opt.json_path = value();
-    else if (a == "--scene") opt.only.push_back(value());
-    else if (a == "--segmented-masks") opt.seg_dir = value();
-    else if (a == "--save-masks") opt.save_dir = value();
-    else if (a == "--images") opt.image_dir = value();
-    else if (a == "--board-spec") opt.board_spec = true;
-    else if (a == "--points" || a == "--seed") {
-      const std::string s = value();
-      size_t used = 0;
-      unsigned long long x = 0;
-      try {
-        x = std::stoull(s, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != s.size() || s.empty() || s[0] == '-')
-        throw UsageError(a + " " + s + ": not a whole number");
-      (a == "--points" ? opt.points : opt.seed) = x;
-    } else {
-      throw UsageError("unknown argument '" + a + "'");
-    }
-  }
+  tool::Options cli(
+      "mcv-dev-report",
+      {"--dev DATA_DIR [--calib RIG.yml] [--points N] [--seed S] [--scene ID]... [--md FILE]\n"
+       "                      [--json FILE] [--segmented-masks DIR] [--save-masks DIR] [--images "
+       "DIR]",
+       "--dev DATA_DIR --board-spec"},
+      "The accuracy report on the development renders with per-view diagnostics: every scene's "
+      "views segmented\n(lib's Segmenter with the empty-belt references, and the paper's "
+      "pipeline), compared with the true masks\n(IoU, boundary distance, area error), and "
+      "measured with the true masks, the segmented masks and each\nview swapped in alone, with "
+      "the true cameras and, given --calib, the project's own calibration.",
+      "Reads DATA_DIR/ground_truth.json, its images and masks, DATA_DIR/gt_cameras.yml and "
+      "the --calib rig.\nWrites the Markdown body (--md, else stdout), the figures as JSON "
+      "(--json), masks and images\nwhere asked; scripts/dev-report.sh runs it for "
+      "docs/ACCURACY-DEV.md. --board-spec prints the\ncalibration board of the data, "
+      "\"COLSxROWS SQUARE_MM\", and nothing else.\nExit status: 0 on success, 1 when the data "
+      "cannot be read or measured, 2 on a usage error or\na --scene that is not in the data.");
+  auto whole = [](uint64_t* out, uint64_t min) {
+    return
+        [out, min](const std::string& o, const std::string& v) { *out = tool::Count(o, v, min); };
+  };
+  cli.Text("dev", 0, "DATA_DIR", "The development renders (required)", &opt.dev)
+      .Text("calib", 0, "RIG.yml",
+            "Also measure with this calibration (mcv-calibrate --rig's rig.yml)", &opt.calib)
+      .Value("points", 0, "N", "Points per volume estimate, at least 1024 (default 4194304)",
+             whole(&opt.points, 1024))
+      .Value("seed", 0, "S", "Seed of the estimator's points (default 20261214)",
+             whole(&opt.seed, 0))
+      .Texts("scene", 0, "ID", "Only this scene of ground_truth.json (may repeat; default all)",
+             &opt.only)
+      .Text("md", 0, "FILE", "Write the Markdown body to FILE instead of stdout", &opt.md_path)
+      .Text("json", 0, "FILE", "Write every figure as JSON to FILE", &opt.json_path)
+      .Text("segmented-masks", 0, "DIR",
+            "Read the segmented masks from DIR/<scene>/<true mask's name> instead of segmenting",
+            &opt.seg_dir)
+      .Text("save-masks", 0, "DIR", "Write the segmented masks in that layout", &opt.save_dir)
+      .Text("images", 0, "DIR", "Write DIR/dev-<scene>.png: each view's mask differences",
+            &opt.image_dir)
+      .Flag("board-spec", 0, "Print the data's chessboard, \"COLSxROWS SQUARE_MM\", and exit",
+            &opt.board_spec);
+  const std::vector<std::string> operands = cli.Parse(argc, argv);
+  if (!operands.empty()) throw UsageError("unexpected argument '" + operands[0] + "'");
   if (opt.dev.empty()) throw UsageError("--dev DATA_DIR is required");
-  if (opt.points < 1024) throw UsageError("--points must be at least 1024");
   return opt;
 }
 
@@ -930,6 +933,4 @@ int Run(const Options& opt) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  return tool::Main("mcv-dev-report", kUsage, argc, argv, ParseArgs, Run);
-}
+int main(int argc, char** argv) { return tool::Main("mcv-dev-report", argc, argv, ParseArgs, Run); }

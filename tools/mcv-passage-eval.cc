@@ -471,39 +471,82 @@ std::vector<RenderCase> RenderCases() {
   return cases;
 }
 
-constexpr char kUsage[] =
-    "usage: mcv-passage-eval (--dev DIR | --render) [--masks exact|segmented] [--hard]\n"
-    "         [--only NAME] [--points N] [--max-outside M] [--blur SIGMA] [--rounds R]\n"
-    "         [--width 640|1280|both] [--per-set]\n";
-
 using tool::UsageError;
 
 Options ParseArgs(int argc, char** argv) {
   Options opt;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::runtime_error(a + " needs a value");
-      return argv[++i];
+  tool::Options cli(
+      "mcv-passage-eval",
+      {"(--dev DIR | --render) [--masks exact|segmented] [--hard] [--only NAME] [--points N]\n"
+       "                        [--max-outside M] [--blur SIGMA] [--rounds R] [--width "
+       "640|1280|both]\n"
+       "                        [--per-set] [--known-motion MM] [--diag]"},
+      "The passage hull (all the sets of one object's passage fused) against the exact volume, "
+      "object by\nobject, on moving-belt sequences: the development sequence (--dev) and renders "
+      "of our own (--render).\nEach object is separated, measured per set, tracked with "
+      "combine=passage and printed as one row.",
+      "Reads DIR/seq/d1_ball_egg_egg (JPEG 640x480), its label masks, DIR/gt_cameras_seq.yml "
+      "and\nDIR/seq_ground_truth.json. Prints a Markdown table on stdout: exact volume, the "
+      "sets' median, the\npassage volume, their errors, sets and views used, the alignment "
+      "residual, the true alignment error\nwhere known, CPU time; then the mean absolute "
+      "passage error.\nExit status: 0 on success, 1 when the data cannot be read, 2 on a usage "
+      "error.");
+  auto integer = [](int* out, uint64_t min) {
+    return [out, min](const std::string& o, const std::string& v) {
+      const uint64_t n = tool::Count(o, v, min);
+      if (n > 1000000) throw UsageError(o + " " + v + ": too large");
+      *out = static_cast<int>(n);
     };
-    if (a == "--dev") opt.dev = next();
-    else if (a == "--render") opt.render = true;
-    else if (a == "--masks") opt.exact_masks = next() == "exact";
-    else if (a == "--hard") opt.soft_edges = false;
-    else if (a == "--only") opt.only = next();
-    else if (a == "--points") opt.points = std::stoull(next());
-    else if (a == "--max-outside") opt.passage.max_outside = std::stoi(next());
-    else if (a == "--blur") opt.passage.blur_sigma_px = std::stod(next());
-    else if (a == "--rounds") opt.passage.refine_rounds = std::stoi(next());
-    else if (a == "--width") opt.widths = next();
-    else if (a == "--per-set") opt.per_set = true;
-    else if (a == "--diag") opt.diag = true;
-    else if (a == "--known-motion") {  // mm per set (renders) along the belt
-      opt.passage.known_motion = true;
-      opt.passage.belt_velocity = cv::Vec3d(std::stod(next()), 0, 0);
-    } else throw UsageError("");
-  }
-  if (opt.dev.empty() && !opt.render) throw UsageError("");
+  };
+  bool hard = false;
+  cli.Text("dev", 0, "DIR", "The development data: measure its moving-belt sequence", &opt.dev)
+      .Flag("render", 0, "Measure renders of our own (shapes moving past the default rig)",
+            &opt.render)
+      .Value("masks", 0, "exact|segmented",
+             "The silhouettes: exact label masks / pixel centres (default), or the frames "
+             "through the real segmentation",
+             [&](const std::string& o, const std::string& v) {
+               if (v != "exact" && v != "segmented")
+                 throw UsageError(o + " '" + v + "': must be exact or segmented");
+               opt.exact_masks = v == "exact";
+             })
+      .Flag("hard", 0, "Segmented masks without soft edges (silhouettesegment soft-edges=false)",
+            &hard)
+      .Text("only", 0, "NAME", "Renders: only the cases whose name contains NAME", &opt.only)
+      .Value("points", 0, "N", "Points per set's estimate (default 100000)",
+             [&](const std::string& o, const std::string& v) { opt.points = tool::Count(o, v, 1); })
+      .Value("max-outside", 0, "M",
+             "Views that may see a point outside before it is carved (default 2)",
+             integer(&opt.passage.max_outside, 0))
+      .Value("blur", 0, "SIGMA",
+             "Gaussian sigma of the coverage maps, pixels (default 1; 0 = none)",
+             [&](const std::string& o, const std::string& v) {
+               opt.passage.blur_sigma_px = tool::Number(o, v);
+               if (opt.passage.blur_sigma_px < 0)
+                 throw UsageError(o + " " + v + ": must not be negative");
+             })
+      .Value("rounds", 0, "R", "Alignment refinement rounds (default 3; 0 = the uniform fit only)",
+             integer(&opt.passage.refine_rounds, 0))
+      .Value("width", 0, "640|1280|both", "Renders: the image width(s) (default both)",
+             [&](const std::string& o, const std::string& v) {
+               if (v != "640" && v != "1280" && v != "both")
+                 throw UsageError(o + " '" + v + "': must be 640, 1280 or both");
+               opt.widths = v;
+             })
+      .Flag("per-set", 0, "Print each set's displacement error", &opt.per_set)
+      .Value("known-motion", 0, "MM",
+             "Renders: the belt's motion is known, MM per set along x (not estimated)",
+             [&](const std::string& o, const std::string& v) {
+               opt.passage.known_motion = true;
+               opt.passage.belt_velocity = cv::Vec3d(tool::Number(o, v), 0, 0);
+             })
+      .Flag("diag", 0,
+            "Dev: print the segmentation's mean boundary offset per camera and object instead",
+            &opt.diag);
+  const std::vector<std::string> operands = cli.Parse(argc, argv);
+  opt.soft_edges = !hard;
+  if (!operands.empty()) throw UsageError("unexpected argument '" + operands[0] + "'");
+  if (opt.dev.empty() && !opt.render) throw UsageError("--dev DIR or --render is required");
   return opt;
 }
 
@@ -535,5 +578,5 @@ int Run(const Options& opt) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return tool::Main("mcv-passage-eval", kUsage, argc, argv, ParseArgs, Run);
+  return tool::Main("mcv-passage-eval", argc, argv, ParseArgs, Run);
 }
