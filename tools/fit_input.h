@@ -2,7 +2,7 @@
 // Copyright (C) 2026 gst-mcvolume developers
 //
 // The inputs of mcv-fit-adjustment: the references (CSV lines
-// "id,true_volume_cm3") and mcvolume's JSON measurement lines. One reader
+// "id,true_volume_cm3") and mcvolume's JSON measurement records. One reader
 // for the tool and its tests; every malformed line is a FitInputError
 // naming the file and line.
 #pragma once
@@ -38,12 +38,17 @@ bool ParseFiniteDouble(const std::string& s, double* v);
 // number after the first reference, or a volume that is not positive.
 std::vector<FitReference> ReadReferences(std::istream& in, const std::string& name);
 
-// The measurements of the JSON lines (lines not starting with '{' are
-// skipped), each read as a record (core/record.h, RecordFromJson, partial:
-// other fields may be absent): "raw-volume" (before any adjustment), else
-// "volume", and "object-id". Throws FitInputError on a line that is no
-// record (saying why) or a record with neither volume; a record whose volume
-// is not positive is skipped with a line in *skipped.
+// The measurements of a stream of JSON records, read with json-glib: one
+// record a line as mcvolume writes them, records over several lines (`jq .`
+// output), any number of records one after another, or JSON arrays of
+// records. Lines outside a JSON value that do not start one ('{' or '[') are
+// skipped (the other lines of a log). Of each record (a JSON object; other
+// keys are ignored) it takes "raw-volume" (before any adjustment) when it is
+// a number, else "volume" (cm^3), and "object-id" (a whole number, or null
+// or absent for none). Throws FitInputError (`name`:line: what) on text
+// that is not JSON, a record that is not an object, a record with neither
+// volume, or a field of the wrong type; a record whose volume is not
+// positive is skipped with a line in *skipped.
 std::vector<FitMeasurement> ReadMeasurements(std::istream& in, const std::string& name,
                                              std::vector<std::string>* skipped);
 

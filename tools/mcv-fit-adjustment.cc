@@ -3,12 +3,13 @@
 // mcv-fit-adjustment: the adjustment factor of a product class from
 // measurements of reference objects of known volume.
 //
-//   mcv-fit-adjustment --reference refs.csv [--method ratio|ls] [--value]
-//                      measurements.jsonl [more.jsonl ...]
+//   mcv-fit-adjustment --reference refs.csv [--method ratio|ls]
+//                      [--json | --value] [measurements.jsonl ...]
 //
 // refs.csv: lines "id,true_volume_cm3" (a header line and # comments are
-// skipped). The measurements are mcvolume's JSON lines; each is matched to
-// a reference by its "object-id", or, when no line has one, by order (the
+// skipped). The measurements are mcvolume's JSON records (one a line, or
+// pretty-printed, or in arrays: fit_input.h); each is matched to a
+// reference by its "object-id", or, when no record has one, by order (the
 // i-th measurement is the i-th reference). The fit uses "raw-volume" (before
 // any adjustment already applied), else "volume".
 //
@@ -18,12 +19,16 @@
 // class scatter alike whatever the size and each object counts once. The
 // least-squares factor through the origin, a = sum(t m) / sum(m^2)
 // (--method ls), weights objects by m^2, i.e. is right for an additive error;
-// both are printed. Output: a JSON object with the adjustment, its standard
-// error, the prediction error for one new object, and per-object residuals,
-// each also left out of the fit (leave-one-out); --value prints the number
-// alone, for `mcvolume adjustment=$(mcv-fit-adjustment --value ...)`.
+// both are printed. Output: a report (every object's measured and true
+// volume, their ratio, the adjusted volume and its error, also with the
+// object left out of the fit; the factor with its standard error, the
+// prediction error for one new object, and the property to set); --json
+// prints the same as one JSON object; --value prints the number alone, for
+// `mcvolume adjustment=$(mcv-fit-adjustment --value ...)`.
 #include "fit_input.h"
+#include "tool.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -36,10 +41,11 @@
 
 namespace {
 
-[[noreturn]] void Fail(const std::string& what) {
-  std::fprintf(stderr, "mcv-fit-adjustment: %s\n", what.c_str());
-  std::exit(2);
-}
+using mcv::tool::UsageError;
+
+// Input that cannot be fitted: exit status 2, as a usage error without the
+// pointer to --help.
+[[noreturn]] void Fail(const std::string& what) { throw mcv::tool::NotFoundError(what); }
 
 struct Pair {
   std::string id;
@@ -67,42 +73,50 @@ double Fit(const std::vector<Pair>& pairs, bool ls, size_t skip = SIZE_MAX) {
 struct Options {
   std::string reference, method = "ratio";
   bool value_only = false;
-  bool help = false;
+  bool json = false;
   std::vector<std::string> inputs;  // "-": standard input
 };
 
-constexpr char kUsage[] =
-    "usage: mcv-fit-adjustment --reference refs.csv [--method ratio|ls] [--value] "
-    "measurements.jsonl...\n";
-
 Options ParseArgs(int argc, char** argv) {
   Options opt;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--reference" && i + 1 < argc) {
-      opt.reference = argv[++i];
-    } else if (a == "--method" && i + 1 < argc) {
-      opt.method = argv[++i];
-    } else if (a == "--value") {
-      opt.value_only = true;
-    } else if (a == "-h" || a == "--help") {
-      opt.help = true;
-      return opt;
-    } else if (!a.empty() && a[0] == '-' && a != "-") {
-      Fail("unknown option " + a);
-    } else {
-      opt.inputs.push_back(a);
-    }
-  }
-  if (opt.reference.empty()) Fail("--reference refs.csv is required");
-  if (opt.method != "ratio" && opt.method != "ls") Fail("--method must be ratio or ls");
+  mcv::tool::Options cli(
+      "mcv-fit-adjustment",
+      {"--reference refs.csv [--method ratio|ls] [--json | --value] [MEASUREMENTS.jsonl...]"},
+      "Fits the adjustment factor of a product class (mcvolume's `adjustment`) from measurements "
+      "of\nreference objects of known volume, and shows how well it fits each of them, also "
+      "left out of the fit.",
+      "Reads the references, refs.csv: lines \"id,true_volume_cm3\" (a header line and # "
+      "comments are\nskipped), and the measurements: mcvolume's JSON records from the files "
+      "given, or standard input\nwithout any (or \"-\"), one record a line, pretty-printed "
+      "(jq .), several one after another or in\nJSON arrays; other lines of a log are skipped. "
+      "A record is matched to its reference by \"object-id\",\nor, when no record has one, "
+      "by order. The fit uses \"raw-volume\" (before any adjustment already\napplied), else "
+      "\"volume\".\n\nPrints a report on stdout: per object the measured and true volume, "
+      "their ratio, the adjusted\nvolume and its error, and its error when left out of the "
+      "fit; then the factor with its standard\nerror, the other method's factor, the expected "
+      "error of one new object, and the line to set,\n\"adjustment=...\".\n\nExit status: "
+      "0 on success, 2 on a usage error or input that cannot be fitted (named on "
+      "stderr).");
+  cli.Text("reference", 0, "refs.csv", "The references' true volumes (required)", &opt.reference)
+      .Value("method", 0, "ratio|ls",
+             "ratio: mean of true/measured (default); ls: least squares through the origin",
+             [&](const std::string& o, const std::string& v) {
+               if (v != "ratio" && v != "ls")
+                 throw UsageError(o + " '" + v + "': must be ratio or ls");
+               opt.method = v;
+             })
+      .Flag("json", 0, "Print the fit as one JSON object instead of the report", &opt.json)
+      .Flag("value", 0, "Print the factor alone (for adjustment=$(...))", &opt.value_only);
+  opt.inputs = cli.Parse(argc, argv);
+  if (opt.reference.empty()) throw UsageError("--reference refs.csv is required");
+  if (opt.json && opt.value_only) throw UsageError("--json and --value exclude each other");
   if (opt.inputs.empty()) opt.inputs.push_back("-");
   return opt;
 }
 
 // The references paired with their measurements: by object-id when any
 // measurement has one, else in order.
-std::vector<Pair> ReadPairs(const Options& opt) {
+std::vector<Pair> ReadPairs(const Options& opt, bool* matched_by_id) {
   // References, in file order.
   std::vector<mcv::FitReference> refs;
   {
@@ -141,6 +155,7 @@ std::vector<Pair> ReadPairs(const Options& opt) {
   }
   bool by_id = false;
   for (const mcv::FitMeasurement& m : measured) by_id = by_id || !m.id.empty();
+  *matched_by_id = by_id;
   std::vector<Pair> pairs;
   if (by_id) {
     std::map<std::string, double> truth;
@@ -167,60 +182,111 @@ std::vector<Pair> ReadPairs(const Options& opt) {
   return pairs;
 }
 
-// Fits the factor and prints it (--value) or the JSON object.
-int Run(const Options& opt) {
-  const std::vector<Pair> pairs = ReadPairs(opt);
-  const size_t n = pairs.size();
-  const double a_ratio = Fit(pairs, false), a_ls = Fit(pairs, true);
+// The fit of both methods, and each object's residuals under the chosen one.
+struct Result {
+  size_t n = 0;
+  double a_ratio = 0, se_ratio = 0, sd_ratio = 0, a_ls = 0, se_ls = 0;
+  double a = 0, se = 0;               // the chosen method's
+  double prediction_rel = 0;          // one new object: its ratio's scatter plus the fit's error
+  double loo_mean_abs_rel = 0;        // left-out errors, mean absolute
+  std::vector<double> adjusted, loo;  // per object: a m_i, and with i left out of the fit
+};
+
+Result FitAll(const std::vector<Pair>& pairs, bool ls) {
+  Result r;
+  r.n = pairs.size();
+  const double n = static_cast<double>(r.n);
+  r.a_ratio = Fit(pairs, false);
+  r.a_ls = Fit(pairs, true);
   double ss = 0;
-  for (const Pair& p : pairs) ss += std::pow(p.truth / p.measured - a_ratio, 2);
-  const double sd_ratio = std::sqrt(ss / (n - 1));
-  const double se_ratio = sd_ratio / std::sqrt(double(n));
+  for (const Pair& p : pairs) ss += std::pow(p.truth / p.measured - r.a_ratio, 2);
+  r.sd_ratio = std::sqrt(ss / (n - 1));
+  r.se_ratio = r.sd_ratio / std::sqrt(n);
   // Least squares through the origin: residual variance and the factor's SE.
   double rss = 0, smm = 0;
   for (const Pair& p : pairs) {
-    rss += std::pow(p.truth - a_ls * p.measured, 2);
+    rss += std::pow(p.truth - r.a_ls * p.measured, 2);
     smm += p.measured * p.measured;
   }
-  const double se_ls = std::sqrt(rss / (n - 1) / smm);
-  const bool ls = opt.method == "ls";
-  const double a = ls ? a_ls : a_ratio, se = ls ? se_ls : se_ratio;
-  if (opt.value_only) {
-    std::printf("%.6g\n", a);
-    return 0;
+  r.se_ls = std::sqrt(rss / (n - 1) / smm);
+  r.a = ls ? r.a_ls : r.a_ratio;
+  r.se = ls ? r.se_ls : r.se_ratio;
+  r.prediction_rel = r.sd_ratio * std::sqrt(1 + 1.0 / n) / r.a_ratio;
+  double loo_sum = 0;
+  for (size_t i = 0; i < r.n; ++i) {
+    r.adjusted.push_back(r.a * pairs[i].measured);
+    r.loo.push_back(Fit(pairs, ls, i) * pairs[i].measured);
+    loo_sum += std::abs(r.loo.back() / pairs[i].truth - 1);
   }
+  r.loo_mean_abs_rel = loo_sum / n;
+  return r;
+}
+
+// --json: the fit as one JSON object.
+void PrintJson(const Options& opt, const std::vector<Pair>& pairs, const Result& r) {
   std::ostringstream out;
   out.precision(6);
-  out << "{\"adjustment\":" << a << ",\"stderr\":" << se << ",\"method\":\"" << opt.method << "\""
-      << ",\"objects\":" << n << ",\"mean-ratio\":" << a_ratio
-      << ",\"mean-ratio-stderr\":" << se_ratio << ",\"least-squares\":" << a_ls
-      << ",\"least-squares-stderr\":"
-      << se_ls
-      // One new object of the class: its ratio scatters by sd, plus the fit's own error.
-      << ",\"prediction-rel-error\":" << sd_ratio * std::sqrt(1 + 1.0 / n) / a_ratio
+  out << "{\"adjustment\":" << r.a << ",\"stderr\":" << r.se << ",\"method\":\"" << opt.method
+      << "\""
+      << ",\"objects\":" << r.n << ",\"mean-ratio\":" << r.a_ratio
+      << ",\"mean-ratio-stderr\":" << r.se_ratio << ",\"least-squares\":" << r.a_ls
+      << ",\"least-squares-stderr\":" << r.se_ls << ",\"prediction-rel-error\":" << r.prediction_rel
       << ",\"residuals\":[";
-  double loo_sum = 0;
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t i = 0; i < r.n; ++i) {
     const Pair& p = pairs[i];
-    const double fit = a * p.measured, loo = Fit(pairs, ls, i) * p.measured;
-    loo_sum += std::abs(loo / p.truth - 1);
     out << (i ? "," : "") << "{\"id\":\"" << p.id << "\",\"true\":" << p.truth
-        << ",\"measured\":" << p.measured << ",\"adjusted\":" << fit
-        << ",\"rel-error\":" << fit / p.truth - 1 << ",\"loo-rel-error\":" << loo / p.truth - 1
-        << "}";
+        << ",\"measured\":" << p.measured << ",\"adjusted\":" << r.adjusted[i]
+        << ",\"rel-error\":" << r.adjusted[i] / p.truth - 1
+        << ",\"loo-rel-error\":" << r.loo[i] / p.truth - 1 << "}";
   }
-  out << "],\"loo-mean-abs-rel-error\":" << loo_sum / n << "}";
+  out << "],\"loo-mean-abs-rel-error\":" << r.loo_mean_abs_rel << "}";
   std::printf("%s\n", out.str().c_str());
+}
+
+// The report a person reads: the objects, the factor, what to set.
+void PrintReport(const Options& opt, const std::vector<Pair>& pairs, const Result& r, bool by_id) {
+  using mcv::tool::Format;
+  const bool ls = opt.method == "ls";
+  std::printf("%zu reference objects, matched %s; method: %s\n\n", r.n,
+              by_id ? "by object-id" : "in order",
+              ls ? "least squares through the origin" : "mean ratio true / measured");
+  size_t w = 6;
+  for (const Pair& p : pairs) w = std::max(w, p.id.size());
+  std::printf("%-*s %13s %13s %10s %13s %9s %14s\n", static_cast<int>(w), "object", "measured cm3",
+              "true cm3", "ratio", "adjusted cm3", "error", "left out error");
+  for (size_t i = 0; i < r.n; ++i) {
+    const Pair& p = pairs[i];
+    std::printf("%-*s %13.3f %13.3f %10.5f %13.3f %+8.2f %% %+12.2f %%\n", static_cast<int>(w),
+                p.id.c_str(), p.measured, p.truth, p.truth / p.measured, r.adjusted[i],
+                100 * (r.adjusted[i] / p.truth - 1), 100 * (r.loo[i] / p.truth - 1));
+  }
+  std::printf("\n%s\n", Format("adjustment %.6g +- %.2g (standard error, %s)", r.a, r.se,
+                               ls ? "least squares" : "mean ratio")
+                            .c_str());
+  std::printf("%s\n", Format("  %s: %.6g +- %.2g", ls ? "mean ratio" : "least squares",
+                             ls ? r.a_ratio : r.a_ls, ls ? r.se_ratio : r.se_ls)
+                          .c_str());
+  std::printf("  one new object of the class: within +- %.2f %% (one standard deviation)\n",
+              100 * r.prediction_rel);
+  std::printf("  objects left out of the fit: mean absolute error %.2f %%\n",
+              100 * r.loo_mean_abs_rel);
+  std::printf("\nset on mcvolume:\n  adjustment=%.6g\n", r.a);
+}
+
+// Fits the factor and prints it (--value), the JSON object (--json) or the
+// report.
+int Run(const Options& opt) {
+  bool by_id = false;
+  const std::vector<Pair> pairs = ReadPairs(opt, &by_id);
+  const Result r = FitAll(pairs, opt.method == "ls");
+  if (opt.value_only) std::printf("%.6g\n", r.a);
+  else if (opt.json) PrintJson(opt, pairs, r);
+  else PrintReport(opt, pairs, r, by_id);
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Options opt = ParseArgs(argc, argv);
-  if (opt.help) {
-    std::printf("%s", kUsage);
-    return 0;
-  }
-  return Run(opt);
+  return mcv::tool::Main("mcv-fit-adjustment", argc, argv, ParseArgs, Run);
 }

@@ -6,9 +6,11 @@
 //   0: a measurements file (JSON lines); 1: a references file (CSV);
 //   2: the fields of a measurement record (core/record.h), which is printed
 //      with MeasurementRecord::ToJson, as the element writes it, and read
-//      back: exactly one measurement, with the record's raw volume and
-//      object id, whatever its note and view names hold; and RecordFromJson
-//      gives a record that prints as the same line.
+//      back by json-glib: as a line, pretty-printed over several lines as
+//      `jq .` would, and both in a JSON array, one measurement each, with
+//      the record's raw volume (bit for bit) and object id, whatever its
+//      note and view names hold; and RecordFromJson gives a record that
+//      prints as the same line.
 // The readers return or throw FitInputError naming the file and line;
 // nothing else. Each line of a measurements file also goes through
 // RecordFromJson (exact): refused with a reason, or read to a record whose
@@ -49,6 +51,29 @@ double AnyDouble(FuzzInput* in) {
   return mantissa * std::pow(10.0, in->Int(-12, 12));
 }
 
+// The record's line over several lines, as `jq .` prints it: a line break
+// and indent after '{', '[' and ',' and before '}' and ']', a space after
+// ':', outside strings.
+std::string Pretty(const std::string& line) {
+  std::string out;
+  bool in_string = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (in_string) {
+      out += c;
+      if (c == '\\' && i + 1 < line.size()) out += line[++i];
+      else if (c == '"') in_string = false;
+      continue;
+    }
+    if (c == '}' || c == ']') out += "\n";
+    out += c;
+    if (c == '"') in_string = true;
+    else if (c == '{' || c == '[' || c == ',') out += "\n  ";
+    else if (c == ':') out += ' ';
+  }
+  return out;
+}
+
 void RoundTrip(FuzzInput* in) {
   mcv::MeasurementRecord r;
   r.estimate.raw_volume_mm3 = AnyDouble(in);
@@ -87,7 +112,9 @@ void RoundTrip(FuzzInput* in) {
                    line.c_str());
   }
 
-  std::istringstream stream(line + "\n");
+  // The line; the record pretty-printed; and both in an array.
+  const std::string pretty = Pretty(line);
+  std::istringstream stream(line + "\n" + pretty + "\n[" + line + ",\n" + pretty + "]\n");
   std::vector<std::string> skipped;
   std::vector<mcv::FitMeasurement> m;
   const double raw_cm3 = r.raw_volume_cm3(), volume_cm3 = r.volume_cm3();
@@ -96,22 +123,24 @@ void RoundTrip(FuzzInput* in) {
   try {
     m = mcv::ReadMeasurements(stream, "record", &skipped);
   } catch (const mcv::FitInputError& e) {
-    MCV_FUZZ_CHECK(!std::isfinite(expected), "%s for %s", e.what(), line.c_str());
+    MCV_FUZZ_CHECK(!std::isfinite(expected), "%s for %s", e.what(), pretty.c_str());
     return;
   }
   MCV_FUZZ_CHECK(std::isfinite(expected), "a measurement without a finite volume: %s",
                  line.c_str());
   if (expected <= 0) {
-    MCV_FUZZ_CHECK(m.empty() && skipped.size() == 1, "volume %g not skipped: %s", expected,
+    MCV_FUZZ_CHECK(m.empty() && skipped.size() == 4, "volume %g not skipped: %s", expected,
                    line.c_str());
     return;
   }
-  MCV_FUZZ_CHECK(m.size() == 1, "%zu measurements from one record: %s", m.size(), line.c_str());
-  MCV_FUZZ_CHECK(m[0].volume_cm3 == expected, "read %.17g, record holds %.17g: %s", m[0].volume_cm3,
-                 expected, line.c_str());
+  MCV_FUZZ_CHECK(m.size() == 4, "%zu measurements from four records: %s", m.size(), pretty.c_str());
   const std::string id = r.object_id >= 0 ? std::to_string(r.object_id) : "";
-  MCV_FUZZ_CHECK(m[0].id == id, "read id \"%s\", record holds \"%s\": %s", m[0].id.c_str(),
-                 id.c_str(), line.c_str());
+  for (const mcv::FitMeasurement& one : m) {
+    MCV_FUZZ_CHECK(one.volume_cm3 == expected, "read %.17g, record holds %.17g: %s", one.volume_cm3,
+                   expected, pretty.c_str());
+    MCV_FUZZ_CHECK(one.id == id, "read id \"%s\", record holds \"%s\": %s", one.id.c_str(),
+                   id.c_str(), pretty.c_str());
+  }
 }
 
 // Every line RecordFromJson takes as a record is one ToJson reads back to
