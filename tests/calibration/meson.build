@@ -10,6 +10,12 @@ calib_unit_test = executable('calib-chessboard-test',
 test('calib-chessboard', calib_unit_test,
   env : test_env, suite : 'calibration', timeout : 180)
 
+# The captures of a rig rendered as a person would take them, for trying
+# mcv-calibrate with no camera (the README's calibration example).
+mcv_render_captures = executable('mcv-render-captures',
+  'render_captures.cc', 'synthetic_rig.cc',
+  dependencies : [mcv_dep, dependency('glib-2.0')])
+
 # The tests below run the real binary: meson passes its path.
 calib_tool_test = executable('calib-tool-test',
   'tool_test.cc', calib_test_support,
@@ -22,3 +28,13 @@ calib_dev_test = executable('calib-dev-data-test',
   dependencies : [mcv_devdata_dep, gtest_dep])
 test('calib-dev-data', calib_dev_test, args : [mcv_calibrate],
   env : test_env, suite : 'calibration', timeout : 300)
+
+# The README's calibration example, taken from README.md and run as written
+# (mcv-render-captures, mcv-calibrate, pipelines/synthetic.sh).
+calib_readme_test = executable('calib-readme-example-test',
+  'readme_example_test.cc', 'calib_test_util.cc',
+  include_directories : test_inc,
+  dependencies : [mcv_dep, gtest_dep, dependency('glib-2.0')])
+test('README calibration example', calib_readme_test,
+  env : test_env, suite : ['calibration', 'e2e'], timeout : 600,
+  depends : [mcvolume_plugin, mcv_calibrate, mcv_render_captures])
