@@ -253,8 +253,17 @@ Detection DetectBoard(const cv::Mat& image, const BoardSpec& board, Detector det
   if (scale > 1) cv::resize(grey, small, cv::Size(), 1.0 / scale, 1.0 / scale, cv::INTER_AREA);
 
   // The quick test for anything chessboard-like first: both detectors take
-  // long to give up on a frame without a board.
-  if (!cv::checkChessboard(small, pattern)) {
+  // long to give up on a frame without a board. It thresholds at fixed grey
+  // levels (black below 20-120, white 70 above that), so an under-exposed
+  // view (whites near 100 of 255, as cam1's intr_03.png of the development
+  // renders) fails it although both detectors find the board: failing, it
+  // looks again at the image stretched to the full grey range.
+  auto stretched = [&small] {
+    cv::Mat out;
+    cv::normalize(small, out, 0, 255, cv::NORM_MINMAX);
+    return out;
+  };
+  if (!cv::checkChessboard(small, pattern) && !cv::checkChessboard(stretched(), pattern)) {
     det.note = "no " + std::to_string(board.cols) + "x" + std::to_string(board.rows) +
                " chessboard found";
     return det;

@@ -10,6 +10,7 @@
 #include "calib_test_util.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -118,6 +119,33 @@ TEST(Detect, NoBoardIsNotFound) {
   const Detection det = DetectBoard(RenderBoard(cam, b, away), b);
   EXPECT_FALSE(det.found);
   EXPECT_NE(det.note.find("no 9x6 chessboard"), std::string::npos);
+}
+
+// An under-exposed view (whites near 100 of 255, as cam1's intr_03.png of
+// the development renders): OpenCV's quick check, at fixed grey levels,
+// refuses it, but the board is whole and both detectors find it.
+TEST(Detect, UnderExposedBoardIsFound) {
+  const BoardSpec b{9, 6, 20};
+  for (double azimuth : {0.0, 150.0}) {
+    const Camera cam = Looking(azimuth, b);
+    BoardRenderOptions dim;
+    dim.black = 24;
+    dim.white = 96;
+    dim.belt = 16;
+    dim.far = 5;
+    dim.noise_sigma = 1.5;
+    const cv::Mat img = RenderBoard(cam, b, BoardPose{}, dim);
+    cv::Mat grey, small;
+    cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
+    cv::resize(grey, small, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+    EXPECT_FALSE(cv::checkChessboard(small, b.PatternSize())) << "the quick check takes it now";
+    for (Detector detector : {Detector::kAuto, Detector::kClassic, Detector::kSectorBased}) {
+      const Detection det = DetectBoard(img, b, detector);
+      ASSERT_TRUE(det.found) << det.note << " azimuth " << azimuth;
+      EXPECT_TRUE(det.orientation_verified) << det.note;
+      EXPECT_LT(ReprojectionRms(cam, b, det.corners), 0.15);
+    }
+  }
 }
 
 TEST(Render, SquaresEdgesAndBelt) {
