@@ -11,14 +11,18 @@ set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-"$root/build"}
 [ $# -gt 0 ] && shift
-dev=${MCV_DEV_DATA:-"$root/../shared/data/dev"}
+dev=${MCV_DEV_DATA:-}
 command -v gnuplot >/dev/null || { echo "accuracy-report: gnuplot not found (apt-get install gnuplot-nox)" >&2; exit 1; }
 [ -d "$build" ] || meson setup "$build" "$root"
 ninja -C "$build" tools/mcv-accuracy
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 dev_args=""
-[ -f "$dev/ground_truth.json" ] && dev_args="--dev $dev"
+if [ -n "$dev" ] && [ -f "$dev/ground_truth.json" ]; then
+  dev_args="--dev $dev"
+else
+  echo "accuracy-report: no development renders (MCV_DEV_DATA names their folder): their section is left out" >&2
+fi
 # shellcheck disable=SC2086
 "$build/tools/mcv-accuracy" --out "$work" $dev_args "$@"
 mkdir -p "$root/docs/images"

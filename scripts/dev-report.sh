@@ -9,7 +9,7 @@
 #
 #   [DEV_REPORT_REV=HEAD] [NINJA_JOBS=2] scripts/dev-report.sh [BUILD_DIR] [mcv-dev-report options, e.g. --points 1048576]
 #
-# The data folder is $MCV_DEV_DATA, or ../shared/data/dev beside the checkout.
+# The data folder is $MCV_DEV_DATA (required).
 # DEV_REPORT_REV=HEAD (or any commit) builds the two tools from that commit
 # (git archive into a temporary folder, BUILD_DIR unused) instead of the
 # working tree, so uncommitted edits in the checkout cannot enter the figures.
@@ -20,9 +20,9 @@ rev=${DEV_REPORT_REV:-}
 [ -n "$rev" ] && invocation="DEV_REPORT_REV=$rev $invocation"
 build=${1:-"$root/build"}
 [ $# -gt 0 ] && shift
-dev=${MCV_DEV_DATA:-"$root/../shared/data/dev"}
-if [ ! -f "$dev/ground_truth.json" ]; then
-  echo "dev-report: no $dev/ground_truth.json (set MCV_DEV_DATA to the development data folder)" >&2
+dev=${MCV_DEV_DATA:-}
+if [ -z "$dev" ] || [ ! -f "$dev/ground_truth.json" ]; then
+  echo "dev-report: MCV_DEV_DATA${dev:+=$dev} must name the development data folder (its ground_truth.json)" >&2
   exit 1
 fi
 dev=$(cd "$dev" && pwd)
