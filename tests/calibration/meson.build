@@ -38,3 +38,10 @@ calib_readme_test = executable('calib-readme-example-test',
 test('README calibration example', calib_readme_test,
   env : test_env, suite : ['calibration', 'e2e'], timeout : 600,
   depends : [mcvolume_plugin, mcv_calibrate, mcv_render_captures])
+
+# Every command-line tool answers --version with the project's version and
+# takes --opt=value as --opt value (tools/tool.h, on GOption).
+test('tools --version and --opt=value', find_program('bash'),
+  args : [files('tools_cli_test.sh'), meson.project_version(), mcv_fit_adjustment, mcv_accuracy,
+    mcv_dev_report, mcv_passage_eval, mcv_calibrate],
+  env : test_env, suite : 'calibration', timeout : 60)

@@ -249,7 +249,8 @@ TEST_F(Tool, SquareSizeOfZeroAndOtherUsageErrors) {
   }
   const test::RunResult r = test::RunTool(g_tool, {"--frobnicate"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("usage"), std::string::npos);
+  EXPECT_NE(r.output.find("--frobnicate"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("mcv-calibrate --help"), std::string::npos) << r.output;
 }
 
 TEST_F(Tool, RigCameraWhoseBeltImageShowsNoBoard) {
