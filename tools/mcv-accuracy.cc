@@ -996,21 +996,19 @@ int Run(const Options& opt) {
   P("mcv-fit-adjustment --reference refs.csv measurements.jsonl");
   P("```");
   P("");
-  P("on mcvolume's JSON lines (matched by `object-id`, or in file order when they carry none; the "
-    "raw "
-    "volume is used, so an adjustment already applied does not matter). It prints the factor (mean "
-    "of the "
-    "ratios true / measured), its standard error, the expected error of one new object (the "
-    "ratios' scatter), "
-    "the least-squares factor for comparison, and every object's residual, also left out of the "
-    "fit. "
-    "`--value` prints the factor alone: `adjustment=$(mcv-fit-adjustment --value --reference "
-    "refs.csv m.jsonl)`. "
-    "The mean ratio is the default because a hull's excess is a fraction of the volume set by the "
-    "shape: "
-    "ratios of one class scatter alike at any size, and each object counts once (least squares "
-    "through the "
-    "origin, `--method ls`, would weight large objects by the square of their volume).");
+  P("on mcvolume's JSON records (one a line as the element writes them, pretty-printed as `jq "
+    ".` prints them, or in JSON arrays; matched by `object-id`, or in file order when they "
+    "carry none; the raw volume is used, so an adjustment already applied does not matter). "
+    "It prints a report: every object's measured and true volume, their ratio, its adjusted "
+    "volume and error, also with the object left out of the fit; then the factor (mean of the "
+    "ratios true / measured) with its standard error, the least-squares factor for "
+    "comparison, the expected error of one new object (the ratios' scatter), and the property "
+    "to set, `adjustment=...`. `--json` prints the same as one JSON object, `--value` the "
+    "factor alone: `adjustment=$(mcv-fit-adjustment --value --reference refs.csv m.jsonl)`. "
+    "The mean ratio is the default because a hull's excess is a fraction of the volume set by "
+    "the shape: ratios of one class scatter alike at any size, and each object counts once "
+    "(least squares through the origin, `--method ls`, would weight large objects by the "
+    "square of their volume).");
   P("");
   P("## Not covered here");
   P("");
