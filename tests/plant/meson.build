@@ -6,10 +6,11 @@ plant_spool_test = executable('plant-spool-test', 'spool_test.cc',
   dependencies : [mcv_plant_dep, gtest_dep])
 test('plant-spool', plant_spool_test, env : test_env, suite : 'plant', timeout : 60)
 
-# Against a real broker: the outage, the spool across a restart, two lanes
-# into one table, and the errors of bad files.
+# Against a real broker: the outage, the spool across a restart and a kill,
+# two lanes into one table, and the errors of bad files.
 python_plant = find_program('/usr/bin/python3', 'python3')
-foreach case : [['outage', 900], ['restart', 900], ['lanes', 900], ['errors', 300]]
+foreach case : [['outage', 900], ['restart', 900], ['crash', 900], ['lanes', 900],
+    ['errors', 300]]
   test('plant-mqtt-' + case[0], python_plant,
     args : [files('mqtt_test.py'), case[0]],
     env : test_env, suite : 'plant', depends : mcvolume_plugin, timeout : case[1],

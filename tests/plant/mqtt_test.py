@@ -11,6 +11,9 @@ a free port with persistence on, and a subscriber with a persistent session.
   mqtt_test.py restart  a pipeline ends with the broker down (its records
                         stay in the spool); a second one, with the broker up,
                         delivers the spool first, then its own records.
+  mqtt_test.py crash    the broker frozen (SIGSTOP) so that records sent stay
+                        unacknowledged, the pipeline killed (SIGKILL): the next
+                        run sends those records again, first, then its own.
   mqtt_test.py lanes    two lanes (two gst-launch processes, two topics) to
                         one broker, docs/examples/plant-subscriber.sh writing
                         both into one SQLite table.
@@ -348,6 +351,85 @@ def case_restart(tmp):
           (len(run1), len(run2), repeats))
 
 
+def spool_records(path):
+    db = sqlite3.connect(path)
+    try:
+        return [bytes(r[0]).decode() for r in
+                db.execute("SELECT payload FROM spool ORDER BY seq").fetchall()]
+    finally:
+        db.close()
+
+
+def case_crash(tmp):
+    """Records sent and not acknowledged when the process dies are sent
+    again by the next run, first: the broker is frozen (SIGSTOP) so that
+    what the sink sends meanwhile stays unacknowledged, the pipeline is
+    killed (SIGKILL), the broker thawed, and another run started."""
+    port = free_port()
+    broker = Broker(tmp, port)
+    broker.start()
+    sub = Subscriber(tmp, port, "plant/line1/records")
+    sub.start()
+    sub.subscribed()
+    spool = os.path.join(tmp, "spool.sqlite")
+    sink = ("mcvmqttsink host=127.0.0.1 port=%d topic=plant/line1/records qos=1 "
+            "spool-location=%s drain-timeout=120000000000" % (port, shlex.quote(spool)))
+    log1 = open(os.path.join(tmp, "run1.log"), "w")
+    p1 = gst_launch(launch_line(sink, 200, True), log1)
+    try:
+        wait_for(lambda: len(sub.records()) >= 5 or p1.poll() is not None, 240,
+                 "the first five records")
+        if p1.poll() is not None:
+            fail("the first run ended early:\n" + open(log1.name).read())
+        broker.proc.send_signal(signal.SIGSTOP)
+        # Records made now are sent into the frozen broker's socket, and
+        # none is acknowledged.
+        wait_for(lambda: spool_count(spool) >= 5, 240, "five unacknowledged records")
+        p1.kill()
+        p1.wait(60)
+    finally:
+        if broker.proc:
+            broker.proc.send_signal(signal.SIGCONT)
+    log1.close()
+    left = spool_records(spool)
+    if len(left) < 5:
+        fail("only %d records in the spool after the kill" % len(left))
+    ref2 = os.path.join(tmp, "run2.jsonl")
+    log2 = open(os.path.join(tmp, "run2.log"), "w")
+    p2 = gst_launch(launch_line(sink, 6, False, radius=30.0, ref=ref2), log2)
+    p2.wait(600)
+    log2.close()
+    if p2.returncode != 0:
+        fail("second run exited %d:\n%s" % (p2.returncode, open(log2.name).read()))
+    run2 = read_lines(ref2)
+    want = left + run2
+    wait_for(lambda: set(want) <= set(sub.records()), 240, "the spool's and the new records")
+    received = sub.records()
+    first, seen = [], set()
+    for t in received:
+        if t not in seen:
+            seen.add(t)
+            first.append(t)
+    order = [t for t in first if t in set(want)]
+    if order != want:
+        fail("the records left by the killed run and the new ones are not received in the "
+             "order spool, then new")
+    repeats = len(received) - len(first)
+    if "id" in json.loads(left[0]):
+        keyed = {}
+        for t in received:
+            k = record_key(t)
+            if keyed.setdefault(k, t) != t:
+                fail("record %s received twice with different contents" % (k,))
+    if spool_count(spool) != 0:
+        fail("records left in the spool after the second run")
+    sub.stop()
+    broker.stop()
+    print("crash: %d records unacknowledged when the pipeline was killed, sent again first by "
+          "the next run, then its %d; %d repeats (identical), 0 lost" %
+          (len(left), len(run2), repeats))
+
+
 def case_lanes(tmp):
     port = free_port()
     broker = Broker(tmp, port)
@@ -466,7 +548,8 @@ def case_errors(tmp):
 
 
 def main():
-    if len(sys.argv) != 2 or sys.argv[1] not in ("outage", "restart", "lanes", "errors"):
+    if len(sys.argv) != 2 or sys.argv[1] not in ("outage", "restart", "crash", "lanes",
+                                                  "errors"):
         print(__doc__, file=sys.stderr)
         sys.exit(2)
     for tool in ("mosquitto", "mosquitto_sub", "mosquitto_pub", "gst-launch-1.0"):
