@@ -12,7 +12,7 @@
 #endif
 
 #include "gstmcvolumeprivate.h"
-#include "gstmcvolumemeta.h"
+#include <gst/mcvolume/gstmcvolumemeta.h>
 #include "gstmcvrecord.h"
 
 #include "core/annotate.h"

@@ -10,7 +10,7 @@
 
 #include <gst/gst.h>
 
-#include "gstmcvolumemeta.h"
+#include <gst/mcvolume/gstmcvolumemeta.h>
 
 #include "core/record.h"
 

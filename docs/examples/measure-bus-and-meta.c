@@ -16,9 +16,10 @@
  *     $(pkg-config --cflags --libs gstreamer-1.0 gstmcvolumemeta-1.0)
  */
 #include <gst/gst.h>
-/* pkg-config gstmcvolumemeta-1.0 puts the header's own folder on the
- * include path (and the build tree's dependency does the same). */
-#include <gstmcvolumemeta.h>
+/* pkg-config gstmcvolumemeta-1.0 puts <includedir>/gstreamer-1.0 on the
+ * include path, as gstreamer-1.0 does for <gst/gst.h> (the build tree's
+ * dependency gives the folder holding gst/mcvolume/ the same way). */
+#include <gst/mcvolume/gstmcvolumemeta.h>
 
 #include <math.h>
 #include <stdio.h>

@@ -14,7 +14,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/calibration.h"
-#include "gstmcvolumemeta.h"
+#include <gst/mcvolume/gstmcvolumemeta.h>
 #include "render/renderer.h"
 #include "render/shapes.h"
 

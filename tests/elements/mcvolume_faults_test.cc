@@ -7,7 +7,7 @@
 // camera that ends early, a size change under inline calibration, a pad
 // asked for while running. Each ends in a flagged record or a clear error,
 // and the other cameras keep being measured.
-#include "gstmcvolumemeta.h"
+#include <gst/mcvolume/gstmcvolumemeta.h>
 #include "mcvolume_harness.h"
 
 #include "core/calibration.h"

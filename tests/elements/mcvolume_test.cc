@@ -11,7 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/calibration.h"
-#include "gstmcvolumemeta.h"
+#include <gst/mcvolume/gstmcvolumemeta.h>
 #include "mcvolume_harness.h"
 #include "render/renderer.h"
 

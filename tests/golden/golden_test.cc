@@ -52,7 +52,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "gstmcvolumemeta.h"
+#include <gst/mcvolume/gstmcvolumemeta.h>
 
 #include <cinttypes>
 #include <cstdio>

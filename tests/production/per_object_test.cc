@@ -16,7 +16,7 @@
 #include "core/calibration.h"
 #include "core/measure.h"
 #include "core/record.h"
-#include "gstmcvolumemeta.h"
+#include <gst/mcvolume/gstmcvolumemeta.h>
 #include "../elements/mcvolume_harness.h"
 #include "render/renderer.h"
 #include "render/shapes.h"
