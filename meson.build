@@ -28,16 +28,23 @@ gtest_dep = dependency('gtest', main : true, required : get_option('tests'))
 mosquitto_dep = dependency('libmosquitto', version : '>= 2.0')
 sqlite_dep = dependency('sqlite3', version : '>= 3.31')
 
-# By default the plugin goes where GStreamer looks without any environment
-# variable (its own plugin folder, from pkg-config).
+# By default the plugin goes below the prefix, in <libdir>/gstreamer-1.0,
+# where GStreamer's own plugins are for the prefix /usr; for another prefix
+# GStreamer finds it through GST_PLUGIN_PATH (README, Install).
+# -Dgst_plugins_dir puts it anywhere else.
 plugins_install_dir = get_option('gst_plugins_dir')
 if plugins_install_dir == ''
-  plugins_install_dir = gst_dep.get_variable('pluginsdir')
+  plugins_install_dir = get_option('libdir') / 'gstreamer-1.0'
 endif
 
 cdata = configuration_data()
 cdata.set_quoted('PACKAGE', meson.project_name())
+# The version of project() above, the one the plugin (gst-inspect-1.0) and
+# every tool's --version show: VERSION for GStreamer's plugin descriptor,
+# MCV_VERSION for the rest (config.h is on the include path of every target
+# using mcv_dep).
 cdata.set_quoted('VERSION', meson.project_version())
+cdata.set_quoted('MCV_VERSION', meson.project_version())
 cdata.set_quoted('GST_LICENSE', 'LGPL')
 cdata.set_quoted('GST_PACKAGE_NAME', 'gst-mcvolume')
 cdata.set_quoted('GST_PACKAGE_ORIGIN', 'Unknown package origin')

@@ -13,7 +13,8 @@ mcv_lib = static_library('mcv', mcv_lib_sources,
   include_directories : [lib_inc, config_inc],
   dependencies : [opencv_dep, eigen_dep, thread_dep],
   pic : true)
+# config.h (config_inc) too: the tools print its MCV_VERSION.
 mcv_dep = declare_dependency(link_with : mcv_lib,
-  include_directories : lib_inc,
+  include_directories : [lib_inc, config_inc],
   dependencies : [opencv_dep, eigen_dep, thread_dep])
 subdir('plant')
