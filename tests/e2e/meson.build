@@ -27,3 +27,21 @@ test('segmentation of realistic renders', e2e_realistic_segmentation_test,
 test('pipeline scripts, their help and a moved install', find_program('bash'),
   args : [files('pipeline_scripts_help_install_test.sh')],
   env : test_env, suite : 'e2e', depends : mcvolume_plugin, timeout : 300)
+
+# The user's cc for the embedding example built with pkg-config (here and
+# in tests/examples): the compiler itself, not a ccache in front of it.
+cc_cmd = meson.get_compiler('c').cmd_array()
+cc_prog = find_program(cc_cmd[0].endswith('ccache') and cc_cmd.length() > 1 ? cc_cmd[1] : cc_cmd[0])
+
+# Configured with --prefix=/opt/gst-mcvolume (a build of its own, kept in
+# tests/e2e/install-prefix), installed into a staging folder and used from
+# there: everything below the prefix, the plugin's exports, gst-inspect-1.0
+# and synthetic.sh on the staged plugin (the demo's 215.92 cm^3), the
+# header built with the staged .pc file. The first run builds the library,
+# plugin and tools once more (9 minutes measured on two busy cores); later
+# runs rebuild only what changed (about a minute in all).
+test('install under /opt/gst-mcvolume', find_program('bash'),
+  args : [files('install_prefix_test.sh'), cc_prog.full_path(),
+    meson.project_source_root() / 'docs' / 'examples' / 'measure-bus-and-meta.c',
+    meson.project_source_root() / 'calibration' / 'rig' / 'default-rig.yml'],
+  env : test_env, suite : 'e2e', timeout : 1200)

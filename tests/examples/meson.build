@@ -15,9 +15,7 @@ test('embedding C example, bus and meta agree', find_program('check-c-example.sh
 # (a) again, built the way EMBEDDING.md tells a user to: cc and pkg-config
 # (the build tree's uninstalled gstmcvolumemeta-1.0.pc stands in for the
 # installed one).
-# The compiler itself, not a ccache in front of it: the user's cc.
-cc_cmd = meson.get_compiler('c').cmd_array()
-cc_prog = find_program(cc_cmd[0].endswith('ccache') and cc_cmd.length() > 1 ? cc_cmd[1] : cc_cmd[0])
+# (cc_prog: the user's cc, tests/e2e/meson.build.)
 test('embedding C example built with pkg-config', find_program('check-c-pkg-config.sh'),
   args : [cc_prog.full_path(), examples_dir / 'measure-bus-and-meta.c', examples_rig],
   env : test_env, suite : 'production', depends : [mcvolume_plugin, mcvmeta_lib],
