@@ -283,8 +283,7 @@ Options ParseArgs(int argc, char** argv) {
             "Six shapes without the classes, fewer carving and adaptive runs: a quick look, not "
             "the report's figures",
             &opt.quick);
-  const std::vector<std::string> operands = cli.Parse(argc, argv);
-  if (!operands.empty()) throw UsageError("unexpected argument '" + operands[0] + "'");
+  cli.ParseOptions(argc, argv);
   return opt;
 }
 

@@ -500,8 +500,7 @@ Options ParseArgs(int argc, char** argv) {
             &opt.image_dir)
       .Flag("board-spec", 0, "Print the data's chessboard, \"COLSxROWS SQUARE_MM\", and exit",
             &opt.board_spec);
-  const std::vector<std::string> operands = cli.Parse(argc, argv);
-  if (!operands.empty()) throw UsageError("unexpected argument '" + operands[0] + "'");
+  cli.ParseOptions(argc, argv);
   if (opt.dev.empty()) throw UsageError("--dev DATA_DIR is required");
   return opt;
 }

@@ -543,9 +543,8 @@ Options ParseArgs(int argc, char** argv) {
       .Flag("diag", 0,
             "Dev: print the segmentation's mean boundary offset per camera and object instead",
             &opt.diag);
-  const std::vector<std::string> operands = cli.Parse(argc, argv);
+  cli.ParseOptions(argc, argv);
   opt.soft_edges = !hard;
-  if (!operands.empty()) throw UsageError("unexpected argument '" + operands[0] + "'");
   if (opt.dev.empty() && !opt.render) throw UsageError("--dev DIR or --render is required");
   return opt;
 }

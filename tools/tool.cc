@@ -158,6 +158,11 @@ std::vector<std::string> Options::Parse(int argc, char** argv) {
   return std::vector<std::string>(data + 1, data + count);
 }
 
+void Options::ParseOptions(int argc, char** argv) {
+  const std::vector<std::string> operands = Parse(argc, argv);
+  if (!operands.empty()) throw UsageError("unexpected argument '" + operands[0] + "'");
+}
+
 double Number(const std::string& option, const std::string& text) {
   char* end = nullptr;
   errno = 0;

@@ -82,6 +82,8 @@ class Options {
   // Parses the command line; returns the operands in order. Throws
   // UsageError naming the option (and the value) it cannot take.
   std::vector<std::string> Parse(int argc, char** argv);
+  // Parse() for a tool that takes no operands: one is a UsageError.
+  void ParseOptions(int argc, char** argv);
 
   const std::string& name() const { return name_; }
   // The usage lines ("usage: NAME ...\n       NAME ...\n").
