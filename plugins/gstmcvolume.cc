@@ -6,7 +6,7 @@
  * the object's volume by the Monte Carlo method.
  *
  * This file is the element's GObject side: its documentation, its
- * properties (25, each with its documentation block, which is most of the
+ * properties (28, each with its documentation block, which is most of the
  * length), its request pads frozen at start, the calibration loaded, and
  * negotiation. The streaming side is gstmcvolumeset.cc, the sink pad
  * gstmcvolumepad.cc, the record's conversions gstmcvrecord.cc, the enum
@@ -61,6 +61,28 @@
  *   method=stratified, whose points and hits are the undecided cells');
  *   `note` (string) when no volume could be
  *   computed
+ * - `id` (string): unique across restarts and lanes,
+ *   `<lane>/<utc>/<set>/<n>`
+ * - `utc` (string): the set's capture time, ISO 8601 UTC with microseconds:
+ *   the frame's #GstReferenceTimestampMeta (timestamp/x-unix or
+ *   timestamp/x-ntp) when the source gives one, else the set's running time
+ *   on the pipeline clock mapped to the real-time clock
+ * - `lane` (string): `lane-id`; `software` (string): the version;
+ *   `seed` (guint64): `seed`; `calibration` (string): `calibration-hash`
+ *
+ * ## The mcvolume-stats message
+ *
+ * With `stats-interval` above 0, while PLAYING, the element posts an
+ * element message named `mcvolume-stats` every `stats-interval`
+ * nanoseconds of the pipeline clock (a #GstClock periodic id, so it comes
+ * also when no frame does). Its structure is the `stats` property's:
+ *
+ * - `sets`, `skipped`, `dropped`, `records`, `cancelled`, `objects`
+ *   (guint64): as in `stats`
+ * - `last-running-time` (guint64, ns): the running time of the last set
+ * - `pads` (GstValueArray of `pad` structures): per pad `name`, `frames`,
+ *   `dropped`, `gaps`, `missing`, `out-of-step`
+ * - `running-time` (guint64, ns): the running time the message was taken at
  *
  * ## Faults
  *
@@ -89,8 +111,10 @@
 
 #include "gstmcvolumeprivate.h"
 #include "gstmcvprops.h"
+#include "gstmcvrecord.h"
 #include "gstmcvutil.h"
 
+#include "calib/fingerprint.h"
 #include "core/bounds.h"
 #include "core/calibration.h"
 
@@ -143,7 +167,7 @@ props (void)
   return table;
 }
 
-static guint prop_stats;
+static guint prop_stats, prop_calibration_hash;
 
 G_DEFINE_TYPE_WITH_CODE (GstMcVolume, gst_mcvolume, GST_TYPE_AGGREGATOR,
     G_IMPLEMENT_INTERFACE (GST_TYPE_CHILD_PROXY, gst_mcvolume_child_proxy_init);
@@ -168,6 +192,7 @@ stats_structure (const Stats & st)
       "dropped", G_TYPE_UINT64, st.dropped,
       "records", G_TYPE_UINT64, st.records,
       "cancelled", G_TYPE_UINT64, st.cancelled,
+      "objects", G_TYPE_UINT64, st.objects,
       "last-running-time", G_TYPE_UINT64, (guint64) st.last_running_time, NULL);
   GValue pads = G_VALUE_INIT;
   g_value_init (&pads, GST_TYPE_ARRAY);
@@ -198,6 +223,9 @@ gst_mcvolume_get_property (GObject * object, guint prop_id, GValue * value,
   GST_OBJECT_LOCK (self);
   if (prop_id == prop_stats)
     g_value_take_boxed (value, stats_structure (*self->stats));
+  else if (prop_id == prop_calibration_hash)
+    g_value_set_string (value, self->stats->calibration.empty ()? NULL :
+        self->stats->calibration.c_str ());
   else if (!props ().Get (*self->settings, prop_id, value))
     G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
   GST_OBJECT_UNLOCK (self);
@@ -213,6 +241,8 @@ gst_mcvolume_finalize (GObject * object)
   delete self->state;
   delete self->stats;
   delete self->cancel;
+  if (self->stats_id)
+    gst_clock_id_unref (self->stats_id);
   G_OBJECT_CLASS (gst_mcvolume_parent_class)->finalize (object);
 }
 
@@ -329,11 +359,32 @@ gst_mcvolume_publish_stats (GstMcVolume * self)
   out->dropped = st->dropped;
   out->records = st->records;
   out->cancelled = st->cancelled;
+  out->objects = st->measurer->tracked ();
   out->pads = st->counters;
   out->names.clear ();
   for (GstMcVolumePad * p : st->pads)
     out->names.push_back (GST_OBJECT_NAME (p));
   GST_OBJECT_UNLOCK (self);
+}
+
+void
+gst_mcvolume_update_calibration (GstMcVolume * self)
+{
+  std::vector<const mcv::Camera *> cameras;
+  for (GstMcVolumePad * p : self->state->pads)
+    cameras.push_back (p->state->have_camera ? &p->state->camera : nullptr);
+  const std::string text = mcv::CanonicalCameras (cameras);
+  gchar *hash = g_compute_checksum_for_string (G_CHECKSUM_SHA256, text.c_str (), -1);
+  GST_OBJECT_LOCK (self);
+  const bool changed = self->stats->calibration != hash;
+  self->stats->calibration = hash;
+  GST_OBJECT_UNLOCK (self);
+  if (changed) {
+    GST_INFO_OBJECT (self, "calibration %s of:\n%s", hash, text.c_str ());
+    g_object_notify_by_pspec (G_OBJECT (self),
+        g_object_class_find_property (G_OBJECT_GET_CLASS (self), "calibration-hash"));
+  }
+  g_free (hash);
 }
 
 /* The slot of the top camera among all pads: role=top, else the one looking
@@ -409,6 +460,7 @@ gst_mcvolume_start_checked (GstMcVolume * self)
   st->measurer = std::make_unique<mcv::FrameSetMeasurer> (tp);
   if (!gst_mcvolume_load_cameras (self, s))
     return FALSE;
+  gst_mcvolume_update_calibration (self);
   st->top_slot = find_top_slot (st);
   return TRUE;
 }
@@ -455,6 +507,7 @@ gst_mcvolume_sink_event (GstAggregator * agg, GstAggregatorPad * aggpad, GstEven
       gst_event_unref (event);
       return FALSE;
     }
+    gst_mcvolume_update_calibration (self);
   }
   return GST_AGGREGATOR_CLASS (gst_mcvolume_parent_class)->sink_event (agg, aggpad, event);
 }
@@ -521,12 +574,73 @@ gst_mcvolume_src_event (GstAggregator * agg, GstEvent * event)
   return ret;
 }
 
+/* The periodic mcvolume-stats message, posted from the clock's thread. */
+static gboolean
+gst_mcvolume_stats_tick (GstClock * clock, GstClockTime time, GstClockID id,
+    gpointer user_data)
+{
+  GstMcVolume *self = GST_MCVOLUME (user_data);
+  (void) clock;
+  (void) id;
+
+  GST_OBJECT_LOCK (self);
+  GstStructure *st = stats_structure (*self->stats);
+  const GstClockTime base = GST_ELEMENT_CAST (self)->base_time;
+  GST_OBJECT_UNLOCK (self);
+  gst_structure_set (st, "running-time", G_TYPE_UINT64,
+      (guint64) (GST_CLOCK_TIME_IS_VALID (base) && time >= base ? time - base :
+          GST_CLOCK_TIME_NONE), NULL);
+  gst_element_post_message (GST_ELEMENT (self),
+      gst_message_new_element (GST_OBJECT (self), st));
+  return TRUE;
+}
+
+/* Starts the periodic stats message on the element's clock (going to
+ * PLAYING), or stops it (leaving PLAYING). */
+static void
+gst_mcvolume_schedule_stats (GstMcVolume * self, bool start)
+{
+  GST_OBJECT_LOCK (self);
+  GstClockID old = self->stats_id;
+  self->stats_id = NULL;
+  const GstClockTime interval = self->settings->stats_interval;
+  GST_OBJECT_UNLOCK (self);
+  if (old) {
+    gst_clock_id_unschedule (old);
+    gst_clock_id_unref (old);
+  }
+  if (!start || interval == 0)
+    return;
+  GstClock *clock = gst_element_get_clock (GST_ELEMENT (self));
+  if (!clock) {
+    GST_WARNING_OBJECT (self, "stats-interval is set but the element has no clock: "
+        "no mcvolume-stats messages");
+    return;
+  }
+  GstClockID id = gst_clock_new_periodic_id (clock, gst_clock_get_time (clock) + interval,
+      interval);
+  gst_object_unref (clock);
+  if (gst_clock_id_wait_async (id, gst_mcvolume_stats_tick, gst_object_ref (self),
+          (GDestroyNotify) gst_object_unref) != GST_CLOCK_OK) {
+    GST_WARNING_OBJECT (self, "cannot schedule the mcvolume-stats messages");
+    gst_clock_id_unref (id);
+    return;
+  }
+  GST_OBJECT_LOCK (self);
+  self->stats_id = id;
+  GST_OBJECT_UNLOCK (self);
+}
+
 /* Going to READY stops a measurement under way before the base class waits
- * for the streaming thread. */
+ * for the streaming thread; the stats messages run while PLAYING. */
 static GstStateChangeReturn
 gst_mcvolume_change_state (GstElement * element, GstStateChange transition)
 {
   GstMcVolume *self = GST_MCVOLUME (element);
+  if (transition == GST_STATE_CHANGE_PAUSED_TO_PLAYING)
+    gst_mcvolume_schedule_stats (self, true);
+  else if (transition == GST_STATE_CHANGE_PLAYING_TO_PAUSED)
+    gst_mcvolume_schedule_stats (self, false);
   if (transition == GST_STATE_CHANGE_PAUSED_TO_READY)
     self->cancel->store (true);
   else if (transition == GST_STATE_CHANGE_READY_TO_PAUSED)
@@ -849,6 +963,46 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
           TRUE, MCV_PARAM_RW_PLAYING),
       &Settings::check_views);
   /**
+   * GstMcVolume:lane-id:
+   *
+   * The name of the production lane this element measures, echoed in every
+   * record's `lane` and the first part of its `id`. Give each lane of a
+   * plant its own, so that records of several lanes in one store keep
+   * distinct ids. The default is `lane0`.
+   */
+  props ().Add (gobject_class,
+      g_param_spec_string ("lane-id", "Lane id",
+          "The production lane's name, echoed in every record's lane and id (give each "
+          "lane its own)", "lane0", MCV_PARAM_RW_READY),
+      &Settings::lane_id);
+  /**
+   * GstMcVolume:calibration-hash:
+   *
+   * SHA-256 (hex) of the cameras in use, in pad order, as the records'
+   * `calibration` field: the same cameras give the same hash whether they
+   * come from a rig file, a pad's calibration file or inline pad
+   * properties (docs/RECORD.md says of which numbers). Known from start for
+   * cameras read from files; a pad with inline matrices completes it at
+   * its first caps. NULL before the element first starts.
+   */
+  prop_calibration_hash = props ().AddCustom (gobject_class,
+      g_param_spec_string ("calibration-hash", "Calibration hash",
+          "SHA-256 of the cameras in use in a canonical form (the records' calibration "
+          "field)", NULL, MCV_PARAM_RO));
+  /**
+   * GstMcVolume:stats-interval:
+   *
+   * Every this many nanoseconds of the pipeline clock, while PLAYING,
+   * post an element message named `mcvolume-stats` holding the `stats`
+   * structure and the running time it was taken at (see the element's
+   * documentation). 0, the default, posts none.
+   */
+  props ().Add (gobject_class,
+      g_param_spec_uint64 ("stats-interval", "Stats interval",
+          "Post the stats as an element message mcvolume-stats every this many ns of the "
+          "pipeline clock while PLAYING; 0 = never", 0, G_MAXUINT64, 0, MCV_PARAM_RW_READY),
+      &Settings::stats_interval);
+  /**
    * GstMcVolume:stats:
    *
    * What the element has done since it last started (kept after it stops),
@@ -857,7 +1011,9 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
    * per-object sets without the top view), `dropped` (guint64, frames
    * dropped as older than their set), `records` (guint64, records emitted),
    * `cancelled` (guint64, measurements stopped by a flush or a stop),
-   * `last-running-time` (guint64, ns, of the last set), and `pads`, an array
+   * `objects` (guint64, objects followed now with trigger=per-object, 0
+   * otherwise), `last-running-time` (guint64, ns, of the last set), and
+   * `pads`, an array
    * of `pad` structures with `name`, `frames` (frames measured), `dropped`,
    * `gaps` (GAP events or empty buffers), `missing` (sets measured without
    * this pad) and `out-of-step` (boolean: its frames fall outside the other
@@ -897,6 +1053,7 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
   agg_class->fixate_src_caps = GST_DEBUG_FUNCPTR (gst_mcvolume_fixate_src_caps);
   agg_class->negotiated_src_caps = GST_DEBUG_FUNCPTR (gst_mcvolume_negotiated_src_caps);
 
+  mcv_record_register_custom_meta ();
   gst_type_mark_as_plugin_api (GST_TYPE_MCVOLUME_PAD, (GstPluginAPIFlags) 0);
   gst_type_mark_as_plugin_api (gst_mcvolume_role_get_type (), (GstPluginAPIFlags) 0);
   gst_type_mark_as_plugin_api (gst_mcvolume_sampler_get_type (), (GstPluginAPIFlags) 0);
@@ -913,4 +1070,5 @@ gst_mcvolume_init (GstMcVolume * self)
   self->state = new State ();
   self->stats = new Stats ();
   self->cancel = new std::atomic<bool> (false);
+  self->stats_id = NULL;
 }

@@ -48,6 +48,8 @@ struct Settings
   gdouble target_rel_error = 0.0;
   guint64 max_points = 10000000;
   gboolean check_views = TRUE;
+  std::string lane_id = "lane0";
+  GstClockTime stats_interval = 0;      /* 0: no periodic mcvolume-stats message */
 };
 
 /* What happened to one pad's frames, for the stats property and for
@@ -66,7 +68,10 @@ struct PadCounters
 struct Stats
 {
   guint64 sets = 0, skipped = 0, dropped = 0, records = 0, cancelled = 0;
+  guint64 objects = 0;                  /* objects followed now (per-object) */
   GstClockTime last_running_time = GST_CLOCK_TIME_NONE;
+  std::string last_utc;                 /* capture time of the last set measured */
+  std::string calibration;              /* the calibration-hash property */
   std::vector<std::string> names;
   std::vector<PadCounters> pads;
 };
@@ -86,6 +91,14 @@ struct State
   /* Measures the sets (lib): counts them, follows objects. */
   std::unique_ptr<mcv::FrameSetMeasurer> measurer = std::make_unique<mcv::FrameSetMeasurer> ();
   GstClockTime last_duration = GST_CLOCK_TIME_NONE;
+  /* The records' utc without a reference timestamp (set_utc_us): at the
+   * first set, the time of the element's clock (utc_by_clock), or the set's
+   * running time (prerolling, no clock yet), against the real time. */
+  bool utc_anchored = false;
+  bool utc_by_clock = false;
+  std::shared_ptr<GstClock> utc_clock;
+  GstClockTime utc_clock_at = GST_CLOCK_TIME_NONE;
+  gint64 utc_real_at_us = 0;
   bool video_out = false;               /* src negotiated video/x-raw */
   GstVideoInfo out_info;
 };
@@ -100,6 +113,9 @@ struct _GstMcVolume
   /* Set on a flush or on going to READY: a measurement under way stops at
    * its next chunk of points (mcv::Cancelled). */
   std::atomic<bool> *cancel;
+  /* The periodic mcvolume-stats message while PLAYING (stats-interval);
+   * under the object lock. */
+  GstClockID stats_id;
 };
 
 struct Head
@@ -126,6 +142,10 @@ GType gst_mcvolume_method_get_type (void);
 
 /* Copies the streaming state's counters for the stats property. */
 void gst_mcvolume_publish_stats (GstMcVolume * self);
+
+/* Hashes the pads' cameras (calib/fingerprint.h) into the stats'
+ * calibration: at start, and as each inline camera gets its size from caps. */
+void gst_mcvolume_update_calibration (GstMcVolume * self);
 
 /* GstAggregator::aggregate: one set of frames. */
 GstFlowReturn gst_mcvolume_aggregate (GstAggregator * agg, gboolean timeout);

@@ -88,6 +88,7 @@ gst_mcvolume_push_record (GstMcVolume * self, const mcv::MeasurementRecord & rec
   GST_BUFFER_PTS (out) = pts;
   GST_BUFFER_DURATION (out) = duration;
   mcv_record_to_meta (rec, gst_buffer_add_mcvolume_meta (out));
+  mcv_record_add_custom_meta (rec, out);
   advance_position (agg, pts, duration);
   self->state->records++;
   return gst_aggregator_finish_buffer (agg, out);
@@ -119,8 +120,10 @@ gst_mcvolume_push_annotation (GstMcVolume * self, const std::vector < mcv::View 
       GST_VIDEO_FRAME_PLANE_STRIDE (&frame, 0));
   mcv::RenderAnnotation (views, names, shown, canvas);
   gst_video_frame_unmap (&frame);
-  for (const mcv::MeasurementRecord & r : emitted)
+  for (const mcv::MeasurementRecord & r : emitted) {
     mcv_record_to_meta (r, gst_buffer_add_mcvolume_meta (out));
+    mcv_record_add_custom_meta (r, out);
+  }
   GST_BUFFER_PTS (out) = pts;
   GST_BUFFER_DURATION (out) = duration;
   advance_position (agg, pts, duration);
@@ -384,6 +387,70 @@ struct SetViews
   mcv::SetStamp stamp;
 };
 
+/* Seconds from the NTP epoch (1900) to the Unix epoch (1970). */
+#define MCV_NTP_UNIX_OFFSET_S G_GUINT64_CONSTANT (2208988800)
+
+/* The set's capture time in microseconds since the Unix epoch (the
+ * record's `utc`, docs/RECORD.md): the reference timestamp of its first
+ * frame (timestamp/x-unix or timestamp/x-ntp) when the source gave one;
+ * else its running time mapped to the real time by the relation taken at
+ * the first set after start: the element's clock's time against the real
+ * time when it has a clock then (base time + running time on that clock),
+ * or, a set measured while prerolling before the pipeline has a clock, the
+ * set's running time against the real time it is measured at; else, with
+ * no running time, the real time now. */
+static gint64
+set_utc_us (GstMcVolume * self, GstBuffer * frame, GstClockTime set_time)
+{
+  if (frame) {
+    gpointer iter = NULL;
+    GstMeta *meta;
+    while ((meta = gst_buffer_iterate_meta_filtered (frame, &iter,
+                GST_REFERENCE_TIMESTAMP_META_API_TYPE))) {
+      const GstReferenceTimestampMeta *ref = (const GstReferenceTimestampMeta *) meta;
+      if (!ref->reference || gst_caps_is_empty (ref->reference) ||
+          !GST_CLOCK_TIME_IS_VALID (ref->timestamp))
+        continue;
+      const GstStructure *s = gst_caps_get_structure (ref->reference, 0);
+      if (gst_structure_has_name (s, "timestamp/x-unix"))
+        return (gint64) (ref->timestamp / 1000);
+      if (gst_structure_has_name (s, "timestamp/x-ntp") &&
+          ref->timestamp >= MCV_NTP_UNIX_OFFSET_S * GST_SECOND)
+        return (gint64) ((ref->timestamp - MCV_NTP_UNIX_OFFSET_S * GST_SECOND) / 1000);
+    }
+  }
+  if (!GST_CLOCK_TIME_IS_VALID (set_time))
+    return g_get_real_time ();
+  State *st = self->state;
+  GstClock *clock = gst_element_get_clock (GST_ELEMENT (self));
+  if (!st->utc_anchored || (st->utc_by_clock && clock && clock != st->utc_clock.get ())) {
+    st->utc_anchored = true;
+    st->utc_by_clock = clock != NULL;
+    st->utc_real_at_us = g_get_real_time ();
+    if (clock) {
+      st->utc_clock_at = gst_clock_get_time (clock);
+      st->utc_clock.reset (GST_CLOCK (gst_object_ref (clock)),
+          [](GstClock * c) { gst_object_unref (c); });
+    } else {
+      st->utc_clock_at = set_time;
+    }
+    GST_DEBUG_OBJECT (self, "utc: running time mapped to the real time by %s",
+        clock ? "the clock" : "the first set's running time");
+  }
+  gint64 since_ns;              /* from the relation's instant to the set */
+  if (!st->utc_by_clock) {
+    since_ns = (gint64) set_time - (gint64) st->utc_clock_at;
+  } else if (clock) {
+    const GstClockTime base = gst_element_get_base_time (GST_ELEMENT (self));
+    since_ns = (gint64) (base + set_time) - (gint64) st->utc_clock_at;
+  } else {
+    return g_get_real_time ();
+  }
+  if (clock)
+    gst_object_unref (clock);
+  return st->utc_real_at_us + since_ns / 1000;
+}
+
 /* Notes each pad's place in the set (out of step, a gap, ended) and maps
  * the masks of the heads in it. */
 static GstFlowReturn
@@ -430,6 +497,7 @@ map_views (GstMcVolume * self, const std::vector<Head> & heads,
   }
   sv->stamp.pts_ns = anchor && GST_CLOCK_TIME_IS_VALID (anchor->pts) ? (gint64) anchor->pts : -1;
   sv->stamp.running_time_ns = GST_CLOCK_TIME_IS_VALID (set_time) ? (gint64) set_time : -1;
+  sv->stamp.utc = mcv::FormatUtc (set_utc_us (self, anchor ? anchor->buffer : NULL, set_time));
 
   sv->frames.resize (heads.size ());
   sv->mapped.assign (heads.size (), false);
@@ -474,6 +542,11 @@ measure_views (GstMcVolume * self, const Settings & s, SetViews & sv,
   State *st = self->state;
   mcv::FrameSetParams p = frame_set_params (s);
   p.measure.estimator.cancel = self->cancel;
+  p.identity.lane = s.lane_id;
+  p.identity.software = VERSION;
+  GST_OBJECT_LOCK (self);
+  p.identity.calibration = self->stats->calibration;
+  GST_OBJECT_UNLOCK (self);
   try {
     *result = st->measurer->Measure (sv.views, sv.names, sv.top, sv.stamp, p);
   } catch (const mcv::Cancelled &) {

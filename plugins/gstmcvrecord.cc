@@ -262,3 +262,31 @@ mcv_record_to_meta (const mcv::MeasurementRecord & r, GstMcVolumeMeta * m)
   MetaWriter writer (m);
   mcv::VisitFields (r, writer);
 }
+
+void
+mcv_record_register_custom_meta (void)
+{
+  static gsize registered = 0;
+  if (g_once_init_enter (&registered)) {
+    /* No tags: the record describes the scene, not the pixels, so
+     * transforms keep it; the default transform copies the structure. */
+    static const gchar *tags[] = { NULL };
+    gst_meta_register_custom (MCV_CUSTOM_META_NAME, tags, NULL, NULL, NULL);
+    g_once_init_leave (&registered, 1);
+  }
+}
+
+void
+mcv_record_add_custom_meta (const mcv::MeasurementRecord & r, GstBuffer * buf)
+{
+  mcv_record_register_custom_meta ();
+  GstCustomMeta *meta = gst_buffer_add_custom_meta (buf, MCV_CUSTOM_META_NAME);
+  if (!meta)
+    return;
+  GstStructure *fields = mcv_record_to_structure (r);
+  gst_structure_foreach (fields, [](GQuark field, const GValue * value, gpointer data) -> gboolean {
+        gst_structure_id_set_value (static_cast < GstStructure * >(data), field, value);
+        return TRUE;
+      }, gst_custom_meta_get_structure (meta));
+  gst_structure_free (fields);
+}

@@ -19,3 +19,14 @@ GstStructure *mcv_record_to_structure (const mcv::MeasurementRecord & r);
 
 /* The record's numeric fields into a meta. */
 void mcv_record_to_meta (const mcv::MeasurementRecord & r, GstMcVolumeMeta * m);
+
+/* The name of the structure-backed custom meta that carries every field of
+ * the record, as the message's structure does, for bindings (Python:
+ * Gst.Buffer.get_custom_meta). */
+#define MCV_CUSTOM_META_NAME "GstMcVolumeCustomMeta"
+
+/* Registers the custom meta (once; gst_meta_register_custom). */
+void mcv_record_register_custom_meta (void);
+
+/* Adds a custom meta holding the record's fields to the buffer. */
+void mcv_record_add_custom_meta (const mcv::MeasurementRecord & r, GstBuffer * buf);

@@ -59,6 +59,11 @@ FrameSetResult FrameSetMeasurer::Measure(std::vector<View>& views,
     r.set_index = set_index;
     r.pts_ns = stamp.pts_ns;
     r.running_time_ns = stamp.running_time_ns;
+    r.utc = stamp.utc;
+    r.lane = params.identity.lane;
+    r.software = params.identity.software;
+    r.calibration = params.identity.calibration;
+    r.seed = params.seed;
   };
   MeasureParams mp = params.measure;
   mp.estimator.seed = MixSeed(params.seed + set_index);
@@ -110,10 +115,15 @@ FrameSetResult FrameSetMeasurer::Measure(std::vector<View>& views,
     out.records.push_back(std::move(r));
   }
   sets_++;
+  AssignRecordIds(&out.records);
   if (!per_object) out.shown = out.records;
   return out;
 }
 
-std::vector<MeasurementRecord> FrameSetMeasurer::Finish() { return tracker_.Finish(); }
+std::vector<MeasurementRecord> FrameSetMeasurer::Finish() {
+  std::vector<MeasurementRecord> out = tracker_.Finish();
+  AssignRecordIds(&out);
+  return out;
+}
 
 }  // namespace mcv

@@ -57,7 +57,8 @@ struct FrameSetParams {
   MeasureParams measure;
   uint64_t seed = 0;
   SeparateParams separate;
-  size_t min_views = 2;  // fewer views in a set: not measured
+  size_t min_views = 2;     // fewer views in a set: not measured
+  RecordIdentity identity;  // lane, software and calibration of every record
 };
 
 // What the record of a set carries about the set itself.
@@ -65,6 +66,7 @@ struct SetStamp {
   std::vector<std::string> missing;  // cameras without a frame in the set
   int64_t pts_ns = -1;               // of the set's first frame; -1: none
   int64_t running_time_ns = -1;      // of the set; -1: none
+  std::string utc;                   // capture time (FormatUtc); empty: none
 };
 
 // Why a set was not measured.
@@ -101,6 +103,9 @@ class FrameSetMeasurer {
 
   // End of stream: the records of the objects still followed.
   std::vector<MeasurementRecord> Finish();
+
+  // Objects followed now (trigger=per-object).
+  size_t tracked() const { return tracker_.tracked(); }
 
   // Sets measured so far (the next record's `set`).
   uint64_t sets() const { return sets_; }

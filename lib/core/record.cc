@@ -2,6 +2,7 @@
 // Copyright (C) 2026 gst-mcvolume developers
 #include "core/record.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -193,6 +194,12 @@ void Visit(R& r, RecordFieldVisitor& v) {
   names("incomplete-views", r.incomplete_views);
   names("shared-views", r.shared_views);
   names("inconsistent-views", r.inconsistent_views);
+  text("id", r.id);
+  text("utc", r.utc);
+  text("lane", r.lane);
+  text("software", r.software);
+  count("seed", r.seed);
+  text("calibration", r.calibration);
   {
     bool present = !r.sets.empty();
     std::vector<uint64_t> x = r.sets;
@@ -634,6 +641,51 @@ class JsonReader : public RecordFieldVisitor {
 }  // namespace
 
 void VisitFields(const MeasurementRecord& r, RecordFieldVisitor& v) { Visit(r, v); }
+
+std::string FormatUtc(int64_t unix_us) {
+  // Days from the civil date (H. Hinnant's algorithm), so that no time
+  // zone or locale of the host takes part.
+  constexpr int64_t kMin = -62167219200LL * 1000000;           // 0000-01-01T00:00:00Z
+  constexpr int64_t kMax = 253402300799LL * 1000000 + 999999;  // 9999-12-31T23:59:59.999999Z
+  unix_us = std::min(std::max(unix_us, kMin), kMax);
+  int64_t seconds = unix_us / 1000000, micro = unix_us % 1000000;
+  if (micro < 0) micro += 1000000, seconds -= 1;
+  int64_t days = seconds / 86400, second_of_day = seconds % 86400;
+  if (second_of_day < 0) second_of_day += 86400, days -= 1;
+  days += 719468;
+  const int64_t era = (days >= 0 ? days : days - 146096) / 146097;
+  const int64_t doe = days - era * 146097;
+  const int64_t yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  const int64_t doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const int64_t mp = (5 * doy + 2) / 153;
+  const int64_t day = doy - (153 * mp + 2) / 5 + 1;
+  const int64_t month = mp < 10 ? mp + 3 : mp - 9;
+  const int64_t year = yoe + era * 400 + (month <= 2);
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%06dZ", static_cast<int>(year),
+                static_cast<int>(month), static_cast<int>(day),
+                static_cast<int>(second_of_day / 3600), static_cast<int>(second_of_day / 60 % 60),
+                static_cast<int>(second_of_day % 60), static_cast<int>(micro));
+  return buf;
+}
+
+std::string RecordId(const MeasurementRecord& r, uint64_t n) {
+  return r.lane + "/" + r.utc + "/" + std::to_string(r.set_index) + "/" + std::to_string(n);
+}
+
+void AssignRecordIds(std::vector<MeasurementRecord>* records) {
+  for (size_t i = 0; i < records->size(); ++i) {
+    MeasurementRecord& r = (*records)[i];
+    uint64_t n = 0;
+    if (r.object_id >= 0) {
+      n = static_cast<uint64_t>(r.object_id);
+    } else {
+      for (size_t j = 0; j < i; ++j)
+        if ((*records)[j].object_id < 0 && (*records)[j].set_index == r.set_index) ++n;
+    }
+    r.id = RecordId(r, n);
+  }
+}
 
 std::string MeasurementRecord::ToJson() const {
   JsonWriter writer;

@@ -31,9 +31,17 @@ struct MeasurementRecord {
   // cannot explain (core/consistency.h): swapped or moved cameras, frames of
   // another rig or moment. The record is then not complete.
   std::vector<std::string> inconsistent_views;
-  std::string sampler;         // "random" / "sobol"
-  std::string bounds;          // "paper" / "tight"
-  std::string note;            // why a measurement could not be made, empty otherwise
+  std::string sampler;  // "random" / "sobol"
+  std::string bounds;   // "paper" / "tight"
+  std::string note;     // why a measurement could not be made, empty otherwise
+  // Identity: which record, of which lane, when, by which software, seed and
+  // cameras (the element stamps them; lib's own callers may leave them empty).
+  std::string id;              // unique across restarts and lanes (RecordId)
+  std::string utc;             // capture time of the set, FormatUtc's ISO 8601
+  std::string lane;            // mcvolume's lane-id
+  std::string software;        // the project's version
+  uint64_t seed = 0;           // mcvolume's seed the set was measured with
+  std::string calibration;     // SHA-256 of the cameras in use (calib/fingerprint.h)
   std::vector<uint64_t> sets;  // per-object records: the sets combined
   double spread_mm3 = -1;      // per-object records: sd of the per-set volumes (< 0: one set)
 
@@ -103,6 +111,28 @@ enum class RecordJson {
 // what is wrong (the field, the offset in the line) on anything else.
 bool RecordFromJson(const std::string& line, MeasurementRecord* out, std::string* error,
                     RecordJson mode = RecordJson::kExact);
+
+// What every record of one element carries beside its set (FrameSetParams).
+struct RecordIdentity {
+  std::string lane;
+  std::string software;
+  std::string calibration;
+};
+
+// A time in microseconds since the Unix epoch as ISO 8601 UTC with
+// microseconds: "2026-12-21T20:31:14.123456Z" (years 0000-9999; a time
+// outside them is clamped to the nearest).
+std::string FormatUtc(int64_t unix_us);
+
+// The record's id: "<lane>/<utc>/<set>/<n>", n the object's id when it has
+// one, else the record's place among the records of its set (several
+// objects in one set, trigger=every-set). Unique across restarts (the utc)
+// and lanes given distinct lane-ids.
+std::string RecordId(const MeasurementRecord& r, uint64_t n);
+
+// Gives each record its id: records of one set (the same `set`) without an
+// object id are numbered in order from 0.
+void AssignRecordIds(std::vector<MeasurementRecord>* records);
 
 // Quotes a string for JSON.
 std::string JsonString(const std::string& s);

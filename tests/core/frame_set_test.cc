@@ -110,10 +110,12 @@ double ThreeSigma(const mcv::MeasurementRecord& a, const mcv::MeasurementRecord&
 TEST(FrameSetMeasurer, EverySetIsOneMeasureOfTheSetStamped) {
   std::vector<mcv::View> views = ViewsOf({Ball(0, 0, 30)});
   mcv::FrameSetMeasurer measurer;
-  const mcv::FrameSetParams p = Params(mcv::TriggerKind::kEverySet);
+  mcv::FrameSetParams p = Params(mcv::TriggerKind::kEverySet);
+  p.identity = {"lane3", "9.9.9", "c0ffee"};
   mcv::SetStamp stamp;
   stamp.pts_ns = 1000;
   stamp.running_time_ns = 2000;
+  stamp.utc = "2026-12-21T20:31:14.123456Z";
   for (uint64_t set = 0; set < 2; ++set) {
     const mcv::FrameSetResult got = measurer.Measure(views, kNames, 0, stamp, p);
     ASSERT_EQ(got.skipped, mcv::SetSkip::kNone);
@@ -127,6 +129,14 @@ TEST(FrameSetMeasurer, EverySetIsOneMeasureOfTheSetStamped) {
     want.set_index = set;
     want.pts_ns = 1000;
     want.running_time_ns = 2000;
+    // The identity: the set's utc, the element's lane, software, seed and
+    // calibration, and an id of them.
+    want.utc = stamp.utc;
+    want.lane = "lane3";
+    want.software = "9.9.9";
+    want.calibration = "c0ffee";
+    want.seed = 7;
+    want.id = "lane3/2026-12-21T20:31:14.123456Z/" + std::to_string(set) + "/0";
     EXPECT_EQ(got.records[0].ToJson(), want.ToJson());
     EXPECT_TRUE(got.records[0].complete);
     EXPECT_EQ(got.shown.size(), 1u);

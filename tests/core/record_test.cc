@@ -6,6 +6,8 @@
 // itself, and malformed lines are refused with a reason.
 #include "core/record.h"
 
+#include "calib/fingerprint.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -67,6 +69,12 @@ MeasurementRecord Full() {
   r.sampler = "sobol";
   r.bounds = "tight";
   r.note = "never fully in view\n";
+  r.id = "line 2/2026-12-21T20:31:14.123456Z/12/7";
+  r.utc = "2026-12-21T20:31:14.123456Z";
+  r.lane = "line 2";
+  r.software = "0.1.0";
+  r.seed = 18446744073709551615u;
+  r.calibration = "5d41402abc4b2a76b9719d911017c592";
   r.sets = {10, 11, 12};
   r.spread_mm3 = 1234.5;
   return r;
@@ -232,6 +240,10 @@ TEST(RecordFromJson, RefusesMalformedLinesNamingWhy) {
       {"\"missing\":[\"sink_1\"]", "\"missing\":[1]", "missing: not a string"},
       {"\"missing\":[\"sink_1\"]", "\"missing\":[[]]", "an array in an array"},
       {"\"sets\":[10,11,12]", "\"sets\":[]", "sets: empty"},
+      {"\"seed\":18446744073709551615", "\"seed\":18446744073709551616",
+       "seed: 18446744073709551616 is out of range"},
+      {"\"lane\":\"line 2\"", "\"lane\":2", "lane: not a string"},
+      {",\"utc\":\"2026-12-21T20:31:14.123456Z\"", "", "utc: missing"},
       {"\"sets\":[10,11,12]", "\"sets\":[1.5]", "sets: not a count"},
       {"\"spread\":1.2345", "\"spread\":-1", "spread: negative"},
       {"\"note\":\"never fully in view\\n\"", "\"note\":\"\"", "note: empty"},
@@ -261,6 +273,89 @@ TEST(RecordFromJson, PartialLinesLeaveAbsentFieldsUnknown) {
   EXPECT_EQ(r.estimate.hits, 3u);
   EXPECT_FALSE(r.has_mass());
   ExpectRefused("{\"volume\":105}", "stderr: missing");
+}
+
+TEST(RecordIdentity, FormatUtcIsIso8601WithMicroseconds) {
+  EXPECT_EQ(FormatUtc(0), "1970-01-01T00:00:00.000000Z");
+  EXPECT_EQ(FormatUtc(1), "1970-01-01T00:00:00.000001Z");
+  EXPECT_EQ(FormatUtc(-1), "1969-12-31T23:59:59.999999Z");
+  // 2026-12-21T20:31:14.123456Z, and a leap day.
+  EXPECT_EQ(FormatUtc(1797885074123456LL), "2026-12-21T20:31:14.123456Z");
+  EXPECT_EQ(FormatUtc(951782400000000LL), "2000-02-29T00:00:00.000000Z");
+  EXPECT_EQ(FormatUtc(4107542399999999LL), "2100-02-28T23:59:59.999999Z");
+  EXPECT_EQ(FormatUtc(INT64_MAX), "9999-12-31T23:59:59.999999Z");
+  EXPECT_EQ(FormatUtc(INT64_MIN), "0000-01-01T00:00:00.000000Z");
+}
+
+TEST(RecordIdentity, IdsAreUniquePerSetAndObject) {
+  MeasurementRecord a;
+  a.lane = "lane1";
+  a.utc = "2026-12-21T20:31:14.123456Z";
+  a.set_index = 4;
+  std::vector<MeasurementRecord> set = {a, a, a};  // three objects of one set, every-set
+  MeasurementRecord next = a;
+  next.set_index = 5;
+  set.push_back(next);
+  AssignRecordIds(&set);
+  EXPECT_EQ(set[0].id, "lane1/2026-12-21T20:31:14.123456Z/4/0");
+  EXPECT_EQ(set[1].id, "lane1/2026-12-21T20:31:14.123456Z/4/1");
+  EXPECT_EQ(set[2].id, "lane1/2026-12-21T20:31:14.123456Z/4/2");
+  EXPECT_EQ(set[3].id, "lane1/2026-12-21T20:31:14.123456Z/5/0");
+  // Per-object records: the object's id, whichever set represents it.
+  std::vector<MeasurementRecord> objects = {a, a};
+  objects[0].object_id = 7;
+  objects[1].object_id = 9;
+  AssignRecordIds(&objects);
+  EXPECT_EQ(objects[0].id, "lane1/2026-12-21T20:31:14.123456Z/4/7");
+  EXPECT_EQ(objects[1].id, "lane1/2026-12-21T20:31:14.123456Z/4/9");
+}
+
+Camera TestCamera() {
+  Camera c;
+  c.width = 640;
+  c.height = 480;
+  c.K = cv::Matx33d(800, 0, 320, 0, 800, 240, 0, 0, 1);
+  c.distortion = {-0.1, 0.01, 0, 0, 0};
+  c.R = cv::Matx33d(1, 0, 0, 0, -1, 0, 0, 0, -1);
+  c.t = cv::Vec3d(0, 0, 600);
+  return c;
+}
+
+TEST(RecordIdentity, CanonicalCamerasIgnoreHowTheNumbersWereWritten) {
+  const Camera c = TestCamera();
+  const std::string text = CanonicalCameras({&c});
+  EXPECT_EQ(text,
+            "camera 0\nsize 640 480\n"
+            "K 800.000000 0.000000 320.000000 0.000000 800.000000 240.000000 0.000000 0.000000 "
+            "1.000000\n"
+            "distortion -0.100000000 0.010000000\n"
+            "R 1.000000000 0.000000000 0.000000000 0.000000000 -1.000000000 0.000000000 "
+            "0.000000000 0.000000000 -1.000000000\n"
+            "t 0.000000 0.000000 600.000000\n");
+  // A rotation made from a rotation vector (zeros off by 1e-17, signs of
+  // zero), the distortion as 14 coefficients, another reprojection error.
+  Camera same = c;
+  same.R(0, 1) = 1e-17;
+  same.R(1, 0) = -1e-17;
+  same.R(2, 1) = -0.0;
+  same.distortion.resize(14, 0.0);
+  same.rms_reprojection_error = 0.3;
+  EXPECT_EQ(CanonicalCameras({&same}), text);
+  // Any number that matters changes it: focal length, size, pose, lens.
+  for (int k = 0; k < 5; ++k) {
+    Camera other = c;
+    if (k == 0) other.K(0, 0) += 0.001;
+    if (k == 1) other.width = 641;
+    if (k == 2) other.t[2] += 0.001;
+    if (k == 3) other.distortion.push_back(1e-6);
+    if (k == 4) other.R = cv::Matx33d(0, 1, 0, 1, 0, 0, 0, 0, -1);
+    EXPECT_NE(CanonicalCameras({&other}), text) << k;
+  }
+  // The order of the cameras, and a camera not known yet.
+  Camera second = c;
+  second.t[0] = 100;
+  EXPECT_NE(CanonicalCameras({&c, &second}), CanonicalCameras({&second, &c}));
+  EXPECT_EQ(CanonicalCameras({&c, nullptr}), text + "camera 1 none\n");
 }
 
 }  // namespace

@@ -17,3 +17,8 @@ inspect_names_test = executable('inspect_names_test', 'inspect_names_test.cc',
   dependencies : [gtest_dep, gst_dep, gstvideo_dep, gstapp_dep])
 test('element names and aliases', inspect_names_test,
   env : test_env, suite : 'elements', depends : mcvolume_plugin, timeout : 120)
+
+mcvolume_identity_test = executable('mcvolume_identity_test', 'mcvolume_identity_test.cc',
+  dependencies : [mcv_dep, gtest_dep, gstcheck_dep, gst_dep, gstvideo_dep])
+test('mcvolume identity and stats', mcvolume_identity_test,
+  env : test_env, suite : 'elements', depends : mcvolume_plugin, timeout : 120)

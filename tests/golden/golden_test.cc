@@ -16,6 +16,12 @@
 //   <case>.frames  the annotated operator view instead of JSON: caps, then the
 //                  SHA-256 of every frame's pixels
 //
+// The records' capture time (`utc`, and the `id` made of it) is the wall
+// clock's: each run checks that every record's utc is its running time after
+// one instant within the run (the clock's relation to the real time, taken at
+// the first set), then writes every utc as 1970-01-01T00:00:00.000000Z before
+// comparing (Normalise).
+//
 // Regenerating (only after a change that is meant to alter the output, and
 // say why in the commit):
 //   MCV_GOLDEN_UPDATE=1 meson test -C build --suite golden
@@ -55,6 +61,7 @@
 #include <gst/mcvolume/gstmcvolumemeta.h>
 
 #include <cinttypes>
+#include <regex>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -133,9 +140,70 @@ struct Output {
   std::string jsonl, bus, meta, frames;
 };
 
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::stringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
+}
+
+// What a JSON line holds for `key` (a string's text, or a number's), or "".
+std::string JsonValue(const std::string& line, const std::string& key) {
+  const std::string k = "\"" + key + "\":";
+  const size_t p = line.find(k);
+  if (p == std::string::npos) return "";
+  size_t start = p + k.size(), end;
+  if (line[start] == '"') end = line.find('"', ++start);
+  else end = line.find_first_of(",}", start);
+  return end == std::string::npos ? "" : line.substr(start, end - start);
+}
+
+// Microseconds since the Unix epoch of "YYYY-MM-DDTHH:MM:SS.ffffffZ", or -1.
+int64_t ParseUtc(const std::string& utc) {
+  int y, mo, d, h, mi, sec, us;
+  if (utc.size() != 27 || std::sscanf(utc.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d.%6dZ", &y, &mo, &d, &h,
+                                      &mi, &sec, &us) != 7)
+    return -1;
+  GDateTime* t = g_date_time_new_utc(y, mo, d, h, mi, sec);
+  if (!t) return -1;
+  const int64_t out = g_date_time_to_unix(t) * 1000000 + us;
+  g_date_time_unref(t);
+  return out;
+}
+
+// Checks that every record of the run has a utc `running-time` after one
+// instant between `start_us` and `end_us` (the wall clock around the run),
+// and an id of its lane, utc and set; then writes every utc in the outputs
+// as the Unix epoch, so that they compare from run to run.
+void Normalise(Output* out, int64_t start_us, int64_t end_us) {
+  int64_t offset = -1;
+  for (const std::string& line : Lines(out->jsonl)) {
+    const std::string utc = JsonValue(line, "utc"), rt = JsonValue(line, "running-time");
+    const int64_t us = ParseUtc(utc);
+    ASSERT_GE(us, 0) << "utc is not ISO 8601 with microseconds: " << line;
+    ASSERT_NE(rt, "null") << line;
+    const int64_t at = us - std::stoll(rt) / 1000;
+    if (offset < 0) offset = at;
+    EXPECT_LE(std::llabs(at - offset), 2)
+        << "utc is not its running time after the same instant: " << line;
+    EXPECT_GE(at, start_us - 2) << line;
+    EXPECT_LE(at, end_us + 2) << line;
+    EXPECT_EQ(
+        JsonValue(line, "id")
+            .rfind(JsonValue(line, "lane") + "/" + utc + "/" + JsonValue(line, "set") + "/", 0),
+        0u)
+        << line;
+  }
+  static const std::regex utc("[0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9]{2}:[0-9]{2}:[0-9]{2}\\.[0-9]{6}Z");
+  for (std::string* text : {&out->jsonl, &out->bus, &out->meta})
+    *text = std::regex_replace(*text, utc, "1970-01-01T00:00:00.000000Z");
+}
+
 // Runs the pipeline to its end: what the appsink named "out" received, and
 // what the element named "m" posted.
 Output RunPipeline(const std::string& desc, bool video) {
+  const int64_t start_us = g_get_real_time();
   Output out;
   GError* err = nullptr;
   GstElement* pipe = gst_parse_launch(desc.c_str(), &err);
@@ -227,15 +295,8 @@ Output RunPipeline(const std::string& desc, bool video) {
   gst_object_unref(m);
   gst_object_unref(sink);
   gst_object_unref(pipe);
+  Normalise(&out, start_us, g_get_real_time());
   return out;
-}
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::stringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) lines.push_back(line);
-  return lines;
 }
 
 std::string RecordPath(const std::string& name) {
