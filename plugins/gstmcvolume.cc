@@ -49,12 +49,13 @@
  * - `set` (guint64): index of the measured set
  * - `pts`, `running-time` (guint64, ns) of the set
  * - `mass` (double, g): only when `density` is set
- * - `missing` (string list): pads without a frame in the set
- * - `incomplete-views` (string list): pads whose silhouette is empty or cut
- * - `shared-views` (string list): with several objects in view, pads where
+ * - `missing` (GstValueArray of strings): pads without a frame in the set
+ * - `incomplete-views` (GstValueArray of strings): pads whose silhouette is
+ *   empty or cut
+ * - `shared-views` (GstValueArray of strings): with several objects in view, pads where
  *   this object's silhouette merges with a neighbour's (the volume is then
  *   an upper bound)
- * - `inconsistent-views` (string list): pads whose silhouette the other
+ * - `inconsistent-views` (GstValueArray of strings): pads whose silhouette the other
  *   views and the calibration cannot explain (swapped or moved cameras,
  *   frames of another rig); the record is then not complete
  * - `sampler`, `bounds` (strings; `sampler` ends in `-stratified` with

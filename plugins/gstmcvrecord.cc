@@ -76,15 +76,16 @@ public:
     /* The message has always carried the box and the mass after the
      * sampler and bounds, just before the first list of view names. */
     Release ();
-    GValue list = G_VALUE_INIT;
-    g_value_init (&list, GST_TYPE_LIST);
+    /* An array, as the box and the sets are (a GstValueList until 0.1.0). */
+    GValue names = G_VALUE_INIT;
+    g_value_init (&names, GST_TYPE_ARRAY);
     for (const std::string & n : value) {
       GValue v = G_VALUE_INIT;
       g_value_init (&v, G_TYPE_STRING);
       g_value_set_string (&v, n.c_str ());
-      gst_value_list_append_and_take_value (&list, &v);
+      gst_value_array_append_and_take_value (&names, &v);
     }
-    Put (name, &list, false);
+    Put (name, &names, false);
   }
   void BoxField (const char *name, mcv::Box & b) override
   {

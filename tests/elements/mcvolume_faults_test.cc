@@ -385,10 +385,10 @@ TEST_F(McVolumeFaults, SwappedCamerasAreNamedInconsistent) {
     while ((msg = rig.Pop(GST_MESSAGE_ELEMENT)) && !gst_message_has_name(msg, "mcvolume"))
       gst_message_unref(msg);
     ASSERT_NE(msg, nullptr);
-    const GValue* list = gst_structure_get_value(gst_message_get_structure(msg),
-                                                 "inconsistent-views");
-    ASSERT_NE(list, nullptr);
-    EXPECT_EQ(gst_value_list_get_size(list) > 0, swapped);
+    const GValue* names = gst_structure_get_value(gst_message_get_structure(msg),
+                                                  "inconsistent-views");
+    ASSERT_TRUE(names && GST_VALUE_HOLDS_ARRAY(names));
+    EXPECT_EQ(gst_value_array_get_size(names) > 0, swapped);
     gst_message_unref(msg);
   }
 }
