@@ -30,7 +30,7 @@ sqlite_dep = dependency('sqlite3', version : '>= 3.31')
 
 # By default the plugin goes below the prefix, in <libdir>/gstreamer-1.0,
 # where GStreamer's own plugins are for the prefix /usr; for another prefix
-# GStreamer finds it through GST_PLUGIN_PATH (README, Install).
+# GStreamer finds it through GST_PLUGIN_PATH (README.md, docs/EMBEDDING.md).
 # -Dgst_plugins_dir puts it anywhere else.
 plugins_install_dir = get_option('gst_plugins_dir')
 if plugins_install_dir == ''

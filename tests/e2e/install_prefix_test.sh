@@ -44,6 +44,18 @@ fail() {
   failures=$((failures + 1))
 }
 
+option() {  # option BUILD_DIR NAME: a build's value of a meson option
+  meson introspect --buildoptions "$1" |
+    python3 -c 'import json, sys; print(next(o["value"] for o in json.load(sys.stdin) if o["name"] == sys.argv[1]))' "$2"
+}
+# The layout does not depend on sanitizers: a sanitized build tree
+# (scripts/sanitize.sh) leaves this test to the normal one rather than
+# build the project once more.
+if [ "$(option "$MCV_BUILD_ROOT" b_sanitize)" != none ]; then
+  echo "skipped: $MCV_BUILD_ROOT is a sanitizer build; the normal build runs this test"
+  exit 77
+fi
+
 # --- Configure, build, stage ---------------------------------------------
 mkdir -p "$work"
 if [ ! -f "$build/meson-private/coredata.dat" ]; then
@@ -52,15 +64,11 @@ if [ ! -f "$build/meson-private/coredata.dat" ]; then
     -Dtests=disabled -Dbenchmarks=disabled >"$work/setup.log" 2>&1 ||
     { cat "$work/setup.log" >&2; echo "meson setup --prefix=$prefix failed" >&2; exit 1; }
 fi
-option() {  # option NAME: the /opt build's value of a meson option
-  meson introspect --buildoptions "$build" |
-    python3 -c 'import json, sys; print(next(o["value"] for o in json.load(sys.stdin) if o["name"] == sys.argv[1]))' "$1"
-}
-[ "$(option prefix)" = "$prefix" ] || { echo "$build is not configured for $prefix" >&2; exit 1; }
+[ "$(option "$build" prefix)" = "$prefix" ] || { echo "$build is not configured for $prefix" >&2; exit 1; }
 rm -rf "$stage"
 meson install -C "$build" --destdir "$stage" >"$work/install.log" 2>&1 ||
   { tail -n 40 "$work/install.log" >&2; echo "meson install --destdir $stage failed" >&2; exit 1; }
-libdir="$(option libdir)"
+libdir="$(option "$build" libdir)"
 root="$stage$prefix"
 
 # Nothing outside the prefix.

@@ -39,7 +39,8 @@ cc_prog = find_program(cc_cmd[0].endswith('ccache') and cc_cmd.length() > 1 ? cc
 # and synthetic.sh on the staged plugin (the demo's 215.92 cm^3), the
 # header built with the staged .pc file. The first run builds the library,
 # plugin and tools once more (9 minutes measured on two busy cores); later
-# runs rebuild only what changed (about a minute in all).
+# runs rebuild only what changed (about a minute in all). Skipped in a
+# sanitizer build (scripts/sanitize.sh), the layout being the same.
 test('install under /opt/gst-mcvolume', find_program('bash'),
   args : [files('install_prefix_test.sh'), cc_prog.full_path(),
     meson.project_source_root() / 'docs' / 'examples' / 'measure-bus-and-meta.c',
