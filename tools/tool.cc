@@ -14,7 +14,7 @@
 
 namespace mcv::tool {
 
-const char* Version() { return VERSION; }
+const char* Version() { return MCV_VERSION; }
 
 Options::Options(std::string name, std::vector<std::string> usage, std::string summary,
                  std::string description)
