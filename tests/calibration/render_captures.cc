@@ -21,12 +21,10 @@
 #include "synthetic_rig.h"
 
 #include <glib.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include <cstdio>
 #include <exception>
 #include <stdexcept>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -41,35 +39,6 @@ void CheckBeltViews(const std::vector<mcv::Camera>& rig, const mcv::BoardSpec& b
       throw std::runtime_error(rig_name + ": camera_" + std::to_string(i) + " does not see the " +
                                std::to_string(board.cols) + "x" + std::to_string(board.rows) +
                                " board lying at the world origin whole");
-}
-
-void WriteCaptures(const std::string& dir, const mcv::BoardSpec& board,
-                   const std::vector<mcv::Camera>& rig) {
-  namespace fs = std::filesystem;
-  mcv::BoardRenderOptions options;
-  for (size_t i = 0; i < rig.size(); ++i) {
-    const fs::path cam_dir = fs::path(dir) / ("cam" + std::to_string(i));
-    fs::create_directories(cam_dir);
-    const std::vector<mcv::BoardPose> poses = mcv::test::HandHeldPoses(rig[i], board);
-    options.draw_belt = false;
-    options.far = 60;  // a grey wall behind the hand-held board
-    for (size_t k = 0; k < poses.size(); ++k) {
-      options.seed = 1000 * i + k + 1;
-      char name[32];
-      std::snprintf(name, sizeof name, "board_%02zu.png", k);
-      const std::string path = (cam_dir / name).string();
-      if (!cv::imwrite(path, mcv::RenderBoard(rig[i], board, poses[k], options)))
-        throw std::runtime_error(path + ": cannot write");
-    }
-    options.draw_belt = true;
-    options.far = 12;
-    options.seed = 1000 * i + 999;
-    const std::string belt = (cam_dir / "belt.png").string();
-    if (!cv::imwrite(belt, mcv::RenderBoard(rig[i], board, mcv::BoardPose{}, options)))
-      throw std::runtime_error(belt + ": cannot write");
-    std::printf("%s: %zu board views and belt.png\n", cam_dir.string().c_str(), poses.size());
-    std::fflush(stdout);
-  }
 }
 
 }  // namespace
@@ -119,7 +88,7 @@ int main(int argc, char** argv) {
       rig = mcv::test::SyntheticRig(board);
       CheckBeltViews(rig, board, "the synthetic rig");
     }
-    WriteCaptures(argv[1], board, rig);
+    mcv::test::WriteCaptures(argv[1], board, rig, /*progress=*/true);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mcv-render-captures: %s\n", e.what());
     status = 1;

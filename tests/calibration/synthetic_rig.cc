@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 
@@ -95,9 +96,12 @@ std::vector<BoardPose> HandHeldPoses(const Camera& camera, const BoardSpec& boar
   return out;
 }
 
-std::vector<Camera> WriteSyntheticCaptures(const std::string& dir, const BoardSpec& board) {
+void WriteCaptures(const std::string& dir, const BoardSpec& board, const std::vector<Camera>& rig,
+                   bool progress) {
   namespace fs = std::filesystem;
-  const std::vector<Camera> rig = SyntheticRig(board);
+  const auto write = [](const std::string& path, const cv::Mat& image) {
+    if (!cv::imwrite(path, image)) throw std::runtime_error(path + ": cannot write");
+  };
   BoardRenderOptions options;
   for (size_t i = 0; i < rig.size(); ++i) {
     const fs::path cam_dir = fs::path(dir) / ("cam" + std::to_string(i));
@@ -109,13 +113,22 @@ std::vector<Camera> WriteSyntheticCaptures(const std::string& dir, const BoardSp
       options.seed = 1000 * i + k + 1;
       char name[32];
       std::snprintf(name, sizeof name, "board_%02zu.png", k);
-      cv::imwrite((cam_dir / name).string(), RenderBoard(rig[i], board, poses[k], options));
+      write((cam_dir / name).string(), RenderBoard(rig[i], board, poses[k], options));
     }
     options.draw_belt = true;
     options.far = 12;
     options.seed = 1000 * i + 999;
-    cv::imwrite((cam_dir / "belt.png").string(), RenderBoard(rig[i], board, BoardPose{}, options));
+    write((cam_dir / "belt.png").string(), RenderBoard(rig[i], board, BoardPose{}, options));
+    if (progress) {
+      std::printf("%s: %zu board views and belt.png\n", cam_dir.string().c_str(), poses.size());
+      std::fflush(stdout);
+    }
   }
+}
+
+std::vector<Camera> WriteSyntheticCaptures(const std::string& dir, const BoardSpec& board) {
+  const std::vector<Camera> rig = SyntheticRig(board);
+  WriteCaptures(dir, board, rig);
   return rig;
 }
 

@@ -28,8 +28,14 @@ std::vector<Camera> SyntheticRig(const BoardSpec& board);
 // pattern in view in every one. Taken with the camera off the rig: no belt.
 std::vector<BoardPose> HandHeldPoses(const Camera& camera, const BoardSpec& board);
 
-// Renders the captures into `dir` in the layout mcv-calibrate --rig reads:
-// dir/camN/board_NN.png and dir/camN/belt.png. Returns the rig.
+// Renders the captures of `rig` into `dir` in the layout mcv-calibrate --rig
+// reads: dir/camN/board_NN.png (HandHeldPoses) and dir/camN/belt.png (the
+// board flat at the world origin). Throws naming a file it cannot write;
+// with `progress`, says on stdout what each camera's folder holds.
+void WriteCaptures(const std::string& dir, const BoardSpec& board, const std::vector<Camera>& rig,
+                   bool progress = false);
+
+// WriteCaptures of SyntheticRig(board). Returns the rig.
 std::vector<Camera> WriteSyntheticCaptures(const std::string& dir, const BoardSpec& board);
 
 }  // namespace mcv::test

@@ -9,21 +9,14 @@
 #include <gst/video/video.h>
 #include <gtest/gtest.h>
 
+#include "gst_environment.h"
+
 #include <cstring>
 #include <set>
 #include <string>
 #include <vector>
 
 namespace {
-
-class GstEnvironment : public ::testing::Environment {
- public:
-  void SetUp() override {
-    gst_init(nullptr, nullptr);
-    g_log_set_always_fatal(static_cast<GLogLevelFlags>(G_LOG_LEVEL_CRITICAL | G_LOG_LEVEL_ERROR));
-  }
-};
-const auto* const kGstEnv = ::testing::AddGlobalTestEnvironment(new GstEnvironment);
 
 const char* const kElements[] = {"mcvolume", "silhouettesegment", "mcvscenesrc"};
 

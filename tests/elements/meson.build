@@ -14,6 +14,7 @@ test('mcvolume faults', mcvolume_faults_test,
 # gst-inspect's view: one Author, GstMcVolume... type names, and `blur`
 # (mcvscenesrc's old name of blur-sigma, a deprecated alias).
 inspect_names_test = executable('inspect_names_test', 'inspect_names_test.cc',
+  include_directories : test_inc,
   dependencies : [gtest_dep, gst_dep, gstvideo_dep, gstapp_dep])
 test('element names and aliases', inspect_names_test,
   env : test_env, suite : 'elements', depends : mcvolume_plugin, timeout : 120)

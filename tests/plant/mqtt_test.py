@@ -174,6 +174,20 @@ def gst_launch(line, log):
                             stdout=log, stderr=subprocess.STDOUT)
 
 
+def run_to_end(tmp, name, line, what):
+    """Runs the launch line to its end, its output in TMP/NAME.log; fails
+    unless it exits 0. Returns the output."""
+    path = os.path.join(tmp, name + ".log")
+    with open(path, "w") as log:
+        pipe = gst_launch(line, log)
+        pipe.wait(600)
+    with open(path) as log:
+        out = log.read()
+    if pipe.returncode != 0:
+        fail("%s exited %d:\n%s" % (what, pipe.returncode, out))
+    return out
+
+
 def record_key(text):
     r = json.loads(text)
     return ("id", r["id"]) if "id" in r else ("set", r["set"])
@@ -294,13 +308,8 @@ def case_restart(tmp):
             "spool-location=%s drain-timeout=120000000000" % (port, shlex.quote(spool)))
     # 1. No broker: the pipeline runs, ends, and leaves its records in the spool.
     ref1 = os.path.join(tmp, "run1.jsonl")
-    log1 = open(os.path.join(tmp, "run1.log"), "w")
-    p1 = gst_launch(launch_line(sink, 12, False, radius=36.8, ref=ref1), log1)
-    p1.wait(600)
-    log1.close()
-    out1 = open(log1.name).read()
-    if p1.returncode != 0:
-        fail("first run (no broker) exited %d:\n%s" % (p1.returncode, out1))
+    out1 = run_to_end(tmp, "run1", launch_line(sink, 12, False, radius=36.8, ref=ref1),
+                      "first run (no broker)")
     run1 = read_lines(ref1)
     left = spool_count(spool)
     if left != len(run1) or left == 0:
@@ -316,12 +325,7 @@ def case_restart(tmp):
     sub.start()
     sub.subscribed()
     ref2 = os.path.join(tmp, "run2.jsonl")
-    log2 = open(os.path.join(tmp, "run2.log"), "w")
-    p2 = gst_launch(launch_line(sink, 12, False, radius=30.0, ref=ref2), log2)
-    p2.wait(600)
-    log2.close()
-    if p2.returncode != 0:
-        fail("second run exited %d:\n%s" % (p2.returncode, open(log2.name).read()))
+    run_to_end(tmp, "run2", launch_line(sink, 12, False, radius=30.0, ref=ref2), "second run")
     run2 = read_lines(ref2)
     published = run1 + run2
     wait_for(lambda: len(set(sub.records())) >= len(published), 240, "every record")
@@ -395,12 +399,7 @@ def case_crash(tmp):
     if len(left) < 5:
         fail("only %d records in the spool after the kill" % len(left))
     ref2 = os.path.join(tmp, "run2.jsonl")
-    log2 = open(os.path.join(tmp, "run2.log"), "w")
-    p2 = gst_launch(launch_line(sink, 6, False, radius=30.0, ref=ref2), log2)
-    p2.wait(600)
-    log2.close()
-    if p2.returncode != 0:
-        fail("second run exited %d:\n%s" % (p2.returncode, open(log2.name).read()))
+    run_to_end(tmp, "run2", launch_line(sink, 6, False, radius=30.0, ref=ref2), "second run")
     run2 = read_lines(ref2)
     want = left + run2
     wait_for(lambda: set(want) <= set(sub.records()), 240, "the spool's and the new records")

@@ -11,6 +11,8 @@
 #include <gst/gst.h>
 #include <gst/video/video.h>
 #include <gtest/gtest.h>
+
+#include "gst_environment.h"
 #include <opencv2/imgproc.hpp>
 
 #include <cstdio>
@@ -23,16 +25,6 @@
 
 namespace mcv {
 namespace {
-
-class GstEnvironment : public ::testing::Environment {
- public:
-  void SetUp() override {
-    gst_init(nullptr, nullptr);
-    // A GLib critical (a failed precondition in GStreamer) fails the test.
-    g_log_set_always_fatal(static_cast<GLogLevelFlags>(G_LOG_LEVEL_CRITICAL | G_LOG_LEVEL_ERROR));
-  }
-};
-const auto* const kGstEnv = ::testing::AddGlobalTestEnvironment(new GstEnvironment);
 
 std::string SourceRoot() {
   const char* root = std::getenv("MCV_SOURCE_ROOT");
