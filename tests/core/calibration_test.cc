@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: LGPL-2.1-or-later
 // Copyright (C) 2026 gst-mcvolume developers
 // Calibration files: round trips, and every rejection naming the file and
-// the key (DESIGN.md "Calibration file"). Bad files are YAML written by hand.
+// the key (docs/CALIBRATION.md, the file's keys). Bad files are YAML written by hand.
 #include "core/calibration.h"
 #include "test_rig.h"
 

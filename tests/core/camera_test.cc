@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: LGPL-2.1-or-later
 // Copyright (C) 2026 gst-mcvolume developers
 // Camera model: projection against OpenCV's own, round trips through the
-// inverse, the pixel convention of DESIGN.md.
+// inverse, the pixel convention of the README's "Units and frames".
 #include "core/camera.h"
 #include "core/view.h"
 #include "test_rig.h"

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: LGPL-2.1-or-later
 // Copyright (C) 2026 gst-mcvolume developers
 // One measurement from one set of silhouettes (Measure), and its record as
-// one line of JSON with the keys of DESIGN.md "Measurement record".
+// one line of JSON with the keys of docs/RECORD.md.
 #include "core/measure.h"
 #include "core/record.h"
 #include "test_rig.h"
