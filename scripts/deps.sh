@@ -15,7 +15,7 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev
   clang-format-14 mkvtoolnix
   python3-gi python3-gst-1.0 gir1.2-gstreamer-1.0
-  mosquitto mosquitto-clients libmosquitto-dev libsqlite3-dev sqlite3
+  mosquitto mosquitto-clients libmosquitto-dev libsqlite3-dev sqlite3 openssl
 )
 
 # missing_packages PACKAGE...: sets the array `missing` to those of the

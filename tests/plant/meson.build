@@ -9,7 +9,7 @@ test('plant-spool', plant_spool_test, env : test_env, suite : 'plant', timeout :
 # Against a real broker: the outage, the spool across a restart and a kill,
 # two lanes into one table, and the errors of bad files.
 python_plant = find_program('/usr/bin/python3', 'python3')
-foreach case : [['outage', 900], ['restart', 900], ['crash', 900], ['lanes', 900],
+foreach case : [['outage', 900], ['restart', 900], ['crash', 900], ['lanes', 900], ['secure', 600],
     ['errors', 300]]
   test('plant-mqtt-' + case[0], python_plant,
     args : [files('mqtt_test.py'), case[0]],

@@ -17,6 +17,11 @@ a free port with persistence on, and a subscriber with a persistent session.
   mqtt_test.py lanes    two lanes (two gst-launch processes, two topics) to
                         one broker, docs/examples/plant-subscriber.sh writing
                         both into one SQLite table.
+  mqtt_test.py secure   a broker that takes TLS only (a certificate of a CA
+                        made here) and a user with a password: the sink with
+                        ca-file, username and password-file delivers every
+                        record; with a wrong password it delivers none, and
+                        keeps them all in its spool.
   mqtt_test.py errors   a bad spool path, an unreadable password file and a
                         TLS file that is not PEM each fail the state change
                         with an error naming the property and the file; an
@@ -74,13 +79,13 @@ class Broker:
     """mosquitto on 127.0.0.1:port, persistence on (a persistent session's
     queue survives a restart), no limit on the queue of an absent client."""
 
-    def __init__(self, tmp, port):
+    def __init__(self, tmp, port, listener_conf="allow_anonymous true\n"):
         self.port, self.dir, self.proc = port, tmp, None
         self.conf = os.path.join(tmp, "mosquitto.conf")
         import getpass
         with open(self.conf, "w") as f:
             f.write("listener %d 127.0.0.1\n" % port)
-            f.write("allow_anonymous true\n")
+            f.write(listener_conf)
             f.write("persistence true\n")
             f.write("persistence_location %s/\n" % tmp)
             f.write("max_queued_messages 0\n")
@@ -108,8 +113,8 @@ class Subscriber:
     of out, line-buffered (stdbuf: mosquitto_sub's stdout is a stdio
     stream). Started again if it ever exits (it reconnects by itself)."""
 
-    def __init__(self, tmp, port, topic, name="sub"):
-        self.port, self.topic = port, topic
+    def __init__(self, tmp, port, topic, name="sub", options=()):
+        self.port, self.topic, self.options = port, topic, list(options)
         self.id = "mcv-test-" + name
         self.out = os.path.join(tmp, name + ".out")
         self.proc = None
@@ -118,7 +123,7 @@ class Subscriber:
         f = open(self.out, "a")
         self.proc = subprocess.Popen(
             ["stdbuf", "-oL", "mosquitto_sub", "-h", "127.0.0.1", "-p", str(self.port), "-t", self.topic, "-q", "1",
-             "-c", "-i", self.id], stdout=f, stderr=subprocess.DEVNULL)
+             "-c", "-i", self.id] + self.options, stdout=f, stderr=subprocess.DEVNULL)
 
     def ensure(self):
         if self.proc.poll() is not None:
@@ -134,7 +139,8 @@ class Subscriber:
         def back():
             self.ensure()
             subprocess.run(["mosquitto_pub", "-h", "127.0.0.1", "-p", str(self.port), "-t",
-                            self.topic, "-q", "1", "-m", probe], stderr=subprocess.DEVNULL)
+                            self.topic, "-q", "1", "-m", probe] + self.options,
+                           stderr=subprocess.DEVNULL)
             time.sleep(0.5)
             return probe in self.lines()
         wait_for(back, 60, "the subscriber")
@@ -546,9 +552,89 @@ def case_errors(tmp):
     print("errors: each bad file named with its property; no broker is no error")
 
 
+def make_tls_files(tmp):
+    """A CA, and a certificate it signs for the broker at 127.0.0.1 (an IP
+    subjectAltName, which libmosquitto checks the host against)."""
+    def openssl(*args):
+        r = subprocess.run(["openssl"] + list(args), capture_output=True, text=True)
+        if r.returncode != 0:
+            fail("openssl %s: %s" % (" ".join(args), r.stderr))
+    ca_key, ca = os.path.join(tmp, "ca.key"), os.path.join(tmp, "ca.pem")
+    key, csr = os.path.join(tmp, "broker.key"), os.path.join(tmp, "broker.csr")
+    cert, ext = os.path.join(tmp, "broker.pem"), os.path.join(tmp, "broker.ext")
+    openssl("req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", ca_key, "-out", ca,
+            "-days", "2", "-subj", "/CN=mcv-test-ca")
+    openssl("req", "-newkey", "rsa:2048", "-nodes", "-keyout", key, "-out", csr,
+            "-subj", "/CN=127.0.0.1")
+    with open(ext, "w") as f:
+        f.write("subjectAltName=IP:127.0.0.1\n")
+    openssl("x509", "-req", "-in", csr, "-CA", ca, "-CAkey", ca_key, "-CAcreateserial",
+            "-out", cert, "-days", "2", "-extfile", ext)
+    return ca, cert, key
+
+
+def case_secure(tmp):
+    port = free_port()
+    ca, cert, key = make_tls_files(tmp)
+    users = os.path.join(tmp, "users")
+    r = subprocess.run(["mosquitto_passwd", "-c", "-b", users, "line1", "s3cret pass"],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        fail("mosquitto_passwd: " + r.stderr)
+    broker = Broker(tmp, port, "allow_anonymous false\npassword_file %s\n"
+                    "cafile %s\ncertfile %s\nkeyfile %s\n" % (users, ca, cert, key))
+    broker.start()
+    sub = Subscriber(tmp, port, "plant/line1/records",
+                     options=["--cafile", ca, "-u", "line1", "-P", "s3cret pass"])
+    sub.start()
+    sub.subscribed()
+    right, wrong = os.path.join(tmp, "password"), os.path.join(tmp, "wrong-password")
+    with open(right, "w") as f:
+        f.write("s3cret pass\n")  # the line's end is not part of the password
+    with open(wrong, "w") as f:
+        f.write("not it\n")
+
+    def sink(password_file, spool):
+        return ("mcvmqttsink host=127.0.0.1 port=%d topic=plant/line1/records qos=1 "
+                "ca-file=%s username=line1 password-file=%s spool-location=%s "
+                "drain-timeout=%d" % (port, shlex.quote(ca), shlex.quote(password_file),
+                                      shlex.quote(spool), 120 * 10**9))
+    # 1. The right password over TLS: every record arrives, in order.
+    spool = os.path.join(tmp, "spool.sqlite")
+    ref = os.path.join(tmp, "published.jsonl")
+    run_to_end(tmp, "right", launch_line(sink(right, spool), 8, False, ref=ref), "the TLS run")
+    published = read_lines(ref)
+    if not published:
+        fail("the TLS run published no record")
+    wait_for(lambda: len({record_key(t) for t in sub.records()}) >= len(published), 240,
+             "every record over TLS")
+    check_delivery(published, sub.records(), "secure")
+    if spool_count(spool) != 0:
+        fail("records left in the spool after a delivery over TLS")
+    # 2. A wrong password: the broker refuses the sink; nothing is delivered
+    # and nothing is lost: every record waits in the spool, and the bus says so.
+    spool2 = os.path.join(tmp, "spool2.sqlite")
+    ref2 = os.path.join(tmp, "refused.jsonl")
+    out = run_to_end(tmp, "wrong", launch_line(sink(wrong, spool2), 4, False, radius=30.0,
+                                               ref=ref2), "the run with a wrong password")
+    refused = read_lines(ref2)
+    if spool_count(spool2) != len(refused) or not refused:
+        fail("a wrong password: %d records made, %d in the spool:\n%s" %
+             (len(refused), spool_count(spool2), out))
+    if "records not delivered" not in out:
+        fail("no bus warning of the records left in the spool:\n" + out)
+    time.sleep(2)
+    if any(t in sub.records() for t in refused):
+        fail("a record of the refused sink reached the subscriber")
+    sub.stop()
+    broker.stop()
+    print("secure: %d records over TLS with a password, 0 lost; with a wrong password "
+          "0 delivered, %d kept in the spool" % (len(published), len(refused)))
+
+
 def main():
     if len(sys.argv) != 2 or sys.argv[1] not in ("outage", "restart", "crash", "lanes",
-                                                  "errors"):
+                                                  "secure", "errors"):
         print(__doc__, file=sys.stderr)
         sys.exit(2)
     for tool in ("mosquitto", "mosquitto_sub", "mosquitto_pub", "gst-launch-1.0"):
