@@ -19,6 +19,8 @@
 #   --backgrounds B0,B1,...  empty-belt image per camera (background difference)
 #   --masks             the frames are silhouette masks already (no segmentation)
 #   --trigger T         per-object (default) or every-set
+#   --combine C         per-object: median (default), mean, or passage (one
+#                       measurement over every view of an object's passage)
 #   --points N          points per measurement (default 100000)
 #   --segment "PROPS"   extra silhouettesegment properties, e.g. "open=7 close=7"
 #   --measure "PROPS"   extra mcvolume properties, e.g. "combine=mean seed=3"
@@ -29,6 +31,7 @@ mcv_option --framerate framerate 10/1
 mcv_option --start start 0
 mcv_option --frames frames -1
 mcv_option --trigger trigger per-object
+mcv_option --combine combine median
 mcv_shared_options --backgrounds --masks --points --segment --measure
 mcv_parse_options --operands 3 "$@"
 set -- "${mcv_operands[@]}"
@@ -43,12 +46,20 @@ case "$trigger" in
   per-object|every-set) ;;
   *) mcv_die 2 "--trigger must be per-object or every-set, not '$trigger'" ;;
 esac
+case "$combine" in
+  median|mean|passage) ;;
+  *) mcv_die 2 "--combine must be median, mean or passage, not '$combine'" ;;
+esac
+[ "$combine" = median ] || [ "$trigger" = per-object ] ||
+  mcv_die 2 "--combine $combine needs --trigger per-object (every-set records are not combined)"
+combine_props=""
+if [ "$combine" != median ]; then combine_props=" combine=$combine"; fi
 rig="$1"; shift
 mcv_need_file "rig file" "$rig"
 mcv_need_gst_launch
 
 num_buffers="$(mcv_num_buffers "$frames")"
-launch="mcvolume name=mcv rig=$(mcv_q "$rig") points=$points trigger=$trigger $measure_props ! fdsink fd=1"
+launch="mcvolume name=mcv rig=$(mcv_q "$rig") points=$points trigger=$trigger$combine_props $measure_props ! fdsink fd=1"
 n=0
 for pattern in "$@"; do
   case "$pattern" in

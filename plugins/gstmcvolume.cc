@@ -6,7 +6,7 @@
  * the object's volume by the Monte Carlo method.
  *
  * This file is the element's GObject side: its documentation, its
- * properties (28, each with its documentation block, which is most of the
+ * properties (29, each with its documentation block, which is most of the
  * length), its request pads frozen at start, the calibration loaded, and
  * negotiation. The streaming side is gstmcvolumeset.cc, the sink pad
  * gstmcvolumepad.cc, the record's conversions gstmcvrecord.cc, the enum
@@ -456,8 +456,15 @@ gst_mcvolume_start_checked (GstMcVolume * self)
   self->cancel->store (false);
   mcv::TrackerParams tp;
   tp.gate_mm = s.track_gate;
-  tp.combine = s.combine == GST_MCVOLUME_COMBINE_MEAN ?
-      mcv::CombineKind::kMean : mcv::CombineKind::kMedian;
+  tp.combine = (mcv::CombineKind) s.combine;
+  /* combine=passage: the passage measurement (core/passage.h) with the
+   * element's points, sampler seed and cancel flag, so that a flush or a
+   * stop gives it up like a set's. */
+  tp.max_passage_views = (int) s.max_passage_views;
+  tp.passage.max_views = (int) s.max_passage_views;
+  tp.passage.estimator.points = s.points;
+  tp.passage.estimator.seed = s.seed;
+  tp.passage.estimator.cancel = self->cancel;
   st->measurer = std::make_unique<mcv::FrameSetMeasurer> (tp);
   if (!gst_mcvolume_load_cameras (self, s))
     return FALSE;
@@ -814,12 +821,19 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
   /**
    * GstMcVolume:combine:
    *
-   * With trigger=per-object: how the volumes of the sets where an
-   * object is fully in view are combined into its record, `median` or `mean`.
+   * With trigger=per-object: how the sets where an object is fully in
+   * view are combined into its record: `median` or `mean` of their volumes,
+   * or `passage`, one measurement over every view of every set in which the
+   * object was inside, clear of the border and alone, each set's cameras
+   * placed by the object's displacement along the belt (docs/PIPELINES.md;
+   * its record adds `views-used`, `alignment-residual` and `set-volume`, the
+   * sets' median, docs/RECORD.md). It takes up to about a second of CPU per
+   * object, on the streaming thread, when the object leaves the view.
    */
   props ().Add (gobject_class,
       g_param_spec_enum ("combine", "Combine",
-          "trigger=per-object: how an object's per-set volumes are combined",
+          "trigger=per-object: how an object's sets are combined (median, mean, or passage: "
+          "one measurement over every view of its passage)",
           gst_mcvolume_combine_get_type (), GST_MCVOLUME_COMBINE_MEDIAN, MCV_PARAM_RW_READY),
       &Settings::combine);
   /**
@@ -861,6 +875,20 @@ gst_mcvolume_class_init (GstMcVolumeClass * klass)
           "beyond its predicted motion, still taken as the same object", 1, 1000, 30,
           MCV_PARAM_RW_READY),
       &Settings::track_gate);
+
+  /**
+   * GstMcVolume:max-passage-views:
+   *
+   * With combine=passage: the most views kept for one object's passage
+   * (its masks cropped to the object's region); beyond it the sets are
+   * evenly thinned, the first and the last kept. Bounds the memory and the
+   * time of one passage measurement, which grow with it.
+   */
+  props ().Add (gobject_class,
+      g_param_spec_uint ("max-passage-views", "Maximum passage views",
+          "combine=passage: the most views (cropped masks) kept for one object's passage; "
+          "beyond it the sets are evenly thinned", 10, 100000, 240, MCV_PARAM_RW_READY),
+      &Settings::max_passage_views);
 
   /**
    * GstMcVolume:method:

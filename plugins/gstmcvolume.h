@@ -43,6 +43,7 @@ typedef enum
 {
   GST_MCVOLUME_COMBINE_MEDIAN,
   GST_MCVOLUME_COMBINE_MEAN,
+  GST_MCVOLUME_COMBINE_PASSAGE,
 } GstMcVolumeCombine;
 
 typedef enum

@@ -24,7 +24,8 @@ static_assert ((int) mcv::MethodKind::kMonteCarlo == GST_MCVOLUME_METHOD_MONTE_C
     (int) mcv::MethodKind::kCarving == GST_MCVOLUME_METHOD_CARVING &&
     (int) mcv::MethodKind::kStratified == GST_MCVOLUME_METHOD_STRATIFIED, "method");
 static_assert ((int) mcv::CombineKind::kMedian == GST_MCVOLUME_COMBINE_MEDIAN &&
-    (int) mcv::CombineKind::kMean == GST_MCVOLUME_COMBINE_MEAN, "combine");
+    (int) mcv::CombineKind::kMean == GST_MCVOLUME_COMBINE_MEAN &&
+    (int) mcv::CombineKind::kPassage == GST_MCVOLUME_COMBINE_PASSAGE, "combine");
 
 GType
 gst_mcvolume_sampler_get_type (void)
@@ -77,6 +78,9 @@ gst_mcvolume_combine_get_type (void)
   static const GEnumValue values[] = {
     {GST_MCVOLUME_COMBINE_MEDIAN, "Median of the per-set volumes", "median"},
     {GST_MCVOLUME_COMBINE_MEAN, "Mean of the per-set volumes", "mean"},
+    {GST_MCVOLUME_COMBINE_PASSAGE, "One measurement over every view of the object's "
+          "passage, each set's cameras placed by the object's displacement (the sets' median "
+          "when no rigid translation explains them)", "passage"},
     {0, NULL, NULL},
   };
   return mcv_enum_type_once (&type, "GstMcVolumeCombine", values);

@@ -40,6 +40,7 @@ struct Settings
   guint border_margin = 4;
   guint min_object_area = 200;
   gdouble track_gate = 30.0;
+  guint max_passage_views = 240;        /* mcv::PassageParams::max_views */
   GstMcVolumeMethod method = GST_MCVOLUME_METHOD_MONTE_CARLO;
   guint64 voxels = 100000;
   guint64 cells = 32768;

@@ -268,6 +268,8 @@ work_properties (const Settings & s)
   g_free (text);
   if (s.soft_masks)
     out += " soft-masks=true subpixel=" + std::to_string (s.subpixel);
+  if (s.trigger == GST_MCVOLUME_TRIGGER_PER_OBJECT && s.combine == GST_MCVOLUME_COMBINE_PASSAGE)
+    out += " combine=passage max-passage-views=" + std::to_string (s.max_passage_views);
   return out;
 }
 
@@ -570,6 +572,10 @@ measure_views (GstMcVolume * self, const Settings & s, SetViews & sv,
   }
   if (result->skipped == mcv::SetSkip::kNone) {
     *measured = true;
+    /* combine=passage: a passage measurement was stopped after the set was
+     * taken; its object's record waits for the next set or the end. */
+    if (result->deferred)
+      st->cancelled++;
     if (result->track_jump_mm > 0 && !st->warned_gate) {
       st->warned_gate = true;
       GST_ELEMENT_WARNING (self, STREAM, FAILED,
@@ -607,7 +613,27 @@ static GstFlowReturn
 finish_stream (GstMcVolume * self, const Settings & s)
 {
   State *st = self->state;
-  const std::vector<mcv::MeasurementRecord> last = st->measurer->Finish ();
+  std::vector<mcv::MeasurementRecord> last;
+  try {
+    last = st->measurer->Finish ();
+  } catch (const mcv::Cancelled &) {
+    /* A passage measurement stopped by a flush: the objects wait for the
+     * stream that follows it. */
+    st->cancelled++;
+    gst_mcvolume_publish_stats (self);
+    return GST_FLOW_FLUSHING;
+  } catch (const std::bad_alloc &) {
+    GST_ELEMENT_ERROR (self, RESOURCE, NO_SPACE_LEFT,
+        ("Out of memory measuring the objects still in view at end of stream with %s",
+            work_properties (s).c_str ()),
+        ("lower the property named or max-passage-views, or give the process more memory"));
+    return GST_FLOW_ERROR;
+  } catch (const std::exception & e) {
+    GST_ELEMENT_ERROR (self, STREAM, FAILED,
+        ("Cannot measure the objects still in view at end of stream (%s)",
+            work_properties (s).c_str ()), ("%s", e.what ()));
+    return GST_FLOW_ERROR;
+  }
   if (!last.empty ()) {
     GstFlowReturn ret = gst_mcvolume_push_records (self, last, GST_CLOCK_TIME_NONE,
         st->last_duration, s.post_messages, s.gap_buffers);

@@ -4,6 +4,10 @@
 
 #include "core/sampler.h"
 
+#include <opencv2/imgproc.hpp>
+
+#include <memory>
+
 #include <utility>
 
 namespace mcv {
@@ -35,7 +39,31 @@ std::vector<FrameFate> MatchFrames(const std::vector<uint64_t>& running_times_ns
   return fate;
 }
 
-FrameSetMeasurer::FrameSetMeasurer(const TrackerParams& tracker) : tracker_(tracker) {}
+FrameSetMeasurer::FrameSetMeasurer(const TrackerParams& tracker)
+    : tracker_(tracker), passage_(tracker.combine == CombineKind::kPassage) {}
+
+namespace {
+
+// The object's share of the set for its passage. Soft masks: the object's
+// pixels of the full soft mask near its own region (two pixels around it),
+// so that the passage reads the coverage of its outline, as separated on
+// the hard masks.
+std::shared_ptr<const PassageSet> PassageShare(const ObjectViews& obj,
+                                               const std::vector<View>& views, bool soft,
+                                               uint64_t set_index, int64_t time_ns,
+                                               const MeasurementRecord& record) {
+  if (!soft) return std::make_shared<PassageSet>(MakePassageSet(obj, set_index, time_ns, record));
+  ObjectViews with_soft = obj;
+  for (size_t v = 0; v < with_soft.views.size() && v < views.size(); ++v) {
+    cv::Mat keep;
+    cv::dilate(obj.views[v].mask, keep, cv::Mat(), cv::Point(-1, -1), 2);
+    with_soft.views[v].mask = cv::Mat::zeros(views[v].mask.size(), CV_8UC1);
+    views[v].mask.copyTo(with_soft.views[v].mask, keep);
+  }
+  return std::make_shared<PassageSet>(MakePassageSet(with_soft, set_index, time_ns, record));
+}
+
+}  // namespace
 
 FrameSetResult FrameSetMeasurer::Measure(std::vector<View>& views,
                                          const std::vector<std::string>& names, int top,
@@ -85,16 +113,34 @@ FrameSetResult FrameSetMeasurer::Measure(std::vector<View>& views,
   if (per_object) {
     std::vector<Observation> seen;
     for (ObjectViews& obj : objects) {
+      // SeparateObjects gives the top view's object as its component, 255
+      // on every pixel of any coverage: soft masks get their coverage back
+      // there, so that the top view's outline is the soft mask's (inside
+      // from one half) as in the other views, not the component's.
+      if (mp.soft_masks && !views[top].mask.empty()) {
+        cv::Mat soft = cv::Mat::zeros(views[top].mask.size(), CV_8UC1);
+        views[top].mask.copyTo(soft, obj.views[top].mask);
+        obj.views[top].mask = soft;
+      }
       Observation o;
       o.footprint_mm = obj.footprint_mm;
       o.record = MeasureObject(obj, names, mp);
       stamp_record(o.record);
       o.clear = obj.bounded && obj.clear_of_border && o.record.complete;
+      if (passage_)
+        o.passage = PassageShare(obj, views, mp.soft_masks, set_index, stamp.running_time_ns,
+                                 o.record);
       out.shown.push_back(o.record);
       seen.push_back(std::move(o));
     }
     const uint64_t jumps = tracker_.jumps();
-    out.records = tracker_.Update(seen);
+    // The set is taken from here on: a passage measurement stopped by the
+    // cancel flag leaves its object's record for the next set or Finish.
+    try {
+      out.records = tracker_.Update(seen);
+    } catch (const Cancelled&) {
+      out.deferred = true;
+    }
     if (tracker_.jumps() > jumps) out.track_jump_mm = tracker_.largest_jump_mm();
     for (const MeasurementRecord& r : out.records) out.shown.push_back(r);
   } else if (objects.size() > 1) {

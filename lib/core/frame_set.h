@@ -84,6 +84,11 @@ struct FrameSetResult {
   // than the tracker's gate since the last (ObjectTracker::jumps): the
   // largest such move so far, mm. Such objects are reported more than once.
   double track_jump_mm = 0;
+  // Per-object, combine=passage: an object's passage measurement was
+  // stopped by the cancel flag after the set was taken (its frames are
+  // used); the records of the objects that left come, in order, with the
+  // next set or Finish.
+  bool deferred = false;
 };
 
 // Measures sets one after another, keeping what spans sets: the count of
@@ -101,7 +106,9 @@ class FrameSetMeasurer {
   FrameSetResult Measure(std::vector<View>& views, const std::vector<std::string>& names, int top,
                          const SetStamp& stamp, const FrameSetParams& params);
 
-  // End of stream: the records of the objects still followed.
+  // End of stream: the records of the objects still followed. Throws
+  // Cancelled when a passage measurement is stopped; the objects then wait
+  // for the next Measure or Finish.
   std::vector<MeasurementRecord> Finish();
 
   // Objects followed now (trigger=per-object).
@@ -114,6 +121,7 @@ class FrameSetMeasurer {
   ObjectTracker tracker_;
   std::vector<MaskExtent> extents_;
   uint64_t sets_ = 0;
+  bool passage_ = false;  // combine=passage: every object's share of each set is kept
 };
 
 }  // namespace mcv

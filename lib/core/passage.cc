@@ -181,6 +181,7 @@ class Fusion {
     max_outside_ = std::max(params.max_outside,
                             static_cast<int>(std::floor(params.outside_share * double(total))));
     for (size_t k = 0; k < sets.size(); ++k) {
+      ThrowIfCancelled(params.estimator.cancel);
       first_.push_back(views_.size());
       for (const PassageView& pv : sets[k]->views) {
         FusedView f;
@@ -470,6 +471,7 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
   // pattern search down to refine_tolerance_mm). Points deep inside all of
   // the set's silhouettes keep full coverage for any small move and are
   // left out of the sum.
+  const CancelFlag cancel = params.estimator.cancel;
   auto align = [&](size_t k, const std::vector<cv::Vec3d>& hull_points, double first_step) {
     std::vector<cv::Vec3d> others;
     for (const cv::Vec3d& x : hull_points)
@@ -484,6 +486,7 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
     double best = score(shift);
     for (double step = first_step; step >= params.refine_tolerance_mm; step *= 0.5) {
       for (int guard = 0; guard < 64; ++guard) {
+        ThrowIfCancelled(cancel);
         int best_dir = -1;
         double best_score = best;
         for (int dir = 0; dir < 6; ++dir) {
@@ -560,11 +563,13 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
     const size_t np = points.size();
     std::vector<uint8_t> out(np * n);
     std::vector<int> total(np, 0);
-    for (size_t i = 0; i < np; ++i)
+    for (size_t i = 0; i < np; ++i) {
+      if (i % 1024 == 0) ThrowIfCancelled(cancel);
       for (size_t k = 0; k < n; ++k) {
         out[i * n + k] = static_cast<uint8_t>(fusion.OutsideInSet(k, points[i]));
         total[i] += out[i * n + k];
       }
+    }
     std::vector<cv::Vec3d> next = d;
     for (size_t k = 0; k < n; ++k) {
       std::vector<cv::Vec3d> others;
@@ -611,6 +616,7 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
     sampler.Fill(u.data(), per_rep);
     uint64_t h = 0;
     for (uint64_t i = 0; i < per_rep; ++i) {
+      if (i % 4096 == 0) ThrowIfCancelled(cancel);
       const cv::Vec3d x = box.At(u[3 * i], u[3 * i + 1], u[3 * i + 2]);
       if (!fusion.Inside(x)) continue;
       h++;
@@ -639,6 +645,7 @@ PassageResult MeasurePassage(const std::vector<PassageSet>& all_sets, const Pass
   int misfits = 0;
   res.set_misfit.assign(n, 0);
   for (size_t k = 0; k < n; ++k) {
+    ThrowIfCancelled(cancel);
     res.set_misfit[k] = fusion.Uncovered(k, inside_points);
     misfits += res.set_misfit[k] > params.max_set_misfit;
   }

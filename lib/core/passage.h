@@ -131,7 +131,9 @@ struct PassageResult {
 
 // The passage measurement of one object from its sets (any order; sets
 // without views are skipped). Sets that are not full are placed by the
-// uniform fit of the full ones and then refined like them.
+// uniform fit of the full ones and then refined like them. Throws
+// Cancelled (core/cancel.h) once params.estimator.cancel goes up (looked at
+// between sets, search steps and chunks of a few thousand points).
 PassageResult MeasurePassage(const std::vector<PassageSet>& sets, const PassageParams& params);
 
 // Evenly thins the sets until they hold at most max_views views (the first

@@ -219,6 +219,36 @@ void Visit(R& r, RecordFieldVisitor& v) {
       r.spread_mm3 = present ? x : -1.0;
     }
   }
+  // combine=passage: the passage's own fields beside the sets' median.
+  {
+    bool present = r.views_used >= 0;
+    int x = present ? r.views_used : 0;
+    if (present || fills) v.OptionalCount("views-used", x, &present);
+    if constexpr (kFill) {
+      if (present && x < 0) v.Refuse("views-used", "negative");
+      r.views_used = present ? x : -1;
+    }
+  }
+  {
+    bool present = r.alignment_residual_mm >= 0;
+    double x = present ? r.alignment_residual_mm : 0.0;
+    if (present || fills) v.Number("alignment-residual", x, &present);
+    if constexpr (kFill) {
+      if (present && std::isnan(x)) x = HUGE_VAL;  // null: a residual too large to print
+      if (present && !(x >= 0)) v.Refuse("alignment-residual", "negative");
+      r.alignment_residual_mm = present ? x : -1.0;
+    }
+  }
+  {
+    bool present = r.set_volume_mm3 >= 0;
+    double x = present ? r.set_volume_mm3 : 0.0;
+    if (present || fills) cm3("set-volume", x, &present);
+    if constexpr (kFill) {
+      if (present && std::isnan(x)) x = HUGE_VAL;
+      if (present && !(x >= 0)) v.Refuse("set-volume", "negative");
+      r.set_volume_mm3 = present ? x : -1.0;
+    }
+  }
   {
     bool present = !r.note.empty();
     std::string x = r.note;
@@ -484,6 +514,15 @@ class JsonReader : public RecordFieldVisitor {
     if (ToSigned(name, *item, &x)) {
       if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max())
         Error(std::string(name) + ": out of range");
+      else value = static_cast<int>(x);
+    }
+  }
+  void OptionalCount(const char* name, int& value, bool* present) override {
+    const JsonItem* item = Find(name, present);
+    if (!item) return;
+    int64_t x = 0;
+    if (ToSigned(name, *item, &x)) {
+      if (x < 0 || x > std::numeric_limits<int>::max()) Error(std::string(name) + ": out of range");
       else value = static_cast<int>(x);
     }
   }

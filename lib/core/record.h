@@ -44,6 +44,10 @@ struct MeasurementRecord {
   std::string calibration;     // SHA-256 of the cameras in use (calib/fingerprint.h)
   std::vector<uint64_t> sets;  // per-object records: the sets combined
   double spread_mm3 = -1;      // per-object records: sd of the per-set volumes (< 0: one set)
+  // combine=passage records (core/passage.h); < 0: not a passage record.
+  int views_used = -1;                // views fused over the object's passage
+  double alignment_residual_mm = -1;  // RMS of the sets' placements about a steady belt
+  double set_volume_mm3 = -1;         // the sets' median, beside the passage volume
 
   double volume_cm3() const { return estimate.volume_mm3 / 1000.0; }
   double stderr_cm3() const { return estimate.stderr_mm3 / 1000.0; }
@@ -61,7 +65,7 @@ struct MeasurementRecord {
 // by its name in docs/RECORD.md and its value as the record reports it (cm^3,
 // g, ns), in the order of the JSON line. The JSON line, the bus message and
 // the meta are written by visitors; RecordFromJson reads by one. Optional
-// fields (mass, sets, spread, note) are shown only when the record holds
+// fields (mass, sets, spread, the passage's fields, note) are shown only when the record holds
 // them, and then with a non-null `present`.
 //
 // A visitor that fills a record (Fills() true) is shown every field, the
@@ -82,6 +86,13 @@ class RecordFieldVisitor {
   virtual void Count(const char* name, uint64_t& value) = 0;
   // A count of a few (the message's guint).
   virtual void SmallCount(const char* name, int& value) = 0;
+  // The same, optional (shown only when the record holds it, with a
+  // non-null `present`): writers need not tell it from SmallCount, a
+  // visitor that fills a record does.
+  virtual void OptionalCount(const char* name, int& value, bool* present) {
+    (void)present;
+    SmallCount(name, value);
+  }
   // An id, < 0 for none (null in JSON, -1 in the message).
   virtual void IntegerOrNull(const char* name, int64_t& value) = 0;
   // A time in ns, < 0 for none (null in JSON, GST_CLOCK_TIME_NONE in the message).

@@ -91,7 +91,12 @@ TrackedObject ObjectTracker::Combine(const Track& track) const {
       rec.estimate.adjustment = adjustment;
       rec.estimate.volume_mm3 = out.passage.estimate.raw_volume_mm3 * adjustment;
       rec.estimate.stderr_mm3 = out.passage.estimate.raw_stderr_mm3 * adjustment;
-      rec.views = out.passage.views_used;
+      // `views` stays the sets' (cameras per set); the passage's own count,
+      // its sets and its alignment come in their fields.
+      rec.views_used = out.passage.views_used;
+      rec.alignment_residual_mm = out.passage.alignment_residual_mm;
+      rec.set_volume_mm3 = out.passage.set_volume_mm3;
+      rec.sets = out.passage.sets;
       rec.shared_views.clear();  // the passage used no shared view
       rec.object_id = track.id;
       return out;
@@ -129,10 +134,6 @@ std::vector<MeasurementRecord> RecordsOf(std::vector<TrackedObject> objects) {
   std::vector<MeasurementRecord> records;
   for (TrackedObject& o : objects) records.push_back(std::move(o.record));
   return records;
-}
-
-bool ById(const TrackedObject& a, const TrackedObject& b) {
-  return a.record.object_id < b.record.object_id;
 }
 
 }  // namespace
@@ -213,25 +214,42 @@ std::vector<TrackedObject> ObjectTracker::UpdateObjects(
     t.Add(observations[o], params_.combine == CombineKind::kPassage, params_.max_passage_views);
     added.push_back(std::move(t));
   }
-  // Objects not seen for more than max_missed sets have left.
-  std::vector<TrackedObject> done;
-  std::vector<Track> kept;
+  // Objects not seen for more than max_missed sets have left: they wait
+  // in leaving_ until their records are made.
+  std::vector<Track> kept, left;
   for (size_t t = 0; t < tracks_.size(); ++t) {
     if (!track_used[t] && ++tracks_[t].missed > params_.max_missed)
-      done.push_back(Combine(tracks_[t]));
+      left.push_back(std::move(tracks_[t]));
     else kept.push_back(std::move(tracks_[t]));
   }
   for (Track& t : added) kept.push_back(std::move(t));
   tracks_ = std::move(kept);
-  std::sort(done.begin(), done.end(), ById);
-  return done;
+  Leave(std::move(left));
+  return Resolve();
 }
 
 std::vector<TrackedObject> ObjectTracker::FinishObjects() {
-  std::vector<TrackedObject> done;
-  for (const Track& t : tracks_) done.push_back(Combine(t));
+  std::vector<Track> left = std::move(tracks_);
   tracks_.clear();
-  std::sort(done.begin(), done.end(), ById);
+  Leave(std::move(left));
+  return Resolve();
+}
+
+void ObjectTracker::Leave(std::vector<Track> left) {
+  std::sort(left.begin(), left.end(), [](const Track& a, const Track& b) { return a.id < b.id; });
+  for (Track& t : left) leaving_.push_back(std::move(t));
+}
+
+std::vector<TrackedObject> ObjectTracker::Resolve() {
+  // One object at a time, each taken off leaving_ only once its record is
+  // made: a Cancelled thrown by a passage measurement leaves it, and every
+  // object after it, for the next call.
+  while (!leaving_.empty()) {
+    ready_.push_back(Combine(leaving_.front()));
+    leaving_.erase(leaving_.begin());
+  }
+  std::vector<TrackedObject> done = std::move(ready_);
+  ready_.clear();
   return done;
 }
 

@@ -65,6 +65,12 @@ class ObjectTracker {
 
   // The objects of one frame set (any order). Returns the records of the
   // objects that have left the view, in id order.
+  //
+  // A passage measurement honours params.passage.estimator.cancel: once
+  // the flag is up it throws Cancelled (core/cancel.h). The set's
+  // observations are then taken already, and the objects that left keep
+  // waiting, in order: the next Update or Finish makes their records
+  // first, ahead of its own.
   std::vector<MeasurementRecord> Update(const std::vector<Observation>& observations);
   // End of stream: the records of every object still followed, in id order.
   std::vector<MeasurementRecord> Finish();
@@ -72,6 +78,8 @@ class ObjectTracker {
   std::vector<TrackedObject> UpdateObjects(const std::vector<Observation>& observations);
   std::vector<TrackedObject> FinishObjects();
   size_t tracked() const { return tracks_.size(); }
+  // Objects that have left but whose records are not yet made.
+  size_t waiting() const { return leaving_.size() + ready_.size(); }
   // Objects that seem to have moved further than gate_mm between two sets:
   // a new object found downstream (+x, the belt's direction) of an object
   // that was not found again, within four gates of where it was expected.
@@ -105,9 +113,13 @@ class ObjectTracker {
     }
   };
   TrackedObject Combine(const Track& track) const;
+  void Leave(std::vector<Track> left);   // into leaving_, in id order
+  std::vector<TrackedObject> Resolve();  // leaving_'s records, oldest first
 
   TrackerParams params_;
   std::vector<Track> tracks_;
+  std::vector<Track> leaving_;        // left, record not yet made (a stopped measurement)
+  std::vector<TrackedObject> ready_;  // made before a measurement was stopped
   int64_t next_id_ = 0;
   uint64_t jumps_ = 0;
   double largest_jump_mm_ = 0;

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -68,6 +69,9 @@ MeasurementRecord Full() {
   r.inconsistent_views = {std::string("a\x01\x1f\x7f\xc3\xa9", 6)};
   r.sampler = "sobol";
   r.bounds = "tight";
+  r.views_used = 140;
+  r.alignment_residual_mm = 0.0375;
+  r.set_volume_mm3 = 131000.25;
   r.note = "never fully in view\n";
   r.id = "line 2/2026-12-21T20:31:14.123456Z/12/7";
   r.utc = "2026-12-21T20:31:14.123456Z";
@@ -119,9 +123,10 @@ TEST(RecordFields, OptionalFieldsOnlyWhenHeld) {
   NameList list;
   VisitFields(MeasurementRecord(), list);
   const std::set<std::string> visited(list.names.begin(), list.names.end());
-  for (const char* optional : {"mass", "sets", "spread", "note"})
-    EXPECT_EQ(visited.count(optional), 0u) << optional;
-  EXPECT_EQ(visited.size() + 4, DocumentedFields().size());
+  const char* const optional[] = {
+      "mass", "sets", "spread", "views-used", "alignment-residual", "set-volume", "note"};
+  for (const char* name : optional) EXPECT_EQ(visited.count(name), 0u) << name;
+  EXPECT_EQ(visited.size() + std::size(optional), DocumentedFields().size());
 }
 
 TEST(RecordFromJson, ReadsEveryGoldenLineBackToItself) {

@@ -10,6 +10,15 @@ e2e_scripts_test = executable('e2e_scripts_test', 'scripts_test.cc',
 test('pipeline scripts', e2e_scripts_test,
   env : test_env, suite : 'e2e', depends : mcvolume_plugin, timeout : 300)
 
+# Issue 13: measure-sequence.sh --combine passage on the development belt
+# sequence through the real segmentation, every object within -2 ... +5 % of
+# its exact volume and a mean absolute error of at most 2 %; skipped without
+# the development data. Also in suite 'passage' with the library's test.
+e2e_passage_sequence_test = executable('e2e_passage_sequence_test', 'passage_sequence_test.cc',
+  include_directories : test_inc, dependencies : [mcv_devdata_dep, gtest_dep, gst_dep])
+test('passage of the development sequence', e2e_passage_sequence_test,
+  env : test_env, suite : ['e2e', 'passage'], depends : mcvolume_plugin, timeout : 600)
+
 e2e_realistic_segmentation_test = executable('e2e_realistic_segmentation_test',
   'realistic_segmentation_test.cc',
   dependencies : [mcv_dep, gtest_dep, gst_dep, gstvideo_dep, gstapp_dep, opencv_dep])

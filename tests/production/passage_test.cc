@@ -314,7 +314,11 @@ TEST(Tracker, PassageGivesOneRecordFromEveryView) {
   ASSERT_TRUE(t.passage_tried);
   ASSERT_TRUE(t.passage.ok) << t.passage.note;
   EXPECT_EQ(t.record.object_id, 0);
-  EXPECT_EQ(t.record.views, t.passage.views_used);
+  EXPECT_EQ(t.record.views, 5);  // the sets' cameras; the passage's views in views-used
+  EXPECT_EQ(t.record.views_used, t.passage.views_used);
+  EXPECT_EQ(t.record.set_volume_mm3, t.passage.set_volume_mm3);
+  EXPECT_EQ(t.record.alignment_residual_mm, t.passage.alignment_residual_mm);
+  EXPECT_EQ(t.record.sets, t.passage.sets);
   EXPECT_EQ(t.passage.views_used, p.views());
   EXPECT_DOUBLE_EQ(t.record.estimate.volume_mm3, t.passage.estimate.volume_mm3);
   EXPECT_TRUE(t.record.note.empty()) << t.record.note;
@@ -324,7 +328,7 @@ TEST(Tracker, PassageGivesOneRecordFromEveryView) {
     if (o.clear) clear.push_back(o.record);
   EXPECT_DOUBLE_EQ(t.passage.set_volume_mm3,
                    CombineRecords(clear, CombineKind::kMedian).estimate.volume_mm3);
-  EXPECT_EQ(t.record.sets.size(), clear.size());
+  EXPECT_GE(t.record.sets.size(), clear.size());  // the clear sets and those adding views
   const double exact = p.exact_mm3;
   EXPECT_NEAR(t.record.estimate.volume_mm3, exact, 0.01 * exact);
   // The same observations with combine=median: the record the tracker gave
