@@ -20,6 +20,7 @@
 #include "render/renderer.h"
 #include "render/shapes.h"
 
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -340,6 +341,48 @@ TEST(Tracker, PassageGivesOneRecordFromEveryView) {
   for (MeasurementRecord& r : median.Finish()) m.push_back(r);
   ASSERT_EQ(m.size(), 1u);
   EXPECT_DOUBLE_EQ(m[0].estimate.volume_mm3, t.passage.set_volume_mm3);
+}
+
+// A passage measurement stopped by the cancel flag (the element's flush or
+// stop): the tracker throws Cancelled with the set taken, keeps the object
+// waiting, and once the flag is down gives the record it would have given,
+// exactly, ahead of anything else.
+TEST(Tracker, StoppedPassageIsMeasuredLater) {
+  const Passage p = RenderPassage(640, Ball(30), 20, 0);
+  std::atomic<bool> stop(false);
+  TrackerParams tp;
+  tp.combine = CombineKind::kPassage;
+  tp.passage.estimator.points = 20000;
+  tp.passage.estimator.cancel = &stop;
+  const std::vector<TrackedObject> reference = Track(p, tp);
+  ASSERT_EQ(reference.size(), 1u);
+  ASSERT_TRUE(reference[0].passage.ok) << reference[0].passage.note;
+
+  ObjectTracker tracker(tp);
+  stop = true;
+  int stopped = 0;
+  std::vector<TrackedObject> out;
+  for (const Observation& o : p.observations) {
+    try {
+      for (TrackedObject& t : tracker.UpdateObjects({o})) out.push_back(std::move(t));
+    } catch (const Cancelled&) {
+      stopped++;
+    }
+  }
+  try {
+    for (TrackedObject& t : tracker.FinishObjects()) out.push_back(std::move(t));
+  } catch (const Cancelled&) {
+    stopped++;
+  }
+  EXPECT_TRUE(out.empty());
+  EXPECT_GE(stopped, 1);
+  EXPECT_EQ(tracker.waiting(), 1u);
+  EXPECT_EQ(tracker.tracked(), 0u);
+  stop = false;
+  out = tracker.FinishObjects();
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].record.ToJson(), reference[0].record.ToJson());
+  EXPECT_EQ(tracker.waiting(), 0u);
 }
 
 TEST(Tracker, PassageViewsAreBounded) {
