@@ -58,6 +58,9 @@
  * - `inconsistent-views` (GstValueArray of strings): pads whose silhouette the other
  *   views and the calibration cannot explain (swapped or moved cameras,
  *   frames of another rig); the record is then not complete
+ * - `sets` (guint64 array), `spread` (double, cm^3): trigger=per-object
+ * - `views-used` (guint), `alignment-residual` (double, mm), `set-volume`
+ *   (double, cm^3, the sets' median): combine=passage records
  * - `sampler`, `bounds` (strings; `sampler` ends in `-stratified` with
  *   method=stratified, whose points and hits are the undecided cells');
  *   `note` (string) when no volume could be
