@@ -112,6 +112,7 @@ struct SilhouetteSettings
   std::string background;
   gint learn_background = 0;
   gboolean soft_edges = FALSE;
+  gboolean noise_aware = FALSE;
 };
 
 /* The properties, each stored in a member of SilhouetteSettings
@@ -438,6 +439,7 @@ gst_silhouettesegment_transform_frame (GstVideoFilter * filter, GstVideoFrame * 
   params.invert = s.invert;
   params.noise_factor = s.noise_factor;
   params.soft_edges = s.soft_edges;
+  params.noise_aware = s.noise_aware;
   self->segmenter->set_params (params);
 
   const bool learning = self->segmenter->learning ();
@@ -629,6 +631,21 @@ gst_silhouettesegment_class_init (GstMcVolumeSilhouetteSegmentClass * klass)
           "sub-pixel point test; off: 0/255 (consumers that count any non-zero pixel as "
           "object need it off)", FALSE, MCV_PARAM_RW_PLAYING),
       &SilhouetteSettings::soft_edges);
+  /**
+   * GstSilhouetteSegment:noise-aware:
+   *
+   * With a background: when the frame is noisier than clean 8-bit images,
+   * the weak (hysteresis) decision is also taken on the evidence denoised
+   * at a scale chosen from the measured noise, so that noise does not
+   * erode weak parts (dark undersides). Frames at the clean noise level
+   * give the same masks as with it off.
+   */
+  props ().Add (gobject_class,
+      g_param_spec_boolean ("noise-aware", "Noise aware",
+          "With a background: on noisy frames also take the weak decision on the evidence "
+          "denoised at a scale chosen from the measured noise (keeps dark undersides under "
+          "sensor noise; clean frames give the same masks)", FALSE, MCV_PARAM_RW_PLAYING),
+      &SilhouetteSettings::noise_aware);
 
   gst_element_class_set_static_metadata (element_class, "Silhouette segmentation",
       "Filter/Analyzer/Video",

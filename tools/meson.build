@@ -19,6 +19,7 @@ mcv_fit_input_dep = declare_dependency(link_with : mcv_fit_input,
 # The development data's reader (tools/devdata), shared by the tools and
 # tests that use data/dev.
 mcv_devdata = static_library('mcv-devdata', 'devdata/devdata.cc', 'devdata/scaled_rig.cc',
+  'devdata/perturb.cc',
   dependencies : mcv_dep)
 mcv_devdata_dep = declare_dependency(link_with : mcv_devdata,
   include_directories : include_directories('devdata'), dependencies : mcv_dep)
@@ -33,4 +34,8 @@ mcv_dev_report = executable('mcv-dev-report', 'mcv-dev-report.cc',
 # The passage hull against the exact volume on moving-belt sequences: the
 # development sequence and renders of our own (docs/ACCURACY.md, belt).
 mcv_passage_eval = executable('mcv-passage-eval', 'mcv-passage-eval.cc',
+  dependencies : [mcv_devdata_dep, mcv_tool_dep], install : false)
+# Sensor perturbations (noise, gain, offset, JPEG) against the volume
+# through the real segmentation (docs/SEGMENTATION.md).
+mcv_perturb_eval = executable('mcv-perturb-eval', 'mcv-perturb-eval.cc',
   dependencies : [mcv_devdata_dep, mcv_tool_dep], install : false)

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -192,6 +193,8 @@ void ForBeltSamples(const cv::Rect& core, int row, int csx, int n, int step, Fn 
 // Quantisation alone gives a difference of two 8-bit images a std of about
 // 0.4 levels; below this the measured noise is not trusted.
 constexpr double kMinNoiseSigma = 0.5;
+// The smallest spread of the denoised evidence trusted (noise-aware mode).
+constexpr double kMinDenoisedSpread = 0.1;
 
 void FillStats(SegmentResult* result) {
   result->area = cv::countNonZero(result->mask);
@@ -618,6 +621,57 @@ Segmenter::ChangeResult Segmenter::FindChange(const ImageView& frame, float* gai
   return ChangeResult::kRegion;
 }
 
+// Noise-aware mode: the weak decision also on a denoised evidence. With
+// the frame's noise (measured_sigma, the luma difference's robust std after
+// the blur) above what the clean 8-bit images give (kMinNoiseSigma), the
+// evidence is smoothed further, by the Gaussian that brings its noise back
+// to that level (the noise of white noise smoothed in 2-D falls as 1 / the
+// total smoothing scale). A pixel is then a candidate when its own evidence
+// is above `weak`, or the denoised one is above the belt's: its median plus
+// noise_factor times its spread above the median (q84 - q50), both on the
+// belt samples around the change. A weak but extended part (a dark
+// underside) stands out of the denoised noise where single pixels do not.
+// Writes decision_ (the evidence, with such pixels raised just above
+// `weak`, and kept below `strong`, so they never seed); false when the
+// noise needs no smoothing.
+bool Segmenter::NoiseAwareDecision(const cv::Rect& core, double measured_sigma, double weak,
+                                   double strong) {
+  if (!(measured_sigma > kMinNoiseSigma)) return false;
+  const int k = OddKernel(params_.blur);
+  const double blur_sigma = k > 0 ? 0.3 * ((k - 1) * 0.5 - 1) + 0.8 : 0.5;
+  const double total = blur_sigma * measured_sigma / kMinNoiseSigma;
+  const double extra = std::sqrt(total * total - blur_sigma * blur_sigma);
+  // Evidence above `weak` is a candidate by itself; clamped there, a bright
+  // part cannot spread its evidence across the outline into the belt.
+  cv::min(evidence_, weak, smooth_evidence_);
+  cv::GaussianBlur(smooth_evidence_, smooth_evidence_, cv::Size(), extra, extra,
+                   cv::BORDER_REPLICATE);
+  samples_.clear();
+  for (int r = 0; r < smooth_evidence_.rows; r += 2) {
+    const float* e = smooth_evidence_.ptr<float>(r);
+    ForBeltSamples(core, r, 1, smooth_evidence_.cols, 2, [&](int c) { samples_.push_back(e[c]); });
+  }
+  if (samples_.size() < 64) return false;
+  auto quantile = [&](double q) {
+    auto at = samples_.begin() + static_cast<std::ptrdiff_t>(q * (samples_.size() - 1));
+    std::nth_element(samples_.begin(), at, samples_.end());
+    return static_cast<double>(*at);
+  };
+  const double median = quantile(0.5), upper = quantile(0.8413);
+  const float level = static_cast<float>(median + params_.noise_factor *
+                                                      std::max(upper - median, kMinDenoisedSpread));
+  const float raised = std::nextafter(static_cast<float>(weak), std::numeric_limits<float>::max());
+  const float ceiling = std::min(raised, static_cast<float>(strong));
+  evidence_.copyTo(decision_);
+  for (int r = 0; r < decision_.rows; ++r) {
+    const float* se = smooth_evidence_.ptr<float>(r);
+    float* d = decision_.ptr<float>(r);
+    for (int c = 0; c < decision_.cols; ++c)
+      if (se[c] > level && d[c] <= weak && d[c] > level) d[c] = ceiling;
+  }
+  return true;
+}
+
 // The background difference inside `crop` (frame coordinates); noise is
 // measured in the crop outside `core` (crop coordinates; empty = all of it).
 // gain < 0: measure the belt's gain here too.
@@ -762,7 +816,11 @@ SegmentResult Segmenter::SegmentRegion(const ImageView& full_frame, const Planes
   // The whole frame is worked on in the output itself; a region in a
   // buffer of its own (kept), then copied into the output.
   cv::Mat mask = region ? region_mask_ : *out;
-  Hysteresis(evidence_, static_cast<float>(weak), static_cast<float>(strong), &hysteresis_, &mask);
+  const cv::Mat* decision = &evidence_;
+  if (params_.noise_aware && params_.method != ThresholdMethod::kFixed &&
+      NoiseAwareDecision(core, QuarterSigma(luma_hist), weak, strong))
+    decision = &decision_;
+  Hysteresis(*decision, static_cast<float>(weak), static_cast<float>(strong), &hysteresis_, &mask);
   if (region) region_mask_ = mask;
   HalfCoverageEdges(e_luma_, e_chroma_, weak, params_.blur, &mask, &edge_work_);
   PostProcess(params_, &mask);

@@ -46,6 +46,9 @@ struct SegmentParams {
   // With a background: the mask carries each pixel's object coverage along
   // the outline instead of 0/255 there (see SegmentResult::mask).
   bool soft_edges = false;
+  // With a background: thresholds and edges that follow the frame's own
+  // noise (see docs/SEGMENTATION.md, "Noise-aware mode"). Off by default.
+  bool noise_aware = false;
 };
 
 struct SegmentResult {
@@ -160,6 +163,7 @@ class Segmenter {
   SegmentResult SegmentGrey(const ImageView& frame, cv::Mat* out);
   SegmentResult SegmentDifference(const ImageView& frame, cv::Mat* out);
   void SampleReference(const Planes& p, int chroma_layout);
+  bool NoiseAwareDecision(const cv::Rect& core, double measured_sigma, double weak, double strong);
   SegmentResult SegmentInto(const ImageView& frame, cv::Mat* out);
 
   SegmentParams params_;
@@ -182,8 +186,10 @@ class Segmenter {
   cv::Mat grid_bg_;              // the unblurred reference at those samples (Y, Cb, Cr)
   cv::Mat smooth_;               // the grey path's blurred frame
   std::vector<uint16_t> blur_rows_;
-  cv::Mat region_mask_;  // the mask inside the crop, before it goes out
-  EdgeWork edge_work_;   // the edge rules' levels and interior
+  cv::Mat region_mask_;                 // the mask inside the crop, before it goes out
+  cv::Mat smooth_evidence_, decision_;  // noise-aware mode: the denoised evidence, the decision
+  std::vector<float> samples_;          // its belt samples
+  EdgeWork edge_work_;                  // the edge rules' levels and interior
   HysteresisBuffers hysteresis_;
   int learn_remaining_ = 0;
 };

@@ -34,3 +34,12 @@ segmentation_fast_test = executable('segmentation_fast_test',
   include_directories : test_inc,
   dependencies : [mcv_dep, gtest_dep, opencv_dep])
 test('segmentation-fast-paths', segmentation_fast_test, env : test_env, suite : 'segment')
+
+# Sensor noise, exposure drift and JPEG on the dev renders against the
+# volume (tools/devdata/perturb.h; issue 17).
+perturbation_dev_test = executable('perturbation_dev_test',
+  'perturbation_dev_test.cc',
+  include_directories : test_inc,
+  dependencies : [mcv_devdata_dep, gtest_dep, opencv_dep])
+test('perturbation-dev-renders', perturbation_dev_test, env : test_env, suite : 'segment',
+  timeout : 300)
