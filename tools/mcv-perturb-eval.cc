@@ -16,6 +16,8 @@
 // Prints a markdown table: per scene and perturbation the volume, its
 // change against the clean frames (paired, with its standard error), and
 // the outline's signed shift against the exact masks (px, per view).
+// --dump DIR writes each perturbed frame (SCENE_PERTURBATION_rgb_camN.png)
+// and its mask (SCENE_PERTURBATION_camN.png) there.
 #include "core/estimator.h"
 #include "devdata.h"
 #include "perturb.h"
@@ -171,6 +173,9 @@ int Run(const Options& o) {
         const std::string file = tool::Format("%s/%s_%s_cam%zu.png", o.dump.c_str(), id.c_str(),
                                               name.c_str(), i);
         if (!cv::imwrite(file, r.masks[i])) throw std::runtime_error("cannot write " + file);
+        const std::string frame = tool::Format("%s/%s_%s_rgb_cam%zu.png", o.dump.c_str(),
+                                               id.c_str(), name.c_str(), i);
+        if (!cv::imwrite(frame, r.frames[i])) throw std::runtime_error("cannot write " + frame);
       }
       std::string shifts;
       for (double s : r.shift_px) shifts += tool::Format("%s%+.3f", shifts.empty() ? "" : " ", s);

@@ -115,6 +115,7 @@ PerturbedResult SegmentAndMeasure(const SceneViews& scene, const Perturbation& p
     const cv::Mat mask = result.mask.clone();
     result.mask = mask;
     out.segment.push_back(result);
+    out.frames.push_back(frame);
     out.masks.push_back(mask);
     out.shift_px.push_back(BoundaryShiftPx(mask, scene.exact[i]));
     views.push_back({scene.cameras[i], params.soft_edges ? cv::Mat(mask >= 128) : mask});

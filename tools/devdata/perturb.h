@@ -51,7 +51,7 @@ SceneViews LoadSceneViews(const std::string& dir, const std::string& scene_id);
 // One scene's frames segmented (a fresh Segmenter per view, the
 // background from the scene, `params`) after perturbation, and the volume.
 struct PerturbedResult {
-  std::vector<cv::Mat> masks;
+  std::vector<cv::Mat> frames, masks;  // the perturbed frames, their masks
   std::vector<double> shift_px;        // per view, against the exact masks
   std::vector<SegmentResult> segment;  // per view (masks as above)
   double volume_mm3 = 0, stderr_mm3 = 0;
