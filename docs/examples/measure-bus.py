@@ -22,6 +22,14 @@ gi.require_version('Gst', '1.0')
 from gi.repository import Gst  # noqa: E402
 
 
+def say(line):
+    """One line on stdout in one write: the pad probe runs on the streaming
+    thread while the main thread reads the bus, and print() writes the text
+    and its newline apart, so two threads' lines could run together."""
+    sys.stdout.write(line + '\n')
+    sys.stdout.flush()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--rig', default='calibration/rig/default-rig.yml')
@@ -47,8 +55,8 @@ def main():
         if meta is not None:
             s = meta.get_structure()
             from_meta.append((s.get_value('id'), s.get_value('volume')))
-            print(f'meta: record {s.get_value("id")}  volume {s.get_value("volume"):.2f} cm^3'
-                  f'  calibration {s.get_value("calibration")[:12]}', flush=True)
+            say(f'meta: record {s.get_value("id")}  volume {s.get_value("volume"):.2f} cm^3'
+                f'  calibration {s.get_value("calibration")[:12]}')
         return Gst.PadProbeReturn.OK
 
     sinkpad = pipeline.get_by_name('out').get_static_pad('sink')
@@ -81,9 +89,9 @@ def main():
             from_bus.append((s.get_string('id'), volume))
             _, views = s.get_uint('views')
             mass = f'  mass {s.get_double("mass")[1]:.1f} g' if s.has_field('mass') else ''
-            print(f'volume {volume:.2f} cm^3 +- {stderr:.3f} cm^3 (standard error)'
-                  f'  views {views}  complete {"yes" if complete else "no"}'
-                  f'  pts {pts / Gst.SECOND:.3f} s{mass}', flush=True)
+            say(f'volume {volume:.2f} cm^3 +- {stderr:.3f} cm^3 (standard error)'
+                f'  views {views}  complete {"yes" if complete else "no"}'
+                f'  pts {pts / Gst.SECOND:.3f} s{mass}')
             measured += 1
         elif msg.type == Gst.MessageType.ERROR:
             err, debug = msg.parse_error()
