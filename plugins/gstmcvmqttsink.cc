@@ -250,10 +250,9 @@ on_connect (struct mosquitto *, void *obj, int rc)
   lock.unlock ();
   GST_INFO_OBJECT (self, "connected to %s, %" G_GUINT64_FORMAT " records in the spool",
       broker.c_str (), waiting);
-  gst_element_post_message (GST_ELEMENT (self),
-      gst_message_new_info (GST_OBJECT (self), NULL,
-          g_strdup_printf ("connected to the broker %s; %" G_GUINT64_FORMAT
-              " records in the spool are being delivered", broker.c_str (), waiting)));
+  GST_ELEMENT_INFO (self, RESOURCE, OPEN_WRITE,
+      ("connected to the broker %s; %" G_GUINT64_FORMAT
+          " records in the spool are being delivered", broker.c_str (), waiting), (NULL));
 }
 
 static void
