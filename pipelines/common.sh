@@ -339,9 +339,13 @@ mcv_write_settings() {
     done
     echo '</Tag></Tags>'
   } > "$xml"
-  local status=0
+  local status=0 mime=application/x-yaml
+  case "$rig_file" in
+    *.xml | *.XML) mime=application/xml ;;
+    *.json | *.JSON) mime=application/json ;;
+  esac
   mkvpropedit -q "$file" --tags "global:$xml" \
-    --attachment-name "${rig_file##*/}" --attachment-mime-type application/x-yaml \
+    --attachment-name "${rig_file##*/}" --attachment-mime-type "$mime" \
     --attachment-description "mcvolume rig calibration" --add-attachment "$rig_file" >&2 || status=$?
   rm -f "$xml"
   [ "$status" -eq 0 ] || mcv_die 1 "could not write the settings into $file (mkvpropedit status $status)"
